@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(normals VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Accurate, robust and fast surface normals, and the local illumination model to see them")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(NORMALS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(NORMALS_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(NORMALS_BUILD_ADAPTERS "Build the OpenMesh and CGAL adapters" ON)
+option(NORMALS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(NORMALS_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NORMALS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings for our own targets only (third-party headers are included as SYSTEM).
+add_library(normals_warnings INTERFACE)
+target_compile_options(normals_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(Threads REQUIRED)
+
+add_subdirectory(libnormals)
+add_subdirectory(shading)
+add_subdirectory(cli)
+
+if(NORMALS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(NORMALS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,15 @@
+// The subcommands of the `normals` program: each registers its options and returns the function that runs it.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace normals::cli {
+
+// Runs a parsed subcommand; returns the process exit code.
+using Command = std::function<int()>;
+
+Command add_compute_command(CLI::App& app);
+
+}  // namespace normals::cli

@@ -1,0 +1,68 @@
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Core: the mesh model and every normal method. Depends on nothing but the standard library and threads.
+add_library(normals_core
+  src/face_normals.cpp
+  src/mesh.cpp
+  src/parallel.cpp
+  src/vertex_corners.cpp
+  src/vertex_normals.cpp
+  src/weighting.cpp
+)
+add_library(normals::core ALIAS normals_core)
+target_include_directories(normals_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(normals_core PUBLIC cxx_std_20)
+target_link_libraries(normals_core PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:normals_warnings>)
+set_target_properties(normals_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+
+# I/O: OBJ, PLY and OFF reading and writing into the plain mesh model.
+add_library(normals_io
+  src/io/file_io.cpp
+  src/io/io_error.cpp
+  src/io/mesh_file.cpp
+  src/io/obj.cpp
+  src/io/off.cpp
+  src/io/ply.cpp
+  src/io/text_scanner.cpp
+)
+add_library(normals::io ALIAS normals_io)
+target_link_libraries(normals_io PUBLIC normals_core PRIVATE $<BUILD_INTERFACE:normals_warnings>)
+set_target_properties(normals_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
+
+set(normals_install_targets normals_core normals_io)
+
+if(NORMALS_BUILD_ADAPTERS)
+  find_package(OpenMesh REQUIRED)
+  find_package(CGAL REQUIRED)
+
+  # OpenMesh adapter: a header template over the user's traits, so it is an interface target.
+  add_library(normals_openmesh INTERFACE)
+  add_library(normals::openmesh ALIAS normals_openmesh)
+  target_link_libraries(normals_openmesh INTERFACE normals_core OpenMeshCore)
+  set_target_properties(normals_openmesh PROPERTIES EXPORT_NAME openmesh)
+
+  # CGAL adapter: CGAL is heavy to compile, so it lives in one .cpp and the header only forward-declares.
+  add_library(normals_cgal src/adapters/cgal_surface_mesh.cpp)
+  add_library(normals::cgal ALIAS normals_cgal)
+  target_link_libraries(normals_cgal PUBLIC normals_core PRIVATE CGAL::CGAL $<BUILD_INTERFACE:normals_warnings>)
+  set_target_properties(normals_cgal PROPERTIES EXPORT_NAME cgal POSITION_INDEPENDENT_CODE ON)
+
+  list(APPEND normals_install_targets normals_openmesh normals_cgal)
+endif()
+
+install(TARGETS ${normals_install_targets} EXPORT normalsTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/normals DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT normalsTargets NAMESPACE normals:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/normalsConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/normalsConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/normalsConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/normalsConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/normalsConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)

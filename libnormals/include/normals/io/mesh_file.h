@@ -1,0 +1,52 @@
+// Reading and writing mesh files by format: the entry point of the CLI and of library users who want files.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "normals/io/normals_attribute.h"
+#include "normals/io/obj.h"
+#include "normals/io/ply.h"
+
+namespace normals::io {
+
+enum class FileFormat { obj, ply, off, stl };
+
+std::string_view to_string(FileFormat format);
+std::optional<FileFormat> parse_file_format(std::string_view name);  // "obj", "ply", "off", "stl"
+// By the file name's extension, case-insensitively; nullopt for an unknown one.
+std::optional<FileFormat> format_from_extension(std::string_view path);
+// Whether a format can be written with vertex normals (OBJ and PLY).
+bool can_write_normals(FileFormat format);
+
+// A file as read: the format's document, which keeps what the format carries beyond the mesh.
+struct MeshFile {
+  FileFormat format = FileFormat::obj;
+  std::variant<ObjDocument, PlyDocument, PolygonMesh> document;  // PolygonMesh: OFF
+  std::vector<std::string> warnings;
+
+  const PolygonMesh& mesh() const;
+};
+
+// Reads path ("-" is standard input) in `format`, or by extension, or (for "-" or an unknown extension) by
+// the content's first bytes. Throws IoError: unreadable, malformed (with line or byte), or without faces.
+MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format = std::nullopt);
+
+struct WriteOptions {
+  std::optional<PlyEncoding>
+      ply_encoding;  // PLY output encoding; default: the input's, binary little-endian for others
+};
+
+// Appends `file` in `format` with `normals` to out: faithfully when the format is the file's own, as a fresh
+// document of the mesh otherwise. Throws IoError for a format that cannot carry normals.
+void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
+                std::string& out);
+
+// write_mesh into path ("-" is standard output) through a temporary file renamed into place.
+void write_mesh_file(const std::string& path, const MeshFile& file, FileFormat format, const NormalsAttribute& normals,
+                     const WriteOptions& options = {});
+
+}  // namespace normals::io

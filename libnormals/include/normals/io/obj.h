@@ -1,0 +1,52 @@
+// Wavefront OBJ: a document that keeps every statement it read, so that writing it back loses nothing.
+//
+// Understood: v (x y z, optional w or r g b), vt, vn, f with v, v/vt, v//vn, v/vt/vn and negative (relative)
+// indices, polygons of any size, s (smoothing groups). Kept verbatim and in order: everything else (o, g,
+// usemtl, mtllib, l, p, comments, unknown statements), and the v and vt lines themselves, so coordinates are
+// written back digit for digit. Line continuations (a trailing backslash), CRLF and trailing blanks are read.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "normals/io/normals_attribute.h"
+#include "normals/mesh.h"
+
+namespace normals::io {
+
+enum class ObjStatementKind : std::uint8_t { vertex, texcoord, normal, face, smoothing, other };
+
+struct ObjStatement {
+  ObjStatementKind kind;
+  std::uint32_t line;  // 1-based line of its first physical line
+  std::size_t begin;   // raw text [begin, end) in ObjDocument::text, continuations included, line end excluded
+  std::size_t end;
+};
+
+constexpr Index no_index = ~Index(0);
+
+struct ObjDocument {
+  std::string text;                                  // the file as read; statements point into it
+  std::vector<ObjStatement> statements;              // in file order
+  PolygonMesh mesh;                                  // v and f
+  std::vector<Vec3d> normals;                        // vn, in order
+  std::size_t texcoord_count = 0;                    // vt statements
+  std::vector<Index> corner_texcoords;               // per corner: 0-based vt index or no_index
+  std::vector<Index> corner_normals;                 // per corner: 0-based vn index or no_index
+  std::vector<std::uint32_t> face_smoothing_groups;  // per face: the group of the last `s` before it; 0 = off
+  std::vector<std::string> warnings;                 // "LINE: what" for recoverable oddities (faces repeating a vertex)
+};
+
+// Parses OBJ text; path names the file in errors (IoError with the line).
+ObjDocument read_obj(std::string text, const std::string& path);
+
+// A document holding just a mesh, for writing a mesh that came from another format.
+ObjDocument make_obj_document(const PolygonMesh& mesh);
+
+// Appends the document to out with `normals` in place of the file's own: all statements in their order,
+// vn lines where the first vn stood (or before the first face), faces rewritten as v/vt/vn.
+void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out);
+
+}  // namespace normals::io

@@ -1,0 +1,74 @@
+// PLY (ascii, binary little and big endian): a document that keeps every element, property, comment and
+// obj_info line, so that writing it back loses nothing.
+//
+// The vertex element's x, y, z and the face element's vertex_indices (or vertex_index) list also fill the
+// document's mesh; nx, ny, nz fill its normals. Values of every type are held as double, which represents
+// each PLY type (up to 32-bit integers and float64) exactly.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "normals/io/normals_attribute.h"
+#include "normals/mesh.h"
+
+namespace normals::io {
+
+enum class PlyType : std::uint8_t { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
+enum class PlyEncoding : std::uint8_t { ascii, binary_little_endian, binary_big_endian };
+
+struct PlyProperty {
+  std::string name;
+  PlyType type = PlyType::float32;  // of the value, or of a list's items
+  bool is_list = false;
+  PlyType count_type = PlyType::uint8;  // of a list's length
+  std::vector<double> values;           // scalars: one per record; lists: every item, record after record
+  std::vector<Index> list_offsets;      // lists: record r's items are [list_offsets[r], list_offsets[r+1])
+};
+
+struct PlyElement {
+  std::string name;
+  std::size_t count = 0;
+  std::vector<PlyProperty> properties;
+
+  PlyProperty* find(std::string_view property_name);
+  const PlyProperty* find(std::string_view property_name) const;
+};
+
+// A comment or obj_info line of the header, with the number of elements declared before it, so it is
+// written back in its place.
+struct PlyHeaderLine {
+  std::string text;  // the whole line, keyword included
+  std::size_t before_element;
+};
+
+struct PlyDocument {
+  PlyEncoding encoding = PlyEncoding::binary_little_endian;
+  std::vector<PlyHeaderLine> header_lines;
+  std::vector<PlyElement> elements;
+  PolygonMesh mesh;                   // from vertex x, y, z and the face index lists
+  std::vector<Vec3d> normals;         // from vertex nx, ny, nz; empty if absent
+  std::vector<std::string> warnings;  // "what (where)" for recoverable oddities (faces repeating a vertex)
+
+  PlyElement* find(std::string_view element_name);
+  const PlyElement* find(std::string_view element_name) const;
+};
+
+// Parses a PLY file's bytes; path names the file in errors (IoError with the line, or the byte offset of
+// binary data).
+PlyDocument read_ply(const std::string& bytes, const std::string& path);
+
+// A document holding just a mesh (float positions where every coordinate is a float exactly, else double).
+PlyDocument make_ply_document(const PolygonMesh& mesh);
+
+// Appends the document to out with `normals` as the vertex element's nx, ny, nz (added or replaced; float
+// unless x is double), in `encoding` (default: the document's). Per-corner normals are not written to PLY
+// by this function (std::invalid_argument): PLY carries one normal per vertex.
+void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
+               std::optional<PlyEncoding> encoding = std::nullopt);
+
+std::string_view to_string(PlyType type);
+
+}  // namespace normals::io

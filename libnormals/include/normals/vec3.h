@@ -1,0 +1,76 @@
+// A 3-vector of float or double: positions, edge vectors and normals.
+#pragma once
+
+#include <cmath>
+
+namespace normals {
+
+template <class T>
+struct Vec3 {
+  T x = 0;
+  T y = 0;
+  T z = 0;
+
+  constexpr T& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
+  constexpr const T& operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
+
+  friend constexpr Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+  friend constexpr Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+  friend constexpr Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
+  friend constexpr Vec3 operator*(T s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
+  friend constexpr Vec3 operator*(Vec3 a, T s) { return {s * a.x, s * a.y, s * a.z}; }
+  constexpr Vec3& operator+=(Vec3 b) {
+    x += b.x;
+    y += b.y;
+    z += b.z;
+    return *this;
+  }
+  friend constexpr bool operator==(Vec3 a, Vec3 b) = default;
+};
+
+using Vec3d = Vec3<double>;
+using Vec3f = Vec3<float>;
+
+template <class T>
+constexpr T dot(Vec3<T> a, Vec3<T> b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+template <class T>
+constexpr Vec3<T> cross(Vec3<T> a, Vec3<T> b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+template <class T>
+constexpr T max_abs_component(Vec3<T> a) {
+  const T ax = std::fabs(a.x);
+  const T ay = std::fabs(a.y);
+  const T az = std::fabs(a.z);
+  return ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az);
+}
+
+// Euclidean length without overflow or underflow: |a| = m * |a / m| with m the largest component,
+// so lengths near 1e300 or 1e-300 in double (1e30, 1e-30 in float) come out right.
+template <class T>
+T length(Vec3<T> a) {
+  const T m = max_abs_component(a);
+  if (!(m > 0) || !std::isfinite(m)) return m > 0 ? m : T(0);
+  const Vec3<T> s = (T(1) / m) * a;
+  return m * std::sqrt(dot(s, s));
+}
+
+// Unit vector along a, or the zero vector when a is zero or not finite (never NaN).
+template <class T>
+Vec3<T> normalized_or_zero(Vec3<T> a) {
+  const T m = max_abs_component(a);
+  if (!(m > 0) || !std::isfinite(m)) return {};
+  const Vec3<T> s = (T(1) / m) * a;
+  return (T(1) / std::sqrt(dot(s, s))) * s;
+}
+
+template <class T>
+bool is_finite(Vec3<T> a) {
+  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
+}
+
+}  // namespace normals

@@ -1,0 +1,75 @@
+// Vertex normals with every classic weighting.
+//
+// n_v = normalize( sum over the corners c at v of w_c * n_f(c) ), with n_f the unit face normal (face_normals.h)
+// and, for the corner's edges e1 = next - v and e2 = prev - v measured in the face's plane:
+//   uniform  w = 1
+//   area     w = A_f                              (so the sum is the sum of area vectors)
+//   angle    w = theta = atan2((e1 x e2).n_f, e1.e2), taken in (0, 2 pi): a reflex corner of a concave polygon
+//            weighs more than pi and never flips the normal (Thuermer & Wuethrich 1998)
+//   max      w = |sin theta| / (|e1| |e2|)      (Max 1999; for a triangle, |e1 x e2| / (|e1|^2 |e2|^2):
+//            exact for any one-ring whose vertices lie on a sphere)
+// A face repeating a vertex contributes once per corner at that vertex.
+//
+// Degeneracy policy (never NaN or Inf in the output):
+//   - degenerate faces (face_normals.h) contribute nothing; a Max corner with a zero-length edge weighs 0.
+//   - a vertex whose weighted sum vanishes, i.e. |sum| <= 2^-30 * sum |w_c n_f| (cancellation has eaten all
+//     but the rounding noise), falls back to the uniform sum (status fallback);
+//   - if that vanishes too (a knife edge, every incident face degenerate) its normal is zero (status undefined);
+//   - a vertex no face refers to gets zero (status isolated).
+// Determinism: each vertex is gathered on its own over VertexCorners, so results are bit-identical for any
+// thread count. Reordering faces or vertices changes a normal only by rounding, and never a status: when a
+// sum lies within its rounding bound of the vanishing threshold the decision is taken on the sum in a
+// canonical (sorted) order, which does not depend on the order of the input.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "normals/mesh.h"
+#include "normals/vertex_corners.h"
+#include "normals/weighting.h"
+
+namespace normals {
+
+struct VertexNormalsOptions {
+  Weighting weighting = Weighting::angle;  // angle: the best classic weighting on irregular meshes
+  int threads = 0;                         // worker threads; 0 = all hardware threads
+};
+
+enum class NormalStatus : std::uint8_t {
+  ok,         // the weighted sum
+  fallback,   // the weighted sum vanished; the uniform sum was used
+  undefined,  // no direction: zero vector
+  isolated,   // no face refers to the vertex: zero vector
+};
+
+// What happened, for the CLI's --stats and for callers that want to know.
+struct NormalsReport {
+  std::size_t degenerate_faces = 0;
+  std::size_t fallback_vertices = 0;
+  std::size_t undefined_vertices = 0;
+  std::size_t isolated_vertices = 0;
+};
+
+// Scratch memory the caller may keep between calls to avoid reallocating (and re-faulting) per-face buffers.
+// It holds no results that outlive a call.
+struct NormalsWorkspace {
+  std::vector<Vec3d> face_normals;
+  std::vector<double> face_areas;
+};
+
+// Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status
+// per vertex. Computation is in double whatever T is.
+// Preconditions (std::invalid_argument otherwise): check_structure(mesh); adjacency built from this
+// connectivity; normals.size() == vertex_count(); status empty or of that size.
+template <class T>
+NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
+                                 const VertexNormalsOptions& options, std::span<Vec3<T>> normals,
+                                 std::span<NormalStatus> status = {}, NormalsWorkspace* workspace = nullptr);
+
+// Convenience: builds the adjacency and returns the normals.
+std::vector<Vec3d> per_vertex_normals(const PolygonMesh& mesh, const VertexNormalsOptions& options = {},
+                                      NormalsReport* report = nullptr);
+
+}  // namespace normals

@@ -1,0 +1,23 @@
+// The vertex-normal weightings, selectable by name.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string_view>
+
+namespace normals {
+
+// How the unit normals n_f of the faces around a vertex are weighted in n_v = normalize(sum_f w_f n_f).
+// e1, e2 are the two edges leaving the vertex in face f, theta the interior corner angle between them.
+enum class Weighting {
+  uniform,  // w = 1 (per corner).
+  area,     // w = area of f: the sum of area vectors.
+  angle,    // w = theta, in (0, 2 pi): Thuermer & Wuethrich 1998.
+  max,      // w = |sin theta| / (|e1| |e2|): Nelson Max 1999, exact when the one-ring lies on a sphere.
+};
+
+std::string_view to_string(Weighting weighting);
+std::optional<Weighting> parse_weighting(std::string_view name);
+std::span<const Weighting> all_weightings();
+
+}  // namespace normals

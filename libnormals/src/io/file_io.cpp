@@ -1,0 +1,101 @@
+#include "normals/io/file_io.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+#include <sys/stat.h>
+
+#include "normals/io/io_error.h"
+
+namespace normals::io {
+
+namespace {
+
+std::string read_stream(std::FILE* file, const std::string& path) {
+  std::string content;
+  char buffer[1 << 16];
+  std::size_t got;
+  while ((got = std::fread(buffer, 1, sizeof buffer, file)) > 0) content.append(buffer, got);
+  if (std::ferror(file)) throw IoError(path, 0, -1, std::string("cannot read: ") + std::strerror(errno));
+  return content;
+}
+
+}  // namespace
+
+std::string read_file(const std::string& path) {
+  if (path == "-") return read_stream(stdin, path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path, 0, -1, "is a directory");
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) throw IoError(path, 0, -1, std::string("cannot open: ") + std::strerror(errno));
+  std::string content;
+  // Size the buffer once from the file size, so a large file is read without regrowth.
+  if (std::fseek(file, 0, SEEK_END) == 0) {
+    const long size = std::ftell(file);
+    std::rewind(file);
+    if (size > 0) {
+      content.resize(static_cast<std::size_t>(size));
+      const std::size_t got = std::fread(content.data(), 1, content.size(), file);
+      content.resize(got);
+      content += read_stream(file, path);  // a file that grew while being read
+    }
+  } else {
+    content = read_stream(file, path);
+  }
+  const bool failed = std::ferror(file);
+  std::fclose(file);
+  if (failed) throw IoError(path, 0, -1, "cannot read");
+  return content;
+}
+
+void write_file_atomically(const std::string& path, const std::function<void(std::string& out)>& produce) {
+  std::string content;
+  produce(content);
+  if (path == "-") {
+    if (std::fwrite(content.data(), 1, content.size(), stdout) != content.size() || std::fflush(stdout) != 0)
+      throw IoError("<stdout>", 0, -1, "cannot write");
+    return;
+  }
+  const std::filesystem::path target(path);
+  const std::filesystem::path directory = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  std::string temporary = (directory / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+  const int fd = ::mkstemp(temporary.data());
+  if (fd < 0)
+    throw IoError(path, 0, -1, std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
+  auto fail = [&](const char* what) {
+    const int saved = errno;
+    ::close(fd);
+    ::unlink(temporary.c_str());
+    throw IoError(path, 0, -1, std::string(what) + ": " + std::strerror(saved));
+  };
+  std::size_t written = 0;
+  while (written < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot write");
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  // mkstemp creates 0600; give the file the permissions an ordinary new file would get.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  if (::fsync(fd) != 0) fail("cannot flush");
+  if (::close(fd) != 0) {
+    ::unlink(temporary.c_str());
+    throw IoError(path, 0, -1, std::string("cannot close: ") + std::strerror(errno));
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int saved = errno;
+    ::unlink(temporary.c_str());
+    throw IoError(path, 0, -1, std::string("cannot rename into place: ") + std::strerror(saved));
+  }
+}
+
+}  // namespace normals::io

@@ -1,0 +1,114 @@
+#include "normals/io/mesh_file.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include "normals/io/file_io.h"
+#include "normals/io/io_error.h"
+#include "normals/io/off.h"
+
+namespace normals::io {
+namespace {
+
+std::optional<FileFormat> format_from_content(std::string_view bytes) {
+  if (bytes.starts_with("ply\n") || bytes.starts_with("ply\r\n")) return FileFormat::ply;
+  const std::size_t start = bytes.find_first_not_of(" \t\r\n");
+  if (start != std::string_view::npos) {
+    const std::string_view head = bytes.substr(start, 6);
+    if (head.starts_with("OFF") || head.starts_with("COFF") || head.starts_with("NOFF") || head.starts_with("CNOFF"))
+      return FileFormat::off;
+    if (head.starts_with("solid")) return FileFormat::stl;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string_view to_string(FileFormat format) {
+  switch (format) {
+    case FileFormat::obj: return "obj";
+    case FileFormat::ply: return "ply";
+    case FileFormat::off: return "off";
+    case FileFormat::stl: return "stl";
+  }
+  return "";
+}
+
+std::optional<FileFormat> parse_file_format(std::string_view name) {
+  for (const FileFormat f : {FileFormat::obj, FileFormat::ply, FileFormat::off, FileFormat::stl})
+    if (to_string(f) == name) return f;
+  return std::nullopt;
+}
+
+std::optional<FileFormat> format_from_extension(std::string_view path) {
+  const std::size_t dot = path.rfind('.');
+  if (dot == std::string_view::npos || path.find('/', dot) != std::string_view::npos) return std::nullopt;
+  std::string extension(path.substr(dot + 1));
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return parse_file_format(extension);
+}
+
+bool can_write_normals(FileFormat format) {
+  return format == FileFormat::obj || format == FileFormat::ply;
+}
+
+const PolygonMesh& MeshFile::mesh() const {
+  if (const auto* obj = std::get_if<ObjDocument>(&document)) return obj->mesh;
+  if (const auto* ply = std::get_if<PlyDocument>(&document)) return ply->mesh;
+  return std::get<PolygonMesh>(document);
+}
+
+MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format) {
+  std::string bytes = read_file(path);
+  if (!format && path != "-") format = format_from_extension(path);
+  if (!format) format = format_from_content(bytes);
+  if (!format) format = FileFormat::obj;  // OBJ has no signature; its parser reports what it cannot read
+
+  MeshFile file;
+  file.format = *format;
+  switch (*format) {
+    case FileFormat::obj: {
+      ObjDocument document = read_obj(std::move(bytes), path);
+      file.warnings = document.warnings;
+      file.document = std::move(document);
+      break;
+    }
+    case FileFormat::ply: {
+      PlyDocument document = read_ply(bytes, path);
+      file.warnings = document.warnings;
+      file.document = std::move(document);
+      break;
+    }
+    case FileFormat::off: file.document = read_off(bytes, path); break;
+    case FileFormat::stl: throw IoError(path, 0, -1, "reading STL is not supported yet (convert to PLY, OBJ or OFF)");
+  }
+  if (file.mesh().face_count() == 0)
+    throw IoError(path, 0, -1, "has no faces (a point cloud?): normals are computed from faces");
+  return file;
+}
+
+void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
+                std::string& out) {
+  switch (format) {
+    case FileFormat::obj:
+      if (const auto* obj = std::get_if<ObjDocument>(&file.document)) return write_obj(*obj, normals, out);
+      return write_obj(make_obj_document(file.mesh()), normals, out);
+    case FileFormat::ply:
+      if (const auto* ply = std::get_if<PlyDocument>(&file.document))
+        return write_ply(*ply, normals, out, options.ply_encoding);
+      return write_ply(make_ply_document(file.mesh()), normals, out, options.ply_encoding);
+    case FileFormat::off:
+    case FileFormat::stl: break;
+  }
+  throw IoError("", 0, -1, std::string(to_string(format)) + " output cannot carry vertex normals (write .obj or .ply)");
+}
+
+void write_mesh_file(const std::string& path, const MeshFile& file, FileFormat format, const NormalsAttribute& normals,
+                     const WriteOptions& options) {
+  if (!can_write_normals(format))
+    throw IoError(path, 0, -1, std::string(to_string(format)) + " cannot carry vertex normals (write .obj or .ply)");
+  write_file_atomically(path, [&](std::string& out) { write_mesh(file, format, normals, options, out); });
+}
+
+}  // namespace normals::io

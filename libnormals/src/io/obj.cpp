@@ -1,0 +1,267 @@
+#include "normals/io/obj.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "normals/io/io_error.h"
+#include "normals/io/text_scanner.h"
+
+namespace normals::io {
+namespace {
+
+// Statements of the OBJ specification that are kept verbatim without a warning.
+using namespace std::string_view_literals;
+constexpr std::array known_other_keywords{
+    "vp"sv,       "l"sv,    "p"sv,          "o"sv,         "g"sv,     "usemtl"sv, "mtllib"sv, "cstype"sv,
+    "deg"sv,      "bmat"sv, "step"sv,       "curv"sv,      "curv2"sv, "surf"sv,   "parm"sv,   "trim"sv,
+    "hole"sv,     "scrv"sv, "sp"sv,         "end"sv,       "con"sv,   "mg"sv,     "bevel"sv,  "c_interp"sv,
+    "d_interp"sv, "lod"sv,  "shadow_obj"sv, "trace_obj"sv, "ctech"sv, "stech"sv,  "maplib"sv, "usemap"sv};
+
+struct ParseContext {
+  const std::string& path;
+  std::uint32_t line;
+  [[noreturn]] void fail(const std::string& what) const { throw IoError(path, line, -1, what); }
+};
+
+// Reads `count` finite coordinates; more numbers may follow (w, or a vertex colour) but nothing else.
+template <std::size_t count>
+std::array<double, count> read_coordinates(TextScanner& scanner, const ParseContext& context, std::string_view keyword,
+                                           std::size_t required) {
+  std::array<double, count> values{};
+  std::size_t i = 0;
+  double value;
+  while (scanner.read_double(value)) {
+    if (!std::isfinite(value)) context.fail(std::string(keyword) + ": coordinate is not finite");
+    if (i < count) values[i] = value;
+    ++i;
+  }
+  if (!scanner.at_line_end())
+    context.fail(std::string(keyword) + ": non-numeric token '" + std::string(scanner.token()) + "'");
+  if (i < required)
+    context.fail(std::string(keyword) + ": expected " + std::to_string(required) + " coordinates, got " +
+                 std::to_string(i));
+  return values;
+}
+
+// Resolves a 1-based or negative (relative) OBJ index against the count defined so far.
+Index resolve_index(std::int64_t index, std::size_t defined, const ParseContext& context, const char* what) {
+  if (index == 0) context.fail(std::string("face: ") + what + " index 0 (OBJ indices start at 1)");
+  const std::int64_t resolved = index > 0 ? index - 1 : static_cast<std::int64_t>(defined) + index;
+  if (resolved < 0)
+    context.fail(std::string("face: relative ") + what + " index " + std::to_string(index) +
+                 " points before the first one");
+  if (resolved >= static_cast<std::int64_t>(no_index)) context.fail(std::string("face: ") + what + " index too large");
+  return static_cast<Index>(resolved);
+}
+
+// Joins continuation lines (ending in a backslash) into one logical statement.
+struct LogicalLine {
+  std::size_t raw_begin, raw_end, next;
+  std::uint32_t physical_lines;
+  std::string_view content;  // what to parse: the raw text itself, or `joined`
+};
+
+LogicalLine next_logical_line(std::string_view text, std::size_t position, std::string& joined) {
+  LogicalLine result{position, position, position, 0, {}};
+  bool continued = false;
+  joined.clear();
+  while (true) {
+    std::size_t newline = text.find('\n', position);
+    const std::size_t line_end = newline == std::string_view::npos ? text.size() : newline;
+    std::size_t content_end = line_end;
+    if (content_end > position && text[content_end - 1] == '\r') --content_end;
+    std::size_t trimmed = content_end;
+    while (trimmed > position && (text[trimmed - 1] == ' ' || text[trimmed - 1] == '\t')) --trimmed;
+    ++result.physical_lines;
+    result.raw_end = content_end;
+    result.next = newline == std::string_view::npos ? text.size() : newline + 1;
+    const bool continues = trimmed > position && text[trimmed - 1] == '\\' && result.next < text.size();
+    if (!continues && !continued) {
+      result.content = text.substr(position, content_end - position);
+      return result;
+    }
+    continued = true;
+    joined.append(text.substr(position, (continues ? trimmed - 1 : content_end) - position));
+    if (!continues) {
+      result.content = joined;
+      return result;
+    }
+    joined.push_back(' ');
+    position = result.next;
+  }
+}
+
+}  // namespace
+
+ObjDocument read_obj(std::string text, const std::string& path) {
+  ObjDocument document;
+  document.text = std::move(text);
+  const std::string_view all = document.text;
+  std::vector<std::uint32_t> face_lines;  // to name the line of a face whose index turns out out of range
+  std::uint32_t smoothing_group = 0;
+  std::uint32_t line = 1;
+  std::string joined;
+  std::vector<Index> face;
+  for (std::size_t position = 0; position < all.size();) {
+    const LogicalLine logical = next_logical_line(all, position, joined);
+    const ParseContext context{path, line};
+    std::string_view content = logical.content;
+    if (const std::size_t hash = content.find('#'); hash != std::string_view::npos) content = content.substr(0, hash);
+    TextScanner scanner(content);
+    const std::string_view keyword = scanner.token();
+    ObjStatementKind kind = ObjStatementKind::other;
+
+    if (keyword == "v") {
+      kind = ObjStatementKind::vertex;
+      const auto p = read_coordinates<3>(scanner, context, keyword, 3);
+      document.mesh.positions.push_back({p[0], p[1], p[2]});
+    } else if (keyword == "vn") {
+      kind = ObjStatementKind::normal;
+      const auto n = read_coordinates<3>(scanner, context, keyword, 3);
+      document.normals.push_back({n[0], n[1], n[2]});
+    } else if (keyword == "vt") {
+      kind = ObjStatementKind::texcoord;
+      read_coordinates<3>(scanner, context, keyword, 1);
+      ++document.texcoord_count;
+    } else if (keyword == "f") {
+      kind = ObjStatementKind::face;
+      face.clear();
+      while (!scanner.at_line_end()) {
+        std::int64_t v, vt = 0, vn = 0;
+        if (!scanner.read_int(v)) context.fail("face: non-numeric token '" + std::string(scanner.token()) + "'");
+        const std::string_view rest = scanner.text().substr(scanner.position());
+        if (!rest.empty() && rest[0] == '/') {
+          scanner.seek(scanner.position() + 1);
+          if (scanner.text().substr(scanner.position(), 1) != "/") {
+            if (!scanner.read_int(vt)) context.fail("face: malformed texture coordinate reference");
+          }
+          if (scanner.text().substr(scanner.position(), 1) == "/") {
+            scanner.seek(scanner.position() + 1);
+            if (!scanner.read_int(vn)) context.fail("face: malformed normal reference");
+          }
+        }
+        face.push_back(resolve_index(v, document.mesh.positions.size(), context, "vertex"));
+        document.corner_texcoords.push_back(
+            vt ? resolve_index(vt, document.texcoord_count, context, "texture coordinate") : no_index);
+        document.corner_normals.push_back(vn ? resolve_index(vn, document.normals.size(), context, "normal")
+                                             : no_index);
+      }
+      if (face.size() < 3)
+        context.fail("face with " + std::to_string(face.size()) + " vertices (a face needs at least 3)");
+      std::vector<Index> sorted(face);
+      std::sort(sorted.begin(), sorted.end());
+      if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+        document.warnings.push_back(std::to_string(line) + ": face repeats a vertex (kept)");
+      document.mesh.add_face(face);
+      document.face_smoothing_groups.push_back(smoothing_group);
+      face_lines.push_back(line);
+    } else if (keyword == "s") {
+      kind = ObjStatementKind::smoothing;
+      const std::string_view value = scanner.token();
+      std::int64_t group = 0;
+      TextScanner number(value);
+      if (value == "off") {
+        smoothing_group = 0;
+      } else if (number.read_int(group) && group >= 0 && group <= UINT32_MAX) {
+        smoothing_group = static_cast<std::uint32_t>(group);
+      } else {
+        context.fail("s: expected a smoothing group number or 'off', got '" + std::string(value) + "'");
+      }
+    } else if (!keyword.empty() && std::find(known_other_keywords.begin(), known_other_keywords.end(), keyword) ==
+                                       known_other_keywords.end()) {
+      document.warnings.push_back(std::to_string(line) + ": unknown statement '" + std::string(keyword) + "' (kept)");
+    }
+    document.statements.push_back({kind, line, logical.raw_begin, logical.raw_end});
+    line += logical.physical_lines;
+    position = logical.next;
+  }
+
+  // Forward references are legal in practice, so ranges are checked once everything is defined.
+  const auto& mesh = document.mesh;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+      const ParseContext context{path, face_lines[f]};
+      if (mesh.face_indices[c] >= mesh.positions.size())
+        context.fail("face: vertex index " + std::to_string(mesh.face_indices[c] + 1) + " out of range (" +
+                     std::to_string(mesh.positions.size()) + " vertices)");
+      if (document.corner_texcoords[c] != no_index && document.corner_texcoords[c] >= document.texcoord_count)
+        context.fail("face: texture coordinate index " + std::to_string(document.corner_texcoords[c] + 1) +
+                     " out of range (" + std::to_string(document.texcoord_count) + " defined)");
+      if (document.corner_normals[c] != no_index && document.corner_normals[c] >= document.normals.size())
+        context.fail("face: normal index " + std::to_string(document.corner_normals[c] + 1) + " out of range (" +
+                     std::to_string(document.normals.size()) + " defined)");
+    }
+  }
+  return document;
+}
+
+ObjDocument make_obj_document(const PolygonMesh& mesh) {
+  ObjDocument document;
+  document.mesh = mesh;
+  std::uint32_t line = 1;
+  for (const Vec3d& p : mesh.positions) {
+    const std::size_t begin = document.text.size();
+    document.text += "v ";
+    append_number(document.text, p.x);
+    document.text += ' ';
+    append_number(document.text, p.y);
+    document.text += ' ';
+    append_number(document.text, p.z);
+    document.statements.push_back({ObjStatementKind::vertex, line++, begin, document.text.size()});
+  }
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    document.statements.push_back({ObjStatementKind::face, line++, document.text.size(), document.text.size()});
+  document.corner_texcoords.assign(mesh.corner_count(), no_index);
+  document.corner_normals.assign(mesh.corner_count(), no_index);
+  document.face_smoothing_groups.assign(mesh.face_count(), 0);
+  return document;
+}
+
+void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out) {
+  const auto& statements = document.statements;
+  auto first_of = [&](ObjStatementKind kind) {
+    return std::find_if(statements.begin(), statements.end(), [kind](const ObjStatement& s) { return s.kind == kind; });
+  };
+  auto insert_at = first_of(ObjStatementKind::normal);
+  if (insert_at == statements.end()) insert_at = first_of(ObjStatementKind::face);
+
+  out.reserve(out.size() + document.text.size() + normals.values.size() * 40 + document.mesh.corner_count() * 12);
+  const PolygonMesh& mesh = document.mesh;
+  std::size_t face = 0;
+  for (auto it = statements.begin(); it != statements.end(); ++it) {
+    if (it == insert_at) {
+      for (const Vec3d& n : normals.values) {
+        out += "vn ";
+        append_number(out, n.x);
+        out += ' ';
+        append_number(out, n.y);
+        out += ' ';
+        append_number(out, n.z);
+        out += '\n';
+      }
+    }
+    switch (it->kind) {
+      case ObjStatementKind::normal: break;  // replaced by the new normals
+      case ObjStatementKind::face: {
+        out += 'f';
+        for (Index c = mesh.face_offsets[face]; c < mesh.face_offsets[face + 1]; ++c) {
+          out += ' ';
+          append_number(out, static_cast<std::int64_t>(mesh.face_indices[c]) + 1);
+          out += '/';
+          if (document.corner_texcoords[c] != no_index)
+            append_number(out, static_cast<std::int64_t>(document.corner_texcoords[c]) + 1);
+          out += '/';
+          const Index normal = normals.per_corner() ? normals.corner_values[c] : mesh.face_indices[c];
+          append_number(out, static_cast<std::int64_t>(normal) + 1);
+        }
+        out += '\n';
+        ++face;
+        break;
+      }
+      default: out.append(document.text, it->begin, it->end - it->begin); out += '\n';
+    }
+  }
+}
+
+}  // namespace normals::io

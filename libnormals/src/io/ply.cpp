@@ -1,0 +1,563 @@
+#include "normals/io/ply.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include "normals/io/io_error.h"
+#include "normals/io/text_scanner.h"
+
+namespace normals::io {
+namespace {
+
+struct TypeInfo {
+  PlyType type;
+  std::string_view names[2];
+  std::size_t size;
+  double min, max;  // representable range; floats: their finite range
+  bool integer;
+};
+
+constexpr std::array<TypeInfo, 8> type_table{{
+    {PlyType::int8, {"char", "int8"}, 1, -128.0, 127.0, true},
+    {PlyType::uint8, {"uchar", "uint8"}, 1, 0.0, 255.0, true},
+    {PlyType::int16, {"short", "int16"}, 2, -32768.0, 32767.0, true},
+    {PlyType::uint16, {"ushort", "uint16"}, 2, 0.0, 65535.0, true},
+    {PlyType::int32, {"int", "int32"}, 4, -2147483648.0, 2147483647.0, true},
+    {PlyType::uint32, {"uint", "uint32"}, 4, 0.0, 4294967295.0, true},
+    {PlyType::float32,
+     {"float", "float32"},
+     4,
+     -std::numeric_limits<float>::max(),
+     std::numeric_limits<float>::max(),
+     false},
+    {PlyType::float64,
+     {"double", "float64"},
+     8,
+     -std::numeric_limits<double>::max(),
+     std::numeric_limits<double>::max(),
+     false},
+}};
+
+const TypeInfo& info(PlyType type) {
+  return type_table[static_cast<std::size_t>(type)];
+}
+
+std::optional<PlyType> parse_type(std::string_view name) {
+  for (const TypeInfo& t : type_table)
+    if (t.names[0] == name || t.names[1] == name) return t.type;
+  return std::nullopt;
+}
+
+bool host_is_little_endian() {
+  return std::endian::native == std::endian::little;
+}
+
+template <class T>
+T load(const char* data, bool swap) {
+  T value;
+  std::memcpy(&value, data, sizeof value);
+  if (swap) {
+    char bytes[sizeof value];
+    std::memcpy(bytes, &value, sizeof value);
+    std::reverse(bytes, bytes + sizeof value);
+    std::memcpy(&value, bytes, sizeof value);
+  }
+  return value;
+}
+
+double load_value(PlyType type, const char* data, bool swap) {
+  switch (type) {
+    case PlyType::int8: return load<std::int8_t>(data, swap);
+    case PlyType::uint8: return load<std::uint8_t>(data, swap);
+    case PlyType::int16: return load<std::int16_t>(data, swap);
+    case PlyType::uint16: return load<std::uint16_t>(data, swap);
+    case PlyType::int32: return load<std::int32_t>(data, swap);
+    case PlyType::uint32: return load<std::uint32_t>(data, swap);
+    case PlyType::float32: return load<float>(data, swap);
+    case PlyType::float64: return load<double>(data, swap);
+  }
+  return 0;
+}
+
+template <class T>
+void store(std::string& out, T value, bool swap) {
+  char bytes[sizeof value];
+  std::memcpy(bytes, &value, sizeof value);
+  if (swap) std::reverse(bytes, bytes + sizeof value);
+  out.append(bytes, sizeof value);
+}
+
+void store_value(std::string& out, PlyType type, double value, bool swap) {
+  switch (type) {
+    case PlyType::int8: return store(out, static_cast<std::int8_t>(value), swap);
+    case PlyType::uint8: return store(out, static_cast<std::uint8_t>(value), swap);
+    case PlyType::int16: return store(out, static_cast<std::int16_t>(value), swap);
+    case PlyType::uint16: return store(out, static_cast<std::uint16_t>(value), swap);
+    case PlyType::int32: return store(out, static_cast<std::int32_t>(value), swap);
+    case PlyType::uint32: return store(out, static_cast<std::uint32_t>(value), swap);
+    case PlyType::float32: return store(out, static_cast<float>(value), swap);
+    case PlyType::float64: return store(out, value, swap);
+  }
+}
+
+void append_text_value(std::string& out, PlyType type, double value) {
+  if (info(type).integer)
+    append_number(out, static_cast<std::int64_t>(value));
+  else if (type == PlyType::float32)
+    append_number(out, static_cast<float>(value));
+  else
+    append_number(out, value);
+}
+
+// Names a value in error messages; the text is built only when an error is reported.
+struct ValueName {
+  const std::string& element;
+  std::size_t record;
+  const std::string& property;
+  const char* suffix = "";
+  std::string text() const { return element + " " + std::to_string(record) + " property '" + property + "'" + suffix; }
+};
+
+// Where a record starts, for error messages: a line of ascii data or a byte offset of binary data.
+struct Location {
+  std::size_t line = 0;
+  std::int64_t byte = -1;
+};
+
+class DataReader {
+ public:
+  DataReader(const std::string& bytes, std::size_t begin, std::size_t first_line, PlyEncoding encoding,
+             const std::string& path)
+      : bytes_(bytes),
+        position_(begin),
+        line_(first_line),
+        encoding_(encoding),
+        path_(path),
+        swap_((encoding == PlyEncoding::binary_little_endian) != host_is_little_endian()) {}
+
+  bool ascii() const { return encoding_ == PlyEncoding::ascii; }
+  std::size_t remaining() const { return bytes_.size() - position_; }
+
+  Location location() {
+    if (ascii()) {
+      skip_whitespace();
+      return {line_, -1};
+    }
+    return {0, static_cast<std::int64_t>(position_)};
+  }
+
+  [[noreturn]] void fail(const Location& where, const std::string& what) const {
+    throw IoError(path_, where.line, where.byte, what);
+  }
+
+  double read(PlyType type, const ValueName& name) {
+    const TypeInfo& t = info(type);
+    if (!ascii()) {
+      if (remaining() < t.size) fail(location(), "truncated binary data while reading " + name.text());
+      const double value = load_value(type, bytes_.data() + position_, swap_);
+      position_ += t.size;
+      return value;
+    }
+    const Location where = location();
+    if (position_ >= bytes_.size()) fail(where, "unexpected end of file while reading " + name.text());
+    TextScanner scanner(std::string_view(bytes_).substr(position_));
+    double value;
+    if (t.integer) {
+      std::int64_t integer;
+      if (!scanner.read_int(integer))
+        fail(where, "expected an integer (" + std::string(t.names[0]) + ") for " + name.text() + ", got '" +
+                        std::string(scanner.token()) + "'");
+      if (static_cast<double>(integer) < t.min || static_cast<double>(integer) > t.max)
+        fail(where, name.text() + ": " + std::to_string(integer) + " out of range of " + std::string(t.names[0]));
+      value = static_cast<double>(integer);
+    } else {
+      if (!scanner.read_double(value))
+        fail(where, "expected a number for " + name.text() + ", got '" + std::string(scanner.token()) + "'");
+    }
+    position_ += scanner.position();
+    return value;
+  }
+
+  std::size_t position() const { return position_; }
+
+ private:
+  void skip_whitespace() {
+    while (position_ < bytes_.size()) {
+      const char c = bytes_[position_];
+      if (c == '\n')
+        ++line_;
+      else if (c != ' ' && c != '\t' && c != '\r')
+        break;
+      ++position_;
+    }
+  }
+
+  const std::string& bytes_;
+  std::size_t position_;
+  std::size_t line_;
+  PlyEncoding encoding_;
+  const std::string& path_;
+  bool swap_;
+};
+
+std::string_view encoding_name(PlyEncoding encoding) {
+  switch (encoding) {
+    case PlyEncoding::ascii: return "ascii";
+    case PlyEncoding::binary_little_endian: return "binary_little_endian";
+    case PlyEncoding::binary_big_endian: return "binary_big_endian";
+  }
+  return "";
+}
+
+struct Header {
+  PlyDocument document;
+  std::size_t data_begin = 0;
+  std::size_t data_line = 0;
+};
+
+Header parse_header(const std::string& bytes, const std::string& path) {
+  Header header;
+  PlyDocument& document = header.document;
+  std::size_t position = 0;
+  std::size_t line = 0;
+  bool have_format = false;
+  auto next_line = [&]() -> std::string_view {
+    if (position >= bytes.size()) throw IoError(path, line, -1, "header ends without end_header");
+    const std::size_t newline = bytes.find('\n', position);
+    const std::size_t end = newline == std::string::npos ? bytes.size() : newline;
+    std::string_view text = std::string_view(bytes).substr(position, end - position);
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    position = newline == std::string::npos ? bytes.size() : newline + 1;
+    ++line;
+    return text;
+  };
+  if (next_line() != "ply") throw IoError(path, 1, -1, "not a PLY file (first line is not 'ply')");
+  while (true) {
+    const std::string_view text = next_line();
+    TextScanner scanner(text);
+    const std::string_view keyword = scanner.token();
+    auto fail = [&](const std::string& what) -> void { throw IoError(path, line, -1, what); };
+    if (keyword == "format") {
+      const std::string_view name = scanner.token();
+      if (name == "ascii")
+        document.encoding = PlyEncoding::ascii;
+      else if (name == "binary_little_endian")
+        document.encoding = PlyEncoding::binary_little_endian;
+      else if (name == "binary_big_endian")
+        document.encoding = PlyEncoding::binary_big_endian;
+      else
+        fail("unknown PLY format '" + std::string(name) + "'");
+      if (scanner.token() != "1.0") fail("unsupported PLY version (expected 1.0)");
+      have_format = true;
+    } else if (keyword == "comment" || keyword == "obj_info") {
+      document.header_lines.push_back({std::string(text), document.elements.size()});
+    } else if (keyword == "element") {
+      PlyElement element;
+      element.name = std::string(scanner.token());
+      std::int64_t count;
+      if (element.name.empty() || !scanner.read_int(count) || count < 0 || !scanner.at_line_end())
+        fail("malformed element line (expected 'element NAME COUNT')");
+      element.count = static_cast<std::size_t>(count);
+      document.elements.push_back(std::move(element));
+    } else if (keyword == "property") {
+      if (document.elements.empty()) fail("property before any element");
+      PlyProperty property;
+      std::string_view type_name = scanner.token();
+      if (type_name == "list") {
+        property.is_list = true;
+        const std::string_view count_name = scanner.token();
+        const auto count_type = parse_type(count_name);
+        if (!count_type) fail("unknown PLY type '" + std::string(count_name) + "'");
+        if (!info(*count_type).integer) fail("list count type must be an integer type, not " + std::string(count_name));
+        property.count_type = *count_type;
+        type_name = scanner.token();
+      }
+      const auto type = parse_type(type_name);
+      if (!type) fail("unknown PLY type '" + std::string(type_name) + "'");
+      property.type = *type;
+      property.name = std::string(scanner.token());
+      if (property.name.empty() || !scanner.at_line_end()) fail("malformed property line");
+      auto& properties = document.elements.back().properties;
+      if (std::any_of(properties.begin(), properties.end(),
+                      [&](const PlyProperty& p) { return p.name == property.name; }))
+        fail("property '" + property.name + "' declared twice");
+      properties.push_back(std::move(property));
+    } else if (keyword == "end_header") {
+      if (!have_format) fail("no format line before end_header");
+      break;
+    } else if (!keyword.empty()) {
+      fail("unknown header keyword '" + std::string(keyword) + "'");
+    }
+  }
+  header.data_begin = position;
+  header.data_line = line + 1;
+  return header;
+}
+
+void read_element(DataReader& reader, PlyElement& element, std::vector<Location>* record_locations) {
+  // Reject counts the remaining bytes cannot hold before allocating anything for them.
+  std::size_t min_record = 0;
+  for (const PlyProperty& p : element.properties)
+    min_record += reader.ascii() ? 2 : info(p.is_list ? p.count_type : p.type).size;
+  if (element.count > 0 && element.properties.empty())
+    reader.fail(reader.location(), "element '" + element.name + "' declares records but no properties");
+  if (min_record > 0 && element.count > reader.remaining() / min_record)
+    reader.fail(reader.location(), "element '" + element.name + "' declares " + std::to_string(element.count) +
+                                       " records, more than the file's remaining " +
+                                       std::to_string(reader.remaining()) + " bytes can hold");
+  for (PlyProperty& p : element.properties) {
+    p.values.clear();
+    p.values.reserve(p.is_list ? element.count * 3 : element.count);
+    if (p.is_list) {
+      p.list_offsets.assign(1, 0);
+      p.list_offsets.reserve(element.count + 1);
+    }
+  }
+  if (record_locations) record_locations->reserve(element.count);
+  for (std::size_t r = 0; r < element.count; ++r) {
+    if (record_locations) record_locations->push_back(reader.location());
+    for (PlyProperty& p : element.properties) {
+      const ValueName name{element.name, r, p.name};
+      if (!p.is_list) {
+        p.values.push_back(reader.read(p.type, name));
+        continue;
+      }
+      const Location where = reader.location();
+      const double length = reader.read(p.count_type, {element.name, r, p.name, " (list length)"});
+      if (length < 0) reader.fail(where, name.text() + ": negative list length");
+      const std::size_t item_bytes = reader.ascii() ? 2 : info(p.type).size;
+      if (length > static_cast<double>(reader.remaining() / item_bytes + 1))
+        reader.fail(where, name.text() + ": list length " + std::to_string(static_cast<std::int64_t>(length)) +
+                               " exceeds the file");
+      for (std::size_t i = 0; i < static_cast<std::size_t>(length); ++i) p.values.push_back(reader.read(p.type, name));
+      if (p.values.size() > std::numeric_limits<Index>::max()) reader.fail(where, "more than 2^32-1 list items");
+      p.list_offsets.push_back(static_cast<Index>(p.values.size()));
+    }
+  }
+}
+
+const PlyProperty* face_index_property(const PlyElement& face) {
+  const PlyProperty* p = face.find("vertex_indices");
+  if (!p) p = face.find("vertex_index");
+  return p && p->is_list ? p : nullptr;
+}
+
+}  // namespace
+
+PlyProperty* PlyElement::find(std::string_view property_name) {
+  for (PlyProperty& p : properties)
+    if (p.name == property_name) return &p;
+  return nullptr;
+}
+const PlyProperty* PlyElement::find(std::string_view property_name) const {
+  return const_cast<PlyElement*>(this)->find(property_name);
+}
+PlyElement* PlyDocument::find(std::string_view element_name) {
+  for (PlyElement& e : elements)
+    if (e.name == element_name) return &e;
+  return nullptr;
+}
+const PlyElement* PlyDocument::find(std::string_view element_name) const {
+  return const_cast<PlyDocument*>(this)->find(element_name);
+}
+
+std::string_view to_string(PlyType type) {
+  return info(type).names[0];
+}
+
+PlyDocument read_ply(const std::string& bytes, const std::string& path) {
+  Header header = parse_header(bytes, path);
+  PlyDocument& document = header.document;
+  DataReader reader(bytes, header.data_begin, header.data_line, document.encoding, path);
+  std::vector<Location> vertex_locations, face_locations;
+  for (PlyElement& element : document.elements) {
+    std::vector<Location>* locations =
+        element.name == "vertex" ? &vertex_locations : (element.name == "face" ? &face_locations : nullptr);
+    read_element(reader, element, locations);
+  }
+
+  const PlyElement* vertex = document.find("vertex");
+  if (!vertex) throw IoError(path, 0, -1, "no vertex element");
+  const PlyProperty* x = vertex->find("x");
+  const PlyProperty* y = vertex->find("y");
+  const PlyProperty* z = vertex->find("z");
+  if (!x || !y || !z || x->is_list || y->is_list || z->is_list)
+    throw IoError(path, 0, -1, "the vertex element has no scalar x, y, z properties");
+  auto& positions = document.mesh.positions;
+  positions.resize(vertex->count);
+  for (std::size_t v = 0; v < vertex->count; ++v) {
+    positions[v] = {x->values[v], y->values[v], z->values[v]};
+    if (!is_finite(positions[v]))
+      reader.fail(vertex_locations[v], "vertex " + std::to_string(v) + ": coordinate is not finite");
+  }
+  const PlyProperty* nx = vertex->find("nx");
+  const PlyProperty* ny = vertex->find("ny");
+  const PlyProperty* nz = vertex->find("nz");
+  if (nx && ny && nz && !nx->is_list && !ny->is_list && !nz->is_list) {
+    document.normals.resize(vertex->count);
+    for (std::size_t v = 0; v < vertex->count; ++v) document.normals[v] = {nx->values[v], ny->values[v], nz->values[v]};
+  }
+
+  const PlyElement* face = document.find("face");
+  if (face) {
+    const PlyProperty* indices = face_index_property(*face);
+    if (!indices) throw IoError(path, 0, -1, "the face element has no vertex_indices list");
+    auto& mesh = document.mesh;
+    mesh.face_indices.reserve(indices->values.size());
+    mesh.face_offsets.reserve(face->count + 1);
+    std::vector<Index> sorted;
+    for (std::size_t f = 0; f < face->count; ++f) {
+      const Index begin = indices->list_offsets[f];
+      const Index end = indices->list_offsets[f + 1];
+      if (end - begin < 3)
+        reader.fail(face_locations[f], "face " + std::to_string(f) + " has " + std::to_string(end - begin) +
+                                           " vertices (a face needs at least 3)");
+      for (Index i = begin; i < end; ++i) {
+        const double index = indices->values[i];
+        if (!(index >= 0) || index >= static_cast<double>(vertex->count) || index != std::floor(index))
+          reader.fail(face_locations[f], "face " + std::to_string(f) + ": vertex index " +
+                                             std::to_string(static_cast<std::int64_t>(index)) + " out of range (" +
+                                             std::to_string(vertex->count) + " vertices)");
+        mesh.face_indices.push_back(static_cast<Index>(index));
+      }
+      mesh.face_offsets.push_back(static_cast<Index>(mesh.face_indices.size()));
+      sorted.assign(mesh.face_indices.end() - (end - begin), mesh.face_indices.end());
+      std::sort(sorted.begin(), sorted.end());
+      if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+        document.warnings.push_back("face " + std::to_string(f) + " repeats a vertex (kept)");
+    }
+  }
+  return document;
+}
+
+PlyDocument make_ply_document(const PolygonMesh& mesh) {
+  PlyDocument document;
+  document.mesh = mesh;
+  bool exact_in_float = true;
+  for (const Vec3d& p : mesh.positions)
+    for (int i = 0; i < 3; ++i)
+      exact_in_float = exact_in_float && static_cast<double>(static_cast<float>(p[i])) == p[i];
+  PlyElement vertex{"vertex", mesh.vertex_count(), {}};
+  for (int i = 0; i < 3; ++i) {
+    PlyProperty coordinate{
+        std::string(1, "xyz"[i]), exact_in_float ? PlyType::float32 : PlyType::float64, false, PlyType::uint8, {}, {}};
+    coordinate.values.reserve(mesh.vertex_count());
+    for (const Vec3d& p : mesh.positions) coordinate.values.push_back(p[i]);
+    vertex.properties.push_back(std::move(coordinate));
+  }
+  document.elements.push_back(std::move(vertex));
+  Index largest_face = 0;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    largest_face = std::max(largest_face, mesh.face_offsets[f + 1] - mesh.face_offsets[f]);
+  PlyProperty indices{"vertex_indices",
+                      mesh.vertex_count() <= INT32_MAX ? PlyType::int32 : PlyType::uint32,
+                      true,
+                      largest_face <= 255 ? PlyType::uint8 : PlyType::uint32,
+                      {},
+                      {}};
+  indices.values.assign(mesh.face_indices.begin(), mesh.face_indices.end());
+  indices.list_offsets.assign(mesh.face_offsets.begin(), mesh.face_offsets.end());
+  PlyElement face{"face", mesh.face_count(), {}};
+  face.properties.push_back(std::move(indices));
+  document.elements.push_back(std::move(face));
+  return document;
+}
+
+void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
+               std::optional<PlyEncoding> requested_encoding) {
+  if (normals.per_corner()) throw std::invalid_argument("write_ply: per-corner normals need split vertices");
+  const PlyEncoding encoding = requested_encoding.value_or(document.encoding);
+  const PlyElement* vertex = document.find("vertex");
+  if (!vertex || normals.values.size() != vertex->count)
+    throw std::invalid_argument("write_ply: one normal per vertex expected");
+
+  // The vertex element's properties as written: the document's, with nx, ny, nz taken from `normals`.
+  const PlyProperty* x = vertex->find("x");
+  const PlyType normal_type = x && x->type == PlyType::float64 ? PlyType::float64 : PlyType::float32;
+  struct Column {
+    const PlyProperty* property;  // null for an added normal component
+    std::string name;
+    PlyType type;
+    int normal_component;  // -1: from the property
+  };
+  std::vector<Column> vertex_columns;
+  bool has_normals[3] = {};
+  for (const PlyProperty& p : vertex->properties) {
+    const int component = p.is_list ? -1 : (p.name == "nx" ? 0 : p.name == "ny" ? 1 : p.name == "nz" ? 2 : -1);
+    if (component >= 0) has_normals[component] = true;
+    vertex_columns.push_back(
+        {&p, p.name, component >= 0 && !info(p.type).integer ? p.type : (component >= 0 ? normal_type : p.type),
+         component});
+  }
+  for (int i = 0; i < 3; ++i)
+    if (!has_normals[i]) vertex_columns.push_back({nullptr, std::string("n") + "xyz"[i], normal_type, i});
+
+  out += "ply\nformat ";
+  out += encoding_name(encoding);
+  out += " 1.0\n";
+  auto header_lines_before = [&](std::size_t element) {
+    for (const PlyHeaderLine& line : document.header_lines)
+      if (line.before_element == element) out += line.text + "\n";
+  };
+  for (std::size_t e = 0; e < document.elements.size(); ++e) {
+    header_lines_before(e);
+    const PlyElement& element = document.elements[e];
+    out += "element " + element.name + " " + std::to_string(element.count) + "\n";
+    auto property_line = [&](const std::string& name, PlyType type, const PlyProperty* p) {
+      out += "property ";
+      if (p && p->is_list) out += "list " + std::string(to_string(p->count_type)) + " ";
+      out += std::string(to_string(type)) + " " + name + "\n";
+    };
+    if (&element == vertex)
+      for (const Column& c : vertex_columns) property_line(c.name, c.type, c.property);
+    else
+      for (const PlyProperty& p : element.properties) property_line(p.name, p.type, &p);
+  }
+  header_lines_before(document.elements.size());
+  out += "end_header\n";
+
+  const bool ascii = encoding == PlyEncoding::ascii;
+  const bool swap = (encoding == PlyEncoding::binary_little_endian) != host_is_little_endian();
+  auto write_value = [&](PlyType type, double value, bool first) {
+    if (ascii) {
+      if (!first) out += ' ';
+      append_text_value(out, type, value);
+    } else {
+      store_value(out, type, value, swap);
+    }
+  };
+  auto write_property = [&](const PlyProperty& p, PlyType type, std::size_t r, bool first) {
+    if (!p.is_list) return write_value(type, p.values[r], first);
+    const Index begin = p.list_offsets[r];
+    const Index end = p.list_offsets[r + 1];
+    write_value(p.count_type, end - begin, first);
+    for (Index i = begin; i < end; ++i) write_value(type, p.values[i], false);
+  };
+  for (const PlyElement& element : document.elements) {
+    for (std::size_t r = 0; r < element.count; ++r) {
+      bool first = true;
+      if (&element == vertex) {
+        for (const Column& c : vertex_columns) {
+          if (c.normal_component >= 0)
+            write_value(c.type, normals.values[r][c.normal_component], first);
+          else
+            write_property(*c.property, c.type, r, first);
+          first = false;
+        }
+      } else {
+        for (const PlyProperty& p : element.properties) {
+          write_property(p, p.type, r, first);
+          first = false;
+        }
+      }
+      if (ascii) out += '\n';
+    }
+  }
+}
+
+}  // namespace normals::io

@@ -1,0 +1,81 @@
+#include "normals/io/text_scanner.h"
+
+#include <charconv>
+
+namespace normals::io {
+
+void TextScanner::skip_blanks() {
+  while (position_ < text_.size() && (text_[position_] == ' ' || text_[position_] == '\t')) ++position_;
+}
+
+bool TextScanner::at_line_end() {
+  skip_blanks();
+  return position_ >= text_.size() || text_[position_] == '\n' ||
+         (text_[position_] == '\r' && (position_ + 1 >= text_.size() || text_[position_ + 1] == '\n'));
+}
+
+std::string_view TextScanner::token() {
+  skip_blanks();
+  const std::size_t begin = position_;
+  while (position_ < text_.size()) {
+    const char c = text_[position_];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') break;
+    ++position_;
+  }
+  return text_.substr(begin, position_ - begin);
+}
+
+bool TextScanner::read_double(double& value) {
+  skip_blanks();
+  const char* begin = text_.data() + position_;
+  const char* end = text_.data() + text_.size();
+  // from_chars rejects a leading '+', which some writers emit.
+  const char* start = (begin < end && *begin == '+') ? begin + 1 : begin;
+  const auto [stop, error] = std::from_chars(start, end, value);
+  if (error != std::errc() || stop == start) return false;
+  if (stop < end && !(*stop == ' ' || *stop == '\t' || *stop == '\n' || *stop == '\r' || *stop == '/')) return false;
+  position_ = static_cast<std::size_t>(stop - text_.data());
+  return true;
+}
+
+bool TextScanner::read_int(std::int64_t& value) {
+  skip_blanks();
+  const char* begin = text_.data() + position_;
+  const char* end = text_.data() + text_.size();
+  const char* start = (begin < end && *begin == '+') ? begin + 1 : begin;
+  const auto [stop, error] = std::from_chars(start, end, value);
+  if (error != std::errc() || stop == start) return false;
+  if (stop < end && !(*stop == ' ' || *stop == '\t' || *stop == '\n' || *stop == '\r' || *stop == '/')) return false;
+  position_ = static_cast<std::size_t>(stop - text_.data());
+  return true;
+}
+
+std::string_view TextScanner::rest_of_line() {
+  const std::size_t begin = position_;
+  while (position_ < text_.size() && text_[position_] != '\n') ++position_;
+  std::size_t end = position_;
+  if (end > begin && text_[end - 1] == '\r') --end;
+  if (position_ < text_.size()) ++position_;
+  return text_.substr(begin, end - begin);
+}
+
+namespace {
+template <class T>
+void append_with_to_chars(std::string& out, T value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+}  // namespace
+
+void append_number(std::string& out, double value) {
+  append_with_to_chars(out, value);
+}
+void append_number(std::string& out, float value) {
+  append_with_to_chars(out, value);
+}
+void append_number(std::string& out, std::int64_t value) {
+  append_with_to_chars(out, value);
+}
+
+}  // namespace normals::io

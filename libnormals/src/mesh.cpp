@@ -1,0 +1,47 @@
+#include "normals/mesh.h"
+
+#include <limits>
+#include <stdexcept>
+
+namespace normals {
+
+Index PolygonMesh::add_face(std::span<const Index> vertices) {
+  if (face_offsets.empty()) face_offsets.push_back(0);
+  if (face_indices.size() + vertices.size() > std::numeric_limits<Index>::max())
+    throw std::length_error("PolygonMesh::add_face: more than 2^32-1 corners");
+  face_indices.insert(face_indices.end(), vertices.begin(), vertices.end());
+  face_offsets.push_back(static_cast<Index>(face_indices.size()));
+  return static_cast<Index>(face_offsets.size() - 2);
+}
+
+std::string find_structural_error(std::size_t vertex_count, std::span<const Index> face_offsets,
+                                  std::span<const Index> face_indices) {
+  using std::to_string;
+  if (face_offsets.empty()) return "face_offsets is empty (it needs F+1 entries, starting at 0)";
+  if (face_offsets.front() != 0) return "face_offsets[0] is " + to_string(face_offsets.front()) + ", not 0";
+  if (face_offsets.back() != face_indices.size())
+    return "face_offsets ends at " + to_string(face_offsets.back()) + " but there are " +
+           to_string(face_indices.size()) + " corners";
+  if (vertex_count > std::numeric_limits<Index>::max()) return "more than 2^32-1 vertices";
+  const std::size_t faces = face_offsets.size() - 1;
+  for (std::size_t f = 0; f < faces; ++f) {
+    const Index begin = face_offsets[f];
+    const Index end = face_offsets[f + 1];
+    if (end < begin)
+      return "face " + to_string(f) + ": offsets decrease (" + to_string(begin) + " > " + to_string(end) + ")";
+    for (Index c = begin; c < end; ++c) {
+      if (face_indices[c] >= vertex_count)
+        return "face " + to_string(f) + ", corner " + to_string(c - begin) + ": vertex index " +
+               to_string(face_indices[c]) + " >= vertex count " + to_string(vertex_count);
+    }
+  }
+  return {};
+}
+
+void check_structure(std::size_t vertex_count, std::span<const Index> face_offsets, std::span<const Index> face_indices,
+                     const char* context) {
+  if (std::string error = find_structural_error(vertex_count, face_offsets, face_indices); !error.empty())
+    throw std::invalid_argument(std::string(context) + ": " + error);
+}
+
+}  // namespace normals
