@@ -1,0 +1,135 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "normals/vertex_normals.h"
+#include "test_meshes.h"
+
+namespace normals {
+namespace {
+
+// An irregular sphere (jittered icosphere) with hard cases mixed in: a degenerate face, a knife edge, a
+// vanishing area sum and an isolated vertex, so that every status occurs.
+PolygonMesh mixed_mesh() {
+  PolygonMesh mesh = testing::make_icosphere(5);
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  for (Vec3d& p : mesh.positions) p = normalized_or_zero(p + 0.03 * Vec3d{jitter(random), jitter(random), jitter(random)});
+  const auto add = [&](Vec3d p) {
+    mesh.positions.push_back(p);
+    return static_cast<Index>(mesh.positions.size() - 1);
+  };
+  const Vec3d o{5, 5, 5};
+  const Index a = add(o), b = add(o + Vec3d{1, 0, 0}), c = add(o + Vec3d{0, 1, 0});
+  mesh.add_face({a, b, c});
+  mesh.add_face({a, c, b});  // knife edge
+  const Index d = add(o + Vec3d{2, 0, 0});
+  mesh.add_face({a, b, d});  // collinear
+  const Vec3d q{-5, 5, 5};
+  const Index q0 = add(q), q1 = add(q + Vec3d{2, 0, 0}), q2 = add(q + Vec3d{0, 2, 0}), q3 = add(q + Vec3d{1, 1, 0}),
+              q4 = add(q + Vec3d{1, -1, 0}), q5 = add(q + Vec3d{-1, -1, 0}), q6 = add(q + Vec3d{-1, 1, 0});
+  mesh.add_face({q0, q1, q2});
+  mesh.add_face({q0, q3, q4});
+  mesh.add_face({q0, q5, q6});  // vanishing area sum at q0
+  add({9, 9, 9});               // isolated
+  mesh.add_face({0, 1, 2, 3});  // a non-planar quad over the sphere's first vertices
+  return mesh;
+}
+
+struct Result {
+  std::vector<Vec3d> normals;
+  std::vector<NormalStatus> status;
+};
+
+Result compute(const PolygonMesh& mesh, Weighting w, int threads) {
+  Result r{std::vector<Vec3d>(mesh.vertex_count()), std::vector<NormalStatus>(mesh.vertex_count())};
+  per_vertex_normals(view(mesh), build_vertex_corners(view(mesh)), {w, threads}, std::span(r.normals), std::span(r.status));
+  return r;
+}
+
+TEST(Determinism, BitIdenticalForAnyThreadCount) {
+  const PolygonMesh mesh = mixed_mesh();
+  ASSERT_GT(mesh.vertex_count(), 10000u);
+  for (const Weighting w : all_weightings()) {
+    const Result one = compute(mesh, w, 1);
+    for (const int threads : {2, 3, 8}) {
+      const Result many = compute(mesh, w, threads);
+      EXPECT_EQ(std::memcmp(one.normals.data(), many.normals.data(), one.normals.size() * sizeof(Vec3d)), 0)
+          << to_string(w) << " threads " << threads;
+      EXPECT_EQ(one.status, many.status);
+    }
+  }
+}
+
+TEST(Determinism, EveryStatusOccursInTheMixedMesh) {
+  const Result r = compute(mixed_mesh(), Weighting::area, 1);
+  for (const NormalStatus s : {NormalStatus::ok, NormalStatus::fallback, NormalStatus::undefined, NormalStatus::isolated})
+    EXPECT_NE(std::find(r.status.begin(), r.status.end(), s), r.status.end()) << static_cast<int>(s);
+}
+
+TEST(Determinism, FaceAndVertexOrderChangeOnlyRounding) {
+  const PolygonMesh mesh = mixed_mesh();
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const testing::Shuffled shuffled = testing::shuffle(mesh, seed);
+    for (const Weighting w : all_weightings()) {
+      const Result original = compute(mesh, w, 1);
+      const Result permuted = compute(shuffled.mesh, w, 2);
+      double worst = 0;
+      for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        const Index nv = shuffled.new_of_old[v];
+        ASSERT_EQ(original.status[v], permuted.status[nv]) << to_string(w) << " vertex " << v;
+        if (original.normals[v] == Vec3d{}) {
+          EXPECT_EQ(permuted.normals[nv], Vec3d{});
+        } else {
+          worst = std::max(worst, testing::angle_between(original.normals[v], permuted.normals[nv]));
+        }
+      }
+      EXPECT_LT(worst, 1e-12) << to_string(w) << " seed " << seed;
+    }
+  }
+}
+
+// Four pairs of nearly opposite faces around the origin, each pair tilted by `tilt`, so that the uniform sum at
+// the origin is about `tilt` times a fixed vector.
+PolygonMesh nearly_cancelling_fan(double tilt) {
+  PolygonMesh mesh;
+  mesh.positions.push_back({0, 0, 0});
+  const auto add = [&](Vec3d p) {
+    mesh.positions.push_back(p);
+    return static_cast<Index>(mesh.positions.size() - 1);
+  };
+  for (const double phi : {0.3, 1.1, 2.9, 4.0}) {
+    const Vec3d u{std::cos(phi), std::sin(phi), 0};
+    const Vec3d w{-std::sin(phi), std::cos(phi), 0};
+    const Index a = add(u), b = add(w + Vec3d{0, 0, tilt}), c = add(w - Vec3d{0, 0, 0.5 * tilt});
+    mesh.add_face({0, a, b});
+    mesh.add_face({0, c, a});
+  }
+  return mesh;
+}
+
+TEST(Determinism, DecisionAtTheThresholdIsOrderIndependent) {
+  // Bisect the tilt to where the origin's status flips between undefined and ok: there the sum lies within
+  // its rounding error of the vanishing threshold, the case an order-dependent decision would get wrong.
+  const auto status_at = [](double tilt) { return compute(nearly_cancelling_fan(tilt), Weighting::uniform, 1).status[0]; };
+  double low = 0, high = 1e-6;
+  ASSERT_EQ(status_at(low), NormalStatus::undefined);
+  ASSERT_EQ(status_at(high), NormalStatus::ok);
+  for (int i = 0; i < 200 && std::nextafter(low, high) < high; ++i) {
+    const double mid = 0.5 * (low + high);
+    (status_at(mid) == NormalStatus::ok ? high : low) = mid;
+  }
+  for (const double tilt : {low, high}) {
+    const PolygonMesh mesh = nearly_cancelling_fan(tilt);
+    const NormalStatus reference = compute(mesh, Weighting::uniform, 1).status[0];
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+      const testing::Shuffled shuffled = testing::shuffle(mesh, seed);
+      EXPECT_EQ(reference, compute(shuffled.mesh, Weighting::uniform, 1).status[shuffled.new_of_old[0]]) << "seed " << seed;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace normals

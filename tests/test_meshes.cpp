@@ -1,0 +1,100 @@
+#include "test_meshes.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <random>
+
+namespace normals::testing {
+
+PolygonMesh make_icosphere(int levels, double radius, Vec3d center) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  std::vector<Vec3d> unit = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                             {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (Vec3d& p : unit) p = normalized_or_zero(p);
+  std::vector<std::array<Index, 3>> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                             {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                             {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                             {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<Index, Index>, Index> midpoints;
+    auto midpoint = [&](Index a, Index b) {
+      const auto key = std::minmax(a, b);
+      auto [it, inserted] = midpoints.try_emplace(key, static_cast<Index>(unit.size()));
+      if (inserted) unit.push_back(normalized_or_zero(unit[a] + unit[b]));
+      return it->second;
+    };
+    std::vector<std::array<Index, 3>> finer;
+    for (const auto& [a, b, c] : faces) {
+      const Index ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+      finer.push_back({a, ab, ca});
+      finer.push_back({b, bc, ab});
+      finer.push_back({c, ca, bc});
+      finer.push_back({ab, bc, ca});
+    }
+    faces = std::move(finer);
+  }
+  PolygonMesh mesh;
+  for (const Vec3d& p : unit) mesh.positions.push_back(center + radius * p);
+  for (const auto& f : faces) mesh.add_face({f[0], f[1], f[2]});
+  return mesh;
+}
+
+PolygonMesh make_uv_sphere(int rings, int segments, bool triangulate, double radius, Vec3d center) {
+  PolygonMesh mesh;
+  mesh.positions.push_back(center + Vec3d{0, 0, radius});
+  for (int i = 1; i < rings; ++i) {
+    const double theta = std::numbers::pi * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double phi = 2 * std::numbers::pi * j / segments;
+      mesh.positions.push_back(center + radius * Vec3d{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)});
+    }
+  }
+  mesh.positions.push_back(center + Vec3d{0, 0, -radius});
+  const auto ring_vertex = [&](int ring, int j) { return static_cast<Index>(1 + (ring - 1) * segments + (j % segments)); };
+  const Index south = static_cast<Index>(mesh.positions.size() - 1);
+  for (int j = 0; j < segments; ++j) mesh.add_face({0, ring_vertex(1, j), ring_vertex(1, j + 1)});
+  for (int i = 1; i + 1 < rings; ++i) {
+    for (int j = 0; j < segments; ++j) {
+      const Index a = ring_vertex(i, j), b = ring_vertex(i + 1, j), c = ring_vertex(i + 1, j + 1), d = ring_vertex(i, j + 1);
+      if (triangulate) {
+        mesh.add_face({a, b, c});
+        mesh.add_face({a, c, d});
+      } else {
+        mesh.add_face({a, b, c, d});
+      }
+    }
+  }
+  for (int j = 0; j < segments; ++j) mesh.add_face({south, ring_vertex(rings - 1, j + 1), ring_vertex(rings - 1, j)});
+  return mesh;
+}
+
+Shuffled shuffle(const PolygonMesh& mesh, std::uint64_t seed) {
+  std::mt19937_64 random(seed);
+  std::vector<Index> face_order(mesh.face_count());
+  std::iota(face_order.begin(), face_order.end(), 0);
+  std::shuffle(face_order.begin(), face_order.end(), random);
+  Shuffled result;
+  result.new_of_old.resize(mesh.vertex_count());
+  std::iota(result.new_of_old.begin(), result.new_of_old.end(), 0);
+  std::shuffle(result.new_of_old.begin(), result.new_of_old.end(), random);
+  result.mesh.positions.resize(mesh.vertex_count());
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) result.mesh.positions[result.new_of_old[v]] = mesh.positions[v];
+  std::vector<Index> face;
+  for (const Index f : face_order) {
+    face.clear();
+    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) face.push_back(result.new_of_old[mesh.face_indices[c]]);
+    result.mesh.add_face(face);
+  }
+  return result;
+}
+
+double angle_between(Vec3d a, Vec3d b) {
+  if (a == Vec3d{} || b == Vec3d{}) return std::numbers::pi / 2;
+  return std::atan2(length(cross(a, b)), dot(a, b));
+}
+
+}  // namespace normals::testing
