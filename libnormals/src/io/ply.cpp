@@ -178,6 +178,8 @@ class DataReader {
     } else {
       if (!scanner.read_double(value))
         fail(where, "expected a number for " + name.text() + ", got '" + std::string(scanner.token()) + "'");
+      // A float property holds what a float holds, whichever the encoding.
+      if (type == PlyType::float32) value = static_cast<float>(value);
     }
     position_ += scanner.position();
     return value;

@@ -1,0 +1,200 @@
+// End-to-end tests of the `normals` program: exit codes, messages, and what is (not) left on disk.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "normals/io/mesh_file.h"
+#include "normals/vertex_normals.h"
+
+namespace normals {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ProgramRun {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::temp_directory_path() / ("normals_cli_" + std::to_string(::getpid()) + "_" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+
+  fs::path file(const std::string& name) const { return directory_ / name; }
+
+  fs::path write(const std::string& name, const std::string& content) const {
+    std::ofstream(file(name), std::ios::binary) << content;
+    return file(name);
+  }
+
+  ProgramRun run(const std::string& arguments, const std::string& stdin_file = "") const {
+    const std::string command = std::string(NORMALS_BINARY) + " " + arguments + (stdin_file.empty() ? "" : " < " + stdin_file) +
+                                " > " + file("stdout").string() + " 2> " + file("stderr").string();
+    const int status = std::system(command.c_str());
+    ProgramRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(file("stdout")), slurp(file("stderr"))};
+    fs::remove(file("stdout"));
+    fs::remove(file("stderr"));
+    return r;
+  }
+
+  // Names of the files in the test directory, to prove that nothing (not even a temporary) was left behind.
+  std::vector<std::string> listing() const {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(directory_)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  fs::path directory_;
+};
+
+const std::string triangle_pair = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\nf 1 2 3\nf 2 4 3\n";
+
+TEST_F(Cli, ComputeWritesTheLibrarysNormals) {
+  const fs::path in = write("in.obj", triangle_pair);
+  for (const char* weighting : {"uniform", "area", "angle", "max"}) {
+    const ProgramRun r = run("compute " + in.string() + " -o " + file("out.obj").string() + " --weighting " + weighting);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const io::MeshFile out = io::read_mesh_file(file("out.obj").string());
+    const auto& document = std::get<io::ObjDocument>(out.document);
+    const auto expected = per_vertex_normals(out.mesh(), {*parse_weighting(weighting), 1});
+    EXPECT_EQ(document.normals, expected) << weighting;
+    EXPECT_EQ(document.corner_normals, (std::vector<Index>{0, 1, 2, 1, 3, 2}));
+  }
+}
+
+TEST_F(Cli, KeepsEverythingElseOfAPly) {
+  const ProgramRun r = run(std::string("compute ") + NORMALS_DATA_DIR "/meshes/tetra.ply -o " + file("out.ply").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string out = slurp(file("out.ply"));
+  EXPECT_NE(out.find("format ascii 1.0\ncomment A tetrahedron"), std::string::npos);
+  EXPECT_NE(out.find("property uchar blue\nproperty float nx\n"), std::string::npos);
+  EXPECT_NE(out.find("property uchar material\n"), std::string::npos);
+  EXPECT_NE(out.find("\n0 0 1 255 255 255 "), std::string::npos);
+}
+
+TEST_F(Cli, ConvertsBetweenFormats) {
+  const fs::path in = write("in.obj", triangle_pair);
+  ASSERT_EQ(run("compute " + in.string() + " -o " + file("a.ply").string()).exit_code, 0);
+  ASSERT_EQ(run("compute " + file("a.ply").string() + " -o " + file("b.obj").string()).exit_code, 0);
+  const io::MeshFile a = io::read_mesh_file(file("a.ply").string());
+  const io::MeshFile b = io::read_mesh_file(file("b.obj").string());
+  EXPECT_EQ(std::get<io::PlyDocument>(a.document).encoding, io::PlyEncoding::binary_little_endian);
+  EXPECT_EQ(a.mesh().positions, b.mesh().positions);
+  EXPECT_EQ(a.mesh().face_indices, b.mesh().face_indices);
+  ASSERT_EQ(run("compute " + file("a.ply").string() + " -o " + file("c.ply").string() + " --ascii").exit_code, 0);
+  EXPECT_EQ(slurp(file("c.ply")).substr(0, 22), "ply\nformat ascii 1.0\ne");
+}
+
+TEST_F(Cli, StandardInputAndOutput) {
+  const fs::path in = write("in.obj", triangle_pair);
+  const ProgramRun r = run("compute - -o - --format obj", in.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, 8), "v 0 0 0\n");
+  EXPECT_NE(r.out.find("f 1//1 2//2 3//3\n"), std::string::npos);
+
+  const ProgramRun no_format = run("compute " + in.string() + " -o -");
+  EXPECT_EQ(no_format.exit_code, 2);
+  EXPECT_EQ(no_format.err.substr(0, no_format.err.find('\n')), "error: -o: writing to standard output needs --format obj|ply");
+}
+
+TEST_F(Cli, BadInputFailsWithLocationAndLeavesNoFile) {
+  const fs::path in = write("in.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
+  const ProgramRun r = run("compute " + in.string() + " -o " + file("out.obj").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: " + in.string() + ":4: face: vertex index 7 out of range (3 vertices)\n");
+  EXPECT_EQ(listing(), (std::vector<std::string>{"in.obj"}));
+}
+
+TEST_F(Cli, PointCloudIsAnError) {
+  const fs::path in = write("cloud.obj", "v 0 0 0\nv 1 0 0\n");
+  const ProgramRun r = run("compute " + in.string() + " -o " + file("out.obj").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: " + in.string() + ": has no faces (a point cloud?): normals are computed from faces\n");
+  EXPECT_FALSE(fs::exists(file("out.obj")));
+}
+
+TEST_F(Cli, OutputThatCannotCarryNormals) {
+  const fs::path in = write("in.obj", triangle_pair);
+  const ProgramRun r = run("compute " + in.string() + " -o " + file("out.stl").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.substr(0, r.err.find('\n')), "error: -o: stl cannot carry vertex normals: write .obj or .ply");
+  const ProgramRun unknown = run("compute " + in.string() + " -o " + file("out.xyz").string());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_EQ(listing(), (std::vector<std::string>{"in.obj"}));
+}
+
+TEST_F(Cli, InPlaceRewritesAtomicallyAndNeverDamagesOnError) {
+  const fs::path in = write("in.obj", triangle_pair);
+  ASSERT_EQ(run("compute " + in.string() + " --in-place").exit_code, 0);
+  EXPECT_NE(slurp(in).find("vn "), std::string::npos);
+  EXPECT_EQ(listing(), (std::vector<std::string>{"in.obj"}));
+
+  const std::string broken = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n";
+  const fs::path bad = write("bad.obj", broken);
+  EXPECT_EQ(run("compute " + bad.string() + " --in-place").exit_code, 1);
+  EXPECT_EQ(slurp(bad), broken);
+  EXPECT_EQ(run("compute " + in.string() + " --in-place -o " + file("x.obj").string()).exit_code, 2);
+}
+
+TEST_F(Cli, StatsAndWarnings) {
+  const fs::path in = write("in.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nv 9 9 9\nf 1 2 3\nf 1 2 4\nf 1 2 3 2\n");
+  const ProgramRun r = run("compute " + in.string() + " -o " + file("out.obj").string() + " --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + in.string() + ":8: face repeats a vertex (kept)\n"), std::string::npos);
+  EXPECT_NE(r.err.find("vertices 5, faces 3, corners 10\n"), std::string::npos);
+  // Faces 2 (collinear) and 3 (1 2 3 2 folds back over itself: zero Newell area) are degenerate.
+  EXPECT_NE(r.err.find("degenerate faces 2\n"), std::string::npos);
+  EXPECT_NE(r.err.find("isolated vertices 1\n"), std::string::npos);
+  EXPECT_NE(r.err.find("undefined vertices 1\n"), std::string::npos);  // vertex 4 lies only on the collinear face
+  const ProgramRun quiet = run("compute " + in.string() + " -o " + file("out.obj").string() + " --quiet");
+  EXPECT_EQ(quiet.err, "");
+}
+
+TEST_F(Cli, ThreadCountDoesNotChangeTheOutput) {
+  const std::string in = std::string(NORMALS_DATA_DIR) + "/meshes/cube.obj";
+  ASSERT_EQ(run("compute " + in + " -o " + file("one.obj").string() + " --threads 1").exit_code, 0);
+  ASSERT_EQ(run("compute " + in + " -o " + file("two.obj").string() + " --threads 2").exit_code, 0);
+  EXPECT_EQ(slurp(file("one.obj")), slurp(file("two.obj")));
+  // The cube keeps its groups, smoothing groups and texture coordinates.
+  const std::string out = slurp(file("one.obj"));
+  EXPECT_NE(out.find("g sides\ns 2\nf 1/1/1 2/2/2 6/3/6 5/4/5\n"), std::string::npos);
+  // A cube corner's angle-weighted normal is the diagonal.
+  EXPECT_NE(out.find("vn -0.5773502691896258 -0.5773502691896258 -0.5773502691896258\n"), std::string::npos);
+}
+
+TEST_F(Cli, HelpAndVersion) {
+  const ProgramRun help = run("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("compute"), std::string::npos);
+  const ProgramRun compute_help = run("compute --help");
+  EXPECT_EQ(compute_help.exit_code, 0);
+  EXPECT_NE(compute_help.out.find("--weighting"), std::string::npos);
+  const ProgramRun version = run("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out, std::string("normals ") + NORMALS_VERSION + "\n");
+  EXPECT_EQ(run("compute a.obj -o b.obj --weighting best").exit_code, 2);
+  EXPECT_EQ(run("").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace normals

@@ -1,0 +1,198 @@
+#include "normals/io/ply.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "normals/io/io_error.h"
+
+namespace normals::io {
+namespace {
+
+const std::string ascii_tetra =
+    "ply\n"
+    "format ascii 1.0\n"
+    "comment made by hand\n"
+    "obj_info units mm\n"
+    "element vertex 4\n"
+    "property float x\nproperty float y\nproperty float z\n"
+    "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+    "element face 4\n"
+    "property list uchar int vertex_indices\n"
+    "property int material\n"
+    "comment between elements\n"
+    "element edge 1\n"
+    "property int vertex1\nproperty int vertex2\n"
+    "end_header\n"
+    "0 0 0 255 0 0\n1 0 0 0 255 0\n0 1 0 0 0 255\n0 0 1.5 10 20 30\n"
+    "3 0 2 1 7\n3 0 1 3 7\n3 0 3 2 8\n3 1 2 3 8\n"
+    "0 3\n";
+
+std::string error_of(const std::string& bytes) {
+  try {
+    read_ply(bytes, "in.ply");
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+NormalsAttribute four_normals() { return {{{0, 0, -1}, {0.6, 0, 0.8}, {0, 1, 0}, {0.25, 0.5, 0.75}}, {}}; }
+
+// The normals as a float property holds them.
+std::vector<Vec3d> four_normals_in_float() {
+  std::vector<Vec3d> rounded;
+  for (const Vec3d& n : four_normals().values)
+    rounded.push_back({static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)});
+  return rounded;
+}
+
+TEST(PlyReader, AsciiWithExtraPropertiesAndElements) {
+  const PlyDocument d = read_ply(ascii_tetra, "in.ply");
+  EXPECT_EQ(d.encoding, PlyEncoding::ascii);
+  ASSERT_EQ(d.mesh.vertex_count(), 4u);
+  EXPECT_EQ(d.mesh.positions[3], (Vec3d{0, 0, 1.5}));
+  EXPECT_EQ(d.mesh.face_indices, (std::vector<Index>{0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}));
+  ASSERT_EQ(d.elements.size(), 3u);
+  EXPECT_EQ(d.find("vertex")->find("blue")->values, (std::vector<double>{0, 0, 255, 30}));
+  EXPECT_EQ(d.find("face")->find("material")->values, (std::vector<double>{7, 7, 8, 8}));
+  EXPECT_EQ(d.find("edge")->find("vertex2")->values, (std::vector<double>{3}));
+  ASSERT_EQ(d.header_lines.size(), 3u);
+  EXPECT_EQ(d.header_lines[2].text, "comment between elements");
+  EXPECT_EQ(d.header_lines[2].before_element, 2u);
+  EXPECT_TRUE(d.normals.empty());
+}
+
+TEST(PlyWriter, EveryEncodingRoundTripsEverything) {
+  const PlyDocument original = read_ply(ascii_tetra, "in.ply");
+  for (const PlyEncoding encoding : {PlyEncoding::ascii, PlyEncoding::binary_little_endian, PlyEncoding::binary_big_endian}) {
+    std::string bytes;
+    write_ply(original, four_normals(), bytes, encoding);
+    const PlyDocument again = read_ply(bytes, "out.ply");
+    EXPECT_EQ(again.encoding, encoding);
+    EXPECT_EQ(again.mesh.positions, original.mesh.positions);
+    EXPECT_EQ(again.mesh.face_indices, original.mesh.face_indices);
+    EXPECT_EQ(again.normals, four_normals_in_float());
+    ASSERT_EQ(again.elements.size(), 3u);
+    for (std::size_t e = 0; e < 3; ++e) {
+      for (const PlyProperty& p : original.elements[e].properties) {
+        const PlyProperty* q = again.elements[e].find(p.name);
+        ASSERT_NE(q, nullptr) << p.name;
+        EXPECT_EQ(q->type, p.type) << p.name;
+        EXPECT_EQ(q->values, p.values) << p.name;
+      }
+    }
+    // nx, ny, nz are added to the vertex element as float, as its positions are float.
+    EXPECT_EQ(again.find("vertex")->properties.size(), 9u);
+    EXPECT_EQ(again.find("vertex")->find("ny")->type, PlyType::float32);
+    EXPECT_EQ(again.header_lines.size(), 3u);
+  }
+}
+
+TEST(PlyWriter, AsciiOutputIsExactText) {
+  const PlyDocument original = read_ply(ascii_tetra, "in.ply");
+  std::string bytes;
+  write_ply(original, four_normals(), bytes);
+  const std::string header_end = "end_header\n";
+  const std::string body = bytes.substr(bytes.find(header_end) + header_end.size());
+  EXPECT_EQ(body,
+            "0 0 0 255 0 0 0 0 -1\n1 0 0 0 255 0 0.6 0 0.8\n0 1 0 0 0 255 0 1 0\n0 0 1.5 10 20 30 0.25 0.5 0.75\n"
+            "3 0 2 1 7\n3 0 1 3 7\n3 0 3 2 8\n3 1 2 3 8\n0 3\n");
+  EXPECT_NE(bytes.find("obj_info units mm\nelement vertex 4\n"), std::string::npos);
+  EXPECT_NE(bytes.find("property float nx\nproperty float ny\nproperty float nz\nelement face 4\n"), std::string::npos);
+}
+
+TEST(PlyWriter, ExistingNormalsAreReplacedInPlace) {
+  std::string with_normals = ascii_tetra;
+  with_normals.replace(with_normals.find("property uchar red"), 0, "property float nx\nproperty float ny\nproperty float nz\n");
+  for (const char* row : {"0 0 0 ", "1 0 0 ", "0 1 0 ", "0 0 1.5 "}) {
+    const std::size_t at = with_normals.find(std::string("\n") + row, with_normals.find("end_header")) + 1 + std::strlen(row);
+    with_normals.insert(at, "9 9 9 ");
+  }
+  const PlyDocument d = read_ply(with_normals, "in.ply");
+  EXPECT_EQ(d.normals[0], (Vec3d{9, 9, 9}));
+  std::string bytes;
+  write_ply(d, four_normals(), bytes);
+  const PlyDocument again = read_ply(bytes, "out.ply");
+  EXPECT_EQ(again.normals, four_normals_in_float());
+  EXPECT_EQ(again.find("vertex")->properties[3].name, "nx");
+  EXPECT_EQ(again.find("vertex")->properties.size(), 9u);
+}
+
+TEST(PlyWriter, MeshDocumentUsesFloatOnlyWhenExact) {
+  PolygonMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 0.5, 0}};
+  mesh.add_face({0, 1, 2});
+  EXPECT_EQ(make_ply_document(mesh).find("vertex")->find("x")->type, PlyType::float32);
+  mesh.positions[1].x = 0.1;
+  const PlyDocument d = make_ply_document(mesh);
+  EXPECT_EQ(d.find("vertex")->find("x")->type, PlyType::float64);
+  std::string bytes;
+  write_ply(d, {{{0, 0, 1}, {0, 0, 1}, {0, 0, 1}}, {}}, bytes);
+  EXPECT_NE(bytes.find("property double nx"), std::string::npos);
+  EXPECT_EQ(read_ply(bytes, "x.ply").mesh.positions, mesh.positions);
+}
+
+std::string binary_triangle(bool truncate, float z_of_last) {
+  std::string bytes =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float coordinates[9] = {0, 0, 0, 1, 0, 0, 0, 1, z_of_last};
+  bytes.append(reinterpret_cast<const char*>(coordinates), sizeof coordinates);
+  bytes.push_back(3);
+  const int indices[3] = {0, 1, 2};
+  bytes.append(reinterpret_cast<const char*>(indices), truncate ? 8 : 12);
+  return bytes;
+}
+
+TEST(PlyReader, Binary) {
+  const PlyDocument d = read_ply(binary_triangle(false, 0.25f), "in.ply");
+  EXPECT_EQ(d.mesh.positions[2], (Vec3d{0, 1, 0.25}));
+  EXPECT_EQ(d.mesh.face_indices, (std::vector<Index>{0, 1, 2}));
+}
+
+TEST(PlyReader, BadInputNamesFileWhereAndWhat) {
+  const std::string header_size = std::to_string(binary_triangle(false, 0).find("end_header\n") + 11);
+  EXPECT_EQ(error_of(binary_triangle(true, 0)),
+            "in.ply: byte " + std::to_string(std::stoi(header_size) + 36 + 1 + 8) +
+                ": truncated binary data while reading face 0 property 'vertex_indices'");
+  EXPECT_EQ(error_of(binary_triangle(false, std::numeric_limits<float>::quiet_NaN())),
+            "in.ply: byte " + std::to_string(std::stoi(header_size) + 24) + ": vertex 2: coordinate is not finite");
+
+  std::string lying = ascii_tetra;
+  lying.replace(lying.find("element vertex 4"), 16, "element vertex 999999999999");
+  EXPECT_EQ(error_of(lying).substr(0, 62), "in.ply:20: element 'vertex' declares 999999999999 records, mor");
+
+  std::string out_of_range = ascii_tetra;
+  out_of_range.replace(out_of_range.find("3 1 2 3 8"), 9, "3 1 2 4 8");
+  EXPECT_EQ(error_of(out_of_range), "in.ply:27: face 3: vertex index 4 out of range (4 vertices)");
+
+  std::string two_corners = ascii_tetra;
+  two_corners.replace(two_corners.find("3 0 3 2 8"), 9, "2 0 3 8");
+  EXPECT_EQ(error_of(two_corners), "in.ply:26: face 2 has 2 vertices (a face needs at least 3)");
+
+  std::string word = ascii_tetra;
+  word.replace(word.find("0 0 1.5"), 7, "0 0 abc");
+  EXPECT_EQ(error_of(word), "in.ply:23: expected a number for vertex 3 property 'z', got 'abc'");
+
+  std::string big = ascii_tetra;
+  big.replace(big.find("0 0 1.5 10"), 10, "0 0 1.5 300");
+  EXPECT_EQ(error_of(big), "in.ply:23: vertex 3 property 'red': 300 out of range of uchar");
+
+  std::string unknown_type = ascii_tetra;
+  unknown_type.replace(unknown_type.find("property float y"), 16, "property quad y");
+  EXPECT_EQ(error_of(unknown_type), "in.ply:7: unknown PLY type 'quad'");
+
+  std::string short_data = ascii_tetra.substr(0, ascii_tetra.find("0 3\n"));
+  EXPECT_EQ(error_of(short_data), "in.ply:28: element 'edge' declares 1 records, more than the file's remaining 1 bytes can hold");
+
+  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex 0\n"), "in.ply:3: header ends without end_header");
+  EXPECT_EQ(error_of("plyx\n"), "in.ply:1: not a PLY file (first line is not 'ply')");
+  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"),
+            "in.ply: no vertex element");
+}
+
+}  // namespace
+}  // namespace normals::io
