@@ -28,3 +28,19 @@ target_compile_definitions(normals_cli_tests PRIVATE
   NORMALS_VERSION="${PROJECT_VERSION}")
 add_dependencies(normals_cli_tests normals_cli)
 gtest_discover_tests(normals_cli_tests DISCOVERY_TIMEOUT 60)
+
+include(${PROJECT_SOURCE_DIR}/cmake/cgal_data.cmake)
+add_executable(normals_real_mesh_tests real_mesh_test.cpp)
+target_link_libraries(normals_real_mesh_tests PRIVATE normals_io normals_test_support GTest::gtest_main normals_warnings)
+list(JOIN NORMALS_CGAL_MESHES "," cgal_mesh_list)
+target_compile_definitions(normals_real_mesh_tests PRIVATE
+  NORMALS_CGAL_MESH_DIR="${NORMALS_CGAL_MESH_DIR}"
+  NORMALS_CGAL_MESHES="${cgal_mesh_list}")
+add_dependencies(normals_real_mesh_tests normals_cgal_meshes)
+gtest_discover_tests(normals_real_mesh_tests DISCOVERY_TIMEOUT 60)
+
+if(NORMALS_BUILD_ADAPTERS)
+  add_executable(normals_adapter_tests adapters_test.cpp)
+  target_link_libraries(normals_adapter_tests PRIVATE normals_openmesh normals_cgal normals_test_support CGAL::CGAL GTest::gtest_main)
+  gtest_discover_tests(normals_adapter_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,11 +1,11 @@
 // End-to-end tests of the `normals` program: exit codes, messages, and what is (not) left on disk.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include "normals/io/mesh_file.h"
 #include "normals/vertex_normals.h"
@@ -46,8 +46,9 @@ class Cli : public ::testing::Test {
   }
 
   ProgramRun run(const std::string& arguments, const std::string& stdin_file = "") const {
-    const std::string command = std::string(NORMALS_BINARY) + " " + arguments + (stdin_file.empty() ? "" : " < " + stdin_file) +
-                                " > " + file("stdout").string() + " 2> " + file("stderr").string();
+    const std::string command = std::string(NORMALS_BINARY) + " " + arguments +
+                                (stdin_file.empty() ? "" : " < " + stdin_file) + " > " + file("stdout").string() +
+                                " 2> " + file("stderr").string();
     const int status = std::system(command.c_str());
     ProgramRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(file("stdout")), slurp(file("stderr"))};
     fs::remove(file("stdout"));
@@ -71,7 +72,8 @@ const std::string triangle_pair = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\nf 1 2 3\n
 TEST_F(Cli, ComputeWritesTheLibrarysNormals) {
   const fs::path in = write("in.obj", triangle_pair);
   for (const char* weighting : {"uniform", "area", "angle", "max"}) {
-    const ProgramRun r = run("compute " + in.string() + " -o " + file("out.obj").string() + " --weighting " + weighting);
+    const ProgramRun r =
+        run("compute " + in.string() + " -o " + file("out.obj").string() + " --weighting " + weighting);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(r.err, "");
     const io::MeshFile out = io::read_mesh_file(file("out.obj").string());
@@ -83,7 +85,8 @@ TEST_F(Cli, ComputeWritesTheLibrarysNormals) {
 }
 
 TEST_F(Cli, KeepsEverythingElseOfAPly) {
-  const ProgramRun r = run(std::string("compute ") + NORMALS_DATA_DIR "/meshes/tetra.ply -o " + file("out.ply").string());
+  const ProgramRun r =
+      run(std::string("compute ") + NORMALS_DATA_DIR "/meshes/tetra.ply -o " + file("out.ply").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string out = slurp(file("out.ply"));
   EXPECT_NE(out.find("format ascii 1.0\ncomment A tetrahedron"), std::string::npos);
@@ -114,7 +117,8 @@ TEST_F(Cli, StandardInputAndOutput) {
 
   const ProgramRun no_format = run("compute " + in.string() + " -o -");
   EXPECT_EQ(no_format.exit_code, 2);
-  EXPECT_EQ(no_format.err.substr(0, no_format.err.find('\n')), "error: -o: writing to standard output needs --format obj|ply");
+  EXPECT_EQ(no_format.err.substr(0, no_format.err.find('\n')),
+            "error: -o: writing to standard output needs --format obj|ply");
 }
 
 TEST_F(Cli, BadInputFailsWithLocationAndLeavesNoFile) {

@@ -1,8 +1,8 @@
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "normals/vertex_normals.h"
 #include "test_meshes.h"
@@ -16,7 +16,8 @@ PolygonMesh mixed_mesh() {
   PolygonMesh mesh = testing::make_icosphere(5);
   std::mt19937_64 random(7);
   std::uniform_real_distribution<double> jitter(-0.2, 0.2);
-  for (Vec3d& p : mesh.positions) p = normalized_or_zero(p + 0.03 * Vec3d{jitter(random), jitter(random), jitter(random)});
+  for (Vec3d& p : mesh.positions)
+    p = normalized_or_zero(p + 0.03 * Vec3d{jitter(random), jitter(random), jitter(random)});
   const auto add = [&](Vec3d p) {
     mesh.positions.push_back(p);
     return static_cast<Index>(mesh.positions.size() - 1);
@@ -45,7 +46,8 @@ struct Result {
 
 Result compute(const PolygonMesh& mesh, Weighting w, int threads) {
   Result r{std::vector<Vec3d>(mesh.vertex_count()), std::vector<NormalStatus>(mesh.vertex_count())};
-  per_vertex_normals(view(mesh), build_vertex_corners(view(mesh)), {w, threads}, std::span(r.normals), std::span(r.status));
+  per_vertex_normals(view(mesh), build_vertex_corners(view(mesh)), {w, threads}, std::span(r.normals),
+                     std::span(r.status));
   return r;
 }
 
@@ -65,7 +67,8 @@ TEST(Determinism, BitIdenticalForAnyThreadCount) {
 
 TEST(Determinism, EveryStatusOccursInTheMixedMesh) {
   const Result r = compute(mixed_mesh(), Weighting::area, 1);
-  for (const NormalStatus s : {NormalStatus::ok, NormalStatus::fallback, NormalStatus::undefined, NormalStatus::isolated})
+  for (const NormalStatus s :
+       {NormalStatus::ok, NormalStatus::fallback, NormalStatus::undefined, NormalStatus::isolated})
     EXPECT_NE(std::find(r.status.begin(), r.status.end(), s), r.status.end()) << static_cast<int>(s);
 }
 
@@ -113,7 +116,9 @@ PolygonMesh nearly_cancelling_fan(double tilt) {
 TEST(Determinism, DecisionAtTheThresholdIsOrderIndependent) {
   // Bisect the tilt to where the origin's status flips between undefined and ok: there the sum lies within
   // its rounding error of the vanishing threshold, the case an order-dependent decision would get wrong.
-  const auto status_at = [](double tilt) { return compute(nearly_cancelling_fan(tilt), Weighting::uniform, 1).status[0]; };
+  const auto status_at = [](double tilt) {
+    return compute(nearly_cancelling_fan(tilt), Weighting::uniform, 1).status[0];
+  };
   double low = 0, high = 1e-6;
   ASSERT_EQ(status_at(low), NormalStatus::undefined);
   ASSERT_EQ(status_at(high), NormalStatus::ok);
@@ -126,7 +131,8 @@ TEST(Determinism, DecisionAtTheThresholdIsOrderIndependent) {
     const NormalStatus reference = compute(mesh, Weighting::uniform, 1).status[0];
     for (std::uint64_t seed = 1; seed <= 40; ++seed) {
       const testing::Shuffled shuffled = testing::shuffle(mesh, seed);
-      EXPECT_EQ(reference, compute(shuffled.mesh, Weighting::uniform, 1).status[shuffled.new_of_old[0]]) << "seed " << seed;
+      EXPECT_EQ(reference, compute(shuffled.mesh, Weighting::uniform, 1).status[shuffled.new_of_old[0]])
+          << "seed " << seed;
     }
   }
 }

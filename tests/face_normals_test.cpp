@@ -1,10 +1,10 @@
 #include "normals/face_normals.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace normals {
 namespace {

@@ -40,7 +40,8 @@ TEST(ObjReader, EveryFaceReferenceForm) {
 }
 
 TEST(ObjReader, ContinuationsCrlfCommentsAndBlanks) {
-  const ObjDocument d = read_obj("# a comment\r\nv 0 0 0  \r\nv 1 0 0\r\nv 0 \\\r\n 1 0\r\n\r\nf 1 2 \\\n3 # end\r\n", "in.obj");
+  const ObjDocument d =
+      read_obj("# a comment\r\nv 0 0 0  \r\nv 1 0 0\r\nv 0 \\\r\n 1 0\r\n\r\nf 1 2 \\\n3 # end\r\n", "in.obj");
   ASSERT_EQ(d.mesh.positions.size(), 3u);
   EXPECT_EQ(d.mesh.positions[2], (Vec3d{0, 1, 0}));
   EXPECT_EQ(d.mesh.face_indices, (std::vector<Index>{0, 1, 2}));
@@ -49,7 +50,8 @@ TEST(ObjReader, ContinuationsCrlfCommentsAndBlanks) {
 }
 
 TEST(ObjReader, SmoothingGroupsPerFace) {
-  const ObjDocument d = read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\ns 1\nf 1 2 3\ns off\nf 1 2 3\ns 4\nf 1 2 3\n", "in.obj");
+  const ObjDocument d =
+      read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\ns 1\nf 1 2 3\ns off\nf 1 2 3\ns 4\nf 1 2 3\n", "in.obj");
   EXPECT_EQ(d.face_smoothing_groups, (std::vector<std::uint32_t>{0, 1, 0, 4}));
 }
 
@@ -68,10 +70,13 @@ TEST(ObjReader, FaceRepeatingAVertexIsAWarning) {
 }
 
 TEST(ObjReader, BadInputNamesFileLineAndProblem) {
-  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), "in.obj:4: face: vertex index 4 out of range (3 vertices)");
-  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n"), "in.obj:4: face: vertex index 0 (OBJ indices start at 1)");
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
+            "in.obj:4: face: vertex index 4 out of range (3 vertices)");
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n"),
+            "in.obj:4: face: vertex index 0 (OBJ indices start at 1)");
   EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nf 1 2\n"), "in.obj:3: face with 2 vertices (a face needs at least 3)");
-  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nf 1 2 -5\n"), "in.obj:3: face: relative vertex index -5 points before the first one");
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nf 1 2 -5\n"),
+            "in.obj:3: face: relative vertex index -5 points before the first one");
   EXPECT_EQ(error_of("v 0 0 0\nv 1 nan 0\n"), "in.obj:2: v: coordinate is not finite");
   EXPECT_EQ(error_of("v 0 0 inf\n"), "in.obj:1: v: coordinate is not finite");
   EXPECT_EQ(error_of("v 0 0 zero\n"), "in.obj:1: v: non-numeric token 'zero'");
@@ -86,14 +91,16 @@ TEST(ObjReader, BadInputNamesFileLineAndProblem) {
 
 TEST(ObjWriter, RoundTripKeepsStatementsAndAddsNormals) {
   const std::string input =
-      "# header comment\nmtllib a.mtl\no thing\nv 0.1 0 0\nv 1 0 0\nv 0 1 0.30000000000000004\nv 1 1 0\nvt 0 0\nvt 1 1\n"
+      "# header comment\nmtllib a.mtl\no thing\nv 0.1 0 0\nv 1 0 0\nv 0 1 0.30000000000000004\nv 1 1 0\nvt 0 0\nvt 1 "
+      "1\n"
       "vn 0 0 -1\ng side\nusemtl red\ns 1\nf 1/1 2/2 3/1\nf 2/2/1 4/1/1 3/2/1\nl 1 2\np 3\n";
   const ObjDocument d = read_obj(input, "in.obj");
   NormalsAttribute normals{{{0, 0, 1}, {0, 0.6, 0.8}, {1, 0, 0}, {0, 1, 0}}, {}};
   std::string out;
   write_obj(d, normals, out);
   EXPECT_EQ(out,
-            "# header comment\nmtllib a.mtl\no thing\nv 0.1 0 0\nv 1 0 0\nv 0 1 0.30000000000000004\nv 1 1 0\nvt 0 0\nvt 1 1\n"
+            "# header comment\nmtllib a.mtl\no thing\nv 0.1 0 0\nv 1 0 0\nv 0 1 0.30000000000000004\nv 1 1 0\nvt 0 "
+            "0\nvt 1 1\n"
             "vn 0 0 1\nvn 0 0.6 0.8\nvn 1 0 0\nvn 0 1 0\n"
             "g side\nusemtl red\ns 1\nf 1/1/1 2/2/2 3/1/3\nf 2/2/2 4/1/4 3/2/3\nl 1 2\np 3\n");
   const ObjDocument again = read_obj(out, "out.obj");
@@ -118,7 +125,8 @@ TEST(ObjWriter, MeshFromAnotherFormatUsesShortestRoundTripNumbers) {
   mesh.add_face({0, 1, 2});
   std::string out;
   write_obj(make_obj_document(mesh), {{{0, 0, 1}, {0, 0, 1}, {0, 0, 1}}, {}}, out);
-  EXPECT_EQ(out, "v 0.1 1e-300 -2.5\nv 0.3333333333333333 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n");
+  EXPECT_EQ(out,
+            "v 0.1 1e-300 -2.5\nv 0.3333333333333333 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n");
   EXPECT_EQ(read_obj(out, "x.obj").mesh.positions, mesh.positions);
 }
 

@@ -17,9 +17,10 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(OffReader, PolygonsCommentsAndColourVariant) {
-  const PolygonMesh mesh = read_off("COFF\n# comment\n5 2 0\n0 0 0 1 0 0 1\n1 0 0 1 0 0 1\n1 1 0 1 0 0 1\n0 1 0 1 0 0 1\n"
-                                    "0.5 0.5 1 1 0 0 1\n4 0 1 2 3\n3 0 1 4 255 0 0\n",
-                                    "in.off");
+  const PolygonMesh mesh = read_off(
+      "COFF\n# comment\n5 2 0\n0 0 0 1 0 0 1\n1 0 0 1 0 0 1\n1 1 0 1 0 0 1\n0 1 0 1 0 0 1\n"
+      "0.5 0.5 1 1 0 0 1\n4 0 1 2 3\n3 0 1 4 255 0 0\n",
+      "in.off");
   EXPECT_EQ(mesh.vertex_count(), 5u);
   EXPECT_EQ(mesh.positions[4], (Vec3d{0.5, 0.5, 1}));
   EXPECT_EQ(mesh.face_offsets, (std::vector<Index>{0, 4, 7}));
@@ -31,12 +32,14 @@ TEST(OffReader, CountsOnTheHeaderLine) {
 }
 
 TEST(OffReader, BadInput) {
-  EXPECT_EQ(error_of("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), "in.off:6: face 0: vertex index 3 out of range (3 vertices)");
+  EXPECT_EQ(error_of("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"),
+            "in.off:6: face 0: vertex index 3 out of range (3 vertices)");
   EXPECT_EQ(error_of("OFF\n3 1 0\n0 0 0\n1 0 0\n"), "in.off:4: unexpected end of file: expected a vertex line");
   EXPECT_EQ(error_of("OFF\n3000000 1 0\n"), "in.off:2: vertex count 3000000 is impossible for a file of this size");
   EXPECT_EQ(error_of("PLY\n"), "in.off:1: not an OFF file (expected OFF, COFF, NOFF or CNOFF, got 'PLY')");
   EXPECT_EQ(error_of("OFF\n3 1 0\n0 0 0\n1 0 0\n0 nan 0\n3 0 1 2\n"), "in.off:5: vertex 2: coordinate is not finite");
-  EXPECT_EQ(error_of("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n"), "in.off:6: face 0 has 2 vertices (a face needs at least 3)");
+  EXPECT_EQ(error_of("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n"),
+            "in.off:6: face 0 has 2 vertices (a face needs at least 3)");
 }
 
 }  // namespace

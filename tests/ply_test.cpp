@@ -1,10 +1,10 @@
 #include "normals/io/ply.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <limits>
+
+#include <gtest/gtest.h>
 
 #include "normals/io/io_error.h"
 
@@ -39,7 +39,9 @@ std::string error_of(const std::string& bytes) {
   return "no error";
 }
 
-NormalsAttribute four_normals() { return {{{0, 0, -1}, {0.6, 0, 0.8}, {0, 1, 0}, {0.25, 0.5, 0.75}}, {}}; }
+NormalsAttribute four_normals() {
+  return {{{0, 0, -1}, {0.6, 0, 0.8}, {0, 1, 0}, {0.25, 0.5, 0.75}}, {}};
+}
 
 // The normals as a float property holds them.
 std::vector<Vec3d> four_normals_in_float() {
@@ -67,7 +69,8 @@ TEST(PlyReader, AsciiWithExtraPropertiesAndElements) {
 
 TEST(PlyWriter, EveryEncodingRoundTripsEverything) {
   const PlyDocument original = read_ply(ascii_tetra, "in.ply");
-  for (const PlyEncoding encoding : {PlyEncoding::ascii, PlyEncoding::binary_little_endian, PlyEncoding::binary_big_endian}) {
+  for (const PlyEncoding encoding :
+       {PlyEncoding::ascii, PlyEncoding::binary_little_endian, PlyEncoding::binary_big_endian}) {
     std::string bytes;
     write_ply(original, four_normals(), bytes, encoding);
     const PlyDocument again = read_ply(bytes, "out.ply");
@@ -106,9 +109,11 @@ TEST(PlyWriter, AsciiOutputIsExactText) {
 
 TEST(PlyWriter, ExistingNormalsAreReplacedInPlace) {
   std::string with_normals = ascii_tetra;
-  with_normals.replace(with_normals.find("property uchar red"), 0, "property float nx\nproperty float ny\nproperty float nz\n");
+  with_normals.replace(with_normals.find("property uchar red"), 0,
+                       "property float nx\nproperty float ny\nproperty float nz\n");
   for (const char* row : {"0 0 0 ", "1 0 0 ", "0 1 0 ", "0 0 1.5 "}) {
-    const std::size_t at = with_normals.find(std::string("\n") + row, with_normals.find("end_header")) + 1 + std::strlen(row);
+    const std::size_t at =
+        with_normals.find(std::string("\n") + row, with_normals.find("end_header")) + 1 + std::strlen(row);
     with_normals.insert(at, "9 9 9 ");
   }
   const PlyDocument d = read_ply(with_normals, "in.ply");
@@ -186,7 +191,8 @@ TEST(PlyReader, BadInputNamesFileWhereAndWhat) {
   EXPECT_EQ(error_of(unknown_type), "in.ply:7: unknown PLY type 'quad'");
 
   std::string short_data = ascii_tetra.substr(0, ascii_tetra.find("0 3\n"));
-  EXPECT_EQ(error_of(short_data), "in.ply:28: element 'edge' declares 1 records, more than the file's remaining 1 bytes can hold");
+  EXPECT_EQ(error_of(short_data),
+            "in.ply:28: element 'edge' declares 1 records, more than the file's remaining 1 bytes can hold");
 
   EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex 0\n"), "in.ply:3: header ends without end_header");
   EXPECT_EQ(error_of("plyx\n"), "in.ply:1: not a PLY file (first line is not 'ply')");

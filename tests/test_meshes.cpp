@@ -12,8 +12,8 @@ namespace normals::testing {
 
 PolygonMesh make_icosphere(int levels, double radius, Vec3d center) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3d> unit = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                             {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Vec3d> unit = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                             {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (Vec3d& p : unit) p = normalized_or_zero(p);
   std::vector<std::array<Index, 3>> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                              {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
@@ -50,16 +50,20 @@ PolygonMesh make_uv_sphere(int rings, int segments, bool triangulate, double rad
     const double theta = std::numbers::pi * i / rings;
     for (int j = 0; j < segments; ++j) {
       const double phi = 2 * std::numbers::pi * j / segments;
-      mesh.positions.push_back(center + radius * Vec3d{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)});
+      mesh.positions.push_back(
+          center + radius * Vec3d{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)});
     }
   }
   mesh.positions.push_back(center + Vec3d{0, 0, -radius});
-  const auto ring_vertex = [&](int ring, int j) { return static_cast<Index>(1 + (ring - 1) * segments + (j % segments)); };
+  const auto ring_vertex = [&](int ring, int j) {
+    return static_cast<Index>(1 + (ring - 1) * segments + (j % segments));
+  };
   const Index south = static_cast<Index>(mesh.positions.size() - 1);
   for (int j = 0; j < segments; ++j) mesh.add_face({0, ring_vertex(1, j), ring_vertex(1, j + 1)});
   for (int i = 1; i + 1 < rings; ++i) {
     for (int j = 0; j < segments; ++j) {
-      const Index a = ring_vertex(i, j), b = ring_vertex(i + 1, j), c = ring_vertex(i + 1, j + 1), d = ring_vertex(i, j + 1);
+      const Index a = ring_vertex(i, j), b = ring_vertex(i + 1, j), c = ring_vertex(i + 1, j + 1),
+                  d = ring_vertex(i, j + 1);
       if (triangulate) {
         mesh.add_face({a, b, c});
         mesh.add_face({a, c, d});
@@ -86,7 +90,8 @@ Shuffled shuffle(const PolygonMesh& mesh, std::uint64_t seed) {
   std::vector<Index> face;
   for (const Index f : face_order) {
     face.clear();
-    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) face.push_back(result.new_of_old[mesh.face_indices[c]]);
+    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
+      face.push_back(result.new_of_old[mesh.face_indices[c]]);
     result.mesh.add_face(face);
   }
   return result;

@@ -1,9 +1,9 @@
 #include "normals/vertex_normals.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "test_meshes.h"
 
@@ -12,7 +12,9 @@ namespace {
 
 using testing::angle_between;
 
-Vec3d unit(Vec3d v) { return normalized_or_zero(v); }
+Vec3d unit(Vec3d v) {
+  return normalized_or_zero(v);
+}
 
 void expect_vec_near(Vec3d actual, Vec3d expected, double tolerance, const std::string& what = "") {
   EXPECT_NEAR(actual.x, expected.x, tolerance) << what;
@@ -31,7 +33,8 @@ Result compute(const PolygonMesh& mesh, Weighting weighting, int threads = 1) {
   result.normals.resize(mesh.vertex_count());
   result.status.resize(mesh.vertex_count());
   const auto adjacency = build_vertex_corners(view(mesh));
-  result.report = per_vertex_normals(view(mesh), adjacency, {weighting, threads}, std::span(result.normals), std::span(result.status));
+  result.report = per_vertex_normals(view(mesh), adjacency, {weighting, threads}, std::span(result.normals),
+                                     std::span(result.status));
   return result;
 }
 
@@ -81,9 +84,9 @@ TEST(VertexNormals, ReflexCornerWeighsMoreThanPi) {
   const double pi = std::numbers::pi;
   const std::pair<Weighting, Vec3d> expected[] = {
       {Weighting::uniform, unit({0, -1, 1})},
-      {Weighting::area, unit({0, -0.5, 3})},                // L area 3, triangle 1/2
-      {Weighting::angle, unit({0, -pi / 2, 3 * pi / 2})},   // = (0,-1,3)/sqrt(10)
-      {Weighting::max, unit({0, -1, 1})},                   // |sin(3pi/2)|/(1*1) and 1/(1*1)
+      {Weighting::area, unit({0, -0.5, 3})},               // L area 3, triangle 1/2
+      {Weighting::angle, unit({0, -pi / 2, 3 * pi / 2})},  // = (0,-1,3)/sqrt(10)
+      {Weighting::max, unit({0, -1, 1})},                  // |sin(3pi/2)|/(1*1) and 1/(1*1)
   };
   for (const auto& [weighting, normal] : expected) {
     const Result r = compute(mesh, weighting);
@@ -207,7 +210,8 @@ TEST(VertexNormals, AngleWeightingIsCloseButNotExactOnSpheres) {
   const PolygonMesh mesh = testing::make_uv_sphere(10, 16, true);
   const Result r = compute(mesh, Weighting::angle);
   double worst = 0;
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) worst = std::max(worst, angle_between(r.normals[v], mesh.positions[v]));
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+    worst = std::max(worst, angle_between(r.normals[v], mesh.positions[v]));
   EXPECT_GT(worst, 1e-4);
   EXPECT_LT(worst, 0.05);
 }
@@ -215,7 +219,8 @@ TEST(VertexNormals, AngleWeightingIsCloseButNotExactOnSpheres) {
 TEST(VertexNormals, FloatPathAgreesWithDouble) {
   const PolygonMesh mesh = testing::make_icosphere(3);
   std::vector<Vec3f> positions;
-  for (const Vec3d& p : mesh.positions) positions.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
+  for (const Vec3d& p : mesh.positions)
+    positions.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
   const MeshView<float> float_view{positions, mesh.face_offsets, mesh.face_indices};
   std::vector<Vec3f> normals(mesh.vertex_count());
   const auto adjacency = build_vertex_corners(float_view);

@@ -59,13 +59,16 @@ T length(Vec3<T> a) {
   return m * std::sqrt(dot(s, s));
 }
 
-// Unit vector along a, or the zero vector when a is zero or not finite (never NaN).
+// Unit vector along a, or the zero vector when a is zero or not finite (never NaN). Dividing by the length
+// (rather than multiplying by its reciprocal) rounds each component once.
 template <class T>
 Vec3<T> normalized_or_zero(Vec3<T> a) {
   const T m = max_abs_component(a);
   if (!(m > 0) || !std::isfinite(m)) return {};
   const Vec3<T> s = (T(1) / m) * a;
-  return (T(1) / std::sqrt(dot(s, s))) * s;
+  const T l = std::sqrt(dot(s, s));
+  if (!std::isfinite(l)) return {};
+  return {s.x / l, s.y / l, s.z / l};
 }
 
 template <class T>
