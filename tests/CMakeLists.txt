@@ -44,3 +44,8 @@ if(NORMALS_BUILD_ADAPTERS)
   target_link_libraries(normals_adapter_tests PRIVATE normals_openmesh normals_cgal normals_test_support CGAL::CGAL GTest::gtest_main)
   gtest_discover_tests(normals_adapter_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+if(NOT NORMALS_SANITIZE)  # an instrumented static library cannot be linked by an uninstrumented consumer
+  add_test(NAME install_and_find_package
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,10 +1,8 @@
-#include <gtest/gtest.h>
-
-#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <gtest/gtest.h>
 
 #include "normals/adapters/cgal_surface_mesh.h"
 #include "normals/adapters/openmesh.h"
@@ -20,7 +18,8 @@ using OpenMeshPoly = OpenMesh::PolyMesh_ArrayKernelT<>;
 PolygonMesh mixed_polygon_mesh() {
   PolygonMesh mesh = testing::make_uv_sphere(8, 12, false);
   const auto base = static_cast<Index>(mesh.positions.size());
-  for (const Vec3d p : {Vec3d{3, 0, 0}, {5, 0, 0}, {5, 1, 0}, {4, 1, 0}, {4, 2, 0}, {3, 2, 0}}) mesh.positions.push_back(p);
+  for (const Vec3d p : {Vec3d{3, 0, 0}, {5, 0, 0}, {5, 1, 0}, {4, 1, 0}, {4, 2, 0}, {3, 2, 0}})
+    mesh.positions.push_back(p);
   mesh.add_face({base, base + 1, base + 2, base + 3, base + 4, base + 5});
   return mesh;
 }
@@ -30,10 +29,12 @@ OpenMeshMesh to_openmesh(const PolygonMesh& mesh) {
   OpenMeshMesh result;
   std::vector<typename OpenMeshMesh::VertexHandle> handles;
   for (const Vec3d& p : mesh.positions)
-    handles.push_back(result.add_vertex(typename OpenMeshMesh::Point(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z))));
+    handles.push_back(result.add_vertex(
+        typename OpenMeshMesh::Point(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z))));
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     std::vector<typename OpenMeshMesh::VertexHandle> face;
-    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) face.push_back(handles[mesh.face_indices[c]]);
+    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
+      face.push_back(handles[mesh.face_indices[c]]);
     result.add_face(face);
   }
   return result;
@@ -69,7 +70,9 @@ TEST(OpenMeshAdapter, TriMeshMatchesCore) {
   expect_openmesh_matches_core<OpenMeshTri>(sphere);
 }
 
-TEST(OpenMeshAdapter, PolyMeshMatchesCore) { expect_openmesh_matches_core<OpenMeshPoly>(mixed_polygon_mesh()); }
+TEST(OpenMeshAdapter, PolyMeshMatchesCore) {
+  expect_openmesh_matches_core<OpenMeshPoly>(mixed_polygon_mesh());
+}
 
 TEST(CgalAdapter, SurfaceMeshMatchesCore) {
   using Kernel = CGAL::Epick;
@@ -79,7 +82,8 @@ TEST(CgalAdapter, SurfaceMeshMatchesCore) {
   for (const Vec3d& p : source.positions) handles.push_back(mesh.add_vertex(Kernel::Point_3(p.x, p.y, p.z)));
   for (std::size_t f = 0; f < source.face_count(); ++f) {
     std::vector<cgal::SurfaceMesh::Vertex_index> face;
-    for (Index c = source.face_offsets[f]; c < source.face_offsets[f + 1]; ++c) face.push_back(handles[source.face_indices[c]]);
+    for (Index c = source.face_offsets[f]; c < source.face_offsets[f + 1]; ++c)
+      face.push_back(handles[source.face_indices[c]]);
     ASSERT_NE(mesh.add_face(face), cgal::SurfaceMesh::null_face());
   }
   const PolygonMesh plain = cgal::to_polygon_mesh(mesh);

@@ -1,8 +1,8 @@
 // Invariants of every weighting over real meshes from Debian's CGAL data (extracted at build time).
-#include <gtest/gtest.h>
-
 #include <cstring>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "normals/io/mesh_file.h"
 #include "normals/vertex_normals.h"
@@ -26,7 +26,8 @@ struct Result {
 
 Result compute(const PolygonMesh& mesh, Weighting w, int threads) {
   Result r{std::vector<Vec3d>(mesh.vertex_count()), std::vector<NormalStatus>(mesh.vertex_count()), {}};
-  r.report = per_vertex_normals(view(mesh), build_vertex_corners(view(mesh)), {w, threads}, std::span(r.normals), std::span(r.status));
+  r.report = per_vertex_normals(view(mesh), build_vertex_corners(view(mesh)), {w, threads}, std::span(r.normals),
+                                std::span(r.status));
   return r;
 }
 
@@ -58,7 +59,8 @@ TEST_P(RealMesh, ThreadCountChangesNothing) {
   for (const Weighting w : all_weightings()) {
     const Result one = compute(mesh, w, 1);
     const Result two = compute(mesh, w, 2);
-    EXPECT_EQ(std::memcmp(one.normals.data(), two.normals.data(), one.normals.size() * sizeof(Vec3d)), 0) << to_string(w);
+    EXPECT_EQ(std::memcmp(one.normals.data(), two.normals.data(), one.normals.size() * sizeof(Vec3d)), 0)
+        << to_string(w);
     EXPECT_EQ(one.status, two.status);
   }
 }
@@ -73,7 +75,8 @@ TEST_P(RealMesh, ReorderingChangesOnlyRoundingAndNoDecision) {
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
       const Index nv = shuffled.new_of_old[v];
       ASSERT_EQ(original.status[v], permuted.status[nv]) << to_string(w);
-      if (original.normals[v] != Vec3d{}) worst = std::max(worst, testing::angle_between(original.normals[v], permuted.normals[nv]));
+      if (original.normals[v] != Vec3d{})
+        worst = std::max(worst, testing::angle_between(original.normals[v], permuted.normals[nv]));
     }
     EXPECT_LT(worst, 1e-12) << to_string(w);
   }

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The main job on bundled data: installs what is missing, builds build/, and computes normals for a bundled
+# mesh and for real meshes from Debian's CGAL data, writing them to out/ and printing what happened.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/steps.sh
+
+step "set-up and build" bash scripts/setup.sh
+normals=build/bin/normals
+mkdir -p out
+compute() {
+  local in=$1 out=$2
+  shift 2
+  echo "--- normals compute $in -o $out $*"
+  "$normals" compute "$in" -o "$out" --stats "$@"
+}
+run_examples() {
+  compute data/meshes/cube.obj out/cube.obj
+  compute data/meshes/tetra.ply out/tetra.ply --weighting max
+  compute build/cgal-data/data/meshes/fandisk.off out/fandisk.ply
+  compute build/cgal-data/data/meshes/refined_elephant.off out/refined_elephant.ply --weighting area
+}
+step "compute normals" run_examples
+echo "outputs in out/: $(ls out | tr '\n' ' ')"
+print_step_times
