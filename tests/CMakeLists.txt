@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(normals_test_support STATIC test_meshes.cpp)
+add_library(normals_test_support STATIC test_support.cpp)
 target_link_libraries(normals_test_support PUBLIC normals_core)
 
 add_executable(normals_tests
@@ -17,7 +17,7 @@ add_executable(normals_io_tests
   off_test.cpp
   ply_test.cpp
 )
-target_link_libraries(normals_io_tests PRIVATE normals_io GTest::gtest_main normals_warnings)
+target_link_libraries(normals_io_tests PRIVATE normals_io normals_test_support GTest::gtest_main normals_warnings)
 gtest_discover_tests(normals_io_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(normals_cli_tests cli_test.cpp)

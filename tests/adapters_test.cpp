@@ -6,7 +6,7 @@
 
 #include "normals/adapters/cgal_surface_mesh.h"
 #include "normals/adapters/openmesh.h"
-#include "test_meshes.h"
+#include "test_support.h"
 
 namespace normals {
 namespace {

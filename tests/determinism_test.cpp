@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "normals/vertex_normals.h"
-#include "test_meshes.h"
+#include "test_support.h"
 
 namespace normals {
 namespace {
@@ -39,25 +39,16 @@ PolygonMesh mixed_mesh() {
   return mesh;
 }
 
-struct Result {
-  std::vector<Vec3d> normals;
-  std::vector<NormalStatus> status;
-};
-
-Result compute(const PolygonMesh& mesh, Weighting w, int threads) {
-  Result r{std::vector<Vec3d>(mesh.vertex_count()), std::vector<NormalStatus>(mesh.vertex_count())};
-  per_vertex_normals(view(mesh), build_vertex_corners(view(mesh)), {w, threads}, std::span(r.normals),
-                     std::span(r.status));
-  return r;
-}
+using Result = testing::VertexNormalsResult;
+using testing::compute_vertex_normals;
 
 TEST(Determinism, BitIdenticalForAnyThreadCount) {
   const PolygonMesh mesh = mixed_mesh();
   ASSERT_GT(mesh.vertex_count(), 10000u);
   for (const Weighting w : all_weightings()) {
-    const Result one = compute(mesh, w, 1);
+    const Result one = compute_vertex_normals(mesh, w, 1);
     for (const int threads : {2, 3, 8}) {
-      const Result many = compute(mesh, w, threads);
+      const Result many = compute_vertex_normals(mesh, w, threads);
       EXPECT_EQ(std::memcmp(one.normals.data(), many.normals.data(), one.normals.size() * sizeof(Vec3d)), 0)
           << to_string(w) << " threads " << threads;
       EXPECT_EQ(one.status, many.status);
@@ -66,7 +57,7 @@ TEST(Determinism, BitIdenticalForAnyThreadCount) {
 }
 
 TEST(Determinism, EveryStatusOccursInTheMixedMesh) {
-  const Result r = compute(mixed_mesh(), Weighting::area, 1);
+  const Result r = compute_vertex_normals(mixed_mesh(), Weighting::area, 1);
   for (const NormalStatus s :
        {NormalStatus::ok, NormalStatus::fallback, NormalStatus::undefined, NormalStatus::isolated})
     EXPECT_NE(std::find(r.status.begin(), r.status.end(), s), r.status.end()) << static_cast<int>(s);
@@ -77,19 +68,11 @@ TEST(Determinism, FaceAndVertexOrderChangeOnlyRounding) {
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     const testing::Shuffled shuffled = testing::shuffle(mesh, seed);
     for (const Weighting w : all_weightings()) {
-      const Result original = compute(mesh, w, 1);
-      const Result permuted = compute(shuffled.mesh, w, 2);
-      double worst = 0;
-      for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-        const Index nv = shuffled.new_of_old[v];
-        ASSERT_EQ(original.status[v], permuted.status[nv]) << to_string(w) << " vertex " << v;
-        if (original.normals[v] == Vec3d{}) {
-          EXPECT_EQ(permuted.normals[nv], Vec3d{});
-        } else {
-          worst = std::max(worst, testing::angle_between(original.normals[v], permuted.normals[nv]));
-        }
-      }
-      EXPECT_LT(worst, 1e-12) << to_string(w) << " seed " << seed;
+      const testing::ReorderDifference d = testing::compare_reordered(
+          compute_vertex_normals(mesh, w, 1), compute_vertex_normals(shuffled.mesh, w, 2), shuffled.new_of_old);
+      EXPECT_EQ(d.status_mismatches, 0u) << to_string(w) << " seed " << seed;
+      EXPECT_EQ(d.zero_mismatches, 0u) << to_string(w) << " seed " << seed;
+      EXPECT_LT(d.worst_angle, 1e-12) << to_string(w) << " seed " << seed;
     }
   }
 }
@@ -117,7 +100,7 @@ TEST(Determinism, DecisionAtTheThresholdIsOrderIndependent) {
   // Bisect the tilt to where the origin's status flips between undefined and ok: there the sum lies within
   // its rounding error of the vanishing threshold, the case an order-dependent decision would get wrong.
   const auto status_at = [](double tilt) {
-    return compute(nearly_cancelling_fan(tilt), Weighting::uniform, 1).status[0];
+    return compute_vertex_normals(nearly_cancelling_fan(tilt), Weighting::uniform, 1).status[0];
   };
   double low = 0, high = 1e-6;
   ASSERT_EQ(status_at(low), NormalStatus::undefined);
@@ -128,10 +111,10 @@ TEST(Determinism, DecisionAtTheThresholdIsOrderIndependent) {
   }
   for (const double tilt : {low, high}) {
     const PolygonMesh mesh = nearly_cancelling_fan(tilt);
-    const NormalStatus reference = compute(mesh, Weighting::uniform, 1).status[0];
+    const NormalStatus reference = compute_vertex_normals(mesh, Weighting::uniform, 1).status[0];
     for (std::uint64_t seed = 1; seed <= 40; ++seed) {
       const testing::Shuffled shuffled = testing::shuffle(mesh, seed);
-      EXPECT_EQ(reference, compute(shuffled.mesh, Weighting::uniform, 1).status[shuffled.new_of_old[0]])
+      EXPECT_EQ(reference, compute_vertex_normals(shuffled.mesh, Weighting::uniform, 1).status[shuffled.new_of_old[0]])
           << "seed " << seed;
     }
   }

@@ -3,17 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "normals/io/io_error.h"
+#include "test_support.h"
 
 namespace normals::io {
 namespace {
 
 std::string error_of(const std::string& text) {
-  try {
-    read_off(text, "in.off");
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::error_message([&] { read_off(text, "in.off"); });
 }
 
 TEST(OffReader, PolygonsCommentsAndColourVariant) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "normals/io/io_error.h"
+#include "test_support.h"
 
 namespace normals::io {
 namespace {
@@ -31,12 +32,7 @@ const std::string ascii_tetra =
     "0 3\n";
 
 std::string error_of(const std::string& bytes) {
-  try {
-    read_ply(bytes, "in.ply");
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::error_message([&] { read_ply(bytes, "in.ply"); });
 }
 
 NormalsAttribute four_normals() {
@@ -166,29 +162,23 @@ TEST(PlyReader, BadInputNamesFileWhereAndWhat) {
   EXPECT_EQ(error_of(binary_triangle(false, std::numeric_limits<float>::quiet_NaN())),
             "in.ply: byte " + std::to_string(std::stoi(header_size) + 24) + ": vertex 2: coordinate is not finite");
 
-  std::string lying = ascii_tetra;
-  lying.replace(lying.find("element vertex 4"), 16, "element vertex 999999999999");
-  EXPECT_EQ(error_of(lying).substr(0, 62), "in.ply:20: element 'vertex' declares 999999999999 records, mor");
-
-  std::string out_of_range = ascii_tetra;
-  out_of_range.replace(out_of_range.find("3 1 2 3 8"), 9, "3 1 2 4 8");
-  EXPECT_EQ(error_of(out_of_range), "in.ply:27: face 3: vertex index 4 out of range (4 vertices)");
-
-  std::string two_corners = ascii_tetra;
-  two_corners.replace(two_corners.find("3 0 3 2 8"), 9, "2 0 3 8");
-  EXPECT_EQ(error_of(two_corners), "in.ply:26: face 2 has 2 vertices (a face needs at least 3)");
-
-  std::string word = ascii_tetra;
-  word.replace(word.find("0 0 1.5"), 7, "0 0 abc");
-  EXPECT_EQ(error_of(word), "in.ply:23: expected a number for vertex 3 property 'z', got 'abc'");
-
-  std::string big = ascii_tetra;
-  big.replace(big.find("0 0 1.5 10"), 10, "0 0 1.5 300");
-  EXPECT_EQ(error_of(big), "in.ply:23: vertex 3 property 'red': 300 out of range of uchar");
-
-  std::string unknown_type = ascii_tetra;
-  unknown_type.replace(unknown_type.find("property float y"), 16, "property quad y");
-  EXPECT_EQ(error_of(unknown_type), "in.ply:7: unknown PLY type 'quad'");
+  // Each case: replace `from` by `to` in the valid file, expect this message.
+  const struct {
+    std::string from, to, message;
+  } edits[] = {
+      {"element vertex 4", "element vertex 999999999999",
+       "in.ply:20: element 'vertex' declares 999999999999 records, more than the file's remaining 103 bytes can hold"},
+      {"3 1 2 3 8", "3 1 2 4 8", "in.ply:27: face 3: vertex index 4 out of range (4 vertices)"},
+      {"3 0 3 2 8", "2 0 3 8", "in.ply:26: face 2 has 2 vertices (a face needs at least 3)"},
+      {"0 0 1.5", "0 0 abc", "in.ply:23: expected a number for vertex 3 property 'z', got 'abc'"},
+      {"0 0 1.5 10", "0 0 1.5 300", "in.ply:23: vertex 3 property 'red': 300 out of range of uchar"},
+      {"property float y", "property quad y", "in.ply:7: unknown PLY type 'quad'"},
+  };
+  for (const auto& edit : edits) {
+    std::string bytes = ascii_tetra;
+    bytes.replace(bytes.find(edit.from), edit.from.size(), edit.to);
+    EXPECT_EQ(error_of(bytes), edit.message);
+  }
 
   std::string short_data = ascii_tetra.substr(0, ascii_tetra.find("0 3\n"));
   EXPECT_EQ(error_of(short_data),

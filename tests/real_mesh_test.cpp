@@ -6,7 +6,7 @@
 
 #include "normals/io/mesh_file.h"
 #include "normals/vertex_normals.h"
-#include "test_meshes.h"
+#include "test_support.h"
 
 namespace normals {
 namespace {
@@ -18,18 +18,8 @@ std::vector<std::string> mesh_names() {
   return names;
 }
 
-struct Result {
-  std::vector<Vec3d> normals;
-  std::vector<NormalStatus> status;
-  NormalsReport report;
-};
-
-Result compute(const PolygonMesh& mesh, Weighting w, int threads) {
-  Result r{std::vector<Vec3d>(mesh.vertex_count()), std::vector<NormalStatus>(mesh.vertex_count()), {}};
-  r.report = per_vertex_normals(view(mesh), build_vertex_corners(view(mesh)), {w, threads}, std::span(r.normals),
-                                std::span(r.status));
-  return r;
-}
+using Result = testing::VertexNormalsResult;
+using testing::compute_vertex_normals;
 
 class RealMesh : public ::testing::TestWithParam<std::string> {
  protected:
@@ -39,7 +29,7 @@ class RealMesh : public ::testing::TestWithParam<std::string> {
 TEST_P(RealMesh, UnitOrFlaggedZero) {
   const PolygonMesh mesh = load();
   for (const Weighting w : all_weightings()) {
-    const Result r = compute(mesh, w, 2);
+    const Result r = compute_vertex_normals(mesh, w, 2);
     std::size_t zero = 0;
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
       ASSERT_TRUE(is_finite(r.normals[v]));
@@ -57,8 +47,8 @@ TEST_P(RealMesh, UnitOrFlaggedZero) {
 TEST_P(RealMesh, ThreadCountChangesNothing) {
   const PolygonMesh mesh = load();
   for (const Weighting w : all_weightings()) {
-    const Result one = compute(mesh, w, 1);
-    const Result two = compute(mesh, w, 2);
+    const Result one = compute_vertex_normals(mesh, w, 1);
+    const Result two = compute_vertex_normals(mesh, w, 2);
     EXPECT_EQ(std::memcmp(one.normals.data(), two.normals.data(), one.normals.size() * sizeof(Vec3d)), 0)
         << to_string(w);
     EXPECT_EQ(one.status, two.status);
@@ -69,16 +59,11 @@ TEST_P(RealMesh, ReorderingChangesOnlyRoundingAndNoDecision) {
   const PolygonMesh mesh = load();
   const testing::Shuffled shuffled = testing::shuffle(mesh, 42);
   for (const Weighting w : all_weightings()) {
-    const Result original = compute(mesh, w, 2);
-    const Result permuted = compute(shuffled.mesh, w, 2);
-    double worst = 0;
-    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-      const Index nv = shuffled.new_of_old[v];
-      ASSERT_EQ(original.status[v], permuted.status[nv]) << to_string(w);
-      if (original.normals[v] != Vec3d{})
-        worst = std::max(worst, testing::angle_between(original.normals[v], permuted.normals[nv]));
-    }
-    EXPECT_LT(worst, 1e-12) << to_string(w);
+    const testing::ReorderDifference d = testing::compare_reordered(
+        compute_vertex_normals(mesh, w, 2), compute_vertex_normals(shuffled.mesh, w, 2), shuffled.new_of_old);
+    EXPECT_EQ(d.status_mismatches, 0u) << to_string(w);
+    EXPECT_EQ(d.zero_mismatches, 0u) << to_string(w);
+    EXPECT_LT(d.worst_angle, 1e-12) << to_string(w);
   }
 }
 
@@ -90,9 +75,9 @@ TEST_P(RealMesh, PowerOfTwoScaleAndQuarterTurnAreExact) {
   for (Vec3d& p : scaled.positions) p = 0x1p-40 * p;
   for (Vec3d& p : turned.positions) p = {-p.y, p.x, p.z};
   for (const Weighting w : all_weightings()) {
-    const Result original = compute(mesh, w, 2);
-    const Result small = compute(scaled, w, 2);
-    const Result rotated = compute(turned, w, 2);
+    const Result original = compute_vertex_normals(mesh, w, 2);
+    const Result small = compute_vertex_normals(scaled, w, 2);
+    const Result rotated = compute_vertex_normals(turned, w, 2);
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
       const Vec3d n = original.normals[v];
       ASSERT_EQ(small.normals[v], n) << to_string(w) << " vertex " << v;

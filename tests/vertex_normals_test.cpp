@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "test_meshes.h"
+#include "test_support.h"
 
 namespace normals {
 namespace {
@@ -22,20 +22,9 @@ void expect_vec_near(Vec3d actual, Vec3d expected, double tolerance, const std::
   EXPECT_NEAR(actual.z, expected.z, tolerance) << what;
 }
 
-struct Result {
-  std::vector<Vec3d> normals;
-  std::vector<NormalStatus> status;
-  NormalsReport report;
-};
-
-Result compute(const PolygonMesh& mesh, Weighting weighting, int threads = 1) {
-  Result result;
-  result.normals.resize(mesh.vertex_count());
-  result.status.resize(mesh.vertex_count());
-  const auto adjacency = build_vertex_corners(view(mesh));
-  result.report = per_vertex_normals(view(mesh), adjacency, {weighting, threads}, std::span(result.normals),
-                                     std::span(result.status));
-  return result;
+using Result = testing::VertexNormalsResult;
+Result compute(const PolygonMesh& mesh, Weighting weighting) {
+  return testing::compute_vertex_normals(mesh, weighting, 1);
 }
 
 // Three faces meeting at the origin, in three coordinate planes, with known angles, areas and edge lengths:

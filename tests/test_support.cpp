@@ -1,4 +1,4 @@
-#include "test_meshes.h"
+#include "test_support.h"
 
 #include <algorithm>
 #include <array>
@@ -95,6 +95,26 @@ Shuffled shuffle(const PolygonMesh& mesh, std::uint64_t seed) {
     result.mesh.add_face(face);
   }
   return result;
+}
+
+VertexNormalsResult compute_vertex_normals(const PolygonMesh& mesh, Weighting weighting, int threads) {
+  VertexNormalsResult r{std::vector<Vec3d>(mesh.vertex_count()), std::vector<NormalStatus>(mesh.vertex_count()), {}};
+  r.report = per_vertex_normals(view(mesh), build_vertex_corners(view(mesh)), {weighting, threads},
+                                std::span(r.normals), std::span(r.status));
+  return r;
+}
+
+ReorderDifference compare_reordered(const VertexNormalsResult& original, const VertexNormalsResult& shuffled,
+                                    const std::vector<Index>& new_of_old) {
+  ReorderDifference d;
+  for (std::size_t v = 0; v < original.normals.size(); ++v) {
+    const Index nv = new_of_old[v];
+    d.status_mismatches += original.status[v] != shuffled.status[nv];
+    const bool zero = original.normals[v] == Vec3d{};
+    d.zero_mismatches += zero != (shuffled.normals[nv] == Vec3d{});
+    if (!zero) d.worst_angle = std::max(d.worst_angle, angle_between(original.normals[v], shuffled.normals[nv]));
+  }
+  return d;
 }
 
 double angle_between(Vec3d a, Vec3d b) {
