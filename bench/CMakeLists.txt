@@ -1,0 +1,14 @@
+# Benchmarks (Google Benchmark), run by hand: scripts/bench.sh. Peers run in the same binary.
+if(NOT NORMALS_BUILD_TESTS OR NOT NORMALS_BUILD_ADAPTERS)
+  message(STATUS "bench/ needs the test support and the adapters' dependencies; skipped")
+  return()
+endif()
+find_package(benchmark REQUIRED)
+
+add_executable(normals_bench
+  cgal_peer.cpp
+  openmesh_peer.cpp
+  vertex_normals_bench.cpp
+)
+target_link_libraries(normals_bench PRIVATE normals_core normals_test_support benchmark::benchmark OpenMeshCore CGAL::CGAL)
+target_include_directories(normals_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -14,40 +14,48 @@ using detail::power_of_two_scale;
 using detail::to_double;
 using detail::unit_roundoff;
 
-// A normal vector whose length is within `bound` of zero carries no direction: its rounding error can be as
-// large as itself. The bound is a generous multiple of the forward error of the cross products.
-FaceNormal from_area_vector(Vec3d area_vector, double error_bound, double inverse_scale_squared) {
-  const double magnitude = length(area_vector);
-  if (!(magnitude > error_bound) || !std::isfinite(magnitude)) return {};
-  return {normalized_or_zero(area_vector), 0.5 * magnitude * inverse_scale_squared};
+// A normal vector no longer than its own rounding-error bound carries no direction. Compared squared, so
+// that the accepted case costs one square root and one division.
+FaceNormal from_area_vector(Vec3d area_vector, double squared_error_bound, double inverse_scale_squared) {
+  const double squared = dot(area_vector, area_vector);
+  if (!(squared > squared_error_bound) || !std::isfinite(squared)) return {};
+  const double magnitude = std::sqrt(squared);
+  // Dividing (not multiplying by a reciprocal) rounds each component once: axis-aligned normals come out exact.
+  return {{area_vector.x / magnitude, area_vector.y / magnitude, area_vector.z / magnitude},
+          0.5 * magnitude * inverse_scale_squared};
+}
+
+double max3(double a, double b, double c) {
+  const double ab = a > b ? a : b;
+  return ab > c ? ab : c;
 }
 
 FaceNormal triangle_normal(Vec3d p0, Vec3d p1, Vec3d p2) {
   Vec3d e0 = p1 - p0;  // opposite p2
   Vec3d e1 = p2 - p1;  // opposite p0
   Vec3d e2 = p0 - p2;  // opposite p1
-  const double m = std::fmax(max_abs_component(e0), std::fmax(max_abs_component(e1), max_abs_component(e2)));
+  const double m = max3(max_abs_component(e0), max_abs_component(e1), max_abs_component(e2));
   if (!(m > 0) || !std::isfinite(m)) return {};
+  // Rescaled so that the largest component is near 1: the squared area vector below stays a normal double.
   const double scale = power_of_two_scale(m);
-  e0 = scale * e0;
-  e1 = scale * e1;
-  e2 = scale * e2;
+  if (scale != 1) {
+    e0 = scale * e0;
+    e1 = scale * e1;
+    e2 = scale * e2;
+  }
   const double l0 = dot(e0, e0);
   const double l1 = dot(e1, e1);
   const double l2 = dot(e2, e2);
   // Cross the two shortest edges, i.e. at the corner opposite the longest one: the smallest rounding error.
-  Vec3d a, b;
-  double la, lb;
-  if (l0 >= l1 && l0 >= l2) {  // corner p2: edges p2->p0 and p2->p1
-    a = e2, b = -e1, la = l2, lb = l1;
-  } else if (l1 >= l2) {  // corner p0: edges p0->p1 and p0->p2
-    a = e0, b = -e2, la = l0, lb = l2;
-  } else {  // corner p1: edges p1->p2 and p1->p0
-    a = e1, b = -e0, la = l1, lb = l0;
-  }
-  const Vec3d n = cross(a, b);
-  const double bound = 32 * unit_roundoff * std::sqrt(la) * std::sqrt(lb);
-  return from_area_vector(n, bound, 1.0 / (scale * scale));
+  // Chosen by selects, not branches: which edge is longest is unpredictable from face to face.
+  const bool longest_is_0 = l0 >= l1 && l0 >= l2;
+  const bool longest_is_1 = !longest_is_0 && l1 >= l2;
+  const Vec3d a = longest_is_0 ? e2 : (longest_is_1 ? e0 : e1);
+  const Vec3d b = longest_is_0 ? e1 : (longest_is_1 ? e2 : e0);
+  const double la_lb = longest_is_0 ? l2 * l1 : (longest_is_1 ? l0 * l2 : l1 * l0);
+  const Vec3d n = cross(b, a);  // = cross(a, -b)
+  constexpr double relative_bound = 32 * unit_roundoff;
+  return from_area_vector(n, relative_bound * relative_bound * la_lb, 1.0 / (scale * scale));
 }
 
 template <class T>
@@ -56,7 +64,10 @@ FaceNormal polygon_normal(std::span<const Vec3<T>> positions, std::span<const In
   if (n < 3) return {};
   const Vec3d origin = to_double(positions[corners[0]]);
   double m = 0;
-  for (std::size_t i = 1; i < n; ++i) m = std::fmax(m, max_abs_component(to_double(positions[corners[i]]) - origin));
+  for (std::size_t i = 1; i < n; ++i) {
+    const double mi = max_abs_component(to_double(positions[corners[i]]) - origin);
+    m = mi > m || mi != mi ? mi : m;  // keeps a NaN, rejected below
+  }
   if (!(m > 0) || !std::isfinite(m)) return {};
   const double scale = power_of_two_scale(m);
   // Newell's vector as the fan sum about p0: exact for concave polygons, and relative to p0 so that a mesh
@@ -71,7 +82,7 @@ FaceNormal polygon_normal(std::span<const Vec3<T>> positions, std::span<const In
     previous = current;
   }
   const double bound = 4 * static_cast<double>(n + 8) * unit_roundoff * magnitude_sum;
-  return from_area_vector(sum, bound, 1.0 / (scale * scale));
+  return from_area_vector(sum, bound * bound, 1.0 / (scale * scale));
 }
 
 }  // namespace

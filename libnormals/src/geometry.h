@@ -14,9 +14,9 @@ constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() / 2;
 // or four such components neither overflow nor underflow. Exact: scaling by it changes no bit of a mantissa.
 inline double power_of_two_scale(double m) {
   // Inside this range, squared lengths of cross products (m^4) stay normal doubles; skip the cost.
-  constexpr double low = 0x1p-200;
-  constexpr double high = 0x1p+200;
-  if (m > low && m < high) return 1.0;
+  constexpr double low = 0x1p-240;
+  constexpr double high = 0x1p+240;
+  if ((m > low && m < high) || !(m > 0) || !std::isfinite(m)) return 1.0;
   return std::ldexp(1.0, -std::ilogb(m) - 1);
 }
 
@@ -35,7 +35,9 @@ Vec3<T> from_double(Vec3d a) {
 // The angle between a and b in [0, pi]: atan2(|a x b|, a.b) is accurate for every angle, where acos of the
 // normalized dot product loses half the digits near 0 and pi. Zero for a zero vector.
 inline double angle_between(Vec3d a, Vec3d b) {
-  const double scale = power_of_two_scale(std::fmax(max_abs_component(a), max_abs_component(b)));
+  const double ma = max_abs_component(a);
+  const double mb = max_abs_component(b);
+  const double scale = power_of_two_scale(ma > mb ? ma : mb);
   a = scale * a;
   b = scale * b;
   return std::atan2(length(cross(a, b)), dot(a, b));

@@ -27,11 +27,21 @@ enum class Verdict { nonzero, zero, undecided };
 // only a canonical order gives an answer independent of the input order.
 Verdict classify(Vec3d sum, double magnitude, std::size_t k) {
   if (magnitude == 0) return Verdict::zero;  // every term is exactly zero, in any order
-  const double length_of_sum = length(sum);
-  const double slack = 4 * static_cast<double>(k + 2) * unit_roundoff;
-  const double threshold = vanishing_fraction * magnitude;
-  if (length_of_sum > threshold * (1 + slack) + 2 * slack * magnitude) return Verdict::nonzero;
-  if (length_of_sum < threshold * (1 - slack) - 2 * slack * magnitude) return Verdict::zero;
+  const double slack = 4 * static_cast<double>(k + 4) * unit_roundoff;
+  double above = vanishing_fraction * (1 + slack) + 2 * slack;
+  double below = vanishing_fraction * (1 - slack) - 2 * slack;
+  double squared;
+  if (magnitude > 0x1p-400 && magnitude < 0x1p+400) {
+    squared = dot(sum, sum);
+    above *= magnitude;
+    below *= magnitude;
+  } else {
+    // Relative to the magnitude (which bounds every component of the sum), so squares cannot overflow.
+    const Vec3d relative = (1 / magnitude) * sum;
+    squared = dot(relative, relative);
+  }
+  if (squared > above * above) return Verdict::nonzero;
+  if (below > 0 && squared < below * below) return Verdict::zero;
   return Verdict::undecided;
 }
 
@@ -62,9 +72,13 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
   const Vec3d prev = to_double(mesh.positions[mesh.face_indices[first + (local == 0 ? size - 1 : local - 1)]]);
   Vec3d e1 = next - p;
   Vec3d e2 = prev - p;
-  const double scale = power_of_two_scale(std::fmax(max_abs_component(e1), max_abs_component(e2)));
-  e1 = scale * e1;
-  e2 = scale * e2;
+  const double m1 = max_abs_component(e1);
+  const double m2 = max_abs_component(e2);
+  const double scale = power_of_two_scale(m1 > m2 ? m1 : m2);
+  if (scale != 1) {
+    e1 = scale * e1;
+    e2 = scale * e2;
+  }
   const Vec3d c = cross(e1, e2);
   // Sine and cosine parts of the corner angle in the face's plane. For a triangle the plane is that of e1, e2
   // themselves, and |e1 x e2| avoids a sign error on slivers; for a polygon the sign tells a reflex corner.

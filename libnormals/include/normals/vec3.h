@@ -49,26 +49,35 @@ constexpr T max_abs_component(Vec3<T> a) {
   return ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az);
 }
 
-// Euclidean length without overflow or underflow: |a| = m * |a / m| with m the largest component,
-// so lengths near 1e300 or 1e-300 in double (1e30, 1e-30 in float) come out right.
+// Squared lengths of vectors whose largest component lies in [safe_low, safe_high] neither overflow nor
+// underflow, so the fast paths below need no rescaling there.
+template <class T>
+constexpr T safe_low = sizeof(T) == 4 ? T(0x1p-60) : T(0x1p-500);
+template <class T>
+constexpr T safe_high = sizeof(T) == 4 ? T(0x1p+60) : T(0x1p+500);
+
+// Euclidean length without overflow or underflow: |a| = m * |a / m| with m the largest component, so lengths
+// near 1e300 or 1e-300 in double (1e30, 1e-30 in float) come out right. Zero for a zero or non-finite vector.
 template <class T>
 T length(Vec3<T> a) {
   const T m = max_abs_component(a);
+  if (m > safe_low<T> && m < safe_high<T>) return std::sqrt(dot(a, a));
   if (!(m > 0) || !std::isfinite(m)) return m > 0 ? m : T(0);
   const Vec3<T> s = (T(1) / m) * a;
   return m * std::sqrt(dot(s, s));
 }
 
-// Unit vector along a, or the zero vector when a is zero or not finite (never NaN). Dividing by the length
-// (rather than multiplying by its reciprocal) rounds each component once.
+// Unit vector along a, or the zero vector when a is zero or not finite (never NaN).
 template <class T>
 Vec3<T> normalized_or_zero(Vec3<T> a) {
-  const T m = max_abs_component(a);
-  if (!(m > 0) || !std::isfinite(m)) return {};
-  const Vec3<T> s = (T(1) / m) * a;
-  const T l = std::sqrt(dot(s, s));
-  if (!std::isfinite(l)) return {};
-  return {s.x / l, s.y / l, s.z / l};
+  T m = max_abs_component(a);
+  if (!(m > safe_low<T> && m < safe_high<T>)) {
+    if (!(m > 0) || !std::isfinite(m)) return {};
+    a = (T(1) / m) * a;
+  }
+  // Dividing (not multiplying by a reciprocal) rounds each component once.
+  const T l = std::sqrt(dot(a, a));
+  return {a.x / l, a.y / l, a.z / l};
 }
 
 template <class T>
