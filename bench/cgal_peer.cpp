@@ -29,6 +29,8 @@ class CgalPeer : public Peer {
 
 }  // namespace
 
-std::unique_ptr<Peer> make_cgal_peer(const PolygonMesh& mesh) { return std::make_unique<CgalPeer>(mesh); }
+std::unique_ptr<Peer> make_cgal_peer(const PolygonMesh& mesh) {
+  return std::make_unique<CgalPeer>(mesh);
+}
 
 }  // namespace normals::bench

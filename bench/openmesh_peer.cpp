@@ -11,7 +11,8 @@ class OpenMeshPeer : public Peer {
     std::vector<Mesh::VertexHandle> handles;
     handles.reserve(source.vertex_count());
     for (const Vec3d& p : source.positions)
-      handles.push_back(mesh_.add_vertex(Mesh::Point(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z))));
+      handles.push_back(
+          mesh_.add_vertex(Mesh::Point(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z))));
     for (std::size_t f = 0; f < source.face_count(); ++f) {
       const Index* c = source.face_indices.data() + source.face_offsets[f];
       mesh_.add_face(handles[c[0]], handles[c[1]], handles[c[2]]);
@@ -28,6 +29,8 @@ class OpenMeshPeer : public Peer {
 
 }  // namespace
 
-std::unique_ptr<Peer> make_openmesh_peer(const PolygonMesh& mesh) { return std::make_unique<OpenMeshPeer>(mesh); }
+std::unique_ptr<Peer> make_openmesh_peer(const PolygonMesh& mesh) {
+  return std::make_unique<OpenMeshPeer>(mesh);
+}
 
 }  // namespace normals::bench

@@ -3,11 +3,11 @@
 //
 // Library timings use caller-provided output buffers and a NormalsWorkspace reused across iterations, and an
 // adjacency built once (the deforming-mesh case); "with adjacency" rebuilds it every iteration.
-#include <benchmark/benchmark.h>
-
 #include <cstring>
 #include <map>
 #include <memory>
+
+#include <benchmark/benchmark.h>
 
 #include "normals/vertex_normals.h"
 #include "peers.h"
@@ -32,8 +32,9 @@ double minimum_bytes(const PolygonMesh& mesh) {
 }
 
 void set_counters(benchmark::State& state, const PolygonMesh& mesh, double bytes) {
-  state.counters["ns_per_vertex"] = benchmark::Counter(static_cast<double>(mesh.vertex_count()) * 1e-9,
-                                                       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_vertex"] =
+      benchmark::Counter(static_cast<double>(mesh.vertex_count()) * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["GB/s"] = benchmark::Counter(bytes * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
@@ -43,7 +44,9 @@ void our_vertex_normals(benchmark::State& state) {
   const auto weighting = static_cast<Weighting>(state.range(1));
   const int threads = static_cast<int>(state.range(2));
   std::vector<Vec3<T>> positions(mesh.vertex_count());
-  for (std::size_t v = 0; v < positions.size(); ++v) positions[v] = {static_cast<T>(mesh.positions[v].x), static_cast<T>(mesh.positions[v].y), static_cast<T>(mesh.positions[v].z)};
+  for (std::size_t v = 0; v < positions.size(); ++v)
+    positions[v] = {static_cast<T>(mesh.positions[v].x), static_cast<T>(mesh.positions[v].y),
+                    static_cast<T>(mesh.positions[v].z)};
   const MeshView<T> mesh_view{positions, mesh.face_offsets, mesh.face_indices};
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
   std::vector<Vec3<T>> normals(mesh.vertex_count());
@@ -52,7 +55,8 @@ void our_vertex_normals(benchmark::State& state) {
     per_vertex_normals(mesh_view, adjacency, {weighting, threads}, std::span(normals), {}, &workspace);
     benchmark::DoNotOptimize(normals.data());
   }
-  state.SetLabel(std::string(to_string(weighting)) + (sizeof(T) == 4 ? " float" : " double") + " t" + std::to_string(threads));
+  state.SetLabel(std::string(to_string(weighting)) + (sizeof(T) == 4 ? " float" : " double") + " t" +
+                 std::to_string(threads));
   set_counters(state, mesh, minimum_bytes<T>(mesh));
 }
 
@@ -98,11 +102,28 @@ void sizes_weightings_threads(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(stream_copy)->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_TEMPLATE(our_vertex_normals, double)->Apply(sizes_weightings_threads)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_TEMPLATE(our_vertex_normals, float)->Apply(sizes_weightings_threads)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(our_vertex_normals_with_adjacency)->Args({8, static_cast<int>(Weighting::area)})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(peer, openmesh_update_normals, make_openmesh_peer, "OpenMesh update_normals")->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(peer, cgal_compute_vertex_normals, make_cgal_peer, "CGAL compute_vertex_normals")->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(our_vertex_normals, double)
+    ->Apply(sizes_weightings_threads)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_TEMPLATE(our_vertex_normals, float)
+    ->Apply(sizes_weightings_threads)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(our_vertex_normals_with_adjacency)
+    ->Args({8, static_cast<int>(Weighting::area)})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(peer, openmesh_update_normals, make_openmesh_peer, "OpenMesh update_normals")
+    ->Arg(6)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(peer, cgal_compute_vertex_normals, make_cgal_peer, "CGAL compute_vertex_normals")
+    ->Arg(6)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace normals::bench

@@ -23,6 +23,7 @@ struct ComputeOptions {
   bool binary = false;
   bool ascii = false;
   bool quiet = false;
+  bool keep_existing = false;
 };
 
 constexpr std::size_t max_warnings_shown = 10;
@@ -69,10 +70,16 @@ int run_compute(const ComputeOptions& options) {
   const PolygonMesh& mesh = file.mesh();
   const MeshView<double> mesh_view = view(mesh);
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
-  io::NormalsAttribute normals;
-  normals.values.resize(mesh.vertex_count());
+  std::vector<Vec3d> vertex_normals(mesh.vertex_count());
   const NormalsReport report =
-      per_vertex_normals(mesh_view, adjacency, {*weighting, options.threads}, std::span(normals.values));
+      per_vertex_normals(mesh_view, adjacency, {*weighting, options.threads}, std::span(vertex_normals));
+  io::KeptNormals kept;
+  if (options.keep_existing) {
+    kept = io::keep_existing_normals(file, vertex_normals);
+  } else {
+    kept.normals.values = std::move(vertex_normals);
+  }
+  const io::NormalsAttribute& normals = kept.normals;
   const double compute_ms = milliseconds_since(start);
 
   start = std::chrono::steady_clock::now();
@@ -83,6 +90,10 @@ int run_compute(const ComputeOptions& options) {
   const double write_ms = milliseconds_since(start);
 
   if (options.stats) {
+    const char* unit = std::holds_alternative<io::ObjDocument>(file.document) ? "corners" : "vertices";
+    const std::string keep_line = options.keep_existing ? "kept normals " + std::to_string(kept.kept) + " " + unit +
+                                                              ", computed " + std::to_string(kept.computed) + "\n"
+                                                        : std::string();
     std::fprintf(stderr,
                  "vertices %zu, faces %zu, corners %zu\n"
                  "weighting %s\n"
@@ -91,10 +102,11 @@ int run_compute(const ComputeOptions& options) {
                  "undefined vertices %zu\n"
                  "isolated vertices %zu\n"
                  "warnings %zu\n"
+                 "%s"
                  "time read %.1f ms, compute %.1f ms, write %.1f ms\n",
                  mesh.vertex_count(), mesh.face_count(), mesh.corner_count(), options.weighting.c_str(),
                  report.degenerate_faces, report.fallback_vertices, report.undefined_vertices, report.isolated_vertices,
-                 file.warnings.size(), read_ms, compute_ms, write_ms);
+                 file.warnings.size(), keep_line.c_str(), read_ms, compute_ms, write_ms);
   }
   return 0;
 }
@@ -121,6 +133,8 @@ Command add_compute_command(CLI::App& app) {
                     "Print counts (degenerate faces, fallback vertices, ...) and timings to stderr");
   auto* binary = command->add_flag("--binary", options->binary, "Write PLY as binary little-endian");
   command->add_flag("--ascii", options->ascii, "Write PLY as ascii")->excludes(binary);
+  command->add_flag("--keep-existing", options->keep_existing,
+                    "Keep the file's own normals where it has them; compute only the missing ones");
   command->add_flag("-q,--quiet", options->quiet, "No warnings on stderr");
   return [command, options] { return run_compute(*options); };
 }

@@ -23,6 +23,7 @@ add_library(normals_io
   src/io/file_io.cpp
   src/io/io_error.cpp
   src/io/mesh_file.cpp
+  src/io/normals_attribute.cpp
   src/io/obj.cpp
   src/io/off.cpp
   src/io/ply.cpp

@@ -186,6 +186,31 @@ TEST_F(Cli, ThreadCountDoesNotChangeTheOutput) {
   EXPECT_NE(out.find("vn -0.5773502691896258 -0.5773502691896258 -0.5773502691896258\n"), std::string::npos);
 }
 
+TEST_F(Cli, KeepExistingKeepsTheFilesNormalsAndCountsTheRest) {
+  const fs::path in = write("in.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 1 0 0\nf 1//1 2//1 3//1\nf 2 4 3\n");
+  const ProgramRun r = run("compute " + in.string() + " -o " + file("out.obj").string() + " --keep-existing --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("kept normals 3 corners, computed 3\n"), std::string::npos);
+  EXPECT_EQ(slurp(file("out.obj")),
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 1 0 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//1 3//1\nf 2//2 4//3 "
+            "3//4\n");
+  // Without the flag the file's normal is replaced.
+  ASSERT_EQ(run("compute " + in.string() + " -o " + file("replaced.obj").string()).exit_code, 0);
+  EXPECT_EQ(slurp(file("replaced.obj")).find("vn 1 0 0"), std::string::npos);
+
+  const fs::path ply =
+      write("in.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+            "property float nx\nproperty float ny\nproperty float nz\nelement face 1\n"
+            "property list uchar int vertex_indices\nend_header\n"
+            "0 0 0 1 0 0\n1 0 0 0 0 0\n0 1 0 0 1 0\n3 0 1 2\n");
+  const ProgramRun p = run("compute " + ply.string() + " -o " + file("out.ply").string() + " --keep-existing --stats");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_NE(p.err.find("kept normals 2 vertices, computed 1\n"), std::string::npos);
+  const std::string body = slurp(file("out.ply"));
+  EXPECT_EQ(body.substr(body.find("end_header\n") + 11), "0 0 0 1 0 0\n1 0 0 0 0 1\n0 1 0 0 1 0\n3 0 1 2\n");
+}
+
 TEST_F(Cli, HelpAndVersion) {
   const ProgramRun help = run("--help");
   EXPECT_EQ(help.exit_code, 0);

@@ -192,3 +192,30 @@ TEST(PlyReader, BadInputNamesFileWhereAndWhat) {
 
 }  // namespace
 }  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+TEST(PlyWriter, PerCornerNormalsSplitOnlyWhereNeeded) {
+  const std::string input =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "property uchar red\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0 10\n1 0 0 11\n0 1 0 12\n1 1 1 13\n3 0 1 2\n3 1 3 2\n";
+  const PlyDocument d = read_ply(input, "in.ply");
+  // Face 0 flat +z, face 1 another normal: vertices 1 and 2 sit on both and are split.
+  const NormalsAttribute normals{{{0, 0, 1}, {0, 0.6f, 0.8f}}, {0, 0, 0, 1, 1, 1}};
+  const VertexSplit split = split_vertices_by_corner_normals(d.mesh, normals.corner_values);
+  EXPECT_EQ(split.source_vertex, (std::vector<Index>{0, 1, 2, 3, 1, 2}));
+  EXPECT_EQ(split.corner_vertex, (std::vector<Index>{0, 1, 2, 4, 3, 5}));
+  EXPECT_EQ(split.added_vertices(4), 2u);
+  std::string out;
+  write_ply(d, normals, out);
+  EXPECT_EQ(
+      out.substr(out.find("end_header\n") + 11),
+      "0 0 0 10 0 0 1\n1 0 0 11 0 0 1\n0 1 0 12 0 0 1\n1 1 1 13 0 0.6 0.8\n1 0 0 11 0 0.6 0.8\n0 1 0 12 0 0.6 0.8\n"
+      "3 0 1 2\n3 4 3 5\n");
+  EXPECT_NE(out.find("element vertex 6\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace normals::io

@@ -88,6 +88,40 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
   return file;
 }
 
+KeptNormals keep_existing_normals(const MeshFile& file, std::span<const Vec3d> computed_vertex_normals) {
+  KeptNormals result;
+  const PolygonMesh& mesh = file.mesh();
+  if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
+    result.normals.values = obj->normals;
+    result.normals.corner_values.resize(mesh.corner_count());
+    std::vector<Index> computed_slot(mesh.vertex_count(), no_index);
+    for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+      if (obj->corner_normals[c] != no_index) {
+        result.normals.corner_values[c] = obj->corner_normals[c];
+        ++result.kept;
+        continue;
+      }
+      const Index v = mesh.face_indices[c];
+      if (computed_slot[v] == no_index) {
+        computed_slot[v] = static_cast<Index>(result.normals.values.size());
+        result.normals.values.push_back(computed_vertex_normals[v]);
+      }
+      result.normals.corner_values[c] = computed_slot[v];
+      ++result.computed;
+    }
+    return result;
+  }
+  const std::vector<Vec3d>* own = nullptr;
+  if (const auto* ply = std::get_if<PlyDocument>(&file.document)) own = &ply->normals;
+  result.normals.values.assign(computed_vertex_normals.begin(), computed_vertex_normals.end());
+  for (std::size_t v = 0; v < result.normals.values.size(); ++v) {
+    const bool usable = own && !own->empty() && is_finite((*own)[v]) && (*own)[v] != Vec3d{};
+    if (usable) result.normals.values[v] = (*own)[v];
+    ++(usable ? result.kept : result.computed);
+  }
+  return result;
+}
+
 void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
                 std::string& out) {
   switch (format) {

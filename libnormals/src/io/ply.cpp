@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "normals/io/io_error.h"
+#include "normals/io/normals_attribute.h"
 #include "normals/io/text_scanner.h"
 
 namespace normals::io {
@@ -472,11 +473,22 @@ PlyDocument make_ply_document(const PolygonMesh& mesh) {
 
 void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
                std::optional<PlyEncoding> requested_encoding) {
-  if (normals.per_corner()) throw std::invalid_argument("write_ply: per-corner normals need split vertices");
   const PlyEncoding encoding = requested_encoding.value_or(document.encoding);
   const PlyElement* vertex = document.find("vertex");
-  if (!vertex || normals.values.size() != vertex->count)
+  const PlyElement* face = document.find("face");
+  if (!vertex) throw std::invalid_argument("write_ply: no vertex element");
+  if (!normals.per_corner() && normals.values.size() != vertex->count)
     throw std::invalid_argument("write_ply: one normal per vertex expected");
+  // Per-corner normals: vertices split where their corners disagree, face lists rewritten to the copies.
+  const VertexSplit split =
+      normals.per_corner() ? split_vertices_by_corner_normals(document.mesh, normals.corner_values) : VertexSplit{};
+  const std::size_t vertex_rows = normals.per_corner() ? split.source_vertex.size() : vertex->count;
+  const PlyProperty* face_indices = face ? face_index_property(*face) : nullptr;
+  const auto source_row = [&](std::size_t r) { return normals.per_corner() ? split.source_vertex[r] : r; };
+  const auto normal_of_row = [&](std::size_t r) -> Vec3d {
+    if (!normals.per_corner()) return normals.values[r];
+    return split.normal[r] < normals.values.size() ? normals.values[split.normal[r]] : Vec3d{};
+  };
 
   // The vertex element's properties as written: the document's, with nx, ny, nz taken from `normals`.
   const PlyProperty* x = vertex->find("x");
@@ -509,7 +521,7 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
   for (std::size_t e = 0; e < document.elements.size(); ++e) {
     header_lines_before(e);
     const PlyElement& element = document.elements[e];
-    out += "element " + element.name + " " + std::to_string(element.count) + "\n";
+    out += "element " + element.name + " " + std::to_string(&element == vertex ? vertex_rows : element.count) + "\n";
     auto property_line = [&](const std::string& name, PlyType type, const PlyProperty* p) {
       out += "property ";
       if (p && p->is_list) out += "list " + std::string(to_string(p->count_type)) + " ";
@@ -538,17 +550,20 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
     const Index begin = p.list_offsets[r];
     const Index end = p.list_offsets[r + 1];
     write_value(p.count_type, end - begin, first);
-    for (Index i = begin; i < end; ++i) write_value(type, p.values[i], false);
+    const bool remap = &p == face_indices && normals.per_corner();
+    for (Index i = begin; i < end; ++i) write_value(type, remap ? split.corner_vertex[i] : p.values[i], false);
   };
   for (const PlyElement& element : document.elements) {
-    for (std::size_t r = 0; r < element.count; ++r) {
+    const std::size_t rows = &element == vertex ? vertex_rows : element.count;
+    for (std::size_t r = 0; r < rows; ++r) {
       bool first = true;
       if (&element == vertex) {
+        const Vec3d n = normal_of_row(r);
         for (const Column& c : vertex_columns) {
           if (c.normal_component >= 0)
-            write_value(c.type, normals.values[r][c.normal_component], first);
+            write_value(c.type, n[c.normal_component], first);
           else
-            write_property(*c.property, c.type, r, first);
+            write_property(*c.property, c.type, source_row(r), first);
           first = false;
         }
       } else {

@@ -35,6 +35,17 @@ struct MeshFile {
 // the content's first bytes. Throws IoError: unreadable, malformed (with line or byte), or without faces.
 MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format = std::nullopt);
 
+// The normals to write when the file's own are to be kept: OBJ corners with a `vn` reference keep it, PLY
+// vertices with a finite non-zero nx, ny, nz keep theirs; every other corner or vertex takes the computed
+// vertex normal. Per corner for OBJ (the file's vn list followed by the computed normals it needs), per
+// vertex otherwise.
+struct KeptNormals {
+  NormalsAttribute normals;
+  std::size_t kept = 0;      // corners (OBJ) or vertices (PLY) that kept the file's normal
+  std::size_t computed = 0;  // those that took a computed one
+};
+KeptNormals keep_existing_normals(const MeshFile& file, std::span<const Vec3d> computed_vertex_normals);
+
 struct WriteOptions {
   std::optional<PlyEncoding>
       ply_encoding;  // PLY output encoding; default: the input's, binary little-endian for others

@@ -15,4 +15,18 @@ struct NormalsAttribute {
   bool per_corner() const { return !corner_values.empty(); }
 };
 
+// How a format with one normal per vertex (PLY) carries per-corner normals: a vertex whose corners use k
+// distinct normals becomes k vertices. The first keeps the vertex's index (so references from other elements
+// stay valid); the others are appended after the original vertices, copies of it but for the normal.
+struct VertexSplit {
+  std::vector<Index> source_vertex;  // per output vertex: the input vertex it copies
+  std::vector<Index> normal;         // per output vertex: index into NormalsAttribute::values, or ~0u (unused vertex)
+  std::vector<Index> corner_vertex;  // per corner: its output vertex
+
+  std::size_t added_vertices(std::size_t vertex_count) const { return source_vertex.size() - vertex_count; }
+};
+
+// Precondition: corner_values has one entry per corner of mesh.
+VertexSplit split_vertices_by_corner_normals(const PolygonMesh& mesh, std::span<const Index> corner_values);
+
 }  // namespace normals::io

@@ -64,8 +64,8 @@ PlyDocument read_ply(const std::string& bytes, const std::string& path);
 PlyDocument make_ply_document(const PolygonMesh& mesh);
 
 // Appends the document to out with `normals` as the vertex element's nx, ny, nz (added or replaced; float
-// unless x is double), in `encoding` (default: the document's). Per-corner normals are not written to PLY
-// by this function (std::invalid_argument): PLY carries one normal per vertex.
+// unless x is double), in `encoding` (default: the document's). Per-corner normals split vertices as
+// VertexSplit describes: every vertex property is copied to the copies and the face lists are rewritten.
 void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
                std::optional<PlyEncoding> encoding = std::nullopt);
 
