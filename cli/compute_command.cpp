@@ -90,6 +90,7 @@ int run_compute(const ComputeOptions& options) {
   const double write_ms = milliseconds_since(start);
 
   if (options.stats) {
+    for (const std::string& note : file.notes) std::fprintf(stderr, "%s\n", note.c_str());
     const char* unit = std::holds_alternative<io::ObjDocument>(file.document) ? "corners" : "vertices";
     const std::string keep_line = options.keep_existing ? "kept normals " + std::to_string(kept.kept) + " " + unit +
                                                               ", computed " + std::to_string(kept.computed) + "\n"

@@ -4,7 +4,7 @@ set(NORMALS_CGAL_DATA_TARBALL /usr/share/doc/libcgal-dev/data.tar.gz)
 set(NORMALS_CGAL_MESH_DIR ${PROJECT_BINARY_DIR}/cgal-data/data/meshes)
 set(NORMALS_CGAL_MESHES
   armadillo.off blade.off bunny00.off cheese.off cube-ouvert.off cube-shuffled.off degtri_sliding.off elephant.off
-  fandisk.off knot2.off mech-holes-shark.off polygon_mesh.off prim.off refined_elephant.off)
+  fandisk.off knot2.off mech-holes-shark.off pig.stl polygon_mesh.off prim.off refined_elephant.off)
 
 if(NOT EXISTS ${NORMALS_CGAL_DATA_TARBALL})
   message(FATAL_ERROR "${NORMALS_CGAL_DATA_TARBALL} is missing: install Debian's libcgal-demo (scripts/setup.sh does)")

@@ -27,6 +27,7 @@ add_library(normals_io
   src/io/obj.cpp
   src/io/off.cpp
   src/io/ply.cpp
+  src/io/stl.cpp
   src/io/text_scanner.cpp
 )
 add_library(normals::io ALIAS normals_io)

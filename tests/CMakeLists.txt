@@ -16,6 +16,7 @@ add_executable(normals_io_tests
   obj_test.cpp
   off_test.cpp
   ply_test.cpp
+  stl_test.cpp
 )
 target_link_libraries(normals_io_tests PRIVATE normals_io normals_test_support GTest::gtest_main normals_warnings)
 gtest_discover_tests(normals_io_tests DISCOVERY_TIMEOUT 60)

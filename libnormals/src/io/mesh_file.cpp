@@ -6,6 +6,7 @@
 #include "normals/io/file_io.h"
 #include "normals/io/io_error.h"
 #include "normals/io/off.h"
+#include "normals/io/stl.h"
 
 namespace normals::io {
 namespace {
@@ -81,7 +82,14 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
       break;
     }
     case FileFormat::off: file.document = read_off(bytes, path); break;
-    case FileFormat::stl: throw IoError(path, 0, -1, "reading STL is not supported yet (convert to PLY, OBJ or OFF)");
+    case FileFormat::stl: {
+      StlMesh stl = read_stl(bytes, path);
+      if (stl.welded_vertices > 0)
+        file.notes.push_back("welded " + std::to_string(stl.corners_read) + " STL corners into " +
+                             std::to_string(stl.mesh.vertex_count()) + " vertices by exact position");
+      file.document = std::move(stl.mesh);
+      break;
+    }
   }
   if (file.mesh().face_count() == 0)
     throw IoError(path, 0, -1, "has no faces (a point cloud?): normals are computed from faces");
