@@ -45,6 +45,16 @@ TEST(ObjReader, ContinuationsCrlfCommentsAndBlanks) {
   EXPECT_EQ(d.statements.back().line, 7u);
 }
 
+TEST(ObjReader, StrayCarriageReturnsDoNotChangeMeaningOnRewrite) {
+  // Found by fuzz_obj_reader: "v\ \r\r" is a continuation whether or not its stray CR survives a rewrite.
+  const ObjDocument d = read_obj(" 900\r\nv\\ \r\r\n 1 2 3\n", "in.obj");
+  std::string out;
+  write_obj(d, {}, out);
+  const ObjDocument again = read_obj(out, "out.obj");
+  EXPECT_EQ(again.mesh.positions, d.mesh.positions);
+  EXPECT_EQ(d.mesh.positions, (std::vector<Vec3d>{{1, 2, 3}}));
+}
+
 TEST(ObjReader, SmoothingGroupsPerFace) {
   const ObjDocument d =
       read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\ns 1\nf 1 2 3\ns off\nf 1 2 3\ns 4\nf 1 2 3\n", "in.obj");

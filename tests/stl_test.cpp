@@ -1,8 +1,8 @@
 #include "normals/io/stl.h"
 
-#include <gtest/gtest.h>
-
 #include <cstring>
+
+#include <gtest/gtest.h>
 
 #include "test_support.h"
 
@@ -45,7 +45,9 @@ TEST(StlReader, AsciiIncludingABinaryLookalikeName) {
 }
 
 TEST(StlReader, BadInput) {
-  const auto error_of = [](const std::string& bytes) { return testing::error_message([&] { read_stl(bytes, "in.stl"); }); };
+  const auto error_of = [](const std::string& bytes) {
+    return testing::error_message([&] { read_stl(bytes, "in.stl"); });
+  };
   EXPECT_EQ(error_of(binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 10)),
             "in.stl: byte 80: binary STL header says 1 triangles (134 bytes), but the file has 124 bytes");
   EXPECT_EQ(error_of(binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, std::nanf("")}})),
@@ -54,8 +56,10 @@ TEST(StlReader, BadInput) {
             "in.stl:5: vertex: expected 3 coordinates");
   EXPECT_EQ(error_of("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"),
             "in.stl:8: unexpected end of file: expected 'endfacet'");
-  EXPECT_EQ(error_of("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"),
-            "in.stl:9: file ends without 'endsolid'");
+  EXPECT_EQ(
+      error_of(
+          "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"),
+      "in.stl:9: file ends without 'endsolid'");
   EXPECT_EQ(error_of("hello"), "in.stl: not an STL file (too short for binary, no 'solid' for ascii)");
 }
 

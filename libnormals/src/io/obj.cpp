@@ -72,7 +72,9 @@ LogicalLine next_logical_line(std::string_view text, std::size_t position, std::
     std::size_t content_end = line_end;
     if (content_end > position && text[content_end - 1] == '\r') --content_end;
     std::size_t trimmed = content_end;
-    while (trimmed > position && (text[trimmed - 1] == ' ' || text[trimmed - 1] == '\t')) --trimmed;
+    // Stray carriage returns count as blanks, so that a line means the same after its ending is normalized.
+    while (trimmed > position && (text[trimmed - 1] == ' ' || text[trimmed - 1] == '\t' || text[trimmed - 1] == '\r'))
+      --trimmed;
     ++result.physical_lines;
     result.raw_end = content_end;
     result.next = newline == std::string_view::npos ? text.size() : newline + 1;

@@ -262,7 +262,7 @@ Header parse_header(const std::string& bytes, const std::string& path) {
     } else if (keyword == "element") {
       PlyElement element;
       element.name = std::string(scanner.token());
-      std::int64_t count;
+      std::int64_t count = 0;
       if (element.name.empty() || !scanner.read_int(count) || count < 0 || !scanner.at_line_end())
         fail("malformed element line (expected 'element NAME COUNT')");
       element.count = static_cast<std::size_t>(count);

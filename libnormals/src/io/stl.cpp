@@ -17,7 +17,8 @@ class Welder {
   explicit Welder(StlMesh& out) : out_(out) {}
   Index add(Vec3d p) {
     ++out_.corners_read;
-    const Key key{std::bit_cast<std::uint64_t>(p.x), std::bit_cast<std::uint64_t>(p.y), std::bit_cast<std::uint64_t>(p.z)};
+    const Key key{std::bit_cast<std::uint64_t>(p.x), std::bit_cast<std::uint64_t>(p.y),
+                  std::bit_cast<std::uint64_t>(p.z)};
     const auto [it, inserted] = index_.try_emplace(key, static_cast<Index>(out_.mesh.positions.size()));
     if (inserted) out_.mesh.positions.push_back(p);
     return it->second;
@@ -56,7 +57,8 @@ StlMesh read_binary(const std::string& bytes, const std::string& path, std::uint
       std::memcpy(xyz, bytes.data() + record + 12 + 12 * k, sizeof xyz);  // STL is little-endian, as is the host
       const Vec3d p{xyz[0], xyz[1], xyz[2]};
       if (!is_finite(p))
-        throw IoError(path, 0, static_cast<std::int64_t>(record + 12 + 12 * k), "triangle " + std::to_string(t) + ": coordinate is not finite");
+        throw IoError(path, 0, static_cast<std::int64_t>(record + 12 + 12 * k),
+                      "triangle " + std::to_string(t) + ": coordinate is not finite");
       corners[k] = welder.add(p);
     }
     result.mesh.add_face({corners[0], corners[1], corners[2]});
@@ -129,9 +131,10 @@ StlMesh read_stl(const std::string& bytes, const std::string& path) {
   if (bytes.size() >= 84) {
     std::uint32_t triangles;
     std::memcpy(&triangles, bytes.data() + 80, sizeof triangles);
-    throw IoError(path, 0, 80, "binary STL header says " + std::to_string(triangles) + " triangles (" +
-                                   std::to_string(84 + std::size_t(triangles) * 50) + " bytes), but the file has " +
-                                   std::to_string(bytes.size()) + " bytes");
+    throw IoError(path, 0, 80,
+                  "binary STL header says " + std::to_string(triangles) + " triangles (" +
+                      std::to_string(84 + std::size_t(triangles) * 50) + " bytes), but the file has " +
+                      std::to_string(bytes.size()) + " bytes");
   }
   throw IoError(path, 0, -1, "not an STL file (too short for binary, no 'solid' for ascii)");
 }

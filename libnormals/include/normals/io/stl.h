@@ -9,9 +9,9 @@
 namespace normals::io {
 
 struct StlMesh {
-  PolygonMesh mesh;                  // welded
-  std::size_t corners_read = 0;      // 3 per triangle
-  std::size_t welded_vertices = 0;   // corners_read - mesh.vertex_count()
+  PolygonMesh mesh;                 // welded
+  std::size_t corners_read = 0;     // 3 per triangle
+  std::size_t welded_vertices = 0;  // corners_read - mesh.vertex_count()
   bool binary = false;
 };
 

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, with AddressSanitizer and UndefinedBehaviorSanitizer) into build-fuzz/
+# and runs each for SECONDS (default 60) from the seed corpus in tests/fuzz/corpus/. New inputs the fuzzer
+# finds accumulate in build-fuzz/corpus/, crashes in build-fuzz/artifacts/ (and the script fails).
+# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   e.g. scripts/fuzz.sh 3600 fuzz_ply_reader
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+shift || true
+targets=("$@")
+((${#targets[@]})) || targets=(fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader)
+
+CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNORMALS_BUILD_FUZZERS=ON -DNORMALS_SANITIZE=ON \
+  -DNORMALS_BUILD_TESTS=OFF -DNORMALS_BUILD_BENCH=OFF -DNORMALS_BUILD_ADAPTERS=OFF >/dev/null
+cmake --build build-fuzz --parallel "$(nproc)" --target "${targets[@]}"
+
+mkdir -p build-fuzz/artifacts
+for target in "${targets[@]}"; do
+  format=${target#fuzz_}
+  format=${format%_reader}
+  corpus=build-fuzz/corpus/$format
+  mkdir -p "$corpus"
+  echo "--- $target for ${seconds}s"
+  log=build-fuzz/$target.log
+  status=0
+  build-fuzz/bin/"$target" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
+    -artifact_prefix=build-fuzz/artifacts/"$target"- -print_final_stats=1 "$corpus" tests/fuzz/corpus/"$format" \
+    >"$log" 2>&1 || status=$?
+  grep -E "^(stat::number_of_executed_units|stat::new_units_added|SUMMARY|fuzz invariant)" "$log" || true
+  if [ "$status" -ne 0 ]; then
+    tail -40 "$log"
+    echo "$target failed (exit $status); failing inputs: $(ls build-fuzz/artifacts/"$target"-* 2>/dev/null)"
+    exit 1
+  fi
+done
+echo "fuzzing: no failures"
