@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   fuzz::check_normals(document.mesh);
   io::NormalsAttribute normals{std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}};
-  for (const auto encoding : {io::PlyEncoding::ascii, io::PlyEncoding::binary_little_endian, io::PlyEncoding::binary_big_endian}) {
+  for (const auto encoding :
+       {io::PlyEncoding::ascii, io::PlyEncoding::binary_little_endian, io::PlyEncoding::binary_big_endian}) {
     std::string out;
     io::write_ply(document, normals, out, encoding);
     const io::PlyDocument again = io::read_ply(out, "fuzz-out.ply");

@@ -2,8 +2,8 @@
 // unit (or the documented zero), and writing the document and reading it back gives the same mesh.
 #pragma once
 
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 
 #include "normals/vertex_normals.h"
 

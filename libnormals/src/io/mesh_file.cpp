@@ -81,7 +81,12 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
       file.document = std::move(document);
       break;
     }
-    case FileFormat::off: file.document = read_off(bytes, path); break;
+    case FileFormat::off: {
+      PlyDocument document = read_off(bytes, path);
+      file.warnings = document.warnings;
+      file.document = std::move(document);
+      break;
+    }
     case FileFormat::stl: {
       StlMesh stl = read_stl(bytes, path);
       if (stl.welded_vertices > 0)

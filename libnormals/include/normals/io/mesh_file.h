@@ -25,7 +25,7 @@ bool can_write_normals(FileFormat format);
 // A file as read: the format's document, which keeps what the format carries beyond the mesh.
 struct MeshFile {
   FileFormat format = FileFormat::obj;
-  std::variant<ObjDocument, PlyDocument, PolygonMesh> document;  // PolygonMesh: OFF, STL (welded)
+  std::variant<ObjDocument, PlyDocument, PolygonMesh> document;  // OFF reads as PLY; STL as a welded mesh
   std::vector<std::string> warnings;  // recoverable oddities, "LINE: what" where a line is known
   std::vector<std::string> notes;     // what reading did that a user may want to know (STL welding)
 

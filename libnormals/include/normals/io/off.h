@@ -1,13 +1,15 @@
-// OFF (with its COFF, NOFF, CNOFF variants) as an input: positions and polygons. Per-vertex normals and
-// colours of the variants are skipped for now; faces of any size are read.
+// OFF (with its COFF, NOFF, CNOFF variants) as an input, read into a PLY document so that writing PLY carries
+// everything it had: x y z, nx ny nz (NOFF), red green blue [alpha] per vertex (COFF) and per face (uchar
+// when the file's colours are integers, float otherwise). Faces of any size are read.
 #pragma once
 
 #include <string>
 
-#include "normals/mesh.h"
+#include "normals/io/ply.h"
 
 namespace normals::io {
 
-PolygonMesh read_off(const std::string& text, const std::string& path);
+// The document's encoding is binary little-endian: what an OFF input becomes when written as PLY.
+PlyDocument read_off(const std::string& text, const std::string& path);
 
 }  // namespace normals::io
