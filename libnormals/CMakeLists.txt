@@ -3,6 +3,7 @@ include(CMakePackageConfigHelpers)
 
 # Core: the mesh model and every normal method. Depends on nothing but the standard library and threads.
 add_library(normals_core
+  src/corner_normals.cpp
   src/face_normals.cpp
   src/mesh.cpp
   src/parallel.cpp

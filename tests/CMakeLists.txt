@@ -5,6 +5,7 @@ add_library(normals_test_support STATIC test_support.cpp)
 target_link_libraries(normals_test_support PUBLIC normals_core)
 
 add_executable(normals_tests
+  corner_normals_test.cpp
   determinism_test.cpp
   face_normals_test.cpp
   vertex_normals_test.cpp

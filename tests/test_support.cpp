@@ -76,6 +76,49 @@ PolygonMesh make_uv_sphere(int rings, int segments, bool triangulate, double rad
   return mesh;
 }
 
+PolygonMesh make_capped_cylinder(int segments, double height) {
+  PolygonMesh mesh;
+  for (const double z : {0.0, height})
+    for (int j = 0; j < segments; ++j) {
+      const double phi = 2 * std::numbers::pi * j / segments;
+      mesh.positions.push_back({std::cos(phi), std::sin(phi), z});
+    }
+  const auto n = static_cast<Index>(segments);
+  for (Index j = 0; j < n; ++j) mesh.add_face({j, (j + 1) % n, n + (j + 1) % n, n + j});
+  std::vector<Index> bottom, top;
+  for (Index j = 0; j < n; ++j) {
+    bottom.push_back(n - 1 - j);
+    top.push_back(n + j);
+  }
+  mesh.add_face(bottom);
+  mesh.add_face(top);
+  return mesh;
+}
+
+PolygonMesh make_cone(int segments, double height) {
+  PolygonMesh mesh;
+  mesh.positions.push_back({0, 0, height});
+  for (int j = 0; j < segments; ++j) {
+    const double phi = 2 * std::numbers::pi * j / segments;
+    mesh.positions.push_back({std::cos(phi), std::sin(phi), 0});
+  }
+  const auto n = static_cast<Index>(segments);
+  for (Index j = 0; j < n; ++j) mesh.add_face({0, 1 + j, 1 + (j + 1) % n});
+  return mesh;
+}
+
+PolygonMesh make_cube() {
+  PolygonMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  mesh.add_face({0, 3, 2, 1});
+  mesh.add_face({4, 5, 6, 7});
+  mesh.add_face({0, 1, 5, 4});
+  mesh.add_face({1, 2, 6, 5});
+  mesh.add_face({2, 3, 7, 6});
+  mesh.add_face({3, 0, 4, 7});
+  return mesh;
+}
+
 Shuffled shuffle(const PolygonMesh& mesh, std::uint64_t seed) {
   std::mt19937_64 random(seed);
   std::vector<Index> face_order(mesh.face_count());
@@ -88,10 +131,15 @@ Shuffled shuffle(const PolygonMesh& mesh, std::uint64_t seed) {
   result.mesh.positions.resize(mesh.vertex_count());
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) result.mesh.positions[result.new_of_old[v]] = mesh.positions[v];
   std::vector<Index> face;
+  result.new_corner_of_old.resize(mesh.corner_count());
+  result.new_face_of_old.resize(mesh.face_count());
   for (const Index f : face_order) {
     face.clear();
-    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
+    result.new_face_of_old[f] = static_cast<Index>(result.mesh.face_count());
+    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+      result.new_corner_of_old[c] = static_cast<Index>(result.mesh.corner_count() + face.size());
       face.push_back(result.new_of_old[mesh.face_indices[c]]);
+    }
     result.mesh.add_face(face);
   }
   return result;

@@ -16,6 +16,15 @@ namespace normals::testing {
 // (10 * 4^levels + 2 vertices).
 PolygonMesh make_icosphere(int levels, double radius = 1, Vec3d center = {});
 
+// Closed cylinder of radius 1 from z = 0 to z = height: `segments` side quads and two n-gon caps.
+PolygonMesh make_capped_cylinder(int segments, double height = 1);
+
+// Cone with apex (0, 0, height) over the unit circle, `segments` triangles, open at the base.
+PolygonMesh make_cone(int segments, double height);
+
+// Axis-aligned unit cube of 6 outward quads.
+PolygonMesh make_cube();
+
 // Latitude-longitude sphere: `rings` latitude bands, `segments` longitudes; triangle fans at the poles and
 // quads (or, if triangulate, two triangles each) between.
 PolygonMesh make_uv_sphere(int rings, int segments, bool triangulate, double radius = 1, Vec3d center = {});
@@ -24,7 +33,9 @@ PolygonMesh make_uv_sphere(int rings, int segments, bool triangulate, double rad
 // new index of old vertex v.
 struct Shuffled {
   PolygonMesh mesh;
-  std::vector<Index> new_of_old;
+  std::vector<Index> new_of_old;         // vertices
+  std::vector<Index> new_corner_of_old;  // corners (faces move whole, their corners keep their order)
+  std::vector<Index> new_face_of_old;
 };
 Shuffled shuffle(const PolygonMesh& mesh, std::uint64_t seed);
 

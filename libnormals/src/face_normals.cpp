@@ -21,7 +21,8 @@ FaceNormal from_area_vector(Vec3d area_vector, double squared_error_bound, doubl
   if (!(squared > squared_error_bound) || !std::isfinite(squared)) return {};
   const double magnitude = std::sqrt(squared);
   // Dividing (not multiplying by a reciprocal) rounds each component once: axis-aligned normals come out exact.
-  return {{area_vector.x / magnitude, area_vector.y / magnitude, area_vector.z / magnitude},
+  // Adding +0 turns a -0 component into +0, so equal directions have equal bits.
+  return {{area_vector.x / magnitude + 0.0, area_vector.y / magnitude + 0.0, area_vector.z / magnitude + 0.0},
           0.5 * magnitude * inverse_scale_squared};
 }
 

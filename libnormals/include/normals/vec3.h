@@ -75,9 +75,9 @@ Vec3<T> normalized_or_zero(Vec3<T> a) {
     if (!(m > 0) || !std::isfinite(m)) return {};
     a = (T(1) / m) * a;
   }
-  // Dividing (not multiplying by a reciprocal) rounds each component once.
+  // Dividing (not multiplying by a reciprocal) rounds each component once; adding +0 turns -0 into +0.
   const T l = std::sqrt(dot(a, a));
-  return {a.x / l, a.y / l, a.z / l};
+  return {a.x / l + T(0), a.y / l + T(0), a.z / l + T(0)};
 }
 
 template <class T>

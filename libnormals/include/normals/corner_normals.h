@@ -1,0 +1,67 @@
+// Crease-aware corner normals: one normal per face corner, sharp where the surface is sharp, smooth elsewhere.
+//
+// Around each vertex, the incident corners are grouped into smooth fans: two corners are in one fan when their
+// faces share a smooth edge at the vertex, transitively (a walk around the vertex across smooth edges, not a
+// comparison with one reference face, so a cone apex or the end of a crease line gets no order-dependent seam).
+// Every corner of a fan gets the fan's normal, computed with the chosen weighting over the fan's corners only,
+// under the degeneracy policy of vertex_normals.h.
+//
+// An edge {v, w} is sharp when
+//   - it is non-manifold (more than two face sides) or its two faces are inconsistently oriented;
+//   - it is in SharpEdgeMarks::sharp_edges (a PLY edge element, a list given by the user);
+//   - smoothing groups are given and its faces are in different groups, or either face is in group 0 ("off");
+//   - the angle between its faces' normals exceeds the crease angle (crease 0: every edge is sharp).
+// A boundary edge (one face side) ends a fan. Faces are never triangulated; a degenerate face joins its
+// neighbours' fans and takes their normal. At a non-manifold vertex (sheets touching at a point) the sheets
+// share no edge, so each gets its own fans.
+// With crease 180 and no marks, every corner of a consistently oriented manifold mesh gets exactly (bit for
+// bit) its vertex normal. Results are bit-identical for any thread count; reordering faces or vertices
+// changes no sharpness decision and no fan.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "normals/mesh.h"
+#include "normals/vertex_corners.h"
+#include "normals/vertex_normals.h"
+
+namespace normals {
+
+struct SharpEdgeMarks {
+  std::span<const std::uint32_t> face_smoothing_groups;  // empty: none; else one group per face, 0 = smoothing off
+  std::span<const std::array<Index, 2>> sharp_edges;     // vertex pairs in either order; empty: none
+};
+
+struct CornerNormalsOptions {
+  Weighting weighting = Weighting::angle;  // as for vertex normals
+  double crease_degrees = 180;             // dihedral angle above which an edge is sharp, in [0, 180]
+  int threads = 0;                         // worker threads; 0 = all hardware threads
+};
+
+struct CornerNormalsReport {
+  std::size_t degenerate_faces = 0;
+  std::size_t sharp_edges = 0;          // all reasons below; each edge counted once
+  std::size_t non_manifold_edges = 0;   // sharp because more than two face sides meet
+  std::size_t inconsistent_edges = 0;   // sharp because the two faces are oriented against each other
+  std::size_t marked_edges = 0;         // sharp because listed
+  std::size_t smoothing_group_edges = 0;  // sharp because of smoothing groups
+  std::size_t crease_edges = 0;         // sharp because of the crease angle
+  std::size_t boundary_edges = 0;       // one face side: ends a fan, not counted as sharp
+  std::size_t fans = 0;                 // distinct corner normals before deduplication
+  std::size_t split_vertices = 0;       // vertices with more than one fan
+  std::size_t fallback_fans = 0;        // weighted sum vanished, uniform sum used
+  std::size_t undefined_fans = 0;       // no direction: zero vector
+  std::size_t isolated_vertices = 0;
+};
+
+// Writes corner_count() corner normals. Preconditions (std::invalid_argument otherwise): check_structure(mesh);
+// adjacency built from this connectivity; corner_normals.size() == corner_count(); smoothing groups empty or
+// one per face; marked edges' indices below vertex_count(); crease in [0, 180].
+template <class T>
+CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
+                                       const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
+                                       std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace = nullptr);
+
+}  // namespace normals

@@ -1,0 +1,213 @@
+#include "normals/corner_normals.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "face_pass.h"
+#include "fan_gatherer.h"
+#include "parallel.h"
+
+namespace normals {
+namespace {
+
+std::uint64_t edge_key(Index a, Index b) {
+  const auto [lo, hi] = std::minmax(a, b);
+  return (std::uint64_t(lo) << 32) | hi;
+}
+
+enum class EdgeKind : std::uint8_t { smooth, boundary, non_manifold, inconsistent, marked, smoothing_group, crease };
+
+struct Counts {
+  std::size_t by_kind[7] = {};
+  std::size_t fans = 0, split_vertices = 0, fallback = 0, undefined = 0, isolated = 0;
+};
+
+// One side of an edge at the vertex being processed: the corner (its slot among the vertex's entries) whose
+// face has the edge, and whether the face runs v -> w (outgoing) or w -> v.
+struct EdgeSide {
+  Index other;  // w
+  Index slot;
+  bool outgoing;
+};
+
+// Union-find over the few corners of one vertex.
+Index find_root(std::vector<Index>& parent, Index i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+template <class T>
+class CornerFans {
+ public:
+  CornerFans(const MeshView<T>& mesh, const VertexCorners& adjacency, const CornerNormalsOptions& options,
+             const SharpEdgeMarks& marks, const std::vector<std::uint64_t>& marked, std::span<const Vec3d> face_normals,
+             std::span<const double> face_areas)
+      : mesh_(mesh),
+        adjacency_(adjacency),
+        marks_(marks),
+        marked_(marked),
+        face_normals_(face_normals),
+        crease_radians_(options.crease_degrees * std::numbers::pi / 180),
+        every_edge_sharp_(options.crease_degrees == 0),
+        gather_(mesh, adjacency, options.weighting, face_normals, face_areas) {}
+
+  void vertex(Index v, std::span<Vec3<T>> corner_normals, Counts& counts) {
+    const Index begin = adjacency_.offsets[v];
+    const Index end = adjacency_.offsets[v + 1];
+    const Index k = end - begin;
+    if (k == 0) {
+      ++counts.isolated;
+      return;
+    }
+    sides_.clear();
+    for (Index slot = 0; slot < k; ++slot) {
+      const Index corner = adjacency_.corners[begin + slot];
+      const Index face = adjacency_.faces[begin + slot];
+      const Index first = mesh_.face_offsets[face];
+      const Index size = mesh_.face_offsets[face + 1] - first;
+      const Index local = corner - first;
+      const Index next = mesh_.face_indices[first + (local + 1 == size ? 0 : local + 1)];
+      const Index prev = mesh_.face_indices[first + (local == 0 ? size - 1 : local - 1)];
+      if (next != v) sides_.push_back({next, slot, true});
+      if (prev != v) sides_.push_back({prev, slot, false});
+    }
+    std::sort(sides_.begin(), sides_.end(), [](const EdgeSide& a, const EdgeSide& b) {
+      return a.other != b.other ? a.other < b.other : (a.slot != b.slot ? a.slot < b.slot : a.outgoing < b.outgoing);
+    });
+    parent_.resize(k);
+    for (Index i = 0; i < k; ++i) parent_[i] = i;
+    for (std::size_t i = 0; i < sides_.size();) {
+      std::size_t j = i;
+      while (j < sides_.size() && sides_[j].other == sides_[i].other) ++j;
+      const EdgeKind kind = classify_edge(v, begin, std::span(sides_).subspan(i, j - i));
+      if (kind == EdgeKind::smooth) {
+        const Index a = find_root(parent_, sides_[i].slot);
+        const Index b = find_root(parent_, sides_[i + 1].slot);
+        parent_[std::max(a, b)] = std::min(a, b);
+      }
+      if (v < sides_[i].other) ++counts.by_kind[static_cast<int>(kind)];
+      i = j;
+    }
+    // Each fan, in the order of its first corner: gather its entries and write its normal to its corners.
+    std::size_t fans_here = 0;
+    for (Index slot = 0; slot < k; ++slot) {
+      if (find_root(parent_, slot) != slot) continue;
+      entries_.clear();
+      for (Index member = slot; member < k; ++member)
+        if (find_root(parent_, member) == slot) entries_.push_back(begin + member);
+      const detail::VertexResult result = gather_.fan(entries_);
+      counts.fallback += result.status == NormalStatus::fallback;
+      counts.undefined += result.status == NormalStatus::undefined;
+      for (const Index entry : entries_) corner_normals[adjacency_.corners[entry]] = detail::from_double<T>(result.normal);
+      ++fans_here;
+    }
+    counts.fans += fans_here;
+    counts.split_vertices += fans_here > 1;
+  }
+
+ private:
+  EdgeKind classify_edge(Index v, Index begin, std::span<const EdgeSide> sides) const {
+    if (sides.size() == 1) return EdgeKind::boundary;
+    if (sides.size() > 2) return EdgeKind::non_manifold;
+    if (sides[0].outgoing == sides[1].outgoing) return EdgeKind::inconsistent;
+    if (every_edge_sharp_) return EdgeKind::crease;
+    const Index w = sides[0].other;
+    if (!marked_.empty() && std::binary_search(marked_.begin(), marked_.end(), edge_key(v, w))) return EdgeKind::marked;
+    const Index face_a = adjacency_.faces[begin + sides[0].slot];
+    const Index face_b = adjacency_.faces[begin + sides[1].slot];
+    if (!marks_.face_smoothing_groups.empty()) {
+      const std::uint32_t ga = marks_.face_smoothing_groups[face_a];
+      const std::uint32_t gb = marks_.face_smoothing_groups[face_b];
+      if (ga == 0 || gb == 0 || ga != gb) return EdgeKind::smoothing_group;
+    }
+    const Vec3d na = face_normals_[face_a];
+    const Vec3d nb = face_normals_[face_b];
+    // A degenerate face has no direction to disagree with: it joins the fan.
+    if (na == Vec3d{} || nb == Vec3d{}) return EdgeKind::smooth;
+    // atan2 of the sine and cosine parts: accurate at small angles, where acos of the dot product is not.
+    const double angle = std::atan2(length(cross(na, nb)), dot(na, nb));
+    return angle > crease_radians_ ? EdgeKind::crease : EdgeKind::smooth;
+  }
+
+  const MeshView<T>& mesh_;
+  const VertexCorners& adjacency_;
+  const SharpEdgeMarks& marks_;
+  const std::vector<std::uint64_t>& marked_;
+  std::span<const Vec3d> face_normals_;
+  double crease_radians_;
+  bool every_edge_sharp_;
+  detail::FanGatherer<T> gather_;
+  std::vector<EdgeSide> sides_;  // scratch, reused across the vertices of one worker
+  std::vector<Index> parent_;
+  std::vector<Index> entries_;
+};
+
+}  // namespace
+
+template <class T>
+CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
+                                       const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
+                                       std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace) {
+  const std::size_t vertices = mesh.vertex_count();
+  if (adjacency.vertex_count() != vertices || adjacency.corners.size() != mesh.corner_count() ||
+      adjacency.faces.size() != mesh.corner_count())
+    throw std::invalid_argument("per_corner_normals: adjacency was built for another mesh");
+  if (corner_normals.size() != mesh.corner_count())
+    throw std::invalid_argument("per_corner_normals: corner_normals.size() != corner count");
+  if (!marks.face_smoothing_groups.empty() && marks.face_smoothing_groups.size() != mesh.face_count())
+    throw std::invalid_argument("per_corner_normals: one smoothing group per face expected");
+  if (!(options.crease_degrees >= 0 && options.crease_degrees <= 180))
+    throw std::invalid_argument("per_corner_normals: crease angle must be in [0, 180] degrees");
+  std::vector<std::uint64_t> marked;
+  marked.reserve(marks.sharp_edges.size());
+  for (const auto& [a, b] : marks.sharp_edges) {
+    if (a >= vertices || b >= vertices)
+      throw std::invalid_argument("per_corner_normals: marked edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                                  ") has a vertex index >= vertex count " + std::to_string(vertices));
+    marked.push_back(edge_key(a, b));
+  }
+  std::sort(marked.begin(), marked.end());
+
+  NormalsWorkspace own_workspace;
+  NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
+  scratch.face_normals.resize(mesh.face_count());
+  scratch.face_areas.resize(mesh.face_count());
+  CornerNormalsReport report;
+  report.degenerate_faces = detail::compute_face_normals(mesh, std::span(scratch.face_normals),
+                                                         std::span(scratch.face_areas), options.threads);
+
+  Counts counts[detail::max_workers] = {};
+  detail::parallel_for(vertices, options.threads, 1 << 12, [&](int worker, std::size_t begin, std::size_t end) {
+    CornerFans<T> fans(mesh, adjacency, options, marks, marked, scratch.face_normals, scratch.face_areas);
+    Counts local;
+    for (std::size_t v = begin; v < end; ++v) fans.vertex(static_cast<Index>(v), corner_normals, local);
+    counts[worker] = local;
+  });
+  for (const Counts& c : counts) {
+    report.boundary_edges += c.by_kind[static_cast<int>(EdgeKind::boundary)];
+    report.non_manifold_edges += c.by_kind[static_cast<int>(EdgeKind::non_manifold)];
+    report.inconsistent_edges += c.by_kind[static_cast<int>(EdgeKind::inconsistent)];
+    report.marked_edges += c.by_kind[static_cast<int>(EdgeKind::marked)];
+    report.smoothing_group_edges += c.by_kind[static_cast<int>(EdgeKind::smoothing_group)];
+    report.crease_edges += c.by_kind[static_cast<int>(EdgeKind::crease)];
+    report.fans += c.fans;
+    report.split_vertices += c.split_vertices;
+    report.fallback_fans += c.fallback;
+    report.undefined_fans += c.undefined;
+    report.isolated_vertices += c.isolated;
+  }
+  report.sharp_edges = report.non_manifold_edges + report.inconsistent_edges + report.marked_edges +
+                       report.smoothing_group_edges + report.crease_edges;
+  return report;
+}
+
+template CornerNormalsReport per_corner_normals(const MeshView<float>&, const VertexCorners&, const CornerNormalsOptions&,
+                                                const SharpEdgeMarks&, std::span<Vec3<float>>, NormalsWorkspace*);
+template CornerNormalsReport per_corner_normals(const MeshView<double>&, const VertexCorners&,
+                                                const CornerNormalsOptions&, const SharpEdgeMarks&,
+                                                std::span<Vec3<double>>, NormalsWorkspace*);
+
+}  // namespace normals

@@ -1,0 +1,200 @@
+// The weighted sum behind vertex and corner normals: corner weights, the vanishing test and its canonical
+// (input-order independent) re-summation, and the fallback chain of vertex_normals.h. Internal.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <ranges>
+#include <tuple>
+#include <vector>
+
+#include "geometry.h"
+#include "normals/vertex_normals.h"
+
+namespace normals::detail {
+
+using detail::power_of_two_scale;
+using detail::to_double;
+using detail::unit_roundoff;
+
+// A sum vanishes when cancellation leaves less than this fraction of the summed magnitudes: beyond it the
+// direction is set by the rounding of the inputs, not by the geometry.
+constexpr double vanishing_fraction = 0x1p-30;
+
+enum class Verdict { nonzero, zero, undecided };
+
+// Whether |sum| <= vanishing_fraction * magnitude holds for the exact sum of k terms, judged on a sum computed
+// in one particular order. Undecided when the recursive-summation error bound straddles the threshold: then
+// only a canonical order gives an answer independent of the input order.
+inline Verdict classify(Vec3d sum, double magnitude, std::size_t k) {
+  if (magnitude == 0) return Verdict::zero;  // every term is exactly zero, in any order
+  const double slack = 4 * static_cast<double>(k + 4) * unit_roundoff;
+  double above = vanishing_fraction * (1 + slack) + 2 * slack;
+  double below = vanishing_fraction * (1 - slack) - 2 * slack;
+  double squared;
+  if (magnitude > 0x1p-400 && magnitude < 0x1p+400) {
+    squared = dot(sum, sum);
+    above *= magnitude;
+    below *= magnitude;
+  } else {
+    // Relative to the magnitude (which bounds every component of the sum), so squares cannot overflow.
+    const Vec3d relative = (1 / magnitude) * sum;
+    squared = dot(relative, relative);
+  }
+  if (squared > above * above) return Verdict::nonzero;
+  if (below > 0 && squared < below * below) return Verdict::zero;
+  return Verdict::undecided;
+}
+
+struct Accumulator {
+  Vec3d sum;
+  double magnitude = 0;
+  void add(Vec3d term, double weight) {
+    sum += term;
+    magnitude += std::fabs(weight);
+  }
+};
+
+// The weight of one corner, given its face's unit normal; never NaN or Inf (0 where undefined).
+template <class T>
+double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, Index corner, Vec3d face_normal,
+                     double face_area) {
+  switch (weighting) {
+    case Weighting::uniform: return 1;
+    case Weighting::area: return std::isfinite(face_area) ? face_area : 0;
+    case Weighting::angle:
+    case Weighting::max: break;
+  }
+  const Index first = mesh.face_offsets[face];
+  const Index size = mesh.face_offsets[face + 1] - first;
+  const Index local = corner - first;
+  const Vec3d p = to_double(mesh.positions[mesh.face_indices[corner]]);
+  const Vec3d next = to_double(mesh.positions[mesh.face_indices[first + (local + 1 == size ? 0 : local + 1)]]);
+  const Vec3d prev = to_double(mesh.positions[mesh.face_indices[first + (local == 0 ? size - 1 : local - 1)]]);
+  Vec3d e1 = next - p;
+  Vec3d e2 = prev - p;
+  const double m1 = max_abs_component(e1);
+  const double m2 = max_abs_component(e2);
+  const double scale = power_of_two_scale(m1 > m2 ? m1 : m2);
+  if (scale != 1) {
+    e1 = scale * e1;
+    e2 = scale * e2;
+  }
+  const Vec3d c = cross(e1, e2);
+  // Sine and cosine parts of the corner angle in the face's plane. For a triangle the plane is that of e1, e2
+  // themselves, and |e1 x e2| avoids a sign error on slivers; for a polygon the sign tells a reflex corner.
+  double sine_part, cosine_part;
+  if (size == 3) {
+    sine_part = length(c);
+    cosine_part = dot(e1, e2);
+  } else {
+    sine_part = dot(c, face_normal);
+    cosine_part = dot(e1, e2) - dot(e1, face_normal) * dot(e2, face_normal);
+  }
+  double weight;
+  if (weighting == Weighting::angle) {
+    weight = std::atan2(sine_part, cosine_part);
+    if (weight < 0) weight += 2 * std::numbers::pi;
+  } else {
+    // |sin theta| / (|e1| |e2|) = |e1 x e2|_plane / (|e1|^2 |e2|^2), undone scaling: times scale^2.
+    const double denominator = dot(e1, e1) * dot(e2, e2);
+    weight = denominator > 0 ? std::fabs(sine_part) / denominator * (scale * scale) : 0;
+  }
+  return std::isfinite(weight) ? weight : 0;
+}
+
+struct VertexResult {
+  Vec3d normal;
+  NormalStatus status = NormalStatus::ok;
+};
+
+// Sums weighted face normals over a set of a vertex's adjacency entries (all of them for a vertex normal, one
+// fan's for a corner normal) and applies the degeneracy policy of vertex_normals.h.
+template <class T>
+class FanGatherer {
+ public:
+  FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting,
+              std::span<const Vec3d> face_normals, std::span<const double> face_areas)
+      : mesh_(mesh),
+        adjacency_(adjacency),
+        weighting_(weighting),
+        face_normals_(face_normals),
+        face_areas_(face_areas) {}
+
+  // The normal of a whole vertex.
+  VertexResult vertex(std::size_t v) {
+    const Index begin = adjacency_.offsets[v];
+    const Index end = adjacency_.offsets[v + 1];
+    if (begin == end) return {{}, NormalStatus::isolated};
+    return fan(std::views::iota(begin, end));
+  }
+
+  // The normal of a set of adjacency entries (a range of Index), in the order given.
+  template <class Entries>
+  VertexResult fan(const Entries& entries) {
+    const std::size_t k = std::ranges::size(entries);
+    Accumulator weighted, uniform;
+    std::size_t contributing = 0;
+    Vec3d only_normal;
+    for (const Index i : entries) {
+      const Index face = adjacency_.faces[i];
+      const Vec3d n = face_normals_[face];
+      if (n == Vec3d{}) continue;  // degenerate face: contributes nothing
+      ++contributing;
+      only_normal = n;
+      const double w = corner_weight(mesh_, weighting_, face, adjacency_.corners[i], n, face_areas_[face]);
+      weighted.add(w * n, w);
+      uniform.add(n, 1);
+    }
+
+    // One face: its normal as it is (normalizing a unit vector again could move it by an ulp). A zero weight
+    // (a Max corner with a zero-length edge) still takes the uniform fallback below.
+    if (contributing == 1 && weighted.magnitude > 0) return {only_normal, NormalStatus::ok};
+    Verdict verdict = classify(weighted.sum, weighted.magnitude, k);
+    if (verdict == Verdict::undecided) verdict = decide_canonically(entries, weighting_, weighted);
+    if (verdict == Verdict::nonzero) return {normalized_or_zero(weighted.sum), NormalStatus::ok};
+    if (weighting_ == Weighting::uniform) return {{}, NormalStatus::undefined};
+
+    verdict = classify(uniform.sum, uniform.magnitude, k);
+    if (verdict == Verdict::undecided) verdict = decide_canonically(entries, Weighting::uniform, uniform);
+    if (verdict == Verdict::nonzero) return {normalized_or_zero(uniform.sum), NormalStatus::fallback};
+    return {{}, NormalStatus::undefined};
+  }
+
+ private:
+  // Re-sums the terms sorted by value, so that sum and decision do not depend on the order of faces or
+  // vertices in the input; replaces `accumulator` by the canonical sum.
+  template <class Entries>
+  Verdict decide_canonically(const Entries& entries, Weighting weighting, Accumulator& accumulator) {
+    terms_.clear();
+    for (const Index i : entries) {
+      const Index face = adjacency_.faces[i];
+      const Vec3d n = face_normals_[face];
+      if (n == Vec3d{}) continue;
+      const double w = corner_weight(mesh_, weighting, face, adjacency_.corners[i], n, face_areas_[face]);
+      terms_.push_back({w * n, w});
+    }
+    std::sort(terms_.begin(), terms_.end(), [](const Term& a, const Term& b) {
+      return std::tie(a.vector.x, a.vector.y, a.vector.z, a.weight) <
+             std::tie(b.vector.x, b.vector.y, b.vector.z, b.weight);
+    });
+    accumulator = {};
+    for (const Term& t : terms_) accumulator.add(t.vector, t.weight);
+    return length(accumulator.sum) > vanishing_fraction * accumulator.magnitude ? Verdict::nonzero : Verdict::zero;
+  }
+
+  struct Term {
+    Vec3d vector;
+    double weight;
+  };
+
+  const MeshView<T>& mesh_;
+  const VertexCorners& adjacency_;
+  Weighting weighting_;
+  std::span<const Vec3d> face_normals_;
+  std::span<const double> face_areas_;
+  std::vector<Term> terms_;  // scratch of the canonical path, reused across the vertices of one worker
+};
+
+}  // namespace normals::detail

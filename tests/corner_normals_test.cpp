@@ -1,0 +1,229 @@
+#include "normals/corner_normals.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <set>
+
+#include "normals/face_normals.h"
+#include "test_support.h"
+
+namespace normals {
+namespace {
+
+struct Corners {
+  std::vector<Vec3d> normals;
+  CornerNormalsReport report;
+};
+
+Corners corners(const PolygonMesh& mesh, double crease, const SharpEdgeMarks& marks = {},
+                Weighting weighting = Weighting::angle, int threads = 1) {
+  Corners r{std::vector<Vec3d>(mesh.corner_count()), {}};
+  r.report = per_corner_normals(view(mesh), build_vertex_corners(view(mesh)), {weighting, crease, threads}, marks,
+                                std::span(r.normals));
+  return r;
+}
+
+std::vector<Vec3d> face_normals_of(const PolygonMesh& mesh) {
+  std::vector<Vec3d> n(mesh.face_count());
+  per_face_normals(view(mesh), std::span(n));
+  return n;
+}
+
+std::size_t distinct(const std::vector<Vec3d>& normals) {
+  std::set<std::tuple<double, double, double>> s;
+  for (const Vec3d& n : normals) s.insert({n.x, n.y, n.z});
+  return s.size();
+}
+
+TEST(CornerNormals, CubeKeepsItsFaces) {
+  const PolygonMesh cube = testing::make_cube();
+  const auto faces = face_normals_of(cube);
+  for (const double crease : {0.0, 30.0, 89.0}) {
+    const Corners r = corners(cube, crease);
+    for (std::size_t f = 0; f < cube.face_count(); ++f)
+      for (Index c = cube.face_offsets[f]; c < cube.face_offsets[f + 1]; ++c) EXPECT_EQ(r.normals[c], faces[f]) << crease;
+    EXPECT_EQ(distinct(r.normals), 6u);  // 24 corners, each equal to one of the 6 face normals
+    EXPECT_EQ(r.report.fans, 24u);
+    EXPECT_EQ(r.report.split_vertices, 8u);
+    EXPECT_EQ(r.report.sharp_edges, 12u);
+    EXPECT_EQ(r.report.crease_edges, 12u);
+  }
+  // Above 90 degrees the cube is smooth: one fan per vertex, the diagonal.
+  const Corners smooth = corners(cube, 91);
+  EXPECT_EQ(smooth.report.fans, 8u);
+  EXPECT_EQ(smooth.report.sharp_edges, 0u);
+  const double s = 1 / std::sqrt(3.0);
+  EXPECT_NEAR(smooth.normals[0].x, -s, 1e-15);
+  EXPECT_NEAR(smooth.normals[0].y, -s, 1e-15);
+  EXPECT_NEAR(smooth.normals[0].z, -s, 1e-15);
+}
+
+TEST(CornerNormals, Crease180IsTheVertexNormalBitForBit) {
+  const PolygonMesh sphere = testing::make_uv_sphere(9, 14, false);
+  for (const Weighting w : all_weightings()) {
+    const Corners r = corners(sphere, 180, {}, w);
+    const std::vector<Vec3d> vertex = per_vertex_normals(sphere, {w, 1});
+    for (std::size_t c = 0; c < sphere.corner_count(); ++c)
+      ASSERT_EQ(r.normals[c], vertex[sphere.face_indices[c]]) << to_string(w) << " corner " << c;
+    EXPECT_EQ(r.report.fans, sphere.vertex_count());
+    EXPECT_EQ(r.report.sharp_edges, 0u);
+  }
+}
+
+TEST(CornerNormals, Crease0IsTheFaceNormal) {
+  const PolygonMesh sphere = testing::make_icosphere(2);
+  const auto faces = face_normals_of(sphere);
+  const Corners r = corners(sphere, 0);
+  for (std::size_t f = 0; f < sphere.face_count(); ++f)
+    for (Index c = sphere.face_offsets[f]; c < sphere.face_offsets[f + 1]; ++c) ASSERT_EQ(r.normals[c], faces[f]);
+}
+
+TEST(CornerNormals, CylinderRimIsSharpSideIsSmooth) {
+  const int segments = 16;  // side faces meet at 22.5 degrees, caps at 90
+  const PolygonMesh cylinder = testing::make_capped_cylinder(segments, 2);
+  const Corners r = corners(cylinder, 30);
+  EXPECT_EQ(r.report.crease_edges, 2u * segments);
+  EXPECT_EQ(r.report.split_vertices, 2u * segments);
+  for (std::size_t f = 0; f < cylinder.face_count(); ++f) {
+    for (Index c = cylinder.face_offsets[f]; c < cylinder.face_offsets[f + 1]; ++c) {
+      const Vec3d p = cylinder.positions[cylinder.face_indices[c]];
+      const Vec3d n = r.normals[c];
+      if (f == static_cast<std::size_t>(segments)) {
+        EXPECT_EQ(n, (Vec3d{0, 0, -1}));  // bottom cap, an n-gon
+      } else if (f == static_cast<std::size_t>(segments) + 1) {
+        EXPECT_EQ(n, (Vec3d{0, 0, 1}));
+      } else {
+        // Side corners: radial, by the symmetry of the two side quads at each rim vertex.
+        EXPECT_LT(testing::angle_between(n, {p.x, p.y, 0}), 1e-15);
+      }
+    }
+  }
+}
+
+TEST(CornerNormals, ConeApexIsOneFanByTransitivity) {
+  // Adjacent faces at the apex meet at under 30 degrees, opposite ones at far more: a per-face comparison
+  // would split the apex; the fan walk keeps it whole, with the axis as its normal.
+  const PolygonMesh cone = testing::make_cone(24, 1);
+  const Corners r = corners(cone, 30);
+  EXPECT_EQ(r.report.sharp_edges, 0u);
+  for (std::size_t f = 0; f < cone.face_count(); ++f) {
+    const Vec3d n = r.normals[cone.face_offsets[f]];  // corner 0 of every face is the apex
+    EXPECT_NEAR(n.x, 0, 1e-15);
+    EXPECT_NEAR(n.y, 0, 1e-15);
+    EXPECT_NEAR(n.z, 1, 1e-15);
+  }
+  // A steep cone (adjacent faces beyond the crease): every apex corner is its own fan, its face's normal.
+  const PolygonMesh steep = testing::make_cone(6, 5);
+  const Corners sharp = corners(steep, 30);
+  const auto faces = face_normals_of(steep);
+  for (std::size_t f = 0; f < steep.face_count(); ++f) EXPECT_EQ(sharp.normals[steep.face_offsets[f]], faces[f]);
+}
+
+TEST(CornerNormals, CreaseEndingInsideASmoothRegion) {
+  // A flat hexagonal fan around vertex 0: one marked edge ends at 0 without cutting the fan; two split it.
+  PolygonMesh mesh;
+  mesh.positions.push_back({0, 0, 0});
+  for (int j = 0; j < 6; ++j) mesh.positions.push_back({std::cos(j * std::numbers::pi / 3), std::sin(j * std::numbers::pi / 3), 0.1 * (j % 2)});
+  for (Index j = 0; j < 6; ++j) mesh.add_face({0, 1 + j, 1 + (j + 1) % 6});
+  const std::array<Index, 2> one[] = {{0, 1}};
+  const std::array<Index, 2> two[] = {{0, 1}, {4, 0}};
+  const Corners open = corners(mesh, 180, {{}, one});
+  const Corners cut = corners(mesh, 180, {{}, two});
+  EXPECT_EQ(open.report.marked_edges, 1u);
+  EXPECT_EQ(cut.report.marked_edges, 2u);
+  std::set<std::tuple<double, double, double>> at_center_open, at_center_cut;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const Vec3d a = open.normals[mesh.face_offsets[f]], b = cut.normals[mesh.face_offsets[f]];
+    at_center_open.insert({a.x, a.y, a.z});
+    at_center_cut.insert({b.x, b.y, b.z});
+  }
+  EXPECT_EQ(at_center_open.size(), 1u);
+  EXPECT_EQ(at_center_cut.size(), 2u);
+  // The open crease leaves the centre with its plain vertex normal.
+  EXPECT_EQ(open.normals[0], per_vertex_normals(mesh, {Weighting::angle, 1})[0]);
+}
+
+TEST(CornerNormals, NonManifoldAndInconsistentEdgesAreSharp) {
+  PolygonMesh fin;  // three triangles on edge 0-1, nearly coplanar pairs so only the topology makes them sharp
+  fin.positions = {{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, -1, 0.01}, {0.5, -1, -0.01}};
+  fin.add_face({0, 1, 2});
+  fin.add_face({1, 0, 3});
+  fin.add_face({1, 0, 4});
+  const Corners r = corners(fin, 180);
+  EXPECT_EQ(r.report.non_manifold_edges, 1u);
+  EXPECT_EQ(r.report.boundary_edges, 6u);
+  const auto faces = face_normals_of(fin);
+  for (std::size_t c = 0; c < fin.corner_count(); ++c) EXPECT_EQ(r.normals[c], faces[c / 3]);
+
+  PolygonMesh flipped;  // two triangles sharing edge 0-1 in the same direction
+  flipped.positions = {{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, -1, 0}};
+  flipped.add_face({0, 1, 2});
+  flipped.add_face({0, 1, 3});
+  const Corners f = corners(flipped, 180);
+  EXPECT_EQ(f.report.inconsistent_edges, 1u);
+  EXPECT_EQ(f.normals[0], (Vec3d{0, 0, 1}));
+  EXPECT_EQ(f.normals[3], (Vec3d{0, 0, -1}));
+}
+
+TEST(CornerNormals, SmoothingGroups) {
+  // A strip of three quads folded slightly: groups {1, 1, 2} make only the second fold sharp; group 0 makes
+  // its face flat.
+  PolygonMesh strip;
+  strip.positions = {{0, 0, 0}, {0, 1, 0}, {1, 0, 0.1}, {1, 1, 0.1}, {2, 0, 0}, {2, 1, 0}, {3, 0, 0.1}, {3, 1, 0.1}};
+  strip.add_face({0, 2, 3, 1});
+  strip.add_face({2, 4, 5, 3});
+  strip.add_face({4, 6, 7, 5});
+  const std::uint32_t groups[] = {1, 1, 2};
+  const Corners r = corners(strip, 180, {groups, {}});
+  EXPECT_EQ(r.report.smoothing_group_edges, 1u);
+  EXPECT_EQ(r.normals[1], r.normals[4]);  // corners at vertex 2 in faces 0 and 1: one fan
+  const auto faces = face_normals_of(strip);
+  EXPECT_EQ(r.normals[8], faces[2]);  // face 2 alone: its own normal
+  const std::uint32_t off[] = {1, 0, 1};
+  const Corners flat = corners(strip, 180, {off, {}});
+  EXPECT_EQ(flat.report.smoothing_group_edges, 2u);
+  for (Index c = 4; c < 8; ++c) EXPECT_EQ(flat.normals[c], faces[1]);
+}
+
+TEST(CornerNormals, OrderAndThreadsChangeNoDecision) {
+  PolygonMesh mesh = testing::make_icosphere(4);
+  for (std::size_t v = 0; v < mesh.vertex_count(); v += 7) mesh.positions[v] = 1.05 * mesh.positions[v];  // bumps
+  const Index* f0 = mesh.face_indices.data();
+  const Index* f9 = mesh.face_indices.data() + mesh.face_offsets[9];
+  const std::array<Index, 2> marked[] = {{f0[0], f0[1]}, {f9[2], f9[1]}};
+  const Corners one = corners(mesh, 8, {{}, marked}, Weighting::max, 1);
+  const Corners two = corners(mesh, 8, {{}, marked}, Weighting::max, 2);
+  EXPECT_EQ(std::memcmp(one.normals.data(), two.normals.data(), one.normals.size() * sizeof(Vec3d)), 0);
+  ASSERT_EQ(one.report.marked_edges, 2u);
+  ASSERT_GT(one.report.crease_edges, 100u);
+  ASSERT_GT(one.report.split_vertices, 100u);
+  for (const std::uint64_t seed : {5u, 6u}) {
+    const testing::Shuffled shuffled = testing::shuffle(mesh, seed);
+    const std::array<Index, 2> renamed[] = {{shuffled.new_of_old[f0[1]], shuffled.new_of_old[f0[0]]},
+                                            {shuffled.new_of_old[f9[2]], shuffled.new_of_old[f9[1]]}};
+    const Corners moved = corners(shuffled.mesh, 8, {{}, renamed}, Weighting::max, 2);
+    EXPECT_EQ(moved.report.crease_edges, one.report.crease_edges);
+    EXPECT_EQ(moved.report.fans, one.report.fans);
+    EXPECT_EQ(moved.report.marked_edges, 2u);
+    double worst = 0;
+    for (std::size_t c = 0; c < mesh.corner_count(); ++c)
+      worst = std::max(worst, testing::angle_between(one.normals[c], moved.normals[shuffled.new_corner_of_old[c]]));
+    EXPECT_LT(worst, 1e-12);
+  }
+}
+
+TEST(CornerNormals, PreconditionsAreChecked) {
+  const PolygonMesh cube = testing::make_cube();
+  const auto adjacency = build_vertex_corners(view(cube));
+  std::vector<Vec3d> out(cube.corner_count());
+  EXPECT_THROW(per_corner_normals(view(cube), adjacency, {Weighting::angle, 181, 1}, {}, std::span(out)), std::invalid_argument);
+  const std::array<Index, 2> bad[] = {{0, 8}};
+  EXPECT_THROW(per_corner_normals(view(cube), adjacency, {}, {{}, bad}, std::span(out)), std::invalid_argument);
+  const std::uint32_t too_few[] = {1, 1};
+  EXPECT_THROW(per_corner_normals(view(cube), adjacency, {}, {too_few, {}}, std::span(out)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace normals
