@@ -28,6 +28,7 @@ add_library(normals_io
   src/io/obj.cpp
   src/io/off.cpp
   src/io/ply.cpp
+  src/io/sharp_edges.cpp
   src/io/stl.cpp
   src/io/text_scanner.cpp
 )

@@ -179,11 +179,76 @@ TEST_F(Cli, ThreadCountDoesNotChangeTheOutput) {
   ASSERT_EQ(run("compute " + in + " -o " + file("one.obj").string() + " --threads 1").exit_code, 0);
   ASSERT_EQ(run("compute " + in + " -o " + file("two.obj").string() + " --threads 2").exit_code, 0);
   EXPECT_EQ(slurp(file("one.obj")), slurp(file("two.obj")));
-  // The cube keeps its groups, smoothing groups and texture coordinates.
+  // The cube keeps its groups and texture coordinates, and its smoothing groups are honoured: the sides
+  // (group 2) are smooth among themselves, the caps (group 1) flat.
   const std::string out = slurp(file("one.obj"));
-  EXPECT_NE(out.find("g sides\ns 2\nf 1/1/1 2/2/2 6/3/6 5/4/5\n"), std::string::npos);
-  // A cube corner's angle-weighted normal is the diagonal.
-  EXPECT_NE(out.find("vn -0.5773502691896258 -0.5773502691896258 -0.5773502691896258\n"), std::string::npos);
+  EXPECT_NE(out.find("g sides\ns 2\nf 1/1/3 2/2/4 6/3/4 5/4/3\n"), std::string::npos);
+  EXPECT_NE(out.find("vn 0 0 -1\nvn 0 0 1\nvn -0.7071067811865476 -0.7071067811865476 0\n"), std::string::npos);
+  // Without the groups a cube corner's angle-weighted normal is the diagonal.
+  ASSERT_EQ(run("compute " + in + " -o " + file("plain.obj").string() + " --ignore-smoothing-groups").exit_code, 0);
+  EXPECT_NE(slurp(file("plain.obj")).find("vn -0.5773502691896258 -0.5773502691896258 -0.5773502691896258\n"),
+            std::string::npos);
+}
+
+TEST_F(Cli, CreaseWritesDeduplicatedObjNormalsAndSplitPlyVertices) {
+  const std::string cube = std::string(NORMALS_DATA_DIR) + "/meshes/cube.obj";
+  const ProgramRun obj =
+      run("compute " + cube + " -o " + file("c.obj").string() + " --crease 30 --ignore-smoothing-groups --stats");
+  ASSERT_EQ(obj.exit_code, 0) << obj.err;
+  EXPECT_NE(obj.err.find("sharp edges 12\n  by crease angle 12\n"), std::string::npos);
+  EXPECT_NE(obj.err.find("fans 24\nsplit vertices 8\ndistinct normals 6\n"), std::string::npos);
+  const io::MeshFile c = io::read_mesh_file(file("c.obj").string());
+  EXPECT_EQ(std::get<io::ObjDocument>(c.document).normals.size(), 6u);
+
+  ASSERT_EQ(
+      run("compute " + cube + " -o " + file("c.ply").string() + " --crease 30 --ignore-smoothing-groups").exit_code, 0);
+  const io::MeshFile ply = io::read_mesh_file(file("c.ply").string());
+  EXPECT_EQ(ply.mesh().vertex_count(), 24u);  // 8 corners of the cube, 3 faces each
+  EXPECT_EQ(ply.mesh().face_count(), 6u);
+}
+
+TEST_F(Cli, SharpEdgesFromAListAndFromAPlyEdgeElement) {
+  // Two triangles folded by 10 degrees: smooth unless their shared edge 1-2 is marked.
+  const std::string ply_head =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 2\nproperty list uchar int vertex_indices\n";
+  const std::string ply_body = "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0.25\n3 0 1 2\n3 1 3 2\n";
+  const fs::path plain = write("plain.ply", ply_head + ply_body);
+  const fs::path list = write("sharp.txt", "# shared edge\n2 1\n\n");
+  const ProgramRun listed = run("compute " + plain.string() + " -o " + file("a.ply").string() + " --sharp-edges " +
+                                list.string() + " --stats");
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;
+  EXPECT_NE(listed.err.find("  marked 1\n"), std::string::npos);
+  EXPECT_EQ(io::read_mesh_file(file("a.ply").string()).mesh().vertex_count(), 6u);
+
+  const fs::path with_edges = write(
+      "edges.ply", ply_head + "element edge 1\nproperty int vertex1\nproperty int vertex2\n" + ply_body + "1 2\n");
+  const ProgramRun element = run("compute " + with_edges.string() + " -o " + file("b.ply").string() + " --stats");
+  ASSERT_EQ(element.exit_code, 0) << element.err;
+  EXPECT_NE(element.err.find("PLY edge element edges 1\n"), std::string::npos);
+  EXPECT_EQ(io::read_mesh_file(file("b.ply").string()).mesh().vertex_count(), 6u);
+  // Without marks: one normal per vertex, no split.
+  ASSERT_EQ(run("compute " + plain.string() + " -o " + file("c.ply").string()).exit_code, 0);
+  EXPECT_EQ(io::read_mesh_file(file("c.ply").string()).mesh().vertex_count(), 4u);
+
+  const fs::path bad = write("bad.txt", "1 2\n3 x\n");
+  const ProgramRun r =
+      run("compute " + plain.string() + " -o " + file("d.ply").string() + " --sharp-edges " + bad.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: " + bad.string() + ":2: expected two vertex indices\n");
+  EXPECT_FALSE(fs::exists(file("d.ply")));
+}
+
+TEST_F(Cli, KeepSharpFromNormals) {
+  // The file's own normals differ across edge 2-3 (a split) and agree across 1-2.
+  const fs::path in = write("in.obj",
+                            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 0 0.1\nvn 0 0 1\nvn 0 0.1 1\n"
+                            "f 1//1 2//1 3//1\nf 2//1 4//1 3//1\nf 2//2 5//2 4//2\n");
+  const ProgramRun r =
+      run("compute " + in.string() + " -o " + file("out.obj").string() + " --keep-sharp-from-normals --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("edges split by the file's normals 1\n"), std::string::npos);
+  EXPECT_NE(r.err.find("  marked 1\n"), std::string::npos);
 }
 
 TEST_F(Cli, KeepExistingKeepsTheFilesNormalsAndCountsTheRest) {

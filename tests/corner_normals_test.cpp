@@ -1,10 +1,10 @@
 #include "normals/corner_normals.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "normals/face_normals.h"
 #include "test_support.h"
@@ -43,7 +43,8 @@ TEST(CornerNormals, CubeKeepsItsFaces) {
   for (const double crease : {0.0, 30.0, 89.0}) {
     const Corners r = corners(cube, crease);
     for (std::size_t f = 0; f < cube.face_count(); ++f)
-      for (Index c = cube.face_offsets[f]; c < cube.face_offsets[f + 1]; ++c) EXPECT_EQ(r.normals[c], faces[f]) << crease;
+      for (Index c = cube.face_offsets[f]; c < cube.face_offsets[f + 1]; ++c)
+        EXPECT_EQ(r.normals[c], faces[f]) << crease;
     EXPECT_EQ(distinct(r.normals), 6u);  // 24 corners, each equal to one of the 6 face normals
     EXPECT_EQ(r.report.fans, 24u);
     EXPECT_EQ(r.report.split_vertices, 8u);
@@ -125,7 +126,8 @@ TEST(CornerNormals, CreaseEndingInsideASmoothRegion) {
   // A flat hexagonal fan around vertex 0: one marked edge ends at 0 without cutting the fan; two split it.
   PolygonMesh mesh;
   mesh.positions.push_back({0, 0, 0});
-  for (int j = 0; j < 6; ++j) mesh.positions.push_back({std::cos(j * std::numbers::pi / 3), std::sin(j * std::numbers::pi / 3), 0.1 * (j % 2)});
+  for (int j = 0; j < 6; ++j)
+    mesh.positions.push_back({std::cos(j * std::numbers::pi / 3), std::sin(j * std::numbers::pi / 3), 0.1 * (j % 2)});
   for (Index j = 0; j < 6; ++j) mesh.add_face({0, 1 + j, 1 + (j + 1) % 6});
   const std::array<Index, 2> one[] = {{0, 1}};
   const std::array<Index, 2> two[] = {{0, 1}, {4, 0}};
@@ -218,7 +220,8 @@ TEST(CornerNormals, PreconditionsAreChecked) {
   const PolygonMesh cube = testing::make_cube();
   const auto adjacency = build_vertex_corners(view(cube));
   std::vector<Vec3d> out(cube.corner_count());
-  EXPECT_THROW(per_corner_normals(view(cube), adjacency, {Weighting::angle, 181, 1}, {}, std::span(out)), std::invalid_argument);
+  EXPECT_THROW(per_corner_normals(view(cube), adjacency, {Weighting::angle, 181, 1}, {}, std::span(out)),
+               std::invalid_argument);
   const std::array<Index, 2> bad[] = {{0, 8}};
   EXPECT_THROW(per_corner_normals(view(cube), adjacency, {}, {{}, bad}, std::span(out)), std::invalid_argument);
   const std::uint32_t too_few[] = {1, 1};

@@ -101,7 +101,8 @@ class CornerFans {
       const detail::VertexResult result = gather_.fan(entries_);
       counts.fallback += result.status == NormalStatus::fallback;
       counts.undefined += result.status == NormalStatus::undefined;
-      for (const Index entry : entries_) corner_normals[adjacency_.corners[entry]] = detail::from_double<T>(result.normal);
+      for (const Index entry : entries_)
+        corner_normals[adjacency_.corners[entry]] = detail::from_double<T>(result.normal);
       ++fans_here;
     }
     counts.fans += fans_here;
@@ -204,8 +205,9 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
   return report;
 }
 
-template CornerNormalsReport per_corner_normals(const MeshView<float>&, const VertexCorners&, const CornerNormalsOptions&,
-                                                const SharpEdgeMarks&, std::span<Vec3<float>>, NormalsWorkspace*);
+template CornerNormalsReport per_corner_normals(const MeshView<float>&, const VertexCorners&,
+                                                const CornerNormalsOptions&, const SharpEdgeMarks&,
+                                                std::span<Vec3<float>>, NormalsWorkspace*);
 template CornerNormalsReport per_corner_normals(const MeshView<double>&, const VertexCorners&,
                                                 const CornerNormalsOptions&, const SharpEdgeMarks&,
                                                 std::span<Vec3<double>>, NormalsWorkspace*);

@@ -42,17 +42,17 @@ struct CornerNormalsOptions {
 
 struct CornerNormalsReport {
   std::size_t degenerate_faces = 0;
-  std::size_t sharp_edges = 0;          // all reasons below; each edge counted once
-  std::size_t non_manifold_edges = 0;   // sharp because more than two face sides meet
-  std::size_t inconsistent_edges = 0;   // sharp because the two faces are oriented against each other
-  std::size_t marked_edges = 0;         // sharp because listed
+  std::size_t sharp_edges = 0;            // all reasons below; each edge counted once
+  std::size_t non_manifold_edges = 0;     // sharp because more than two face sides meet
+  std::size_t inconsistent_edges = 0;     // sharp because the two faces are oriented against each other
+  std::size_t marked_edges = 0;           // sharp because listed
   std::size_t smoothing_group_edges = 0;  // sharp because of smoothing groups
-  std::size_t crease_edges = 0;         // sharp because of the crease angle
-  std::size_t boundary_edges = 0;       // one face side: ends a fan, not counted as sharp
-  std::size_t fans = 0;                 // distinct corner normals before deduplication
-  std::size_t split_vertices = 0;       // vertices with more than one fan
-  std::size_t fallback_fans = 0;        // weighted sum vanished, uniform sum used
-  std::size_t undefined_fans = 0;       // no direction: zero vector
+  std::size_t crease_edges = 0;           // sharp because of the crease angle
+  std::size_t boundary_edges = 0;         // one face side: ends a fan, not counted as sharp
+  std::size_t fans = 0;                   // distinct corner normals before deduplication
+  std::size_t split_vertices = 0;         // vertices with more than one fan
+  std::size_t fallback_fans = 0;          // weighted sum vanished, uniform sum used
+  std::size_t undefined_fans = 0;         // no direction: zero vector
   std::size_t isolated_vertices = 0;
 };
 

@@ -101,36 +101,57 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
   return file;
 }
 
-KeptNormals keep_existing_normals(const MeshFile& file, std::span<const Vec3d> computed_vertex_normals) {
+KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& computed) {
   KeptNormals result;
   const PolygonMesh& mesh = file.mesh();
-  if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
-    result.normals.values = obj->normals;
-    result.normals.corner_values.resize(mesh.corner_count());
-    std::vector<Index> computed_slot(mesh.vertex_count(), no_index);
+  // The computed normal of corner c, as an index into computed.values.
+  const auto computed_index = [&](std::size_t c) {
+    return computed.per_corner() ? computed.corner_values[c] : mesh.face_indices[c];
+  };
+  // Per corner: the kept normal's index into `kept_values`, or no_index to take the computed one.
+  std::vector<Index> kept(mesh.corner_count(), no_index);
+  std::vector<Vec3d> kept_values;
+  const auto* obj = std::get_if<ObjDocument>(&file.document);
+  const auto* ply = std::get_if<PlyDocument>(&file.document);
+  if (obj) {
+    kept_values = obj->normals;
+    kept = obj->corner_normals;
+  } else if (ply && !ply->normals.empty()) {
+    kept_values = ply->normals;
     for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
-      if (obj->corner_normals[c] != no_index) {
-        result.normals.corner_values[c] = obj->corner_normals[c];
-        ++result.kept;
-        continue;
-      }
       const Index v = mesh.face_indices[c];
-      if (computed_slot[v] == no_index) {
-        computed_slot[v] = static_cast<Index>(result.normals.values.size());
-        result.normals.values.push_back(computed_vertex_normals[v]);
-      }
-      result.normals.corner_values[c] = computed_slot[v];
-      ++result.computed;
+      if (is_finite(ply->normals[v]) && ply->normals[v] != Vec3d{}) kept[c] = v;
+    }
+  }
+  if (!obj && !computed.per_corner()) {
+    // Per vertex in and out: a vertex keeps its own normal when it has a usable one.
+    result.normals.values = computed.values;
+    std::vector<bool> keeps(mesh.vertex_count(), false);
+    for (std::size_t c = 0; c < mesh.corner_count(); ++c)
+      if (kept[c] != no_index) keeps[mesh.face_indices[c]] = true;
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      if (keeps[v]) result.normals.values[v] = kept_values[v];
+      ++(keeps[v] ? result.kept : result.computed);
     }
     return result;
   }
-  const std::vector<Vec3d>* own = nullptr;
-  if (const auto* ply = std::get_if<PlyDocument>(&file.document)) own = &ply->normals;
-  result.normals.values.assign(computed_vertex_normals.begin(), computed_vertex_normals.end());
-  for (std::size_t v = 0; v < result.normals.values.size(); ++v) {
-    const bool usable = own && !own->empty() && is_finite((*own)[v]) && (*own)[v] != Vec3d{};
-    if (usable) result.normals.values[v] = (*own)[v];
-    ++(usable ? result.kept : result.computed);
+  // Per corner out: the kept normals, followed by the computed ones that some corner needs.
+  result.normals.values = kept_values;
+  result.normals.corner_values.resize(mesh.corner_count());
+  std::vector<Index> slot_of_computed(computed.values.size(), no_index);
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+    if (kept[c] != no_index) {
+      result.normals.corner_values[c] = kept[c];
+      ++result.kept;
+      continue;
+    }
+    const Index i = computed_index(c);
+    if (slot_of_computed[i] == no_index) {
+      slot_of_computed[i] = static_cast<Index>(result.normals.values.size());
+      result.normals.values.push_back(computed.values[i]);
+    }
+    result.normals.corner_values[c] = slot_of_computed[i];
+    ++result.computed;
   }
   return result;
 }

@@ -37,15 +37,15 @@ struct MeshFile {
 MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format = std::nullopt);
 
 // The normals to write when the file's own are to be kept: OBJ corners with a `vn` reference keep it, PLY
-// vertices with a finite non-zero nx, ny, nz keep theirs; every other corner or vertex takes the computed
-// vertex normal. Per corner for OBJ (the file's vn list followed by the computed normals it needs), per
-// vertex otherwise.
+// vertices with a finite non-zero nx, ny, nz keep theirs; every other corner or vertex takes its normal from
+// `computed` (per vertex or per corner). Per vertex when both the file's and the computed normals are (PLY
+// with vertex normals), per corner otherwise (the kept normals followed by the computed ones needed).
 struct KeptNormals {
   NormalsAttribute normals;
-  std::size_t kept = 0;      // corners (OBJ) or vertices (PLY) that kept the file's normal
+  std::size_t kept = 0;      // corners, or vertices when per vertex, that kept the file's normal
   std::size_t computed = 0;  // those that took a computed one
 };
-KeptNormals keep_existing_normals(const MeshFile& file, std::span<const Vec3d> computed_vertex_normals);
+KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& computed);
 
 struct WriteOptions {
   std::optional<PlyEncoding>

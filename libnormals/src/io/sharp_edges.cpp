@@ -1,0 +1,117 @@
+#include "normals/io/sharp_edges.h"
+
+#include <algorithm>
+#include <bit>
+#include <unordered_map>
+
+#include "normals/io/file_io.h"
+#include "normals/io/io_error.h"
+#include "normals/io/text_scanner.h"
+
+namespace normals::io {
+namespace {
+
+std::uint64_t edge_key(Index a, Index b) {
+  const auto [lo, hi] = std::minmax(a, b);
+  return (std::uint64_t(lo) << 32) | hi;
+}
+
+// Edges whose two faces give an endpoint different normal references.
+std::vector<std::array<Index, 2>> corner_normal_splits(const PolygonMesh& mesh, const std::vector<Index>& corner_normals) {
+  struct Seen {
+    Index normal_at_low, normal_at_high;
+    bool sharp;
+  };
+  std::unordered_map<std::uint64_t, Seen> edges;
+  edges.reserve(mesh.corner_count());
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const Index first = mesh.face_offsets[f];
+    const Index size = mesh.face_offsets[f + 1] - first;
+    for (Index i = 0; i < size; ++i) {
+      const Index ca = first + i, cb = first + (i + 1 == size ? 0 : i + 1);
+      const Index a = mesh.face_indices[ca], b = mesh.face_indices[cb];
+      if (a == b) continue;
+      const Seen here = a < b ? Seen{corner_normals[ca], corner_normals[cb], false} : Seen{corner_normals[cb], corner_normals[ca], false};
+      const auto [it, inserted] = edges.try_emplace(edge_key(a, b), here);
+      if (!inserted && (it->second.normal_at_low != here.normal_at_low || it->second.normal_at_high != here.normal_at_high))
+        it->second.sharp = true;
+    }
+  }
+  std::vector<std::array<Index, 2>> sharp;
+  for (const auto& [key, seen] : edges)
+    if (seen.sharp) sharp.push_back({static_cast<Index>(key >> 32), static_cast<Index>(key & 0xffffffffu)});
+  std::sort(sharp.begin(), sharp.end());  // a deterministic order, whatever the hash table's
+  return sharp;
+}
+
+}  // namespace
+
+FileSharpEdges find_file_sharp_edges(const MeshFile& file, const SharpEdgeSources& sources) {
+  FileSharpEdges result;
+  const PolygonMesh& mesh = file.mesh();
+  if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
+    const bool has_groups = std::any_of(obj->statements.begin(), obj->statements.end(),
+                                        [](const ObjStatement& s) { return s.kind == ObjStatementKind::smoothing; });
+    if (sources.smoothing_groups && has_groups) result.face_smoothing_groups = obj->face_smoothing_groups;
+    if (sources.corner_normal_splits) {
+      result.edges = corner_normal_splits(mesh, obj->corner_normals);
+      result.normal_split_edges = result.edges.size();
+    }
+  }
+  if (const auto* ply = std::get_if<PlyDocument>(&file.document); ply && sources.ply_edge_element) {
+    if (const PlyElement* edge = ply->find("edge")) {
+      const PlyProperty* a = edge->find("vertex1");
+      const PlyProperty* b = edge->find("vertex2");
+      if (a && b && !a->is_list && !b->is_list) {
+        for (std::size_t e = 0; e < edge->count; ++e) {
+          const double va = a->values[e], vb = b->values[e];
+          if (va >= 0 && vb >= 0 && va < static_cast<double>(mesh.vertex_count()) && vb < static_cast<double>(mesh.vertex_count()))
+            result.edges.push_back({static_cast<Index>(va), static_cast<Index>(vb)});
+        }
+        result.ply_edges = edge->count;
+      }
+    }
+  }
+  return result;
+}
+
+std::vector<std::array<Index, 2>> read_sharp_edge_list(const std::string& path, std::size_t vertex_count) {
+  const std::string text = read_file(path);
+  TextScanner scanner(text);
+  std::vector<std::array<Index, 2>> edges;
+  for (std::size_t line = 1; !scanner.at_end(); ++line) {
+    std::string_view content = scanner.rest_of_line();
+    content = content.substr(0, content.find('#'));
+    TextScanner fields(content);
+    if (fields.at_line_end()) continue;
+    std::int64_t a, b;
+    if (!fields.read_int(a) || !fields.read_int(b) || !fields.at_line_end())
+      throw IoError(path, line, -1, "expected two vertex indices");
+    for (const std::int64_t v : {a, b})
+      if (v < 0 || static_cast<std::uint64_t>(v) >= vertex_count)
+        throw IoError(path, line, -1, "vertex index " + std::to_string(v) + " out of range (" + std::to_string(vertex_count) + " vertices)");
+    edges.push_back({static_cast<Index>(a), static_cast<Index>(b)});
+  }
+  return edges;
+}
+
+NormalsAttribute deduplicate_corner_normals(std::span<const Vec3d> corner_normals) {
+  struct BitsHash {
+    std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
+      return static_cast<std::size_t>((k[0] * 0x9E3779B97F4A7C15ull) ^ (k[1] * 0xC2B2AE3D27D4EB4Full) ^ (k[2] * 0x165667B19E3779F9ull));
+    }
+  };
+  NormalsAttribute result;
+  result.corner_values.reserve(corner_normals.size());
+  std::unordered_map<std::array<std::uint64_t, 3>, Index, BitsHash> index;
+  for (const Vec3d& n : corner_normals) {
+    const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(n.x), std::bit_cast<std::uint64_t>(n.y),
+                                           std::bit_cast<std::uint64_t>(n.z)};
+    const auto [it, inserted] = index.try_emplace(key, static_cast<Index>(result.values.size()));
+    if (inserted) result.values.push_back(n);
+    result.corner_values.push_back(it->second);
+  }
+  return result;
+}
+
+}  // namespace normals::io
