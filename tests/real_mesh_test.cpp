@@ -1,9 +1,14 @@
 // Invariants of every weighting over real meshes from Debian's CGAL data (extracted at build time).
+#include <cmath>
 #include <cstring>
+#include <map>
+#include <numbers>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "normals/corner_normals.h"
+#include "normals/face_normals.h"
 #include "normals/io/mesh_file.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
@@ -92,6 +97,84 @@ INSTANTIATE_TEST_SUITE_P(CgalData, RealMesh, ::testing::ValuesIn(mesh_names()), 
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   return name;
 });
+
+}  // namespace
+}  // namespace normals
+
+namespace normals {
+namespace {
+
+struct CornerResult {
+  std::vector<Vec3d> normals;
+  CornerNormalsReport report;
+};
+
+CornerResult corner_normals_of(const PolygonMesh& mesh, double crease, int threads = 2) {
+  CornerResult r{std::vector<Vec3d>(mesh.corner_count()), {}};
+  r.report = per_corner_normals(view(mesh), build_vertex_corners(view(mesh)), {Weighting::angle, crease, threads}, {},
+                                std::span(r.normals));
+  return r;
+}
+
+// Counted independently of the library's fan code: interior edges with exactly two consistently oriented
+// faces whose normals differ by more than `crease`.
+std::size_t edges_beyond(const PolygonMesh& mesh, double crease_degrees) {
+  std::vector<Vec3d> faces(mesh.face_count());
+  per_face_normals(view(mesh), std::span(faces));
+  std::map<std::pair<Index, Index>, std::vector<std::pair<Index, bool>>> edges;  // -> (face, runs low to high)
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const Index first = mesh.face_offsets[f], size = mesh.face_offsets[f + 1] - first;
+    for (Index i = 0; i < size; ++i) {
+      const Index a = mesh.face_indices[first + i], b = mesh.face_indices[first + (i + 1) % size];
+      if (a != b) edges[std::minmax(a, b)].push_back({static_cast<Index>(f), a < b});
+    }
+  }
+  std::size_t count = 0;
+  for (const auto& [edge, sides] : edges) {
+    if (sides.size() != 2 || sides[0].second == sides[1].second) continue;
+    const Vec3d na = faces[sides[0].first], nb = faces[sides[1].first];
+    if (na == Vec3d{} || nb == Vec3d{}) continue;
+    count += std::atan2(length(cross(na, nb)), dot(na, nb)) > crease_degrees * std::numbers::pi / 180;
+  }
+  return count;
+}
+
+TEST_P(RealMesh, CornerNormalsFindTheEdgesBeyondTheCrease) {
+  const PolygonMesh mesh = load();
+  for (const double crease : {10.0, 30.0, 60.0}) {
+    const CornerResult r = corner_normals_of(mesh, crease);
+    EXPECT_EQ(r.report.crease_edges, edges_beyond(mesh, crease)) << crease;
+    for (const Vec3d& n : r.normals) ASSERT_TRUE(is_finite(n));
+  }
+}
+
+TEST_P(RealMesh, CornerNormalsAt180AreVertexNormalsWhereNothingSplits) {
+  const PolygonMesh mesh = load();
+  const CornerResult r = corner_normals_of(mesh, 180);
+  const std::vector<Vec3d> vertex = per_vertex_normals(mesh, {Weighting::angle, 2});
+  std::size_t differing = 0;
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c) differing += r.normals[c] != vertex[mesh.face_indices[c]];
+  if (r.report.split_vertices == 0) {
+    EXPECT_EQ(differing, 0u);
+    EXPECT_EQ(r.report.fans, mesh.vertex_count() - r.report.isolated_vertices);
+  }
+}
+
+TEST_P(RealMesh, CornerNormalsIgnoreOrderAndThreads) {
+  const PolygonMesh mesh = load();
+  const CornerResult one = corner_normals_of(mesh, 30, 1);
+  const CornerResult two = corner_normals_of(mesh, 30, 2);
+  EXPECT_EQ(std::memcmp(one.normals.data(), two.normals.data(), one.normals.size() * sizeof(Vec3d)), 0);
+  const testing::Shuffled shuffled = testing::shuffle(mesh, 9);
+  const CornerResult moved = corner_normals_of(shuffled.mesh, 30);
+  EXPECT_EQ(moved.report.fans, one.report.fans);
+  EXPECT_EQ(moved.report.sharp_edges, one.report.sharp_edges);
+  double worst = 0;
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c)
+    if (one.normals[c] != Vec3d{})
+      worst = std::max(worst, testing::angle_between(one.normals[c], moved.normals[shuffled.new_corner_of_old[c]]));
+  EXPECT_LT(worst, 1e-12);
+}
 
 }  // namespace
 }  // namespace normals

@@ -17,7 +17,8 @@ std::uint64_t edge_key(Index a, Index b) {
 }
 
 // Edges whose two faces give an endpoint different normal references.
-std::vector<std::array<Index, 2>> corner_normal_splits(const PolygonMesh& mesh, const std::vector<Index>& corner_normals) {
+std::vector<std::array<Index, 2>> corner_normal_splits(const PolygonMesh& mesh,
+                                                       const std::vector<Index>& corner_normals) {
   struct Seen {
     Index normal_at_low, normal_at_high;
     bool sharp;
@@ -31,9 +32,11 @@ std::vector<std::array<Index, 2>> corner_normal_splits(const PolygonMesh& mesh, 
       const Index ca = first + i, cb = first + (i + 1 == size ? 0 : i + 1);
       const Index a = mesh.face_indices[ca], b = mesh.face_indices[cb];
       if (a == b) continue;
-      const Seen here = a < b ? Seen{corner_normals[ca], corner_normals[cb], false} : Seen{corner_normals[cb], corner_normals[ca], false};
+      const Seen here = a < b ? Seen{corner_normals[ca], corner_normals[cb], false}
+                              : Seen{corner_normals[cb], corner_normals[ca], false};
       const auto [it, inserted] = edges.try_emplace(edge_key(a, b), here);
-      if (!inserted && (it->second.normal_at_low != here.normal_at_low || it->second.normal_at_high != here.normal_at_high))
+      if (!inserted &&
+          (it->second.normal_at_low != here.normal_at_low || it->second.normal_at_high != here.normal_at_high))
         it->second.sharp = true;
     }
   }
@@ -65,7 +68,8 @@ FileSharpEdges find_file_sharp_edges(const MeshFile& file, const SharpEdgeSource
       if (a && b && !a->is_list && !b->is_list) {
         for (std::size_t e = 0; e < edge->count; ++e) {
           const double va = a->values[e], vb = b->values[e];
-          if (va >= 0 && vb >= 0 && va < static_cast<double>(mesh.vertex_count()) && vb < static_cast<double>(mesh.vertex_count()))
+          if (va >= 0 && vb >= 0 && va < static_cast<double>(mesh.vertex_count()) &&
+              vb < static_cast<double>(mesh.vertex_count()))
             result.edges.push_back({static_cast<Index>(va), static_cast<Index>(vb)});
         }
         result.ply_edges = edge->count;
@@ -89,7 +93,9 @@ std::vector<std::array<Index, 2>> read_sharp_edge_list(const std::string& path, 
       throw IoError(path, line, -1, "expected two vertex indices");
     for (const std::int64_t v : {a, b})
       if (v < 0 || static_cast<std::uint64_t>(v) >= vertex_count)
-        throw IoError(path, line, -1, "vertex index " + std::to_string(v) + " out of range (" + std::to_string(vertex_count) + " vertices)");
+        throw IoError(
+            path, line, -1,
+            "vertex index " + std::to_string(v) + " out of range (" + std::to_string(vertex_count) + " vertices)");
     edges.push_back({static_cast<Index>(a), static_cast<Index>(b)});
   }
   return edges;
@@ -98,7 +104,8 @@ std::vector<std::array<Index, 2>> read_sharp_edge_list(const std::string& path, 
 NormalsAttribute deduplicate_corner_normals(std::span<const Vec3d> corner_normals) {
   struct BitsHash {
     std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
-      return static_cast<std::size_t>((k[0] * 0x9E3779B97F4A7C15ull) ^ (k[1] * 0xC2B2AE3D27D4EB4Full) ^ (k[2] * 0x165667B19E3779F9ull));
+      return static_cast<std::size_t>((k[0] * 0x9E3779B97F4A7C15ull) ^ (k[1] * 0xC2B2AE3D27D4EB4Full) ^
+                                      (k[2] * 0x165667B19E3779F9ull));
     }
   };
   NormalsAttribute result;

@@ -19,8 +19,8 @@ struct FileSharpEdges {
 };
 
 struct SharpEdgeSources {
-  bool smoothing_groups = true;     // OBJ `s` groups, when the file has any
-  bool ply_edge_element = true;     // every edge of a PLY `edge` element (vertex1, vertex2)
+  bool smoothing_groups = true;       // OBJ `s` groups, when the file has any
+  bool ply_edge_element = true;       // every edge of a PLY `edge` element (vertex1, vertex2)
   bool corner_normal_splits = false;  // an edge whose two faces reference different normals at an endpoint
 };
 
