@@ -8,7 +8,9 @@
 #include "normals/corner_normals.h"
 #include "normals/io/mesh_file.h"
 #include "normals/io/sharp_edges.h"
+#include "normals/orientation.h"
 #include "normals/vertex_normals.h"
+#include "normals/weld.h"
 
 namespace normals::cli {
 namespace {
@@ -29,6 +31,9 @@ struct ComputeOptions {
   bool ascii = false;
   bool quiet = false;
   bool keep_existing = false;
+  std::optional<double> weld;  // relative tolerance; 0 = exact positions
+  bool orient = false;
+  bool write_oriented = false;
 };
 
 constexpr std::size_t max_warnings_shown = 10;
@@ -71,8 +76,11 @@ struct Computed {
   std::string stats;
 };
 
-Computed compute_normals(const io::MeshFile& file, const ComputeOptions& options, Weighting weighting) {
-  const PolygonMesh& mesh = file.mesh();
+// `mesh` is the file's mesh, or its welded and oriented version: same faces and corners, same vertex indices.
+// welded_away: vertices merged into another by --weld, which the computation sees as isolated but which get
+// their representative's normal in the output.
+Computed compute_normals(const io::MeshFile& file, const PolygonMesh& mesh, const ComputeOptions& options,
+                         Weighting weighting, std::size_t welded_away) {
   const MeshView<double> mesh_view = view(mesh);
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
 
@@ -94,9 +102,10 @@ Computed compute_normals(const io::MeshFile& file, const ComputeOptions& options
     result.normals.values.resize(mesh.vertex_count());
     const NormalsReport report =
         per_vertex_normals(mesh_view, adjacency, {weighting, options.threads}, std::span(result.normals.values));
-    result.stats =
-        line("degenerate faces", report.degenerate_faces) + line("fallback vertices", report.fallback_vertices) +
-        line("undefined vertices", report.undefined_vertices) + line("isolated vertices", report.isolated_vertices);
+    result.stats = line("degenerate faces", report.degenerate_faces) +
+                   line("fallback vertices", report.fallback_vertices) +
+                   line("undefined vertices", report.undefined_vertices) +
+                   line("isolated vertices", report.isolated_vertices - welded_away);
     return result;
   }
   std::vector<Vec3d> corner_normals(mesh.corner_count());
@@ -113,7 +122,7 @@ Computed compute_normals(const io::MeshFile& file, const ComputeOptions& options
       line("  inconsistently oriented", report.inconsistent_edges) + line("boundary edges", report.boundary_edges) +
       line("fans", report.fans) + line("split vertices", report.split_vertices) +
       line("distinct normals", result.normals.values.size()) + line("fallback fans", report.fallback_fans) +
-      line("undefined fans", report.undefined_fans) + line("isolated vertices", report.isolated_vertices);
+      line("undefined fans", report.undefined_fans) + line("isolated vertices", report.isolated_vertices - welded_away);
   if (marks.ply_edges) result.stats += line("PLY edge element edges", marks.ply_edges);
   if (marks.normal_split_edges) result.stats += line("edges split by the file's normals", marks.normal_split_edges);
   if (listed) result.stats += line("edges from --sharp-edges", listed);
@@ -129,14 +138,44 @@ int run_compute(const ComputeOptions& options) {
   const io::FileFormat format = output_format(options, output);
   const auto weighting = parse_weighting(options.weighting);
   if (!weighting) throw CLI::ValidationError("--weighting", "unknown weighting '" + options.weighting + "'");
+  if (options.write_oriented && !options.orient) throw CLI::ValidationError("--write-oriented", "needs --orient");
 
   auto start = std::chrono::steady_clock::now();
-  const io::MeshFile file = io::read_mesh_file(options.input);
+  io::MeshFile file = io::read_mesh_file(options.input);
   const double read_ms = milliseconds_since(start);
   if (!options.quiet) print_warnings(file, options.input);
 
   start = std::chrono::steady_clock::now();
-  Computed computed = compute_normals(file, options, *weighting);
+  // Welding and orienting change the connectivity the normals are computed on, never the file's vertices.
+  PolygonMesh mesh = file.mesh();
+  std::string preparation;
+  std::vector<Index> representative;
+  std::size_t welded = 0;
+  if (options.weld) {
+    const double tolerance = *options.weld * bounding_box_diagonal(mesh);
+    representative = weld_vertices(mesh, tolerance);
+    for (std::size_t v = 0; v < representative.size(); ++v) welded += representative[v] != v;
+    mesh = welded_connectivity(mesh, representative);
+    preparation += line("welded vertices", welded);
+  }
+  Orientation orientation;
+  if (options.orient) {
+    orientation = orient_faces(mesh);
+    mesh = with_faces_flipped(mesh, orientation.flipped);
+    preparation += line("flipped faces", orientation.flipped_faces) + line("components", orientation.components) +
+                   line("  closed (turned outward)", orientation.closed_components) +
+                   line("  non-orientable", orientation.non_orientable_components);
+    if (options.write_oriented) flip_faces(file, orientation.flipped);
+  }
+  Computed computed = compute_normals(file, mesh, options, *weighting, welded);
+  computed.stats = preparation + computed.stats;
+  if (options.weld && !computed.normals.per_corner()) {
+    // Per vertex: every vertex takes its representative's normal.
+    for (std::size_t v = 0; v < representative.size(); ++v)
+      computed.normals.values[v] = computed.normals.values[representative[v]];
+  }
+  if (options.orient && !options.write_oriented && computed.normals.per_corner())
+    flip_corner_values(file.mesh().face_offsets, orientation.flipped, computed.normals.corner_values);
   io::KeptNormals kept;
   if (options.keep_existing) {
     kept = io::keep_existing_normals(file, computed.normals);
@@ -153,7 +192,6 @@ int run_compute(const ComputeOptions& options) {
   const double write_ms = milliseconds_since(start);
 
   if (options.stats) {
-    const PolygonMesh& mesh = file.mesh();
     std::string text;
     for (const std::string& note : file.notes) text += note + "\n";
     text += "vertices " + std::to_string(mesh.vertex_count()) + ", faces " + std::to_string(mesh.face_count()) +
@@ -207,6 +245,16 @@ Command add_compute_command(CLI::App& app) {
   command->add_flag("--ascii", options->ascii, "Write PLY as ascii")->excludes(binary);
   command->add_flag("--keep-existing", options->keep_existing,
                     "Keep the file's own normals where it has them; compute only the missing ones");
+  command
+      ->add_option("--weld", options->weld,
+                   "Compute over vertices welded by position: exactly, or within EPS times the bounding-box diagonal; "
+                   "the output keeps every original vertex")
+      ->expected(0, 1)
+      ->default_str("0")
+      ->check(CLI::Range(0.0, 1.0));
+  command->add_flag("--orient", options->orient,
+                    "Make faces consistently oriented per connected component (outward when closed) before computing");
+  command->add_flag("--write-oriented", options->write_oriented, "With --orient: also write the faces reoriented");
   command->add_flag("-q,--quiet", options->quiet, "No warnings on stderr");
   command->footer(
       "Without --crease and without sharp marks in the file (OBJ smoothing groups, a PLY edge element) or on the\n"

@@ -6,10 +6,12 @@ add_library(normals_core
   src/corner_normals.cpp
   src/face_normals.cpp
   src/mesh.cpp
+  src/orientation.cpp
   src/parallel.cpp
   src/vertex_corners.cpp
   src/vertex_normals.cpp
   src/weighting.cpp
+  src/weld.cpp
 )
 add_library(normals::core ALIAS normals_core)
 target_include_directories(normals_core PUBLIC

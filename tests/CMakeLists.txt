@@ -8,6 +8,7 @@ add_executable(normals_tests
   corner_normals_test.cpp
   determinism_test.cpp
   face_normals_test.cpp
+  orientation_weld_test.cpp
   vertex_normals_test.cpp
 )
 target_link_libraries(normals_tests PRIVATE normals_core normals_test_support GTest::gtest_main normals_warnings)
@@ -23,7 +24,7 @@ target_link_libraries(normals_io_tests PRIVATE normals_io normals_test_support G
 gtest_discover_tests(normals_io_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(normals_cli_tests cli_test.cpp)
-target_link_libraries(normals_cli_tests PRIVATE normals_io GTest::gtest_main normals_warnings)
+target_link_libraries(normals_cli_tests PRIVATE normals_io normals_test_support GTest::gtest_main normals_warnings)
 target_compile_definitions(normals_cli_tests PRIVATE
   NORMALS_BINARY="$<TARGET_FILE:normals_cli>"
   NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

@@ -9,6 +9,7 @@
 
 #include "normals/io/mesh_file.h"
 #include "normals/vertex_normals.h"
+#include "test_support.h"
 
 namespace normals {
 namespace {
@@ -274,6 +275,44 @@ TEST_F(Cli, KeepExistingKeepsTheFilesNormalsAndCountsTheRest) {
   EXPECT_NE(p.err.find("kept normals 2 vertices, computed 1\n"), std::string::npos);
   const std::string body = slurp(file("out.ply"));
   EXPECT_EQ(body.substr(body.find("end_header\n") + 11), "0 0 0 1 0 0\n1 0 0 0 0 1\n0 1 0 0 1 0\n3 0 1 2\n");
+}
+
+TEST_F(Cli, WeldRemovesShadingSeamsAndKeepsTheVertices) {
+  // Two triangles folded along x = 1, the fold's vertices duplicated (a UV seam): 6 vertices, no shared edge.
+  const fs::path in = write("seam.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 1 0 0\nv 2 0 1\nv 1 1 0\nf 1 2 3\nf 4 5 6\n");
+  ASSERT_EQ(run("compute " + in.string() + " -o " + file("seam.obj").string()).exit_code, 0);
+  const auto seam = std::get<io::ObjDocument>(io::read_mesh_file(file("seam.obj").string()).document);
+  EXPECT_EQ(seam.normals[1], (Vec3d{0, 0, 1}));  // each side keeps its own face normal
+  const ProgramRun r = run("compute " + in.string() + " -o " + file("welded.obj").string() + " --weld --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("welded vertices 2\n"), std::string::npos);
+  EXPECT_NE(r.err.find("isolated vertices 0\n"), std::string::npos);
+  const auto welded = std::get<io::ObjDocument>(io::read_mesh_file(file("welded.obj").string()).document);
+  ASSERT_EQ(welded.mesh.vertex_count(), 6u);
+  EXPECT_EQ(welded.normals[1], welded.normals[3]);  // the seam's two copies now share one normal
+  EXPECT_LT(testing::angle_between(welded.normals[1], {-1, 0, 1}), 0.4);
+  EXPECT_EQ(welded.mesh.face_indices, seam.mesh.face_indices);
+}
+
+TEST_F(Cli, OrientFlipsInconsistentFacesOutward) {
+  // A tetrahedron with two faces inward: the bottom (1 2 3, normal +z) and the y = 0 side (1 4 2, normal +y).
+  const std::string tetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 4 2\nf 1 4 3\nf 2 3 4\n";
+  const fs::path in = write("tetra.obj", tetra);
+  const ProgramRun r = run("compute " + in.string() + " -o " + file("o.obj").string() + " --orient --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("flipped faces 2\ncomponents 1\n  closed (turned outward) 1\n"), std::string::npos);
+  const auto oriented = std::get<io::ObjDocument>(io::read_mesh_file(file("o.obj").string()).document);
+  EXPECT_EQ(oriented.mesh.face_indices,
+            (std::vector<Index>{0, 1, 2, 0, 3, 1, 0, 3, 2, 1, 2, 3}));  // faces as they were
+  // Outward: the normal at the origin points away from the tetrahedron.
+  EXPECT_LT(testing::angle_between(oriented.normals[0], {-1, -1, -1}), 0.2);
+  ASSERT_EQ(run("compute " + in.string() + " -o " + file("w.obj").string() + " --orient --write-oriented").exit_code,
+            0);
+  const auto written = std::get<io::ObjDocument>(io::read_mesh_file(file("w.obj").string()).document);
+  // Reversed faces keep their first corner: (0 1 2) -> (0 2 1), (0 3 1) -> (0 1 3).
+  EXPECT_EQ(written.mesh.face_indices, (std::vector<Index>{0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}));
+  EXPECT_EQ(written.normals, oriented.normals);
+  EXPECT_EQ(run("compute " + in.string() + " -o " + file("x.obj").string() + " --write-oriented").exit_code, 2);
 }
 
 TEST_F(Cli, HelpAndVersion) {

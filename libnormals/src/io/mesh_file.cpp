@@ -7,6 +7,7 @@
 #include "normals/io/io_error.h"
 #include "normals/io/off.h"
 #include "normals/io/stl.h"
+#include "normals/orientation.h"
 
 namespace normals::io {
 namespace {
@@ -154,6 +155,24 @@ KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& 
     ++result.computed;
   }
   return result;
+}
+
+void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
+  if (auto* obj = std::get_if<ObjDocument>(&file.document)) {
+    flip_corner_values(obj->mesh.face_offsets, flipped, obj->corner_texcoords);
+    flip_corner_values(obj->mesh.face_offsets, flipped, obj->corner_normals);
+    flip_corner_values(obj->mesh.face_offsets, flipped, obj->mesh.face_indices);
+  } else if (auto* ply = std::get_if<PlyDocument>(&file.document)) {
+    if (PlyElement* face = ply->find("face")) {
+      PlyProperty* indices = face->find("vertex_indices");
+      if (!indices) indices = face->find("vertex_index");
+      if (indices) flip_corner_values(ply->mesh.face_offsets, flipped, indices->values);
+    }
+    flip_corner_values(ply->mesh.face_offsets, flipped, ply->mesh.face_indices);
+  } else {
+    auto& mesh = std::get<PolygonMesh>(file.document);
+    flip_corner_values(mesh.face_offsets, flipped, mesh.face_indices);
+  }
 }
 
 void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,

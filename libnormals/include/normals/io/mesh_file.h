@@ -47,6 +47,10 @@ struct KeptNormals {
 };
 KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& computed);
 
+// Reverses the flagged faces in the document itself (orientation.h's convention), with everything that is
+// per corner: OBJ texture and normal references, the PLY face index lists.
+void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped);
+
 struct WriteOptions {
   std::optional<PlyEncoding>
       ply_encoding;  // PLY output encoding; default: the input's, binary little-endian for others

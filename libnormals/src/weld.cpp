@@ -1,0 +1,110 @@
+#include "normals/weld.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace normals {
+namespace {
+
+Index find_root(std::vector<Index>& parent, Index i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+void unite(std::vector<Index>& parent, Index a, Index b) {
+  a = find_root(parent, a);
+  b = find_root(parent, b);
+  if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the smaller index is the root: order-independent
+}
+
+// Hash of three 64-bit words (grid cells, or coordinate bits).
+struct TripleHash {
+  template <class Word>
+  std::size_t operator()(const std::array<Word, 3>& c) const {
+    const auto h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^
+                   static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+}  // namespace
+
+std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
+  if (!(tolerance >= 0) || !std::isfinite(tolerance)) throw std::invalid_argument("weld_vertices: tolerance must be finite and >= 0");
+  const std::size_t n = mesh.vertex_count();
+  std::vector<Index> parent(n);
+  for (std::size_t v = 0; v < n; ++v) parent[v] = static_cast<Index>(v);
+  if (tolerance == 0) {
+    // Exact: bit-identical coordinates (with -0 taken as +0).
+    std::unordered_map<std::array<std::uint64_t, 3>, Index, TripleHash> first;
+    first.reserve(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      const Vec3d p = mesh.positions[v];
+      if (!is_finite(p)) continue;
+      const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(p.x + 0.0), std::bit_cast<std::uint64_t>(p.y + 0.0),
+                                             std::bit_cast<std::uint64_t>(p.z + 0.0)};
+      const auto [it, inserted] = first.try_emplace(key, static_cast<Index>(v));
+      if (!inserted) unite(parent, it->second, static_cast<Index>(v));
+    }
+  } else {
+    // Within tolerance: a grid of cells the size of the tolerance; close pairs lie in neighbouring cells.
+    std::unordered_map<std::array<std::int64_t, 3>, std::vector<Index>, TripleHash> cells;
+    const auto cell_of = [&](Vec3d p) {
+      return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(p.x / tolerance)),
+                                         static_cast<std::int64_t>(std::floor(p.y / tolerance)),
+                                         static_cast<std::int64_t>(std::floor(p.z / tolerance))};
+    };
+    constexpr double limit = 0x1p62;  // cells beyond this cannot be indexed: such points only weld exactly
+    for (std::size_t v = 0; v < n; ++v) {
+      const Vec3d p = mesh.positions[v];
+      if (!is_finite(p) || max_abs_component(p) / tolerance >= limit) continue;
+      cells[cell_of(p)].push_back(static_cast<Index>(v));
+    }
+    const double squared = tolerance * tolerance;
+    for (const auto& [cell, members] : cells) {
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dz = -1; dz <= 1; ++dz) {
+            const auto other = cells.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
+            if (other == cells.end()) continue;
+            for (const Index a : members)
+              for (const Index b : other->second) {
+                if (b <= a) continue;
+                const Vec3d d = mesh.positions[a] - mesh.positions[b];
+                if (dot(d, d) <= squared) unite(parent, a, b);
+              }
+          }
+    }
+  }
+  for (std::size_t v = 0; v < n; ++v) parent[v] = find_root(parent, static_cast<Index>(v));
+  return parent;
+}
+
+PolygonMesh welded_connectivity(const PolygonMesh& mesh, const std::vector<Index>& representative) {
+  if (representative.size() != mesh.vertex_count()) throw std::invalid_argument("welded_connectivity: one representative per vertex expected");
+  PolygonMesh welded = mesh;
+  for (Index& v : welded.face_indices) v = representative[v];
+  return welded;
+}
+
+double bounding_box_diagonal(const PolygonMesh& mesh) {
+  Vec3d low{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  Vec3d high = -low;
+  bool any = false;
+  for (const Vec3d& p : mesh.positions) {
+    if (!is_finite(p)) continue;
+    any = true;
+    for (int i = 0; i < 3; ++i) {
+      low[i] = std::min(low[i], p[i]);
+      high[i] = std::max(high[i], p[i]);
+    }
+  }
+  return any ? length(high - low) : 0;
+}
+
+}  // namespace normals
