@@ -9,6 +9,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "normals/corner_normals.h"
 #include "normals/vertex_normals.h"
 #include "peers.h"
 #include "test_support.h"
@@ -58,6 +59,23 @@ void our_vertex_normals(benchmark::State& state) {
   state.SetLabel(std::string(to_string(weighting)) + (sizeof(T) == 4 ? " float" : " double") + " t" +
                  std::to_string(threads));
   set_counters(state, mesh, minimum_bytes<T>(mesh));
+}
+
+// Corner normals with a crease, on the same mesh and buffers as vertex normals; the icosphere's neighbouring
+// faces meet at a few degrees, so a 2-degree crease splits most vertices and 30 degrees none.
+void our_corner_normals(benchmark::State& state) {
+  const PolygonMesh& mesh = icosphere(static_cast<int>(state.range(0)));
+  const auto crease = static_cast<double>(state.range(1));
+  const int threads = static_cast<int>(state.range(2));
+  const VertexCorners adjacency = build_vertex_corners(view(mesh));
+  std::vector<Vec3d> normals(mesh.corner_count());
+  NormalsWorkspace workspace;
+  for (auto _ : state) {
+    per_corner_normals(view(mesh), adjacency, {Weighting::angle, crease, threads}, {}, std::span(normals), &workspace);
+    benchmark::DoNotOptimize(normals.data());
+  }
+  state.SetLabel("angle double t" + std::to_string(threads) + " crease " + std::to_string(state.range(1)));
+  set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
 void our_vertex_normals_with_adjacency(benchmark::State& state) {
@@ -110,6 +128,7 @@ BENCHMARK_TEMPLATE(our_vertex_normals, float)
     ->Apply(sizes_weightings_threads)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(our_corner_normals)->ArgsProduct({{6, 8}, {2, 30}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(our_vertex_normals_with_adjacency)
     ->Args({8, static_cast<int>(Weighting::area)})
     ->Unit(benchmark::kMillisecond)

@@ -1,8 +1,8 @@
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "normals/face_normals.h"
 #include "normals/orientation.h"
@@ -32,7 +32,8 @@ TEST(Orientation, ClosedMeshesTurnOutwardWhateverTheInput) {
     const PolygonMesh fixed = with_faces_flipped(scrambled, o.flipped);
     std::vector<Vec3d> normals(fixed.face_count());
     per_face_normals(view(fixed), std::span(normals));
-    for (std::size_t f = 0; f < fixed.face_count(); ++f) EXPECT_GT(dot(normals[f], centroid_of_face(fixed, f) - Vec3d{3, -2, 1}), 0);
+    for (std::size_t f = 0; f < fixed.face_count(); ++f)
+      EXPECT_GT(dot(normals[f], centroid_of_face(fixed, f) - Vec3d{3, -2, 1}), 0);
   }
 }
 
@@ -43,8 +44,10 @@ TEST(Orientation, OpenMeshKeepsTheMajorityAndMoebiusIsReported) {
     strip.positions.push_back({double(i), 1, 0});
   }
   for (Index i = 0; i < 5; ++i) {
-    if (i == 2) strip.add_face({2 * i, 2 * i + 1, 2 * i + 3, 2 * i + 2});
-    else strip.add_face({2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1});
+    if (i == 2)
+      strip.add_face({2 * i, 2 * i + 1, 2 * i + 3, 2 * i + 2});
+    else
+      strip.add_face({2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1});
   }
   const Orientation o = orient_faces(strip);
   EXPECT_EQ(o.flipped, (std::vector<std::uint8_t>{0, 0, 1, 0, 0}));
@@ -61,8 +64,10 @@ TEST(Orientation, OpenMeshKeepsTheMajorityAndMoebiusIsReported) {
   }
   for (Index i = 0; i < n; ++i) {
     const Index a = 2 * i, b = 2 * i + 1;
-    if (i + 1 < n) moebius.add_face({a, 2 * (i + 1), 2 * (i + 1) + 1, b});
-    else moebius.add_face({a, 1, 0, b});  // the twist: the far side joins the near side swapped
+    if (i + 1 < n)
+      moebius.add_face({a, 2 * (i + 1), 2 * (i + 1) + 1, b});
+    else
+      moebius.add_face({a, 1, 0, b});  // the twist: the far side joins the near side swapped
   }
   EXPECT_EQ(orient_faces(moebius).non_orientable_components, 1u);
 }
@@ -80,7 +85,8 @@ TEST(Orientation, FlipKeepsTheFirstCornerAndIsAnInvolution) {
 TEST(Weld, ExactAndWithinToleranceTransitively) {
   PolygonMesh mesh;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {-0.0, 0, 0}, {1, 0, 0}, {nan, 0, 0}, {nan, 0, 0}, {2, 0, 0}, {2.4, 0, 0}, {2.8, 0, 0}};
+  mesh.positions = {{0, 0, 0},   {1, 0, 0}, {-0.0, 0, 0}, {1, 0, 0},  {nan, 0, 0},
+                    {nan, 0, 0}, {2, 0, 0}, {2.4, 0, 0},  {2.8, 0, 0}};
   EXPECT_EQ(weld_vertices(mesh), (std::vector<Index>{0, 1, 0, 1, 4, 5, 6, 7, 8}));
   // Within 0.5: 2, 2.4 and 2.8 chain into one though 2 and 2.8 are 0.8 apart; NaN never welds.
   EXPECT_EQ(weld_vertices(mesh, 0.5), (std::vector<Index>{0, 1, 0, 1, 4, 5, 6, 6, 6}));

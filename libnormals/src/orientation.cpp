@@ -30,7 +30,8 @@ Orientation orient_faces(const PolygonMesh& mesh) {
       sides.push_back({(std::uint64_t(lo) << 32) | hi, static_cast<Index>(f), a < b});
     }
   }
-  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) { return x.edge != y.edge ? x.edge < y.edge : x.face < y.face; });
+  std::sort(sides.begin(), sides.end(),
+            [](const Side& x, const Side& y) { return x.edge != y.edge ? x.edge < y.edge : x.face < y.face; });
 
   // Face -> its manifold neighbours (with whether they run the shared edge the same way), and open edges.
   struct Link {
@@ -99,7 +100,8 @@ Orientation orient_faces(const PolygonMesh& mesh) {
       }
       invert = volume < 0;
     } else {
-      const auto flips = static_cast<std::size_t>(std::count_if(component.begin(), component.end(), [&](Index f) { return result.flipped[f] != 0; }));
+      const auto flips = static_cast<std::size_t>(
+          std::count_if(component.begin(), component.end(), [&](Index f) { return result.flipped[f] != 0; }));
       invert = 2 * flips > component.size();
     }
     if (invert)
@@ -110,7 +112,8 @@ Orientation orient_faces(const PolygonMesh& mesh) {
 }
 
 PolygonMesh with_faces_flipped(const PolygonMesh& mesh, const std::vector<std::uint8_t>& flipped) {
-  if (flipped.size() != mesh.face_count()) throw std::invalid_argument("with_faces_flipped: one flag per face expected");
+  if (flipped.size() != mesh.face_count())
+    throw std::invalid_argument("with_faces_flipped: one flag per face expected");
   PolygonMesh result = mesh;
   flip_corner_values(result.face_offsets, flipped, result.face_indices);
   return result;

@@ -26,7 +26,8 @@ void unite(std::vector<Index>& parent, Index a, Index b) {
 struct TripleHash {
   template <class Word>
   std::size_t operator()(const std::array<Word, 3>& c) const {
-    const auto h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^
+    const auto h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^
+                   static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^
                    static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
     return static_cast<std::size_t>(h ^ (h >> 29));
   }
@@ -35,7 +36,8 @@ struct TripleHash {
 }  // namespace
 
 std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
-  if (!(tolerance >= 0) || !std::isfinite(tolerance)) throw std::invalid_argument("weld_vertices: tolerance must be finite and >= 0");
+  if (!(tolerance >= 0) || !std::isfinite(tolerance))
+    throw std::invalid_argument("weld_vertices: tolerance must be finite and >= 0");
   const std::size_t n = mesh.vertex_count();
   std::vector<Index> parent(n);
   for (std::size_t v = 0; v < n; ++v) parent[v] = static_cast<Index>(v);
@@ -46,7 +48,8 @@ std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
     for (std::size_t v = 0; v < n; ++v) {
       const Vec3d p = mesh.positions[v];
       if (!is_finite(p)) continue;
-      const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(p.x + 0.0), std::bit_cast<std::uint64_t>(p.y + 0.0),
+      const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(p.x + 0.0),
+                                             std::bit_cast<std::uint64_t>(p.y + 0.0),
                                              std::bit_cast<std::uint64_t>(p.z + 0.0)};
       const auto [it, inserted] = first.try_emplace(key, static_cast<Index>(v));
       if (!inserted) unite(parent, it->second, static_cast<Index>(v));
@@ -86,14 +89,16 @@ std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
 }
 
 PolygonMesh welded_connectivity(const PolygonMesh& mesh, const std::vector<Index>& representative) {
-  if (representative.size() != mesh.vertex_count()) throw std::invalid_argument("welded_connectivity: one representative per vertex expected");
+  if (representative.size() != mesh.vertex_count())
+    throw std::invalid_argument("welded_connectivity: one representative per vertex expected");
   PolygonMesh welded = mesh;
   for (Index& v : welded.face_indices) v = representative[v];
   return welded;
 }
 
 double bounding_box_diagonal(const PolygonMesh& mesh) {
-  Vec3d low{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  Vec3d low{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+            std::numeric_limits<double>::infinity()};
   Vec3d high = -low;
   bool any = false;
   for (const Vec3d& p : mesh.positions) {

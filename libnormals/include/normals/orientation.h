@@ -13,8 +13,8 @@ namespace normals {
 struct Orientation {
   std::vector<std::uint8_t> flipped;  // per face: 1 if reversing it makes its component consistent (and outward)
   std::size_t flipped_faces = 0;
-  std::size_t components = 0;             // connected through edges with exactly two face sides
-  std::size_t closed_components = 0;      // every edge of the component has two sides: oriented outward
+  std::size_t components = 0;                 // connected through edges with exactly two face sides
+  std::size_t closed_components = 0;          // every edge of the component has two sides: oriented outward
   std::size_t non_orientable_components = 0;  // a Moebius-like conflict; left partly inconsistent
 };
 
@@ -28,11 +28,14 @@ Orientation orient_faces(const PolygonMesh& mesh);
 PolygonMesh with_faces_flipped(const PolygonMesh& mesh, const std::vector<std::uint8_t>& flipped);
 
 // Where corner `local` (0-based within a face of `size` corners) goes when the face is reversed; an involution.
-inline Index flipped_corner(Index local, Index size) { return local == 0 ? 0 : size - local; }
+inline Index flipped_corner(Index local, Index size) {
+  return local == 0 ? 0 : size - local;
+}
 
 // Reorders a per-corner array (laid out like face_indices) as with_faces_flipped reorders the corners.
 template <class Value>
-void flip_corner_values(std::span<const Index> face_offsets, const std::vector<std::uint8_t>& flipped, std::vector<Value>& values) {
+void flip_corner_values(std::span<const Index> face_offsets, const std::vector<std::uint8_t>& flipped,
+                        std::vector<Value>& values) {
   for (std::size_t f = 0; f + 1 < face_offsets.size(); ++f) {
     if (!flipped[f]) continue;
     const Index first = face_offsets[f], size = face_offsets[f + 1] - first;
