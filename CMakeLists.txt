@@ -27,6 +27,13 @@ if(NORMALS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# GCC 12's SLP vectorizer drops the float rounding from `v = {float(v.x), float(v.y), float(v.z)}` on a
+# double aggregate at -O2 (clang and -O1 are right): a silent wrong result in exactly the float/double
+# conversions this project does, so the pass is off for that compiler.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-fno-tree-slp-vectorize)
+endif()
+
 # Warnings for our own targets only (third-party headers are included as SYSTEM).
 add_library(normals_warnings INTERFACE)
 target_compile_options(normals_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

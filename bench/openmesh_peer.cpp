@@ -1,3 +1,6 @@
+#include <stdexcept>
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
 #include "peers.h"
@@ -31,6 +34,32 @@ class OpenMeshPeer : public Peer {
 
 std::unique_ptr<Peer> make_openmesh_peer(const PolygonMesh& mesh) {
   return std::make_unique<OpenMeshPeer>(mesh);
+}
+
+struct OpenMeshFile {
+  OpenMesh::TriMesh_ArrayKernelT<> mesh;
+};
+
+void OpenMeshFileDeleter::operator()(OpenMeshFile* mesh) const {
+  delete mesh;
+}
+
+std::unique_ptr<OpenMeshFile, OpenMeshFileDeleter> openmesh_load(const std::string& path) {
+  std::unique_ptr<OpenMeshFile, OpenMeshFileDeleter> file(new OpenMeshFile);
+  file->mesh.request_vertex_normals();
+  OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexNormal;
+  if (!OpenMesh::IO::read_mesh(file->mesh, path, options)) throw std::runtime_error("OpenMesh cannot read " + path);
+  return file;
+}
+
+std::size_t openmesh_read_vertex_count(const std::string& path) {
+  return openmesh_load(path)->mesh.n_vertices();
+}
+
+void openmesh_save(const OpenMeshFile& file, const std::string& path) {
+  OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexNormal;
+  if (path.ends_with(".ply")) options += OpenMesh::IO::Options::Binary;
+  if (!OpenMesh::IO::write_mesh(file.mesh, path, options)) throw std::runtime_error("OpenMesh cannot write " + path);
 }
 
 }  // namespace normals::bench

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "normals/mesh.h"
 
@@ -16,6 +17,15 @@ class Peer {
 };
 
 std::unique_ptr<Peer> make_openmesh_peer(const PolygonMesh& mesh);  // TriMesh, update_normals()
-std::unique_ptr<Peer> make_cgal_peer(const PolygonMesh& mesh);      // Surface_mesh, PMP::compute_vertex_normals
+
+// OpenMesh's file I/O (OpenMesh::IO::read_mesh / write_mesh on a TriMesh with vertex normals).
+struct OpenMeshFile;
+struct OpenMeshFileDeleter {
+  void operator()(OpenMeshFile* mesh) const;
+};
+std::size_t openmesh_read_vertex_count(const std::string& path);
+std::unique_ptr<OpenMeshFile, OpenMeshFileDeleter> openmesh_load(const std::string& path);
+void openmesh_save(const OpenMeshFile& mesh, const std::string& path);
+std::unique_ptr<Peer> make_cgal_peer(const PolygonMesh& mesh);  // Surface_mesh, PMP::compute_vertex_normals
 
 }  // namespace normals::bench

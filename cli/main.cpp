@@ -1,12 +1,42 @@
 // The `normals` program: one binary, one subcommand per job.
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 #include "commands.h"
 #include "normals/io/io_error.h"
 
+namespace {
+
+// First-touch page faults cost ~10 us per 4 KiB page on the machines this was measured on, and reading a
+// large mesh touches hundreds of MiB of fresh memory: glibc's malloc can request transparent huge pages for
+// its large chunks (tunable glibc.malloc.hugetlb=1, glibc >= 2.35), measured at 1.7 s -> 0.7 s end to end for
+// a 655k-vertex PLY. Tunables are read at start-up, so the program restarts itself once with it set.
+// NORMALS_HUGEPAGES=0 disables this.
+void restart_with_huge_pages(char** argv) {
+  const char* choice = std::getenv("NORMALS_HUGEPAGES");
+  if (choice && std::string_view(choice) == "0") return;
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (tunables && std::string_view(tunables).find("glibc.malloc.hugetlb") != std::string_view::npos) return;
+  const std::string value =
+      tunables && *tunables ? std::string(tunables) + ":glibc.malloc.hugetlb=1" : "glibc.malloc.hugetlb=1";
+  if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+  ::execv("/proc/self/exe", argv);  // returns only on failure: then carry on without
+  if (tunables)
+    ::setenv("GLIBC_TUNABLES", tunables, 1);
+  else
+    ::unsetenv("GLIBC_TUNABLES");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  restart_with_huge_pages(argv);
   CLI::App app{"normals: accurate, robust and fast surface normals"};
   app.set_version_flag("--version", std::string("normals ") + NORMALS_VERSION);
   app.require_subcommand(1);

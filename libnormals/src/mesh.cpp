@@ -1,5 +1,6 @@
 #include "normals/mesh.h"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -12,6 +13,19 @@ Index PolygonMesh::add_face(std::span<const Index> vertices) {
   face_indices.insert(face_indices.end(), vertices.begin(), vertices.end());
   face_offsets.push_back(static_cast<Index>(face_indices.size()));
   return static_cast<Index>(face_offsets.size() - 2);
+}
+
+bool repeats_a_vertex(std::span<const Index> face) {
+  // Pairwise for the usual small faces; a sorted copy beyond.
+  if (face.size() <= 8) {
+    for (std::size_t i = 1; i < face.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (face[i] == face[j]) return true;
+    return false;
+  }
+  std::vector<Index> sorted(face.begin(), face.end());
+  std::sort(sorted.begin(), sorted.end());
+  return std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
 }
 
 std::string find_structural_error(std::size_t vertex_count, std::span<const Index> face_offsets,

@@ -52,6 +52,9 @@ inline MeshView<double> view(const PolygonMesh& mesh) {
   return {mesh.positions, mesh.face_offsets, mesh.face_indices};
 }
 
+// Whether a face lists some vertex twice (readers warn about it; the normal functions accept it).
+bool repeats_a_vertex(std::span<const Index> face);
+
 // Checks the structural preconditions every function relies on: offsets start at 0, never decrease and end at
 // the corner count, every index is below the vertex count. Returns an empty string when they hold, otherwise
 // what is wrong and where ("face 12, corner 2: vertex index 80 >= vertex count 64"). Geometry is not checked:

@@ -151,10 +151,7 @@ ObjDocument read_obj(std::string text, const std::string& path) {
       }
       if (face.size() < 3)
         context.fail("face with " + std::to_string(face.size()) + " vertices (a face needs at least 3)");
-      std::vector<Index> sorted(face);
-      std::sort(sorted.begin(), sorted.end());
-      if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
-        document.warnings.push_back(std::to_string(line) + ": face repeats a vertex (kept)");
+      if (repeats_a_vertex(face)) document.warnings.push_back(std::to_string(line) + ": face repeats a vertex (kept)");
       document.mesh.add_face(face);
       document.face_smoothing_groups.push_back(smoothing_group);
       face_lines.push_back(line);

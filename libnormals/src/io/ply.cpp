@@ -413,7 +413,6 @@ PlyDocument read_ply(const std::string& bytes, const std::string& path) {
     auto& mesh = document.mesh;
     mesh.face_indices.reserve(indices->values.size());
     mesh.face_offsets.reserve(face->count + 1);
-    std::vector<Index> sorted;
     for (std::size_t f = 0; f < face->count; ++f) {
       const Index begin = indices->list_offsets[f];
       const Index end = indices->list_offsets[f + 1];
@@ -429,9 +428,7 @@ PlyDocument read_ply(const std::string& bytes, const std::string& path) {
         mesh.face_indices.push_back(static_cast<Index>(index));
       }
       mesh.face_offsets.push_back(static_cast<Index>(mesh.face_indices.size()));
-      sorted.assign(mesh.face_indices.end() - (end - begin), mesh.face_indices.end());
-      std::sort(sorted.begin(), sorted.end());
-      if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+      if (repeats_a_vertex(std::span(mesh.face_indices).last(end - begin)))
         document.warnings.push_back("face " + std::to_string(f) + " repeats a vertex (kept)");
     }
   }

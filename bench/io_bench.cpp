@@ -1,0 +1,88 @@
+// Mesh file throughput (MB/s of file): our readers and writers beside OpenMesh's read_mesh/write_mesh on the
+// same files, a 655k-vertex icosphere as binary PLY (~25 MB) and ASCII OBJ, in one run.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+#include <fstream>
+
+#include "normals/io/file_io.h"
+#include "normals/io/mesh_file.h"
+#include "peers.h"
+#include "test_support.h"
+
+namespace normals::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The test files, written once per run into the system's temporary directory.
+const std::string& sample_file(const std::string& extension) {
+  static std::map<std::string, std::string> paths;
+  auto it = paths.find(extension);
+  if (it != paths.end()) return it->second;
+  static const PolygonMesh mesh = testing::make_icosphere(8);
+  io::MeshFile file;
+  file.format = extension == "obj" ? io::FileFormat::obj : io::FileFormat::ply;
+  file.document = mesh;
+  const std::string path = (fs::temp_directory_path() / ("normals_io_bench." + extension)).string();
+  std::vector<Vec3d> normals(mesh.vertex_count());
+  for (std::size_t v = 0; v < normals.size(); ++v) normals[v] = normalized_or_zero(mesh.positions[v]);
+  // Float positions in the PLY, as most real files have.
+  PolygonMesh rounded = mesh;
+  for (Vec3d& p : rounded.positions) p = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+  file.document = rounded;
+  io::write_mesh_file(path, file, file.format, {normals, {}});
+  return paths.emplace(extension, path).first->second;
+}
+
+void set_throughput(benchmark::State& state, const std::string& path) {
+  state.counters["MB/s"] = benchmark::Counter(static_cast<double>(fs::file_size(path)) * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["MB"] = static_cast<double>(fs::file_size(path)) * 1e-6;
+}
+
+void our_read(benchmark::State& state, const char* extension) {
+  const std::string& path = sample_file(extension);
+  for (auto _ : state) {
+    const io::MeshFile file = io::read_mesh_file(path);
+    benchmark::DoNotOptimize(file.mesh().positions.data());
+  }
+  set_throughput(state, path);
+}
+
+void our_write(benchmark::State& state, const char* extension) {
+  const std::string& path = sample_file(extension);
+  const io::MeshFile file = io::read_mesh_file(path);
+  const std::vector<Vec3d> normals(file.mesh().vertex_count(), Vec3d{0, 0, 1});
+  const std::string out = path + ".out." + extension;
+  for (auto _ : state) io::write_mesh_file(out, file, file.format, {normals, {}});
+  set_throughput(state, out);
+  fs::remove(out);
+}
+
+void openmesh_read(benchmark::State& state, const char* extension) {
+  const std::string& path = sample_file(extension);
+  for (auto _ : state) benchmark::DoNotOptimize(openmesh_read_vertex_count(path));
+  set_throughput(state, path);
+}
+
+void openmesh_write(benchmark::State& state, const char* extension) {
+  const std::string& path = sample_file(extension);
+  const std::string out = path + ".openmesh." + extension;
+  auto mesh = openmesh_load(path);
+  for (auto _ : state) openmesh_save(*mesh, out);
+  set_throughput(state, out);
+  fs::remove(out);
+}
+
+BENCHMARK_CAPTURE(our_read, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(openmesh_read, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(openmesh_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(openmesh_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(openmesh_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace normals::bench
