@@ -1,10 +1,10 @@
 // Mesh file throughput (MB/s of file): our readers and writers beside OpenMesh's read_mesh/write_mesh on the
 // same files, a 655k-vertex icosphere as binary PLY (~25 MB) and ASCII OBJ, in one run.
-#include <benchmark/benchmark.h>
-
 #include <filesystem>
-#include <map>
 #include <fstream>
+#include <map>
+
+#include <benchmark/benchmark.h>
 
 #include "normals/io/file_io.h"
 #include "normals/io/mesh_file.h"
@@ -37,7 +37,8 @@ const std::string& sample_file(const std::string& extension) {
 }
 
 void set_throughput(benchmark::State& state, const std::string& path) {
-  state.counters["MB/s"] = benchmark::Counter(static_cast<double>(fs::file_size(path)) * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["MB/s"] = benchmark::Counter(static_cast<double>(fs::file_size(path)) * 1e-6,
+                                              benchmark::Counter::kIsIterationInvariantRate);
   state.counters["MB"] = static_cast<double>(fs::file_size(path)) * 1e-6;
 }
 

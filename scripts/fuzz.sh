@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, with AddressSanitizer and UndefinedBehaviorSanitizer) into build-fuzz/
-# and runs each for SECONDS (default 60) from the seed corpus in tests/fuzz/corpus/. New inputs the fuzzer
+# and runs each for SECONDS (default 60) from the seed corpus in data/io/. New inputs the fuzzer
 # finds accumulate in build-fuzz/corpus/, crashes in build-fuzz/artifacts/ (and the script fails).
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   e.g. scripts/fuzz.sh 3600 fuzz_ply_reader
 set -euo pipefail
@@ -24,7 +24,7 @@ for target in "${targets[@]}"; do
   log=build-fuzz/$target.log
   status=0
   build-fuzz/bin/"$target" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
-    -artifact_prefix=build-fuzz/artifacts/"$target"- -print_final_stats=1 "$corpus" tests/fuzz/corpus/"$format" \
+    -artifact_prefix=build-fuzz/artifacts/"$target"- -print_final_stats=1 "$corpus" data/io/"$format" \
     >"$log" 2>&1 || status=$?
   grep -E "^(stat::number_of_executed_units|stat::new_units_added|SUMMARY|fuzz invariant)" "$log" || true
   if [ "$status" -ne 0 ]; then

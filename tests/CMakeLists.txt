@@ -15,12 +15,14 @@ target_link_libraries(normals_tests PRIVATE normals_core normals_test_support GT
 gtest_discover_tests(normals_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(normals_io_tests
+  corpus_test.cpp
   obj_test.cpp
   off_test.cpp
   ply_test.cpp
   stl_test.cpp
 )
 target_link_libraries(normals_io_tests PRIVATE normals_io normals_test_support GTest::gtest_main normals_warnings)
+target_compile_definitions(normals_io_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(normals_io_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(normals_cli_tests cli_test.cpp)

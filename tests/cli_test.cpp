@@ -315,6 +315,26 @@ TEST_F(Cli, OrientFlipsInconsistentFacesOutward) {
   EXPECT_EQ(run("compute " + in.string() + " -o " + file("x.obj").string() + " --write-oriented").exit_code, 2);
 }
 
+TEST_F(Cli, EveryBadInputOfTheCorpusFailsCleanly) {
+  // data/bad/expected.tsv: each malformed file and the message after "error: <path>".
+  std::ifstream index(std::string(NORMALS_DATA_DIR) + "/bad/expected.tsv");
+  std::size_t cases = 0;
+  for (std::string entry; std::getline(index, entry);) {
+    if (entry.empty() || entry[0] == '#') continue;
+    const std::string name = entry.substr(0, entry.find('\t'));
+    const std::string message = entry.substr(entry.find('\t') + 1);
+    const std::string in = std::string(NORMALS_DATA_DIR) + "/bad/" + name;
+    const std::string before = slurp(in);
+    const ProgramRun r = run("compute " + in + " -o " + file("out.ply").string());
+    EXPECT_EQ(r.exit_code, 1) << name;
+    EXPECT_EQ(r.err, "error: " + in + message + "\n") << name;
+    EXPECT_EQ(listing(), std::vector<std::string>{}) << name;  // no output, no temporary left behind
+    EXPECT_EQ(slurp(in), before) << name;                      // the input untouched
+    ++cases;
+  }
+  EXPECT_GE(cases, 16u);
+}
+
 TEST_F(Cli, HelpAndVersion) {
   const ProgramRun help = run("--help");
   EXPECT_EQ(help.exit_code, 0);
