@@ -221,7 +221,7 @@ Command add_compute_command(CLI::App& app) {
                       "Output mesh: .obj or .ply by extension ('-' for standard output)");
   command->add_flag("--in-place", options->in_place, "Write over the input (atomically, through a temporary file)");
   command->add_option("--format", options->format, "Output format when the extension does not tell")
-      ->check(CLI::IsMember({"obj", "ply"}));
+      ->check(CLI::IsMember({"obj", "ply", "gltf", "glb"}));
   command->add_option("-w,--weighting", options->weighting, "Weighting: uniform, area, angle or max")
       ->check(CLI::IsMember({"uniform", "area", "angle", "max"}))
       ->capture_default_str();

@@ -24,6 +24,7 @@ set_target_properties(normals_core PROPERTIES EXPORT_NAME core POSITION_INDEPEND
 # I/O: OBJ, PLY and OFF reading and writing into the plain mesh model.
 add_library(normals_io
   src/io/file_io.cpp
+  src/io/gltf.cpp
   src/io/io_error.cpp
   src/io/mesh_file.cpp
   src/io/normals_attribute.cpp
@@ -35,7 +36,8 @@ add_library(normals_io
   src/io/text_scanner.cpp
 )
 add_library(normals::io ALIAS normals_io)
-target_link_libraries(normals_io PUBLIC normals_core PRIVATE $<BUILD_INTERFACE:normals_warnings>)
+# Debian ships tinygltf as a shared library whose CMake package lacks its targets file: link it by name.
+target_link_libraries(normals_io PUBLIC normals_core PRIVATE tinygltf $<BUILD_INTERFACE:normals_warnings>)
 set_target_properties(normals_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 
 set(normals_install_targets normals_core normals_io)

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader)
+((${#targets[@]})) || targets=(fuzz_gltf_reader fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader)
 
 CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNORMALS_BUILD_FUZZERS=ON -DNORMALS_SANITIZE=ON \
   -DNORMALS_BUILD_TESTS=OFF -DNORMALS_BUILD_BENCH=OFF -DNORMALS_BUILD_ADAPTERS=OFF >/dev/null

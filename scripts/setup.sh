@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config git
   libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
   libglm-dev libosmesa6-dev libpng-dev
-  libcli11-dev nlohmann-json3-dev libtbb-dev
+  libcli11-dev nlohmann-json3-dev libtbb-dev libtinygltf-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcgal-demo
   clang libclang-rt-14-dev

@@ -1,10 +1,13 @@
 // Round trips over the corpus in data/io/: every file read, written back with normals, and read again gives
 // the same elements, attributes, groups and statements, plus the normals.
-#include <gtest/gtest.h>
-
+#include <cstring>
 #include <filesystem>
 #include <set>
 
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "normals/io/file_io.h"
 #include "normals/io/mesh_file.h"
 #include "normals/io/obj.h"
 #include "normals/io/ply.h"
@@ -79,10 +82,39 @@ TEST_P(Corpus, RoundTripKeepsEverythingAndAddsNormals) {
   const MeshFile file = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/io/" + GetParam());
   const PolygonMesh& mesh = file.mesh();
   const NormalsAttribute normals = numbered_normals(mesh.vertex_count());
-  const FileFormat out_format = file.format == FileFormat::obj ? FileFormat::obj : FileFormat::ply;
+  const bool gltf = file.format == FileFormat::gltf || file.format == FileFormat::glb;
+  const FileFormat out_format = file.format == FileFormat::obj || gltf ? file.format : FileFormat::ply;
   std::string bytes;
   write_mesh(file, out_format, normals, {}, bytes);
-  if (out_format == FileFormat::obj) {
+  if (gltf) {
+    const GltfDocument again = read_gltf(bytes, "again", file.format == FileFormat::glb);
+    EXPECT_EQ(again.mesh.positions, mesh.positions);
+    EXPECT_EQ(again.mesh.face_indices, mesh.face_indices);
+    std::vector<Vec3d> in_float;
+    for (const Vec3d& n : normals.values)
+      in_float.push_back({static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)});
+    EXPECT_EQ(again.normals, in_float);
+    // Everything but the added normals is the same model: compare the JSON, NORMAL attributes removed.
+    const auto json_of = [&](const std::string& content) {
+      std::string text = content;
+      if (file.format == FileFormat::glb) {
+        std::uint32_t length;
+        std::memcpy(&length, content.data() + 12, 4);
+        text = content.substr(20, length);
+      }
+      nlohmann::json j = nlohmann::json::parse(text);
+      for (auto& m : j["meshes"])
+        for (auto& p : m["primitives"]) {
+          p["attributes"].erase("NORMAL");
+          if (!p.contains("mode")) p["mode"] = 4;  // the default, which tinygltf writes out
+        }
+      return j;
+    };
+    const nlohmann::json before = json_of(read_file(std::string(NORMALS_DATA_DIR) + "/io/" + GetParam()));
+    const nlohmann::json after = json_of(bytes);
+    for (const char* key : {"asset", "scene", "scenes", "nodes", "materials", "meshes", "extras"})
+      EXPECT_EQ(after[key], before[key]) << key;
+  } else if (out_format == FileFormat::obj) {
     const ObjDocument again = read_obj(bytes, "again.obj");
     const auto& before = std::get<ObjDocument>(file.document);
     EXPECT_EQ(again.mesh.positions, mesh.positions);
@@ -124,7 +156,7 @@ INSTANTIATE_TEST_SUITE_P(DataIo, Corpus, ::testing::ValuesIn(corpus()), [](const
 TEST(Corpus, CoversEveryFormat) {
   std::set<std::string> extensions;
   for (const std::string& f : corpus()) extensions.insert(fs::path(f).extension().string());
-  EXPECT_EQ(extensions, (std::set<std::string>{".obj", ".off", ".ply", ".stl"}));
+  EXPECT_EQ(extensions, (std::set<std::string>{".glb", ".gltf", ".obj", ".off", ".ply", ".stl"}));
 }
 
 }  // namespace

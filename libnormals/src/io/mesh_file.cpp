@@ -14,12 +14,14 @@ namespace {
 
 std::optional<FileFormat> format_from_content(std::string_view bytes) {
   if (bytes.starts_with("ply\n") || bytes.starts_with("ply\r\n")) return FileFormat::ply;
+  if (bytes.starts_with("glTF")) return FileFormat::glb;
   const std::size_t start = bytes.find_first_not_of(" \t\r\n");
   if (start != std::string_view::npos) {
     const std::string_view head = bytes.substr(start, 6);
     if (head.starts_with("OFF") || head.starts_with("COFF") || head.starts_with("NOFF") || head.starts_with("CNOFF"))
       return FileFormat::off;
     if (head.starts_with("solid")) return FileFormat::stl;
+    if (head.starts_with("{")) return FileFormat::gltf;  // JSON: the only text format here that starts so
   }
   return std::nullopt;
 }
@@ -32,12 +34,15 @@ std::string_view to_string(FileFormat format) {
     case FileFormat::ply: return "ply";
     case FileFormat::off: return "off";
     case FileFormat::stl: return "stl";
+    case FileFormat::gltf: return "gltf";
+    case FileFormat::glb: return "glb";
   }
   return "";
 }
 
 std::optional<FileFormat> parse_file_format(std::string_view name) {
-  for (const FileFormat f : {FileFormat::obj, FileFormat::ply, FileFormat::off, FileFormat::stl})
+  for (const FileFormat f :
+       {FileFormat::obj, FileFormat::ply, FileFormat::off, FileFormat::stl, FileFormat::gltf, FileFormat::glb})
     if (to_string(f) == name) return f;
   return std::nullopt;
 }
@@ -52,12 +57,14 @@ std::optional<FileFormat> format_from_extension(std::string_view path) {
 }
 
 bool can_write_normals(FileFormat format) {
-  return format == FileFormat::obj || format == FileFormat::ply;
+  return format == FileFormat::obj || format == FileFormat::ply || format == FileFormat::gltf ||
+         format == FileFormat::glb;
 }
 
 const PolygonMesh& MeshFile::mesh() const {
   if (const auto* obj = std::get_if<ObjDocument>(&document)) return obj->mesh;
   if (const auto* ply = std::get_if<PlyDocument>(&document)) return ply->mesh;
+  if (const auto* gltf = std::get_if<GltfDocument>(&document)) return gltf->mesh;
   return std::get<PolygonMesh>(document);
 }
 
@@ -96,6 +103,13 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
       file.document = std::move(stl.mesh);
       break;
     }
+    case FileFormat::gltf:
+    case FileFormat::glb: {
+      GltfDocument document = read_gltf(bytes, path, *format == FileFormat::glb);
+      file.warnings = document.warnings;
+      file.document = std::move(document);
+      break;
+    }
   }
   if (file.mesh().face_count() == 0)
     throw IoError(path, 0, -1, "has no faces (a point cloud?): normals are computed from faces");
@@ -114,14 +128,16 @@ KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& 
   std::vector<Vec3d> kept_values;
   const auto* obj = std::get_if<ObjDocument>(&file.document);
   const auto* ply = std::get_if<PlyDocument>(&file.document);
+  const auto* gltf = std::get_if<GltfDocument>(&file.document);
   if (obj) {
     kept_values = obj->normals;
     kept = obj->corner_normals;
-  } else if (ply && !ply->normals.empty()) {
-    kept_values = ply->normals;
+  } else if (const std::vector<Vec3d>* own = ply ? &ply->normals : (gltf ? &gltf->normals : nullptr);
+             own && !own->empty()) {
+    kept_values = *own;
     for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
       const Index v = mesh.face_indices[c];
-      if (is_finite(ply->normals[v]) && ply->normals[v] != Vec3d{}) kept[c] = v;
+      if (is_finite((*own)[v]) && (*own)[v] != Vec3d{}) kept[c] = v;
     }
   }
   if (!obj && !computed.per_corner()) {
@@ -169,6 +185,9 @@ void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
       if (indices) flip_corner_values(ply->mesh.face_offsets, flipped, indices->values);
     }
     flip_corner_values(ply->mesh.face_offsets, flipped, ply->mesh.face_indices);
+  } else if (std::holds_alternative<GltfDocument>(file.document)) {
+    throw IoError("", 0, -1,
+                  "glTF faces cannot be rewritten reoriented (--write-oriented): their indices live in shared buffers");
   } else {
     auto& mesh = std::get<PolygonMesh>(file.document);
     flip_corner_values(mesh.face_offsets, flipped, mesh.face_indices);
@@ -185,6 +204,11 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
       if (const auto* ply = std::get_if<PlyDocument>(&file.document))
         return write_ply(*ply, normals, out, options.ply_encoding);
       return write_ply(make_ply_document(file.mesh()), normals, out, options.ply_encoding);
+    case FileFormat::gltf:
+    case FileFormat::glb:
+      if (const auto* gltf = std::get_if<GltfDocument>(&file.document))
+        return write_gltf(*gltf, normals, format == FileFormat::glb, out);
+      throw IoError("", 0, -1, "glTF output needs a glTF input (write .obj or .ply)");
     case FileFormat::off:
     case FileFormat::stl: break;
   }

@@ -7,25 +7,26 @@
 #include <variant>
 #include <vector>
 
+#include "normals/io/gltf.h"
 #include "normals/io/normals_attribute.h"
 #include "normals/io/obj.h"
 #include "normals/io/ply.h"
 
 namespace normals::io {
 
-enum class FileFormat { obj, ply, off, stl };
+enum class FileFormat { obj, ply, off, stl, gltf, glb };
 
 std::string_view to_string(FileFormat format);
-std::optional<FileFormat> parse_file_format(std::string_view name);  // "obj", "ply", "off", "stl"
+std::optional<FileFormat> parse_file_format(std::string_view name);  // "obj", "ply", "off", "stl", "gltf", "glb"
 // By the file name's extension, case-insensitively; nullopt for an unknown one.
 std::optional<FileFormat> format_from_extension(std::string_view path);
-// Whether a format can be written with vertex normals (OBJ and PLY).
+// Whether a format can be written with vertex normals (OBJ, PLY; glTF and GLB from a glTF input).
 bool can_write_normals(FileFormat format);
 
 // A file as read: the format's document, which keeps what the format carries beyond the mesh.
 struct MeshFile {
   FileFormat format = FileFormat::obj;
-  std::variant<ObjDocument, PlyDocument, PolygonMesh> document;  // OFF reads as PLY; STL as a welded mesh
+  std::variant<ObjDocument, PlyDocument, PolygonMesh, GltfDocument> document;  // OFF reads as PLY; STL as a welded mesh
   std::vector<std::string> warnings;  // recoverable oddities, "LINE: what" where a line is known
   std::vector<std::string> notes;     // what reading did that a user may want to know (STL welding)
 

@@ -1,0 +1,43 @@
+// glTF 2.0 (.gltf with its buffers, .glb) through tinygltf: every triangle primitive's positions and indices
+// form the plain mesh (primitives after one another, vertices not shared between them); writing adds a
+// NORMAL attribute per primitive and carries everything else of the model through (other attributes,
+// materials, nodes, animations, extras). tinygltf stays out of this header.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "normals/io/normals_attribute.h"
+#include "normals/mesh.h"
+
+namespace normals::io {
+
+struct GltfModel;  // the tinygltf model, opaque here
+
+// Which vertices of the plain mesh a primitive owns.
+struct GltfPrimitive {
+  int mesh = 0;
+  int primitive = 0;
+  Index first_vertex = 0;
+  Index vertex_count = 0;
+};
+
+struct GltfDocument {
+  std::shared_ptr<GltfModel> model;
+  PolygonMesh mesh;
+  std::vector<GltfPrimitive> primitives;  // the triangle primitives, in mesh and primitive order
+  std::vector<Vec3d> normals;             // the primitives' own NORMAL attributes; empty unless all have one
+  std::vector<std::string> warnings;      // primitives skipped (points, lines), tinygltf's warnings
+  bool binary = false;                    // read from .glb
+};
+
+// Reads a .gltf (buffers and images resolved relative to its directory) or .glb file. Images are not decoded.
+GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool binary);
+
+// Appends the model with `normals` (one per vertex of document.mesh) as each primitive's NORMAL attribute, as
+// .glb when binary, else .gltf with its buffers embedded (one file). Per-corner normals are refused
+// (std::invalid_argument): glTF carries one normal per vertex, and its vertices are shared by all attributes.
+void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, bool binary, std::string& out);
+
+}  // namespace normals::io

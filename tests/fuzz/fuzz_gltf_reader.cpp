@@ -1,0 +1,24 @@
+// libFuzzer target: the glTF reader (JSON or GLB by the first bytes), then normals and a write/read round trip.
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz_support.h"
+#include "normals/io/gltf.h"
+#include "normals/io/io_error.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace normals;
+  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  const bool binary = bytes.starts_with("glTF");
+  io::GltfDocument document;
+  try {
+    document = io::read_gltf(bytes, "fuzz.gltf", binary);
+  } catch (const io::IoError&) {
+    return 0;
+  }
+  fuzz::check_normals(document.mesh);
+  std::string out;
+  io::write_gltf(document, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}}, binary, out);
+  fuzz::check_same_mesh(document.mesh, io::read_gltf(out, "fuzz-out.gltf", binary).mesh);
+  return 0;
+}
