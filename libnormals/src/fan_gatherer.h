@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <ranges>
 #include <tuple>
 #include <vector>
 
@@ -109,6 +108,23 @@ struct VertexResult {
   NormalStatus status = NormalStatus::ok;
 };
 
+// The indices [first, last) as a range (std::views::iota is beyond clang 14 with libstdc++ 12).
+struct IndexRange {
+  Index first, last;
+  struct iterator {
+    Index i;
+    Index operator*() const { return i; }
+    iterator& operator++() {
+      ++i;
+      return *this;
+    }
+    bool operator!=(const iterator& other) const { return i != other.i; }
+  };
+  iterator begin() const { return {first}; }
+  iterator end() const { return {last}; }
+  std::size_t size() const { return last - first; }
+};
+
 // Sums weighted face normals over a set of a vertex's adjacency entries (all of them for a vertex normal, one
 // fan's for a corner normal) and applies the degeneracy policy of vertex_normals.h.
 template <class T>
@@ -127,13 +143,13 @@ class FanGatherer {
     const Index begin = adjacency_.offsets[v];
     const Index end = adjacency_.offsets[v + 1];
     if (begin == end) return {{}, NormalStatus::isolated};
-    return fan(std::views::iota(begin, end));
+    return fan(IndexRange{begin, end});
   }
 
   // The normal of a set of adjacency entries (a range of Index), in the order given.
   template <class Entries>
   VertexResult fan(const Entries& entries) {
-    const std::size_t k = std::ranges::size(entries);
+    const std::size_t k = entries.size();
     Accumulator weighted, uniform;
     std::size_t contributing = 0;
     Vec3d only_normal;

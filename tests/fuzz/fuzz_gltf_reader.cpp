@@ -18,7 +18,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   fuzz::check_normals(document.mesh);
   std::string out;
-  io::write_gltf(document, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}}, binary, out);
+  try {
+    io::write_gltf(document, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}}, binary, out);
+  } catch (const io::GltfWriteError&) {
+    return 0;  // refused with a message rather than written unreadable: allowed
+  }
   fuzz::check_same_mesh(document.mesh, io::read_gltf(out, "fuzz-out.gltf", binary).mesh);
   return 0;
 }

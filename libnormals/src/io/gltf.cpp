@@ -25,8 +25,11 @@ struct GltfModel {
 namespace {
 
 // Images are carried as they are: neither decoded on reading nor re-encoded on writing.
-bool keep_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
-bool keep_image_uri(const std::string*, const std::string*, const tinygltf::Image* image, bool, std::string* out_uri, void*) {
+bool keep_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+bool keep_image_uri(const std::string*, const std::string*, const tinygltf::Image* image, bool, std::string* out_uri,
+                    void*) {
   *out_uri = image->uri;
   return true;
 }
@@ -34,8 +37,10 @@ bool keep_image_uri(const std::string*, const std::string*, const tinygltf::Imag
 // Element `i` of an accessor as doubles (components), checking every bound on the way.
 class AccessorReader {
  public:
-  AccessorReader(const tinygltf::Model& model, int index, const std::string& path, const std::string& what) : path_(path), what_(what) {
-    if (index < 0 || index >= static_cast<int>(model.accessors.size())) fail("accessor " + std::to_string(index) + " does not exist");
+  AccessorReader(const tinygltf::Model& model, int index, const std::string& path, const std::string& what)
+      : path_(path), what_(what) {
+    if (index < 0 || index >= static_cast<int>(model.accessors.size()))
+      fail("accessor " + std::to_string(index) + " does not exist");
     accessor_ = &model.accessors[static_cast<std::size_t>(index)];
     if (accessor_->sparse.isSparse) fail("sparse accessors are not supported");
     if (accessor_->bufferView < 0 || accessor_->bufferView >= static_cast<int>(model.bufferViews.size()))
@@ -49,8 +54,9 @@ class AccessorReader {
     stride_ = view.byteStride ? view.byteStride : static_cast<std::size_t>(components_ * component_size_);
     const std::size_t element = static_cast<std::size_t>(components_ * component_size_);
     const std::size_t begin = view.byteOffset + accessor_->byteOffset;
-    if (accessor_->count > 0 && (begin > data.size() || (accessor_->count - 1) * stride_ + element > data.size() - begin ||
-                                 accessor_->byteOffset + (accessor_->count - 1) * stride_ + element > view.byteLength))
+    if (accessor_->count > 0 &&
+        (begin > data.size() || (accessor_->count - 1) * stride_ + element > data.size() - begin ||
+         accessor_->byteOffset + (accessor_->count - 1) * stride_ + element > view.byteLength))
       fail("accessor reaches beyond its buffer");
     base_ = data.data() + begin;
   }
@@ -86,6 +92,29 @@ class AccessorReader {
   const unsigned char* base_ = nullptr;
 };
 
+// The model as .gltf or .glb bytes. tinygltf accepts some models on reading that it then writes in a form it
+// cannot read back (members of the wrong JSON type, say): the output is read back once, and refused rather
+// than written when that fails.
+std::string serialize(const tinygltf::Model& model, bool binary) {
+  tinygltf::TinyGLTF writer;
+  writer.SetImageWriter(keep_image_uri, nullptr);
+  std::ostringstream stream;
+  if (!writer.WriteGltfSceneToStream(&model, stream, !binary, binary))
+    throw GltfWriteError("tinygltf could not write the model");
+  std::string bytes = stream.str();
+  tinygltf::Model check;
+  tinygltf::TinyGLTF reader;
+  reader.SetImageLoader(keep_image, nullptr);
+  std::string error, warning;
+  const bool ok = binary ? reader.LoadBinaryFromMemory(&check, &error, &warning,
+                                                       reinterpret_cast<const unsigned char*>(bytes.data()),
+                                                       static_cast<unsigned int>(bytes.size()), ".")
+                         : reader.LoadASCIIFromString(&check, &error, &warning, bytes.data(),
+                                                      static_cast<unsigned int>(bytes.size()), ".");
+  if (!ok) throw GltfWriteError("the model cannot be written so that it reads back (tinygltf: " + error + ")");
+  return bytes;
+}
+
 }  // namespace
 
 GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool binary) {
@@ -97,11 +126,16 @@ GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool b
   loader.SetImageLoader(keep_image, nullptr);
   std::string error, warning;
   const std::string base_dir = path == "-" ? "." : std::filesystem::path(path).parent_path().string();
-  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, reinterpret_cast<const unsigned char*>(bytes.data()),
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &error, &warning,
+                                                       reinterpret_cast<const unsigned char*>(bytes.data()),
                                                        static_cast<unsigned int>(bytes.size()), base_dir)
-                         : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(), static_cast<unsigned int>(bytes.size()), base_dir);
+                         : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
+                                                      static_cast<unsigned int>(bytes.size()), base_dir);
   if (!ok) throw IoError(path, 0, -1, "not a readable glTF file: " + (error.empty() ? warning : error));
   if (!warning.empty()) document.warnings.push_back(" tinygltf: " + warning);
+  for (std::size_t b = 0; b < model.buffers.size(); ++b)
+    if (model.buffers[b].data.empty())
+      throw IoError(path, 0, -1, "buffer " + std::to_string(b) + " is empty (glTF requires byteLength >= 1)");
 
   PolygonMesh& mesh = document.mesh;
   std::vector<Vec3d> own_normals;
@@ -111,7 +145,8 @@ GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool b
       const tinygltf::Primitive& primitive = model.meshes[m].primitives[p];
       const std::string what = "mesh " + std::to_string(m) + " primitive " + std::to_string(p);
       const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
-      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          mode != TINYGLTF_MODE_TRIANGLE_FAN) {
         document.warnings.push_back(" " + what + ": points or lines, no normals (kept)");
         continue;
       }
@@ -129,10 +164,16 @@ GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool b
       std::vector<Index> order;  // the primitive's vertex sequence, as given by its indices or implied
       if (primitive.indices >= 0) {
         const AccessorReader indices(model, primitive.indices, path, what + " indices");
+        const int type = indices.component_type();
+        if (indices.components() != 1 ||
+            (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+             type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+          indices.fail("indices must be unsigned integer scalars");
         for (std::size_t i = 0; i < indices.count(); ++i) {
           const double index = indices.get(i, 0);
           if (index >= static_cast<double>(positions.count()))
-            indices.fail("index " + std::to_string(static_cast<std::uint64_t>(index)) + " out of range (" + std::to_string(positions.count()) + " vertices)");
+            indices.fail("index " + std::to_string(static_cast<std::uint64_t>(index)) + " out of range (" +
+                         std::to_string(positions.count()) + " vertices)");
           order.push_back(static_cast<Index>(index));
         }
       } else {
@@ -140,7 +181,9 @@ GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool b
       }
       const auto add = [&](Index a, Index b, Index c) { mesh.add_face({first + a, first + b, first + c}); };
       if (mode == TINYGLTF_MODE_TRIANGLES) {
-        if (order.size() % 3 != 0) throw IoError(path, 0, -1, what + ": index count " + std::to_string(order.size()) + " is not a multiple of 3");
+        if (order.size() % 3 != 0)
+          throw IoError(path, 0, -1,
+                        what + ": index count " + std::to_string(order.size()) + " is not a multiple of 3");
         for (std::size_t i = 0; i + 2 < order.size(); i += 3) add(order[i], order[i + 1], order[i + 2]);
       } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
         for (std::size_t i = 0; i + 2 < order.size(); ++i)
@@ -148,12 +191,14 @@ GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool b
       } else {
         for (std::size_t i = 1; i + 1 < order.size(); ++i) add(order[0], order[i], order[i + 1]);
       }
-      document.primitives.push_back({static_cast<int>(m), static_cast<int>(p), first, static_cast<Index>(positions.count())});
+      document.primitives.push_back(
+          {static_cast<int>(m), static_cast<int>(p), first, static_cast<Index>(positions.count())});
       const auto normal = primitive.attributes.find("NORMAL");
       if (normal != primitive.attributes.end()) {
         const AccessorReader normals(model, normal->second, path, what + " NORMAL");
         if (normals.components() == 3 && normals.count() == positions.count())
-          for (std::size_t i = 0; i < normals.count(); ++i) own_normals.push_back({normals.get(i, 0), normals.get(i, 1), normals.get(i, 2)});
+          for (std::size_t i = 0; i < normals.count(); ++i)
+            own_normals.push_back({normals.get(i, 0), normals.get(i, 1), normals.get(i, 2)});
         else
           all_have_normals = false;
       } else {
@@ -166,9 +211,15 @@ GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool b
 }
 
 void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, bool binary, std::string& out) {
-  if (normals.per_corner()) throw std::invalid_argument("glTF output takes one normal per vertex: creases need split vertices");
-  if (normals.values.size() != document.mesh.vertex_count()) throw std::invalid_argument("write_gltf: one normal per vertex expected");
+  if (normals.per_corner())
+    throw std::invalid_argument("glTF output takes one normal per vertex: creases need split vertices");
+  if (normals.values.size() != document.mesh.vertex_count())
+    throw std::invalid_argument("write_gltf: one normal per vertex expected");
   tinygltf::Model model = document.model->model;  // a copy: the document stays as read
+  if (document.primitives.empty()) {
+    out += serialize(model, binary);
+    return;
+  }
   if (model.buffers.empty()) model.buffers.emplace_back();
   std::vector<unsigned char>& buffer = model.buffers.front().data;
   for (const GltfPrimitive& p : document.primitives) {
@@ -199,14 +250,11 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, b
     accessor.minValues.assign(low.begin(), low.end());
     accessor.maxValues.assign(high.begin(), high.end());
     model.accessors.push_back(accessor);
-    model.meshes[static_cast<std::size_t>(p.mesh)].primitives[static_cast<std::size_t>(p.primitive)].attributes["NORMAL"] =
-        static_cast<int>(model.accessors.size() - 1);
+    model.meshes[static_cast<std::size_t>(p.mesh)]
+        .primitives[static_cast<std::size_t>(p.primitive)]
+        .attributes["NORMAL"] = static_cast<int>(model.accessors.size() - 1);
   }
-  tinygltf::TinyGLTF writer;
-  writer.SetImageWriter(keep_image_uri, nullptr);
-  std::ostringstream stream;
-  if (!writer.WriteGltfSceneToStream(&model, stream, !binary, binary)) throw std::runtime_error("tinygltf could not write the model");
-  out += stream.str();
+  out += serialize(model, binary);
 }
 
 }  // namespace normals::io

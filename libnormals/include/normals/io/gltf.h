@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,11 @@ struct GltfDocument {
 
 // Reads a .gltf (buffers and images resolved relative to its directory) or .glb file. Images are not decoded.
 GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool binary);
+
+// Thrown when a model that was read cannot be written back faithfully (a tinygltf limitation).
+struct GltfWriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // Appends the model with `normals` (one per vertex of document.mesh) as each primitive's NORMAL attribute, as
 // .glb when binary, else .gltf with its buffers embedded (one file). Per-corner normals are refused
