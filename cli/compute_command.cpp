@@ -11,6 +11,7 @@
 #include "normals/orientation.h"
 #include "normals/vertex_normals.h"
 #include "normals/weld.h"
+#include "progress_bar.h"
 
 namespace normals::cli {
 namespace {
@@ -141,7 +142,11 @@ int run_compute(const ComputeOptions& options) {
   if (options.write_oriented && !options.orient) throw CLI::ValidationError("--write-oriented", "needs --orient");
 
   auto start = std::chrono::steady_clock::now();
-  io::MeshFile file = io::read_mesh_file(options.input);
+  io::MeshFile file = [&] {
+    ProgressBar bar("reading " + options.input, options.quiet);
+    return io::read_mesh_file(options.input, std::nullopt,
+                              [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+  }();
   const double read_ms = milliseconds_since(start);
   if (!options.quiet) print_warnings(file, options.input);
 

@@ -138,3 +138,20 @@ TEST(ObjWriter, MeshFromAnotherFormatUsesShortestRoundTripNumbers) {
 
 }  // namespace
 }  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+TEST(ObjReader, ReportsProgressMonotonicallyToTheEnd) {
+  std::string text;
+  for (int i = 0; i < 200000; ++i) text += "v " + std::to_string(i) + " 0 0\n";
+  text += "f 1 2 3\n";
+  std::vector<std::pair<std::size_t, std::size_t>> calls;
+  read_obj(text, "big.obj", [&](std::size_t done, std::size_t total) { calls.push_back({done, total}); });
+  ASSERT_GE(calls.size(), 4u);  // every 65536 statements, and once at the end
+  for (std::size_t i = 1; i < calls.size(); ++i) EXPECT_GE(calls[i].first, calls[i - 1].first);
+  EXPECT_EQ(calls.back(), std::make_pair(text.size(), text.size()));
+}
+
+}  // namespace
+}  // namespace normals::io

@@ -68,7 +68,7 @@ const PolygonMesh& MeshFile::mesh() const {
   return std::get<PolygonMesh>(document);
 }
 
-MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format) {
+MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format, const Progress& progress) {
   std::string bytes = read_file(path);
   if (!format && path != "-") format = format_from_extension(path);
   if (!format) format = format_from_content(bytes);
@@ -78,25 +78,25 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
   file.format = *format;
   switch (*format) {
     case FileFormat::obj: {
-      ObjDocument document = read_obj(std::move(bytes), path);
+      ObjDocument document = read_obj(std::move(bytes), path, progress);
       file.warnings = document.warnings;
       file.document = std::move(document);
       break;
     }
     case FileFormat::ply: {
-      PlyDocument document = read_ply(bytes, path);
+      PlyDocument document = read_ply(bytes, path, progress);
       file.warnings = document.warnings;
       file.document = std::move(document);
       break;
     }
     case FileFormat::off: {
-      PlyDocument document = read_off(bytes, path);
+      PlyDocument document = read_off(bytes, path, progress);
       file.warnings = document.warnings;
       file.document = std::move(document);
       break;
     }
     case FileFormat::stl: {
-      StlMesh stl = read_stl(bytes, path);
+      StlMesh stl = read_stl(bytes, path, progress);
       if (stl.welded_vertices > 0)
         file.notes.push_back("welded " + std::to_string(stl.corners_read) + " STL corners into " +
                              std::to_string(stl.mesh.vertex_count()) + " vertices by exact position");

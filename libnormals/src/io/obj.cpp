@@ -96,7 +96,7 @@ LogicalLine next_logical_line(std::string_view text, std::size_t position, std::
 
 }  // namespace
 
-ObjDocument read_obj(std::string text, const std::string& path) {
+ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress) {
   ObjDocument document;
   document.text = std::move(text);
   const std::string_view all = document.text;
@@ -174,8 +174,10 @@ ObjDocument read_obj(std::string text, const std::string& path) {
     document.statements.push_back({kind, line, logical.raw_begin, logical.raw_end});
     line += logical.physical_lines;
     position = logical.next;
+    if (progress && (document.statements.size() & 0xffff) == 0) progress(position, all.size());
   }
 
+  if (progress) progress(all.size(), all.size());
   // Forward references are legal in practice, so ranges are checked once everything is defined.
   const auto& mesh = document.mesh;
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {

@@ -31,6 +31,7 @@ class OffLines {
     return false;
   }
   TextScanner& line() { return current_; }
+  std::size_t position() const { return scanner_.position(); }
   [[noreturn]] void fail(const std::string& what) const { throw IoError(path_, line_, -1, what); }
   void require_next(const char* what) {
     if (!next()) fail(std::string("unexpected end of file: expected ") + what);
@@ -95,7 +96,7 @@ void add_colour_properties(PlyElement& element, const Colours& colours) {
 
 }  // namespace
 
-PlyDocument read_off(const std::string& text, const std::string& path) {
+PlyDocument read_off(const std::string& text, const std::string& path, const Progress& progress) {
   OffLines lines(text, path);
   lines.require_next("the OFF header");
   const std::string_view keyword = lines.line().token();
@@ -118,6 +119,7 @@ PlyDocument read_off(const std::string& text, const std::string& path) {
   std::vector<double> numbers;
   Colours vertex_colours, face_colours;
   for (std::size_t v = 0; v < vertex_count; ++v) {
+    if (progress && (v & 0xffff) == 0) progress(lines.position(), text.size());
     lines.require_next("a vertex line");
     read_rest(lines.line(), numbers);
     const std::size_t needed = has_normals ? 6 : 3;
@@ -132,6 +134,7 @@ PlyDocument read_off(const std::string& text, const std::string& path) {
   std::vector<Index> face;
   mesh.face_offsets.reserve(face_count + 1);
   for (std::size_t f = 0; f < face_count; ++f) {
+    if (progress && (f & 0xffff) == 0) progress(lines.position(), text.size());
     lines.require_next("a face line");
     const std::size_t size = read_count(lines, "face size", text.size() / 2);
     if (size < 3)
@@ -152,6 +155,7 @@ PlyDocument read_off(const std::string& text, const std::string& path) {
     mesh.add_face(face);
   }
 
+  if (progress) progress(text.size(), text.size());
   PlyElement vertex = make_ply_document(PolygonMesh{mesh.positions, {0}, {}}).elements.front();
   if (has_normals) {
     for (int i = 0; i < 3; ++i) {

@@ -302,7 +302,8 @@ Header parse_header(const std::string& bytes, const std::string& path) {
   return header;
 }
 
-void read_element(DataReader& reader, PlyElement& element, std::vector<Location>* record_locations) {
+void read_element(DataReader& reader, PlyElement& element, std::vector<Location>* record_locations,
+                  const Progress& progress, std::size_t total) {
   // Reject counts the remaining bytes cannot hold before allocating anything for them.
   std::size_t min_record = 0;
   for (const PlyProperty& p : element.properties)
@@ -323,6 +324,7 @@ void read_element(DataReader& reader, PlyElement& element, std::vector<Location>
   }
   if (record_locations) record_locations->reserve(element.count);
   for (std::size_t r = 0; r < element.count; ++r) {
+    if (progress && (r & 0xffff) == 0) progress(reader.position(), total);
     if (record_locations) record_locations->push_back(reader.location());
     for (PlyProperty& p : element.properties) {
       const ValueName name{element.name, r, p.name};
@@ -373,7 +375,7 @@ std::string_view to_string(PlyType type) {
   return info(type).names[0];
 }
 
-PlyDocument read_ply(const std::string& bytes, const std::string& path) {
+PlyDocument read_ply(const std::string& bytes, const std::string& path, const Progress& progress) {
   Header header = parse_header(bytes, path);
   PlyDocument& document = header.document;
   DataReader reader(bytes, header.data_begin, header.data_line, document.encoding, path);
@@ -381,9 +383,10 @@ PlyDocument read_ply(const std::string& bytes, const std::string& path) {
   for (PlyElement& element : document.elements) {
     std::vector<Location>* locations =
         element.name == "vertex" ? &vertex_locations : (element.name == "face" ? &face_locations : nullptr);
-    read_element(reader, element, locations);
+    read_element(reader, element, locations, progress, bytes.size());
   }
 
+  if (progress) progress(bytes.size(), bytes.size());
   const PlyElement* vertex = document.find("vertex");
   if (!vertex) throw IoError(path, 0, -1, "no vertex element");
   const PlyProperty* x = vertex->find("x");

@@ -42,7 +42,8 @@ class Welder {
   std::unordered_map<Key, Index, Hash> index_;
 };
 
-StlMesh read_binary(const std::string& bytes, const std::string& path, std::uint32_t triangles) {
+StlMesh read_binary(const std::string& bytes, const std::string& path, std::uint32_t triangles,
+                    const Progress& progress) {
   StlMesh result;
   result.binary = true;
   Welder welder(result);
@@ -51,6 +52,7 @@ StlMesh read_binary(const std::string& bytes, const std::string& path, std::uint
   result.mesh.face_offsets.reserve(std::size_t(triangles) + 1);
   for (std::uint32_t t = 0; t < triangles; ++t) {
     const std::size_t record = 84 + std::size_t(t) * 50;
+    if (progress && (t & 0xffff) == 0) progress(record, bytes.size());
     Index corners[3];
     for (int k = 0; k < 3; ++k) {
       float xyz[3];
@@ -67,7 +69,7 @@ StlMesh read_binary(const std::string& bytes, const std::string& path, std::uint
   return result;
 }
 
-StlMesh read_ascii(const std::string& text, const std::string& path) {
+StlMesh read_ascii(const std::string& text, const std::string& path, const Progress& progress) {
   StlMesh result;
   Welder welder(result);
   TextScanner scanner(text);
@@ -95,6 +97,7 @@ StlMesh read_ascii(const std::string& text, const std::string& path) {
     const std::string_view token = next_token();
     if (token == "endsolid") break;
     if (token.empty()) fail("file ends without 'endsolid'");
+    if (progress && (result.mesh.face_count() & 0xffff) == 0) progress(scanner.position(), text.size());
     if (token != "facet") fail("expected 'facet' or 'endsolid', got '" + std::string(token) + "'");
     scanner.rest_of_line();  // the facet normal, ignored: normals are what this tool computes
     ++line;
@@ -120,14 +123,22 @@ StlMesh read_ascii(const std::string& text, const std::string& path) {
 
 }  // namespace
 
-StlMesh read_stl(const std::string& bytes, const std::string& path) {
+StlMesh read_stl(const std::string& bytes, const std::string& path, const Progress& progress) {
   if (bytes.size() >= 84) {
     std::uint32_t triangles;
     std::memcpy(&triangles, bytes.data() + 80, sizeof triangles);
-    if (bytes.size() == 84 + std::size_t(triangles) * 50) return read_binary(bytes, path, triangles);
+    if (bytes.size() == 84 + std::size_t(triangles) * 50) {
+      StlMesh result = read_binary(bytes, path, triangles, progress);
+      if (progress) progress(bytes.size(), bytes.size());
+      return result;
+    }
   }
   const std::size_t start = bytes.find_first_not_of(" \t\r\n");
-  if (start != std::string::npos && bytes.compare(start, 5, "solid") == 0) return read_ascii(bytes, path);
+  if (start != std::string::npos && bytes.compare(start, 5, "solid") == 0) {
+    StlMesh result = read_ascii(bytes, path, progress);
+    if (progress) progress(bytes.size(), bytes.size());
+    return result;
+  }
   if (bytes.size() >= 84) {
     std::uint32_t triangles;
     std::memcpy(&triangles, bytes.data() + 80, sizeof triangles);

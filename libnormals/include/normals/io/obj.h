@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "normals/io/normals_attribute.h"
+#include "normals/io/progress.h"
 #include "normals/mesh.h"
 
 namespace normals::io {
@@ -40,7 +41,7 @@ struct ObjDocument {
 };
 
 // Parses OBJ text; path names the file in errors (IoError with the line).
-ObjDocument read_obj(std::string text, const std::string& path);
+ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress = {});
 
 // A document holding just a mesh, for writing a mesh that came from another format.
 ObjDocument make_obj_document(const PolygonMesh& mesh);
