@@ -153,9 +153,6 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
                                        const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
                                        std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace) {
   const std::size_t vertices = mesh.vertex_count();
-  if (adjacency.vertex_count() != vertices || adjacency.corners.size() != mesh.corner_count() ||
-      adjacency.faces.size() != mesh.corner_count())
-    throw std::invalid_argument("per_corner_normals: adjacency was built for another mesh");
   if (corner_normals.size() != mesh.corner_count())
     throw std::invalid_argument("per_corner_normals: corner_normals.size() != corner count");
   if (!marks.face_smoothing_groups.empty() && marks.face_smoothing_groups.size() != mesh.face_count())
@@ -173,12 +170,11 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
   std::sort(marked.begin(), marked.end());
 
   NormalsWorkspace own_workspace;
-  NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
-  scratch.face_normals.resize(mesh.face_count());
-  scratch.face_areas.resize(mesh.face_count());
   CornerNormalsReport report;
-  report.degenerate_faces = detail::compute_face_normals(mesh, std::span(scratch.face_normals),
-                                                         std::span(scratch.face_areas), options.threads);
+  const auto [prepared, degenerate] =
+      detail::prepare_faces(mesh, adjacency, options.threads, workspace, own_workspace, "per_corner_normals");
+  const NormalsWorkspace& scratch = *prepared;
+  report.degenerate_faces = degenerate;
 
   Counts counts[detail::max_workers] = {};
   detail::parallel_for(vertices, options.threads, 1 << 12, [&](int worker, std::size_t begin, std::size_t end) {

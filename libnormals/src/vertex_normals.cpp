@@ -13,21 +13,16 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
                                  const VertexNormalsOptions& options, std::span<Vec3<T>> normals,
                                  std::span<NormalStatus> status, NormalsWorkspace* workspace) {
   const std::size_t vertices = mesh.vertex_count();
-  if (adjacency.vertex_count() != vertices || adjacency.corners.size() != mesh.corner_count() ||
-      adjacency.faces.size() != mesh.corner_count())
-    throw std::invalid_argument("per_vertex_normals: adjacency was built for another mesh");
   if (normals.size() != vertices) throw std::invalid_argument("per_vertex_normals: normals.size() != vertex count");
   if (!status.empty() && status.size() != vertices)
     throw std::invalid_argument("per_vertex_normals: status.size() != vertex count");
 
   NormalsWorkspace own_workspace;
-  NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
-  scratch.face_normals.resize(mesh.face_count());
-  scratch.face_areas.resize(mesh.face_count());
-
   NormalsReport report;
-  report.degenerate_faces = detail::compute_face_normals(mesh, std::span(scratch.face_normals),
-                                                         std::span(scratch.face_areas), options.threads);
+  const auto [prepared, degenerate] =
+      detail::prepare_faces(mesh, adjacency, options.threads, workspace, own_workspace, "per_vertex_normals");
+  const NormalsWorkspace& scratch = *prepared;
+  report.degenerate_faces = degenerate;
 
   struct Counts {
     std::size_t fallback = 0, undefined = 0, isolated = 0;

@@ -25,7 +25,8 @@ std::string_view TextScanner::token() {
   return text_.substr(begin, position_ - begin);
 }
 
-bool TextScanner::read_double(double& value) {
+template <class Number>
+bool TextScanner::read_number(Number& value) {
   skip_blanks();
   const char* begin = text_.data() + position_;
   const char* end = text_.data() + text_.size();
@@ -33,21 +34,17 @@ bool TextScanner::read_double(double& value) {
   const char* start = (begin < end && *begin == '+') ? begin + 1 : begin;
   const auto [stop, error] = std::from_chars(start, end, value);
   if (error != std::errc() || stop == start) return false;
+  // A number ends at a blank, a line end, or the '/' of an OBJ face reference.
   if (stop < end && !(*stop == ' ' || *stop == '\t' || *stop == '\n' || *stop == '\r' || *stop == '/')) return false;
   position_ = static_cast<std::size_t>(stop - text_.data());
   return true;
 }
 
+bool TextScanner::read_double(double& value) {
+  return read_number(value);
+}
 bool TextScanner::read_int(std::int64_t& value) {
-  skip_blanks();
-  const char* begin = text_.data() + position_;
-  const char* end = text_.data() + text_.size();
-  const char* start = (begin < end && *begin == '+') ? begin + 1 : begin;
-  const auto [stop, error] = std::from_chars(start, end, value);
-  if (error != std::errc() || stop == start) return false;
-  if (stop < end && !(*stop == ' ' || *stop == '\t' || *stop == '\n' || *stop == '\r' || *stop == '/')) return false;
-  position_ = static_cast<std::size_t>(stop - text_.data());
-  return true;
+  return read_number(value);
 }
 
 std::string_view TextScanner::rest_of_line() {

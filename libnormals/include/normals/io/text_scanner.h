@@ -30,6 +30,9 @@ class TextScanner {
   bool at_line_end();
 
  private:
+  template <class Number>
+  bool read_number(Number& value);
+
   std::string_view text_;
   std::size_t position_ = 0;
 };
