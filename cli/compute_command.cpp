@@ -152,27 +152,31 @@ int run_compute(const ComputeOptions& options) {
 
   start = std::chrono::steady_clock::now();
   // Welding and orienting change the connectivity the normals are computed on, never the file's vertices.
-  PolygonMesh mesh = file.mesh();
+  // The file's own mesh unless welding or orienting needs another: no copy otherwise.
+  std::optional<PolygonMesh> prepared;
+  const PolygonMesh* mesh = &file.mesh();
   std::string preparation;
   std::vector<Index> representative;
   std::size_t welded = 0;
   if (options.weld) {
-    const double tolerance = *options.weld * bounding_box_diagonal(mesh);
-    representative = weld_vertices(mesh, tolerance);
+    const double tolerance = *options.weld * bounding_box_diagonal(*mesh);
+    representative = weld_vertices(*mesh, tolerance);
     for (std::size_t v = 0; v < representative.size(); ++v) welded += representative[v] != v;
-    mesh = welded_connectivity(mesh, representative);
+    prepared = welded_connectivity(*mesh, representative);
+    mesh = &*prepared;
     preparation += line("welded vertices", welded);
   }
   Orientation orientation;
   if (options.orient) {
-    orientation = orient_faces(mesh);
-    mesh = with_faces_flipped(mesh, orientation.flipped);
+    orientation = orient_faces(*mesh);
+    prepared = with_faces_flipped(*mesh, orientation.flipped);
+    mesh = &*prepared;
     preparation += line("flipped faces", orientation.flipped_faces) + line("components", orientation.components) +
                    line("  closed (turned outward)", orientation.closed_components) +
                    line("  non-orientable", orientation.non_orientable_components);
     if (options.write_oriented) flip_faces(file, orientation.flipped);
   }
-  Computed computed = compute_normals(file, mesh, options, *weighting, welded);
+  Computed computed = compute_normals(file, *mesh, options, *weighting, welded);
   computed.stats = preparation + computed.stats;
   if (options.weld && !computed.normals.per_corner()) {
     // Per vertex: every vertex takes its representative's normal.
@@ -199,8 +203,8 @@ int run_compute(const ComputeOptions& options) {
   if (options.stats) {
     std::string text;
     for (const std::string& note : file.notes) text += note + "\n";
-    text += "vertices " + std::to_string(mesh.vertex_count()) + ", faces " + std::to_string(mesh.face_count()) +
-            ", corners " + std::to_string(mesh.corner_count()) + "\n";
+    text += "vertices " + std::to_string(mesh->vertex_count()) + ", faces " + std::to_string(mesh->face_count()) +
+            ", corners " + std::to_string(mesh->corner_count()) + "\n";
     text += "weighting " + options.weighting + "\n" + computed.stats + line("warnings", file.warnings.size());
     if (options.keep_existing) {
       const char* unit = kept.normals.per_corner() ? "corners" : "vertices";
