@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 namespace normals {
 namespace {
 
@@ -88,6 +90,16 @@ TEST(FaceNormals, ExtremeScalesNeitherOverflowNorUnderflow) {
     EXPECT_EQ(q.normal, (Vec3d{0, 0, 1})) << scale;
   }
   EXPECT_DOUBLE_EQ(normal_of({{0, 0, 0}, {2e150, 0, 0}, {0, 3e150, 0}}).area, 3e300);
+}
+
+TEST(FaceNormals, HugeAndSmallExtentsTogetherStayUnit) {
+  // Found by fuzz_off_reader: one extent of 1.5e157 beside extents of order 1. After rescaling the edges the
+  // area vector is ~1e-156, whose squared length would be subnormal.
+  const FaceNormal f = normal_of({{0, 4, 25}, {1.5555555555555557e157, 0, 2}, {0.5, 0.5, 1}, {0.5, 0.5, 1}});
+  EXPECT_NEAR(length(f.normal), 1.0, 1e-15);
+  const FaceNormal t = normal_of({{0, 4, 25}, {1.5555555555555557e157, 0, 2}, {0.5, 0.5, 1}});
+  EXPECT_NEAR(length(t.normal), 1.0, 1e-15);
+  EXPECT_LT(testing::angle_between(f.normal, t.normal), 1e-15);
 }
 
 TEST(FaceNormals, FarFromTheOriginKeepsTheEdgesDigits) {

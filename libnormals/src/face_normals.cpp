@@ -14,16 +14,20 @@ using detail::power_of_two_scale;
 using detail::to_double;
 using detail::unit_roundoff;
 
-// A normal vector no longer than its own rounding-error bound carries no direction. Compared squared, so
-// that the accepted case costs one square root and one division.
-FaceNormal from_area_vector(Vec3d area_vector, double squared_error_bound, double inverse_scale_squared) {
-  const double squared = dot(area_vector, area_vector);
-  if (!(squared > squared_error_bound) || !std::isfinite(squared)) return {};
-  const double magnitude = std::sqrt(squared);
+// A normal vector no longer than its own rounding-error bound carries no direction.
+FaceNormal from_area_vector(Vec3d area_vector, double error_bound, double inverse_scale_squared) {
+  const double m = max_abs_component(area_vector);
+  if (!(m > 0) || !std::isfinite(m)) return {};
+  // Components far below 1 (a face with one huge and two small extents, after rescaling its edges) would make
+  // the squared length subnormal and lose digits: bring the vector near 1 by an exact power of two first.
+  const double scale = m < safe_low<double> ? power_of_two_scale(m) : 1.0;
+  area_vector = scale * area_vector;
+  const double magnitude = std::sqrt(dot(area_vector, area_vector));
+  if (!(magnitude > error_bound * scale) || !std::isfinite(magnitude)) return {};
   // Dividing (not multiplying by a reciprocal) rounds each component once: axis-aligned normals come out exact.
   // Adding +0 turns a -0 component into +0, so equal directions have equal bits.
   return {{area_vector.x / magnitude + 0.0, area_vector.y / magnitude + 0.0, area_vector.z / magnitude + 0.0},
-          0.5 * magnitude * inverse_scale_squared};
+          0.5 * (magnitude / scale) * inverse_scale_squared};
 }
 
 double max3(double a, double b, double c) {
@@ -56,7 +60,7 @@ FaceNormal triangle_normal(Vec3d p0, Vec3d p1, Vec3d p2) {
   const double la_lb = longest_is_0 ? l2 * l1 : (longest_is_1 ? l0 * l2 : l1 * l0);
   const Vec3d n = cross(b, a);  // = cross(a, -b)
   constexpr double relative_bound = 32 * unit_roundoff;
-  return from_area_vector(n, relative_bound * relative_bound * la_lb, 1.0 / (scale * scale));
+  return from_area_vector(n, relative_bound * std::sqrt(la_lb), 1.0 / (scale * scale));
 }
 
 template <class T>
@@ -83,7 +87,7 @@ FaceNormal polygon_normal(std::span<const Vec3<T>> positions, std::span<const In
     previous = current;
   }
   const double bound = 4 * static_cast<double>(n + 8) * unit_roundoff * magnitude_sum;
-  return from_area_vector(sum, bound * bound, 1.0 / (scale * scale));
+  return from_area_vector(sum, bound, 1.0 / (scale * scale));
 }
 
 }  // namespace
