@@ -3,6 +3,8 @@
 # and runs each for SECONDS (default 60) from the seed corpus in data/io/. New inputs the fuzzer
 # finds accumulate in build-fuzz/corpus/, crashes in build-fuzz/artifacts/ (and the script fails).
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   e.g. scripts/fuzz.sh 3600 fuzz_ply_reader
+# With FUZZ_RUNS=N set, each target instead runs exactly N inputs from a fixed seed and a fresh corpus of the
+# seeds alone: the same inputs on every machine, so a run that passes here passes in CI (scripts/test.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -18,12 +20,20 @@ mkdir -p build-fuzz/artifacts
 for target in "${targets[@]}"; do
   format=${target#fuzz_}
   format=${format%_reader}
-  corpus=build-fuzz/corpus/$format
+  if [ -n "${FUZZ_RUNS:-}" ]; then
+    corpus=build-fuzz/reproducible-corpus/$format
+    rm -rf "$corpus"
+    limits=(-seed=1 -runs="$FUZZ_RUNS")
+    echo "--- $target: $FUZZ_RUNS inputs from seed 1"
+  else
+    corpus=build-fuzz/corpus/$format
+    limits=(-max_total_time="$seconds")
+    echo "--- $target for ${seconds}s"
+  fi
   mkdir -p "$corpus"
-  echo "--- $target for ${seconds}s"
   log=build-fuzz/$target.log
   status=0
-  build-fuzz/bin/"$target" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
+  build-fuzz/bin/"$target" "${limits[@]}" -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
     -artifact_prefix=build-fuzz/artifacts/"$target"- -print_final_stats=1 "$corpus" data/io/"$format" \
     >"$log" 2>&1 || status=$?
   grep -E "^(stat::number_of_executed_units|stat::new_units_added|SUMMARY|fuzz invariant)" "$log" || true

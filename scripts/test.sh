@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: installs what is missing, builds build/ and runs every test, then builds
 # build-sanitize/ with AddressSanitizer and UndefinedBehaviorSanitizer and runs every test again, then runs
-# each libFuzzer target briefly (FUZZ_SECONDS, default 20; scripts/fuzz.sh for longer runs).
+# each libFuzzer target on a fixed, reproducible set of inputs (FUZZ_RUNS, default 150000 each, from seed 1;
+# scripts/fuzz.sh SECONDS for longer, open-ended runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/steps.sh
@@ -13,5 +14,5 @@ step "build (ASan+UBSan)" env BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo
   CMAKE_EXTRA_ARGS="-DNORMALS_SANITIZE=ON -DNORMALS_BUILD_BENCH=OFF" bash scripts/setup.sh
 step "tests (ASan+UBSan)" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
-step "fuzzing (${FUZZ_SECONDS:-20}s per reader)" bash scripts/fuzz.sh "${FUZZ_SECONDS:-20}"
+step "fuzzing (${FUZZ_RUNS:-150000} inputs per reader)" env FUZZ_RUNS="${FUZZ_RUNS:-150000}" bash scripts/fuzz.sh
 print_step_times

@@ -172,6 +172,23 @@ TEST(VertexNormals, NeverNanOnGarbage) {
   }
 }
 
+TEST(VertexNormals, SubnormalWeightsGiveNoNan) {
+  // Found by fuzz_off_reader: a vertex at 8.9e102 beside vertices of order 1 gives Max weights near 1e-309
+  // (subnormal); 1 / weight overflows, so every rescaling must be by exact powers of two.
+  PolygonMesh mesh;
+  mesh.positions = {{1, 0, 0}, {8.888888888888888e102, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.6, 5, 1}};
+  mesh.add_face({4, 1, 2, 3});
+  mesh.add_face({0, 1, 4});
+  for (const Weighting w : all_weightings()) {
+    for (const Vec3d& n : compute(mesh, w).normals) {
+      EXPECT_TRUE(is_finite(n)) << to_string(w);
+      if (n != Vec3d{}) EXPECT_NEAR(length(n), 1.0, 1e-15) << to_string(w);
+    }
+  }
+  EXPECT_NEAR(length(Vec3d{3e-310, 4e-310, 0}), 5e-310, 1e-323);
+  EXPECT_EQ(normalized_or_zero(Vec3d{0, 4e-320, 0}), (Vec3d{0, 1, 0}));
+}
+
 TEST(VertexNormals, MaxIsExactOnSpheres) {
   // Every one-ring of these meshes lies on the sphere: Max's weights recover the radial direction. (Positions
   // are rounded: a sphere of radius 1e-3 centred at |c| ~ 3 would be off by 1e-16 * 3 / 1e-4 ~ 1e-12 rad from

@@ -37,9 +37,14 @@ inline Verdict classify(Vec3d sum, double magnitude, std::size_t k) {
     above *= magnitude;
     below *= magnitude;
   } else {
-    // Relative to the magnitude (which bounds every component of the sum), so squares cannot overflow.
-    const Vec3d relative = (1 / magnitude) * sum;
+    // Scaled exactly so the magnitude (which bounds every component of the sum) is near 1: no square can
+    // overflow or underflow, and 1 / magnitude (infinite for a subnormal one) is never formed.
+    const int exponent = -std::ilogb(magnitude);
+    const Vec3d relative = times_power_of_two(sum, exponent);
     squared = dot(relative, relative);
+    const double reference = std::ldexp(magnitude, exponent);
+    above *= reference;
+    below *= reference;
   }
   if (squared > above * above) return Verdict::nonzero;
   if (below > 0 && squared < below * below) return Verdict::zero;

@@ -1,6 +1,7 @@
 // Numerically careful building blocks shared by the normal methods.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -17,7 +18,8 @@ inline double power_of_two_scale(double m) {
   constexpr double low = 0x1p-240;
   constexpr double high = 0x1p+240;
   if ((m > low && m < high) || !(m > 0) || !std::isfinite(m)) return 1.0;
-  return std::ldexp(1.0, -std::ilogb(m) - 1);
+  // Clamped so that the factor itself is a normal double even for subnormal or near-overflow m.
+  return std::ldexp(1.0, std::clamp(-std::ilogb(m) - 1, -1000, 1000));
 }
 
 inline Vec3d to_double(Vec3d a) {

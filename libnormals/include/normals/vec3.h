@@ -56,24 +56,31 @@ constexpr T safe_low = sizeof(T) == 4 ? T(0x1p-60) : T(0x1p-500);
 template <class T>
 constexpr T safe_high = sizeof(T) == 4 ? T(0x1p+60) : T(0x1p+500);
 
-// Euclidean length without overflow or underflow: |a| = m * |a / m| with m the largest component, so lengths
-// near 1e300 or 1e-300 in double (1e30, 1e-30 in float) come out right. Zero for a zero or non-finite vector.
+// a * 2^k, exactly, for any k (std::ldexp never overflows in an intermediate step, unlike a * (1 / m)).
+template <class T>
+Vec3<T> times_power_of_two(Vec3<T> a, int k) {
+  return {std::ldexp(a.x, k), std::ldexp(a.y, k), std::ldexp(a.z, k)};
+}
+
+// Euclidean length without overflow or underflow, so lengths near 1e300 or 1e-300 in double (1e30, 1e-30 in
+// float), subnormal ones included, come out right. Zero for a zero vector; m itself (inf or NaN) if not finite.
 template <class T>
 T length(Vec3<T> a) {
   const T m = max_abs_component(a);
   if (m > safe_low<T> && m < safe_high<T>) return std::sqrt(dot(a, a));
   if (!(m > 0) || !std::isfinite(m)) return m > 0 ? m : T(0);
-  const Vec3<T> s = (T(1) / m) * a;
-  return m * std::sqrt(dot(s, s));
+  const int k = -std::ilogb(m);
+  const Vec3<T> s = times_power_of_two(a, k);
+  return std::ldexp(std::sqrt(dot(s, s)), -k);
 }
 
 // Unit vector along a, or the zero vector when a is zero or not finite (never NaN).
 template <class T>
 Vec3<T> normalized_or_zero(Vec3<T> a) {
-  T m = max_abs_component(a);
+  const T m = max_abs_component(a);
   if (!(m > safe_low<T> && m < safe_high<T>)) {
     if (!(m > 0) || !std::isfinite(m)) return {};
-    a = (T(1) / m) * a;
+    a = times_power_of_two(a, -std::ilogb(m));
   }
   // Dividing (not multiplying by a reciprocal) rounds each component once; adding +0 turns -0 into +0.
   const T l = std::sqrt(dot(a, a));
