@@ -1,5 +1,6 @@
 #include "normals/io/file_io.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include <sys/mman.h>
 #include <sys/stat.h>
 
 #include "normals/io/io_error.h"
@@ -51,6 +53,39 @@ std::string read_file(const std::string& path) {
   std::fclose(file);
   if (failed) throw IoError(path, 0, -1, "cannot read");
   return content;
+}
+
+std::shared_ptr<const FileContents> FileContents::hold(std::string bytes) {
+  std::shared_ptr<FileContents> contents(new FileContents);
+  contents->owned_ = std::move(bytes);
+  contents->data_ = contents->owned_.data();
+  contents->size_ = contents->owned_.size();
+  return contents;
+}
+
+std::shared_ptr<const FileContents> FileContents::open(const std::string& path) {
+  if (path == "-") return hold(read_file(path));
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw IoError(path, 0, -1, std::string("cannot open: ") + std::strerror(errno));
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode) || info.st_size == 0) {
+    ::close(fd);
+    return hold(read_file(path));  // a directory, a pipe, an empty file: read_file says what it is
+  }
+  const auto size = static_cast<std::size_t>(info.st_size);
+  // MAP_POPULATE faults the whole file in with one call: page faults are the expensive part here.
+  void* mapping = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  ::close(fd);
+  if (mapping == MAP_FAILED) return hold(read_file(path));
+  std::shared_ptr<FileContents> contents(new FileContents);
+  contents->mapping_ = mapping;
+  contents->data_ = static_cast<const char*>(mapping);
+  contents->size_ = size;
+  return contents;
+}
+
+FileContents::~FileContents() {
+  if (mapping_) ::munmap(mapping_, size_);
 }
 
 void write_file_atomically(const std::string& path, const std::function<void(std::string& out)>& produce) {

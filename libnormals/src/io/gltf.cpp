@@ -117,7 +117,7 @@ std::string serialize(const tinygltf::Model& model, bool binary) {
 
 }  // namespace
 
-GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool binary) {
+GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool binary) {
   GltfDocument document;
   document.binary = binary;
   document.model = std::make_shared<GltfModel>();

@@ -69,7 +69,8 @@ const PolygonMesh& MeshFile::mesh() const {
 }
 
 MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format, const Progress& progress) {
-  std::string bytes = read_file(path);
+  const std::shared_ptr<const FileContents> contents = FileContents::open(path);
+  const std::string_view bytes = contents->view();
   if (!format && path != "-") format = format_from_extension(path);
   if (!format) format = format_from_content(bytes);
   if (!format) format = FileFormat::obj;  // OBJ has no signature; its parser reports what it cannot read
@@ -78,7 +79,7 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
   file.format = *format;
   switch (*format) {
     case FileFormat::obj: {
-      ObjDocument document = read_obj(std::move(bytes), path, progress);
+      ObjDocument document = read_obj(contents, path, progress);
       file.warnings = document.warnings;
       file.document = std::move(document);
       break;

@@ -97,8 +97,13 @@ LogicalLine next_logical_line(std::string_view text, std::size_t position, std::
 }  // namespace
 
 ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress) {
+  return read_obj(FileContents::hold(std::move(text)), path, progress);
+}
+
+ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::string& path, const Progress& progress) {
   ObjDocument document;
-  document.text = std::move(text);
+  document.storage = std::move(contents);
+  document.text = document.storage->view();
   const std::string_view all = document.text;
   std::vector<std::uint32_t> face_lines;  // to name the line of a face whose index turns out out of range
   std::uint32_t smoothing_group = 0;
@@ -200,19 +205,22 @@ ObjDocument read_obj(std::string text, const std::string& path, const Progress& 
 ObjDocument make_obj_document(const PolygonMesh& mesh) {
   ObjDocument document;
   document.mesh = mesh;
+  std::string text;
   std::uint32_t line = 1;
   for (const Vec3d& p : mesh.positions) {
-    const std::size_t begin = document.text.size();
-    document.text += "v ";
-    append_number(document.text, p.x);
-    document.text += ' ';
-    append_number(document.text, p.y);
-    document.text += ' ';
-    append_number(document.text, p.z);
-    document.statements.push_back({ObjStatementKind::vertex, line++, begin, document.text.size()});
+    const std::size_t begin = text.size();
+    text += "v ";
+    append_number(text, p.x);
+    text += ' ';
+    append_number(text, p.y);
+    text += ' ';
+    append_number(text, p.z);
+    document.statements.push_back({ObjStatementKind::vertex, line++, begin, text.size()});
   }
   for (std::size_t f = 0; f < mesh.face_count(); ++f)
-    document.statements.push_back({ObjStatementKind::face, line++, document.text.size(), document.text.size()});
+    document.statements.push_back({ObjStatementKind::face, line++, text.size(), text.size()});
+  document.storage = FileContents::hold(std::move(text));
+  document.text = document.storage->view();
   document.corner_texcoords.assign(mesh.corner_count(), no_index);
   document.corner_normals.assign(mesh.corner_count(), no_index);
   document.face_smoothing_groups.assign(mesh.face_count(), 0);

@@ -15,7 +15,7 @@ namespace {
 // Walks the text a line at a time, skipping blank and comment lines, keeping the line number for errors.
 class OffLines {
  public:
-  OffLines(const std::string& text, const std::string& path) : scanner_(text), path_(path) {}
+  OffLines(std::string_view text, const std::string& path) : scanner_(text), path_(path) {}
 
   // Positions the scanner on the next line with content; false at the end.
   bool next() {
@@ -96,7 +96,7 @@ void add_colour_properties(PlyElement& element, const Colours& colours) {
 
 }  // namespace
 
-PlyDocument read_off(const std::string& text, const std::string& path, const Progress& progress) {
+PlyDocument read_off(std::string_view text, const std::string& path, const Progress& progress) {
   OffLines lines(text, path);
   lines.require_next("the OFF header");
   const std::string_view keyword = lines.line().token();

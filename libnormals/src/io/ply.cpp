@@ -132,7 +132,7 @@ struct Location {
 
 class DataReader {
  public:
-  DataReader(const std::string& bytes, std::size_t begin, std::size_t first_line, PlyEncoding encoding,
+  DataReader(std::string_view bytes, std::size_t begin, std::size_t first_line, PlyEncoding encoding,
              const std::string& path)
       : bytes_(bytes),
         position_(begin),
@@ -200,7 +200,7 @@ class DataReader {
     }
   }
 
-  const std::string& bytes_;
+  std::string_view bytes_;
   std::size_t position_;
   std::size_t line_;
   PlyEncoding encoding_;
@@ -223,7 +223,7 @@ struct Header {
   std::size_t data_line = 0;
 };
 
-Header parse_header(const std::string& bytes, const std::string& path) {
+Header parse_header(std::string_view bytes, const std::string& path) {
   Header header;
   PlyDocument& document = header.document;
   std::size_t position = 0;
@@ -375,7 +375,7 @@ std::string_view to_string(PlyType type) {
   return info(type).names[0];
 }
 
-PlyDocument read_ply(const std::string& bytes, const std::string& path, const Progress& progress) {
+PlyDocument read_ply(std::string_view bytes, const std::string& path, const Progress& progress) {
   Header header = parse_header(bytes, path);
   PlyDocument& document = header.document;
   DataReader reader(bytes, header.data_begin, header.data_line, document.encoding, path);

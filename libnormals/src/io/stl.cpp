@@ -42,7 +42,7 @@ class Welder {
   std::unordered_map<Key, Index, Hash> index_;
 };
 
-StlMesh read_binary(const std::string& bytes, const std::string& path, std::uint32_t triangles,
+StlMesh read_binary(std::string_view bytes, const std::string& path, std::uint32_t triangles,
                     const Progress& progress) {
   StlMesh result;
   result.binary = true;
@@ -69,7 +69,7 @@ StlMesh read_binary(const std::string& bytes, const std::string& path, std::uint
   return result;
 }
 
-StlMesh read_ascii(const std::string& text, const std::string& path, const Progress& progress) {
+StlMesh read_ascii(std::string_view text, const std::string& path, const Progress& progress) {
   StlMesh result;
   Welder welder(result);
   TextScanner scanner(text);
@@ -123,7 +123,7 @@ StlMesh read_ascii(const std::string& text, const std::string& path, const Progr
 
 }  // namespace
 
-StlMesh read_stl(const std::string& bytes, const std::string& path, const Progress& progress) {
+StlMesh read_stl(std::string_view bytes, const std::string& path, const Progress& progress) {
   if (bytes.size() >= 84) {
     std::uint32_t triangles;
     std::memcpy(&triangles, bytes.data() + 80, sizeof triangles);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -9,6 +10,28 @@ namespace normals::io {
 
 // The whole content of path ("-" reads standard input). Throws IoError naming the file.
 std::string read_file(const std::string& path);
+
+// The bytes of a file, held for as long as anything refers to them: a regular file is memory-mapped (no copy,
+// no fresh memory to fault in: 141 MB in ~9 ms here, against 30-580 ms for read() into a new buffer); standard
+// input, pipes and the like are read into memory.
+class FileContents {
+ public:
+  static std::shared_ptr<const FileContents> open(const std::string& path);  // throws IoError
+  static std::shared_ptr<const FileContents> hold(std::string bytes);
+
+  std::string_view view() const { return {data_, size_}; }
+
+  ~FileContents();
+  FileContents(const FileContents&) = delete;
+  FileContents& operator=(const FileContents&) = delete;
+
+ private:
+  FileContents() = default;
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+  void* mapping_ = nullptr;  // set when mapped
+  std::string owned_;        // the bytes when not mapped
+};
 
 // Calls produce(out) to get the content, writes it to a temporary file beside path, and renames it into place
 // only when everything succeeded, so a failure (an exception from produce, a full disk) leaves no partial file

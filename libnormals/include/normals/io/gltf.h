@@ -34,7 +34,7 @@ struct GltfDocument {
 };
 
 // Reads a .gltf (buffers and images resolved relative to its directory) or .glb file. Images are not decoded.
-GltfDocument read_gltf(const std::string& bytes, const std::string& path, bool binary);
+GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool binary);
 
 // Thrown when a model that was read cannot be written back faithfully (a tinygltf limitation).
 struct GltfWriteError : std::runtime_error {

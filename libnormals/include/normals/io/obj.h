@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "normals/io/file_io.h"
 #include "normals/io/normals_attribute.h"
 #include "normals/io/progress.h"
 #include "normals/mesh.h"
@@ -29,7 +30,8 @@ struct ObjStatement {
 constexpr Index no_index = ~Index(0);
 
 struct ObjDocument {
-  std::string text;                                  // the file as read; statements point into it
+  std::shared_ptr<const FileContents> storage;       // keeps `text` alive: a mapping of the file, or owned bytes
+  std::string_view text;                             // the file as read; statements point into it
   std::vector<ObjStatement> statements;              // in file order
   PolygonMesh mesh;                                  // v and f
   std::vector<Vec3d> normals;                        // vn, in order
@@ -41,6 +43,8 @@ struct ObjDocument {
 };
 
 // Parses OBJ text; path names the file in errors (IoError with the line).
+ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::string& path,
+                     const Progress& progress = {});
 ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress = {});
 
 // A document holding just a mesh, for writing a mesh that came from another format.

@@ -10,6 +10,6 @@
 namespace normals::io {
 
 // The document's encoding is binary little-endian: what an OFF input becomes when written as PLY.
-PlyDocument read_off(const std::string& text, const std::string& path, const Progress& progress = {});
+PlyDocument read_off(std::string_view text, const std::string& path, const Progress& progress = {});
 
 }  // namespace normals::io

@@ -59,7 +59,7 @@ struct PlyDocument {
 
 // Parses a PLY file's bytes; path names the file in errors (IoError with the line, or the byte offset of
 // binary data).
-PlyDocument read_ply(const std::string& bytes, const std::string& path, const Progress& progress = {});
+PlyDocument read_ply(std::string_view bytes, const std::string& path, const Progress& progress = {});
 
 // A document holding just a mesh (float positions where every coordinate is a float exactly, else double).
 PlyDocument make_ply_document(const PolygonMesh& mesh);

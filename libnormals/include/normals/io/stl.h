@@ -17,6 +17,6 @@ struct StlMesh {
 };
 
 // Binary when the size matches the triangle count in the header (84 + 50 n bytes), ascii otherwise.
-StlMesh read_stl(const std::string& bytes, const std::string& path, const Progress& progress = {});
+StlMesh read_stl(std::string_view bytes, const std::string& path, const Progress& progress = {});
 
 }  // namespace normals::io
