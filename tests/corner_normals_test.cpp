@@ -73,6 +73,16 @@ TEST(CornerNormals, Crease180IsTheVertexNormalBitForBit) {
   }
 }
 
+TEST(CornerNormals, FacesFoldedBackAreSmoothAt180AndSharpBelow) {
+  // Two triangles on one edge, the second folded exactly back onto the first: their normals are opposite.
+  PolygonMesh fold;
+  fold.positions = {{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, 2, 0}};
+  fold.add_face({0, 1, 2});
+  fold.add_face({1, 0, 3});
+  EXPECT_EQ(corners(fold, 180).report.sharp_edges, 0u);
+  EXPECT_EQ(corners(fold, 179.9).report.crease_edges, 1u);
+}
+
 TEST(CornerNormals, Crease0IsTheFaceNormal) {
   const PolygonMesh sphere = testing::make_icosphere(2);
   const auto faces = face_normals_of(sphere);

@@ -50,8 +50,10 @@ class CornerFans {
         marks_(marks),
         marked_(marked),
         face_normals_(face_normals),
-        crease_radians_(options.crease_degrees * std::numbers::pi / 180),
+        cos_crease_(std::cos(options.crease_degrees * std::numbers::pi / 180)),
+        sin_crease_(std::sin(options.crease_degrees * std::numbers::pi / 180)),
         every_edge_sharp_(options.crease_degrees == 0),
+        no_crease_(options.crease_degrees >= 180),
         gather_(mesh, adjacency, options.weighting, face_normals, face_areas) {}
 
   void vertex(Index v, std::span<Vec3<T>> corner_normals, Counts& counts) {
@@ -128,9 +130,13 @@ class CornerFans {
     const Vec3d nb = face_normals_[face_b];
     // A degenerate face has no direction to disagree with: it joins the fan.
     if (na == Vec3d{} || nb == Vec3d{}) return EdgeKind::smooth;
-    // atan2 of the sine and cosine parts: accurate at small angles, where acos of the dot product is not.
-    const double angle = std::atan2(length(cross(na, nb)), dot(na, nb));
-    return angle > crease_radians_ ? EdgeKind::crease : EdgeKind::smooth;
+    if (no_crease_) return EdgeKind::smooth;  // 180 degrees: sin(pi) rounds to 1e-16, which must not count
+    // For unit normals at angle a in [0, pi] and a crease t in (0, pi]: a > t exactly when
+    // sin(a - t) = sin a cos t - cos a sin t > 0. Sine and cosine parts as |na x nb| and na . nb keep small
+    // angles accurate (acos of the dot product would not), with no transcendental call per edge.
+    const double sine = length(cross(na, nb));
+    const double cosine = dot(na, nb);
+    return sine * cos_crease_ - cosine * sin_crease_ > 0 ? EdgeKind::crease : EdgeKind::smooth;
   }
 
   const MeshView<T>& mesh_;
@@ -138,8 +144,9 @@ class CornerFans {
   const SharpEdgeMarks& marks_;
   const std::vector<std::uint64_t>& marked_;
   std::span<const Vec3d> face_normals_;
-  double crease_radians_;
+  double cos_crease_, sin_crease_;  // of the crease angle
   bool every_edge_sharp_;
+  bool no_crease_;
   detail::FanGatherer<T> gather_;
   std::vector<EdgeSide> sides_;  // scratch, reused across the vertices of one worker
   std::vector<Index> parent_;
