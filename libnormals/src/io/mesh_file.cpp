@@ -77,25 +77,14 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
 
   MeshFile file;
   file.format = *format;
+  const auto take = [&file](auto document) {
+    file.warnings = document.warnings;
+    file.document = std::move(document);
+  };
   switch (*format) {
-    case FileFormat::obj: {
-      ObjDocument document = read_obj(contents, path, progress);
-      file.warnings = document.warnings;
-      file.document = std::move(document);
-      break;
-    }
-    case FileFormat::ply: {
-      PlyDocument document = read_ply(bytes, path, progress);
-      file.warnings = document.warnings;
-      file.document = std::move(document);
-      break;
-    }
-    case FileFormat::off: {
-      PlyDocument document = read_off(bytes, path, progress);
-      file.warnings = document.warnings;
-      file.document = std::move(document);
-      break;
-    }
+    case FileFormat::obj: take(read_obj(contents, path, progress)); break;
+    case FileFormat::ply: take(read_ply(bytes, path, progress)); break;
+    case FileFormat::off: take(read_off(bytes, path, progress)); break;
     case FileFormat::stl: {
       StlMesh stl = read_stl(bytes, path, progress);
       if (stl.welded_vertices > 0)
@@ -105,12 +94,7 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
       break;
     }
     case FileFormat::gltf:
-    case FileFormat::glb: {
-      GltfDocument document = read_gltf(bytes, path, *format == FileFormat::glb);
-      file.warnings = document.warnings;
-      file.document = std::move(document);
-      break;
-    }
+    case FileFormat::glb: take(read_gltf(bytes, path, *format == FileFormat::glb)); break;
   }
   if (file.mesh().face_count() == 0)
     throw IoError(path, 0, -1, "has no faces (a point cloud?): normals are computed from faces");

@@ -94,6 +94,16 @@ LogicalLine next_logical_line(std::string_view text, std::size_t position, std::
   }
 }
 
+// "v x y z" or "vn x y z", shortest round-trip numbers, no line end.
+void append_statement(std::string& out, const char* keyword, Vec3d p) {
+  out += keyword;
+  append_number(out, p.x);
+  out += ' ';
+  append_number(out, p.y);
+  out += ' ';
+  append_number(out, p.z);
+}
+
 }  // namespace
 
 ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress) {
@@ -209,12 +219,7 @@ ObjDocument make_obj_document(const PolygonMesh& mesh) {
   std::uint32_t line = 1;
   for (const Vec3d& p : mesh.positions) {
     const std::size_t begin = text.size();
-    text += "v ";
-    append_number(text, p.x);
-    text += ' ';
-    append_number(text, p.y);
-    text += ' ';
-    append_number(text, p.z);
+    append_statement(text, "v ", p);
     document.statements.push_back({ObjStatementKind::vertex, line++, begin, text.size()});
   }
   for (std::size_t f = 0; f < mesh.face_count(); ++f)
@@ -241,12 +246,7 @@ void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std
   for (auto it = statements.begin(); it != statements.end(); ++it) {
     if (it == insert_at) {
       for (const Vec3d& n : normals.values) {
-        out += "vn ";
-        append_number(out, n.x);
-        out += ' ';
-        append_number(out, n.y);
-        out += ' ';
-        append_number(out, n.z);
+        append_statement(out, "vn ", n);
         out += '\n';
       }
     }
