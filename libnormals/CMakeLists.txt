@@ -3,11 +3,15 @@ include(CMakePackageConfigHelpers)
 
 # Core: the mesh model and every normal method. Depends on nothing but the standard library and threads.
 add_library(normals_core
+  src/angular_error.cpp
   src/corner_normals.cpp
   src/face_normals.cpp
   src/mesh.cpp
   src/orientation.cpp
   src/parallel.cpp
+  src/quadric_fit.cpp
+  src/surfaces/parametric_surface.cpp
+  src/surfaces/tessellate.cpp
   src/vertex_corners.cpp
   src/vertex_normals.cpp
   src/weighting.cpp

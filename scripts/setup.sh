@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake pkg-config git
   libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
-  libglm-dev libosmesa6-dev libpng-dev
+  libglm-dev libosmesa6-dev libpng-dev gnuplot-nox fonts-liberation
   libcli11-dev nlohmann-json3-dev libtbb-dev libtinygltf-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcgal-demo

@@ -75,6 +75,8 @@ TEST_P(RealMesh, ReorderingChangesOnlyRoundingAndNoDecision) {
 TEST_P(RealMesh, PowerOfTwoScaleAndQuarterTurnAreExact) {
   // Scaling by 2^k and rotating by 90 degrees about z are exact on the inputs, and every step of the
   // computation is covariant with them, so the normals must come out bit for bit as scaled or rotated.
+  // Except the quadric fit's under rotation: its canonical orders sort by coordinates, which a rotation
+  // permutes, so its sums round differently; the difference stays within the fit's conditioning (1e-10 rad).
   const PolygonMesh mesh = load();
   PolygonMesh scaled = mesh, turned = mesh;
   for (Vec3d& p : scaled.positions) p = 0x1p-40 * p;
@@ -86,7 +88,11 @@ TEST_P(RealMesh, PowerOfTwoScaleAndQuarterTurnAreExact) {
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
       const Vec3d n = original.normals[v];
       ASSERT_EQ(small.normals[v], n) << to_string(w) << " vertex " << v;
-      ASSERT_EQ(rotated.normals[v], (Vec3d{-n.y, n.x, n.z})) << to_string(w) << " vertex " << v;
+      const Vec3d turned_n{-n.y, n.x, n.z};
+      if (w == Weighting::quadric && rotated.normals[v] != turned_n)
+        ASSERT_LT(testing::angle_between(rotated.normals[v], turned_n), 1e-10) << "vertex " << v;
+      else
+        ASSERT_EQ(rotated.normals[v], turned_n) << to_string(w) << " vertex " << v;
     }
   }
 }

@@ -10,6 +10,7 @@
 
 #include "geometry.h"
 #include "normals/vertex_normals.h"
+#include "quadric_fit.h"
 
 namespace normals::detail {
 
@@ -68,6 +69,7 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
     case Weighting::uniform: return 1;
     case Weighting::area: return std::isfinite(face_area) ? face_area : 0;
     case Weighting::angle:
+    case Weighting::quadric:  // the fit starts from the angle-weighted normal
     case Weighting::max: break;
   }
   const Index first = mesh.face_offsets[face];
@@ -97,7 +99,7 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
     cosine_part = dot(e1, e2) - dot(e1, face_normal) * dot(e2, face_normal);
   }
   double weight;
-  if (weighting == Weighting::angle) {
+  if (weighting != Weighting::max) {
     weight = std::atan2(sine_part, cosine_part);
     if (weight < 0) weight += 2 * std::numbers::pi;
   } else {
@@ -148,7 +150,10 @@ class FanGatherer {
     const Index begin = adjacency_.offsets[v];
     const Index end = adjacency_.offsets[v + 1];
     if (begin == end) return {{}, NormalStatus::isolated};
-    return fan(IndexRange{begin, end});
+    whole_vertex_ = true;
+    const VertexResult result = fan(IndexRange{begin, end});
+    whole_vertex_ = false;
+    return result;
   }
 
   // The normal of a set of adjacency entries (a range of Index), in the order given.
@@ -173,8 +178,15 @@ class FanGatherer {
     // (a Max corner with a zero-length edge) still takes the uniform fallback below.
     if (contributing == 1 && weighted.magnitude > 0) return {only_normal, NormalStatus::ok};
     Verdict verdict = classify(weighted.sum, weighted.magnitude, k);
-    if (verdict == Verdict::undecided) verdict = decide_canonically(entries, weighting_, weighted);
-    if (verdict == Verdict::nonzero) return {normalized_or_zero(weighted.sum), NormalStatus::ok};
+    // The fit amplifies the rounding of its starting normal by its condition number: start it from the
+    // canonical sum, which is the same bits in any input order.
+    if (verdict == Verdict::undecided || weighting_ == Weighting::quadric)
+      verdict = decide_canonically(entries, weighting_, weighted);
+    if (verdict == Verdict::nonzero) {
+      const Vec3d normal = normalized_or_zero(weighted.sum);
+      if (weighting_ == Weighting::quadric) return {refine_by_fit(entries, normal), NormalStatus::ok};
+      return {normal, NormalStatus::ok};
+    }
     if (weighting_ == Weighting::uniform) return {{}, NormalStatus::undefined};
 
     verdict = classify(uniform.sum, uniform.magnitude, k);
@@ -184,6 +196,43 @@ class FanGatherer {
   }
 
  private:
+  // The quadric fit over the other vertices of the entries' faces (the one-ring, or the fan's part of it),
+  // widened to the two-ring for a whole vertex with fewer than six neighbours. Keeps `normal` when the fit is
+  // ill-posed (quadric_fit.h), and at a sharp feature, where some face turns more than 45 degrees from it: no
+  // quadric models a crease, and the fit of one depends on the frame.
+  template <class Entries>
+  Vec3d refine_by_fit(const Entries& entries, Vec3d normal) {
+    ring_.clear();
+    Index center = 0;
+    for (const Index i : entries) {
+      const Vec3d n = face_normals_[adjacency_.faces[i]];
+      if (n != Vec3d{} && dot(n, normal) < std::numbers::sqrt2 / 2) return normal;
+    }
+    for (const Index i : entries) {
+      center = mesh_.face_indices[adjacency_.corners[i]];
+      add_face_vertices(adjacency_.faces[i], center);
+    }
+    if (whole_vertex_ && ring_.size() < 6) {
+      const std::size_t one_ring = ring_.size();
+      for (std::size_t k = 0; k < one_ring; ++k) {
+        const Index w = ring_[k];
+        for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e)
+          add_face_vertices(adjacency_.faces[e], center);
+      }
+    }
+    points_.clear();
+    for (const Index w : ring_) points_.push_back(to_double(mesh_.positions[w]));
+    const std::optional<Vec3d> fitted = quadric_fit_normal(to_double(mesh_.positions[center]), normal, points_);
+    return fitted ? *fitted : normal;
+  }
+
+  void add_face_vertices(Index face, Index center) {
+    for (Index c = mesh_.face_offsets[face]; c < mesh_.face_offsets[face + 1]; ++c) {
+      const Index w = mesh_.face_indices[c];
+      if (w != center && std::find(ring_.begin(), ring_.end(), w) == ring_.end()) ring_.push_back(w);
+    }
+  }
+
   // Re-sums the terms sorted by value, so that sum and decision do not depend on the order of faces or
   // vertices in the input; replaces `accumulator` by the canonical sum.
   template <class Entries>
@@ -216,6 +265,9 @@ class FanGatherer {
   std::span<const Vec3d> face_normals_;
   std::span<const double> face_areas_;
   std::vector<Term> terms_;  // scratch of the canonical path, reused across the vertices of one worker
+  std::vector<Index> ring_;  // scratch of the fit: neighbour vertices
+  std::vector<Vec3d> points_;
+  bool whole_vertex_ = false;
 };
 
 }  // namespace normals::detail

@@ -4,7 +4,8 @@
 
 namespace normals {
 namespace {
-constexpr std::array weightings{Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max};
+constexpr std::array weightings{Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max,
+                                Weighting::quadric};
 }
 
 std::string_view to_string(Weighting weighting) {
@@ -13,6 +14,7 @@ std::string_view to_string(Weighting weighting) {
     case Weighting::area: return "area";
     case Weighting::angle: return "angle";
     case Weighting::max: return "max";
+    case Weighting::quadric: return "quadric";
   }
   return "unknown";
 }

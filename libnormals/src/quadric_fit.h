@@ -1,0 +1,20 @@
+// The quadric-fit refinement behind Weighting::quadric. Internal.
+#pragma once
+
+#include <optional>
+#include <span>
+
+#include "normals/vec3.h"
+
+namespace normals::detail {
+
+// Least-squares quadric through p over its neighbours q_i, in the frame (t1, t2, n0) of the estimate n0 (unit):
+//   z = a x^2 + b x y + c y^2 + d x + e y,   normal = normalize(n0 - d t1 - e t2).
+// Exact for a quadric in that frame, so the error is O(h^2) on any sampling where averaging weightings are O(h)
+// (irregular meshes). Five or more neighbours fit the full quadric; three or four, or a full fit that is
+// ill-conditioned, fit the isotropic z = a (x^2 + y^2) + d x + e y. Returns nullopt when that too is
+// ill-posed, or when the fitted normal turns more than 60 degrees from n0 (a fold, not a smooth surface): the
+// caller keeps n0. Scaled by a power of two internally, so results are exactly scale-covariant.
+std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<const Vec3d> neighbours);
+
+}  // namespace normals::detail
