@@ -41,6 +41,10 @@ target_compile_options(normals_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 find_package(Threads REQUIRED)
 
 add_subdirectory(libnormals)
+if(NORMALS_BUILD_ADAPTERS)
+  add_subdirectory(peers)
+  add_subdirectory(accuracy)
+endif()
 add_subdirectory(shading)
 add_subdirectory(cli)
 

@@ -6,10 +6,8 @@ endif()
 find_package(benchmark REQUIRED)
 
 add_executable(normals_bench
-  cgal_peer.cpp
   io_bench.cpp
-  openmesh_peer.cpp
   vertex_normals_bench.cpp
 )
-target_link_libraries(normals_bench PRIVATE normals_core normals_io normals_test_support benchmark::benchmark OpenMeshCore CGAL::CGAL)
+target_link_libraries(normals_bench PRIVATE normals_core normals_io normals_peers normals_test_support benchmark::benchmark)
 target_include_directories(normals_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)

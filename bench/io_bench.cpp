@@ -14,6 +14,10 @@
 namespace normals::bench {
 namespace {
 
+using peers::openmesh_load;
+using peers::openmesh_read_vertex_count;
+using peers::openmesh_save;
+
 namespace fs = std::filesystem;
 
 // The test files, written once per run into the system's temporary directory.

@@ -17,6 +17,10 @@
 namespace normals::bench {
 namespace {
 
+std::unique_ptr<peers::Peer> make_cgal_double_peer(const PolygonMesh& mesh) {
+  return peers::make_peer(peers::PeerMethod::cgal, mesh);
+}
+
 // Icosphere levels: 6 -> 40,962 vertices; 8 -> 655,362; 9 -> 2,621,442.
 const PolygonMesh& icosphere(int level) {
   static std::map<int, PolygonMesh> cache;
@@ -92,9 +96,9 @@ void our_vertex_normals_with_adjacency(benchmark::State& state) {
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
-void peer(benchmark::State& state, std::unique_ptr<Peer> (*make)(const PolygonMesh&), const char* name) {
+void peer(benchmark::State& state, std::unique_ptr<peers::Peer> (*make)(const PolygonMesh&), const char* name) {
   const PolygonMesh& mesh = icosphere(static_cast<int>(state.range(0)));
-  const std::unique_ptr<Peer> p = make(mesh);
+  const std::unique_ptr<peers::Peer> p = make(mesh);
   for (auto _ : state) p->compute_vertex_normals();
   state.SetLabel(name);
   set_counters(state, mesh, minimum_bytes<double>(mesh));
@@ -133,12 +137,12 @@ BENCHMARK(our_vertex_normals_with_adjacency)
     ->Args({8, static_cast<int>(Weighting::area)})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(peer, openmesh_update_normals, make_openmesh_peer, "OpenMesh update_normals")
+BENCHMARK_CAPTURE(peer, openmesh_update_normals, peers::make_openmesh_float_peer, "OpenMesh update_normals")
     ->Arg(6)
     ->Arg(8)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(peer, cgal_compute_vertex_normals, make_cgal_peer, "CGAL compute_vertex_normals")
+BENCHMARK_CAPTURE(peer, cgal_compute_vertex_normals, make_cgal_double_peer, "CGAL compute_vertex_normals")
     ->Arg(6)
     ->Arg(8)
     ->Unit(benchmark::kMillisecond)

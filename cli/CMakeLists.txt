@@ -1,11 +1,20 @@
+# The CLI's accuracy harness runs the peers: without the adapters' dependencies there is no CLI.
+if(NOT NORMALS_BUILD_ADAPTERS)
+  message(STATUS "cli/ needs the adapters' dependencies (the accuracy harness runs the peers); skipped")
+  return()
+endif()
 find_package(CLI11 REQUIRED)
 
 add_executable(normals_cli
+  accuracy_command.cpp
+  compare_command.cpp
   compute_command.cpp
+  generate_command.cpp
   main.cpp
+  parameters.cpp
   progress_bar.cpp
 )
 set_target_properties(normals_cli PROPERTIES OUTPUT_NAME normals)
-target_link_libraries(normals_cli PRIVATE normals_core normals_io CLI11::CLI11 normals_warnings)
+target_link_libraries(normals_cli PRIVATE normals_core normals_io normals_accuracy CLI11::CLI11 normals_warnings)
 target_compile_definitions(normals_cli PRIVATE NORMALS_VERSION="${PROJECT_VERSION}")
 install(TARGETS normals_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,5 +11,8 @@ namespace normals::cli {
 using Command = std::function<int()>;
 
 Command add_compute_command(CLI::App& app);
+Command add_generate_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
+Command add_accuracy_command(CLI::App& app);
 
 }  // namespace normals::cli

@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::map<std::string, normals::cli::Command> commands;
   commands["compute"] = normals::cli::add_compute_command(app);
+  commands["generate"] = normals::cli::add_generate_command(app);
+  commands["compare"] = normals::cli::add_compare_command(app);
+  commands["accuracy"] = normals::cli::add_accuracy_command(app);
 
   try {
     app.parse(argc, argv);

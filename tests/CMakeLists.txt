@@ -9,6 +9,7 @@ add_executable(normals_tests
   determinism_test.cpp
   face_normals_test.cpp
   orientation_weld_test.cpp
+  surfaces_test.cpp
   vertex_normals_test.cpp
 )
 target_link_libraries(normals_tests PRIVATE normals_core normals_test_support GTest::gtest_main normals_warnings)
@@ -45,6 +46,11 @@ add_dependencies(normals_real_mesh_tests normals_cgal_meshes)
 gtest_discover_tests(normals_real_mesh_tests DISCOVERY_TIMEOUT 60)
 
 if(NORMALS_BUILD_ADAPTERS)
+  add_executable(normals_accuracy_tests accuracy_test.cpp)
+  target_link_libraries(normals_accuracy_tests PRIVATE normals_accuracy normals_test_support GTest::gtest_main
+                                                       normals_warnings)
+  gtest_discover_tests(normals_accuracy_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(normals_adapter_tests adapters_test.cpp)
   target_link_libraries(normals_adapter_tests PRIVATE normals_openmesh normals_cgal normals_test_support CGAL::CGAL GTest::gtest_main)
   gtest_discover_tests(normals_adapter_tests DISCOVERY_TIMEOUT 60)

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 
 #include "normals/io/mesh_file.h"
+#include "normals/surfaces/tessellate.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
 
@@ -347,6 +348,72 @@ TEST_F(Cli, HelpAndVersion) {
   EXPECT_EQ(version.out, std::string("normals ") + NORMALS_VERSION + "\n");
   EXPECT_EQ(run("compute a.obj -o b.obj --weighting best").exit_code, 2);
   EXPECT_EQ(run("").exit_code, 2);
+}
+
+TEST_F(Cli, GenerateWritesTheTessellationWithExactNormalsOnRequest) {
+  const ProgramRun r = run("generate torus --param R=1 --param r=0.25 --tessellation irregular --resolution 24 -o " +
+                           file("torus.ply").string() + " --exact-normals");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("torus R=1 r=0.25, irregular N=24"), std::string::npos) << r.err;
+  const io::MeshFile torus = io::read_mesh_file(file("torus.ply").string());
+  const auto expected = surfaces::tessellate(
+      *surfaces::make_surface("torus", std::vector<std::pair<std::string, double>>{{"R", 1}, {"r", 0.25}}),
+      {.kind = surfaces::Tessellation::irregular, .resolution = 24});
+  ASSERT_EQ(torus.mesh().vertex_count(), expected.mesh.vertex_count());
+  const auto& ply = std::get<io::PlyDocument>(torus.document);
+  for (std::size_t v = 0; v < expected.mesh.vertex_count(); ++v)
+    ASSERT_LT(testing::angle_between(ply.normals[v], expected.vertex_normals[v]), 1e-7);  // float in the file
+
+  // Without --exact-normals no normals at all; a cylinder's rims get per-corner normals in OBJ.
+  ASSERT_EQ(run("generate sphere -o " + file("plain.obj").string() + " -q").exit_code, 0);
+  EXPECT_EQ(slurp(file("plain.obj")).find("vn "), std::string::npos);
+  ASSERT_EQ(run("generate cylinder --resolution 8 --exact-normals -o " + file("c.obj").string()).exit_code, 0);
+  const io::MeshFile cylinder = io::read_mesh_file(file("c.obj").string());
+  EXPECT_EQ(std::get<io::ObjDocument>(cylinder.document).normals.size(), 8u + 2u);  // 8 radial, 2 axial
+
+  EXPECT_EQ(run("generate torus --param R -o " + file("x.obj").string()).exit_code, 2);
+  const ProgramRun bad = run("generate torus --param r=2 -o " + file("x.obj").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err, "error: torus: r must be below R (a ring torus)\n");
+  EXPECT_EQ(run("generate torus --tessellation ico -o " + file("x.obj").string()).exit_code, 1);
+  EXPECT_EQ(listing(), (std::vector<std::string>{"c.obj", "plain.obj", "torus.ply"}));
+}
+
+TEST_F(Cli, CompareTwoFilesAndAFileAgainstAMethod) {
+  const std::string sphere = file("sphere.obj").string();
+  ASSERT_EQ(run("generate sphere --resolution 16 --exact-normals -q -o " + sphere).exit_code, 0);
+  ASSERT_EQ(run("compute " + sphere + " --weighting max -o " + file("max.obj").string()).exit_code, 0);
+  const ProgramRun same = run("compare " + sphere + " " + file("max.obj").string());
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  // Max is exact on a sphere: rounding only (the OBJ holds 9 significant digits or more).
+  // 16 x 8 cells less the 16 collapsed at each pole: 224 triangles, 672 corners.
+  EXPECT_NE(same.out.find("per corner: 672 compared, 0 left out"), std::string::npos) << same.out;
+  const std::size_t max_at = same.out.find("max ");
+  ASSERT_NE(max_at, std::string::npos);
+  EXPECT_LT(std::stod(same.out.substr(max_at + 4)), 1e-5) << same.out;
+  const ProgramRun uniform = run("compare " + sphere + " --method uniform");
+  ASSERT_EQ(uniform.exit_code, 0) << uniform.err;
+  EXPECT_NE(uniform.out.find("against uniform, per corner"), std::string::npos) << uniform.out;
+  // The statistics line: mean, rms, p95, max in degrees, the mean of uniform weighting clearly above zero.
+  const std::size_t mean_at = uniform.out.find("mean ");
+  ASSERT_NE(mean_at, std::string::npos);
+  EXPECT_GT(std::stod(uniform.out.substr(mean_at + 5)), 0.05);
+  EXPECT_EQ(run("compare " + sphere).exit_code, 2);
+  const ProgramRun other = run("compare " + sphere + " " + NORMALS_DATA_DIR "/meshes/cube.obj");
+  EXPECT_EQ(other.exit_code, 1);
+}
+
+TEST_F(Cli, AccuracyPrintsEveryMethodBesideThePeers) {
+  const ProgramRun r =
+      run("accuracy --surfaces sphere,torus --tessellations uv --resolutions 12,24 --repetitions 1 "
+          "--format csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* method :
+       {",uniform,", ",area,", ",angle,", ",max,", ",quadric,", ",exact,", ",openmesh,", ",openmesh-area,", ",cgal,"})
+    EXPECT_NE(r.out.find(method), std::string::npos) << method;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 2 * 2 * 9);
+  EXPECT_EQ(run("accuracy --methods best").exit_code, 2);
+  EXPECT_EQ(run("accuracy --resolutions 2").exit_code, 2);
 }
 
 }  // namespace

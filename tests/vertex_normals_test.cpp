@@ -182,7 +182,9 @@ TEST(VertexNormals, SubnormalWeightsGiveNoNan) {
   for (const Weighting w : all_weightings()) {
     for (const Vec3d& n : compute(mesh, w).normals) {
       EXPECT_TRUE(is_finite(n)) << to_string(w);
-      if (n != Vec3d{}) EXPECT_NEAR(length(n), 1.0, 1e-15) << to_string(w);
+      if (n != Vec3d{}) {
+        EXPECT_NEAR(length(n), 1.0, 1e-15) << to_string(w);
+      }
     }
   }
   EXPECT_NEAR(length(Vec3d{3e-310, 4e-310, 0}), 5e-310, 1e-323);

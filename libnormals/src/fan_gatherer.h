@@ -69,7 +69,7 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
     case Weighting::uniform: return 1;
     case Weighting::area: return std::isfinite(face_area) ? face_area : 0;
     case Weighting::angle:
-    case Weighting::quadric:  // the fit starts from the angle-weighted normal
+    case Weighting::quadric:  // the fit starts from the Max-weighted normal
     case Weighting::max: break;
   }
   const Index first = mesh.face_offsets[face];
@@ -99,7 +99,7 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
     cosine_part = dot(e1, e2) - dot(e1, face_normal) * dot(e2, face_normal);
   }
   double weight;
-  if (weighting != Weighting::max) {
+  if (weighting != Weighting::max && weighting != Weighting::quadric) {
     weight = std::atan2(sine_part, cosine_part);
     if (weight < 0) weight += 2 * std::numbers::pi;
   } else {
@@ -197,22 +197,17 @@ class FanGatherer {
 
  private:
   // The quadric fit over the other vertices of the entries' faces (the one-ring, or the fan's part of it),
-  // widened to the two-ring for a whole vertex with fewer than six neighbours. Keeps `normal` when the fit is
-  // ill-posed (quadric_fit.h), and at a sharp feature, where some face turns more than 45 degrees from it: no
-  // quadric models a crease, and the fit of one depends on the frame.
+  // widened to the two-ring for a whole vertex with fewer than six neighbours. Keeps `normal` where the fit is
+  // ill-posed or the vertex is a sharp feature (quadric_fit.h).
   template <class Entries>
   Vec3d refine_by_fit(const Entries& entries, Vec3d normal) {
     ring_.clear();
     Index center = 0;
     for (const Index i : entries) {
-      const Vec3d n = face_normals_[adjacency_.faces[i]];
-      if (n != Vec3d{} && dot(n, normal) < std::numbers::sqrt2 / 2) return normal;
-    }
-    for (const Index i : entries) {
       center = mesh_.face_indices[adjacency_.corners[i]];
       add_face_vertices(adjacency_.faces[i], center);
     }
-    if (whole_vertex_ && ring_.size() < 6) {
+    if (whole_vertex_ && ring_.size() < 5) {
       const std::size_t one_ring = ring_.size();
       for (std::size_t k = 0; k < one_ring; ++k) {
         const Index w = ring_[k];

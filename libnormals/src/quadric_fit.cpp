@@ -11,8 +11,8 @@ namespace {
 // Solves the symmetric positive definite system m x = r (n unknowns) by Cholesky; false when a pivot falls
 // below `relative` of the largest diagonal entry (the points do not determine the model).
 template <int n>
-bool solve_normal_equations(std::array<std::array<double, n>, n> m, std::array<double, n> r,
-                            std::array<double, n>& x, double relative) {
+bool solve_normal_equations(std::array<std::array<double, n>, n> m, std::array<double, n> r, std::array<double, n>& x,
+                            double relative) {
   double largest = 0;
   for (int i = 0; i < n; ++i) largest = std::fmax(largest, m[i][i]);
   if (!(largest > 0)) return false;
@@ -47,9 +47,10 @@ bool fit(std::span<const Vec3d> local, Row row, std::array<double, n>& x) {
   std::array<double, n> r{};
   for (const Vec3d& q : local) {
     const std::array<double, n> a = row(q.x, q.y);
+    const double w = 1 / (q.x * q.x + q.y * q.y + q.z * q.z);
     for (int i = 0; i < n; ++i) {
-      r[i] += a[i] * q.z;
-      for (int j = 0; j <= i; ++j) m[i][j] += a[i] * a[j];
+      r[i] += w * a[i] * q.z;
+      for (int j = 0; j <= i; ++j) m[i][j] += w * a[i] * a[j];
     }
   }
   for (int i = 0; i < n; ++i)
@@ -61,7 +62,7 @@ bool fit(std::span<const Vec3d> local, Row row, std::array<double, n>& x) {
 
 }  // namespace
 
-std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<const Vec3d> neighbours) {
+std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
   if (neighbours.size() < 3) return std::nullopt;
   double extent = 0;
   for (const Vec3d& q : neighbours) extent = std::fmax(extent, max_abs_component(q - p));
@@ -69,10 +70,8 @@ std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<const Vec3d
   // Exact power-of-two scale to extent in [0.5, 1): conditions the columns x^2 against x alike at every size.
   const double scale = std::ldexp(1.0, -std::ilogb(extent) - 1);
 
-  std::array<Vec3d, 64> stack;
-  if (neighbours.size() > stack.size()) return std::nullopt;  // beyond any sane one- or two-ring
-  const std::span<Vec3d> local(stack.data(), neighbours.size());
-  for (std::size_t i = 0; i < neighbours.size(); ++i) local[i] = scale * (neighbours[i] - p);
+  const std::span<Vec3d> local = neighbours;
+  for (Vec3d& q : local) q = scale * (q - p);
   // A canonical order (nearest first, ties by coordinates), so that the sums and the frame do not depend on the
   // order of faces or vertices in the input: the least-squares solve would amplify its rounding.
   std::sort(local.begin(), local.end(), [](Vec3d a, Vec3d b) {
@@ -82,16 +81,29 @@ std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<const Vec3d
   const Vec3d t1 = normalized_or_zero(local[0] - dot(local[0], n0) * n0);
   if (t1 == Vec3d{}) return std::nullopt;
   const Vec3d t2 = cross(n0, t1);
-  for (Vec3d& d : local) d = {dot(d, t1), dot(d, t2), dot(d, n0)};
+  for (Vec3d& d : local) {
+    const double height = dot(d, n0);
+    if (2 * std::fabs(height) > length(d)) return std::nullopt;  // sin 30 degrees: a sharp feature
+    d = {dot(d, t1), dot(d, t2), height};
+  }
 
   double dx = 0, dy = 0;
   std::array<double, 5> full;
   std::array<double, 3> isotropic;
-  if (local.size() >= 5 &&
-      fit<5>(local, [](double x, double y) { return std::array{x * x, x * y, y * y, x, y}; }, full)) {
+  if (local.size() >= 5 && fit<5>(
+                               local,
+                               [](double x, double y) {
+                                 return std::array{x * x, x * y, y * y, x, y};
+                               },
+                               full)) {
     dx = full[3];
     dy = full[4];
-  } else if (fit<3>(local, [](double x, double y) { return std::array{x * x + y * y, x, y}; }, isotropic)) {
+  } else if (fit<3>(
+                 local,
+                 [](double x, double y) {
+                   return std::array{x * x + y * y, x, y};
+                 },
+                 isotropic)) {
     dx = isotropic[1];
     dy = isotropic[2];
   } else {

@@ -14,10 +14,11 @@ enum class Weighting {
   area,     // w = area of f: the sum of area vectors.
   angle,    // w = theta, in (0, 2 pi): Thuermer & Wuethrich 1998.
   max,      // w = |sin theta| / (|e1| |e2|): Nelson Max 1999, exact when the one-ring lies on a sphere.
-  quadric,  // Not a weight: the angle-weighted normal refined by a least-squares quadric over the one-ring
-            // (two-ring below six neighbours; a corner's fan uses its own faces only; none where a face
-            // turns more than 45 degrees from the angle-weighted normal, a sharp feature). Exact on quadrics,
-            // O(h^2) on irregular meshes where every weighting above is O(h); about 3x the cost of angle.
+  quadric,  // Not a weight: the Max-weighted normal refined by a weighted least-squares quadric over the
+            // one-ring (two-ring below five neighbours; a corner's fan uses its own faces only; no refinement
+            // at a sharp feature, where a neighbour lies over 30 degrees off the tangent plane). O(h^2) on
+            // irregular meshes where every weighting above is O(h): more accurate than all of them from
+            // about 30 edges around a surface on; on coarser meshes Max is. About 3x the cost of angle.
 };
 
 std::string_view to_string(Weighting weighting);

@@ -101,6 +101,18 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
   return file;
 }
 
+std::optional<NormalsAttribute> file_normals(const MeshFile& file) {
+  if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
+    if (obj->normals.empty()) return std::nullopt;
+    return NormalsAttribute{obj->normals, obj->corner_normals};
+  }
+  const std::vector<Vec3d>* own = nullptr;
+  if (const auto* ply = std::get_if<PlyDocument>(&file.document)) own = &ply->normals;
+  if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) own = &gltf->normals;
+  if (!own || own->empty()) return std::nullopt;
+  return NormalsAttribute{*own, {}};
+}
+
 KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& computed) {
   KeptNormals result;
   const PolygonMesh& mesh = file.mesh();

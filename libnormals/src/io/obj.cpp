@@ -242,6 +242,7 @@ void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std
 
   out.reserve(out.size() + document.text.size() + normals.values.size() * 40 + document.mesh.corner_count() * 12);
   const PolygonMesh& mesh = document.mesh;
+  const bool writes_normals = normals.per_corner() || !normals.values.empty();
   std::size_t face = 0;
   for (auto it = statements.begin(); it != statements.end(); ++it) {
     if (it == insert_at) {
@@ -257,9 +258,10 @@ void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std
         for (Index c = mesh.face_offsets[face]; c < mesh.face_offsets[face + 1]; ++c) {
           out += ' ';
           append_number(out, static_cast<std::int64_t>(mesh.face_indices[c]) + 1);
-          out += '/';
-          if (document.corner_texcoords[c] != no_index)
-            append_number(out, static_cast<std::int64_t>(document.corner_texcoords[c]) + 1);
+          const bool texcoord = document.corner_texcoords[c] != no_index;
+          if (texcoord || writes_normals) out += '/';
+          if (texcoord) append_number(out, static_cast<std::int64_t>(document.corner_texcoords[c]) + 1);
+          if (!writes_normals) continue;
           out += '/';
           const Index normal = normals.per_corner() ? normals.corner_values[c] : mesh.face_indices[c];
           append_number(out, static_cast<std::int64_t>(normal) + 1);

@@ -477,7 +477,9 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
   const PlyElement* vertex = document.find("vertex");
   const PlyElement* face = document.find("face");
   if (!vertex) throw std::invalid_argument("write_ply: no vertex element");
-  if (!normals.per_corner() && normals.values.size() != vertex->count)
+  // No normals at all: the document's vertex properties as they are.
+  const bool writes_normals = normals.per_corner() || !normals.values.empty();
+  if (writes_normals && !normals.per_corner() && normals.values.size() != vertex->count)
     throw std::invalid_argument("write_ply: one normal per vertex expected");
   // Per-corner normals: vertices split where their corners disagree, face lists rewritten to the copies.
   const VertexSplit split =
@@ -502,14 +504,19 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
   std::vector<Column> vertex_columns;
   bool has_normals[3] = {};
   for (const PlyProperty& p : vertex->properties) {
-    const int component = p.is_list ? -1 : (p.name == "nx" ? 0 : p.name == "ny" ? 1 : p.name == "nz" ? 2 : -1);
+    const int component = p.is_list || !writes_normals ? -1
+                                                       : (p.name == "nx"   ? 0
+                                                          : p.name == "ny" ? 1
+                                                          : p.name == "nz" ? 2
+                                                                           : -1);
     if (component >= 0) has_normals[component] = true;
     vertex_columns.push_back(
         {&p, p.name, component >= 0 && !info(p.type).integer ? p.type : (component >= 0 ? normal_type : p.type),
          component});
   }
   for (int i = 0; i < 3; ++i)
-    if (!has_normals[i]) vertex_columns.push_back({nullptr, std::string("n") + "xyz"[i], normal_type, i});
+    if (writes_normals && !has_normals[i])
+      vertex_columns.push_back({nullptr, std::string("n") + "xyz"[i], normal_type, i});
 
   out += "ply\nformat ";
   out += encoding_name(encoding);

@@ -2,9 +2,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
-#include <cstdio>
 #include <stdexcept>
 
 namespace normals::surfaces {
@@ -266,7 +266,9 @@ const std::vector<SurfaceSpec>& specs() {
        [](const auto& p) { return std::make_unique<Cone>(p[0], p[1]); },
        all_positive},
       {"heightfield",
-       {{"height", 0.5, "height of the Gaussian bump"}, {"width", 0.35, "standard deviation of the bump"}, {"saddle", 0.2, "coefficient of x^2 - y^2"}},
+       {{"height", 0.5, "height of the Gaussian bump"},
+        {"width", 0.35, "standard deviation of the bump"},
+        {"saddle", 0.2, "coefficient of x^2 - y^2"}},
        [](const auto& p) { return std::make_unique<HeightField>(p[0], p[1], p[2]); },
        [](const std::vector<double>& p) -> const char* {
          for (const double v : p)
@@ -274,7 +276,11 @@ const std::vector<SurfaceSpec>& specs() {
          return p[1] > 0 ? nullptr : "width must be positive";
        }},
       {"superellipsoid",
-       {{"a", 1, "semi-axis along x"}, {"b", 0.8, "semi-axis along y"}, {"c", 0.6, "semi-axis along z"}, {"e1", 0.5, "latitude exponent, in (0, 2)"}, {"e2", 0.5, "longitude exponent, in (0, 2)"}},
+       {{"a", 1, "semi-axis along x"},
+        {"b", 0.8, "semi-axis along y"},
+        {"c", 0.6, "semi-axis along z"},
+        {"e1", 0.5, "latitude exponent, in (0, 2)"},
+        {"e2", 0.5, "longitude exponent, in (0, 2)"}},
        [](const auto& p) { return std::make_unique<Superellipsoid>(p[0], p[1], p[2], p[3], p[4]); },
        [](const std::vector<double>& p) -> const char* {
          if (const char* why = all_positive(p)) return why;

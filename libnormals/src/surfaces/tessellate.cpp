@@ -124,10 +124,8 @@ void tessellate_patch(const ParametricSurface& surface, int patch, const Tessell
       // On a collapsed edge the point's normal depends on the direction of approach (a cone's apex): take
       // the one at the middle of the cell's side, the limit from inside this face.
       const double mid_u = (i + 0.5) / nu;
-      if (j == 0 && shape.collapsed_v0)
-        q[0].normal = q[1].normal = surface.evaluate(patch, mid_u, 0).normal;
-      if (j + 1 == nv && shape.collapsed_v1)
-        q[2].normal = q[3].normal = surface.evaluate(patch, mid_u, 1).normal;
+      if (j == 0 && shape.collapsed_v0) q[0].normal = q[1].normal = surface.evaluate(patch, mid_u, 0).normal;
+      if (j + 1 == nv && shape.collapsed_v1) q[2].normal = q[3].normal = surface.evaluate(patch, mid_u, 1).normal;
       const bool other_diagonal =
           irregular && hashed_uniform(seed ^ 0x5bd1e995ull ^ (static_cast<std::uint64_t>(i) << 32 | j)) < 0.5;
       const auto tri = [&](int a, int b, int c) {
@@ -154,7 +152,9 @@ void tessellate_icosphere(const ParametricSurface& surface, int frequency, MeshB
       corners.push_back({b, 0, a});
     }
   // The 20 faces are the triples of mutually adjacent corners (edge length 2).
-  const auto adjacent = [&](int a, int b) { return std::fabs(dot(corners[a] - corners[b], corners[a] - corners[b]) - 4) < 1e-9; };
+  const auto adjacent = [&](int a, int b) {
+    return std::fabs(dot(corners[a] - corners[b], corners[a] - corners[b]) - 4) < 1e-9;
+  };
   const int f = frequency;
   for (int a = 0; a < 12; ++a)
     for (int b = a + 1; b < 12; ++b)
@@ -205,13 +205,15 @@ std::optional<Tessellation> parse_tessellation(std::string_view name) {
 
 TessellatedSurface tessellate(const ParametricSurface& surface, const TessellationOptions& options) {
   if (options.resolution < 3) throw std::invalid_argument("tessellate: resolution must be at least 3");
-  if (!(options.jitter >= 0 && options.jitter < 0.5))
-    throw std::invalid_argument("tessellate: jitter must lie in [0, 0.5)");
+  if (!(options.jitter >= 0 && options.jitter < 0.25))
+    throw std::invalid_argument("tessellate: jitter must lie in [0, 0.25)");
   MeshBuilder builder;
   if (options.kind == Tessellation::ico) {
     if (!surface.maps_from_sphere())
-      throw std::invalid_argument("the ico tessellation needs a surface mapped from the sphere (sphere, ellipsoid, "
-                                  "superellipsoid), not " + std::string(surface.name()));
+      throw std::invalid_argument(
+          "the ico tessellation needs a surface mapped from the sphere (sphere, ellipsoid, "
+          "superellipsoid), not " +
+          std::string(surface.name()));
     tessellate_icosphere(surface, std::max(1, static_cast<int>(std::lround(options.resolution / 6.0))), builder);
   } else {
     for (int patch = 0; patch < static_cast<int>(surface.patches().size()); ++patch)

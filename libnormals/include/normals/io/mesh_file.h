@@ -42,6 +42,10 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
 // vertices with a finite non-zero nx, ny, nz keep theirs; every other corner or vertex takes its normal from
 // `computed` (per vertex or per corner). Per vertex when both the file's and the computed normals are (PLY
 // with vertex normals), per corner otherwise (the kept normals followed by the computed ones needed).
+// The file's own normals: per corner for OBJ (a corner without a vn reference has corner_values no_index),
+// per vertex for PLY, OFF and glTF (a vertex may hold a zero or non-finite one); nullopt when it has none.
+std::optional<NormalsAttribute> file_normals(const MeshFile& file);
+
 struct KeptNormals {
   NormalsAttribute normals;
   std::size_t kept = 0;      // corners, or vertices when per vertex, that kept the file's normal

@@ -67,6 +67,7 @@ PlyDocument make_ply_document(const PolygonMesh& mesh);
 // Appends the document to out with `normals` as the vertex element's nx, ny, nz (added or replaced; float
 // unless x is double), in `encoding` (default: the document's). Per-corner normals split vertices as
 // VertexSplit describes: every vertex property is copied to the copies and the face lists are rewritten.
+// Empty `normals` write the vertex element's properties as they are (a mesh without normals stays so).
 void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
                std::optional<PlyEncoding> encoding = std::nullopt);
 

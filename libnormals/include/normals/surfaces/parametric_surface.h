@@ -26,12 +26,12 @@ struct SurfacePoint {
 };
 
 struct PatchShape {
-  bool periodic_u = false;   // u = 0 and u = 1 are the same points
-  bool periodic_v = false;   // v = 0 and v = 1 are the same points
-  bool collapsed_v0 = false; // the edge v = 0 is one point (pole, apex, disk centre)
-  bool collapsed_v1 = false; // the edge v = 1 is one point
-  double u_share = 1;        // u segments = round(resolution * u_share), at least 3 when periodic, else 1
-  double v_share = 0.5;      // v segments = round(resolution * v_share), at least 1 (2 when periodic)
+  bool periodic_u = false;    // u = 0 and u = 1 are the same points
+  bool periodic_v = false;    // v = 0 and v = 1 are the same points
+  bool collapsed_v0 = false;  // the edge v = 0 is one point (pole, apex, disk centre)
+  bool collapsed_v1 = false;  // the edge v = 1 is one point
+  double u_share = 1;         // u segments = round(resolution * u_share), at least 3 when periodic, else 1
+  double v_share = 0.5;       // v segments = round(resolution * v_share), at least 1 (2 when periodic)
 };
 
 // Named real parameters with defaults, e.g. the torus's R and r.

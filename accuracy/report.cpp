@@ -1,0 +1,243 @@
+// The harness's output: a table for people, CSV and JSON for programs, a gnuplot PNG for the README.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+#include <unistd.h>
+
+#include "accuracy.h"
+
+namespace normals::accuracy {
+namespace {
+
+std::string number(double value, const char* format = "%.3g") {
+  char text[64];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+std::string optional_number(const std::optional<double>& value, const char* format = "%.3g") {
+  return value ? number(*value, format) : "-";
+}
+
+const Order* find_order(const std::vector<Order>& orders, const Row& row) {
+  for (const Order& o : orders)
+    if (o.surface_name == row.surface_name && o.tessellation == row.tessellation && o.method == row.method) return &o;
+  return nullptr;
+}
+
+std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders) {
+  std::string out;
+  char line[512];
+  const char* header = "%-34s %-9s %4s %7s %-13s %9s %9s %9s %9s %9s %8s %17s\n";
+  std::snprintf(line, sizeof line, header, "surface", "mesh", "N", "verts", "method", "mean deg", "rms deg", "p95 deg",
+                "max deg", "ns/vert", "left out", "crease mean/max");
+  out += line;
+  std::string previous;
+  for (const Row& r : rows) {
+    const std::string group = r.surface + std::string(surfaces::to_string(r.tessellation)) + std::to_string(r.resolution);
+    if (!previous.empty() && group != previous) out += '\n';
+    previous = group;
+    const std::string left_out = std::to_string(r.undefined) + "+" + std::to_string(r.boundary);
+    const std::string crease = r.crease_corner_errors ? number(r.crease_corner_errors->mean) + " / " +
+                                                            number(r.crease_corner_errors->max)
+                                                      : "-";
+    std::snprintf(line, sizeof line, "%-34s %-9s %4d %7zu %-13s %9s %9s %9s %9s %9s %8s %17s\n", r.surface.c_str(),
+                  std::string(surfaces::to_string(r.tessellation)).c_str(), r.resolution, r.vertices, r.method.c_str(),
+                  number(r.vertex_errors.mean).c_str(), number(r.vertex_errors.rms).c_str(),
+                  number(r.vertex_errors.p95).c_str(), number(r.vertex_errors.max).c_str(),
+                  optional_number(r.nanoseconds_per_vertex, "%.0f").c_str(), left_out.c_str(), crease.c_str());
+    out += line;
+  }
+
+  // Orders: one line per surface and tessellation, one column per method.
+  std::vector<std::string> methods;
+  for (const Order& o : orders)
+    if (std::find(methods.begin(), methods.end(), o.method) == methods.end()) methods.push_back(o.method);
+  out += "\nconvergence order p (mean error ~ h^p, least squares over the resolutions)\n";
+  std::snprintf(line, sizeof line, "%-16s %-9s", "surface", "mesh");
+  out += line;
+  for (const std::string& m : methods) {
+    std::snprintf(line, sizeof line, " %13s", m.c_str());
+    out += line;
+  }
+  out += '\n';
+  std::set<std::pair<std::string, int>> done;
+  for (const Order& o : orders) {
+    if (!done.insert({o.surface_name, static_cast<int>(o.tessellation)}).second) continue;
+    std::snprintf(line, sizeof line, "%-16s %-9s", o.surface_name.c_str(),
+                  std::string(surfaces::to_string(o.tessellation)).c_str());
+    out += line;
+    for (const std::string& m : methods) {
+      std::optional<double> p;
+      bool exact = false;
+      for (const Order& q : orders)
+        if (q.surface_name == o.surface_name && q.tessellation == o.tessellation && q.method == m) {
+          p = q.order;
+          exact = q.exact;
+        }
+      std::snprintf(line, sizeof line, " %13s", exact ? "exact" : optional_number(p, "%.2f").c_str());
+      out += line;
+    }
+    out += '\n';
+  }
+  out += "\nexact: every error below 1e-9 degrees (rounding); left out: vertices without an exact normal + "
+         "boundary vertices; crease: per-corner error at the left-out crease vertices\n";
+  return out;
+}
+
+std::string csv(const std::vector<Row>& rows, const std::vector<Order>& orders) {
+  std::string out =
+      "surface,tessellation,resolution,vertices,mean_edge,method,count,missing,mean_deg,rms_deg,p95_deg,max_deg,"
+      "ns_per_vertex,undefined,boundary,crease_mean_deg,crease_max_deg,order\n";
+  for (const Row& r : rows) {
+    const Order* o = find_order(orders, r);
+    out += "\"" + r.surface + "\"," + std::string(surfaces::to_string(r.tessellation)) + "," +
+           std::to_string(r.resolution) + "," + std::to_string(r.vertices) + "," + number(r.mean_edge, "%.6g") + "," +
+           r.method + "," + std::to_string(r.vertex_errors.count) + "," + std::to_string(r.vertex_errors.missing) +
+           "," + number(r.vertex_errors.mean, "%.6g") + "," + number(r.vertex_errors.rms, "%.6g") + "," +
+           number(r.vertex_errors.p95, "%.6g") + "," + number(r.vertex_errors.max, "%.6g") + "," +
+           (r.nanoseconds_per_vertex ? number(*r.nanoseconds_per_vertex, "%.1f") : "") + "," +
+           std::to_string(r.undefined) + "," + std::to_string(r.boundary) + "," +
+           (r.crease_corner_errors ? number(r.crease_corner_errors->mean, "%.6g") : "") + "," +
+           (r.crease_corner_errors ? number(r.crease_corner_errors->max, "%.6g") : "") + "," +
+           (o && o->order ? number(*o->order, "%.3f") : "") + "\n";
+  }
+  return out;
+}
+
+nlohmann::json errors_json(const AngularErrors& e) {
+  return {{"count", e.count}, {"missing", e.missing}, {"mean_deg", e.mean}, {"rms_deg", e.rms},
+          {"p95_deg", e.p95},  {"max_deg", e.max}};
+}
+
+std::string json(const std::vector<Row>& rows, const std::vector<Order>& orders) {
+  nlohmann::json out = {{"rows", nlohmann::json::array()}, {"orders", nlohmann::json::array()}};
+  for (const Row& r : rows) {
+    nlohmann::json row = {{"surface", r.surface},
+                          {"tessellation", surfaces::to_string(r.tessellation)},
+                          {"resolution", r.resolution},
+                          {"vertices", r.vertices},
+                          {"mean_edge", r.mean_edge},
+                          {"method", r.method},
+                          {"vertex_errors", errors_json(r.vertex_errors)},
+                          {"undefined", r.undefined},
+                          {"boundary", r.boundary}};
+    row["ns_per_vertex"] = r.nanoseconds_per_vertex ? nlohmann::json(*r.nanoseconds_per_vertex) : nullptr;
+    row["crease_corner_errors"] = r.crease_corner_errors ? errors_json(*r.crease_corner_errors) : nullptr;
+    out["rows"].push_back(row);
+  }
+  for (const Order& o : orders)
+    out["orders"].push_back({{"surface", o.surface_name},
+                             {"tessellation", surfaces::to_string(o.tessellation)},
+                             {"method", o.method},
+                             {"order", o.order ? nlohmann::json(*o.order) : nullptr}});
+  return out.dump(2) + "\n";
+}
+
+// Appends "'FILE' using 1:2 with STYLE title 'TITLE', " (piecewise: GCC 12 warns falsely on "'" + string).
+void add_plot_item(std::string& list, const std::filesystem::path& data, const char* style, const std::string& title) {
+  list += '\'';
+  list += data.string();
+  list += "' using 1:2 with ";
+  list += style;
+  list += " title '";
+  list += title;
+  list += "', ";
+}
+
+}  // namespace
+
+std::string format_rows(const std::vector<Row>& rows, const std::vector<Order>& orders, Format format) {
+  switch (format) {
+    case Format::table: return table(rows, orders);
+    case Format::csv: return csv(rows, orders);
+    case Format::json: return json(rows, orders);
+  }
+  return {};
+}
+
+void plot(const std::vector<Row>& rows, const std::string& png_path) {
+  if (rows.empty()) throw std::runtime_error("nothing to plot");
+  // The irregular meshes when measured (where the methods differ most), else the first tessellation.
+  surfaces::Tessellation kind = rows.front().tessellation;
+  for (const Row& r : rows)
+    if (r.tessellation == surfaces::Tessellation::irregular) kind = r.tessellation;
+  int finest = 0;
+  for (const Row& r : rows) finest = std::max(finest, r.resolution);
+
+  // Per method and resolution: the average over surfaces of the mean error, and the median time. The exact
+  // normals are the bar, not a point on the plot.
+  struct Cell {
+    double error_sum = 0;
+    int count = 0;
+    std::vector<double> times;
+  };
+  std::map<std::string, std::map<int, Cell>> cells;
+  std::vector<std::string> methods;
+  for (const Row& r : rows) {
+    if (r.tessellation != kind || r.method == "exact") continue;
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+    Cell& cell = cells[r.method][r.resolution];
+    cell.error_sum += r.vertex_errors.mean;
+    ++cell.count;
+    if (r.nanoseconds_per_vertex) cell.times.push_back(*r.nanoseconds_per_vertex);
+  }
+
+  const std::filesystem::path directory =
+      std::filesystem::temp_directory_path() / ("normals-plot-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(directory);
+  std::string script = "set terminal pngcairo size 1400,600 font 'Liberation Sans,11'\n";
+  const std::string temporary = png_path + ".tmp-" + std::to_string(::getpid());
+  script += "set output '" + temporary + "'\nset multiplot layout 1,2\nset logscale xy\nset grid\n"
+            "set key outside right top\n";
+  std::string pareto = "set title 'Accuracy against cost: " + std::string(surfaces::to_string(kind)) +
+                       " meshes, N = " + std::to_string(finest) +
+                       " (average over surfaces)'\nset xlabel 'time per vertex (ns, one thread)'\n"
+                       "set ylabel 'mean angular error (degrees)'\nplot ";
+  std::string convergence = "set title 'Convergence: " + std::string(surfaces::to_string(kind)) +
+                            " meshes (average over surfaces)'\nset xlabel 'resolution N (edges around the surface)'\n"
+                            "set ylabel 'mean angular error (degrees)'\nplot ";
+  int index = 0;
+  bool any_pareto = false;
+  for (const std::string& m : methods) {
+    const std::filesystem::path data = directory / ("method" + std::to_string(index++) + ".dat");
+    std::ofstream file(data);
+    std::optional<std::pair<double, double>> at_finest;
+    for (const auto& [resolution, cell] : cells[m]) {
+      const double error = cell.error_sum / cell.count;
+      std::vector<double> times = cell.times;
+      std::sort(times.begin(), times.end());
+      const double time = times.empty() ? NAN : times[times.size() / 2];
+      file << resolution << ' ' << error << ' ' << time << '\n';
+      if (resolution == finest && !times.empty()) at_finest = {time, error};
+    }
+    add_plot_item(convergence, data, "linespoints lw 2", m);
+    if (at_finest) {
+      const std::filesystem::path point = directory / ("point" + std::to_string(index) + ".dat");
+      std::ofstream(point) << at_finest->first << ' ' << at_finest->second << '\n';
+      add_plot_item(pareto, point, "points pt 7 ps 2", m);
+      any_pareto = true;
+    }
+  }
+  if (any_pareto) script += pareto.substr(0, pareto.size() - 2) + "\n";
+  script += convergence.substr(0, convergence.size() - 2) + "\nunset multiplot\n";
+  const std::filesystem::path script_path = directory / "plot.gp";
+  std::ofstream(script_path) << script;
+  const std::string command = "gnuplot '" + script_path.string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  std::filesystem::remove_all(directory);
+  if (status != 0) {
+    std::filesystem::remove(temporary);
+    throw std::runtime_error("gnuplot failed (exit status " + std::to_string(status) +
+                             "); is it installed? (Debian: gnuplot-nox)");
+  }
+  std::filesystem::rename(temporary, png_path);
+}
+
+}  // namespace normals::accuracy

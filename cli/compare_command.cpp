@@ -1,0 +1,124 @@
+// `normals compare A B` and `normals compare A --method M`: how far apart two sets of normals are.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "normals/angular_error.h"
+#include "normals/corner_normals.h"
+#include "normals/io/mesh_file.h"
+#include "normals/vertex_normals.h"
+
+namespace normals::cli {
+namespace {
+
+struct CompareOptions {
+  std::string first;
+  std::string second;
+  std::string method;
+  std::optional<double> crease;
+  int threads = 0;
+};
+
+bool usable(Vec3d n) {
+  return is_finite(n) && n != Vec3d{};
+}
+
+// The normal of every corner (zero where there is none).
+std::vector<Vec3d> per_corner(const PolygonMesh& mesh, const io::NormalsAttribute& normals) {
+  std::vector<Vec3d> corners(mesh.corner_count());
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+    const Index i = normals.per_corner() ? normals.corner_values[c] : mesh.face_indices[c];
+    if (i < normals.values.size()) corners[c] = normals.values[i];
+  }
+  return corners;
+}
+
+void print(const std::string& what, std::span<const Vec3d> a, std::span<const Vec3d> b, const char* element) {
+  std::vector<Vec3d> kept_a, kept_b;
+  std::size_t left_out = 0, worst = 0;
+  double worst_angle = -1;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!usable(a[i]) || !usable(b[i])) {
+      ++left_out;
+      continue;
+    }
+    kept_a.push_back(a[i]);
+    kept_b.push_back(b[i]);
+    const double angle = angle_degrees(a[i], b[i]);
+    if (angle > worst_angle) {
+      worst_angle = angle;
+      worst = i;
+    }
+  }
+  const AngularErrors e = angular_errors(kept_a, kept_b);
+  std::printf("%s, per %s: %zu compared, %zu left out (no usable normal on one side)\n", what.c_str(), element,
+              e.count, left_out);
+  std::printf("angle (degrees): mean %.6g  rms %.6g  p95 %.6g  max %.6g\n", e.mean, e.rms, e.p95, e.max);
+  if (worst_angle >= 0) std::printf("largest at %s %zu\n", element, worst);
+}
+
+int run_compare(const CompareOptions& options) {
+  if (options.second.empty() == options.method.empty())
+    throw CLI::ValidationError("compare", "give either a second file B or --method M");
+  const io::MeshFile a = io::read_mesh_file(options.first);
+  const std::optional<io::NormalsAttribute> own = io::file_normals(a);
+  const PolygonMesh& mesh = a.mesh();
+
+  if (!options.method.empty()) {
+    const auto weighting = parse_weighting(options.method);
+    if (!weighting) throw CLI::ValidationError("--method", "unknown weighting '" + options.method + "'");
+    if (!own) throw std::invalid_argument(options.first + ": has no normals of its own to compare with");
+    const MeshView<double> mesh_view = view(mesh);
+    const VertexCorners adjacency = build_vertex_corners(mesh_view);
+    const std::string what = options.first + " against " + options.method +
+                             (options.crease ? " with a crease of " + std::to_string(*options.crease) + " deg" : "");
+    if (options.crease || own->per_corner()) {
+      std::vector<Vec3d> computed(mesh.corner_count());
+      per_corner_normals(mesh_view, adjacency, {*weighting, options.crease.value_or(180.0), options.threads}, {},
+                         std::span(computed));
+      print(what, per_corner(mesh, *own), computed, "corner");
+    } else {
+      std::vector<Vec3d> computed(mesh.vertex_count());
+      per_vertex_normals(mesh_view, adjacency, {*weighting, options.threads}, std::span(computed));
+      print(what, own->values, computed, "vertex");
+    }
+    return 0;
+  }
+
+  const io::MeshFile b = io::read_mesh_file(options.second);
+  const std::optional<io::NormalsAttribute> other = io::file_normals(b);
+  if (!own) throw std::invalid_argument(options.first + ": has no normals");
+  if (!other) throw std::invalid_argument(options.second + ": has no normals");
+  const PolygonMesh& mesh_b = b.mesh();
+  if (mesh.face_offsets != mesh_b.face_offsets)
+    throw std::invalid_argument(options.first + " and " + options.second +
+                                ": different faces (counts or sizes); compare needs the same topology");
+  const std::string what = options.first + " against " + options.second;
+  // Per vertex when both are per vertex over the same vertices; per corner otherwise (a PLY written with
+  // crease normals has its vertices split, but its corners still match the original's).
+  if (!own->per_corner() && !other->per_corner() && mesh.face_indices == mesh_b.face_indices &&
+      own->values.size() == other->values.size())
+    print(what, own->values, other->values, "vertex");
+  else
+    print(what, per_corner(mesh, *own), per_corner(mesh_b, *other), "corner");
+  return 0;
+}
+
+}  // namespace
+
+Command add_compare_command(CLI::App& app) {
+  auto options = std::make_shared<CompareOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "compare", "Angular differences between the normals of two files, or of a file and a method");
+  sub->add_option("A", options->first, "Mesh with normals")->required();
+  sub->add_option("B", options->second, "Second mesh with normals, same faces");
+  sub->add_option("--method", options->method, "Compare A's own normals with this weighting's instead");
+  sub->add_option("--crease", options->crease, "With --method: corner normals with this crease angle (degrees)")
+      ->check(CLI::Range(0.0, 180.0));
+  sub->add_option("--threads", options->threads, "Worker threads (0 = all)")->capture_default_str();
+  return [options] { return run_compare(*options); };
+}
+
+}  // namespace normals::cli

@@ -1,0 +1,17 @@
+// Parsing shared by the subcommands: NAME=VALUE surface parameters and comma-separated lists.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace normals::cli {
+
+// "R=1" -> ("R", 1). Throws CLI::ValidationError naming `option` for anything else.
+std::vector<std::pair<std::string, double>> parse_parameters(const std::vector<std::string>& texts,
+                                                             const std::string& option);
+
+// Splits each text at commas ("16,32" "64" -> 16, 32, 64), dropping empty pieces.
+std::vector<std::string> split_list(const std::vector<std::string>& texts);
+
+}  // namespace normals::cli
