@@ -132,10 +132,10 @@ std::vector<Row> run(const Grid& grid, std::vector<std::string>* skipped) {
           if (const std::optional<Weighting> w = parse_weighting(method)) {
             NormalsWorkspace workspace;
             const VertexNormalsOptions options{.weighting = *w, .threads = 1};
-            row.nanoseconds_per_vertex = per_vertex * median_nanoseconds(grid.repetitions, [&] {
-                                           per_vertex_normals(mesh_view, adjacency, options, std::span(normals), {},
-                                                              &workspace);
-                                         });
+            row.nanoseconds_per_vertex =
+                per_vertex * median_nanoseconds(grid.repetitions, [&] {
+                  per_vertex_normals(mesh_view, adjacency, options, std::span(normals), {}, &workspace);
+                });
             if (t.undefined_vertices > 0) {
               std::vector<Vec3d> corners(mesh.corner_count());
               per_corner_normals(mesh_view, adjacency,

@@ -21,13 +21,13 @@ std::vector<std::string> default_methods();
 std::string check_method(const std::string& name);
 
 struct Grid {
-  std::vector<std::string> surfaces;            // make_surface names; defaults are used for their parameters
+  std::vector<std::string> surfaces;  // make_surface names; defaults are used for their parameters
   std::vector<surfaces::Tessellation> tessellations;
   std::vector<int> resolutions;
   std::vector<std::string> methods;
-  int repetitions = 5;      // timed runs per method and mesh; the median is reported
+  int repetitions = 5;         // timed runs per method and mesh; the median is reported
   double crease_degrees = 30;  // corner normals at crease vertices (cylinder rims, cone apex) use this crease
-  std::uint64_t seed = 1;   // irregular tessellations
+  std::uint64_t seed = 1;      // irregular tessellations
 };
 Grid default_grid();  // every surface, tessellation and method, at resolutions 32, 64, 128
 
@@ -39,9 +39,9 @@ struct Row {
   std::size_t vertices = 0;
   double mean_edge = 0;  // h, for convergence orders
   std::string method;
-  AngularErrors vertex_errors;    // over vertices with an exact normal, not on a boundary
-  std::size_t undefined = 0;      // vertices left out: no exact normal (crease, apex)
-  std::size_t boundary = 0;       // vertices left out: on the mesh boundary (one-sided, O(h) for every method)
+  AngularErrors vertex_errors;  // over vertices with an exact normal, not on a boundary
+  std::size_t undefined = 0;    // vertices left out: no exact normal (crease, apex)
+  std::size_t boundary = 0;     // vertices left out: on the mesh boundary (one-sided, O(h) for every method)
   std::optional<AngularErrors> crease_corner_errors;  // per corner at undefined vertices, for our weightings
   std::optional<double> nanoseconds_per_vertex;       // median, one thread; none for the untimed exact normals
 };

@@ -1,14 +1,16 @@
 // The harness's output: a table for people, CSV and JSON for programs, a gnuplot PNG for the README.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
-#include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include "accuracy.h"
 
@@ -40,13 +42,14 @@ std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders
   out += line;
   std::string previous;
   for (const Row& r : rows) {
-    const std::string group = r.surface + std::string(surfaces::to_string(r.tessellation)) + std::to_string(r.resolution);
+    const std::string group =
+        r.surface + std::string(surfaces::to_string(r.tessellation)) + std::to_string(r.resolution);
     if (!previous.empty() && group != previous) out += '\n';
     previous = group;
     const std::string left_out = std::to_string(r.undefined) + "+" + std::to_string(r.boundary);
-    const std::string crease = r.crease_corner_errors ? number(r.crease_corner_errors->mean) + " / " +
-                                                            number(r.crease_corner_errors->max)
-                                                      : "-";
+    const std::string crease = r.crease_corner_errors
+                                   ? number(r.crease_corner_errors->mean) + " / " + number(r.crease_corner_errors->max)
+                                   : "-";
     std::snprintf(line, sizeof line, "%-34s %-9s %4d %7zu %-13s %9s %9s %9s %9s %9s %8s %17s\n", r.surface.c_str(),
                   std::string(surfaces::to_string(r.tessellation)).c_str(), r.resolution, r.vertices, r.method.c_str(),
                   number(r.vertex_errors.mean).c_str(), number(r.vertex_errors.rms).c_str(),
@@ -86,8 +89,9 @@ std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders
     }
     out += '\n';
   }
-  out += "\nexact: every error below 1e-9 degrees (rounding); left out: vertices without an exact normal + "
-         "boundary vertices; crease: per-corner error at the left-out crease vertices\n";
+  out +=
+      "\nexact: every error below 1e-9 degrees (rounding); left out: vertices without an exact normal + "
+      "boundary vertices; crease: per-corner error at the left-out crease vertices\n";
   return out;
 }
 
@@ -112,8 +116,8 @@ std::string csv(const std::vector<Row>& rows, const std::vector<Order>& orders) 
 }
 
 nlohmann::json errors_json(const AngularErrors& e) {
-  return {{"count", e.count}, {"missing", e.missing}, {"mean_deg", e.mean}, {"rms_deg", e.rms},
-          {"p95_deg", e.p95},  {"max_deg", e.max}};
+  return {{"count", e.count}, {"missing", e.missing}, {"mean_deg", e.mean},
+          {"rms_deg", e.rms}, {"p95_deg", e.p95},     {"max_deg", e.max}};
 }
 
 std::string json(const std::vector<Row>& rows, const std::vector<Order>& orders) {
@@ -194,7 +198,8 @@ void plot(const std::vector<Row>& rows, const std::string& png_path) {
   std::filesystem::create_directories(directory);
   std::string script = "set terminal pngcairo size 1400,600 font 'Liberation Sans,11'\n";
   const std::string temporary = png_path + ".tmp-" + std::to_string(::getpid());
-  script += "set output '" + temporary + "'\nset multiplot layout 1,2\nset logscale xy\nset grid\n"
+  script += "set output '" + temporary +
+            "'\nset multiplot layout 1,2\nset logscale xy\nset grid\n"
             "set key outside right top\n";
   std::string pareto = "set title 'Accuracy against cost: " + std::string(surfaces::to_string(kind)) +
                        " meshes, N = " + std::to_string(finest) +

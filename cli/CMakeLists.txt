@@ -13,8 +13,9 @@ add_executable(normals_cli
   main.cpp
   parameters.cpp
   progress_bar.cpp
+  render_command.cpp
 )
 set_target_properties(normals_cli PROPERTIES OUTPUT_NAME normals)
-target_link_libraries(normals_cli PRIVATE normals_core normals_io normals_accuracy CLI11::CLI11 normals_warnings)
+target_link_libraries(normals_cli PRIVATE normals_core normals_io normals_accuracy normals_shading CLI11::CLI11 normals_warnings)
 target_compile_definitions(normals_cli PRIVATE NORMALS_VERSION="${PROJECT_VERSION}")
 install(TARGETS normals_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -14,5 +14,6 @@ Command add_compute_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_accuracy_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
 
 }  // namespace normals::cli

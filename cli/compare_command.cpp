@@ -53,8 +53,8 @@ void print(const std::string& what, std::span<const Vec3d> a, std::span<const Ve
     }
   }
   const AngularErrors e = angular_errors(kept_a, kept_b);
-  std::printf("%s, per %s: %zu compared, %zu left out (no usable normal on one side)\n", what.c_str(), element,
-              e.count, left_out);
+  std::printf("%s, per %s: %zu compared, %zu left out (no usable normal on one side)\n", what.c_str(), element, e.count,
+              left_out);
   std::printf("angle (degrees): mean %.6g  rms %.6g  p95 %.6g  max %.6g\n", e.mean, e.rms, e.p95, e.max);
   if (worst_angle >= 0) std::printf("largest at %s %zu\n", element, worst);
 }
@@ -110,8 +110,8 @@ int run_compare(const CompareOptions& options) {
 
 Command add_compare_command(CLI::App& app) {
   auto options = std::make_shared<CompareOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "compare", "Angular differences between the normals of two files, or of a file and a method");
+  CLI::App* sub =
+      app.add_subcommand("compare", "Angular differences between the normals of two files, or of a file and a method");
   sub->add_option("A", options->first, "Mesh with normals")->required();
   sub->add_option("B", options->second, "Second mesh with normals, same faces");
   sub->add_option("--method", options->method, "Compare A's own normals with this weighting's instead");

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   commands["generate"] = normals::cli::add_generate_command(app);
   commands["compare"] = normals::cli::add_compare_command(app);
   commands["accuracy"] = normals::cli::add_accuracy_command(app);
+  commands["render"] = normals::cli::add_render_command(app);
 
   try {
     app.parse(argc, argv);

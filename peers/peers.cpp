@@ -1,11 +1,11 @@
-#include <array>
-
 #include "peers.h"
+
+#include <array>
 
 namespace normals::peers {
 
 std::unique_ptr<Peer> make_openmesh_double_peer(const PolygonMesh& mesh, bool area);  // openmesh_peer.cpp
-std::unique_ptr<Peer> make_cgal_peer(const PolygonMesh& mesh);                         // cgal_peer.cpp
+std::unique_ptr<Peer> make_cgal_peer(const PolygonMesh& mesh);                        // cgal_peer.cpp
 
 namespace {
 constexpr std::array methods{PeerMethod::openmesh, PeerMethod::openmesh_area, PeerMethod::cgal};

@@ -1,5 +1,23 @@
-# The shading stage (scene, lights, materials, the lighting equation, OSMesa rendering) is built by its own
-# issue; until then it is an empty interface target so that the layout and the dependency edge exist.
-add_library(normals_shading INTERFACE)
+# The shading stage: scene, lights, materials, the lighting equation on the CPU, OSMesa rendering, PNG.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_library(normals_shading
+  src/image.cpp
+  src/lighting.cpp
+  src/plan.cpp
+  src/prepare.cpp
+  src/render.cpp
+  src/scene.cpp
+  src/scene_file.cpp
+  src/shader_source.cpp
+)
 add_library(normals::shading ALIAS normals_shading)
-target_link_libraries(normals_shading INTERFACE normals_core)
+target_include_directories(normals_shading PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(normals_shading PUBLIC normals_core normals_io
+  PRIVATE PkgConfig::OSMESA PNG::PNG nlohmann_json::nlohmann_json $<BUILD_INTERFACE:normals_warnings>)
+set_target_properties(normals_shading PROPERTIES EXPORT_NAME shading POSITION_INDEPENDENT_CODE ON)

@@ -1,9 +1,9 @@
 // The accuracy harness: measured convergence orders, the fit against the classic weightings, the peers.
-#include <gtest/gtest.h>
+#include "accuracy.h"
 
 #include <map>
 
-#include "accuracy.h"
+#include <gtest/gtest.h>
 
 namespace normals {
 namespace {
@@ -61,7 +61,8 @@ TEST(Accuracy, ClassicWeightingsAreFirstOrderOnIrregularMeshesAndTheFitSecondOrd
 TEST(Accuracy, TheFitBeatsTheBestClassicWeightingOnIrregularMeshesAtEveryResolution) {
   std::map<std::tuple<std::string, int>, std::map<std::string, double>> mean;
   for (const Row& r : measured())
-    if (r.tessellation == Tessellation::irregular) mean[{r.surface_name, r.resolution}][r.method] = r.vertex_errors.mean;
+    if (r.tessellation == Tessellation::irregular)
+      mean[{r.surface_name, r.resolution}][r.method] = r.vertex_errors.mean;
   ASSERT_EQ(mean.size(), 9u);
   for (const auto& [key, by_method] : mean) {
     double best_classic = 1e300;
@@ -125,8 +126,7 @@ TEST(Accuracy, FormatsAndUnknownMethods) {
             "surface,tessellation,resolution,vertices,mean_edge,method,count,missing,mean_deg,rms_deg,p95_deg,max_deg,"
             "ns_per_vertex,undefined,boundary,crease_mean_deg,crease_max_deg,order");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
-  EXPECT_NE(accuracy::format_rows(rows, orders, accuracy::Format::json).find("\"method\": \"max\""),
-            std::string::npos);
+  EXPECT_NE(accuracy::format_rows(rows, orders, accuracy::Format::json).find("\"method\": \"max\""), std::string::npos);
   // Max is exact on the sphere: the order table says so instead of fitting a slope to rounding.
   EXPECT_NE(accuracy::format_rows(rows, orders, accuracy::Format::table).find("exact"), std::string::npos);
   grid.methods = {"best"};

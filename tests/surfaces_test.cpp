@@ -1,9 +1,9 @@
 // Analytic surfaces, their tessellations and the angular error statistics.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "normals/angular_error.h"
 #include "normals/surfaces/tessellate.h"
@@ -16,8 +16,7 @@ namespace {
 using surfaces::Tessellation;
 using testing::angle_between;
 
-surfaces::TessellatedSurface make(const std::string& name, Tessellation kind, int resolution,
-                                  std::uint64_t seed = 1) {
+surfaces::TessellatedSurface make(const std::string& name, Tessellation kind, int resolution, std::uint64_t seed = 1) {
   return surfaces::tessellate(*surfaces::make_surface(name), {.kind = kind, .resolution = resolution, .seed = seed});
 }
 
@@ -69,8 +68,8 @@ TEST(Surfaces, ExactNormalsAgreeWithFiniteDifferencesOfTheParametrisation) {
           const int s = dot(fd, n) > 0 ? 1 : -1;
           if (sign == 0) sign = s;
           EXPECT_EQ(s, sign) << name << " patch " << patch << ": the normal flips side within the patch";
-          EXPECT_LT(angle_between(static_cast<double>(s) * fd, n), 1e-7) << name << " patch " << patch << " " << u
-                                                                          << "," << v;
+          EXPECT_LT(angle_between(static_cast<double>(s) * fd, n), 1e-7)
+              << name << " patch " << patch << " " << u << "," << v;
         }
     }
   }
@@ -88,7 +87,8 @@ TEST(Surfaces, TessellatedVerticesLieOnTheSurface) {
     for (const Vec3d& p : make("torus", kind, 40).mesh.positions)  // R = 1, r = 0.4
       EXPECT_NEAR(std::hypot(std::hypot(p.x, p.y) - 1, p.z), 0.4, 1e-14);
     for (const Vec3d& p : make("heightfield", kind, 40).mesh.positions) {
-      const double expected = 0.5 * std::exp(-(p.x * p.x + p.y * p.y) / (2 * 0.35 * 0.35)) + 0.2 * (p.x * p.x - p.y * p.y);
+      const double expected =
+          0.5 * std::exp(-(p.x * p.x + p.y * p.y) / (2 * 0.35 * 0.35)) + 0.2 * (p.x * p.x - p.y * p.y);
       EXPECT_NEAR(p.z, expected, 1e-15);
     }
   }

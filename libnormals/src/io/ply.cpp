@@ -565,7 +565,7 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
     for (std::size_t r = 0; r < rows; ++r) {
       bool first = true;
       if (&element == vertex) {
-        const Vec3d n = normal_of_row(r);
+        const Vec3d n = writes_normals ? normal_of_row(r) : Vec3d{};
         for (const Column& c : vertex_columns) {
           if (c.normal_component >= 0)
             write_value(c.type, n[c.normal_component], first);

@@ -1,0 +1,108 @@
+// `normals render [IN] [--scene FILE.json] -o OUT.png`: the mesh lit by the classic local illumination model.
+#include <cstdio>
+#include <string>
+
+#include "commands.h"
+#include "normals/shading/render.h"
+#include "normals/shading/scene_file.h"
+
+namespace normals::cli {
+namespace {
+
+struct RenderOptions {
+  std::string input;
+  std::string scene_file;
+  std::string shading;
+  std::string specular;
+  std::string weighting;
+  std::optional<double> crease;
+  std::string output;
+  std::string size;
+  std::string path = "auto";
+  bool explain = false;
+};
+
+// The course notes' material: ambient 0.2, diffuse (1, 0.8, 0), specular 1, shininess 100.
+shading::Material notes_material() {
+  shading::Material m;
+  m.ambient = {0.2, 0.2, 0.2, 1};
+  m.diffuse = {1.0, 0.8, 0.0, 1};
+  m.specular = {1, 1, 1, 1};
+  m.shininess = 100;
+  return m;
+}
+
+int run_render(const RenderOptions& options) {
+  if (options.input.empty() && options.scene_file.empty())
+    throw CLI::ValidationError("render", "give a mesh IN, a --scene, or both");
+  shading::Scene scene = options.scene_file.empty() ? shading::notes_example_scene()
+                                                    : shading::load_scene(options.scene_file);
+  if (!options.input.empty()) {
+    // The mesh replaces the scene's objects, framed in the unit sphere the default camera looks at.
+    shading::SceneObject object;
+    object.source.mesh_path = options.input;
+    object.fit_to_unit_sphere = true;
+    object.front = object.back = scene.objects.empty() ? notes_material() : scene.objects.front().front;
+    scene.objects = {object};
+  }
+  if (options.shading == "flat") scene.shading = shading::ShadingMode::flat;
+  else if (options.shading == "gouraud") scene.shading = shading::ShadingMode::gouraud;
+  else if (options.shading == "phong") scene.shading = shading::ShadingMode::phong;
+  else if (!options.shading.empty()) throw CLI::ValidationError("--shading", "expected flat, gouraud or phong");
+  if (options.specular == "phong") scene.specular_model = shading::SpecularModel::phong;
+  else if (options.specular == "blinn") scene.specular_model = shading::SpecularModel::blinn;
+  else if (!options.specular.empty()) throw CLI::ValidationError("--specular", "expected phong or blinn");
+  if (!options.weighting.empty()) scene.weighting = options.weighting;
+  if (options.crease) scene.crease_degrees = options.crease;
+  if (!options.size.empty()) {
+    int w = 0, h = 0;
+    char extra = 0;
+    if (std::sscanf(options.size.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
+      throw CLI::ValidationError("--size", "expected WIDTHxHEIGHT, e.g. 1024x768");
+    scene.camera.width = w;
+    scene.camera.height = h;
+  }
+
+  const shading::EffectPlan plan = shading::make_plan(scene);
+  shading::RenderPath path;
+  if (options.path == "shader") path = shading::RenderPath::shader;
+  else if (options.path == "fixed-function") path = shading::RenderPath::fixed_function;
+  else if (options.path == "auto")
+    path = plan.per_pixel || (plan.specular && plan.specular_model == shading::SpecularModel::phong)
+               ? shading::RenderPath::shader
+               : shading::RenderPath::fixed_function;
+  else throw CLI::ValidationError("--path", "expected auto, fixed-function or shader");
+
+  shading::NormalsComputed computed;
+  const auto objects = shading::prepare_objects(scene, plan, &computed);
+  if (options.explain) {
+    std::printf("%s", plan.explain().c_str());
+    std::printf("path               %s\n", path == shading::RenderPath::shader ? "shader (GLSL generated for this plan)"
+                                                                             : "fixed function (glLight, glMaterial)");
+    std::printf("normals computed   %zu face, %zu vertex, %zu corner, %zu exact\n", computed.face, computed.vertex,
+                computed.corner, computed.exact);
+  }
+  shading::write_png(options.output, shading::render(scene, plan, objects, path));
+  return 0;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& app) {
+  auto options = std::make_shared<RenderOptions>();
+  CLI::App* sub = app.add_subcommand("render", "Render a mesh or a scene with the local illumination model to PNG");
+  sub->add_option("IN", options->input, "Mesh to render (replaces the scene's objects)");
+  sub->add_option("--scene", options->scene_file, "Scene file (JSON; see data/scenes/example.json)");
+  sub->add_option("--shading", options->shading, "flat | gouraud | phong (default: the scene's, gouraud)");
+  sub->add_option("--specular", options->specular, "phong (v.r) | blinn (n.h) (default: the scene's, blinn)");
+  sub->add_option("--weighting", options->weighting, "Vertex normals: a weighting, or exact for surfaces");
+  sub->add_option("--crease", options->crease, "Corner normals with this crease angle (degrees)")
+      ->check(CLI::Range(0.0, 180.0));
+  sub->add_option("-o,--output", options->output, "Output PNG")->required();
+  sub->add_option("--size", options->size, "Image size WIDTHxHEIGHT (default: the scene's, 512x512)");
+  sub->add_option("--path", options->path, "auto | fixed-function | shader")->capture_default_str();
+  sub->add_flag("--explain", options->explain, "Print the effects in play, on or off, and why");
+  return [options] { return run_render(*options); };
+}
+
+}  // namespace normals::cli

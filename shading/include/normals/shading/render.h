@@ -1,0 +1,49 @@
+// Rendering a scene offscreen through OSMesa (real OpenGL on Mesa's llvmpipe), along two paths:
+//   fixed_function  glLight*, glMaterial*, glShadeModel: flat and gouraud shading with blinn specular, the API
+//                   of the course notes, enabling only the lights and terms the plan has;
+//   shader          GLSL generated from the plan with only its terms: every mode, per-pixel phong shading and
+//                   the (v.r) specular included.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "normals/shading/image.h"
+#include "normals/shading/plan.h"
+#include "normals/shading/scene.h"
+
+namespace normals::shading {
+
+// One object's triangles ready to draw: unindexed, three corners per triangle, each with its normal.
+struct DrawableObject {
+  std::vector<Vec3f> positions;  // object space, 3 per triangle
+  std::vector<Vec3f> normals;    // one per corner, unit (zero where a method has none)
+  Matrix4 model = identity_matrix();
+  Material front, back;
+};
+
+// How many normals preparing the objects computed, of each kind: only those the plan needs.
+struct NormalsComputed {
+  std::size_t face = 0, vertex = 0, corner = 0, exact = 0;
+};
+
+// Reads or tessellates every object, computes the normals the plan needs (face normals for flat shading;
+// vertex normals by scene.weighting, or the surface's exact ones for "exact"; corner normals with a crease)
+// and fans polygons into triangles. Throws io::IoError for unreadable meshes, std::invalid_argument for an
+// unknown weighting, surface or tessellation.
+std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan& plan,
+                                            NormalsComputed* computed = nullptr);
+
+enum class RenderPath { fixed_function, shader };
+
+// Renders at camera.width x camera.height. The fixed-function path refuses (std::invalid_argument) phong
+// shading and the (v.r) specular, which GL's fixed function does not have. Throws std::runtime_error when
+// OSMesa or a shader fails.
+Image render(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects, RenderPath path);
+
+// The GLSL the shader path compiles for this plan (exposed so that tests can see what was generated).
+std::string vertex_shader_source(const EffectPlan& plan);
+std::string fragment_shader_source(const EffectPlan& plan);
+
+}  // namespace normals::shading

@@ -1,0 +1,105 @@
+// A scene for the classic local illumination model: camera, lights, materials, objects, shading options.
+//
+// Field meanings and defaults follow OpenGL's fixed function (glLight, glMaterial, glLightModel), so that a
+// scene written from course notes renders the same: global ambient 0.2, light 0 white (diffuse and specular
+// 1), other lights dark, material ambient 0.2, diffuse 0.8, specular 0, shininess 0. Colours are RGBA in
+// [0, 1] (alpha is carried as GL carries it: the diffuse alpha), positions and directions in world units.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "normals/vec3.h"
+
+namespace normals::shading {
+
+using Rgba = std::array<double, 4>;
+
+struct Camera {
+  Vec3d eye{0, 0, 3};
+  Vec3d target{0, 0, 0};
+  Vec3d up{0, 1, 0};
+  double fov_y_degrees = 45;  // vertical field of view, in (0, 180)
+  int width = 512, height = 512;
+  double near = 0.1, far = 100;  // clip planes, 0 < near < far
+};
+
+enum class LightSpace { world, eye };  // eye: fixed to the camera (a headlight), as set under an identity modelview
+
+struct Light {
+  std::array<double, 4> position{0, 0, 1, 0};  // w = 0: directional (towards the light), w = 1: positional
+  LightSpace space = LightSpace::world;
+  Rgba ambient{0, 0, 0, 1};
+  Rgba diffuse{0, 0, 0, 1};   // light 0: (1, 1, 1, 1)
+  Rgba specular{0, 0, 0, 1};  // light 0: (1, 1, 1, 1)
+  Vec3d spot_direction{0, 0, -1};
+  double spot_exponent = 0;    // [0, 128]
+  double spot_cutoff = 180;    // degrees, [0, 90] or 180 (no spot)
+  double constant_attenuation = 1, linear_attenuation = 0, quadratic_attenuation = 0;  // >= 0
+};
+Light default_light(int index);  // GL's defaults: light 0 white, the others dark
+
+struct Material {
+  Rgba ambient{0.2, 0.2, 0.2, 1};
+  Rgba diffuse{0.8, 0.8, 0.8, 1};
+  Rgba specular{0, 0, 0, 1};
+  Rgba emission{0, 0, 0, 1};
+  double shininess = 0;  // [0, 128]
+};
+
+enum class ShadingMode { flat, gouraud, phong };  // face normals; lit per vertex; normals interpolated, lit per pixel
+enum class SpecularModel { phong, blinn };        // (v.r)^s as the course notes write it; (n.h)^s as GL computes it
+
+// Column-major 4x4, as OpenGL takes it.
+using Matrix4 = std::array<double, 16>;
+Matrix4 identity_matrix();
+Matrix4 multiply(const Matrix4& a, const Matrix4& b);  // a * b
+
+struct Transform {
+  Vec3d translate{0, 0, 0};
+  Vec3d rotate_axis{0, 0, 1};
+  double rotate_degrees = 0;
+  Vec3d scale{1, 1, 1};  // non-uniform allowed; no component zero
+  Matrix4 matrix() const;  // translate * rotate * scale
+};
+
+// What an object is: a mesh file, or an analytic surface tessellated here (its exact normals available).
+struct ObjectSource {
+  std::string mesh_path;  // a mesh file (any format read_mesh_file reads); or, when empty, the surface below
+  std::string surface = "sphere";
+  std::vector<std::pair<std::string, double>> parameters;
+  std::string tessellation = "uv";
+  int resolution = 32;
+};
+
+struct SceneObject {
+  ObjectSource source;
+  Transform transform;
+  Material front, back;
+  bool fit_to_unit_sphere = false;  // scale and centre the geometry into the unit sphere before the transform
+};
+
+struct Scene {
+  Camera camera;
+  Rgba global_ambient{0.2, 0.2, 0.2, 1};
+  std::vector<Light> lights{default_light(0)};  // at most 8, as GL guarantees
+  std::vector<SceneObject> objects;
+  ShadingMode shading = ShadingMode::gouraud;
+  SpecularModel specular_model = SpecularModel::blinn;
+  bool local_viewer = false;
+  bool two_sided = false;
+  bool separate_specular = false;
+  std::string weighting = "angle";      // vertex normals for gouraud and phong: a weighting, or "exact" (surfaces)
+  std::optional<double> crease_degrees;  // corner normals with this crease instead of vertex normals
+  Rgba background{0, 0, 0, 1};
+};
+
+// The course notes' example: light 0 at (1, 2, 3, 1) with white diffuse and specular, material ambient 0.2,
+// diffuse (1, 0.8, 0), specular 1, shininess 100, global ambient 0.2; the camera at (0, 0, 3) looking at the
+// origin. Objects are the caller's.
+Scene notes_example_scene();
+
+}  // namespace normals::shading

@@ -1,0 +1,22 @@
+// Scene files: JSON, annotated in data/scenes/example.json. Unknown fields are errors (a misspelt field would
+// otherwise be silently ignored), and every error names the file and the field: "FILE: lights[0].position:
+// expected an array of 4 numbers".
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "normals/shading/scene.h"
+
+namespace normals::shading {
+
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Mesh paths in the scene are relative to base_directory. Throws SceneError.
+Scene parse_scene(const std::string& text, const std::string& file, const std::string& base_directory);
+// Throws io::IoError when unreadable, SceneError when invalid.
+Scene load_scene(const std::string& path);
+
+}  // namespace normals::shading

@@ -1,0 +1,111 @@
+// From scene objects to drawable triangles with the normals the plan needs, and nothing more.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "normals/corner_normals.h"
+#include "normals/face_normals.h"
+#include "normals/io/mesh_file.h"
+#include "normals/shading/render.h"
+#include "normals/surfaces/tessellate.h"
+#include "normals/vertex_normals.h"
+
+namespace normals::shading {
+namespace {
+
+struct Geometry {
+  PolygonMesh mesh;
+  std::optional<surfaces::TessellatedSurface> exact;  // analytic surfaces only
+};
+
+Geometry load(const ObjectSource& source) {
+  if (!source.mesh_path.empty()) return {io::read_mesh_file(source.mesh_path).mesh(), std::nullopt};
+  const auto surface = surfaces::make_surface(source.surface, source.parameters);
+  const auto kind = surfaces::parse_tessellation(source.tessellation);
+  if (!kind) throw std::invalid_argument("unknown tessellation '" + source.tessellation + "'");
+  surfaces::TessellatedSurface t = surfaces::tessellate(*surface, {.kind = *kind, .resolution = source.resolution});
+  PolygonMesh mesh = t.mesh;
+  return {std::move(mesh), std::move(t)};
+}
+
+// Centre of the bounding box and the radius of the sphere about it holding every vertex.
+Matrix4 unit_sphere_fit(const PolygonMesh& mesh) {
+  if (mesh.positions.empty()) return identity_matrix();
+  Vec3d low = mesh.positions[0], high = low;
+  for (const Vec3d& p : mesh.positions)
+    for (int i = 0; i < 3; ++i) {
+      low[i] = std::min(low[i], p[i]);
+      high[i] = std::max(high[i], p[i]);
+    }
+  const Vec3d centre = 0.5 * (low + high);
+  double radius = 0;
+  for (const Vec3d& p : mesh.positions) radius = std::max(radius, length(p - centre));
+  const double s = radius > 0 ? 1 / radius : 1;
+  Matrix4 m = identity_matrix();
+  m[0] = m[5] = m[10] = s;
+  m[12] = -s * centre.x;
+  m[13] = -s * centre.y;
+  m[14] = -s * centre.z;
+  return m;
+}
+
+Vec3f to_float(Vec3d v) {
+  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+}
+
+}  // namespace
+
+std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan& plan, NormalsComputed* computed) {
+  NormalsComputed counts;
+  std::vector<DrawableObject> objects;
+  const bool exact = scene.weighting == "exact";
+  const std::optional<Weighting> weighting = parse_weighting(scene.weighting);
+  if (!exact && !weighting) throw std::invalid_argument("unknown weighting '" + scene.weighting + "'");
+  for (const SceneObject& object : scene.objects) {
+    const Geometry g = load(object.source);
+    const PolygonMesh& mesh = g.mesh;
+    const MeshView<double> mesh_view = view(mesh);
+    // One normal per corner, from whichever source the plan calls for.
+    std::vector<Vec3d> corner_normals(mesh.corner_count());
+    if (plan.normals == NormalSource::face) {
+      std::vector<Vec3d> face_normals(mesh.face_count());
+      per_face_normals(mesh_view, std::span(face_normals));
+      counts.face += face_normals.size();
+      for (std::size_t f = 0; f < mesh.face_count(); ++f)
+        for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) corner_normals[c] = face_normals[f];
+    } else if (exact) {
+      if (!g.exact)
+        throw std::invalid_argument("weighting 'exact' needs an analytic surface, not the mesh " +
+                                    object.source.mesh_path);
+      corner_normals = g.exact->corner_normals;
+      counts.exact += corner_normals.size();
+    } else if (plan.normals == NormalSource::corner) {
+      const VertexCorners adjacency = build_vertex_corners(mesh_view);
+      per_corner_normals(mesh_view, adjacency, {*weighting, *scene.crease_degrees, 0}, {}, std::span(corner_normals));
+      counts.corner += corner_normals.size();
+    } else {
+      const std::vector<Vec3d> vertex_normals = per_vertex_normals(mesh, {*weighting, 0});
+      counts.vertex += vertex_normals.size();
+      for (std::size_t c = 0; c < mesh.corner_count(); ++c) corner_normals[c] = vertex_normals[mesh.face_indices[c]];
+    }
+
+    DrawableObject d;
+    d.model = object.fit_to_unit_sphere ? multiply(object.transform.matrix(), unit_sphere_fit(mesh))
+                                        : object.transform.matrix();
+    d.front = object.front;
+    d.back = object.back;
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+      const Index first = mesh.face_offsets[f];
+      for (Index k = first + 1; k + 1 < mesh.face_offsets[f + 1]; ++k)
+        for (const Index c : {first, k, k + 1}) {
+          d.positions.push_back(to_float(mesh.positions[mesh.face_indices[c]]));
+          d.normals.push_back(to_float(corner_normals[c]));
+        }
+    }
+    objects.push_back(std::move(d));
+  }
+  if (computed) *computed = counts;
+  return objects;
+}
+
+}  // namespace normals::shading

@@ -1,0 +1,204 @@
+// The two GL paths through OSMesa. Only this file includes GL.
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "normals/shading/lighting.h"
+#include "normals/shading/render.h"
+
+namespace normals::shading {
+namespace {
+
+// An OSMesa context current on an RGBA8 buffer, top row first; released on destruction.
+class OffscreenContext {
+ public:
+  OffscreenContext(int width, int height) : buffer_(static_cast<std::size_t>(width) * height * 4) {
+    context_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    if (!context_) throw std::runtime_error("OSMesa: cannot create a context");
+    if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, width, height)) {
+      OSMesaDestroyContext(context_);
+      throw std::runtime_error("OSMesa: cannot make the context current");
+    }
+    OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as PNG stores it
+  }
+  ~OffscreenContext() { OSMesaDestroyContext(context_); }
+  OffscreenContext(const OffscreenContext&) = delete;
+  OffscreenContext& operator=(const OffscreenContext&) = delete;
+  Image image(int width, int height) {
+    glFinish();
+    return {width, height, buffer_};
+  }
+
+ private:
+  OSMesaContext context_;
+  std::vector<std::uint8_t> buffer_;
+};
+
+std::array<GLfloat, 4> rgba(const Rgba& c) {
+  return {static_cast<GLfloat>(c[0]), static_cast<GLfloat>(c[1]), static_cast<GLfloat>(c[2]),
+          static_cast<GLfloat>(c[3])};
+}
+
+const Rgba black{0, 0, 0, 1};
+
+void begin_frame(const Scene& scene) {
+  glViewport(0, 0, scene.camera.width, scene.camera.height);
+  glClearColor(static_cast<GLfloat>(scene.background[0]), static_cast<GLfloat>(scene.background[1]),
+               static_cast<GLfloat>(scene.background[2]), static_cast<GLfloat>(scene.background[3]));
+  glEnable(GL_DEPTH_TEST);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  const Matrix4 projection = projection_matrix(scene.camera);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(projection.data());
+  glMatrixMode(GL_MODELVIEW);
+}
+
+void draw_arrays(const DrawableObject& object) {
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, object.positions.data());
+  glNormalPointer(GL_FLOAT, 0, object.normals.data());
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(object.positions.size()));
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+}
+
+void render_fixed_function(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects) {
+  begin_frame(scene);
+  const Matrix4 view = view_matrix(scene.camera);
+  // Lights are transformed by the modelview current when their position is set, as GL does it.
+  for (const LightPlan& l : plan.lights) {
+    const Light& light = scene.lights[static_cast<std::size_t>(l.index)];
+    const GLenum id = GL_LIGHT0 + static_cast<GLenum>(l.index);
+    glLoadMatrixd(light.space == LightSpace::world ? view.data() : identity_matrix().data());
+    const std::array<GLfloat, 4> position{static_cast<GLfloat>(light.position[0]),
+                                          static_cast<GLfloat>(light.position[1]),
+                                          static_cast<GLfloat>(light.position[2]),
+                                          static_cast<GLfloat>(light.position[3])};
+    glLightfv(id, GL_POSITION, position.data());
+    glLightfv(id, GL_AMBIENT, rgba(l.ambient ? light.ambient : black).data());
+    glLightfv(id, GL_DIFFUSE, rgba(l.diffuse ? light.diffuse : black).data());
+    glLightfv(id, GL_SPECULAR, rgba(l.specular ? light.specular : black).data());
+    if (l.spot) {
+      const GLfloat direction[3] = {static_cast<GLfloat>(light.spot_direction.x),
+                                    static_cast<GLfloat>(light.spot_direction.y),
+                                    static_cast<GLfloat>(light.spot_direction.z)};
+      glLightfv(id, GL_SPOT_DIRECTION, direction);
+      glLightf(id, GL_SPOT_CUTOFF, static_cast<GLfloat>(light.spot_cutoff));
+      glLightf(id, GL_SPOT_EXPONENT, static_cast<GLfloat>(light.spot_exponent));
+    }
+    if (l.attenuated) {
+      glLightf(id, GL_CONSTANT_ATTENUATION, static_cast<GLfloat>(light.constant_attenuation));
+      glLightf(id, GL_LINEAR_ATTENUATION, static_cast<GLfloat>(light.linear_attenuation));
+      glLightf(id, GL_QUADRATIC_ATTENUATION, static_cast<GLfloat>(light.quadratic_attenuation));
+    }
+    glEnable(id);
+  }
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, rgba(plan.global_ambient ? scene.global_ambient : black).data());
+  glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, plan.local_viewer ? GL_TRUE : GL_FALSE);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, plan.two_sided ? GL_TRUE : GL_FALSE);
+  glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, plan.separate_specular ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR);
+  glEnable(GL_LIGHTING);
+  glEnable(GL_NORMALIZE);  // non-uniform scales: (M^-1)^T n is not unit
+  glShadeModel(plan.shading == ShadingMode::flat ? GL_FLAT : GL_SMOOTH);
+  for (const DrawableObject& object : objects) {
+    glLoadMatrixd(multiply(view, object.model).data());
+    for (const auto& [face, material] : {std::pair{GLenum(GL_FRONT), &object.front}, {GLenum(GL_BACK), &object.back}}) {
+      glMaterialfv(face, GL_AMBIENT, rgba(material->ambient).data());
+      glMaterialfv(face, GL_DIFFUSE, rgba(material->diffuse).data());
+      glMaterialfv(face, GL_SPECULAR, rgba(plan.specular ? material->specular : black).data());
+      glMaterialfv(face, GL_EMISSION, rgba(plan.emission ? material->emission : black).data());
+      glMaterialf(face, GL_SHININESS, static_cast<GLfloat>(material->shininess));
+    }
+    draw_arrays(object);
+  }
+}
+
+GLuint compile(GLenum kind, const std::string& source) {
+  const GLuint shader = glCreateShader(kind);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("GLSL compile error: ") + log + "\n" + source);
+  }
+  return shader;
+}
+
+void set_vec(GLuint program, const std::string& name, const Rgba& c) {
+  glUniform4f(glGetUniformLocation(program, name.c_str()), static_cast<GLfloat>(c[0]), static_cast<GLfloat>(c[1]),
+              static_cast<GLfloat>(c[2]), static_cast<GLfloat>(c[3]));
+}
+
+void set_material(GLuint program, const std::string& prefix, const Material& m) {
+  set_vec(program, prefix + ".ambient", m.ambient);
+  set_vec(program, prefix + ".diffuse", m.diffuse);
+  set_vec(program, prefix + ".specular", m.specular);
+  set_vec(program, prefix + ".emission", m.emission);
+  glUniform1f(glGetUniformLocation(program, (prefix + ".shininess").c_str()), static_cast<GLfloat>(m.shininess));
+}
+
+void render_shader(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects) {
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, compile(GL_VERTEX_SHADER, vertex_shader_source(plan)));
+  glAttachShader(program, compile(GL_FRAGMENT_SHADER, fragment_shader_source(plan)));
+  glLinkProgram(program);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetProgramInfoLog(program, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("GLSL link error: ") + log);
+  }
+  glUseProgram(program);
+  begin_frame(scene);
+  const LightingSetup setup = eye_space_lighting(scene);
+  for (const LightPlan& l : plan.lights) {
+    const EyeLight& light = setup.lights[static_cast<std::size_t>(l.index)];
+    const std::string n = "light" + std::to_string(l.index);
+    set_vec(program, n + "_position", {light.position[0], light.position[1], light.position[2], light.position[3]});
+    set_vec(program, n + "_ambient", light.ambient);
+    set_vec(program, n + "_diffuse", light.diffuse);
+    set_vec(program, n + "_specular", light.specular);
+    set_vec(program, n + "_spot", {light.spot_direction.x, light.spot_direction.y, light.spot_direction.z,
+                                   light.cos_cutoff});
+    set_vec(program, n + "_attenuation", {light.constant, light.linear, light.quadratic, light.spot_exponent});
+  }
+  set_vec(program, "global_ambient", scene.global_ambient);
+  const Matrix4 view = view_matrix(scene.camera);
+  for (const DrawableObject& object : objects) {
+    glLoadMatrixd(multiply(view, object.model).data());
+    set_material(program, "front_material", object.front);
+    set_material(program, "back_material", object.back);
+    draw_arrays(object);
+  }
+  glUseProgram(0);
+  glDeleteProgram(program);
+}
+
+}  // namespace
+
+Image render(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects, RenderPath path) {
+  if (path == RenderPath::fixed_function && plan.per_pixel)
+    throw std::invalid_argument("the fixed-function path has no per-pixel (phong) shading: use the shader path");
+  if (path == RenderPath::fixed_function && plan.specular && plan.specular_model == SpecularModel::phong)
+    throw std::invalid_argument("the fixed-function path computes blinn (n.h) specular only: use the shader path");
+  if (scene.lights.size() > 8) throw std::invalid_argument("at most 8 lights (GL_MAX_LIGHTS)");
+  OffscreenContext context(scene.camera.width, scene.camera.height);
+  if (path == RenderPath::fixed_function)
+    render_fixed_function(scene, plan, objects);
+  else
+    render_shader(scene, plan, objects);
+  return context.image(scene.camera.width, scene.camera.height);
+}
+
+}  // namespace normals::shading

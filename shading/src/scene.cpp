@@ -1,0 +1,63 @@
+#include "normals/shading/scene.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace normals::shading {
+
+Light default_light(int index) {
+  Light light;
+  if (index == 0) {
+    light.diffuse = {1, 1, 1, 1};
+    light.specular = {1, 1, 1, 1};
+  }
+  return light;
+}
+
+Matrix4 identity_matrix() {
+  return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+}
+
+Matrix4 multiply(const Matrix4& a, const Matrix4& b) {
+  Matrix4 r{};
+  for (int column = 0; column < 4; ++column)
+    for (int row = 0; row < 4; ++row) {
+      double sum = 0;
+      for (int k = 0; k < 4; ++k) sum += a[k * 4 + row] * b[column * 4 + k];
+      r[column * 4 + row] = sum;
+    }
+  return r;
+}
+
+Matrix4 Transform::matrix() const {
+  Matrix4 t = identity_matrix();
+  t[12] = translate.x;
+  t[13] = translate.y;
+  t[14] = translate.z;
+  // Rodrigues' rotation about the unit axis, as glRotate builds it.
+  Matrix4 r = identity_matrix();
+  const Vec3d a = normalized_or_zero(rotate_axis);
+  if (rotate_degrees != 0 && a != Vec3d{}) {
+    const double angle = rotate_degrees * std::numbers::pi / 180;
+    const double c = std::cos(angle), s = std::sin(angle), k = 1 - c;
+    r = {a.x * a.x * k + c,       a.y * a.x * k + a.z * s, a.z * a.x * k - a.y * s, 0,
+         a.x * a.y * k - a.z * s, a.y * a.y * k + c,       a.z * a.y * k + a.x * s, 0,
+         a.x * a.z * k + a.y * s, a.y * a.z * k - a.x * s, a.z * a.z * k + c,       0,
+         0,                       0,                       0,                       1};
+  }
+  Matrix4 s = identity_matrix();
+  s[0] = scale.x;
+  s[5] = scale.y;
+  s[10] = scale.z;
+  return multiply(t, multiply(r, s));
+}
+
+Scene notes_example_scene() {
+  Scene scene;
+  Light light = default_light(0);
+  light.position = {1, 2, 3, 1};
+  scene.lights = {light};
+  return scene;
+}
+
+}  // namespace normals::shading
