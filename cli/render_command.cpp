@@ -35,8 +35,8 @@ shading::Material notes_material() {
 int run_render(const RenderOptions& options) {
   if (options.input.empty() && options.scene_file.empty())
     throw CLI::ValidationError("render", "give a mesh IN, a --scene, or both");
-  shading::Scene scene = options.scene_file.empty() ? shading::notes_example_scene()
-                                                    : shading::load_scene(options.scene_file);
+  shading::Scene scene =
+      options.scene_file.empty() ? shading::notes_example_scene() : shading::load_scene(options.scene_file);
   if (!options.input.empty()) {
     // The mesh replaces the scene's objects, framed in the unit sphere the default camera looks at.
     shading::SceneObject object;
@@ -45,13 +45,20 @@ int run_render(const RenderOptions& options) {
     object.front = object.back = scene.objects.empty() ? notes_material() : scene.objects.front().front;
     scene.objects = {object};
   }
-  if (options.shading == "flat") scene.shading = shading::ShadingMode::flat;
-  else if (options.shading == "gouraud") scene.shading = shading::ShadingMode::gouraud;
-  else if (options.shading == "phong") scene.shading = shading::ShadingMode::phong;
-  else if (!options.shading.empty()) throw CLI::ValidationError("--shading", "expected flat, gouraud or phong");
-  if (options.specular == "phong") scene.specular_model = shading::SpecularModel::phong;
-  else if (options.specular == "blinn") scene.specular_model = shading::SpecularModel::blinn;
-  else if (!options.specular.empty()) throw CLI::ValidationError("--specular", "expected phong or blinn");
+  if (options.shading == "flat")
+    scene.shading = shading::ShadingMode::flat;
+  else if (options.shading == "gouraud")
+    scene.shading = shading::ShadingMode::gouraud;
+  else if (options.shading == "phong")
+    scene.shading = shading::ShadingMode::phong;
+  else if (!options.shading.empty())
+    throw CLI::ValidationError("--shading", "expected flat, gouraud or phong");
+  if (options.specular == "phong")
+    scene.specular_model = shading::SpecularModel::phong;
+  else if (options.specular == "blinn")
+    scene.specular_model = shading::SpecularModel::blinn;
+  else if (!options.specular.empty())
+    throw CLI::ValidationError("--specular", "expected phong or blinn");
   if (!options.weighting.empty()) scene.weighting = options.weighting;
   if (options.crease) scene.crease_degrees = options.crease;
   if (!options.size.empty()) {
@@ -65,20 +72,24 @@ int run_render(const RenderOptions& options) {
 
   const shading::EffectPlan plan = shading::make_plan(scene);
   shading::RenderPath path;
-  if (options.path == "shader") path = shading::RenderPath::shader;
-  else if (options.path == "fixed-function") path = shading::RenderPath::fixed_function;
+  if (options.path == "shader")
+    path = shading::RenderPath::shader;
+  else if (options.path == "fixed-function")
+    path = shading::RenderPath::fixed_function;
   else if (options.path == "auto")
     path = plan.per_pixel || (plan.specular && plan.specular_model == shading::SpecularModel::phong)
                ? shading::RenderPath::shader
                : shading::RenderPath::fixed_function;
-  else throw CLI::ValidationError("--path", "expected auto, fixed-function or shader");
+  else
+    throw CLI::ValidationError("--path", "expected auto, fixed-function or shader");
 
   shading::NormalsComputed computed;
   const auto objects = shading::prepare_objects(scene, plan, &computed);
   if (options.explain) {
     std::printf("%s", plan.explain().c_str());
-    std::printf("path               %s\n", path == shading::RenderPath::shader ? "shader (GLSL generated for this plan)"
-                                                                             : "fixed function (glLight, glMaterial)");
+    std::printf("path               %s\n", path == shading::RenderPath::shader
+                                               ? "shader (GLSL generated for this plan)"
+                                               : "fixed function (glLight, glMaterial)");
     std::printf("normals computed   %zu face, %zu vertex, %zu corner, %zu exact\n", computed.face, computed.vertex,
                 computed.corner, computed.exact);
   }

@@ -45,6 +45,12 @@ target_compile_definitions(normals_real_mesh_tests PRIVATE
 add_dependencies(normals_real_mesh_tests normals_cgal_meshes)
 gtest_discover_tests(normals_real_mesh_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(normals_shading_tests shading_test.cpp)
+target_link_libraries(normals_shading_tests PRIVATE normals_shading normals_test_support GTest::gtest_main
+                                                    normals_warnings)
+target_compile_definitions(normals_shading_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(normals_shading_tests DISCOVERY_TIMEOUT 60)
+
 if(NORMALS_BUILD_ADAPTERS)
   add_executable(normals_accuracy_tests accuracy_test.cpp)
   target_link_libraries(normals_accuracy_tests PRIVATE normals_accuracy normals_test_support GTest::gtest_main

@@ -39,8 +39,9 @@ EffectPlan make_plan(const Scene& scene) {
   EffectPlan plan;
   plan.shading = scene.shading;
   plan.per_pixel = scene.shading == ShadingMode::phong;
-  plan.normals = scene.shading == ShadingMode::flat ? NormalSource::face
-                                                     : (scene.crease_degrees ? NormalSource::corner : NormalSource::vertex);
+  plan.normals = scene.shading == ShadingMode::flat
+                     ? NormalSource::face
+                     : (scene.crease_degrees ? NormalSource::corner : NormalSource::vertex);
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& light = scene.lights[i];
     LightPlan l;

@@ -1,15 +1,16 @@
 // The two GL paths through OSMesa. Only this file includes GL.
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
-#include <GL/gl.h>
-#include <GL/glext.h>
+#include "normals/shading/render.h"
 
 #include <memory>
 #include <stdexcept>
 #include <string>
 
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <GL/osmesa.h>
+
 #include "normals/shading/lighting.h"
-#include "normals/shading/render.h"
 
 namespace normals::shading {
 namespace {
@@ -76,10 +77,9 @@ void render_fixed_function(const Scene& scene, const EffectPlan& plan, std::span
     const Light& light = scene.lights[static_cast<std::size_t>(l.index)];
     const GLenum id = GL_LIGHT0 + static_cast<GLenum>(l.index);
     glLoadMatrixd(light.space == LightSpace::world ? view.data() : identity_matrix().data());
-    const std::array<GLfloat, 4> position{static_cast<GLfloat>(light.position[0]),
-                                          static_cast<GLfloat>(light.position[1]),
-                                          static_cast<GLfloat>(light.position[2]),
-                                          static_cast<GLfloat>(light.position[3])};
+    const std::array<GLfloat, 4> position{
+        static_cast<GLfloat>(light.position[0]), static_cast<GLfloat>(light.position[1]),
+        static_cast<GLfloat>(light.position[2]), static_cast<GLfloat>(light.position[3])};
     glLightfv(id, GL_POSITION, position.data());
     glLightfv(id, GL_AMBIENT, rgba(l.ambient ? light.ambient : black).data());
     glLightfv(id, GL_DIFFUSE, rgba(l.diffuse ? light.diffuse : black).data());
@@ -169,8 +169,8 @@ void render_shader(const Scene& scene, const EffectPlan& plan, std::span<const D
     set_vec(program, n + "_ambient", light.ambient);
     set_vec(program, n + "_diffuse", light.diffuse);
     set_vec(program, n + "_specular", light.specular);
-    set_vec(program, n + "_spot", {light.spot_direction.x, light.spot_direction.y, light.spot_direction.z,
-                                   light.cos_cutoff});
+    set_vec(program, n + "_spot",
+            {light.spot_direction.x, light.spot_direction.y, light.spot_direction.z, light.cos_cutoff});
     set_vec(program, n + "_attenuation", {light.constant, light.linear, light.quadratic, light.spot_exponent});
   }
   set_vec(program, "global_ambient", scene.global_ambient);

@@ -40,10 +40,22 @@ Matrix4 Transform::matrix() const {
   if (rotate_degrees != 0 && a != Vec3d{}) {
     const double angle = rotate_degrees * std::numbers::pi / 180;
     const double c = std::cos(angle), s = std::sin(angle), k = 1 - c;
-    r = {a.x * a.x * k + c,       a.y * a.x * k + a.z * s, a.z * a.x * k - a.y * s, 0,
-         a.x * a.y * k - a.z * s, a.y * a.y * k + c,       a.z * a.y * k + a.x * s, 0,
-         a.x * a.z * k + a.y * s, a.y * a.z * k - a.x * s, a.z * a.z * k + c,       0,
-         0,                       0,                       0,                       1};
+    r = {a.x * a.x * k + c,
+         a.y * a.x * k + a.z * s,
+         a.z * a.x * k - a.y * s,
+         0,
+         a.x * a.y * k - a.z * s,
+         a.y * a.y * k + c,
+         a.z * a.y * k + a.x * s,
+         0,
+         a.x * a.z * k + a.y * s,
+         a.y * a.z * k - a.x * s,
+         a.z * a.z * k + c,
+         0,
+         0,
+         0,
+         0,
+         1};
   }
   Matrix4 s = identity_matrix();
   s[0] = scale.x;

@@ -1,10 +1,10 @@
 #include "normals/shading/scene_file.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "normals/io/file_io.h"
 
@@ -52,7 +52,8 @@ class Reader {
     if (!v) return;
     if (!v->is_number_integer()) fail(field(key), "expected a whole number");
     const auto x = v->get<long long>();
-    if (x < low || x > high) fail(field(key), "must lie in [" + std::to_string(low) + ", " + std::to_string(high) + "]");
+    if (x < low || x > high)
+      fail(field(key), "must lie in [" + std::to_string(low) + ", " + std::to_string(high) + "]");
     out = static_cast<int>(x);
   }
   void boolean(const std::string& key, bool& out) {
@@ -73,8 +74,8 @@ class Reader {
     if (!v) return;
     if (!v->is_array() || v->size() < at_least || v->size() > n)
       fail(field(key), at_least == n ? "expected an array of " + std::to_string(n) + " numbers"
-                                     : "expected an array of " + std::to_string(at_least) + " to " +
-                                           std::to_string(n) + " numbers");
+                                     : "expected an array of " + std::to_string(at_least) + " to " + std::to_string(n) +
+                                           " numbers");
     for (std::size_t i = 0; i < v->size(); ++i) {
       if (!(*v)[i].is_number()) fail(field(key) + "[" + std::to_string(i) + "]", "expected a number");
       out[i] = (*v)[i].get<double>();
@@ -138,7 +139,8 @@ void read_light(Reader& r, Light& light) {
   r.vector("spot_direction", light.spot_direction);
   r.number("spot_exponent", light.spot_exponent, 0, 128);
   r.number("spot_cutoff", light.spot_cutoff, 0, 180);
-  if (light.spot_cutoff > 90 && light.spot_cutoff != 180) r.fail(r.field("spot_cutoff"), "must lie in [0, 90] or be 180");
+  if (light.spot_cutoff > 90 && light.spot_cutoff != 180)
+    r.fail(r.field("spot_cutoff"), "must lie in [0, 90] or be 180");
   r.number("constant_attenuation", light.constant_attenuation, 0, 1e30);
   r.number("linear_attenuation", light.linear_attenuation, 0, 1e30);
   r.number("quadratic_attenuation", light.quadratic_attenuation, 0, 1e30);

@@ -32,8 +32,8 @@ std::string light_code(const LightPlan& l, const EffectPlan& plan) {
     s += ");\n";
   }
   if (l.specular) {
-    const std::string cosine = plan.specular_model == SpecularModel::blinn ? "dot(n, normalize(l + v))"
-                                                                           : "dot(v, reflect(-l, n))";
+    const std::string cosine =
+        plan.specular_model == SpecularModel::blinn ? "dot(n, normalize(l + v))" : "dot(v, reflect(-l, n))";
     s += "    if (nl > 0.0) {\n      float c = " + cosine + ";\n      if (c > 0.0) secondary += " + times_att +
          "pow(c, m.shininess) * m.specular.rgb * " + n + "_specular.rgb;\n    }\n";
   }
@@ -42,9 +42,15 @@ std::string light_code(const LightPlan& l, const EffectPlan& plan) {
 
 // Uniforms and the function lit(p, n, m): eye-space position, unit normal, material.
 std::string lighting_code(const EffectPlan& plan) {
-  std::string s =
-      "struct Material { vec4 ambient; vec4 diffuse; vec4 specular; vec4 emission; float shininess; };\n"
-      "uniform Material front_material;\n";
+  // The material has only the fields some term reads (diffuse always: it carries the alpha).
+  bool ambient = plan.global_ambient;
+  for (const LightPlan& l : plan.lights) ambient = ambient || l.ambient;
+  std::string s = "struct Material {";
+  if (ambient) s += " vec4 ambient;";
+  s += " vec4 diffuse;";
+  if (plan.specular) s += " vec4 specular; float shininess;";
+  if (plan.emission) s += " vec4 emission;";
+  s += " };\nuniform Material front_material;\n";
   if (plan.two_sided) s += "uniform Material back_material;\n";
   if (plan.global_ambient) s += "uniform vec4 global_ambient;\n";
   for (const LightPlan& l : plan.lights) {

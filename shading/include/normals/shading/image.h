@@ -11,9 +11,7 @@ struct Image {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;  // width * height * 4, row 0 at the top
   std::uint8_t* pixel(int x, int y) { return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4; }
-  const std::uint8_t* pixel(int x, int y) const {
-    return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4;
-  }
+  const std::uint8_t* pixel(int x, int y) const { return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4; }
 };
 
 Image make_image(int width, int height, std::uint32_t rgba = 0x000000ffu);
@@ -24,8 +22,8 @@ void write_png(const std::string& path, const Image& image);
 Image read_png(const std::string& path);
 
 struct ImageDifference {
-  int max_channel = 0;           // largest |a - b| over all channels, in levels of 255
-  std::size_t pixels_over = 0;   // pixels with some channel differing by more than the tolerance
+  int max_channel = 0;          // largest |a - b| over all channels, in levels of 255
+  std::size_t pixels_over = 0;  // pixels with some channel differing by more than the tolerance
 };
 // Precondition: equal sizes (std::invalid_argument otherwise).
 ImageDifference compare_images(const Image& a, const Image& b, int tolerance);

@@ -23,7 +23,7 @@ namespace normals::shading {
 struct EyeLight {
   std::array<double, 4> position;  // eye space; w = 0: direction towards the light, normalized
   Rgba ambient, diffuse, specular;
-  Vec3d spot_direction;  // eye space, unit
+  Vec3d spot_direction;              // eye space, unit
   double spot_exponent, cos_cutoff;  // cos_cutoff: -2 when there is no spot
   double constant, linear, quadratic;
 };

@@ -11,10 +11,10 @@
 namespace normals::shading {
 
 struct LightPlan {
-  int index = 0;             // in Scene::lights
-  bool directional = false;  // w = 0
-  bool attenuated = false;   // positional with k0 != 1, k1 or k2 != 0
-  bool spot = false;         // positional with a cutoff below 180
+  int index = 0;                                            // in Scene::lights
+  bool directional = false;                                 // w = 0
+  bool attenuated = false;                                  // positional with k0 != 1, k1 or k2 != 0
+  bool spot = false;                                        // positional with a cutoff below 180
   bool ambient = false, diffuse = false, specular = false;  // terms with non-zero light and material colours
 };
 
@@ -22,15 +22,15 @@ enum class NormalSource { face, vertex, corner };
 
 struct EffectPlan {
   ShadingMode shading = ShadingMode::gouraud;
-  bool per_pixel = false;              // phong shading
+  bool per_pixel = false;  // phong shading
   NormalSource normals = NormalSource::vertex;
-  std::vector<LightPlan> lights;       // only the lights that contribute a term
-  bool emission = false;               // some material emits
-  bool global_ambient = false;         // global ambient and some material ambient non-zero
-  bool specular = false;               // some light has a specular term
+  std::vector<LightPlan> lights;  // only the lights that contribute a term
+  bool emission = false;          // some material emits
+  bool global_ambient = false;    // global ambient and some material ambient non-zero
+  bool specular = false;          // some light has a specular term
   SpecularModel specular_model = SpecularModel::blinn;
-  bool local_viewer = false;           // only with specular (it changes nothing else)
-  bool separate_specular = false;      // only with specular
+  bool local_viewer = false;       // only with specular (it changes nothing else)
+  bool separate_specular = false;  // only with specular
   bool two_sided = false;
   // Each effect, on or off, and why: `normals render --explain`.
   std::string explain() const;

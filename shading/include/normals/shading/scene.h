@@ -36,8 +36,8 @@ struct Light {
   Rgba diffuse{0, 0, 0, 1};   // light 0: (1, 1, 1, 1)
   Rgba specular{0, 0, 0, 1};  // light 0: (1, 1, 1, 1)
   Vec3d spot_direction{0, 0, -1};
-  double spot_exponent = 0;    // [0, 128]
-  double spot_cutoff = 180;    // degrees, [0, 90] or 180 (no spot)
+  double spot_exponent = 0;  // [0, 128]
+  double spot_cutoff = 180;  // degrees, [0, 90] or 180 (no spot)
   double constant_attenuation = 1, linear_attenuation = 0, quadratic_attenuation = 0;  // >= 0
 };
 Light default_light(int index);  // GL's defaults: light 0 white, the others dark
@@ -62,7 +62,7 @@ struct Transform {
   Vec3d translate{0, 0, 0};
   Vec3d rotate_axis{0, 0, 1};
   double rotate_degrees = 0;
-  Vec3d scale{1, 1, 1};  // non-uniform allowed; no component zero
+  Vec3d scale{1, 1, 1};    // non-uniform allowed; no component zero
   Matrix4 matrix() const;  // translate * rotate * scale
 };
 
@@ -92,7 +92,7 @@ struct Scene {
   bool local_viewer = false;
   bool two_sided = false;
   bool separate_specular = false;
-  std::string weighting = "angle";      // vertex normals for gouraud and phong: a weighting, or "exact" (surfaces)
+  std::string weighting = "angle";       // vertex normals for gouraud and phong: a weighting, or "exact" (surfaces)
   std::optional<double> crease_degrees;  // corner normals with this crease instead of vertex normals
   Rgba background{0, 0, 0, 1};
 };

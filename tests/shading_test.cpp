@@ -1,0 +1,365 @@
+// The shading stage: the CPU equation against Mesa's fixed function, the shader path against both, the plan.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "normals/shading/lighting.h"
+#include "normals/shading/render.h"
+#include "normals/shading/scene_file.h"
+#include "test_support.h"
+
+namespace normals::shading {
+namespace {
+
+constexpr int size = 128;
+constexpr int step = 4;  // one probe triangle every 4 pixels
+
+Material shiny_material() {
+  Material m;
+  m.ambient = {0.2, 0.25, 0.3, 1};
+  m.diffuse = {0.9, 0.6, 0.3, 1};
+  m.specular = {0.8, 0.8, 0.8, 1};
+  m.shininess = 20;
+  return m;
+}
+
+Scene base_scene() {
+  Scene scene;
+  scene.camera.width = scene.camera.height = size;
+  SceneObject object;
+  object.front = shiny_material();
+  object.back = object.front;
+  object.back.diffuse = {0.2, 0.5, 0.9, 1};
+  scene.objects = {object};
+  return scene;
+}
+
+// Tiny flat-shaded triangles, one around the centre of every 4th pixel of the plane z = 0, each with its own
+// normal (all over the sphere, so some face away from every light); with `back_faces` every other one is
+// wound clockwise. A flat triangle's colour is its last vertex's lit colour, which the CPU computes alike.
+struct Probe {
+  DrawableObject object;
+  std::vector<bool> clockwise;
+};
+
+Probe make_probe(const Scene& scene, bool back_faces) {
+  Probe probe;
+  std::mt19937 random(7);
+  std::normal_distribution<double> gaussian;
+  const double half_height = std::tan(scene.camera.fov_y_degrees * std::numbers::pi / 360) * 3;  // at z = 0
+  const double pixel = 2 * half_height / size;
+  for (int j = step / 2; j < size; j += step)
+    for (int i = step / 2; i < size; i += step) {
+      const double x = -half_height + (i + 0.5) * pixel, y = half_height - (j + 0.5) * pixel;
+      Vec3d n = normalized_or_zero(Vec3d{gaussian(random), gaussian(random), gaussian(random)});
+      if (n.z < -0.3) n.z = -n.z;  // mostly towards the camera, some grazing or away
+      const bool clockwise = back_faces && ((i / step + j / step) % 2 == 1);
+      Vec3d a{x - 1.2 * pixel, y - 1.2 * pixel, 0}, b{x + 1.2 * pixel, y - 1.2 * pixel, 0}, c{x, y + 1.4 * pixel, 0};
+      if (clockwise) std::swap(a, b);
+      for (const Vec3d& p : {a, b, c}) {
+        probe.object.positions.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
+        probe.object.normals.push_back({static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)});
+      }
+      probe.clockwise.push_back(clockwise);
+    }
+  return probe;
+}
+
+struct Conformance {
+  int max_difference = 0;
+  std::size_t probes = 0, lit_probes = 0;  // lit: not background
+};
+
+// Renders the probe and compares each triangle's centre pixel with the CPU's colour of its last vertex.
+Conformance check(Scene scene, const Transform& transform, bool back_faces, RenderPath path) {
+  scene.shading = ShadingMode::flat;
+  scene.objects[0].transform = transform;
+  Probe probe = make_probe(scene, back_faces);
+  probe.object.model = transform.matrix();
+  probe.object.front = scene.objects[0].front;
+  probe.object.back = scene.objects[0].back;
+  const EffectPlan plan = make_plan(scene);
+  const DrawableObject objects[] = {probe.object};
+  const Image image = render(scene, plan, objects, path);
+
+  const LightingSetup setup = eye_space_lighting(scene);
+  const Matrix4 model_view = multiply(view_matrix(scene.camera), probe.object.model);
+  const Matrix4 clip = multiply(projection_matrix(scene.camera), model_view);
+  Conformance result;
+  for (std::size_t t = 0; t < probe.clockwise.size(); ++t) {
+    const auto f = [](Vec3f v) { return Vec3d{v.x, v.y, v.z}; };
+    const Vec3d last = f(probe.object.positions[3 * t + 2]);
+    Vec3d centre{};
+    for (int k = 0; k < 3; ++k) centre += (1.0 / 3) * f(probe.object.positions[3 * t + k]);
+    const Vec3d n = f(probe.object.normals[3 * t + 2]);
+    // Window position of the centre: clip = P V M p, then the viewport (row 0 at the top).
+    const Vec3d c = transform_point(clip, centre);
+    const double w = clip[3] * centre.x + clip[7] * centre.y + clip[11] * centre.z + clip[15];
+    const int px = static_cast<int>(std::floor((c.x / w + 1) / 2 * size));
+    const int py = static_cast<int>(std::floor((1 - c.y / w) / 2 * size));
+    if (px < 0 || py < 0 || px >= size || py >= size) continue;
+    Vec3d eye_normal = normalized_or_zero(transform_normal(model_view, n));
+    // The facing GL sees: transform_normal may flip the winding with a mirror; none is used here.
+    const bool back = probe.clockwise[t];
+    const Material& material = back && scene.two_sided ? probe.object.back : probe.object.front;
+    if (back && scene.two_sided) eye_normal = -eye_normal;
+    const Rgba expected = shade(setup, material, transform_point(model_view, last), eye_normal);
+    const std::uint8_t* pixel = image.pixel(px, py);
+    ++result.probes;
+    result.lit_probes += pixel[0] + pixel[1] + pixel[2] > 0;
+    for (int k = 0; k < 3; ++k)
+      result.max_difference = std::max(result.max_difference, std::abs(int{pixel[k]} - int{to_byte(expected[k])}));
+  }
+  return result;
+}
+
+struct Configuration {
+  const char* name;
+  Scene scene;
+  Transform transform;
+  bool back_faces = false;
+};
+
+std::vector<Configuration> configurations() {
+  std::vector<Configuration> all;
+  {
+    Scene s = base_scene();
+    s.lights[0].position = {0.3, 0.5, 1, 0};
+    all.push_back({"directional", s, {}});
+  }
+  {
+    Scene s = base_scene();
+    s.lights[0].position = {1, 1, 2, 1};
+    s.lights[0].constant_attenuation = 0.5;
+    s.lights[0].linear_attenuation = 0.3;
+    s.lights[0].quadratic_attenuation = 0.1;
+    all.push_back({"point with attenuation", s, {}});
+  }
+  {
+    Scene s = base_scene();
+    s.lights[0].position = {0.2, 0, 2, 1};
+    s.lights[0].spot_direction = {0, 0, -1};
+    s.lights[0].spot_cutoff = 25;
+    s.lights[0].spot_exponent = 8;
+    all.push_back({"spot with cutoff and exponent", s, {}});
+  }
+  for (const bool local : {false, true}) {
+    Scene s = base_scene();
+    s.lights[0].position = {-1, 1, 2, 1};
+    s.local_viewer = local;
+    all.push_back({local ? "local viewer on" : "local viewer off", s, {}});
+  }
+  {
+    Scene s = base_scene();
+    s.global_ambient = {0.3, 0.2, 0.1, 1};
+    s.objects[0].front.emission = {0.1, 0.05, 0.2, 1};
+    s.lights = {default_light(0), default_light(1), default_light(2)};
+    s.lights[0].position = {0, 1, 1, 0};
+    s.lights[1].position = {1, -1, 1, 1};
+    s.lights[1].diffuse = {0.2, 0.6, 0.3, 1};
+    s.lights[1].ambient = {0.1, 0.1, 0.1, 1};
+    s.lights[1].specular = {0.5, 0.5, 0.2, 1};
+    s.lights[2].position = {-1, 0, 1, 0};
+    s.lights[2].space = LightSpace::eye;
+    s.lights[2].diffuse = {0.3, 0.3, 0.8, 1};
+    all.push_back({"three lights, emission, global ambient, an eye-space light", s, {}});
+  }
+  {
+    Scene s = base_scene();
+    s.two_sided = true;
+    s.lights[0].position = {0.5, 0.5, 1, 0};
+    all.push_back({"two-sided with back faces", s, {}, true});
+  }
+  {
+    Scene s = base_scene();
+    s.lights[0].position = {0.5, 1, 2, 1};
+    s.separate_specular = true;
+    s.objects[0].front.specular = {1, 1, 1, 1};
+    all.push_back({"separate specular", s, {}});
+  }
+  {
+    Scene s = base_scene();
+    s.lights[0].position = {0.4, 0.3, 1, 0};
+    Transform t;
+    t.scale = {1.3, 1.1, 2.0};  // never below 1 in the image plane, so each probe still covers its pixel
+    t.rotate_axis = {0, 0, 1};
+    t.rotate_degrees = 20;
+    all.push_back({"non-uniform scale", s, t});
+  }
+  return all;
+}
+
+TEST(Shading, CpuEquationMatchesMesaFixedFunctionWithinOneLevel) {
+  for (const Configuration& c : configurations()) {
+    const Conformance r = check(c.scene, c.transform, c.back_faces, RenderPath::fixed_function);
+    EXPECT_GT(r.probes, 600u) << c.name;  // of 1024; a scaled probe loses some at the borders
+    EXPECT_GT(r.lit_probes, r.probes / 3) << c.name;  // the probes did see light
+    EXPECT_LE(r.max_difference, 1) << c.name;
+  }
+}
+
+TEST(Shading, ShaderPathMatchesTheCpuEquationInBothSpecularModels) {
+  for (const SpecularModel model : {SpecularModel::blinn, SpecularModel::phong})
+    for (Configuration c : configurations()) {
+      c.scene.specular_model = model;
+      const Conformance r = check(c.scene, c.transform, c.back_faces, RenderPath::shader);
+      EXPECT_LE(r.max_difference, 1) << c.name << (model == SpecularModel::phong ? " (v.r)" : " (n.h)");
+    }
+}
+
+TEST(Shading, PhongAndBlinnSpecularsDiffer) {
+  // Same exponent, different highlights: up to 58-135 levels apart in the notes' probe.
+  Configuration c = configurations()[3];
+  const Conformance blinn = check(c.scene, c.transform, false, RenderPath::shader);
+  c.scene.specular_model = SpecularModel::phong;
+  const EffectPlan plan = make_plan(c.scene);
+  Probe probe = make_probe(c.scene, false);
+  probe.object.front = c.scene.objects[0].front;
+  const DrawableObject objects[] = {probe.object};
+  c.scene.shading = ShadingMode::flat;
+  const Image phong = render(c.scene, make_plan(c.scene), objects, RenderPath::shader);
+  c.scene.specular_model = SpecularModel::blinn;
+  const Image blinn_image = render(c.scene, make_plan(c.scene), objects, RenderPath::shader);
+  EXPECT_GT(compare_images(phong, blinn_image, 0).max_channel, 40);
+  EXPECT_LE(blinn.max_difference, 1);
+  EXPECT_EQ(plan.specular_model, SpecularModel::phong);
+}
+
+Scene sphere_scene(ShadingMode mode) {
+  Scene scene = notes_example_scene();
+  scene.camera.width = scene.camera.height = 256;
+  SceneObject object;
+  object.source.surface = "sphere";
+  object.source.tessellation = "ico";
+  object.source.resolution = 24;
+  object.front.diffuse = {1, 0.8, 0, 1};
+  object.front.specular = {1, 1, 1, 1};
+  object.front.shininess = 100;
+  object.back = object.front;
+  scene.objects = {object};
+  scene.shading = mode;
+  return scene;
+}
+
+TEST(Shading, ShaderGouraudAndFlatMatchTheFixedFunctionImage) {
+  for (const ShadingMode mode : {ShadingMode::gouraud, ShadingMode::flat}) {
+    const Scene scene = sphere_scene(mode);
+    const EffectPlan plan = make_plan(scene);
+    const auto objects = prepare_objects(scene, plan);
+    const Image fixed = render(scene, plan, objects, RenderPath::fixed_function);
+    const Image shader = render(scene, plan, objects, RenderPath::shader);
+    const ImageDifference d = compare_images(fixed, shader, 1);
+    EXPECT_EQ(d.pixels_over, 0u) << "max difference " << d.max_channel;
+    // Not a blank image: the sphere covers about a fifth of it.
+    const ImageDifference against_black = compare_images(fixed, make_image(256, 256), 0);
+    EXPECT_GT(against_black.pixels_over, 256u * 256 / 8);
+  }
+}
+
+TEST(Shading, ThePlanHasOnlyWhatTheSceneCallsFor) {
+  Scene scene = sphere_scene(ShadingMode::gouraud);
+  EffectPlan plan = make_plan(scene);
+  ASSERT_EQ(plan.lights.size(), 1u);
+  EXPECT_FALSE(plan.lights[0].spot);
+  EXPECT_FALSE(plan.lights[0].attenuated);
+  EXPECT_TRUE(plan.specular);
+  EXPECT_EQ(vertex_shader_source(plan).find("spot"), std::string::npos);
+  EXPECT_EQ(vertex_shader_source(plan).find("att"), std::string::npos);
+  EXPECT_EQ(vertex_shader_source(plan).find("emission"), std::string::npos);
+  EXPECT_NE(vertex_shader_source(plan).find("secondary"), std::string::npos);
+
+  // Zero material specular: no specular code, and the same image as a zero light specular.
+  scene.objects[0].front.specular = scene.objects[0].back.specular = {0, 0, 0, 1};
+  plan = make_plan(scene);
+  EXPECT_FALSE(plan.specular);
+  EXPECT_EQ(vertex_shader_source(plan).find("secondary"), std::string::npos);
+  EXPECT_EQ(vertex_shader_source(plan).find("pow"), std::string::npos);
+  const auto objects = prepare_objects(scene, plan);
+  const Image no_material_specular = render(scene, plan, objects, RenderPath::shader);
+  Scene light_off = sphere_scene(ShadingMode::gouraud);
+  light_off.lights[0].specular = {0, 0, 0, 1};
+  const EffectPlan light_off_plan = make_plan(light_off);
+  EXPECT_EQ(vertex_shader_source(light_off_plan), vertex_shader_source(plan));
+  EXPECT_EQ(compare_images(render(light_off, light_off_plan, prepare_objects(light_off, light_off_plan),
+                                  RenderPath::shader),
+                           no_material_specular, 0)
+                .max_channel,
+            0);
+
+  // A dark light is no light: the same plan and image as without it.
+  Scene with_dark = sphere_scene(ShadingMode::gouraud);
+  with_dark.lights.push_back(default_light(1));
+  const EffectPlan dark_plan = make_plan(with_dark);
+  EXPECT_EQ(dark_plan.lights.size(), 1u);
+  const Scene without = sphere_scene(ShadingMode::gouraud);
+  const EffectPlan without_plan = make_plan(without);
+  EXPECT_EQ(compare_images(render(with_dark, dark_plan, prepare_objects(with_dark, dark_plan),
+                                  RenderPath::fixed_function),
+                           render(without, without_plan, prepare_objects(without, without_plan),
+                                  RenderPath::fixed_function),
+                           0)
+                .max_channel,
+            0);
+
+  // A spot light generates spot code; flat shading computes face normals only.
+  Scene spot = sphere_scene(ShadingMode::flat);
+  spot.lights[0].spot_cutoff = 30;
+  spot.lights[0].spot_direction = {-1, -2, -3};
+  const EffectPlan spot_plan = make_plan(spot);
+  EXPECT_NE(vertex_shader_source(spot_plan).find("spot"), std::string::npos);
+  NormalsComputed computed;
+  prepare_objects(spot, spot_plan, &computed);
+  EXPECT_EQ(computed.vertex, 0u);
+  EXPECT_EQ(computed.corner, 0u);
+  EXPECT_EQ(computed.face, 320u);  // the frequency-4 icosphere
+  EXPECT_NE(spot_plan.explain().find("spot"), std::string::npos);
+}
+
+TEST(Shading, ImagesAreTopRowFirstAndRoundTripThroughPng) {
+  // A light from straight above (y) lights the sphere's top: the upper rows are brighter.
+  Scene scene = sphere_scene(ShadingMode::gouraud);
+  scene.lights[0].position = {0, 1, 0, 0};
+  scene.objects[0].front.specular = {0, 0, 0, 1};
+  const EffectPlan plan = make_plan(scene);
+  const Image image = render(scene, plan, prepare_objects(scene, plan), RenderPath::fixed_function);
+  EXPECT_GT(int{image.pixel(128, 70)[0]}, int{image.pixel(128, 186)[0]} + 50);
+  const std::string path = (std::filesystem::temp_directory_path() / "normals_shading_test.png").string();
+  write_png(path, image);
+  const Image back = read_png(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.width, 256);
+  EXPECT_EQ(back.rgba, image.rgba);
+}
+
+TEST(Shading, SceneFilesReportTheFieldThatIsWrong) {
+  const auto error = [](const std::string& text) {
+    return testing::error_message([&] { parse_scene(text, "s.json", "."); });
+  };
+  EXPECT_EQ(error(R"({"lights": [{"position": [1, 2, 3]}]})"),
+            "s.json: lights[0].position: expected an array of 4 numbers");
+  EXPECT_EQ(error(R"({"camera": {"fov_y_degrees": 200}})"), "s.json: camera.fov_y_degrees: must lie in [0.001, 179]");
+  EXPECT_EQ(error(R"({"shading": {"mode": "toon"}})"), "s.json: shading.mode: expected one of flat, gouraud, phong");
+  EXPECT_EQ(error(R"({"objects": [{"surface": {"name": "torus"}, "materail": {}}]})"),
+            "s.json: objects[0].materail: unknown field");
+  EXPECT_EQ(error(R"({"lights": [{"spot_cutoff": 120}]})"), "s.json: lights[0].spot_cutoff: must lie in [0, 90] or be 180");
+  EXPECT_EQ(error("{"), "s.json: not JSON: [json.exception.parse_error.101] parse error at line 1, column 2: "
+                        "syntax error while parsing object key - unexpected end of input; expected string literal");
+  // Defaults follow GL: light 0 white, light 1 dark, global ambient 0.2.
+  const Scene s = parse_scene(R"({"lights": [{}, {}]})", "s.json", ".");
+  EXPECT_EQ(s.lights[0].diffuse, (Rgba{1, 1, 1, 1}));
+  EXPECT_EQ(s.lights[1].diffuse, (Rgba{0, 0, 0, 1}));
+  EXPECT_EQ(s.global_ambient, (Rgba{0.2, 0.2, 0.2, 1}));
+}
+
+TEST(Shading, TheAnnotatedExampleSceneLoadsAndRenders) {
+  const Scene scene = load_scene(NORMALS_DATA_DIR "/scenes/example.json");
+  const EffectPlan plan = make_plan(scene);
+  const Image image = render(scene, plan, prepare_objects(scene, plan), RenderPath::shader);
+  EXPECT_EQ(image.width, scene.camera.width);
+  EXPECT_GT(compare_images(image, make_image(image.width, image.height), 0).pixels_over, 1000u);
+}
+
+}  // namespace
+}  // namespace normals::shading
