@@ -7,7 +7,8 @@ find_package(benchmark REQUIRED)
 
 add_executable(normals_bench
   io_bench.cpp
+  render_bench.cpp
   vertex_normals_bench.cpp
 )
-target_link_libraries(normals_bench PRIVATE normals_core normals_io normals_peers normals_test_support benchmark::benchmark)
+target_link_libraries(normals_bench PRIVATE normals_core normals_io normals_peers normals_shading normals_test_support benchmark::benchmark)
 target_include_directories(normals_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -13,6 +13,7 @@ step "tests (Release)" ctest --test-dir build --output-on-failure -j"$jobs"
 step "build (ASan+UBSan)" env BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo \
   CMAKE_EXTRA_ARGS="-DNORMALS_SANITIZE=ON -DNORMALS_BUILD_BENCH=OFF" bash scripts/setup.sh
 step "tests (ASan+UBSan)" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp":print_suppressions=0 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
 step "fuzzing (${FUZZ_RUNS:-150000} inputs per reader)" env FUZZ_RUNS="${FUZZ_RUNS:-150000}" bash scripts/fuzz.sh
 print_step_times

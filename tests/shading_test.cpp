@@ -1,9 +1,9 @@
 // The shading stage: the CPU equation against Mesa's fixed function, the shader path against both, the plan.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "normals/shading/lighting.h"
 #include "normals/shading/render.h"
@@ -59,6 +59,7 @@ Probe make_probe(const Scene& scene, bool back_faces) {
       Vec3d a{x - 1.2 * pixel, y - 1.2 * pixel, 0}, b{x + 1.2 * pixel, y - 1.2 * pixel, 0}, c{x, y + 1.4 * pixel, 0};
       if (clockwise) std::swap(a, b);
       for (const Vec3d& p : {a, b, c}) {
+        probe.object.triangles.push_back(static_cast<std::uint32_t>(probe.object.positions.size()));
         probe.object.positions.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
         probe.object.normals.push_back({static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)});
       }
@@ -194,7 +195,7 @@ std::vector<Configuration> configurations() {
 TEST(Shading, CpuEquationMatchesMesaFixedFunctionWithinOneLevel) {
   for (const Configuration& c : configurations()) {
     const Conformance r = check(c.scene, c.transform, c.back_faces, RenderPath::fixed_function);
-    EXPECT_GT(r.probes, 600u) << c.name;  // of 1024; a scaled probe loses some at the borders
+    EXPECT_GT(r.probes, 600u) << c.name;              // of 1024; a scaled probe loses some at the borders
     EXPECT_GT(r.lit_probes, r.probes / 3) << c.name;  // the probes did see light
     EXPECT_LE(r.max_difference, 1) << c.name;
   }
@@ -282,11 +283,11 @@ TEST(Shading, ThePlanHasOnlyWhatTheSceneCallsFor) {
   light_off.lights[0].specular = {0, 0, 0, 1};
   const EffectPlan light_off_plan = make_plan(light_off);
   EXPECT_EQ(vertex_shader_source(light_off_plan), vertex_shader_source(plan));
-  EXPECT_EQ(compare_images(render(light_off, light_off_plan, prepare_objects(light_off, light_off_plan),
-                                  RenderPath::shader),
-                           no_material_specular, 0)
-                .max_channel,
-            0);
+  EXPECT_EQ(
+      compare_images(render(light_off, light_off_plan, prepare_objects(light_off, light_off_plan), RenderPath::shader),
+                     no_material_specular, 0)
+          .max_channel,
+      0);
 
   // A dark light is no light: the same plan and image as without it.
   Scene with_dark = sphere_scene(ShadingMode::gouraud);
@@ -295,11 +296,9 @@ TEST(Shading, ThePlanHasOnlyWhatTheSceneCallsFor) {
   EXPECT_EQ(dark_plan.lights.size(), 1u);
   const Scene without = sphere_scene(ShadingMode::gouraud);
   const EffectPlan without_plan = make_plan(without);
-  EXPECT_EQ(compare_images(render(with_dark, dark_plan, prepare_objects(with_dark, dark_plan),
-                                  RenderPath::fixed_function),
-                           render(without, without_plan, prepare_objects(without, without_plan),
-                                  RenderPath::fixed_function),
-                           0)
+  EXPECT_EQ(compare_images(
+                render(with_dark, dark_plan, prepare_objects(with_dark, dark_plan), RenderPath::fixed_function),
+                render(without, without_plan, prepare_objects(without, without_plan), RenderPath::fixed_function), 0)
                 .max_channel,
             0);
 
@@ -343,9 +342,11 @@ TEST(Shading, SceneFilesReportTheFieldThatIsWrong) {
   EXPECT_EQ(error(R"({"shading": {"mode": "toon"}})"), "s.json: shading.mode: expected one of flat, gouraud, phong");
   EXPECT_EQ(error(R"({"objects": [{"surface": {"name": "torus"}, "materail": {}}]})"),
             "s.json: objects[0].materail: unknown field");
-  EXPECT_EQ(error(R"({"lights": [{"spot_cutoff": 120}]})"), "s.json: lights[0].spot_cutoff: must lie in [0, 90] or be 180");
-  EXPECT_EQ(error("{"), "s.json: not JSON: [json.exception.parse_error.101] parse error at line 1, column 2: "
-                        "syntax error while parsing object key - unexpected end of input; expected string literal");
+  EXPECT_EQ(error(R"({"lights": [{"spot_cutoff": 120}]})"),
+            "s.json: lights[0].spot_cutoff: must lie in [0, 90] or be 180");
+  EXPECT_EQ(error("{"),
+            "s.json: not JSON: [json.exception.parse_error.101] parse error at line 1, column 2: "
+            "syntax error while parsing object key - unexpected end of input; expected string literal");
   // Defaults follow GL: light 0 white, light 1 dark, global ambient 0.2.
   const Scene s = parse_scene(R"({"lights": [{}, {}]})", "s.json", ".");
   EXPECT_EQ(s.lights[0].diffuse, (Rgba{1, 1, 1, 1}));

@@ -1,7 +1,9 @@
 // From scene objects to drawable triangles with the normals the plan needs, and nothing more.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "normals/corner_normals.h"
 #include "normals/face_normals.h"
@@ -49,6 +51,18 @@ Matrix4 unit_sphere_fit(const PolygonMesh& mesh) {
   return m;
 }
 
+struct Corner {
+  Index vertex;
+  std::uint32_t nx, ny, nz;
+  bool operator==(const Corner&) const = default;
+};
+struct CornerHash {
+  std::size_t operator()(const Corner& c) const {
+    return (std::size_t{c.vertex} * 0x9E3779B97F4A7C15ull) ^ (std::size_t{c.nx} * 0xC2B2AE3D27D4EB4Full) ^
+           (std::size_t{c.ny} << 21) ^ c.nz;
+  }
+};
+
 Vec3f to_float(Vec3d v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
 }
@@ -94,13 +108,24 @@ std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan
                                         : object.transform.matrix();
     d.front = object.front;
     d.back = object.back;
+    // A drawn vertex per distinct (vertex, normal): shared across faces for vertex normals, split at creases
+    // and per face for flat shading.
+    std::unordered_map<Corner, std::uint32_t, CornerHash> drawn;
+    const auto drawn_vertex = [&](Index c) {
+      const Vec3f n = to_float(corner_normals[c]);
+      const Corner key{mesh.face_indices[c], std::bit_cast<std::uint32_t>(n.x), std::bit_cast<std::uint32_t>(n.y),
+                       std::bit_cast<std::uint32_t>(n.z)};
+      const auto [it, added] = drawn.try_emplace(key, static_cast<std::uint32_t>(d.positions.size()));
+      if (added) {
+        d.positions.push_back(to_float(mesh.positions[key.vertex]));
+        d.normals.push_back(n);
+      }
+      return it->second;
+    };
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
       const Index first = mesh.face_offsets[f];
       for (Index k = first + 1; k + 1 < mesh.face_offsets[f + 1]; ++k)
-        for (const Index c : {first, k, k + 1}) {
-          d.positions.push_back(to_float(mesh.positions[mesh.face_indices[c]]));
-          d.normals.push_back(to_float(corner_normals[c]));
-        }
+        for (const Index c : {first, k, k + 1}) d.triangles.push_back(drawn_vertex(c));
     }
     objects.push_back(std::move(d));
   }

@@ -13,12 +13,11 @@
 #include "normals/shading/lighting.h"
 
 namespace normals::shading {
-namespace {
 
 // An OSMesa context current on an RGBA8 buffer, top row first; released on destruction.
-class OffscreenContext {
- public:
-  OffscreenContext(int width, int height) : buffer_(static_cast<std::size_t>(width) * height * 4) {
+struct OffscreenRenderer::Context {
+  Context(int width, int height)
+      : width_(width), height_(height), buffer_(static_cast<std::size_t>(width) * height * 4) {
     context_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
     if (!context_) throw std::runtime_error("OSMesa: cannot create a context");
     if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, width, height)) {
@@ -27,18 +26,22 @@ class OffscreenContext {
     }
     OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as PNG stores it
   }
-  ~OffscreenContext() { OSMesaDestroyContext(context_); }
-  OffscreenContext(const OffscreenContext&) = delete;
-  OffscreenContext& operator=(const OffscreenContext&) = delete;
-  Image image(int width, int height) {
+  ~Context() { OSMesaDestroyContext(context_); }
+  void make_current() {
+    if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_))
+      throw std::runtime_error("OSMesa: cannot make the context current");
+  }
+  Image image() {
     glFinish();
-    return {width, height, buffer_};
+    return {width_, height_, buffer_};
   }
 
- private:
+  int width_, height_;
   OSMesaContext context_;
   std::vector<std::uint8_t> buffer_;
 };
+
+namespace {
 
 std::array<GLfloat, 4> rgba(const Rgba& c) {
   return {static_cast<GLfloat>(c[0]), static_cast<GLfloat>(c[1]), static_cast<GLfloat>(c[2]),
@@ -59,14 +62,28 @@ void begin_frame(const Scene& scene) {
   glMatrixMode(GL_MODELVIEW);
 }
 
-void draw_arrays(const DrawableObject& object) {
+// Draws from buffer objects: Mesa's fixed function scans client-side index arrays on every draw (3x slower).
+void draw_triangles(const DrawableObject& object) {
+  GLuint buffers[3];
+  glGenBuffers(3, buffers);
+  const auto upload = [](GLenum target, GLuint buffer, const auto& data) {
+    glBindBuffer(target, buffer);
+    glBufferData(target, static_cast<GLsizeiptr>(data.size() * sizeof(data[0])), data.data(), GL_STREAM_DRAW);
+  };
+  upload(GL_ARRAY_BUFFER, buffers[0], object.positions);
   glEnableClientState(GL_VERTEX_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, nullptr);
+  upload(GL_ARRAY_BUFFER, buffers[1], object.normals);
   glEnableClientState(GL_NORMAL_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, object.positions.data());
-  glNormalPointer(GL_FLOAT, 0, object.normals.data());
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(object.positions.size()));
+  glNormalPointer(GL_FLOAT, 0, nullptr);
+  upload(GL_ELEMENT_ARRAY_BUFFER, buffers[2], object.triangles);
+  glDrawRangeElements(GL_TRIANGLES, 0, static_cast<GLuint>(object.positions.size() - 1),
+                      static_cast<GLsizei>(object.triangles.size()), GL_UNSIGNED_INT, nullptr);
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  glDeleteBuffers(3, buffers);
 }
 
 void render_fixed_function(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects) {
@@ -115,7 +132,7 @@ void render_fixed_function(const Scene& scene, const EffectPlan& plan, std::span
       glMaterialfv(face, GL_EMISSION, rgba(plan.emission ? material->emission : black).data());
       glMaterialf(face, GL_SHININESS, static_cast<GLfloat>(material->shininess));
     }
-    draw_arrays(object);
+    draw_triangles(object);
   }
 }
 
@@ -149,9 +166,13 @@ void set_material(GLuint program, const std::string& prefix, const Material& m) 
 
 void render_shader(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects) {
   const GLuint program = glCreateProgram();
-  glAttachShader(program, compile(GL_VERTEX_SHADER, vertex_shader_source(plan)));
-  glAttachShader(program, compile(GL_FRAGMENT_SHADER, fragment_shader_source(plan)));
+  const GLuint vertex = compile(GL_VERTEX_SHADER, vertex_shader_source(plan));
+  const GLuint fragment = compile(GL_FRAGMENT_SHADER, fragment_shader_source(plan));
+  glAttachShader(program, vertex);
+  glAttachShader(program, fragment);
   glLinkProgram(program);
+  glDeleteShader(vertex);  // freed with the program
+  glDeleteShader(fragment);
   GLint ok = 0;
   glGetProgramiv(program, GL_LINK_STATUS, &ok);
   if (!ok) {
@@ -179,7 +200,7 @@ void render_shader(const Scene& scene, const EffectPlan& plan, std::span<const D
     glLoadMatrixd(multiply(view, object.model).data());
     set_material(program, "front_material", object.front);
     set_material(program, "back_material", object.back);
-    draw_arrays(object);
+    draw_triangles(object);
   }
   glUseProgram(0);
   glDeleteProgram(program);
@@ -187,18 +208,33 @@ void render_shader(const Scene& scene, const EffectPlan& plan, std::span<const D
 
 }  // namespace
 
-Image render(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects, RenderPath path) {
+OffscreenRenderer::OffscreenRenderer(int width, int height) : context_(std::make_unique<Context>(width, height)) {}
+
+OffscreenRenderer::~OffscreenRenderer() = default;
+
+Image OffscreenRenderer::render(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects,
+                                RenderPath path) {
+  if (scene.camera.width != context_->width_ || scene.camera.height != context_->height_)
+    throw std::invalid_argument("render: the camera's size is not the renderer's");
   if (path == RenderPath::fixed_function && plan.per_pixel)
     throw std::invalid_argument("the fixed-function path has no per-pixel (phong) shading: use the shader path");
   if (path == RenderPath::fixed_function && plan.specular && plan.specular_model == SpecularModel::phong)
     throw std::invalid_argument("the fixed-function path computes blinn (n.h) specular only: use the shader path");
   if (scene.lights.size() > 8) throw std::invalid_argument("at most 8 lights (GL_MAX_LIGHTS)");
-  OffscreenContext context(scene.camera.width, scene.camera.height);
+  context_->make_current();
+  // Every frame starts from GL's default state, so that nothing set by one frame leaks into the next.
+  glPushAttrib(GL_ALL_ATTRIB_BITS);
   if (path == RenderPath::fixed_function)
     render_fixed_function(scene, plan, objects);
   else
     render_shader(scene, plan, objects);
-  return context.image(scene.camera.width, scene.camera.height);
+  glPopAttrib();
+  return context_->image();
+}
+
+Image render(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects, RenderPath path) {
+  OffscreenRenderer renderer(scene.camera.width, scene.camera.height);
+  return renderer.render(scene, plan, objects, path);
 }
 
 }  // namespace normals::shading

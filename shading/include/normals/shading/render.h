@@ -5,6 +5,7 @@
 //                   the (v.r) specular included.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -15,10 +16,12 @@
 
 namespace normals::shading {
 
-// One object's triangles ready to draw: unindexed, three corners per triangle, each with its normal.
+// One object's triangles ready to draw: vertices that carry a position and a normal, shared by the triangles
+// whose corners have both equal (so that GL lights each once), and three indices per triangle.
 struct DrawableObject {
-  std::vector<Vec3f> positions;  // object space, 3 per triangle
-  std::vector<Vec3f> normals;    // one per corner, unit (zero where a method has none)
+  std::vector<Vec3f> positions;          // object space, one per drawn vertex
+  std::vector<Vec3f> normals;            // one per drawn vertex, unit (zero where a method has none)
+  std::vector<std::uint32_t> triangles;  // 3 per triangle, into positions and normals; the last is provoking
   Matrix4 model = identity_matrix();
   Material front, back;
 };
@@ -37,9 +40,26 @@ std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan
 
 enum class RenderPath { fixed_function, shader };
 
-// Renders at camera.width x camera.height. The fixed-function path refuses (std::invalid_argument) phong
-// shading and the (v.r) specular, which GL's fixed function does not have. Throws std::runtime_error when
-// OSMesa or a shader fails.
+// One OSMesa context (a compatibility profile, GL 4.5 on llvmpipe) of a fixed size, reused by every frame:
+// creating one costs 20-30 ms, more than a frame. Not thread-safe: OSMesa makes one context current per thread.
+class OffscreenRenderer {
+ public:
+  OffscreenRenderer(int width, int height);  // throws std::runtime_error when OSMesa fails
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  // Renders one frame; the scene's camera size must be the renderer's (std::invalid_argument otherwise). The
+  // fixed-function path refuses (std::invalid_argument) phong shading and the (v.r) specular, which GL's fixed
+  // function does not have. Throws std::runtime_error when a shader fails to compile.
+  Image render(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects, RenderPath path);
+
+ private:
+  struct Context;
+  std::unique_ptr<Context> context_;
+};
+
+// One frame in a renderer of its own, at camera.width x camera.height.
 Image render(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects, RenderPath path);
 
 // The GLSL the shader path compiles for this plan (exposed so that tests can see what was generated).
