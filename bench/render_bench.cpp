@@ -26,9 +26,9 @@ Scene sphere_scene(int resolution, int size) {
 
 // Effects added one at a time, each on top of the previous ones.
 enum Effect : int { diffuse, specular, point, attenuation, spot, three_lights, two_sided, local_viewer, per_pixel };
-const char* const effect_names[] = {"directional diffuse", "+ specular",  "+ point light", "+ attenuation",
-                                    "+ spot",              "+ 3 lights",  "+ two-sided",   "+ local viewer",
-                                    "+ per-pixel (phong)"};
+const char* const effect_names[] = {"directional diffuse", "+ specular",     "+ point light",
+                                    "+ attenuation",       "+ spot",         "+ 3 lights",
+                                    "+ two-sided",         "+ local viewer", "+ per-pixel (phong)"};
 
 Scene with_effects(int up_to) {
   Scene s = sphere_scene(300, 512);  // frequency 50: 50k triangles

@@ -9,6 +9,7 @@ add_executable(normals_cli
   accuracy_command.cpp
   compare_command.cpp
   compute_command.cpp
+  demo_command.cpp
   generate_command.cpp
   main.cpp
   parameters.cpp

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   commands["compare"] = normals::cli::add_compare_command(app);
   commands["accuracy"] = normals::cli::add_accuracy_command(app);
   commands["render"] = normals::cli::add_render_command(app);
+  commands["demo"] = normals::cli::add_demo_command(app);
 
   try {
     app.parse(argc, argv);

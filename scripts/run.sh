@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job on bundled data: installs what is missing, builds build/, and computes normals for a bundled
-# mesh and for real meshes from Debian's CGAL data, writing them to out/ and printing what happened.
+# The main job on bundled data: installs what is missing, builds build/, renders the demo (flat, gouraud and
+# phong against the exact sphere, measured; out/demo/), computes normals for bundled meshes and real meshes from
+# Debian's CGAL data (out/), and runs the accuracy harness (out/accuracy.txt, out/accuracy.png).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/steps.sh
@@ -20,6 +21,10 @@ run_examples() {
   compute build/cgal-data/data/meshes/fandisk.off out/fandisk.ply
   compute build/cgal-data/data/meshes/refined_elephant.off out/refined_elephant.ply --weighting area
 }
+step "demo: flat vs smooth vs exact, measured" \
+  "$normals" demo -o out/demo --mesh build/cgal-data/data/meshes/elephant.off
 step "compute normals" run_examples
+step "accuracy harness (default grid)" \
+  "$normals" accuracy -o out/accuracy.txt --plot out/accuracy.png
 echo "outputs in out/: $(ls out | tr '\n' ' ')"
 print_step_times

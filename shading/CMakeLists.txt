@@ -5,6 +5,8 @@ find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_library(normals_shading
+  src/demo.cpp
+  src/exact_render.cpp
   src/image.cpp
   src/lighting.cpp
   src/plan.cpp
@@ -13,6 +15,7 @@ add_library(normals_shading
   src/scene.cpp
   src/scene_file.cpp
   src/shader_source.cpp
+  src/sheet.cpp
 )
 add_library(normals::shading ALIAS normals_shading)
 target_include_directories(normals_shading PUBLIC

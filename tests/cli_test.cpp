@@ -416,5 +416,30 @@ TEST_F(Cli, AccuracyPrintsEveryMethodBesideThePeers) {
   EXPECT_EQ(run("accuracy --resolutions 2").exit_code, 2);
 }
 
+TEST_F(Cli, RenderAndDemoWritePngs) {
+  const std::string sphere = file("sphere.ply").string();
+  ASSERT_EQ(run("generate sphere -q -o " + sphere).exit_code, 0);
+  EXPECT_FALSE(io::read_mesh_file(sphere).mesh().positions.empty());  // a PLY without normals reads back
+  const ProgramRun r = run("render " + sphere + " --shading phong --size 64x48 --explain -o " + file("s.png").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("normals computed   0 face, 482 vertex"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("path               shader"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(file("s.png")).substr(1, 3), "PNG");
+  const ProgramRun flat =
+      run("render " + sphere + " --shading flat --path fixed-function -o " + file("f.png").string() + " --explain");
+  EXPECT_NE(flat.out.find("face normals"), std::string::npos) << flat.out;
+  EXPECT_EQ(run("render " + sphere + " --shading phong --path fixed-function -o " + file("x.png").string()).exit_code,
+            1);
+  const ProgramRun bad = run("render --scene " + write("bad.json", R"({"lights": 3})").string() + " -o x.png");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err, "error: " + file("bad.json").string() + ": lights: expected an array\n");
+
+  const ProgramRun demo = run("demo --size 256 -o " + file("demo").string());
+  ASSERT_EQ(demo.exit_code, 0) << demo.err;
+  EXPECT_NE(demo.out.find("| 8 | flat |"), std::string::npos) << demo.out;
+  for (const char* name : {"sheet.png", "normal_error.png", "measurements.md"})
+    EXPECT_TRUE(fs::exists(file("demo") / name)) << name;
+}
+
 }  // namespace
 }  // namespace normals

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "normals/shading/demo.h"
+#include "normals/shading/exact_render.h"
 #include "normals/shading/lighting.h"
 #include "normals/shading/render.h"
 #include "normals/shading/scene_file.h"
@@ -360,6 +362,47 @@ TEST(Shading, TheAnnotatedExampleSceneLoadsAndRenders) {
   const Image image = render(scene, plan, prepare_objects(scene, plan), RenderPath::shader);
   EXPECT_EQ(image.width, scene.camera.width);
   EXPECT_GT(compare_images(image, make_image(image.width, image.height), 0).pixels_over, 1000u);
+}
+
+TEST(Demo, SilhouetteDeviationIsTheSagittaAndInteriorErrorFallsFromFlatToPhong) {
+  SphereDemoOptions options;  // 1024 pixels, N = 8, 16, 32
+  const SphereDemo demo = run_sphere_demo(options);
+  ASSERT_EQ(demo.measurements.size(), 9u);
+  for (std::size_t r = 0; r < 3; ++r) {
+    const SphereMeasurement& flat = demo.measurements[3 * r];
+    const SphereMeasurement& gouraud = demo.measurements[3 * r + 1];
+    const SphereMeasurement& phong = demo.measurements[3 * r + 2];
+    // Measured (pixel centres, both renderers) against r (1 - cos(pi / N)) with the perspective's share: 35.3,
+    // 9.1 and 2.5 pixels, within a pixel.
+    for (const SphereMeasurement* m : {&flat, &gouraud, &phong})
+      EXPECT_NEAR(m->silhouette_deviation, m->predicted_deviation, 1.0) << m->resolution << " " << m->mode;
+    EXPECT_NEAR(flat.plain_sagitta, 1024 * 0.45 * (1 - std::cos(std::numbers::pi / flat.resolution)), 0.5);
+    EXPECT_GT(flat.interior_mean, gouraud.interior_mean) << flat.resolution;
+    EXPECT_GT(gouraud.interior_mean, phong.interior_mean) << flat.resolution;
+  }
+  // Finer tessellations: smaller silhouette error (about 4x per doubling, as the sagitta).
+  EXPECT_GT(demo.measurements[0].silhouette_deviation, 3 * demo.measurements[3].silhouette_deviation);
+  EXPECT_GT(demo.measurements[3].silhouette_deviation, 3 * demo.measurements[6].silhouette_deviation);
+}
+
+TEST(Demo, ExactSphereMatchesAFineTessellationLitPerPixel) {
+  // The ray-cast sphere and a 256-segment sphere under per-pixel phong shading differ only at the rim and by
+  // the interpolated normal: a few levels.
+  Scene scene = sphere_demo_scene(256);
+  scene.shading = ShadingMode::phong;
+  scene.objects[0].source.resolution = 256;
+  const EffectPlan plan = make_plan(scene);
+  const Image mesh = render(scene, plan, prepare_objects(scene, plan), RenderPath::shader);
+  const ExactImage exact = render_exact_ellipsoid(scene, {{1, 1, 1}, identity_matrix(), scene.objects[0].front});
+  const std::vector<std::uint8_t> coverage = coverage_of(mesh, scene.background);
+  std::size_t both = 0, over = 0;
+  for (std::size_t i = 0; i < coverage.size(); ++i) {
+    if (!coverage[i] || !exact.coverage[i]) continue;
+    ++both;
+    for (int c = 0; c < 3; ++c) over += std::abs(int{mesh.rgba[4 * i + c]} - int{exact.image.rgba[4 * i + c]}) > 3;
+  }
+  EXPECT_GT(both, 30000u);
+  EXPECT_LT(over, both / 200);
 }
 
 }  // namespace

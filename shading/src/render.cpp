@@ -76,11 +76,22 @@ void draw_triangles(const DrawableObject& object) {
   upload(GL_ARRAY_BUFFER, buffers[1], object.normals);
   glEnableClientState(GL_NORMAL_ARRAY);
   glNormalPointer(GL_FLOAT, 0, nullptr);
+  GLuint color_buffer = 0;
+  if (!object.colors.empty()) {
+    glGenBuffers(1, &color_buffer);
+    upload(GL_ARRAY_BUFFER, color_buffer, object.colors);
+    glEnableClientState(GL_COLOR_ARRAY);
+    glColorPointer(4, GL_FLOAT, 0, nullptr);
+  }
   upload(GL_ELEMENT_ARRAY_BUFFER, buffers[2], object.triangles);
   glDrawRangeElements(GL_TRIANGLES, 0, static_cast<GLuint>(object.positions.size() - 1),
                       static_cast<GLsizei>(object.triangles.size()), GL_UNSIGNED_INT, nullptr);
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
+  if (color_buffer) {
+    glDisableClientState(GL_COLOR_ARRAY);
+    glDeleteBuffers(1, &color_buffer);
+  }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
   glDeleteBuffers(3, buffers);
@@ -125,6 +136,10 @@ void render_fixed_function(const Scene& scene, const EffectPlan& plan, std::span
   glShadeModel(plan.shading == ShadingMode::flat ? GL_FLAT : GL_SMOOTH);
   for (const DrawableObject& object : objects) {
     glLoadMatrixd(multiply(view, object.model).data());
+    if (object.colors.empty())
+      glEnable(GL_LIGHTING);
+    else
+      glDisable(GL_LIGHTING);
     for (const auto& [face, material] : {std::pair{GLenum(GL_FRONT), &object.front}, {GLenum(GL_BACK), &object.back}}) {
       glMaterialfv(face, GL_AMBIENT, rgba(material->ambient).data());
       glMaterialfv(face, GL_DIFFUSE, rgba(material->diffuse).data());

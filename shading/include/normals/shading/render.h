@@ -22,6 +22,9 @@ struct DrawableObject {
   std::vector<Vec3f> positions;          // object space, one per drawn vertex
   std::vector<Vec3f> normals;            // one per drawn vertex, unit (zero where a method has none)
   std::vector<std::uint32_t> triangles;  // 3 per triangle, into positions and normals; the last is provoking
+  // Unlit colours per drawn vertex (the normal-error view): when not empty the object is drawn with these,
+  // interpolated, and no lighting. Fixed-function path only.
+  std::vector<std::array<float, 4>> colors;
   Matrix4 model = identity_matrix();
   Material front, back;
 };
