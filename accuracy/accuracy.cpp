@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "normals/corner_normals.h"
+#include "normals/implicit/gradient.h"
 #include "normals/vertex_normals.h"
 #include "peers.h"
 
@@ -44,6 +45,26 @@ std::vector<std::uint8_t> boundary_vertices(const PolygonMesh& mesh) {
   return boundary;
 }
 
+struct ImplicitMethod {
+  implicit::GradientMethod method;
+  bool single_precision;
+};
+std::optional<ImplicitMethod> parse_implicit_method(const std::string& name) {
+  const bool single = name.ends_with("-float");
+  const auto method = implicit::parse_gradient_method(single ? name.substr(0, name.size() - 6) : name);
+  if (!method) return std::nullopt;
+  return ImplicitMethod{*method, single};
+}
+
+// The implicit shape of the same name and parameters, where there is one.
+std::optional<implicit::ImplicitShape> implicit_counterpart(const surfaces::ParametricSurface& surface) {
+  const std::string name(surface.name());
+  if (name != "sphere" && name != "torus" && name != "cylinder") return std::nullopt;
+  std::vector<std::pair<std::string, double>> settings;
+  for (const surfaces::SurfaceParameter& p : surface.parameters()) settings.emplace_back(p.name, p.value);
+  return implicit::make_implicit_shape(name, settings);
+}
+
 double mean_edge_length(const PolygonMesh& mesh) {
   double sum = 0;
   for (std::size_t f = 0; f < mesh.face_count(); ++f)
@@ -61,6 +82,9 @@ std::vector<std::string> default_methods() {
   for (const Weighting w : all_weightings()) methods.emplace_back(to_string(w));
   methods.emplace_back("exact");
   for (const peers::PeerMethod p : peers::all_peer_methods()) methods.emplace_back(peers::to_string(p));
+  for (const implicit::GradientMethod g : implicit::all_gradient_methods()) methods.emplace_back(to_string(g));
+  for (const implicit::GradientMethod g : implicit::all_gradient_methods())
+    methods.push_back(std::string(to_string(g)) + "-float");
   return methods;
 }
 
@@ -89,6 +113,8 @@ std::vector<Row> run(const Grid& grid, std::vector<std::string>* skipped) {
   std::vector<Row> rows;
   for (const std::string& name : grid.surfaces) {
     const std::unique_ptr<surfaces::ParametricSurface> surface = surfaces::make_surface(name);
+    const std::optional<implicit::ImplicitShape> shape = implicit_counterpart(*surface);
+    bool noted = false;
     for (const surfaces::Tessellation kind : grid.tessellations) {
       if (kind == surfaces::Tessellation::ico && !surface->maps_from_sphere()) {
         if (skipped) skipped->push_back(name + " has no ico tessellation");
@@ -143,6 +169,28 @@ std::vector<Row> run(const Grid& grid, std::vector<std::string>* skipped) {
                                  std::span(corners), &workspace);
               row.crease_corner_errors = angular_errors(corners, crease_reference);
             }
+          } else if (const auto g = parse_implicit_method(method)) {
+            if (!shape) {
+              if (skipped && !noted) skipped->push_back(name + " has no implicit counterpart: no gradient rows");
+              noted = true;
+              continue;
+            }
+            const implicit::GradientOptions options{g->method, std::nullopt};
+            row.evaluations = implicit::evaluations_per_normal(g->method);
+            row.nanoseconds_per_vertex =
+                per_vertex * median_nanoseconds(grid.repetitions, [&] {
+                  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+                    const Vec3d p = mesh.positions[v];
+                    if (g->single_precision) {
+                      const auto n = implicit::implicit_normal(
+                          *shape, Vec3f{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)},
+                          options);
+                      normals[v] = {n.normal.x, n.normal.y, n.normal.z};
+                    } else {
+                      normals[v] = implicit::implicit_normal(*shape, p, options).normal;
+                    }
+                  }
+                });
           } else if (method == "exact") {
             bool closest = true;
             for (std::size_t v = 0; v < mesh.vertex_count() && closest; ++v)

@@ -14,8 +14,10 @@
 namespace normals::accuracy {
 
 // A method by name: a weighting ("uniform", "area", "angle", "max", "quadric"), "exact" (the surface's own
-// closest-point normal where it has one, else the tessellator's exact normal: the bar, error 0), or a peer
-// ("openmesh", "openmesh-area", "cgal").
+// closest-point normal where it has one, else the tessellator's exact normal: the bar, error 0), a peer
+// ("openmesh", "openmesh-area", "cgal"), or an implicit gradient ("analytic", "dual", "forward", "central",
+// "central4", "tetrahedral", in double, or with "-float" in float) of the implicit shape of the same name and
+// parameters at the mesh's vertices (sphere, torus and cylinder have one; other surfaces skip these).
 std::vector<std::string> default_methods();
 // Empty when the name is known; else what is wrong, naming the known ones.
 std::string check_method(const std::string& name);
@@ -44,6 +46,7 @@ struct Row {
   std::size_t boundary = 0;     // vertices left out: on the mesh boundary (one-sided, O(h) for every method)
   std::optional<AngularErrors> crease_corner_errors;  // per corner at undefined vertices, for our weightings
   std::optional<double> nanoseconds_per_vertex;       // median, one thread; none for the untimed exact normals
+  std::optional<int> evaluations;                     // implicit gradients: f evaluations per normal
 };
 
 // Runs the grid; skips (surface, ico) pairs the surface cannot map, noting them in `skipped`.

@@ -36,9 +36,9 @@ const Order* find_order(const std::vector<Order>& orders, const Row& row) {
 std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders) {
   std::string out;
   char line[512];
-  const char* header = "%-34s %-9s %4s %7s %-13s %9s %9s %9s %9s %9s %8s %17s\n";
+  const char* header = "%-34s %-9s %4s %7s %-17s %9s %9s %9s %9s %9s %5s %8s %17s\n";
   std::snprintf(line, sizeof line, header, "surface", "mesh", "N", "verts", "method", "mean deg", "rms deg", "p95 deg",
-                "max deg", "ns/vert", "left out", "crease mean/max");
+                "max deg", "ns/vert", "evals", "left out", "crease mean/max");
   out += line;
   std::string previous;
   for (const Row& r : rows) {
@@ -50,11 +50,13 @@ std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders
     const std::string crease = r.crease_corner_errors
                                    ? number(r.crease_corner_errors->mean) + " / " + number(r.crease_corner_errors->max)
                                    : "-";
-    std::snprintf(line, sizeof line, "%-34s %-9s %4d %7zu %-13s %9s %9s %9s %9s %9s %8s %17s\n", r.surface.c_str(),
+    const std::string evaluations = r.evaluations ? std::to_string(*r.evaluations) : "-";
+    std::snprintf(line, sizeof line, "%-34s %-9s %4d %7zu %-17s %9s %9s %9s %9s %9s %5s %8s %17s\n", r.surface.c_str(),
                   std::string(surfaces::to_string(r.tessellation)).c_str(), r.resolution, r.vertices, r.method.c_str(),
                   number(r.vertex_errors.mean).c_str(), number(r.vertex_errors.rms).c_str(),
                   number(r.vertex_errors.p95).c_str(), number(r.vertex_errors.max).c_str(),
-                  optional_number(r.nanoseconds_per_vertex, "%.0f").c_str(), left_out.c_str(), crease.c_str());
+                  optional_number(r.nanoseconds_per_vertex, "%.0f").c_str(), evaluations.c_str(), left_out.c_str(),
+                  crease.c_str());
     out += line;
   }
 
@@ -98,7 +100,7 @@ std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders
 std::string csv(const std::vector<Row>& rows, const std::vector<Order>& orders) {
   std::string out =
       "surface,tessellation,resolution,vertices,mean_edge,method,count,missing,mean_deg,rms_deg,p95_deg,max_deg,"
-      "ns_per_vertex,undefined,boundary,crease_mean_deg,crease_max_deg,order\n";
+      "ns_per_vertex,evaluations,undefined,boundary,crease_mean_deg,crease_max_deg,order\n";
   for (const Row& r : rows) {
     const Order* o = find_order(orders, r);
     out += "\"" + r.surface + "\"," + std::string(surfaces::to_string(r.tessellation)) + "," +
@@ -107,7 +109,8 @@ std::string csv(const std::vector<Row>& rows, const std::vector<Order>& orders) 
            "," + number(r.vertex_errors.mean, "%.6g") + "," + number(r.vertex_errors.rms, "%.6g") + "," +
            number(r.vertex_errors.p95, "%.6g") + "," + number(r.vertex_errors.max, "%.6g") + "," +
            (r.nanoseconds_per_vertex ? number(*r.nanoseconds_per_vertex, "%.1f") : "") + "," +
-           std::to_string(r.undefined) + "," + std::to_string(r.boundary) + "," +
+           (r.evaluations ? std::to_string(*r.evaluations) : "") + "," + std::to_string(r.undefined) + "," +
+           std::to_string(r.boundary) + "," +
            (r.crease_corner_errors ? number(r.crease_corner_errors->mean, "%.6g") : "") + "," +
            (r.crease_corner_errors ? number(r.crease_corner_errors->max, "%.6g") : "") + "," +
            (o && o->order ? number(*o->order, "%.3f") : "") + "\n";
@@ -133,6 +136,7 @@ std::string json(const std::vector<Row>& rows, const std::vector<Order>& orders)
                           {"undefined", r.undefined},
                           {"boundary", r.boundary}};
     row["ns_per_vertex"] = r.nanoseconds_per_vertex ? nlohmann::json(*r.nanoseconds_per_vertex) : nullptr;
+    row["evaluations"] = r.evaluations ? nlohmann::json(*r.evaluations) : nullptr;
     row["crease_corner_errors"] = r.crease_corner_errors ? errors_json(*r.crease_corner_errors) : nullptr;
     out["rows"].push_back(row);
   }
@@ -185,7 +189,8 @@ void plot(const std::vector<Row>& rows, const std::string& png_path) {
   std::map<std::string, std::map<int, Cell>> cells;
   std::vector<std::string> methods;
   for (const Row& r : rows) {
-    if (r.tessellation != kind || r.method == "exact") continue;
+    // Mesh methods only: the implicit gradients (error 1e-15 to 1e-2, independent of the mesh) are in the table.
+    if (r.tessellation != kind || r.method == "exact" || r.evaluations) continue;
     if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
     Cell& cell = cells[r.method][r.resolution];
     cell.error_sum += r.vertex_errors.mean;

@@ -4,6 +4,7 @@ if(NOT NORMALS_BUILD_ADAPTERS)
   return()
 endif()
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_executable(normals_cli
   accuracy_command.cpp
@@ -11,12 +12,15 @@ add_executable(normals_cli
   compute_command.cpp
   demo_command.cpp
   generate_command.cpp
+  implicit_command.cpp
   main.cpp
   parameters.cpp
   progress_bar.cpp
   render_command.cpp
+  shape_file.cpp
 )
 set_target_properties(normals_cli PROPERTIES OUTPUT_NAME normals)
-target_link_libraries(normals_cli PRIVATE normals_core normals_io normals_accuracy normals_shading CLI11::CLI11 normals_warnings)
+target_link_libraries(normals_cli PRIVATE normals_core normals_io normals_accuracy normals_shading normals_polygonize CLI11::CLI11
+  nlohmann_json::nlohmann_json normals_warnings)
 target_compile_definitions(normals_cli PRIVATE NORMALS_VERSION="${PROJECT_VERSION}")
 install(TARGETS normals_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

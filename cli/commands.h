@@ -16,5 +16,6 @@ Command add_compare_command(CLI::App& app);
 Command add_accuracy_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_demo_command(CLI::App& app);
+Command add_implicit_command(CLI::App& app);
 
 }  // namespace normals::cli

@@ -52,7 +52,8 @@ int run_demo(const DemoOptions& options) {
   const int factor = options.size / cell;
   const bool with_mesh = !options.mesh.empty();
   const int rows = 2 + (with_mesh ? 1 : 0);
-  shading::Image sheet = shading::make_image(margin + 4 * cell, label_height + rows * (cell + label_height), 0x202020ffu);
+  shading::Image sheet =
+      shading::make_image(margin + 4 * cell, label_height + rows * (cell + label_height), 0x202020ffu);
   const char* columns[] = {"FLAT", "GOURAUD", "PHONG", "EXACT"};
   for (int c = 0; c < 4; ++c)
     shading::draw_text(sheet, columns[c], margin + c * cell + (cell - shading::text_width(columns[c], 2)) / 2, 7, 2,
@@ -63,7 +64,8 @@ int run_demo(const DemoOptions& options) {
     const int y = label_height + row * (cell + label_height);
     const std::string label = "SPHERE N=" + std::to_string(sphere_options.resolutions[r]);
     shading::draw_text(sheet, label, 8, y + cell / 2 - 7, 2, 0xffffffffu);
-    for (int c = 0; c < 3; ++c) shading::paste(sheet, shading::downsample(demo.renders[r][c], factor), margin + c * cell, y);
+    for (int c = 0; c < 3; ++c)
+      shading::paste(sheet, shading::downsample(demo.renders[r][c], factor), margin + c * cell, y);
     shading::paste(sheet, shading::downsample(demo.exact, factor), margin + 3 * cell, y);
     // The measurement under each cell.
     for (int c = 0; c < 3; ++c) {

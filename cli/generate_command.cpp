@@ -41,12 +41,7 @@ int run_generate(const GenerateOptions& options) {
   const auto surface = surfaces::make_surface(options.surface, parse_parameters(options.parameters, "--param"));
   const surfaces::TessellatedSurface t = surfaces::tessellate(
       *surface, {.kind = *kind, .resolution = options.resolution, .jitter = options.jitter, .seed = options.seed});
-  io::MeshFile file;
-  file.format = *format;
-  if (*format == io::FileFormat::obj)
-    file.document = io::make_obj_document(t.mesh);
-  else
-    file.document = io::make_ply_document(t.mesh);
+  const io::MeshFile file = io::make_mesh_file(t.mesh, *format);
   io::write_mesh_file(options.output, file, *format, options.exact_normals ? exact_normals(t) : io::NormalsAttribute{});
   if (!options.quiet)
     std::fprintf(stderr, "%s, %s N=%d: %zu vertices, %zu triangles, %zu without an exact normal\n",
@@ -60,8 +55,7 @@ int run_generate(const GenerateOptions& options) {
 Command add_generate_command(CLI::App& app) {
   auto options = std::make_shared<GenerateOptions>();
   CLI::App* sub = app.add_subcommand("generate", "Write a tessellated analytic surface (exact normals on request)");
-  std::string names;
-  for (const std::string_view n : surfaces::surface_names()) names += (names.empty() ? "" : ", ") + std::string(n);
+  const std::string names = join_names(surfaces::surface_names());
   sub->add_option("surface", options->surface, "Surface: " + names)->required();
   sub->add_option("--param", options->parameters, "Surface parameter NAME=VALUE (repeatable), e.g. R=1 r=0.4");
   sub->add_option("--tessellation", options->tessellation, "uv | ico | irregular")->capture_default_str();

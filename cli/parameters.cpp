@@ -21,6 +21,12 @@ std::vector<std::pair<std::string, double>> parse_parameters(const std::vector<s
   return settings;
 }
 
+std::string join_names(std::span<const std::string_view> names) {
+  std::string text;
+  for (const std::string_view n : names) text += (text.empty() ? "" : ", ") + std::string(n);
+  return text;
+}
+
 std::vector<std::string> split_list(const std::vector<std::string>& texts) {
   std::vector<std::string> items;
   for (const std::string& text : texts) {

@@ -6,6 +6,8 @@ add_library(normals_core
   src/angular_error.cpp
   src/corner_normals.cpp
   src/face_normals.cpp
+  src/implicit/gradient.cpp
+  src/implicit/implicit_shape.cpp
   src/mesh.cpp
   src/orientation.cpp
   src/parallel.cpp
@@ -62,7 +64,13 @@ if(NORMALS_BUILD_ADAPTERS)
   target_link_libraries(normals_cgal PUBLIC normals_core PRIVATE CGAL::CGAL $<BUILD_INTERFACE:normals_warnings>)
   set_target_properties(normals_cgal PROPERTIES EXPORT_NAME cgal POSITION_INDEPENDENT_CODE ON)
 
-  list(APPEND normals_install_targets normals_openmesh normals_cgal)
+  # Polygonization of implicit surfaces by CGAL Mesh_3: one translation unit, about a minute and 3 GB to build.
+  add_library(normals_polygonize src/implicit/polygonize_mesh3.cpp)
+  add_library(normals::polygonize ALIAS normals_polygonize)
+  target_link_libraries(normals_polygonize PUBLIC normals_core PRIVATE CGAL::CGAL $<BUILD_INTERFACE:normals_warnings>)
+  set_target_properties(normals_polygonize PROPERTIES EXPORT_NAME polygonize POSITION_INDEPENDENT_CODE ON)
+
+  list(APPEND normals_install_targets normals_openmesh normals_cgal normals_polygonize)
 endif()
 
 install(TARGETS ${normals_install_targets} EXPORT normalsTargets

@@ -8,6 +8,7 @@ add_executable(normals_tests
   corner_normals_test.cpp
   determinism_test.cpp
   face_normals_test.cpp
+  implicit_test.cpp
   orientation_weld_test.cpp
   surfaces_test.cpp
   vertex_normals_test.cpp
@@ -56,6 +57,11 @@ if(NORMALS_BUILD_ADAPTERS)
   target_link_libraries(normals_accuracy_tests PRIVATE normals_accuracy normals_test_support GTest::gtest_main
                                                        normals_warnings)
   gtest_discover_tests(normals_accuracy_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(normals_polygonize_tests polygonize_test.cpp)
+  target_link_libraries(normals_polygonize_tests PRIVATE normals_polygonize normals_test_support GTest::gtest_main
+                                                         normals_warnings)
+  gtest_discover_tests(normals_polygonize_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(normals_adapter_tests adapters_test.cpp)
   target_link_libraries(normals_adapter_tests PRIVATE normals_openmesh normals_cgal normals_test_support CGAL::CGAL GTest::gtest_main)

@@ -124,7 +124,7 @@ TEST(Accuracy, FormatsAndUnknownMethods) {
   const std::string csv = accuracy::format_rows(rows, orders, accuracy::Format::csv);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "surface,tessellation,resolution,vertices,mean_edge,method,count,missing,mean_deg,rms_deg,p95_deg,max_deg,"
-            "ns_per_vertex,undefined,boundary,crease_mean_deg,crease_max_deg,order");
+            "ns_per_vertex,evaluations,undefined,boundary,crease_mean_deg,crease_max_deg,order");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
   EXPECT_NE(accuracy::format_rows(rows, orders, accuracy::Format::json).find("\"method\": \"max\""), std::string::npos);
   // Max is exact on the sphere: the order table says so instead of fitting a slope to rounding.

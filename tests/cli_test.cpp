@@ -411,7 +411,8 @@ TEST_F(Cli, AccuracyPrintsEveryMethodBesideThePeers) {
   for (const char* method :
        {",uniform,", ",area,", ",angle,", ",max,", ",quadric,", ",exact,", ",openmesh,", ",openmesh-area,", ",cgal,"})
     EXPECT_NE(r.out.find(method), std::string::npos) << method;
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 2 * 2 * 9);
+  // 9 mesh methods and 12 implicit gradients (sphere and torus have implicit counterparts).
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 2 * 2 * 21);
   EXPECT_EQ(run("accuracy --methods best").exit_code, 2);
   EXPECT_EQ(run("accuracy --resolutions 2").exit_code, 2);
 }
@@ -439,6 +440,33 @@ TEST_F(Cli, RenderAndDemoWritePngs) {
   EXPECT_NE(demo.out.find("| 8 | flat |"), std::string::npos) << demo.out;
   for (const char* name : {"sheet.png", "normal_error.png", "measurements.md"})
     EXPECT_TRUE(fs::exists(file("demo") / name)) << name;
+}
+
+TEST_F(Cli, ImplicitPolygonizesWithGradientNormals) {
+  const ProgramRun r = run("implicit torus --param R=1 --param r=0.3 --gradient central -o " + file("t.ply").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("0 singular"), std::string::npos) << r.err;
+  const io::MeshFile torus = io::read_mesh_file(file("t.ply").string());
+  const auto& ply = std::get<io::PlyDocument>(torus.document);
+  ASSERT_EQ(ply.normals.size(), torus.mesh().vertex_count());
+  for (std::size_t v = 0; v < ply.normals.size(); ++v) {
+    // The torus's exact normal at (the closest point to) each vertex.
+    const Vec3d p = torus.mesh().positions[v];
+    const Vec3d ring = normalized_or_zero(Vec3d{p.x, p.y, 0});
+    ASSERT_LT(testing::angle_between(ply.normals[v], normalized_or_zero(p - ring)), 1e-5) << v;  // float in the file
+  }
+  // A CSG file: a box with a spherical bite, creases flagged.
+  const std::string shape = write("bite.json", R"({"difference": [{"box": {"a": 0.5, "b": 0.5, "c": 0.5}},
+      {"transform": {"translate": [0.5, 0.5, 0.5], "shape": {"sphere": {"r": 0.4}}}}]})")
+                                .string();
+  const ProgramRun csg = run("implicit --shape-file " + shape + " --gradient dual -o " + file("b.obj").string());
+  ASSERT_EQ(csg.exit_code, 0) << csg.err;
+  const ProgramRun bad =
+      run("implicit --shape-file " + write("bad.json", R"({"union": [{"sphere": {"r": -1}}, {"box": {}}]})").string() +
+          " -o " + file("x.ply").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err, "error: " + file("bad.json").string() + ": shape.union[0].sphere.r: must be positive\n");
+  EXPECT_EQ(run("implicit torus --gradient best -o " + file("x.ply").string()).exit_code, 2);
 }
 
 }  // namespace

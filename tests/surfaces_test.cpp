@@ -15,40 +15,12 @@ namespace {
 
 using surfaces::Tessellation;
 using testing::angle_between;
+using testing::census;
+using testing::EdgeCensus;
+using testing::signed_volume;
 
 surfaces::TessellatedSurface make(const std::string& name, Tessellation kind, int resolution, std::uint64_t seed = 1) {
   return surfaces::tessellate(*surfaces::make_surface(name), {.kind = kind, .resolution = resolution, .seed = seed});
-}
-
-// Edges used by one face side (boundary), more than two (non-manifold) or twice in one direction (inconsistent).
-struct EdgeCensus {
-  std::size_t boundary = 0, non_manifold = 0, inconsistent = 0;
-};
-EdgeCensus census(const PolygonMesh& mesh) {
-  std::map<std::pair<Index, Index>, int> directed;
-  for (std::size_t f = 0; f < mesh.face_count(); ++f)
-    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
-      const Index next = c + 1 == mesh.face_offsets[f + 1] ? mesh.face_offsets[f] : c + 1;
-      ++directed[{mesh.face_indices[c], mesh.face_indices[next]}];
-    }
-  EdgeCensus e;
-  for (const auto& [edge, count] : directed) {
-    if (count > 1) ++e.inconsistent;
-    const auto reverse = directed.find({edge.second, edge.first});
-    const int opposite = reverse == directed.end() ? 0 : reverse->second;
-    if (opposite == 0) ++e.boundary;
-    if (count + opposite > 2) ++e.non_manifold;
-  }
-  return e;
-}
-
-double signed_volume(const PolygonMesh& mesh) {
-  double volume = 0;
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    const Index* c = mesh.face_indices.data() + mesh.face_offsets[f];
-    volume += dot(mesh.positions[c[0]], cross(mesh.positions[c[1]], mesh.positions[c[2]])) / 6;
-  }
-  return volume;
 }
 
 TEST(Surfaces, ExactNormalsAgreeWithFiniteDifferencesOfTheParametrisation) {

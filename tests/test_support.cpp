@@ -170,4 +170,31 @@ double angle_between(Vec3d a, Vec3d b) {
   return std::atan2(length(cross(a, b)), dot(a, b));
 }
 
+EdgeCensus census(const PolygonMesh& mesh) {
+  std::map<std::pair<Index, Index>, int> directed;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+      const Index next = c + 1 == mesh.face_offsets[f + 1] ? mesh.face_offsets[f] : c + 1;
+      ++directed[{mesh.face_indices[c], mesh.face_indices[next]}];
+    }
+  EdgeCensus e;
+  for (const auto& [edge, count] : directed) {
+    if (count > 1) ++e.inconsistent;
+    const auto reverse = directed.find({edge.second, edge.first});
+    const int opposite = reverse == directed.end() ? 0 : reverse->second;
+    if (opposite == 0) ++e.boundary;
+    if (count + opposite > 2) ++e.non_manifold;
+  }
+  return e;
+}
+
+double signed_volume(const PolygonMesh& mesh) {
+  double volume = 0;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const Index* c = mesh.face_indices.data() + mesh.face_offsets[f];
+    volume += dot(mesh.positions[c[0]], cross(mesh.positions[c[1]], mesh.positions[c[2]])) / 6;
+  }
+  return volume;
+}
+
 }  // namespace normals::testing

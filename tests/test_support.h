@@ -71,4 +71,13 @@ std::string error_message(Action&& action) {
 // Angle between two vectors in radians, accurate near 0 (atan2 form); pi/2 if either is zero.
 double angle_between(Vec3d a, Vec3d b);
 
+// Edges used by one face side (boundary), more than two (non-manifold) or twice in one direction (inconsistent).
+struct EdgeCensus {
+  std::size_t boundary = 0, non_manifold = 0, inconsistent = 0;
+};
+EdgeCensus census(const PolygonMesh& mesh);
+
+// The signed volume a closed triangle mesh encloses (positive when it faces outward).
+double signed_volume(const PolygonMesh& mesh);
+
 }  // namespace normals::testing

@@ -118,7 +118,8 @@ Image normal_error_view(const std::string& surface_name, const std::string& tess
   std::vector<double> error(t.mesh.vertex_count(), 0);
   double largest = 0;
   for (std::size_t v = 0; v < error.size(); ++v)
-    if (t.vertex_normals[v] != Vec3d{}) largest = std::max(largest, error[v] = angle_degrees(normals[v], t.vertex_normals[v]));
+    if (t.vertex_normals[v] != Vec3d{})
+      largest = std::max(largest, error[v] = angle_degrees(normals[v], t.vertex_normals[v]));
   if (largest_error_degrees) *largest_error_degrees = largest;
 
   // Drawn like the demo sphere but from an oblique view; a vertex's colour is its error over the largest.
@@ -149,7 +150,8 @@ Image normal_error_view(const std::string& surface_name, const std::string& tess
   const int scale_text = std::max(1, size / 256);
   char label[64];
   std::snprintf(label, sizeof label, "%.2f", largest);
-  draw_text(image, label, bar_x - text_width(label, scale_text) / 2, bar_top - 10 * scale_text, scale_text, 0x000000ffu);
+  draw_text(image, label, bar_x - text_width(label, scale_text) / 2, bar_top - 10 * scale_text, scale_text,
+            0x000000ffu);
   draw_text(image, "0", bar_x, bar_bottom + 3 * scale_text, scale_text, 0x000000ffu);
   std::snprintf(label, sizeof label, "%s %s N=%d, %s (DEG)", surface_name.c_str(), tessellation.c_str(), resolution,
                 weighting.c_str());
@@ -168,8 +170,9 @@ std::string measurement_table(const std::vector<SphereMeasurement>& measurements
                   m.interior_mean, m.interior_max);
     out += line;
   }
-  return out + "\nColour errors in levels of 255 (largest channel), over the pixels both the mesh and the exact "
-               "sphere cover.\n";
+  return out +
+         "\nColour errors in levels of 255 (largest channel), over the pixels both the mesh and the exact "
+         "sphere cover.\n";
 }
 
 }  // namespace normals::shading

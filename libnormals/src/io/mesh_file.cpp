@@ -101,6 +101,18 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
   return file;
 }
 
+MeshFile make_mesh_file(const PolygonMesh& mesh, FileFormat format) {
+  MeshFile file;
+  file.format = format;
+  if (format == FileFormat::obj)
+    file.document = make_obj_document(mesh);
+  else if (format == FileFormat::ply)
+    file.document = make_ply_document(mesh);
+  else
+    throw IoError("", 0, -1, "a mesh made in memory is written as OBJ or PLY, not " + std::string(to_string(format)));
+  return file;
+}
+
 std::optional<NormalsAttribute> file_normals(const MeshFile& file) {
   if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
     if (obj->normals.empty()) return std::nullopt;

@@ -33,6 +33,10 @@ struct MeshFile {
   const PolygonMesh& mesh() const;
 };
 
+// A fresh document of `mesh` in `format` (OBJ or PLY), for writing a mesh made in memory. Throws IoError for
+// another format.
+MeshFile make_mesh_file(const PolygonMesh& mesh, FileFormat format);
+
 // Reads path ("-" is standard input) in `format`, or by extension, or (for "-" or an unknown extension) by
 // the content's first bytes. Throws IoError: unreadable, malformed (with line or byte), or without faces.
 MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format = std::nullopt,

@@ -16,18 +16,18 @@
 namespace normals::shading {
 
 struct SphereDemoOptions {
-  int size = 1024;                      // image width and height, pixels
+  int size = 1024;                          // image width and height, pixels
   std::vector<int> resolutions{8, 16, 32};  // UV sphere resolutions (multiples of 4: an equator ring)
-  std::string weighting = "angle";      // vertex normals for gouraud and phong
+  std::string weighting = "angle";          // vertex normals for gouraud and phong
 };
 
 struct SphereMeasurement {
   int resolution = 0;
-  std::string mode;                    // flat, gouraud, phong
-  std::size_t silhouette_pixels = 0;   // pixels whose coverage differs from the exact sphere's
-  double silhouette_deviation = 0;     // deepest covered-by-exact-only pixel inside the true outline, pixels
-  double predicted_deviation = 0;      // the N-gon's sagitta in pixels, perspective included
-  double plain_sagitta = 0;            // r (1 - cos(pi / N)) in pixels, as the course notes write it
+  std::string mode;                            // flat, gouraud, phong
+  std::size_t silhouette_pixels = 0;           // pixels whose coverage differs from the exact sphere's
+  double silhouette_deviation = 0;             // deepest covered-by-exact-only pixel inside the true outline, pixels
+  double predicted_deviation = 0;              // the N-gon's sagitta in pixels, perspective included
+  double plain_sagitta = 0;                    // r (1 - cos(pi / N)) in pixels, as the course notes write it
   double interior_mean = 0, interior_max = 0;  // colour error over pixels both cover, levels of 255 (max channel)
 };
 
