@@ -52,9 +52,8 @@ int run_implicit(const ImplicitOptions& options) {
   for (const Vec3d& p : mesh.positions) {
     implicit::GradientStatus status;
     if (options.single_precision) {
-      const auto n = implicit::implicit_normal(shape, Vec3f{static_cast<float>(p.x), static_cast<float>(p.y),
-                                                            static_cast<float>(p.z)},
-                                               gradient);
+      const auto n = implicit::implicit_normal(
+          shape, Vec3f{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)}, gradient);
       normals.values.push_back({n.normal.x, n.normal.y, n.normal.z});
       status = n.status;
     } else {

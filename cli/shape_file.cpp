@@ -2,18 +2,19 @@
 
 #include <cmath>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 #include "normals/io/file_io.h"
 
 namespace normals::cli {
 namespace {
 
-using nlohmann::json;
 using implicit::ImplicitNode;
 using implicit::NodeKind;
+using nlohmann::json;
 
 struct Parser {
   std::string file;
@@ -55,10 +56,12 @@ struct Parser {
     const std::string kind = value.begin().key();
     const json& body = value.begin().value();
     const std::string here = path + "." + kind;
-    static const std::map<std::string, NodeKind> operations = {
-        {"union", NodeKind::unite},          {"intersection", NodeKind::intersect},
-        {"difference", NodeKind::subtract},  {"smooth_union", NodeKind::smooth_unite},
-        {"smooth_intersection", NodeKind::smooth_intersect}, {"smooth_difference", NodeKind::smooth_subtract}};
+    static const std::map<std::string, NodeKind> operations = {{"union", NodeKind::unite},
+                                                               {"intersection", NodeKind::intersect},
+                                                               {"difference", NodeKind::subtract},
+                                                               {"smooth_union", NodeKind::smooth_unite},
+                                                               {"smooth_intersection", NodeKind::smooth_intersect},
+                                                               {"smooth_difference", NodeKind::smooth_subtract}};
     if (const auto op = operations.find(kind); op != operations.end()) {
       const bool smooth = kind.starts_with("smooth_");
       ImplicitNode n{op->second, {}, {}};
@@ -101,7 +104,9 @@ struct Parser {
     }
     if (kind == "sphere") return {NodeKind::sphere, {positive(body, "r", here, 1.0)}, {}};
     if (kind == "box")
-      return {NodeKind::box, {positive(body, "a", here, 1.0), positive(body, "b", here, 1.0), positive(body, "c", here, 1.0)}, {}};
+      return {NodeKind::box,
+              {positive(body, "a", here, 1.0), positive(body, "b", here, 1.0), positive(body, "c", here, 1.0)},
+              {}};
     if (kind == "rounded_box")
       return {NodeKind::rounded_box,
               {positive(body, "a", here, 1.0), positive(body, "b", here, 1.0), positive(body, "c", here, 1.0),
@@ -110,7 +115,8 @@ struct Parser {
     if (kind == "torus") return {NodeKind::torus, {positive(body, "R", here, 1.0), positive(body, "r", here, 0.4)}, {}};
     if (kind == "capsule")
       return {NodeKind::capsule, {positive(body, "r", here, 0.4), positive(body, "length", here, 1.0)}, {}};
-    if (kind == "cylinder") return {NodeKind::cylinder, {positive(body, "r", here, 0.5), positive(body, "h", here, 1.0)}, {}};
+    if (kind == "cylinder")
+      return {NodeKind::cylinder, {positive(body, "r", here, 0.5), positive(body, "h", here, 1.0)}, {}};
     if (kind == "plane") {
       const Vec3d n = normalized_or_zero(vector(body, "normal", here, {0, 0, 1}));
       if (n == Vec3d{}) fail(here + ".normal", "must not be zero");

@@ -1,9 +1,9 @@
 // Implicit surfaces: every gradient method against the exact normals of the sphere and torus, the step rule
 // under translation and scale, the singular and crease flags, CSG normals derived by hand.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "normals/implicit/gradient.h"
 #include "normals/surfaces/tessellate.h"
@@ -32,8 +32,8 @@ double worst_error(const std::string& name, GradientMethod method, double scale 
   double worst = 0;
   for (std::size_t v = 0; v < t.mesh.vertex_count(); ++v) {
     const Vec3d p = scale * t.mesh.positions[v] + Vec3d{offset, offset, offset};
-    const auto n = implicit_normal(shape, Vec3<T>{static_cast<T>(p.x), static_cast<T>(p.y), static_cast<T>(p.z)},
-                                   by(method));
+    const auto n =
+        implicit_normal(shape, Vec3<T>{static_cast<T>(p.x), static_cast<T>(p.y), static_cast<T>(p.z)}, by(method));
     EXPECT_EQ(n.status, GradientStatus::ok);
     worst = std::max(worst, angle_between({n.normal.x, n.normal.y, n.normal.z}, t.vertex_normals[v]));
   }
@@ -126,11 +126,11 @@ TEST(Implicit, CsgNormalsMatchTheHandDerivedOnesAndCreasesAreFlagged) {
 
 TEST(Implicit, AnalyticAndDualAgreeThroughSmoothBlendsAndTransforms) {
   // A smooth union under a rotation and a non-uniform scale: analytic (hand-chained) and dual (automatic).
-  ImplicitNode blend{NodeKind::smooth_unite, {0.3},
-                     {{NodeKind::torus, {1, 0.3}, {}}, {NodeKind::capsule, {0.25, 1.5}, {}}}};
+  ImplicitNode blend{
+      NodeKind::smooth_unite, {0.3}, {{NodeKind::torus, {1, 0.3}, {}}, {NodeKind::capsule, {0.25, 1.5}, {}}}};
   const double c = std::cos(0.7), s = std::sin(0.7);
-  const ImplicitShape shape(ImplicitNode{NodeKind::transform, {0.2, -0.1, 0.3, c, s, 0, -s, c, 0, 0, 0, 1, 1.0, 1.4, 0.8},
-                                         {blend}});
+  const ImplicitShape shape(
+      ImplicitNode{NodeKind::transform, {0.2, -0.1, 0.3, c, s, 0, -s, c, 0, 0, 0, 1, 1.0, 1.4, 0.8}, {blend}});
   EXPECT_FALSE(shape.is_distance());
   for (const Vec3d p : {Vec3d{0.9, 0.2, 0.1}, Vec3d{0.1, 0.3, 0.9}, Vec3d{-0.5, 0.4, 0.0}, Vec3d{0.3, 0.3, 0.3}}) {
     const auto a = implicit_normal(shape, p, by(GradientMethod::analytic));

@@ -1,11 +1,12 @@
 // CGAL Mesh_3 polygonization of implicit surfaces: on the surface, closed, outward, every component.
-#include <gtest/gtest.h>
+#include "normals/implicit/polygonize.h"
 
 #include <cmath>
 #include <numbers>
 
+#include <gtest/gtest.h>
+
 #include "normals/implicit/gradient.h"
-#include "normals/implicit/polygonize.h"
 #include "test_support.h"
 
 namespace normals::implicit {

@@ -405,5 +405,35 @@ TEST(Demo, ExactSphereMatchesAFineTessellationLitPerPixel) {
   EXPECT_LT(over, both / 200);
 }
 
+TEST(Demo, SphereTracingTheImplicitSphereMatchesTheRayCastOne) {
+  // The same unit sphere, once as an ellipsoid (closed-form intersection, exact normal), once as the implicit
+  // distance (sphere tracing, dual-number normal): the same coverage and colours to within a level.
+  const Scene scene = sphere_demo_scene(128);
+  const ExactImage cast = render_exact_ellipsoid(scene, {{1, 1, 1}, identity_matrix(), scene.objects[0].front});
+  const ExactImage traced =
+      render_exact_implicit(scene, implicit::make_implicit_shape("sphere"), identity_matrix(), scene.objects[0].front);
+  // Grazing rays at the rim march slowly and may stop short of a tangent hit: a few pixels of the ~400 on the
+  // outline (measured 16). Where both cover, the colours agree to a level.
+  std::size_t differ = 0, both = 0, over = 0;
+  for (std::size_t i = 0; i < cast.coverage.size(); ++i) {
+    differ += cast.coverage[i] != traced.coverage[i];
+    if (!cast.coverage[i] || !traced.coverage[i]) continue;
+    ++both;
+    for (int c = 0; c < 3; ++c)
+      over += std::abs(int{cast.image.rgba[4 * i + c]} - int{traced.image.rgba[4 * i + c]}) > 1;
+  }
+  EXPECT_LT(differ, 40u);
+  EXPECT_GT(both, 10000u);
+  EXPECT_EQ(over, 0u);
+  // A torus, traced, covers what its analytic outline predicts at the centre: the hole is background.
+  Transform t;
+  t.rotate_axis = {1, 0, 0};
+  t.rotate_degrees = 0;
+  const ExactImage torus =
+      render_exact_implicit(scene, implicit::make_implicit_shape("torus"), t.matrix(), scene.objects[0].front);
+  EXPECT_EQ(torus.coverage[64 * 128 + 64], 0);
+  EXPECT_EQ(torus.coverage[64 * 128 + 64 + 40], 1);  // on the ring, 0.75 units right of the centre
+}
+
 }  // namespace
 }  // namespace normals::shading

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "normals/implicit/gradient.h"
+
 namespace normals::shading {
 namespace {
 
@@ -60,6 +62,60 @@ ExactImage render_exact_ellipsoid(const Scene& scene, const ExactEllipsoid& surf
       const Vec3d gradient{unit_point.x * inverse_axes.x, unit_point.y * inverse_axes.y, unit_point.z * inverse_axes.z};
       const Vec3d n = normalized_or_zero(transform_normal(model_view, gradient));
       const Rgba color = shade(setup, surface.front, transform_point(model_view, object_point), n);
+      std::uint8_t* pixel = out.image.pixel(x, y);
+      for (int k = 0; k < 4; ++k) pixel[k] = to_byte(color[static_cast<std::size_t>(k)]);
+      out.coverage[static_cast<std::size_t>(y) * width + x] = 1;
+    }
+  return out;
+}
+
+ExactImage render_exact_implicit(const Scene& scene, const implicit::ImplicitShape& shape, const Matrix4& model,
+                                 const Material& front) {
+  const int width = scene.camera.width, height = scene.camera.height;
+  ExactImage out{make_image(width, height), std::vector<std::uint8_t>(static_cast<std::size_t>(width) * height, 0)};
+  for (std::size_t i = 0; i < out.image.rgba.size(); i += 4)
+    for (int c = 0; c < 4; ++c) out.image.rgba[i + c] = to_byte(scene.background[static_cast<std::size_t>(c)]);
+  const Vec3d c0{model[0], model[1], model[2]}, c1{model[4], model[5], model[6]}, c2{model[8], model[9], model[10]};
+  const double scale = length(c0);
+  if (std::fabs(length(c1) - scale) > 1e-12 * scale || std::fabs(length(c2) - scale) > 1e-12 * scale)
+    throw std::invalid_argument("render_exact_implicit: the model may rotate, translate and scale uniformly only");
+  const LightingSetup setup = eye_space_lighting(scene);
+  const Matrix4 model_view = multiply(view_matrix(scene.camera), model);
+  const Matrix4 to_object = affine_inverse(model_view);
+  const double tan_half = std::tan(scene.camera.fov_y_degrees * std::numbers::pi / 360);
+  const double aspect = static_cast<double>(width) / height;
+  const Vec3d origin = transform_point(to_object, {0, 0, 0});
+  const implicit::Bounds bounds = shape.bounds();
+  const double reach = length(bounds.high - bounds.low) + length(origin - 0.5 * (bounds.low + bounds.high));
+  const double tolerance = 1e-9 * shape.feature_size();
+  const double safety = shape.is_distance() ? 1.0 : 0.25;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double ndc_x = 2 * (x + 0.5) / width - 1, ndc_y = 1 - 2 * (y + 0.5) / height;
+      const Vec3d d =
+          normalized_or_zero(transform_direction(to_object, {ndc_x * tan_half * aspect, ndc_y * tan_half, -1}));
+      // March by the distance bound until inside or past the shape, then bisect the last step.
+      double t = 0, previous = 0;
+      bool hit = false;
+      for (int step = 0; step < 512 && t < reach; ++step) {
+        const double f = shape.evaluate(origin + t * d);
+        if (f <= tolerance) {
+          hit = true;
+          break;
+        }
+        previous = t;
+        t += std::max(safety * f, tolerance);
+      }
+      if (!hit) continue;
+      double low = previous, high = t;
+      for (int i = 0; i < 60 && high - low > tolerance; ++i) {
+        const double mid = 0.5 * (low + high);
+        (shape.evaluate(origin + mid * d) > 0 ? low : high) = mid;
+      }
+      const Vec3d object_point = origin + high * d;
+      const implicit::ImplicitNormal<double> normal = implicit::implicit_normal(shape, object_point);
+      const Vec3d n = normalized_or_zero(transform_normal(model_view, normal.normal));
+      const Rgba color = shade(setup, front, transform_point(model_view, object_point), n);
       std::uint8_t* pixel = out.image.pixel(x, y);
       for (int k = 0; k < 4; ++k) pixel[k] = to_byte(color[static_cast<std::size_t>(k)]);
       out.coverage[static_cast<std::size_t>(y) * width + x] = 1;

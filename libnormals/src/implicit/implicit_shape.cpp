@@ -71,7 +71,8 @@ T evaluate_node(const ImplicitNode& n, Vec3<T> p) {
     case NodeKind::intersect: {
       T v = evaluate_node(n.children[0], p);
       for (std::size_t i = 1; i < n.children.size(); ++i)
-        v = n.kind == NodeKind::unite ? min(v, evaluate_node(n.children[i], p)) : max(v, evaluate_node(n.children[i], p));
+        v = n.kind == NodeKind::unite ? min(v, evaluate_node(n.children[i], p))
+                                      : max(v, evaluate_node(n.children[i], p));
       return v;
     }
     case NodeKind::subtract: return max(evaluate_node(n.children[0], p), -evaluate_node(n.children[1], p));
@@ -239,8 +240,8 @@ double crease_margin_node(const ImplicitNode& n, Vec3d p) {
       if (n.kind == NodeKind::subtract) values[1] = -values[1];
       // The two extreme children: a crease where the chosen one and the runner-up are equal.
       std::sort(values.begin(), values.end());
-      const double gap = n.kind == NodeKind::unite ? values[1] - values[0]
-                                                   : values[values.size() - 1] - values[values.size() - 2];
+      const double gap =
+          n.kind == NodeKind::unite ? values[1] - values[0] : values[values.size() - 1] - values[values.size() - 2];
       return std::min(margin, gap);
     }
     case NodeKind::smooth_unite:
@@ -336,9 +337,11 @@ Summary summarize(const ImplicitNode& n) {
     }
     case NodeKind::transform: {
       expects(15, 1);
-      if (!(k[12] > 0 && k[13] > 0 && k[14] > 0)) throw std::invalid_argument("implicit shape: scales must be positive");
+      if (!(k[12] > 0 && k[13] > 0 && k[14] > 0))
+        throw std::invalid_argument("implicit shape: scales must be positive");
       const Summary c = summarize(n.children[0]);
-      Summary s{c.distance && k[12] == k[13] && k[13] == k[14], c.feature * std::min({k[12], k[13], k[14]}),
+      Summary s{c.distance && k[12] == k[13] && k[13] == k[14],
+                c.feature * std::min({k[12], k[13], k[14]}),
                 {{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}}};
       for (int corner = 0; corner < 8; ++corner) {
         const Vec3d local{corner & 1 ? c.bounds.high.x : c.bounds.low.x, corner & 2 ? c.bounds.high.y : c.bounds.low.y,
@@ -375,13 +378,31 @@ struct NamedShape {
 const std::vector<NamedShape>& named_shapes() {
   static const std::vector<NamedShape> all = {
       {"sphere", {{"r", 1}}, [](const auto& p) { return node(NodeKind::sphere, {p[0]}); }},
-      {"box", {{"a", 1}, {"b", 0.6}, {"c", 0.4}}, [](const auto& p) { return node(NodeKind::box, {p[0], p[1], p[2]}); }},
+      {"box",
+       {{"a", 1}, {"b", 0.6}, {"c", 0.4}},
+       [](const auto& p) {
+         return node(NodeKind::box, {p[0], p[1], p[2]});
+       }},
       {"rounded_box",
        {{"a", 1}, {"b", 0.6}, {"c", 0.4}, {"radius", 0.2}},
-       [](const auto& p) { return node(NodeKind::rounded_box, {p[0], p[1], p[2], p[3]}); }},
-      {"torus", {{"R", 1}, {"r", 0.4}}, [](const auto& p) { return node(NodeKind::torus, {p[0], p[1]}); }},
-      {"capsule", {{"r", 0.4}, {"length", 1.2}}, [](const auto& p) { return node(NodeKind::capsule, {p[0], p[1]}); }},
-      {"cylinder", {{"r", 0.5}, {"h", 1.5}}, [](const auto& p) { return node(NodeKind::cylinder, {p[0], p[1]}); }},
+       [](const auto& p) {
+         return node(NodeKind::rounded_box, {p[0], p[1], p[2], p[3]});
+       }},
+      {"torus",
+       {{"R", 1}, {"r", 0.4}},
+       [](const auto& p) {
+         return node(NodeKind::torus, {p[0], p[1]});
+       }},
+      {"capsule",
+       {{"r", 0.4}, {"length", 1.2}},
+       [](const auto& p) {
+         return node(NodeKind::capsule, {p[0], p[1]});
+       }},
+      {"cylinder",
+       {{"r", 0.5}, {"h", 1.5}},
+       [](const auto& p) {
+         return node(NodeKind::cylinder, {p[0], p[1]});
+       }},
       {"tanglecube", {{"size", 0.4}}, [](const auto& p) { return node(NodeKind::tanglecube, {p[0]}); }},
       {"blobby",
        {{"threshold", 0.5}, {"b", 4}},
@@ -397,14 +418,14 @@ const std::vector<NamedShape>& named_shapes() {
       {"csg_union",
        {},
        [](const auto&) {
-         return node(NodeKind::unite, {}, {node(NodeKind::sphere, {0.6}),
-                                           translated(node(NodeKind::box, {0.5, 0.5, 0.5}), {0.6, 0, 0})});
+         return node(NodeKind::unite, {},
+                     {node(NodeKind::sphere, {0.6}), translated(node(NodeKind::box, {0.5, 0.5, 0.5}), {0.6, 0, 0})});
        }},
       {"csg_smooth",
        {{"k", 0.2}},
        [](const auto& p) {
-         return node(NodeKind::smooth_unite, {p[0]}, {node(NodeKind::sphere, {0.6}),
-                                                       translated(node(NodeKind::box, {0.5, 0.5, 0.5}), {0.6, 0, 0})});
+         return node(NodeKind::smooth_unite, {p[0]},
+                     {node(NodeKind::sphere, {0.6}), translated(node(NodeKind::box, {0.5, 0.5, 0.5}), {0.6, 0, 0})});
        }},
   };
   return all;

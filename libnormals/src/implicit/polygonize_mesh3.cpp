@@ -1,4 +1,9 @@
 // The only Mesh_3 translation unit.
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <stdexcept>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Labeled_mesh_domain_3.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
@@ -7,11 +12,6 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/facets_in_complex_3_to_triangle_mesh.h>
 #include <CGAL/make_mesh_3.h>
-
-#include <cmath>
-#include <deque>
-#include <functional>
-#include <stdexcept>
 
 #include "normals/implicit/polygonize.h"
 
@@ -107,7 +107,8 @@ std::vector<std::pair<Point, Point>> seed_segments(const ImplicitShape& shape, i
 
 PolygonMesh polygonize(const ImplicitShape& shape, const PolygonizeOptions& options) {
   std::vector<std::pair<Point, Point>> seeds = seed_segments(shape, std::max(4, options.seed_grid));
-  if (seeds.empty()) throw std::runtime_error("polygonize: no surface inside the shape's bounds (f never changes sign)");
+  if (seeds.empty())
+    throw std::runtime_error("polygonize: no surface inside the shape's bounds (f never changes sign)");
   const Bounds b = shape.bounds();
   const Function f = [&shape](const Point& p) { return shape.evaluate(Vec3d{p.x(), p.y(), p.z()}); };
   const CGAL::Bbox_3 box(b.low.x, b.low.y, b.low.z, b.high.x, b.high.y, b.high.z);
@@ -145,7 +146,8 @@ PolygonMesh polygonize(const ImplicitShape& shape, const PolygonizeOptions& opti
     const Vec3d n = cross(mesh.positions[c[1]] - mesh.positions[c[0]], mesh.positions[c[2]] - mesh.positions[c[0]]);
     const Vec3d centre = (1.0 / 3) * (mesh.positions[c[0]] + mesh.positions[c[1]] + mesh.positions[c[2]]);
     const double probe = 1e-3 * size;
-    inward += shape.evaluate(centre + probe * normalized_or_zero(n)) < shape.evaluate(centre - probe * normalized_or_zero(n));
+    inward +=
+        shape.evaluate(centre + probe * normalized_or_zero(n)) < shape.evaluate(centre - probe * normalized_or_zero(n));
   }
   if (2 * inward > mesh.face_count())
     for (std::size_t fi = 0; fi < mesh.face_count(); ++fi)

@@ -34,8 +34,10 @@ enum class NodeKind {
   unite,        // min over children
   intersect,    // max over children
   subtract,     // max(first, -second)
-  smooth_unite, smooth_intersect, smooth_subtract,  // blend radius k
-  transform,    // the child at translate + R (scale * p): parameters t (3), rotation matrix (9, column-major), scale (3)
+  smooth_unite,
+  smooth_intersect,
+  smooth_subtract,  // blend radius k
+  transform,  // the child at translate + R (scale * p): parameters t (3), rotation matrix (9, column-major), scale (3)
 };
 
 struct ImplicitNode {
@@ -68,9 +70,9 @@ class ImplicitShape {
   // (infinity when the shape has none).
   double crease_margin(Vec3d p) const;
 
-  bool is_distance() const { return is_distance_; }   // f is a signed distance (|grad f| = 1 off creases)
+  bool is_distance() const { return is_distance_; }      // f is a signed distance (|grad f| = 1 off creases)
   double feature_size() const { return feature_size_; }  // smallest characteristic length (radius, half extent)
-  Bounds bounds() const { return bounds_; }           // a box holding the surface, with a margin
+  Bounds bounds() const { return bounds_; }              // a box holding the surface, with a margin
   const ImplicitNode& root() const { return root_; }
 
  private:
@@ -87,7 +89,6 @@ class ImplicitShape {
 // csg_union (a sphere and a box: creases where they meet), csg_smooth (the same, smoothly blended, k 0.2).
 // Every named shape also takes cx, cy, cz (centre, 0). Throws std::invalid_argument naming what is wrong.
 std::span<const std::string_view> implicit_shape_names();
-ImplicitShape make_implicit_shape(std::string_view name,
-                                  std::span<const std::pair<std::string, double>> settings = {});
+ImplicitShape make_implicit_shape(std::string_view name, std::span<const std::pair<std::string, double>> settings = {});
 
 }  // namespace normals::implicit

@@ -8,9 +8,9 @@
 namespace normals::implicit {
 
 struct PolygonizeOptions {
-  double facet_size = 0;       // largest facet circumradius, world units; 0: feature size / 3
-  double facet_distance = 0;   // largest distance from a facet's circumcentre to the surface; 0: facet size / 20
-  double facet_angle = 30;     // smallest facet angle, degrees (Mesh_3 guarantees up to 30)
+  double facet_size = 0;         // largest facet circumradius, world units; 0: feature size / 3
+  double facet_distance = 0;     // largest distance from a facet's circumcentre to the surface; 0: facet size / 20
+  double facet_angle = 30;       // smallest facet angle, degrees (Mesh_3 guarantees up to 30)
   double relative_error = 1e-6;  // of the bounding box's diagonal: how closely vertices lie on the surface
   int seed_grid = 40;            // sign changes on a grid of this many cells per axis seed every component
 };
