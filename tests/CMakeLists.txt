@@ -63,6 +63,11 @@ if(NORMALS_BUILD_ADAPTERS)
                                                          normals_warnings)
   gtest_discover_tests(normals_polygonize_tests DISCOVERY_TIMEOUT 60)
 
+  add_executable(normals_hard_case_peer_tests hard/peers_on_hard_cases_test.cpp)
+  target_link_libraries(normals_hard_case_peer_tests PRIVATE normals_io normals_peers GTest::gtest_main normals_warnings)
+  target_compile_definitions(normals_hard_case_peer_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  gtest_discover_tests(normals_hard_case_peer_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(normals_adapter_tests adapters_test.cpp)
   target_link_libraries(normals_adapter_tests PRIVATE normals_openmesh normals_cgal normals_test_support CGAL::CGAL GTest::gtest_main)
   gtest_discover_tests(normals_adapter_tests DISCOVERY_TIMEOUT 60)
@@ -72,3 +77,16 @@ if(NOT NORMALS_SANITIZE)  # an instrumented static library cannot be linked by a
   add_test(NAME install_and_find_package
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 endif()
+
+# The generator of data/hard/ (checked in; rerun by hand after changing a case).
+add_executable(make_hard_cases hard/make_hard_cases.cpp)
+target_link_libraries(make_hard_cases PRIVATE normals_warnings)
+
+# The hard-case corpus against MPFR references.
+add_executable(normals_hard_case_tests hard/hard_cases_test.cpp hard/reference.cpp)
+target_include_directories(normals_hard_case_tests PRIVATE ${PROJECT_SOURCE_DIR}/libnormals/src  # fan_gatherer.h
+                                                   ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(normals_hard_case_tests PRIVATE normals_io normals_test_support mpfr gmp GTest::gtest_main
+                                                      normals_warnings)
+target_compile_definitions(normals_hard_case_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(normals_hard_case_tests DISCOVERY_TIMEOUT 60)
