@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_gltf_reader fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader)
+((${#targets[@]})) || targets=(fuzz_gltf_reader fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader fuzz_mesh_normals)
 
 CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNORMALS_BUILD_FUZZERS=ON -DNORMALS_SANITIZE=ON \
   -DNORMALS_BUILD_TESTS=OFF -DNORMALS_BUILD_BENCH=OFF -DNORMALS_BUILD_ADAPTERS=OFF >/dev/null
@@ -23,18 +23,24 @@ for target in "${targets[@]}"; do
   if [ -n "${FUZZ_RUNS:-}" ]; then
     corpus=build-fuzz/reproducible-corpus/$format
     rm -rf "$corpus"
-    limits=(-seed=1 -runs="$FUZZ_RUNS")
-    echo "--- $target: $FUZZ_RUNS inputs from seed 1"
+    runs=$FUZZ_RUNS
+    # The mesh target runs every method on every input: a third of the inputs costs about what a reader's take.
+    [ "$target" = fuzz_mesh_normals ] && runs=$((FUZZ_RUNS / 3))
+    limits=(-seed=1 -runs="$runs")
+    echo "--- $target: $runs inputs from seed 1"
   else
     corpus=build-fuzz/corpus/$format
     limits=(-max_total_time="$seconds")
     echo "--- $target for ${seconds}s"
   fi
   mkdir -p "$corpus"
+  # Readers are seeded by the round-trip corpus of data/io/, the mesh target by raw byte seeds of its own.
+  seeds=data/io/$format
+  [ -d "$seeds" ] || seeds=tests/fuzz/seeds/$format
   log=build-fuzz/$target.log
   status=0
   build-fuzz/bin/"$target" "${limits[@]}" -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
-    -artifact_prefix=build-fuzz/artifacts/"$target"- -print_final_stats=1 "$corpus" data/io/"$format" \
+    -artifact_prefix=build-fuzz/artifacts/"$target"- -print_final_stats=1 "$corpus" "$seeds" \
     >"$log" 2>&1 || status=$?
   grep -E "^(stat::number_of_executed_units|stat::new_units_added|SUMMARY|fuzz invariant)" "$log" || true
   if [ "$status" -ne 0 ]; then

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "normals/face_normals.h"
+#include "normals/surfaces/tessellate.h"
 #include "test_support.h"
 
 namespace normals {
@@ -71,6 +72,18 @@ TEST(CornerNormals, Crease180IsTheVertexNormalBitForBit) {
     EXPECT_EQ(r.report.fans, sphere.vertex_count());
     EXPECT_EQ(r.report.sharp_edges, 0u);
   }
+}
+
+TEST(CornerNormals, Crease180IsTheVertexNormalForTheFitAtLowValenceToo) {
+  // Valence 3 and 4 (random diagonals): the quadric fit widens a whole vertex to its two-ring; a fan holding
+  // all of the vertex's corners must do the same (found by fuzz_mesh_normals).
+  const PolygonMesh mesh = surfaces::tessellate(*surfaces::make_surface("torus"),
+                                                {.kind = surfaces::Tessellation::irregular, .resolution = 24})
+                               .mesh;
+  const Corners r = corners(mesh, 180, {}, Weighting::quadric);
+  const std::vector<Vec3d> vertex = per_vertex_normals(mesh, {Weighting::quadric, 1});
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c)
+    ASSERT_EQ(r.normals[c], vertex[mesh.face_indices[c]]) << "corner " << c;
 }
 
 TEST(CornerNormals, FacesFoldedBackAreSmoothAt180AndSharpBelow) {

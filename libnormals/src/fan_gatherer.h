@@ -150,10 +150,7 @@ class FanGatherer {
     const Index begin = adjacency_.offsets[v];
     const Index end = adjacency_.offsets[v + 1];
     if (begin == end) return {{}, NormalStatus::isolated};
-    whole_vertex_ = true;
-    const VertexResult result = fan(IndexRange{begin, end});
-    whole_vertex_ = false;
-    return result;
+    return fan(IndexRange{begin, end});
   }
 
   // The normal of a set of adjacency entries (a range of Index), in the order given.
@@ -207,7 +204,9 @@ class FanGatherer {
       center = mesh_.face_indices[adjacency_.corners[i]];
       add_face_vertices(adjacency_.faces[i], center);
     }
-    if (whole_vertex_ && ring_.size() < 5) {
+    // A fan holding all of the vertex's corners is the whole vertex (crease 180 gives the vertex normal).
+    const bool whole = entries.size() == adjacency_.offsets[center + 1] - adjacency_.offsets[center];
+    if (whole && ring_.size() < 5) {
       const std::size_t one_ring = ring_.size();
       for (std::size_t k = 0; k < one_ring; ++k) {
         const Index w = ring_[k];
@@ -262,7 +261,6 @@ class FanGatherer {
   std::vector<Term> terms_;  // scratch of the canonical path, reused across the vertices of one worker
   std::vector<Index> ring_;  // scratch of the fit: neighbour vertices
   std::vector<Vec3d> points_;
-  bool whole_vertex_ = false;
 };
 
 }  // namespace normals::detail

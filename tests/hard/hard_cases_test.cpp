@@ -1,8 +1,8 @@
 // The hard-case corpus (data/hard/) against exact references: every method matches the reference where it is
 // defined and follows the documented fallback where it is not; nothing is ever NaN or Inf.
-#include <gtest/gtest.h>
-
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "fan_gatherer.h"  // detail::corner_weight: the corner angles and Max weights themselves
 #include "normals/face_normals.h"
@@ -57,7 +57,8 @@ TEST_P(HardCase, FaceNormalsAnglesAndMaxWeightsMatchTheExactReference) {
     for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
       const double angle =
           detail::corner_weight(mesh_view, Weighting::angle, static_cast<Index>(f), c, normals[f], areas[f]);
-      const double max = detail::corner_weight(mesh_view, Weighting::max, static_cast<Index>(f), c, normals[f], areas[f]);
+      const double max =
+          detail::corner_weight(mesh_view, Weighting::max, static_cast<Index>(f), c, normals[f], areas[f]);
       EXPECT_NEAR(angle, ref.corner_angles[c], angle_tolerance) << "corner " << c;
       EXPECT_NEAR(max, ref.corner_max_weights[c], max_tolerance * ref.corner_max_weights[c]) << "corner " << c;
     }
@@ -105,11 +106,12 @@ TEST_P(HardCase, VertexNormalsMatchTheReferenceOrFollowTheFallback) {
 TEST(HardCases, ScaledAndTranslatedOctahedraGiveTheAxesExactly) {
   // Every vertex normal of an octahedron is its axis, at any scale (1e-150, 1e150 in double; 1e-30, 1e30 in
   // float) and translated by 1e8 (whose unit offsets are exact): bit for bit, in every weighting.
-  for (const char* name : {"scaled_octahedron_scale1e-150", "scaled_octahedron_scale1e+150",
-                           "translated_octahedron_offset1e8", "scaled_octahedron_scale1e-30",
-                           "scaled_octahedron_scale1e+30"}) {
+  for (const char* name :
+       {"scaled_octahedron_scale1e-150", "scaled_octahedron_scale1e+150", "translated_octahedron_offset1e8",
+        "scaled_octahedron_scale1e-30", "scaled_octahedron_scale1e+30"}) {
     const PolygonMesh mesh = io::read_mesh_file(std::string(NORMALS_DATA_DIR "/hard/") + name + ".obj").mesh();
-    const bool single = std::string(name).find("e-30") != std::string::npos || std::string(name).find("e+30") != std::string::npos;
+    const bool single =
+        std::string(name).find("e-30") != std::string::npos || std::string(name).find("e+30") != std::string::npos;
     const Vec3d axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     for (const Weighting w : all_weightings()) {
       if (single) {
@@ -132,7 +134,10 @@ TEST(HardCases, ScaledAndTranslatedOctahedraGiveTheAxesExactly) {
 INSTANTIATE_TEST_SUITE_P(Corpus, HardCase, ::testing::ValuesIn(cases()), [](const auto& test_info) {
   std::string name;
   for (const char c : test_info.param.stem().string())
-    name += c == '-' ? std::string("minus") : c == '+' ? std::string("plus") : std::isalnum(static_cast<unsigned char>(c)) ? std::string(1, c) : "_";
+    name += c == '-'                                      ? std::string("minus")
+            : c == '+'                                    ? std::string("plus")
+            : std::isalnum(static_cast<unsigned char>(c)) ? std::string(1, c)
+                                                          : "_";
   return name;
 });
 

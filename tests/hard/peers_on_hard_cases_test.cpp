@@ -1,9 +1,9 @@
 // What the peers return on the hard cases, beside ours: the README's table comes from this test's output.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "normals/io/mesh_file.h"
 #include "normals/vertex_normals.h"
@@ -45,8 +45,9 @@ TEST(HardCases, OursNeverNanWhereThePeersMayBe) {
   for (const auto& entry : fs::directory_iterator(NORMALS_DATA_DIR "/hard"))
     if (entry.path().extension() == ".obj") paths.push_back(entry.path());
   std::sort(paths.begin(), paths.end());
-  std::printf("| case | vertices | ours (angle; zeros are the documented fallback) | OpenMesh update_normals | "
-              "CGAL compute_vertex_normals |\n|---|---:|---|---|---|\n");
+  std::printf(
+      "| case | vertices | ours (angle; zeros are the documented fallback) | OpenMesh update_normals | "
+      "CGAL compute_vertex_normals |\n|---|---:|---|---|---|\n");
   for (const fs::path& path : paths) {
     const PolygonMesh mesh = io::read_mesh_file(path.string()).mesh();
     const Counts ours = count(per_vertex_normals(mesh, {Weighting::angle, 1}));

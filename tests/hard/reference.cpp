@@ -173,8 +173,7 @@ ExactReference exact_reference(const PolygonMesh& mesh) {
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
     for (int w = 0; w < 4; ++w) {
       r.vertex_normals[v][w] = unit_double(sums[v][w]);
-      r.vertex_sum_ratios[v][w] =
-          magnitudes[v][w].sign() > 0 ? (norm(sums[v][w]) / magnitudes[v][w]).to_double() : 0.0;
+      r.vertex_sum_ratios[v][w] = magnitudes[v][w].sign() > 0 ? (norm(sums[v][w]) / magnitudes[v][w]).to_double() : 0.0;
     }
   return r;
 }

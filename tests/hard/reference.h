@@ -13,10 +13,10 @@
 namespace normals::testing {
 
 struct ExactReference {
-  std::vector<Vec3d> face_normals;       // unit, rounded to double; zero where the exact area vector is zero
-  std::vector<double> face_areas;        // |area vector| / 2
-  std::vector<double> corner_angles;     // radians: atan2(|e1 x e2|, e1.e2) for triangles, the in-plane angle in
-                                         // (0, 2 pi) for polygons; 0 in degenerate faces
+  std::vector<Vec3d> face_normals;         // unit, rounded to double; zero where the exact area vector is zero
+  std::vector<double> face_areas;          // |area vector| / 2
+  std::vector<double> corner_angles;       // radians: atan2(|e1 x e2|, e1.e2) for triangles, the in-plane angle in
+                                           // (0, 2 pi) for polygons; 0 in degenerate faces
   std::vector<double> corner_max_weights;  // |sin| / (|e1| |e2|); 0 in degenerate faces or at zero edges
   // Per vertex, per weighting (uniform, area, angle, max): the unit weighted sum, and |sum| / sum |w n| (how
   // much cancellation left: 0 for a knife edge, 1 for a flat fan).
