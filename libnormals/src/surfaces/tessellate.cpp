@@ -97,7 +97,6 @@ void tessellate_patch(const ParametricSurface& surface, int patch, const Tessell
   struct GridPoint {
     Index vertex;
     Vec3d normal;
-    double v;
   };
   std::vector<GridPoint> grid(static_cast<std::size_t>(nu + 1) * (nv + 1));
   const auto at = [&](int i, int j) -> GridPoint& { return grid[static_cast<std::size_t>(j) * (nu + 1) + i]; };
@@ -114,7 +113,7 @@ void tessellate_patch(const ParametricSurface& surface, int patch, const Tessell
         v += options.jitter * (2 * hashed_uniform(key ^ 0xA5A5A5A5A5A5A5A5ull) - 1) / nv;
       }
       const SurfacePoint point = surface.evaluate(patch, u, v);
-      at(i, j) = {builder.vertex(point.position), point.normal, v};
+      at(i, j) = {builder.vertex(point.position), point.normal};
     }
   }
 
