@@ -25,8 +25,8 @@ struct Bytes {
 
 // Coordinates from a table of awkward values, or small dyadic ones at a wide range of scales.
 double coordinate(Bytes& in) {
-  static constexpr double special[16] = {0,     1,     -1,      0.5,   1e-300, -1e300, 5e-324, 1e-12,
-                                         1e8,   1e8 + 1, 1e150, 1e-150, 0x1p-1074, 3,     -0.0,   1 + 0x1p-52};
+  static constexpr double special[16] = {0,   1,       -1,    0.5,    1e-300,    -1e300, 5e-324, 1e-12,
+                                         1e8, 1e8 + 1, 1e150, 1e-150, 0x1p-1074, 3,      -0.0,   1 + 0x1p-52};
   const std::uint8_t a = in.next(), b = in.next();
   if (a & 0x80) return special[b & 15];
   return std::ldexp(static_cast<double>(static_cast<std::int8_t>(b)), (a & 0x7f) - 64);
@@ -46,7 +46,8 @@ std::vector<bool> single_fan_vertices(const PolygonMesh& mesh) {
   std::map<std::pair<Index, Index>, int> directed;
   bool manifold = true;
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    const auto face = std::span(mesh.face_indices).subspan(mesh.face_offsets[f], mesh.face_offsets[f + 1] - mesh.face_offsets[f]);
+    const auto face =
+        std::span(mesh.face_indices).subspan(mesh.face_offsets[f], mesh.face_offsets[f + 1] - mesh.face_offsets[f]);
     if (face.size() < 3 || repeats_a_vertex(face)) manifold = false;
     for (std::size_t k = 0; k < face.size(); ++k)
       if (++directed[{face[k], face[(k + 1) % face.size()]}] > 1) manifold = false;

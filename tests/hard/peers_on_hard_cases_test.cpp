@@ -46,14 +46,23 @@ TEST(HardCases, OursNeverNanWhereThePeersMayBe) {
     if (entry.path().extension() == ".obj") paths.push_back(entry.path());
   std::sort(paths.begin(), paths.end());
   std::printf(
-      "| case | vertices | ours (angle; zeros are the documented fallback) | OpenMesh update_normals | "
+      "| case | vertices | ours, every weighting (zeros: the documented fallback) | OpenMesh update_normals | "
       "CGAL compute_vertex_normals |\n|---|---:|---|---|---|\n");
   for (const fs::path& path : paths) {
     const PolygonMesh mesh = io::read_mesh_file(path.string()).mesh();
-    const Counts ours = count(per_vertex_normals(mesh, {Weighting::angle, 1}));
-    EXPECT_EQ(ours.non_finite, 0u) << path;
-    EXPECT_EQ(ours.not_unit, 0u) << path;
-    std::string row = "| " + path.stem().string() + " | " + std::to_string(mesh.vertex_count()) + " | " + cell(ours);
+    // One cell when every weighting returns the same kind of result, else one entry per weighting.
+    std::string ours, first;
+    bool same = true;
+    for (const Weighting w : all_weightings()) {
+      const Counts c = count(per_vertex_normals(mesh, {w, 1}));
+      EXPECT_EQ(c.non_finite, 0u) << path << " " << to_string(w);
+      EXPECT_EQ(c.not_unit, 0u) << path << " " << to_string(w);
+      if (first.empty()) first = cell(c);
+      same = same && cell(c) == first;
+      ours += (ours.empty() ? "" : ", ") + std::string(to_string(w)) + ": " + cell(c);
+    }
+    std::string row =
+        "| " + path.stem().string() + " | " + std::to_string(mesh.vertex_count()) + " | " + (same ? first : ours);
     for (const peers::PeerMethod method : {peers::PeerMethod::openmesh, peers::PeerMethod::cgal}) {
       std::vector<Vec3d> normals(mesh.vertex_count());
       const auto peer = peers::make_peer(method, mesh);
