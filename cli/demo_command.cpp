@@ -30,10 +30,7 @@ shading::Image real_mesh_render(const std::string& path, std::optional<double> c
   shading::SceneObject object;
   object.source.mesh_path = path;
   object.fit_to_unit_sphere = true;
-  object.front.diffuse = {1.0, 0.8, 0.0, 1};
-  object.front.specular = {1, 1, 1, 1};
-  object.front.shininess = 100;
-  object.back = object.front;
+  object.front = object.back = shading::notes_material();
   scene.objects = {object};
   scene.shading = mode;
   scene.crease_degrees = crease;

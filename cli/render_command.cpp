@@ -22,16 +22,6 @@ struct RenderOptions {
   bool explain = false;
 };
 
-// The course notes' material: ambient 0.2, diffuse (1, 0.8, 0), specular 1, shininess 100.
-shading::Material notes_material() {
-  shading::Material m;
-  m.ambient = {0.2, 0.2, 0.2, 1};
-  m.diffuse = {1.0, 0.8, 0.0, 1};
-  m.specular = {1, 1, 1, 1};
-  m.shininess = 100;
-  return m;
-}
-
 int run_render(const RenderOptions& options) {
   if (options.input.empty() && options.scene_file.empty())
     throw CLI::ValidationError("render", "give a mesh IN, a --scene, or both");
@@ -42,7 +32,7 @@ int run_render(const RenderOptions& options) {
     shading::SceneObject object;
     object.source.mesh_path = options.input;
     object.fit_to_unit_sphere = true;
-    object.front = object.back = scene.objects.empty() ? notes_material() : scene.objects.front().front;
+    object.front = object.back = scene.objects.empty() ? shading::notes_material() : scene.objects.front().front;
     scene.objects = {object};
   }
   if (options.shading == "flat")

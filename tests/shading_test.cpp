@@ -237,10 +237,7 @@ Scene sphere_scene(ShadingMode mode) {
   object.source.surface = "sphere";
   object.source.tessellation = "ico";
   object.source.resolution = 24;
-  object.front.diffuse = {1, 0.8, 0, 1};
-  object.front.specular = {1, 1, 1, 1};
-  object.front.shininess = 100;
-  object.back = object.front;
+  object.front = object.back = notes_material();
   scene.objects = {object};
   scene.shading = mode;
   return scene;

@@ -16,15 +16,6 @@ namespace {
 
 constexpr double camera_distance = 30;
 
-Material notes_material() {
-  Material m;
-  m.ambient = {0.2, 0.2, 0.2, 1};
-  m.diffuse = {1.0, 0.8, 0.0, 1};
-  m.specular = {1, 1, 1, 1};
-  m.shininess = 100;
-  return m;
-}
-
 // Half the image height covers this many world units at the origin's depth.
 double half_view_height(const Camera& camera) {
   return std::tan(camera.fov_y_degrees * std::numbers::pi / 360) * camera_distance;

@@ -64,6 +64,14 @@ Matrix4 Transform::matrix() const {
   return multiply(t, multiply(r, s));
 }
 
+Material notes_material() {
+  Material m;
+  m.diffuse = {1.0, 0.8, 0.0, 1};
+  m.specular = {1, 1, 1, 1};
+  m.shininess = 100;
+  return m;
+}
+
 Scene notes_example_scene() {
   Scene scene;
   Light light = default_light(0);

@@ -97,6 +97,9 @@ struct Scene {
   Rgba background{0, 0, 0, 1};
 };
 
+// The course notes' material: ambient 0.2, diffuse (1, 0.8, 0), specular 1, shininess 100.
+Material notes_material();
+
 // The course notes' example: light 0 at (1, 2, 3, 1) with white diffuse and specular, material ambient 0.2,
 // diffuse (1, 0.8, 0), specular 1, shininess 100, global ambient 0.2; the camera at (0, 0, 3) looking at the
 // origin. Objects are the caller's.
