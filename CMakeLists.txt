@@ -17,6 +17,7 @@ option(NORMALS_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(NORMALS_BUILD_ADAPTERS "Build the OpenMesh and CGAL adapters" ON)
 option(NORMALS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(NORMALS_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NORMALS_NATIVE_ARCH "Compile the normal methods for this machine's instruction set (-march=native); turn off for binaries that must run elsewhere" ON)
 
 if(NORMALS_BUILD_FUZZERS)
   # Every library object is instrumented for coverage so the fuzzer sees into the readers.

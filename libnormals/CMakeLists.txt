@@ -6,6 +6,7 @@ add_library(normals_core
   src/angular_error.cpp
   src/corner_normals.cpp
   src/face_normals.cpp
+  src/face_terms.cpp
   src/implicit/gradient.cpp
   src/implicit/implicit_shape.cpp
   src/mesh.cpp
@@ -25,6 +26,14 @@ target_include_directories(normals_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(normals_core PUBLIC cxx_std_20)
 target_link_libraries(normals_core PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:normals_warnings>)
+# No errno from sqrt (nothing reads it; the check costs a branch per call). -ffp-contract=off: a fused
+# multiply-add rounds differently from a product and a sum, which would break the exact identities the methods
+# rely on (a x b == -(b x a), axis-aligned normals exact) and differ between machines.
+target_compile_options(normals_core PRIVATE -fno-math-errno -ffp-contract=off)
+if(NORMALS_NATIVE_ARCH)
+  # The vector units the face pass's loops (corner angles above all) are written for.
+  target_compile_options(normals_core PRIVATE -march=native)
+endif()
 set_target_properties(normals_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
 
 # I/O: OBJ, PLY and OFF reading and writing into the plain mesh model.

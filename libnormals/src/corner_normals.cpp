@@ -7,6 +7,7 @@
 #include <string>
 
 #include "face_pass.h"
+#include "face_terms.h"
 #include "fan_gatherer.h"
 #include "parallel.h"
 
@@ -39,22 +40,21 @@ Index find_root(std::vector<Index>& parent, Index i) {
   return i;
 }
 
-template <class T>
+// Gatherer: detail::TermGatherer or detail::FanGatherer (fan() and direction()).
+template <class T, class Gatherer>
 class CornerFans {
  public:
   CornerFans(const MeshView<T>& mesh, const VertexCorners& adjacency, const CornerNormalsOptions& options,
-             const SharpEdgeMarks& marks, const std::vector<std::uint64_t>& marked, std::span<const Vec3d> face_normals,
-             std::span<const double> face_areas)
+             const SharpEdgeMarks& marks, const std::vector<std::uint64_t>& marked, Gatherer gather)
       : mesh_(mesh),
         adjacency_(adjacency),
         marks_(marks),
         marked_(marked),
-        face_normals_(face_normals),
         cos_crease_(std::cos(options.crease_degrees * std::numbers::pi / 180)),
         sin_crease_(std::sin(options.crease_degrees * std::numbers::pi / 180)),
         every_edge_sharp_(options.crease_degrees == 0),
         no_crease_(options.crease_degrees >= 180),
-        gather_(mesh, adjacency, options.weighting, face_normals, face_areas) {}
+        gather_(std::move(gather)) {}
 
   void vertex(Index v, std::span<Vec3<T>> corner_normals, Counts& counts) {
     const Index begin = adjacency_.offsets[v];
@@ -126,14 +126,15 @@ class CornerFans {
       const std::uint32_t gb = marks_.face_smoothing_groups[face_b];
       if (ga == 0 || gb == 0 || ga != gb) return EdgeKind::smoothing_group;
     }
-    const Vec3d na = face_normals_[face_a];
-    const Vec3d nb = face_normals_[face_b];
+    const Vec3d na = gather_.direction(face_a);
+    const Vec3d nb = gather_.direction(face_b);
     // A degenerate face has no direction to disagree with: it joins the fan.
     if (na == Vec3d{} || nb == Vec3d{}) return EdgeKind::smooth;
     if (no_crease_) return EdgeKind::smooth;  // 180 degrees: sin(pi) rounds to 1e-16, which must not count
-    // For unit normals at angle a in [0, pi] and a crease t in (0, pi]: a > t exactly when
+    // For normals at angle a in [0, pi] and a crease t in (0, pi]: a > t exactly when
     // sin(a - t) = sin a cos t - cos a sin t > 0. Sine and cosine parts as |na x nb| and na . nb keep small
-    // angles accurate (acos of the dot product would not), with no transcendental call per edge.
+    // angles accurate (acos of the dot product would not), with no transcendental call per edge; both scale
+    // with |na| |nb|, so the directions need not be unit.
     const double sine = length(cross(na, nb));
     const double cosine = dot(na, nb);
     return sine * cos_crease_ - cosine * sin_crease_ > 0 ? EdgeKind::crease : EdgeKind::smooth;
@@ -143,11 +144,10 @@ class CornerFans {
   const VertexCorners& adjacency_;
   const SharpEdgeMarks& marks_;
   const std::vector<std::uint64_t>& marked_;
-  std::span<const Vec3d> face_normals_;
   double cos_crease_, sin_crease_;  // of the crease angle
   bool every_edge_sharp_;
   bool no_crease_;
-  detail::FanGatherer<T> gather_;
+  Gatherer gather_;
   std::vector<EdgeSide> sides_;  // scratch, reused across the vertices of one worker
   std::vector<Index> parent_;
   std::vector<Index> entries_;
@@ -176,20 +176,31 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
   }
   std::sort(marked.begin(), marked.end());
 
+  detail::check_adjacency(vertices, mesh.corner_count(), adjacency, "per_corner_normals");
   NormalsWorkspace own_workspace;
+  NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
   CornerNormalsReport report;
-  const auto [prepared, degenerate] =
-      detail::prepare_faces(mesh, adjacency, options.threads, workspace, own_workspace, "per_corner_normals");
-  const NormalsWorkspace& scratch = *prepared;
-  report.degenerate_faces = degenerate;
-
   Counts counts[detail::max_workers] = {};
-  detail::parallel_for(vertices, options.threads, 1 << 12, [&](int worker, std::size_t begin, std::size_t end) {
-    CornerFans<T> fans(mesh, adjacency, options, marks, marked, scratch.face_normals, scratch.face_areas);
-    Counts local;
-    for (std::size_t v = begin; v < end; ++v) fans.vertex(static_cast<Index>(v), corner_normals, local);
-    counts[worker] = local;
-  });
+  const auto gather_fans = [&](const auto& make_gatherer) {
+    detail::parallel_for(vertices, options.threads, 1 << 12, [&](int worker, std::size_t begin, std::size_t end) {
+      CornerFans fans(mesh, adjacency, options, marks, marked, make_gatherer());
+      Counts local;
+      for (std::size_t v = begin; v < end; ++v) fans.vertex(static_cast<Index>(v), corner_normals, local);
+      counts[worker] = local;
+    });
+  };
+  if (options.weighting == Weighting::quadric) {
+    report.degenerate_faces =
+        detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_corner_normals").second;
+    const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
+    gather_fans(
+        [&] { return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces); });
+  } else {
+    check_structure(mesh, "per_corner_normals");
+    report.degenerate_faces =
+        detail::compute_face_terms(mesh, options.weighting, options.threads, scratch).degenerate_faces;
+    gather_fans([&] { return detail::TermGatherer<T>(mesh, adjacency, options.weighting, scratch); });
+  }
   for (const Counts& c : counts) {
     report.boundary_edges += c.by_kind[static_cast<int>(EdgeKind::boundary)];
     report.non_manifold_edges += c.by_kind[static_cast<int>(EdgeKind::non_manifold)];

@@ -30,37 +30,19 @@ FaceNormal from_area_vector(Vec3d area_vector, double error_bound, double invers
           0.5 * (magnitude / scale) * inverse_scale_squared};
 }
 
-double max3(double a, double b, double c) {
-  const double ab = a > b ? a : b;
-  return ab > c ? ab : c;
-}
-
 FaceNormal triangle_normal(Vec3d p0, Vec3d p1, Vec3d p2) {
-  Vec3d e0 = p1 - p0;  // opposite p2
-  Vec3d e1 = p2 - p1;  // opposite p0
-  Vec3d e2 = p0 - p2;  // opposite p1
-  const double m = max3(max_abs_component(e0), max_abs_component(e1), max_abs_component(e2));
-  if (!(m > 0) || !std::isfinite(m)) return {};
-  // Rescaled so that the largest component is near 1: the squared area vector below stays a normal double.
-  const double scale = power_of_two_scale(m);
-  if (scale != 1) {
-    e0 = scale * e0;
-    e1 = scale * e1;
-    e2 = scale * e2;
+  const detail::TriangleCross t = detail::triangle_cross(p0, p1, p2);
+  const double inverse_scale_squared = 1.0 / (t.scale * t.scale);
+  if (detail::decidable_directly(t)) {
+    if (!(t.squared_length > t.bound_squared)) return {};
+    // Dividing (not multiplying by a reciprocal) rounds each component once: axis-aligned normals come out
+    // exact. Adding +0 turns a -0 component into +0, so equal directions have equal bits.
+    const double magnitude = std::sqrt(t.squared_length);
+    return {{t.cross.x / magnitude + 0.0, t.cross.y / magnitude + 0.0, t.cross.z / magnitude + 0.0},
+            0.5 * magnitude * inverse_scale_squared};
   }
-  const double l0 = dot(e0, e0);
-  const double l1 = dot(e1, e1);
-  const double l2 = dot(e2, e2);
-  // Cross the two shortest edges, i.e. at the corner opposite the longest one: the smallest rounding error.
-  // Chosen by selects, not branches: which edge is longest is unpredictable from face to face.
-  const bool longest_is_0 = l0 >= l1 && l0 >= l2;
-  const bool longest_is_1 = !longest_is_0 && l1 >= l2;
-  const Vec3d a = longest_is_0 ? e2 : (longest_is_1 ? e0 : e1);
-  const Vec3d b = longest_is_0 ? e1 : (longest_is_1 ? e2 : e0);
-  const double la_lb = longest_is_0 ? l2 * l1 : (longest_is_1 ? l0 * l2 : l1 * l0);
-  const Vec3d n = cross(b, a);  // = cross(a, -b)
-  constexpr double relative_bound = 32 * unit_roundoff;
-  return from_area_vector(n, relative_bound * std::sqrt(la_lb), 1.0 / (scale * scale));
+  // A subnormal squared length, or non-finite input: the rescaling path.
+  return from_area_vector(t.cross, std::sqrt(t.bound_squared), inverse_scale_squared);
 }
 
 template <class T>

@@ -18,21 +18,26 @@ template <class T, class Out>
 std::size_t compute_face_normals(const MeshView<T>& mesh, std::span<Vec3<Out>> normals, std::span<Out> areas,
                                  int threads);
 
-// What vertex and corner normals share before their gather: the adjacency must be this mesh's (else
-// std::invalid_argument naming `caller`), and the face pass fills `workspace` (the caller's, or `own`).
-// Returns the workspace used and the number of degenerate faces.
+// The adjacency must be this mesh's (else std::invalid_argument naming `caller`).
+inline void check_adjacency(std::size_t vertices, std::size_t corners, const VertexCorners& adjacency,
+                            const char* caller) {
+  if (adjacency.vertex_count() != vertices || adjacency.corners.size() != corners || adjacency.faces.size() != corners)
+    throw std::invalid_argument(std::string(caller) + ": adjacency was built for another mesh");
+}
+
+// The face pass of the quadric fit (which needs unit normals and areas of whole faces): fills `workspace`
+// (the caller's, or `own`) with face normals (face_vectors) and areas (face_scalars), after
+// check_adjacency. Returns the workspace used and the number of degenerate faces.
 template <class T>
 std::pair<NormalsWorkspace*, std::size_t> prepare_faces(const MeshView<T>& mesh, const VertexCorners& adjacency,
                                                         int threads, NormalsWorkspace* workspace, NormalsWorkspace& own,
                                                         const char* caller) {
-  if (adjacency.vertex_count() != mesh.vertex_count() || adjacency.corners.size() != mesh.corner_count() ||
-      adjacency.faces.size() != mesh.corner_count())
-    throw std::invalid_argument(std::string(caller) + ": adjacency was built for another mesh");
+  check_adjacency(mesh.vertex_count(), mesh.corner_count(), adjacency, caller);
   NormalsWorkspace& scratch = workspace ? *workspace : own;
-  scratch.face_normals.resize(mesh.face_count());
-  scratch.face_areas.resize(mesh.face_count());
+  scratch.face_vectors.resize(mesh.face_count());
+  scratch.face_scalars.resize(mesh.face_count());
   const std::size_t degenerate =
-      compute_face_normals(mesh, std::span(scratch.face_normals), std::span(scratch.face_areas), threads);
+      compute_face_normals(mesh, std::span(scratch.face_vectors), std::span(scratch.face_scalars), threads);
   return {&scratch, degenerate};
 }
 

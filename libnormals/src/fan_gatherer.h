@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geometry.h"
+#include "normals/face_normals.h"
 #include "normals/vertex_normals.h"
 #include "quadric_fit.h"
 
@@ -132,18 +133,35 @@ struct IndexRange {
   std::size_t size() const { return last - first; }
 };
 
-// Sums weighted face normals over a set of a vertex's adjacency entries (all of them for a vertex normal, one
-// fan's for a corner normal) and applies the degeneracy policy of vertex_normals.h.
+// Where the careful gather gets unit face normals and areas: from the quadric path's face pass ...
+struct PrecomputedFaces {
+  std::span<const Vec3d> normals;
+  std::span<const double> areas;
+  FaceNormal operator()(Index face) const { return {normals[face], areas[face]}; }
+};
+
+// ... or computed again where needed (the fallback of the fast gather, face_terms.h, which has no unit
+// normals of its own): the same function, so the same bits.
 template <class T>
+struct RecomputedFaces {
+  const MeshView<T>* mesh;
+  FaceNormal operator()(Index face) const {
+    const Index first = mesh->face_offsets[face];
+    return face_normal(mesh->positions, mesh->face_indices.subspan(first, mesh->face_offsets[face + 1] - first));
+  }
+};
+
+// Sums weighted face normals over a set of a vertex's adjacency entries (all of them for a vertex normal, one
+// fan's for a corner normal) and applies the degeneracy policy of vertex_normals.h, carefully: exact
+// magnitudes, the rounding-bound test, the canonical re-summation.
+template <class T, class Faces>
 class FanGatherer {
  public:
-  FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting,
-              std::span<const Vec3d> face_normals, std::span<const double> face_areas)
-      : mesh_(mesh),
-        adjacency_(adjacency),
-        weighting_(weighting),
-        face_normals_(face_normals),
-        face_areas_(face_areas) {}
+  FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, Faces faces)
+      : mesh_(mesh), adjacency_(adjacency), weighting_(weighting), faces_(faces) {}
+
+  // A vector along the face's normal (zero when degenerate), for the crease test.
+  Vec3d direction(Index face) const { return faces_(face).normal; }
 
   // The normal of a whole vertex.
   VertexResult vertex(std::size_t v) {
@@ -162,11 +180,12 @@ class FanGatherer {
     Vec3d only_normal;
     for (const Index i : entries) {
       const Index face = adjacency_.faces[i];
-      const Vec3d n = face_normals_[face];
+      const FaceNormal face_data = faces_(face);
+      const Vec3d n = face_data.normal;
       if (n == Vec3d{}) continue;  // degenerate face: contributes nothing
       ++contributing;
       only_normal = n;
-      const double w = corner_weight(mesh_, weighting_, face, adjacency_.corners[i], n, face_areas_[face]);
+      const double w = corner_weight(mesh_, weighting_, face, adjacency_.corners[i], n, face_data.area);
       weighted.add(w * n, w);
       uniform.add(n, 1);
     }
@@ -234,9 +253,10 @@ class FanGatherer {
     terms_.clear();
     for (const Index i : entries) {
       const Index face = adjacency_.faces[i];
-      const Vec3d n = face_normals_[face];
+      const FaceNormal face_data = faces_(face);
+      const Vec3d n = face_data.normal;
       if (n == Vec3d{}) continue;
-      const double w = corner_weight(mesh_, weighting, face, adjacency_.corners[i], n, face_areas_[face]);
+      const double w = corner_weight(mesh_, weighting, face, adjacency_.corners[i], n, face_data.area);
       terms_.push_back({w * n, w});
     }
     std::sort(terms_.begin(), terms_.end(), [](const Term& a, const Term& b) {
@@ -256,8 +276,7 @@ class FanGatherer {
   const MeshView<T>& mesh_;
   const VertexCorners& adjacency_;
   Weighting weighting_;
-  std::span<const Vec3d> face_normals_;
-  std::span<const double> face_areas_;
+  Faces faces_;
   std::vector<Term> terms_;  // scratch of the canonical path, reused across the vertices of one worker
   std::vector<Index> ring_;  // scratch of the fit: neighbour vertices
   std::vector<Vec3d> points_;

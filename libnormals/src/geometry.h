@@ -14,8 +14,9 @@ constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() / 2;
 // The power of two that brings a vector whose largest component is m into [0.5, 1), so that products of two
 // or four such components neither overflow nor underflow. Exact: scaling by it changes no bit of a mantissa.
 inline double power_of_two_scale(double m) {
-  // Inside this range, squared lengths of cross products (m^4) stay normal doubles; skip the cost.
-  constexpr double low = 0x1p-240;
+  // Inside this range, squared lengths of cross products (m^4), even times a rounding bound (2^-94), stay
+  // normal doubles; skip the cost.
+  constexpr double low = 0x1p-200;
   constexpr double high = 0x1p+240;
   if ((m > low && m < high) || !(m > 0) || !std::isfinite(m)) return 1.0;
   // Clamped so that the factor itself is a normal double even for subnormal or near-overflow m.
@@ -32,6 +33,95 @@ inline Vec3d to_double(Vec3f a) {
 template <class T>
 Vec3<T> from_double(Vec3d a) {
   return {static_cast<T>(a.x), static_cast<T>(a.y), static_cast<T>(a.z)};
+}
+
+inline double max3(double a, double b, double c) {
+  const double ab = a > b ? a : b;
+  return ab > c ? ab : c;
+}
+
+// Squared lengths at or above this are normal doubles with room to spare: the fast paths compare them
+// directly; below it they defer to the careful, rescaling ones.
+constexpr double normal_squared_floor = 0x1p-1000;
+
+// A triangle's edges and the cross product it is judged by: the two shortest edges, at the corner opposite
+// the longest one, give the smallest rounding error. Edges are rescaled by an exact power of two when their
+// largest component lies outside the range where m^4 stays a normal double.
+struct TriangleCross {
+  Vec3d cross;             // of the two shortest edges: twice the area vector, in scaled units
+  double squared_length;   // dot(cross, cross)
+  double bound_squared;    // |cross| <= sqrt(bound_squared) is rounding noise: no direction
+  Vec3d edges[3];          // scaled e0 = p1 - p0, e1 = p2 - p1, e2 = p0 - p2
+  double edge_squared[3];  // their squared lengths
+  double scale;            // the power of two the edges were multiplied by (1 in the common case)
+};
+
+inline TriangleCross triangle_cross(Vec3d p0, Vec3d p1, Vec3d p2) {
+  Vec3d e0 = p1 - p0;  // opposite p2
+  Vec3d e1 = p2 - p1;  // opposite p0
+  Vec3d e2 = p0 - p2;  // opposite p1
+  const double m = max3(max_abs_component(e0), max_abs_component(e1), max_abs_component(e2));
+  const double scale = power_of_two_scale(m);
+  if (scale != 1) {
+    e0 = scale * e0;
+    e1 = scale * e1;
+    e2 = scale * e2;
+  }
+  const double l0 = dot(e0, e0);
+  const double l1 = dot(e1, e1);
+  const double l2 = dot(e2, e2);
+  // Chosen by selects, not branches: which edge is longest is unpredictable from face to face.
+  const bool longest_is_0 = l0 >= l1 && l0 >= l2;
+  const bool longest_is_1 = !longest_is_0 && l1 >= l2;
+  const Vec3d a = longest_is_0 ? e2 : (longest_is_1 ? e0 : e1);
+  const Vec3d b = longest_is_0 ? e1 : (longest_is_1 ? e2 : e0);
+  const double la_lb = longest_is_0 ? l2 * l1 : (longest_is_1 ? l0 * l2 : l1 * l0);
+  const Vec3d n = cross(b, a);  // = cross(a, -b), oriented like the triangle
+  constexpr double relative_bound = 32 * unit_roundoff;
+  return {n, dot(n, n), relative_bound * relative_bound * la_lb, {e0, e1, e2}, {l0, l1, l2}, scale};
+}
+
+// Whether the comparisons of squared_length against bound_squared are exact enough to decide degeneracy
+// directly: finite and not down among the subnormals (where the careful path rescales the cross product).
+inline bool decidable_directly(const TriangleCross& t) {
+  return t.squared_length < std::numeric_limits<double>::infinity() &&
+         (t.squared_length >= normal_squared_floor || t.bound_squared >= normal_squared_floor);
+}
+
+// atan2(s, c) for s >= 0, in [0, pi], with a relative error of a few units in the last place: Cephes' rational
+// approximation of atan on [0, tan(pi/8)] after an exact-enough reduction, with one division for the
+// reduction and one for the approximation. Several times cheaper than std::atan2, and needs no branches.
+// Requires s and c finite, not both zero.
+inline double corner_angle(double s, double c) {
+  constexpr double quarter_pi = 0x1.921fb54442d18p-1;
+  constexpr double half_pi = 0x1.921fb54442d18p+0;
+  constexpr double pi = 0x1.921fb54442d18p+1;
+  constexpr double pi_low = 1.2246467991473532e-16;  // pi - double(pi)
+  // Selects are written as exact arithmetic with 0/1 factors (x + 0 * y == x), which compilers turn into
+  // vector code without masked instructions; ternaries stay branches.
+  const double ac = std::fabs(c);
+  const double steep = s > ac;  // beyond pi/4 from the c axis: atan2 = pi/2 - atan(ac / s)
+  const double lo = s < ac ? s : ac;
+  const double hi = s < ac ? ac : s;
+  // t = lo / hi in [0, 1]; beyond tan(pi/8), atan t = pi/4 + atan((lo - hi) / (lo + hi)).
+  const double upper = lo > 0.41421356237309504880 * hi;
+  const double x = (lo - upper * hi) / (hi + upper * lo);
+  const double z = x * x;
+  const double p =
+      (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
+       1.228866684490136173410e2) *
+          z -
+      6.485021904942025371773e1;
+  const double q =
+      ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
+       4.853903996359136964868e2) *
+          z +
+      1.945506571482613964425e2;
+  double a = x + x * (z * p / q);
+  a = upper * quarter_pi + (a + upper * (0.25 * pi_low));
+  a = steep * half_pi + ((1 - 2 * steep) * a + steep * (0.5 * pi_low));
+  const double obtuse = c < 0;
+  return obtuse * pi + ((1 - 2 * obtuse) * a + obtuse * pi_low);
 }
 
 // The angle between a and b in [0, pi]: atan2(|a x b|, a.b) is accurate for every angle, where acos of the

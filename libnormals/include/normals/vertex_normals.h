@@ -22,6 +22,7 @@
 // canonical (sorted) order, which does not depend on the order of the input.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -52,11 +53,15 @@ struct NormalsReport {
   std::size_t isolated_vertices = 0;
 };
 
-// Scratch memory the caller may keep between calls to avoid reallocating (and re-faulting) per-face buffers.
-// It holds no results that outlive a call.
+// Scratch memory the caller may keep between calls to avoid reallocating (and re-faulting, which costs about
+// 10 us per 4 KiB page on some machines) the per-face and per-corner buffers of the face pass. It holds no
+// results that outlive a call; its contents are unspecified.
 struct NormalsWorkspace {
-  std::vector<Vec3d> face_normals;
-  std::vector<double> face_areas;
+  std::vector<Vec3d> face_vectors;
+  std::vector<double> face_scalars;
+  std::vector<std::array<double, 4>> face_terms;
+  std::vector<double> corner_weights;
+  std::vector<std::array<double, 4>> vertex_sums;
 };
 
 // Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status

@@ -1,0 +1,105 @@
+// The fast path of vertex and corner normals (every weighting but the quadric fit): a fused face pass that
+// leaves, per face, the vector each of its corners adds to the weighted sum and, for angle and Max weights,
+// one weight per corner; then a gather that is a plain weighted sum of those vectors. Internal.
+//
+// Term vectors per face (triangles whose edges need no rescaling; other faces get the careful face pass's
+// values, the ones of face_normals.h and corner_weight):
+//   uniform  the unit normal n                  (weight 1)
+//   area     half the cross product, A n        (weight 1)
+//   angle    the unit normal n                  (weight: the corner angle, from |cross| and the corner's dot)
+//   max      the cross product c = 2 A n        (weight 1 / (|e1|^2 |e2|^2) for the corner's two edges)
+// so that weight * vector is the term of vertex_normals.h, up to rounding. A degenerate face has the zero
+// vector; a face whose terms would not be finite has NaN, which sends every sum it enters to the careful path.
+//
+// The gather accepts a sum only when it is plainly nonzero: |sum| above the vanishing threshold taken against
+// the sum of the terms' 1-norms (which bounds the sum of their lengths from above, so the verdict is the one
+// the exact magnitudes would give). Everything else (vanishing or undecided sums, a single contributing face,
+// non-finite terms) goes to FanGatherer with recomputed faces, which applies the policy exactly. So the
+// results differ from the careful path's by rounding only, and every status is the careful one.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <span>
+
+#include "fan_gatherer.h"
+#include "normals/vertex_normals.h"
+
+namespace normals::detail {
+
+// A face's term vector and its 1-norm (x, y, z, |x| + |y| + |z|): with a corner weight w >= 0 the corner's
+// term is w times all four, so sums of terms and of their 1-norms are one 4-wide sum.
+using FaceTerm = std::array<double, 4>;
+
+struct FaceTermsSummary {
+  std::size_t degenerate_faces = 0;
+};
+
+// Fills workspace.face_terms (one per face) and, for angle and max, workspace.corner_weights (one per
+// corner). Preconditions: check_structure(mesh), weighting is not quadric.
+template <class T>
+FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting, int threads,
+                                    NormalsWorkspace& workspace);
+
+// Sums every vertex's terms in the order of its corners (the adjacency's order, so the sums are the
+// gather's, bit for bit) into workspace.vertex_sums, by walking the faces in order. Each worker owns a range
+// of vertices and walks all faces, so the order of additions is the same for any thread count. Walking faces
+// in order is what makes it fast: faces near in the file share vertices, while the faces around one vertex
+// are scattered over the face array.
+template <class T>
+void accumulate_vertex_terms(const MeshView<T>& mesh, Weighting weighting, int threads, NormalsWorkspace& workspace);
+
+// Whether a vertex's or fan's sum of terms (with the sum of their 1-norms in sum[3]) over `entries` corners is
+// plainly nonzero, so that its direction is the normal (see the top of this file). A single corner always
+// takes the careful path, which gives its face's normal bit for bit.
+inline bool plainly_nonzero(const FaceTerm& sum, std::size_t entries) {
+  const double norm_sum = sum[3];
+  if (entries < 2 || !(norm_sum > 0x1p-400 && norm_sum < 0x1p+400)) return false;
+  const double slack = 4 * static_cast<double>(entries + 4) * unit_roundoff;
+  const double above = (vanishing_fraction * (1 + slack) + 2 * slack) * norm_sum;
+  return sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2] > above * above;
+}
+
+template <class T>
+class TermGatherer {
+ public:
+  TermGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting,
+               const NormalsWorkspace& workspace)
+      : adjacency_(adjacency),
+        terms_(workspace.face_terms),
+        weights_(weighting == Weighting::angle || weighting == Weighting::max
+                     ? std::span<const double>(workspace.corner_weights)
+                     : std::span<const double>()),
+        careful_(mesh, adjacency, weighting, RecomputedFaces<T>{&mesh}) {}
+
+  template <class Entries>
+  VertexResult fan(const Entries& entries) {
+    // The additions of accumulate_vertex_terms, in the same order, so a whole vertex's fan is its normal.
+    FaceTerm sum{};
+    for (const Index i : entries) {
+      const FaceTerm& term = terms_[adjacency_.faces[i]];
+      if (term[3] == 0) continue;  // degenerate face: contributes nothing
+      const double w = weights_.empty() ? 1.0 : weights_[adjacency_.corners[i]];
+      for (int k = 0; k < 4; ++k) sum[k] += weights_.empty() ? term[k] : w * term[k];
+    }
+    if (plainly_nonzero(sum, entries.size())) return {normalized_or_zero(Vec3d{sum[0], sum[1], sum[2]}), NormalStatus::ok};
+    return careful_.fan(entries);
+  }
+
+  // The careful path for a whole vertex whose accumulated sum was not plainly nonzero.
+  VertexResult careful_vertex(std::size_t v) { return careful_.vertex(v); }
+
+  // A vector along the face's normal (zero when degenerate), for the crease test, which is scale-invariant.
+  Vec3d direction(Index face) const {
+    const FaceTerm& term = terms_[face];
+    return std::isfinite(term[3]) ? Vec3d{term[0], term[1], term[2]} : careful_.direction(face);
+  }
+
+ private:
+  const VertexCorners& adjacency_;
+  std::span<const FaceTerm> terms_;
+  std::span<const double> weights_;
+  FanGatherer<T, RecomputedFaces<T>> careful_;
+};
+
+}  // namespace normals::detail
