@@ -12,3 +12,6 @@ add_executable(normals_bench
 )
 target_link_libraries(normals_bench PRIVATE normals_core normals_io normals_peers normals_shading normals_test_support benchmark::benchmark)
 target_include_directories(normals_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# The largest real mesh of the CGAL data, extracted by the tests' normals_cgal_meshes target.
+target_compile_definitions(normals_bench PRIVATE NORMALS_CGAL_MESH_DIR="${PROJECT_BINARY_DIR}/cgal-data/data/meshes")
+add_dependencies(normals_bench normals_cgal_meshes)

@@ -1,15 +1,24 @@
-// Vertex normals: our weightings (double and float positions, 1 and 2 threads) beside OpenMesh, CGAL and a
-// STREAM-style copy giving the memory-bandwidth bound, all on the same icosphere in one run.
+// Normals on meshes from 41k to 2.6M vertices: face normals, vertex normals for every weighting (double and
+// float positions, 1 and 2 threads), corner normals with a crease, beside OpenMesh update_normals, CGAL
+// compute_vertex_normals and a STREAM-style copy giving this machine's memory-bandwidth bound, in one run.
 //
-// Library timings use caller-provided output buffers and a NormalsWorkspace reused across iterations, and an
-// adjacency built once (the deforming-mesh case); "with adjacency" rebuilds it every iteration.
+// Meshes (the first argument of every benchmark): 0 icosphere 41k vertices, 1 icosphere 655k, 2 icosphere
+// 2.6M, 3 the 655k icosphere with faces shuffled and vertices renumbered at random (no locality left),
+// 4 refined_elephant.off (44k vertices, the largest real mesh of the CGAL data).
+//
+// Library timings use caller-provided output buffers and a NormalsWorkspace reused across iterations, with
+// the adjacency built once: the deforming-mesh case (same connectivity, new positions), which is what a
+// renderer or simulation calls every frame. "adjacency rebuilt" includes building it every iteration.
 #include <cstring>
 #include <map>
 #include <memory>
+#include <thread>
 
 #include <benchmark/benchmark.h>
 
 #include "normals/corner_normals.h"
+#include "normals/face_normals.h"
+#include "normals/io/mesh_file.h"
 #include "normals/vertex_normals.h"
 #include "peers.h"
 #include "test_support.h"
@@ -17,16 +26,29 @@
 namespace normals::bench {
 namespace {
 
-std::unique_ptr<peers::Peer> make_cgal_double_peer(const PolygonMesh& mesh) {
-  return peers::make_peer(peers::PeerMethod::cgal, mesh);
+constexpr int mesh_kinds = 5;
+
+PolygonMesh make_bench_mesh(int id) {
+  switch (id) {
+    case 0: return testing::make_icosphere(6);
+    case 1: return testing::make_icosphere(8);
+    case 2: return testing::make_icosphere(9);
+    case 3: return testing::shuffle(testing::make_icosphere(8), 2026).mesh;
+    default: return io::read_mesh_file(NORMALS_CGAL_MESH_DIR "/refined_elephant.off").mesh();
+  }
 }
 
-// Icosphere levels: 6 -> 40,962 vertices; 8 -> 655,362; 9 -> 2,621,442.
-const PolygonMesh& icosphere(int level) {
+// Made once per run (the 2.6M icosphere takes seconds), outside every timed region.
+const PolygonMesh& bench_mesh(int id) {
   static std::map<int, PolygonMesh> cache;
-  auto it = cache.find(level);
-  if (it == cache.end()) it = cache.emplace(level, testing::make_icosphere(level)).first;
+  auto it = cache.find(id);
+  if (it == cache.end()) it = cache.emplace(id, make_bench_mesh(id)).first;
   return it->second;
+}
+
+const char* mesh_name(int id) {
+  constexpr const char* names[mesh_kinds] = {"ico41k", "ico655k", "ico2.6M", "shuffled655k", "elephant44k"};
+  return names[id];
 }
 
 // Bytes a vertex-normal pass must move at least: read positions and indices, write normals once.
@@ -41,17 +63,25 @@ void set_counters(benchmark::State& state, const PolygonMesh& mesh, double bytes
       benchmark::Counter(static_cast<double>(mesh.vertex_count()) * 1e-9,
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["GB/s"] = benchmark::Counter(bytes * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["vertices"] = static_cast<double>(mesh.vertex_count());
 }
 
 template <class T>
-void our_vertex_normals(benchmark::State& state) {
-  const PolygonMesh& mesh = icosphere(static_cast<int>(state.range(0)));
-  const auto weighting = static_cast<Weighting>(state.range(1));
-  const int threads = static_cast<int>(state.range(2));
+std::vector<Vec3<T>> positions_as(const PolygonMesh& mesh) {
   std::vector<Vec3<T>> positions(mesh.vertex_count());
   for (std::size_t v = 0; v < positions.size(); ++v)
     positions[v] = {static_cast<T>(mesh.positions[v].x), static_cast<T>(mesh.positions[v].y),
                     static_cast<T>(mesh.positions[v].z)};
+  return positions;
+}
+
+// Args: mesh, weighting, threads.
+template <class T>
+void vertex_normals(benchmark::State& state) {
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  const auto weighting = static_cast<Weighting>(state.range(1));
+  const int threads = static_cast<int>(state.range(2));
+  const std::vector<Vec3<T>> positions = positions_as<T>(mesh);
   const MeshView<T> mesh_view{positions, mesh.face_offsets, mesh.face_indices};
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
   std::vector<Vec3<T>> normals(mesh.vertex_count());
@@ -60,16 +90,34 @@ void our_vertex_normals(benchmark::State& state) {
     per_vertex_normals(mesh_view, adjacency, {weighting, threads}, std::span(normals), {}, &workspace);
     benchmark::DoNotOptimize(normals.data());
   }
-  state.SetLabel(std::string(to_string(weighting)) + (sizeof(T) == 4 ? " float" : " double") + " t" +
-                 std::to_string(threads));
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " " + std::string(to_string(weighting)) +
+                 (sizeof(T) == 4 ? " float" : " double") + " t" + std::to_string(threads));
   set_counters(state, mesh, minimum_bytes<T>(mesh));
 }
 
-// Corner normals with a crease, on the same mesh and buffers as vertex normals; the icosphere's neighbouring
-// faces meet at a few degrees, so a 2-degree crease splits most vertices and 30 degrees none.
-void our_corner_normals(benchmark::State& state) {
-  const PolygonMesh& mesh = icosphere(static_cast<int>(state.range(0)));
-  const auto crease = static_cast<double>(state.range(1));
+// Args: mesh, threads.
+void face_normals(benchmark::State& state) {
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  const int threads = static_cast<int>(state.range(1));
+  std::vector<Vec3d> normals(mesh.face_count());
+  std::vector<double> areas(mesh.face_count());
+  for (auto _ : state) {
+    per_face_normals(view(mesh), std::span(normals), std::span(areas), {threads});
+    benchmark::DoNotOptimize(normals.data());
+  }
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " faces double t" +
+                 std::to_string(threads));
+  set_counters(state, mesh,
+               static_cast<double>(mesh.vertex_count() * sizeof(Vec3d) + mesh.corner_count() * sizeof(Index) +
+                                   mesh.face_count() * (sizeof(Vec3d) + sizeof(double))));
+}
+
+// Corner normals with a crease, angle weighting. The icosphere's neighbouring faces meet at a few degrees
+// (level 8: ~0.5), so 0.1 degrees splits every vertex and 30 none; the elephant has both kinds.
+// Args: mesh, crease in tenths of a degree, threads.
+void corner_normals(benchmark::State& state) {
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  const double crease = static_cast<double>(state.range(1)) / 10;
   const int threads = static_cast<int>(state.range(2));
   const VertexCorners adjacency = build_vertex_corners(view(mesh));
   std::vector<Vec3d> normals(mesh.corner_count());
@@ -78,12 +126,14 @@ void our_corner_normals(benchmark::State& state) {
     per_corner_normals(view(mesh), adjacency, {Weighting::angle, crease, threads}, {}, std::span(normals), &workspace);
     benchmark::DoNotOptimize(normals.data());
   }
-  state.SetLabel("angle double t" + std::to_string(threads) + " crease " + std::to_string(state.range(1)));
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " corners angle crease " +
+                 std::to_string(crease) + " t" + std::to_string(threads));
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
-void our_vertex_normals_with_adjacency(benchmark::State& state) {
-  const PolygonMesh& mesh = icosphere(static_cast<int>(state.range(0)));
+// Args: mesh, weighting.
+void vertex_normals_with_adjacency(benchmark::State& state) {
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
   const auto weighting = static_cast<Weighting>(state.range(1));
   std::vector<Vec3d> normals(mesh.vertex_count());
   NormalsWorkspace workspace;
@@ -92,59 +142,85 @@ void our_vertex_normals_with_adjacency(benchmark::State& state) {
     per_vertex_normals(view(mesh), adjacency, {weighting, 1}, std::span(normals), {}, &workspace);
     benchmark::DoNotOptimize(normals.data());
   }
-  state.SetLabel(std::string(to_string(weighting)) + " double t1, adjacency rebuilt");
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " " + std::string(to_string(weighting)) +
+                 " double t1, adjacency rebuilt");
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
+std::unique_ptr<peers::Peer> make_cgal_peer(const PolygonMesh& mesh) {
+  return peers::make_peer(peers::PeerMethod::cgal, mesh);
+}
+
+// Args: mesh.
 void peer(benchmark::State& state, std::unique_ptr<peers::Peer> (*make)(const PolygonMesh&), const char* name) {
-  const PolygonMesh& mesh = icosphere(static_cast<int>(state.range(0)));
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
   const std::unique_ptr<peers::Peer> p = make(mesh);
   for (auto _ : state) p->compute_vertex_normals();
-  state.SetLabel(name);
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " " + name);
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
 // The bandwidth bound: copy as many bytes as the minimum vertex-normal pass moves (read half, write half).
+// Args: mesh, threads.
 void stream_copy(benchmark::State& state) {
-  const PolygonMesh& mesh = icosphere(static_cast<int>(state.range(0)));
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  const int threads = static_cast<int>(state.range(1));
   const std::size_t bytes = static_cast<std::size_t>(minimum_bytes<double>(mesh) / 2);
   std::vector<char> from(bytes, 1), to(bytes, 0);
   for (auto _ : state) {
-    std::memcpy(to.data(), from.data(), bytes);
+    if (threads == 1) {
+      std::memcpy(to.data(), from.data(), bytes);
+    } else {
+      std::thread other([&] { std::memcpy(to.data() + bytes / 2, from.data() + bytes / 2, bytes - bytes / 2); });
+      std::memcpy(to.data(), from.data(), bytes / 2);
+      other.join();
+    }
     benchmark::DoNotOptimize(to.data());
   }
-  state.SetLabel("memcpy of the minimum traffic");
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " memcpy of the minimum traffic t" +
+                 std::to_string(threads));
   set_counters(state, mesh, 2.0 * static_cast<double>(bytes));
 }
 
-void sizes_weightings_threads(benchmark::internal::Benchmark* b) {
-  for (const int level : {6, 8})
+void every_mesh(benchmark::internal::Benchmark* b) {
+  for (int m = 0; m < mesh_kinds; ++m) b->Arg(m);
+}
+void every_mesh_and_thread_count(benchmark::internal::Benchmark* b) {
+  for (int m = 0; m < mesh_kinds; ++m)
+    for (const int threads : {1, 2}) b->Args({m, threads});
+}
+// The quadric fit costs ~1 us per vertex: the big icospheres at one thread count only.
+void every_mesh_weighting_and_thread_count(benchmark::internal::Benchmark* b) {
+  for (int m = 0; m < mesh_kinds; ++m)
     for (const Weighting w : all_weightings())
-      for (const int threads : {1, 2}) b->Args({level, static_cast<int>(w), threads});
+      for (const int threads : {1, 2})
+        if (w != Weighting::quadric || m != 2 || threads == 2) b->Args({m, static_cast<int>(w), threads});
 }
 
-BENCHMARK(stream_copy)->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_TEMPLATE(our_vertex_normals, double)
-    ->Apply(sizes_weightings_threads)
+BENCHMARK(stream_copy)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(face_normals)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(vertex_normals, double)
+    ->Apply(every_mesh_weighting_and_thread_count)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_TEMPLATE(our_vertex_normals, float)
-    ->Apply(sizes_weightings_threads)
+BENCHMARK_TEMPLATE(vertex_normals, float)
+    ->Apply(every_mesh_weighting_and_thread_count)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(our_corner_normals)->ArgsProduct({{6, 8}, {2, 30}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(our_vertex_normals_with_adjacency)
-    ->Args({8, static_cast<int>(Weighting::area)})
+BENCHMARK(corner_normals)
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 300}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(vertex_normals_with_adjacency)
+    ->ArgsProduct({{1, 2}, {static_cast<int>(Weighting::area)}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(peer, openmesh_update_normals, peers::make_openmesh_float_peer, "OpenMesh update_normals")
-    ->Arg(6)
-    ->Arg(8)
+    ->Apply(every_mesh)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(peer, cgal_compute_vertex_normals, make_cgal_double_peer, "CGAL compute_vertex_normals")
-    ->Arg(6)
-    ->Arg(8)
+BENCHMARK_CAPTURE(peer, cgal_compute_vertex_normals, make_cgal_peer, "CGAL compute_vertex_normals")
+    ->Apply(every_mesh)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

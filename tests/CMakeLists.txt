@@ -8,12 +8,14 @@ add_executable(normals_tests
   corner_normals_test.cpp
   determinism_test.cpp
   face_normals_test.cpp
+  fast_path_test.cpp
   implicit_test.cpp
   orientation_weld_test.cpp
   surfaces_test.cpp
   vertex_normals_test.cpp
 )
 target_link_libraries(normals_tests PRIVATE normals_core normals_test_support GTest::gtest_main normals_warnings)
+target_include_directories(normals_tests PRIVATE ${PROJECT_SOURCE_DIR}/libnormals/src)  # geometry.h
 gtest_discover_tests(normals_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(normals_io_tests

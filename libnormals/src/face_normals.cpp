@@ -1,6 +1,8 @@
 #include "normals/face_normals.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "face_pass.h"
@@ -83,6 +85,39 @@ FaceNormal face_normal(std::span<const Vec3<T>> positions, std::span<const Index
 }
 
 namespace detail {
+namespace {
+
+// Faces [begin, end), all triangles, in a loop without branches so that it vectorizes: triangle_normal's
+// bits where cross_of_edges needs no rescaling (judged_unscaled); the other faces get a NaN normal, to be
+// redone carefully by the caller. Returns the number of degenerate faces among the judged ones.
+// Not inlined: inlined into a worker lambda, GCC 12 stops vectorizing the loop.
+template <class T, class Out, bool WithAreas>
+[[gnu::noinline]] std::size_t triangle_normals(const MeshView<T>& mesh, std::size_t begin, std::size_t end, std::span<Vec3<Out>> normals,
+                             std::span<Out> areas) {
+  const Index* __restrict corner = mesh.face_indices.data() + mesh.face_offsets[begin];
+  const T* __restrict coordinates = flat_coordinates(mesh.positions);
+  Vec3<Out>* __restrict normal = normals.data() + begin;
+  Out* __restrict area = areas.data() + begin;
+  std::size_t degenerate = 0;
+  for (std::size_t k = 0; k < end - begin; ++k) {
+    const Vec3d p0 = load_position(coordinates, corner[3 * k]);
+    const Vec3d p1 = load_position(coordinates, corner[3 * k + 1]);
+    const Vec3d p2 = load_position(coordinates, corner[3 * k + 2]);
+    const TriangleCross t = cross_of_edges(p1 - p0, p2 - p1, p0 - p2);
+    const bool judged = judged_unscaled(t);
+    const bool zero = judged & !(t.squared_length > t.bound_squared);
+    const bool live = judged & !zero;
+    degenerate += zero;
+    const double magnitude = std::sqrt(live ? t.squared_length : 1.0);
+    const Vec3d unit{t.cross.x / magnitude + 0.0, t.cross.y / magnitude + 0.0, t.cross.z / magnitude + 0.0};
+    constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
+    normal[k] = from_double<Out>(select(live, unit, select(zero, Vec3d{}, Vec3d{not_a_number, 0, 0})));
+    if constexpr (WithAreas) area[k] = static_cast<Out>(live ? 0.5 * magnitude : 0.0);
+  }
+  return degenerate;
+}
+
+}  // namespace
 
 template <class T, class Out>
 std::size_t compute_face_normals(const MeshView<T>& mesh, std::span<Vec3<Out>> normals, std::span<Out> areas,
@@ -95,13 +130,26 @@ std::size_t compute_face_normals(const MeshView<T>& mesh, std::span<Vec3<Out>> n
   std::size_t degenerate[max_workers] = {};
   parallel_for(faces, threads, 1 << 14, [&](int worker, std::size_t begin, std::size_t end) {
     std::size_t local_degenerate = 0;
-    for (std::size_t f = begin; f < end; ++f) {
+    const auto careful = [&](std::size_t f) {
       const Index first = mesh.face_offsets[f];
       const FaceNormal face =
           face_normal(mesh.positions, mesh.face_indices.subspan(first, mesh.face_offsets[f + 1] - first));
       normals[f] = from_double<Out>(face.normal);
       if (!areas.empty()) areas[f] = static_cast<Out>(face.area);
       local_degenerate += face.normal == Vec3d{};
+    };
+    for (std::size_t f = begin; f < end;) {
+      std::size_t run_end = f;
+      while (run_end < end && mesh.face_offsets[run_end + 1] - mesh.face_offsets[run_end] == 3) ++run_end;
+      if (run_end == f) {
+        careful(f++);
+        continue;
+      }
+      local_degenerate += areas.empty() ? triangle_normals<T, Out, false>(mesh, f, run_end, normals, areas)
+                                        : triangle_normals<T, Out, true>(mesh, f, run_end, normals, areas);
+      for (std::size_t g = f; g < run_end; ++g)
+        if (std::isnan(normals[g].x)) careful(g);
+      f = run_end;
     }
     degenerate[worker] = local_degenerate;
   });

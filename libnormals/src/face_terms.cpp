@@ -40,64 +40,40 @@ bool careful_face_terms(const MeshView<T>& mesh, Weighting weighting, Index face
   return false;
 }
 
-// Component-wise, so that compilers see selects of doubles rather than struct copies.
-inline double select(bool condition, double a, double b) {
-  return condition ? a : b;
-}
-inline Vec3d select(bool condition, Vec3d a, Vec3d b) {
-  return {select(condition, a.x, b.x), select(condition, a.y, b.y), select(condition, a.z, b.z)};
-}
-
 // Faces [begin, end), all triangles, in a loop without branches so that it vectorizes: the arithmetic of
 // triangle_cross where no rescaling is needed, written with selects. A face it cannot judge that way (edges
 // needing rescaling, subnormal or non-finite squares) gets a NaN term, to be redone carefully by the caller.
 // For angle weights it leaves cosines in the corner weights and |cross| in `sines` (0 and 1 for degenerate
 // faces, -1 for the marked ones). Returns the number of degenerate faces among the others.
+// Not inlined: inlined into a worker lambda, GCC 12 stops vectorizing the loop.
 template <class T, Weighting W>
-std::size_t triangle_terms(const MeshView<T>& mesh, std::size_t begin, std::size_t end, std::span<FaceTerm> terms,
+[[gnu::noinline]] std::size_t triangle_terms(const MeshView<T>& mesh, std::size_t begin, std::size_t end, std::span<FaceTerm> terms,
                            std::span<double> sines, std::span<double> corner_weights) {
   // __restrict: the outputs never overlap the inputs (the caller's mesh, our workspace); without the promise
   // the vectorized loop is versioned behind an overlap test.
   const Index first = mesh.face_offsets[begin];
   const Index* __restrict corner = mesh.face_indices.data() + first;
-  static_assert(sizeof(Vec3<T>) == 3 * sizeof(T));
-  const T* __restrict coordinates = &mesh.positions.data()->x;
+  const T* __restrict coordinates = flat_coordinates(mesh.positions);
   FaceTerm* __restrict term = terms.data() + begin;
   double* __restrict weight = corner_weights.data() + first;  // angle and max only
   double* __restrict sine = sines.data() + begin;             // angle only
   std::size_t degenerate = 0;
   const std::size_t count = end - begin;
   for (std::size_t k = 0; k < count; ++k) {
-    // From a flat array of coordinates: GCC 12 does not vectorize loads of Vec3<double> members.
-    const auto load = [&](Index i) {
-      return Vec3d{static_cast<double>(coordinates[3 * std::size_t{i}]),
-                   static_cast<double>(coordinates[3 * std::size_t{i} + 1]),
-                   static_cast<double>(coordinates[3 * std::size_t{i} + 2])};
-    };
-    const Vec3d p0 = load(corner[3 * k]);
-    const Vec3d p1 = load(corner[3 * k + 1]);
-    const Vec3d p2 = load(corner[3 * k + 2]);
-    const Vec3d e0 = p1 - p0;
-    const Vec3d e1 = p2 - p1;
-    const Vec3d e2 = p0 - p2;
-    const double l0 = dot(e0, e0);
-    const double l1 = dot(e1, e1);
-    const double l2 = dot(e2, e2);
-    const bool longest_is_0 = (l0 >= l1) & (l0 >= l2);
-    const bool longest_is_1 = !longest_is_0 & (l1 >= l2);
-    const Vec3d a = select(longest_is_0, e2, select(longest_is_1, e0, e1));
-    const Vec3d b = select(longest_is_0, e1, select(longest_is_1, e2, e0));
-    const double la_lb = select(longest_is_0, l2 * l1, select(longest_is_1, l0 * l2, l1 * l0));
-    const double longest = select(longest_is_0, l0, select(longest_is_1, l1, l2));
-    const Vec3d c = cross(b, a);
-    const double q = dot(c, c);
-    constexpr double relative_bound = 32 * unit_roundoff;
-    const double bound = relative_bound * relative_bound * la_lb;
-    // Where triangle_cross needs no rescaling (the longest edge's squared length brackets the largest
-    // component m: m^2 <= longest <= 3 m^2) and decidable_directly: then both compute the same bits, since
-    // rescaling by a power of two is exact while nothing overflows or underflows.
-    const bool judged = (longest > 0x1p-398) & (longest < 0x1p+480) & (q < std::numeric_limits<double>::infinity()) &
-                        ((q >= normal_squared_floor) | (bound >= normal_squared_floor));
+    const Vec3d p0 = load_position(coordinates, corner[3 * k]);
+    const Vec3d p1 = load_position(coordinates, corner[3 * k + 1]);
+    const Vec3d p2 = load_position(coordinates, corner[3 * k + 2]);
+    const TriangleCross t = cross_of_edges(p1 - p0, p2 - p1, p0 - p2);
+    const Vec3d& e0 = t.edges[0];
+    const Vec3d& e1 = t.edges[1];
+    const Vec3d& e2 = t.edges[2];
+    const double l0 = t.edge_squared[0];
+    const double l1 = t.edge_squared[1];
+    const double l2 = t.edge_squared[2];
+    const Vec3d c = t.cross;
+    const double q = t.squared_length;
+    const double bound = t.bound_squared;
+    const bool judged = judged_unscaled(t);
     const bool zero = judged & !(q > bound);
     const bool live = judged & !zero;
     degenerate += zero;

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
+#include "normals/mesh.h"
 #include "normals/vec3.h"
 
 namespace normals::detail {
@@ -44,18 +46,84 @@ inline double max3(double a, double b, double c) {
 // directly; below it they defer to the careful, rescaling ones.
 constexpr double normal_squared_floor = 0x1p-1000;
 
+// Position i of a flat coordinate array (x0 y0 z0 x1 ...), in double: GCC 12 does not vectorize loads of
+// Vec3<double> members through a Vec3 pointer, but does through a flat one.
+template <class T>
+Vec3d load_position(const T* coordinates, Index i) {
+  const std::size_t at = 3 * std::size_t{i};
+  return {static_cast<double>(coordinates[at]), static_cast<double>(coordinates[at + 1]),
+          static_cast<double>(coordinates[at + 2])};
+}
+
+template <class T>
+const T* flat_coordinates(std::span<const Vec3<T>> positions) {
+  static_assert(sizeof(Vec3<T>) == 3 * sizeof(T));
+  return &positions.data()->x;
+}
+
+// Component-wise, so that compilers see selects of doubles (which they vectorize) rather than struct copies.
+inline double select(bool condition, double a, double b) {
+  return condition ? a : b;
+}
+inline Vec3d select(bool condition, Vec3d a, Vec3d b) {
+  return {select(condition, a.x, b.x), select(condition, a.y, b.y), select(condition, a.z, b.z)};
+}
+
 // A triangle's edges and the cross product it is judged by: the two shortest edges, at the corner opposite
-// the longest one, give the smallest rounding error. Edges are rescaled by an exact power of two when their
-// largest component lies outside the range where m^4 stays a normal double.
+// the longest one, give the smallest rounding error.
 struct TriangleCross {
   Vec3d cross;             // of the two shortest edges: twice the area vector, in scaled units
   double squared_length;   // dot(cross, cross)
   double bound_squared;    // |cross| <= sqrt(bound_squared) is rounding noise: no direction
   Vec3d edges[3];          // scaled e0 = p1 - p0, e1 = p2 - p1, e2 = p0 - p2
   double edge_squared[3];  // their squared lengths
-  double scale;            // the power of two the edges were multiplied by (1 in the common case)
+  double longest_squared;  // the largest of them
+  double scale = 1;        // the power of two the edges were multiplied by (1 in the common case)
 };
 
+// From the edges as they are. Branch-free (selects), so that loops over faces vectorize; which edge is
+// longest is a coin toss from face to face, and a branch on it would be mispredicted half the time.
+// Scalar by scalar: GCC 12 copies whole Vec3d members through the stack otherwise, and the wide reload of two
+// narrow stores stalls the loop (store forwarding fails) on every face.
+inline TriangleCross cross_of_edges(Vec3d e0, Vec3d e1, Vec3d e2) {
+  TriangleCross t;
+  const double l0 = e0.x * e0.x + e0.y * e0.y + e0.z * e0.z;
+  const double l1 = e1.x * e1.x + e1.y * e1.y + e1.z * e1.z;
+  const double l2 = e2.x * e2.x + e2.y * e2.y + e2.z * e2.z;
+  const bool longest_is_0 = (l0 >= l1) & (l0 >= l2);
+  const bool longest_is_1 = !longest_is_0 & (l1 >= l2);
+  // a: the edge after the longest, b: the one before; cross(b, a) = cross(a, -b), oriented like the triangle.
+  const double ax = select(longest_is_0, e2.x, select(longest_is_1, e0.x, e1.x));
+  const double ay = select(longest_is_0, e2.y, select(longest_is_1, e0.y, e1.y));
+  const double az = select(longest_is_0, e2.z, select(longest_is_1, e0.z, e1.z));
+  const double bx = select(longest_is_0, e1.x, select(longest_is_1, e2.x, e0.x));
+  const double by = select(longest_is_0, e1.y, select(longest_is_1, e2.y, e0.y));
+  const double bz = select(longest_is_0, e1.z, select(longest_is_1, e2.z, e0.z));
+  const double la_lb = select(longest_is_0, l2 * l1, select(longest_is_1, l0 * l2, l1 * l0));
+  t.cross.x = by * az - bz * ay;
+  t.cross.y = bz * ax - bx * az;
+  t.cross.z = bx * ay - by * ax;
+  t.squared_length = t.cross.x * t.cross.x + t.cross.y * t.cross.y + t.cross.z * t.cross.z;
+  constexpr double relative_bound = 32 * unit_roundoff;
+  t.bound_squared = relative_bound * relative_bound * la_lb;
+  t.edges[0].x = e0.x;
+  t.edges[0].y = e0.y;
+  t.edges[0].z = e0.z;
+  t.edges[1].x = e1.x;
+  t.edges[1].y = e1.y;
+  t.edges[1].z = e1.z;
+  t.edges[2].x = e2.x;
+  t.edges[2].y = e2.y;
+  t.edges[2].z = e2.z;
+  t.edge_squared[0] = l0;
+  t.edge_squared[1] = l1;
+  t.edge_squared[2] = l2;
+  t.longest_squared = select(longest_is_0, l0, select(longest_is_1, l1, l2));
+  return t;
+}
+
+// With the edges rescaled by an exact power of two when their largest component lies outside the range where
+// m^4 (times a rounding bound) stays a normal double.
 inline TriangleCross triangle_cross(Vec3d p0, Vec3d p1, Vec3d p2) {
   Vec3d e0 = p1 - p0;  // opposite p2
   Vec3d e1 = p2 - p1;  // opposite p0
@@ -67,25 +135,24 @@ inline TriangleCross triangle_cross(Vec3d p0, Vec3d p1, Vec3d p2) {
     e1 = scale * e1;
     e2 = scale * e2;
   }
-  const double l0 = dot(e0, e0);
-  const double l1 = dot(e1, e1);
-  const double l2 = dot(e2, e2);
-  // Chosen by selects, not branches: which edge is longest is unpredictable from face to face.
-  const bool longest_is_0 = l0 >= l1 && l0 >= l2;
-  const bool longest_is_1 = !longest_is_0 && l1 >= l2;
-  const Vec3d a = longest_is_0 ? e2 : (longest_is_1 ? e0 : e1);
-  const Vec3d b = longest_is_0 ? e1 : (longest_is_1 ? e2 : e0);
-  const double la_lb = longest_is_0 ? l2 * l1 : (longest_is_1 ? l0 * l2 : l1 * l0);
-  const Vec3d n = cross(b, a);  // = cross(a, -b), oriented like the triangle
-  constexpr double relative_bound = 32 * unit_roundoff;
-  return {n, dot(n, n), relative_bound * relative_bound * la_lb, {e0, e1, e2}, {l0, l1, l2}, scale};
+  TriangleCross t = cross_of_edges(e0, e1, e2);
+  t.scale = scale;
+  return t;
 }
 
 // Whether the comparisons of squared_length against bound_squared are exact enough to decide degeneracy
 // directly: finite and not down among the subnormals (where the careful path rescales the cross product).
 inline bool decidable_directly(const TriangleCross& t) {
-  return t.squared_length < std::numeric_limits<double>::infinity() &&
-         (t.squared_length >= normal_squared_floor || t.bound_squared >= normal_squared_floor);
+  return (t.squared_length < std::numeric_limits<double>::infinity()) &
+         ((t.squared_length >= normal_squared_floor) | (t.bound_squared >= normal_squared_floor));
+}
+
+// Whether cross_of_edges on unscaled edges gives triangle_cross's bits and a direct decision: the longest
+// edge's squared length brackets the largest component m (m^2 <= longest <= 3 m^2) inside the range where
+// triangle_cross does not rescale, and rescaling by a power of two is exact while nothing overflows or
+// underflows. The fast loops take such faces; the others go the careful way.
+inline bool judged_unscaled(const TriangleCross& t) {
+  return (t.longest_squared > 0x1p-398) & (t.longest_squared < 0x1p+480) & decidable_directly(t);
 }
 
 // atan2(s, c) for s >= 0, in [0, pi], with a relative error of a few units in the last place: Cephes' rational

@@ -37,6 +37,13 @@ std::string find_structural_error(std::size_t vertex_count, std::span<const Inde
     return "face_offsets ends at " + to_string(face_offsets.back()) + " but there are " +
            to_string(face_indices.size()) + " corners";
   if (vertex_count > std::numeric_limits<Index>::max()) return "more than 2^32-1 vertices";
+  // The verdict first, in two loops that vectorize (every normal function runs this check on entry); the
+  // walk below only names the first offender.
+  bool ascending = true;
+  for (std::size_t f = 0; f + 1 < face_offsets.size(); ++f) ascending &= face_offsets[f] <= face_offsets[f + 1];
+  Index largest = 0;
+  for (const Index v : face_indices) largest = v > largest ? v : largest;
+  if (ascending && (face_indices.empty() || largest < vertex_count)) return {};
   const std::size_t faces = face_offsets.size() - 1;
   for (std::size_t f = 0; f < faces; ++f) {
     const Index begin = face_offsets[f];
