@@ -8,6 +8,7 @@
 
 #include "geometry.h"
 #include "normals/corner_normals.h"
+#include "normals/face_normals.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
 
@@ -75,7 +76,8 @@ TEST(FastPath, MixedFaceKindsInOneMesh) {
     if (f % 6 == 0) {
       // Two triangles merged into a (non-planar) quad where they share an edge a1-a2 == b?-b?; else kept.
       const Index shared_free = b[0] != a[1] && b[0] != a[2] ? b[0] : (b[1] != a[1] && b[1] != a[2] ? b[1] : b[2]);
-      const bool shares = (b[0] == a[2] || b[1] == a[2] || b[2] == a[2]) && (b[0] == a[1] || b[1] == a[1] || b[2] == a[1]);
+      const bool shares =
+          (b[0] == a[2] || b[1] == a[2] || b[2] == a[2]) && (b[0] == a[1] || b[1] == a[1] || b[2] == a[1]);
       if (shares) {
         mixed.add_face({a[0], a[1], shared_free, a[2]});
         continue;
@@ -111,6 +113,47 @@ TEST(FastPath, MixedFaceKindsInOneMesh) {
       ASSERT_EQ(corners[c], one[v]) << to_string(w) << " corner " << c;
     }
     EXPECT_EQ(one[p + 3], (Vec3d{0, 0, 1})) << to_string(w);  // the huge triangle alone at its corner
+  }
+}
+
+}  // namespace
+}  // namespace normals
+
+namespace normals {
+namespace {
+
+// Two cone fans, one of valence 6 (the corner pass's fast vertex) and one of valence 24 (beyond its 16 corners:
+// the general path), each closed by a base polygon. At crease 180 every corner is its vertex's normal; at crease
+// 0 every corner is its face's normal, bit for bit as per_face_normals gives it, for every weighting.
+TEST(FastPath, CornerFansOfLowAndHighValenceAgreeWithVertexAndFaceNormals) {
+  PolygonMesh mesh;
+  for (const int valence : {6, 24}) {
+    const Index apex = static_cast<Index>(mesh.positions.size());
+    mesh.positions.push_back({valence == 6 ? 0.0 : 5.0, 0.3, 1.0});
+    std::vector<Index> base;
+    for (int i = 0; i < valence; ++i) {
+      const double angle = 2 * 3.141592653589793 * i / valence;
+      base.push_back(static_cast<Index>(mesh.positions.size()));
+      mesh.positions.push_back({(valence == 6 ? 0.0 : 5.0) + std::cos(angle), std::sin(angle), 0.1 * (i % 3)});
+    }
+    for (int i = 0; i < valence; ++i) mesh.add_face({apex, base[i], base[(i + 1) % valence]});
+    std::vector<Index> reversed(base.rbegin(), base.rend());
+    mesh.add_face(reversed);
+  }
+  const VertexCorners adjacency = build_vertex_corners(view(mesh));
+  std::vector<Vec3d> faces(mesh.face_count());
+  per_face_normals(view(mesh), std::span(faces));
+  for (const Weighting w : all_weightings()) {
+    std::vector<Vec3d> vertices(mesh.vertex_count()), smooth(mesh.corner_count()), sharp(mesh.corner_count());
+    per_vertex_normals(view(mesh), adjacency, {w, 1}, std::span(vertices));
+    per_corner_normals(view(mesh), adjacency, {w, 180, 1}, {}, std::span(smooth));
+    const CornerNormalsReport report = per_corner_normals(view(mesh), adjacency, {w, 0, 1}, {}, std::span(sharp));
+    EXPECT_EQ(report.split_vertices, mesh.vertex_count()) << to_string(w);
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+      for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+        ASSERT_EQ(smooth[c], vertices[mesh.face_indices[c]]) << to_string(w) << " corner " << c;
+        ASSERT_EQ(sharp[c], faces[f]) << to_string(w) << " corner " << c;
+      }
   }
 }
 

@@ -56,7 +56,19 @@ class CornerFans {
         no_crease_(options.crease_degrees >= 180),
         gather_(std::move(gather)) {}
 
-  void vertex(Index v, std::span<Vec3<T>> corner_normals, Counts& counts) {
+  // Asks for the face data vertex(w) will read: the faces around a vertex lie anywhere in the face array, and
+  // waiting for each in turn dominates this pass.
+  void prefetch(Index w) const {
+    for (Index i = adjacency_.offsets[w]; i < adjacency_.offsets[w + 1]; ++i) {
+      const Index face = adjacency_.faces[i];
+      __builtin_prefetch(&mesh_.face_indices[mesh_.face_offsets[face]]);
+      gather_.prefetch(face);
+    }
+  }
+
+  // `vertex_sums`: the accumulated sums of vertex normals' fast path (face_terms.h), or empty.
+  void vertex(Index v, std::span<Vec3<T>> corner_normals, Counts& counts,
+              std::span<const std::array<double, 4>> vertex_sums) {
     const Index begin = adjacency_.offsets[v];
     const Index end = adjacency_.offsets[v + 1];
     const Index k = end - begin;
@@ -64,6 +76,7 @@ class CornerFans {
       ++counts.isolated;
       return;
     }
+    if (k <= max_fast_corners && fast_vertex(v, corner_normals, counts, vertex_sums)) return;
     sides_.clear();
     for (Index slot = 0; slot < k; ++slot) {
       const Index corner = adjacency_.corners[begin + slot];
@@ -112,31 +125,186 @@ class CornerFans {
   }
 
  private:
+  static constexpr Index max_fast_corners = 16;
+
+  // The common vertex without sorting or allocating: every neighbour w is the next vertex of at most one corner
+  // and the previous vertex of at most one (so every edge is a boundary or a consistently oriented manifold
+  // edge), and no face repeats v or folds back (next != prev). Fans are then the chains of corners linked
+  // across smooth edges: the same edges, kinds, fans and entry orders as the general path below, so the same
+  // bits. Returns false (having written and counted nothing) for any other vertex.
+  bool fast_vertex(Index v, std::span<Vec3<T>> corner_normals, Counts& counts,
+                   std::span<const std::array<double, 4>> vertex_sums) {
+    const Index begin = adjacency_.offsets[v];
+    const Index k = adjacency_.offsets[v + 1] - begin;
+    Index next[max_fast_corners], prev[max_fast_corners], root[max_fast_corners];
+    for (Index slot = 0; slot < k; ++slot) {
+      const Index corner = adjacency_.corners[begin + slot];
+      const Index face = adjacency_.faces[begin + slot];
+      const Index first = mesh_.face_offsets[face];
+      const Index size = mesh_.face_offsets[face + 1] - first;
+      const Index local = corner - first;
+      next[slot] = mesh_.face_indices[first + (local + 1 == size ? 0 : local + 1)];
+      prev[slot] = mesh_.face_indices[first + (local == 0 ? size - 1 : local - 1)];
+      if (next[slot] == v || prev[slot] == v || next[slot] == prev[slot]) return false;
+      root[slot] = slot;
+    }
+    for (Index a = 0; a < k; ++a)
+      for (Index b = a + 1; b < k; ++b)
+        if (next[a] == next[b] || prev[a] == prev[b]) return false;
+
+    // Each face's direction read once (two edges ask for it; the faces around a vertex lie anywhere in the
+    // face array, so these reads are the cache misses of this pass).
+    // Kept as separate coordinates: a Vec3d stored member by member and reloaded whole makes the compiler
+    // reload it with one wide load, which cannot be forwarded from the narrow stores and stalls.
+    double dx[max_fast_corners], dy[max_fast_corners], dz[max_fast_corners];
+    bool known[max_fast_corners] = {};
+    const auto direction_of = [&](Index slot) {
+      if (!known[slot]) {
+        const Vec3d d = gather_.direction(adjacency_.faces[begin + slot]);
+        dx[slot] = d.x;
+        dy[slot] = d.y;
+        dz[slot] = d.z;
+        known[slot] = true;
+      }
+      return Vec3d{dx[slot], dy[slot], dz[slot]};
+    };
+    Counts local;
+    Index successor[max_fast_corners];
+    bool closed = true;      // every edge has two sides
+    bool all_smooth = true;  // and is smooth
+    for (Index a = 0; a < k; ++a) {
+      // The edge {v, next[a]}: its other side is the corner whose previous vertex it is, if any.
+      Index b = k;
+      for (Index c = 0; c < k; ++c) b = prev[c] == next[a] ? c : b;
+      successor[a] = b;
+      EdgeKind kind = EdgeKind::boundary;
+      if (b < k) {
+        const Index face_a = adjacency_.faces[begin + a];
+        const Index face_b = adjacency_.faces[begin + b];
+        kind = classify_interior_edge(v, next[a], face_a, face_b,
+                                      [&](Index face) { return direction_of(face == face_a ? a : b); });
+        if (kind == EdgeKind::smooth) {
+          // Union by smallest slot, as the general path's union-find ends up: each fan's root is its first slot.
+          const Index ra = root_of(root, a);
+          const Index rb = root_of(root, b);
+          root[std::max(ra, rb)] = std::min(ra, rb);
+        }
+      }
+      closed = closed && b < k;
+      all_smooth = all_smooth && kind == EdgeKind::smooth;
+      if (v < next[a]) ++local.by_kind[static_cast<int>(kind)];
+    }
+    // With every next vertex matched, so is every previous one (both are k distinct values).
+    if (!closed) {
+      for (Index c = 0; c < k; ++c) {
+        // A previous vertex that is no corner's next vertex: a boundary edge seen from this side only.
+        bool matched = false;
+        for (Index a = 0; a < k; ++a) matched = matched || next[a] == prev[c];
+        if (!matched && v < prev[c]) ++local.by_kind[static_cast<int>(EdgeKind::boundary)];
+      }
+    }
+    // The usual vertex: one closed ring of smooth edges (not two rings touching at v), so one fan of all its
+    // corners, whose gather is the accumulated vertex sum.
+    Index ring = 1;
+    if (closed && all_smooth)
+      for (Index a = successor[0]; a != 0 && ring <= k; a = successor[a]) ++ring;
+    if (closed && all_smooth && ring == k) {
+      detail::VertexResult result;
+      if (!vertex_sums.empty() && detail::plainly_nonzero(vertex_sums[v], k)) {
+        const std::array<double, 4>& sum = vertex_sums[v];
+        result.normal = normalized_or_zero(Vec3d{sum[0], sum[1], sum[2]});
+      } else {
+        result = gather_.fan(detail::IndexRange{begin, begin + k});
+      }
+      local.fallback += result.status == NormalStatus::fallback;
+      local.undefined += result.status == NormalStatus::undefined;
+      const Vec3<T> normal = detail::from_double<T>(result.normal);
+      for (Index i = begin; i < begin + k; ++i) corner_normals[adjacency_.corners[i]] = normal;
+      add_counts(local, 1, counts);
+      return true;
+    }
+
+    std::size_t fans_here = 0;
+    for (Index slot = 0; slot < k; ++slot) {
+      if (root_of(root, slot) != slot) continue;
+      entries_.clear();
+      for (Index member = slot; member < k; ++member)
+        if (root_of(root, member) == slot) entries_.push_back(begin + member);
+      const detail::VertexResult result = gather_.fan(entries_);
+      local.fallback += result.status == NormalStatus::fallback;
+      local.undefined += result.status == NormalStatus::undefined;
+      for (const Index entry : entries_)
+        corner_normals[adjacency_.corners[entry]] = detail::from_double<T>(result.normal);
+      ++fans_here;
+    }
+    add_counts(local, fans_here, counts);
+    return true;
+  }
+
+  static void add_counts(const Counts& local, std::size_t fans_here, Counts& counts) {
+    for (int i = 0; i < 7; ++i) counts.by_kind[i] += local.by_kind[i];
+    counts.fallback += local.fallback;
+    counts.undefined += local.undefined;
+    counts.fans += fans_here;
+    counts.split_vertices += fans_here > 1;
+  }
+
+  static Index root_of(Index* root, Index i) {
+    while (root[i] != i) i = root[i];
+    return i;
+  }
+
   EdgeKind classify_edge(Index v, Index begin, std::span<const EdgeSide> sides) const {
     if (sides.size() == 1) return EdgeKind::boundary;
     if (sides.size() > 2) return EdgeKind::non_manifold;
     if (sides[0].outgoing == sides[1].outgoing) return EdgeKind::inconsistent;
-    if (every_edge_sharp_) return EdgeKind::crease;
-    const Index w = sides[0].other;
-    if (!marked_.empty() && std::binary_search(marked_.begin(), marked_.end(), edge_key(v, w))) return EdgeKind::marked;
     const Index face_a = adjacency_.faces[begin + sides[0].slot];
     const Index face_b = adjacency_.faces[begin + sides[1].slot];
+    return classify_interior_edge(v, sides[0].other, face_a, face_b,
+                                  [&](Index face) { return gather_.direction(face); });
+  }
+
+  // A consistently oriented manifold edge {v, w} between faces a and b; `direction` gives a face's normal
+  // direction (any length; zero when degenerate), asked for only when the crease angle decides.
+  template <class Direction>
+  EdgeKind classify_interior_edge(Index v, Index w, Index face_a, Index face_b, const Direction& direction) const {
+    if (every_edge_sharp_) return EdgeKind::crease;
+    if (!marked_.empty() && std::binary_search(marked_.begin(), marked_.end(), edge_key(v, w))) return EdgeKind::marked;
     if (!marks_.face_smoothing_groups.empty()) {
       const std::uint32_t ga = marks_.face_smoothing_groups[face_a];
       const std::uint32_t gb = marks_.face_smoothing_groups[face_b];
       if (ga == 0 || gb == 0 || ga != gb) return EdgeKind::smoothing_group;
     }
-    const Vec3d na = gather_.direction(face_a);
-    const Vec3d nb = gather_.direction(face_b);
-    // A degenerate face has no direction to disagree with: it joins the fan.
-    if (na == Vec3d{} || nb == Vec3d{}) return EdgeKind::smooth;
     if (no_crease_) return EdgeKind::smooth;  // 180 degrees: sin(pi) rounds to 1e-16, which must not count
+    const Vec3d na = direction(face_a);
+    const Vec3d nb = direction(face_b);
+    // A degenerate face has no direction to disagree with: it joins the fan.
+    const bool a_zero = na.x == 0 && na.y == 0 && na.z == 0;
+    const bool b_zero = nb.x == 0 && nb.y == 0 && nb.z == 0;
+    if (a_zero || b_zero) return EdgeKind::smooth;
     // For normals at angle a in [0, pi] and a crease t in (0, pi]: a > t exactly when
     // sin(a - t) = sin a cos t - cos a sin t > 0. Sine and cosine parts as |na x nb| and na . nb keep small
     // angles accurate (acos of the dot product would not), with no transcendental call per edge; both scale
-    // with |na| |nb|, so the directions need not be unit.
-    const double sine = length(cross(na, nb));
-    const double cosine = dot(na, nb);
+    // with |na| |nb|, so the directions need not be unit. Scalar by scalar, and length() only where the
+    // square leaves the safe range: a Vec3d passed to a call goes through the stack, and reloading it stalls.
+    const double cx = na.y * nb.z - na.z * nb.y;
+    const double cy = na.z * nb.x - na.x * nb.z;
+    const double cz = na.x * nb.y - na.y * nb.x;
+    const double sine_squared = cx * cx + cy * cy + cz * cz;
+    const double cosine = na.x * nb.x + na.y * nb.y + na.z * nb.z;
+    const double cosine_squared = cosine * cosine;
+    if (sine_squared < 0x1p+1000 && cosine_squared < 0x1p+1000 &&
+        (sine_squared > 0x1p-1000 || cosine_squared > 0x1p-1000)) {
+      // The same sign without a square root (its latency sat on every edge): with sin t > 0, compare the
+      // squares of both sides where their signs agree.
+      if (cos_crease_ >= 0) {
+        const bool beyond = cosine <= 0 || sine_squared * cos_crease_squared_ > cosine_squared * sin_crease_squared_;
+        return beyond ? EdgeKind::crease : EdgeKind::smooth;
+      }
+      const bool beyond = cosine < 0 && sine_squared * cos_crease_squared_ < cosine_squared * sin_crease_squared_;
+      return beyond ? EdgeKind::crease : EdgeKind::smooth;
+    }
+    const double sine = length(Vec3d{cx, cy, cz});
     return sine * cos_crease_ - cosine * sin_crease_ > 0 ? EdgeKind::crease : EdgeKind::smooth;
   }
 
@@ -145,6 +313,8 @@ class CornerFans {
   const SharpEdgeMarks& marks_;
   const std::vector<std::uint64_t>& marked_;
   double cos_crease_, sin_crease_;  // of the crease angle
+  double cos_crease_squared_ = cos_crease_ * cos_crease_;
+  double sin_crease_squared_ = sin_crease_ * sin_crease_;
   bool every_edge_sharp_;
   bool no_crease_;
   Gatherer gather_;
@@ -181,11 +351,16 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
   NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
   CornerNormalsReport report;
   Counts counts[detail::max_workers] = {};
+  std::span<const std::array<double, 4>> sums;  // the fast path's vertex sums, when there is one
   const auto gather_fans = [&](const auto& make_gatherer) {
     detail::parallel_for(vertices, options.threads, 1 << 12, [&](int worker, std::size_t begin, std::size_t end) {
       CornerFans fans(mesh, adjacency, options, marks, marked, make_gatherer());
       Counts local;
-      for (std::size_t v = begin; v < end; ++v) fans.vertex(static_cast<Index>(v), corner_normals, local);
+      constexpr std::size_t ahead = 8;  // vertices between asking for a vertex's faces and using them
+      for (std::size_t v = begin; v < end; ++v) {
+        if (v + ahead < end) fans.prefetch(static_cast<Index>(v + ahead));
+        fans.vertex(static_cast<Index>(v), corner_normals, local, sums);
+      }
       counts[worker] = local;
     });
   };
@@ -199,6 +374,8 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
     check_structure(mesh, "per_corner_normals");
     report.degenerate_faces =
         detail::compute_face_terms(mesh, options.weighting, options.threads, scratch).degenerate_faces;
+    detail::accumulate_vertex_terms(mesh, options.weighting, options.threads, scratch);
+    sums = scratch.vertex_sums;
     gather_fans([&] { return detail::TermGatherer<T>(mesh, adjacency, options.weighting, scratch); });
   }
   for (const Counts& c : counts) {

@@ -92,8 +92,8 @@ namespace {
 // redone carefully by the caller. Returns the number of degenerate faces among the judged ones.
 // Not inlined: inlined into a worker lambda, GCC 12 stops vectorizing the loop.
 template <class T, class Out, bool WithAreas>
-[[gnu::noinline]] std::size_t triangle_normals(const MeshView<T>& mesh, std::size_t begin, std::size_t end, std::span<Vec3<Out>> normals,
-                             std::span<Out> areas) {
+[[gnu::noinline]] std::size_t triangle_normals(const MeshView<T>& mesh, std::size_t begin, std::size_t end,
+                                               std::span<Vec3<Out>> normals, std::span<Out> areas) {
   const Index* __restrict corner = mesh.face_indices.data() + mesh.face_offsets[begin];
   const T* __restrict coordinates = flat_coordinates(mesh.positions);
   Vec3<Out>* __restrict normal = normals.data() + begin;

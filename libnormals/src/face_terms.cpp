@@ -47,8 +47,9 @@ bool careful_face_terms(const MeshView<T>& mesh, Weighting weighting, Index face
 // faces, -1 for the marked ones). Returns the number of degenerate faces among the others.
 // Not inlined: inlined into a worker lambda, GCC 12 stops vectorizing the loop.
 template <class T, Weighting W>
-[[gnu::noinline]] std::size_t triangle_terms(const MeshView<T>& mesh, std::size_t begin, std::size_t end, std::span<FaceTerm> terms,
-                           std::span<double> sines, std::span<double> corner_weights) {
+[[gnu::noinline]] std::size_t triangle_terms(const MeshView<T>& mesh, std::size_t begin, std::size_t end,
+                                             std::span<FaceTerm> terms, std::span<double> sines,
+                                             std::span<double> corner_weights) {
   // __restrict: the outputs never overlap the inputs (the caller's mesh, our workspace); without the promise
   // the vectorized loop is versioned behind an overlap test.
   const Index first = mesh.face_offsets[begin];

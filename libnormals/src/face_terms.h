@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <span>
 
 #include "fan_gatherer.h"
@@ -70,10 +71,12 @@ class TermGatherer {
         weights_(weighting == Weighting::angle || weighting == Weighting::max
                      ? std::span<const double>(workspace.corner_weights)
                      : std::span<const double>()),
+        unit_terms_(weighting == Weighting::uniform || weighting == Weighting::angle),
         careful_(mesh, adjacency, weighting, RecomputedFaces<T>{&mesh}) {}
 
   template <class Entries>
   VertexResult fan(const Entries& entries) {
+    if (entries.size() == 1) return single(*entries.begin());
     // The additions of accumulate_vertex_terms, in the same order, so a whole vertex's fan is its normal.
     FaceTerm sum{};
     for (const Index i : entries) {
@@ -82,12 +85,28 @@ class TermGatherer {
       const double w = weights_.empty() ? 1.0 : weights_[adjacency_.corners[i]];
       for (int k = 0; k < 4; ++k) sum[k] += weights_.empty() ? term[k] : w * term[k];
     }
-    if (plainly_nonzero(sum, entries.size())) return {normalized_or_zero(Vec3d{sum[0], sum[1], sum[2]}), NormalStatus::ok};
+    if (plainly_nonzero(sum, entries.size()))
+      return {normalized_or_zero(Vec3d{sum[0], sum[1], sum[2]}), NormalStatus::ok};
     return careful_.fan(entries);
+  }
+
+  // A fan of one corner (a crease corner, the tip of a boundary): its face's normal as it is, the careful
+  // path's answer for a face with a positive weight, without recomputing the corner weight.
+  VertexResult single(Index entry) {
+    const Index face = adjacency_.faces[entry];
+    const FaceTerm& term = terms_[face];
+    const double weight = weights_.empty() ? 1.0 : weights_[adjacency_.corners[entry]];
+    if (!(term[3] > 0 && term[3] < std::numeric_limits<double>::infinity() && weight > 0))
+      return careful_.fan(IndexRange{entry, entry + 1});
+    // Uniform and angle terms are the unit normal itself; area and Max terms are multiples of it.
+    if (unit_terms_) return {{term[0], term[1], term[2]}, NormalStatus::ok};
+    return {careful_.direction(face), NormalStatus::ok};
   }
 
   // The careful path for a whole vertex whose accumulated sum was not plainly nonzero.
   VertexResult careful_vertex(std::size_t v) { return careful_.vertex(v); }
+
+  void prefetch(Index face) const { __builtin_prefetch(&terms_[face]); }
 
   // A vector along the face's normal (zero when degenerate), for the crease test, which is scale-invariant.
   Vec3d direction(Index face) const {
@@ -99,6 +118,7 @@ class TermGatherer {
   const VertexCorners& adjacency_;
   std::span<const FaceTerm> terms_;
   std::span<const double> weights_;
+  bool unit_terms_;
   FanGatherer<T, RecomputedFaces<T>> careful_;
 };
 

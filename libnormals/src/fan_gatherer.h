@@ -160,6 +160,8 @@ class FanGatherer {
   FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, Faces faces)
       : mesh_(mesh), adjacency_(adjacency), weighting_(weighting), faces_(faces) {}
 
+  void prefetch(Index) const {}  // face data in face order or recomputed: nothing worth asking for
+
   // A vector along the face's normal (zero when degenerate), for the crease test.
   Vec3d direction(Index face) const { return faces_(face).normal; }
 
