@@ -20,6 +20,7 @@ struct GenerateOptions {
   double jitter = 0.2;
   std::uint64_t seed = 1;
   bool exact_normals = false;
+  bool float_positions = false;
   std::string output;
   std::string format;
   bool quiet = false;
@@ -39,8 +40,10 @@ int run_generate(const GenerateOptions& options) {
   if (!format || (*format != io::FileFormat::obj && *format != io::FileFormat::ply))
     throw CLI::ValidationError("-o", "generate writes .obj or .ply (or give --format obj|ply)");
   const auto surface = surfaces::make_surface(options.surface, parse_parameters(options.parameters, "--param"));
-  const surfaces::TessellatedSurface t = surfaces::tessellate(
+  surfaces::TessellatedSurface t = surfaces::tessellate(
       *surface, {.kind = *kind, .resolution = options.resolution, .jitter = options.jitter, .seed = options.seed});
+  if (options.float_positions)
+    for (Vec3d& p : t.mesh.positions) p = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
   const io::MeshFile file = io::make_mesh_file(t.mesh, *format);
   io::write_mesh_file(options.output, file, *format, options.exact_normals ? exact_normals(t) : io::NormalsAttribute{});
   if (!options.quiet)
@@ -66,6 +69,8 @@ Command add_generate_command(CLI::App& app) {
   sub->add_option("--seed", options->seed, "irregular: random seed")->capture_default_str();
   sub->add_flag("--exact-normals", options->exact_normals,
                 "Write the exact normals (per corner where a vertex has none: rims, apex)");
+  sub->add_flag("--float-positions", options->float_positions,
+                "Round positions to float (a PLY gets float x, y, z, as most scanned files have)");
   sub->add_option("-o,--output", options->output, "Output .obj or .ply ('-' with --format)")->required();
   sub->add_option("--format", options->format, "obj | ply (default: by the output's extension)");
   sub->add_flag("-q,--quiet", options->quiet, "No summary on stderr");

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 #include "geometry.h"
 #include "parallel.h"
@@ -20,8 +21,25 @@ FaceTerm term_of(Vec3d v) {
   return {v.x, v.y, v.z, std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z)};
 }
 
+// Where the face pass writes: terms and sines indexed by face - face_base, weights by corner - corner_base
+// (the whole workspace from 0, or a block's buffers).
+struct TermsOut {
+  std::span<FaceTerm> terms;
+  std::span<double> sines;    // angle only
+  std::span<double> weights;  // angle and max only
+  std::size_t face_base = 0;
+  Index corner_base = 0;
+
+  FaceTerm& term(std::size_t face) const { return terms[face - face_base]; }
+  double& sine(std::size_t face) const { return sines[face - face_base]; }
+  std::span<double> weights_from(Index corner) const {
+    return weights.empty() ? weights : weights.subspan(corner - corner_base);
+  }
+};
+
 // A face the fast formulas do not cover (a polygon, or a triangle whose edges need rescaling): the careful
 // face normal and corner weights, as FanGatherer would compute them. Returns whether it is degenerate.
+// corner_weights: from the face's first corner on, or empty when the weighting has none.
 template <class T>
 bool careful_face_terms(const MeshView<T>& mesh, Weighting weighting, Index face, FaceTerm& term,
                         std::span<double> corner_weights) {
@@ -36,7 +54,8 @@ bool careful_face_terms(const MeshView<T>& mesh, Weighting weighting, Index face
   if (weighting == Weighting::area)
     term = std::isfinite(f.area) ? term_of(f.area * f.normal) : FaceTerm{not_a_number, 0, 0, not_a_number};
   if (!corner_weights.empty())
-    for (Index c = first; c < last; ++c) corner_weights[c] = corner_weight(mesh, weighting, face, c, f.normal, f.area);
+    for (Index c = first; c < last; ++c)
+      corner_weights[c - first] = corner_weight(mesh, weighting, face, c, f.normal, f.area);
   return false;
 }
 
@@ -48,16 +67,15 @@ bool careful_face_terms(const MeshView<T>& mesh, Weighting weighting, Index face
 // Not inlined: inlined into a worker lambda, GCC 12 stops vectorizing the loop.
 template <class T, Weighting W>
 [[gnu::noinline]] std::size_t triangle_terms(const MeshView<T>& mesh, std::size_t begin, std::size_t end,
-                                             std::span<FaceTerm> terms, std::span<double> sines,
-                                             std::span<double> corner_weights) {
+                                             const TermsOut& out) {
   // __restrict: the outputs never overlap the inputs (the caller's mesh, our workspace); without the promise
   // the vectorized loop is versioned behind an overlap test.
   const Index first = mesh.face_offsets[begin];
   const Index* __restrict corner = mesh.face_indices.data() + first;
   const T* __restrict coordinates = flat_coordinates(mesh.positions);
-  FaceTerm* __restrict term = terms.data() + begin;
-  double* __restrict weight = corner_weights.data() + first;  // angle and max only
-  double* __restrict sine = sines.data() + begin;             // angle only
+  FaceTerm* __restrict term = out.terms.data() + (begin - out.face_base);
+  double* __restrict weight = out.weights.data() + (first - out.corner_base);  // angle and max only
+  double* __restrict sine = out.sines.data() + (begin - out.face_base);        // angle only
   std::size_t degenerate = 0;
   const std::size_t count = end - begin;
   for (std::size_t k = 0; k < count; ++k) {
@@ -109,13 +127,12 @@ template <class T, Weighting W>
 
 // Turns the (sine, cosine) pairs triangle_terms left into corner angles, where the sine is not negative
 // (negative: a careful face, whose weights are final). Arithmetic blends, so that the loop vectorizes.
-void corner_angles(std::size_t begin, std::size_t end, std::span<const Index> face_offsets,
-                   std::span<const double> sines, std::span<double> corner_weights) {
-  double* __restrict w = corner_weights.data() + face_offsets[begin];
-  const double* __restrict s = sines.data();
-  for (std::size_t f = begin; f < end; ++f, w += 3) {
-    const double keep = s[f] < 0;  // 1: a careful face's final weight, 0: a cosine to turn into an angle
-    const double sine = (1 - keep) * s[f];
+void corner_angles(std::size_t begin, std::size_t end, std::span<const Index> face_offsets, const TermsOut& out) {
+  double* __restrict w = out.weights.data() + (face_offsets[begin] - out.corner_base);
+  const double* __restrict s = out.sines.data() + (begin - out.face_base);
+  for (std::size_t face = 0; face < end - begin; ++face, w += 3) {
+    const double keep = s[face] < 0;  // 1: a careful face's final weight, 0: a cosine to turn into an angle
+    const double sine = (1 - keep) * s[face];
     for (std::size_t k = 0; k < 3; ++k) {
       const double cosine = w[k];
       // keep + cosine: an angle of 0 rather than 0/0 for a kept weight of 0; exact for a cosine.
@@ -127,26 +144,24 @@ void corner_angles(std::size_t begin, std::size_t end, std::span<const Index> fa
 // The faces [begin, end): runs of triangles by the fast loop (and its marked faces carefully), polygons
 // carefully. Returns the number of degenerate faces.
 template <class T, Weighting W>
-std::size_t face_terms_range(const MeshView<T>& mesh, std::size_t begin, std::size_t end, std::span<FaceTerm> terms,
-                             std::span<double> sines, std::span<double> corner_weights) {
-  constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
-  const std::span<double> careful_weights = weighted ? corner_weights : std::span<double>();
+std::size_t face_terms_range(const MeshView<T>& mesh, std::size_t begin, std::size_t end, const TermsOut& out) {
   std::size_t degenerate = 0;
+  const auto careful = [&](std::size_t f) {
+    if constexpr (W == Weighting::angle) out.sine(f) = -1;  // weights final
+    degenerate +=
+        careful_face_terms(mesh, W, static_cast<Index>(f), out.term(f), out.weights_from(mesh.face_offsets[f]));
+  };
   for (std::size_t f = begin; f < end;) {
     std::size_t run_end = f;
     while (run_end < end && mesh.face_offsets[run_end + 1] - mesh.face_offsets[run_end] == 3) ++run_end;
     if (run_end == f) {
-      if constexpr (W == Weighting::angle) sines[f] = -1;
-      degenerate += careful_face_terms(mesh, W, static_cast<Index>(f), terms[f], careful_weights);
-      ++f;
+      careful(f++);
       continue;
     }
-    degenerate += triangle_terms<T, W>(mesh, f, run_end, terms, sines, corner_weights);
-    for (std::size_t g = f; g < run_end; ++g) {
-      if (!std::isnan(terms[g][0])) continue;
-      degenerate += careful_face_terms(mesh, W, static_cast<Index>(g), terms[g], careful_weights);
-    }
-    if constexpr (W == Weighting::angle) corner_angles(f, run_end, mesh.face_offsets, sines, corner_weights);
+    degenerate += triangle_terms<T, W>(mesh, f, run_end, out);
+    for (std::size_t g = f; g < run_end; ++g)
+      if (std::isnan(out.term(g)[0])) careful(g);
+    if constexpr (W == Weighting::angle) corner_angles(f, run_end, mesh.face_offsets, out);
     f = run_end;
   }
   return degenerate;
@@ -159,9 +174,11 @@ FaceTermsSummary face_terms(const MeshView<T>& mesh, int threads, NormalsWorkspa
   if constexpr (W == Weighting::angle) workspace.face_scalars.resize(faces);
   if constexpr (W == Weighting::angle || W == Weighting::max) workspace.corner_weights.resize(mesh.corner_count());
   std::size_t degenerate[max_workers] = {};
+  constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
+  const TermsOut out{workspace.face_terms, workspace.face_scalars,
+                     weighted ? std::span<double>(workspace.corner_weights) : std::span<double>()};
   parallel_for(faces, threads, 1 << 14, [&](int worker, std::size_t begin, std::size_t end) {
-    degenerate[worker] = face_terms_range<T, W>(mesh, begin, end, workspace.face_terms, workspace.face_scalars,
-                                                workspace.corner_weights);
+    degenerate[worker] = face_terms_range<T, W>(mesh, begin, end, out);
   });
   FaceTermsSummary summary;
   for (const std::size_t d : degenerate) summary.degenerate_faces += d;
@@ -182,32 +199,124 @@ inline void store(FaceTerm& a, Lanes l) {
   std::memcpy(a.data(), &l, sizeof l);
 }
 
-// One worker's share of the scatter: every face in order, adding to the vertices in [vertex_begin,
-// vertex_end) only. Triangles: Size 3; mixed meshes: Size 0 (read the offsets).
+// Adds face f's term (times each corner's weight, when weighted) to the sums of its corners' vertices in
+// [vertex_begin, vertex_begin + owned) only. Size 3: a triangle at corners 3f..3f+2; 0: read the offsets.
+// Owns(v): whether this worker adds to vertex v.
+template <bool Weighted, int Size, class Owns>
+inline void scatter_face(std::size_t f, const FaceTerm& face_term, const double* weights, Index weight_base,
+                         std::span<const Index> face_offsets, const Index* __restrict indices, const Owns& owns,
+                         FaceTerm* __restrict sum) {
+  if (face_term[3] == 0) return;  // degenerate face: contributes nothing (a NaN norm does: it must reach the sum)
+  const Lanes term = load(face_term);
+  const Index first = Size == 3 ? static_cast<Index>(3 * f) : face_offsets[f];
+  const Index last = Size == 3 ? first + 3 : face_offsets[f + 1];
+  for (Index c = first; c < last; ++c) {
+    const Index v = indices[c];
+    if (!owns(v)) continue;
+    Lanes total = load(sum[v]);
+    if constexpr (Weighted)
+      total += weights[c - weight_base] * term;
+    else
+      total += term;
+    store(sum[v], total);
+  }
+}
+
+// One worker's share of the scatter over stored terms: every face in order.
 template <bool Weighted, int Size>
 void accumulate_range(std::span<const Index> face_offsets, std::span<const Index> face_indices,
                       std::span<const FaceTerm> terms, std::span<const double> weights, Index vertex_begin,
                       Index vertex_end, std::span<FaceTerm> sums) {
   const std::size_t faces = face_offsets.size() - 1;
   const Index owned = vertex_end - vertex_begin;
-  const Index* __restrict indices = face_indices.data();
-  FaceTerm* __restrict sum = sums.data();
-  for (std::size_t f = 0; f < faces; ++f) {
-    const Lanes term = load(terms[f]);
-    if (terms[f][3] == 0) continue;  // degenerate face: contributes nothing (a NaN norm does: it must reach the sum)
-    const Index first = Size == 3 ? static_cast<Index>(3 * f) : face_offsets[f];
-    const Index last = Size == 3 ? first + 3 : face_offsets[f + 1];
-    for (Index c = first; c < last; ++c) {
-      const Index v = indices[c];
-      if (v - vertex_begin >= owned) continue;  // another worker's vertex (unsigned: also below the range)
-      Lanes total = load(sum[v]);
-      if constexpr (Weighted)
-        total += weights[c] * term;
-      else
-        total += term;
-      store(sum[v], total);
-    }
-  }
+  // Unsigned: also false below the range.
+  const auto owns = [&](Index v) { return v - vertex_begin < owned; };
+  for (std::size_t f = 0; f < faces; ++f)
+    scatter_face<Weighted, Size>(f, terms[f], weights.data(), 0, face_offsets, face_indices.data(), owns, sums.data());
+}
+
+// Whether a mesh is all triangles (then its corners of face f are 3f..3f+2).
+template <class T>
+bool all_triangles(const MeshView<T>& mesh) {
+  return mesh.corner_count() == 3 * mesh.face_count() &&
+         std::adjacent_find(mesh.face_offsets.begin(), mesh.face_offsets.end(),
+                            [](Index a, Index b) { return b - a != 3; }) == mesh.face_offsets.end();
+}
+
+// Calls run(weighted, size) with the compile-time flags of scatter_face for this mesh and weighting.
+template <class T, class Run>
+void with_scatter_flags(const MeshView<T>& mesh, Weighting weighting, const Run& run) {
+  const bool weighted = weighting == Weighting::angle || weighting == Weighting::max;
+  using yes = std::true_type;
+  using no = std::false_type;
+  using three = std::integral_constant<int, 3>;
+  using any = std::integral_constant<int, 0>;
+  const bool triangles = all_triangles(mesh);
+  if (weighted)
+    triangles ? run(yes{}, three{}) : run(yes{}, any{});
+  else
+    triangles ? run(no{}, three{}) : run(no{}, any{});
+}
+
+// The face pass and the scatter in one walk over blocks of faces, so that no per-face array is stored: each
+// worker computes the terms of every block that touches one of its vertices (into block buffers, with the same
+// code as compute_face_terms, so the same bits) and adds them to its vertices; a block touching two workers'
+// vertices is computed by both. Vertex v belongs to the worker whose share of the face array holds v's first
+// face, so that on a mesh whose faces are in any spatial order the workers mostly walk their own shares.
+// Degenerate faces are counted by the owner of their first corner's vertex.
+template <class T, Weighting W>
+FaceTermsSummary fused_sums(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads,
+                            NormalsWorkspace& workspace) {
+  constexpr std::size_t block = 512;
+  constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
+  const std::size_t faces = mesh.face_count();
+  const std::size_t vertices = mesh.vertex_count();
+  workspace.vertex_sums.assign(vertices, {});
+  const int workers = resolve_thread_count(threads, faces, 1 << 15);
+  std::vector<std::uint8_t>& owner = workspace.vertex_owners;
+  owner.resize(workers > 1 ? vertices : 0);
+  if (workers > 1)
+    parallel_for(vertices, workers, 1 << 15, [&](int, std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) {
+        const Index first = adjacency.offsets[v];
+        const std::size_t face = first == adjacency.offsets[v + 1] ? 0 : adjacency.faces[first];
+        owner[v] = static_cast<std::uint8_t>(face * static_cast<std::size_t>(workers) / faces);
+      }
+    });
+  std::size_t degenerate[max_workers] = {};
+  parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int worker, std::size_t, std::size_t) {
+    const auto me = static_cast<std::uint8_t>(worker);
+    const auto owns = [&](Index v) { return workers == 1 || owner[v] == me; };
+    const Index* indices = mesh.face_indices.data();
+    std::vector<FaceTerm> terms(block);
+    std::vector<double> sines(W == Weighting::angle ? block : 0);
+    std::vector<double> weights;
+    std::size_t local_degenerate = 0;
+    const auto walk = [&](auto weighted_tag, auto size_tag) {
+      for (std::size_t begin = 0; begin < faces; begin += block) {
+        const std::size_t end = std::min(faces, begin + block);
+        const Index corner_begin = mesh.face_offsets[begin];
+        const Index corner_end = mesh.face_offsets[end];
+        bool touches = workers == 1;
+        for (Index c = corner_begin; c < corner_end && !touches; ++c) touches = owns(indices[c]);
+        if (!touches) continue;
+        if (weighted) weights.resize(corner_end - corner_begin);
+        const TermsOut out{terms, sines, weights, begin, corner_begin};
+        face_terms_range<T, W>(mesh, begin, end, out);
+        for (std::size_t f = begin; f < end; ++f) {
+          const FaceTerm& term = terms[f - begin];
+          local_degenerate += term[3] == 0 && owns(indices[mesh.face_offsets[f]]);
+          scatter_face<decltype(weighted_tag)::value, decltype(size_tag)::value>(
+              f, term, weights.data(), corner_begin, mesh.face_offsets, indices, owns, workspace.vertex_sums.data());
+        }
+      }
+    };
+    with_scatter_flags(mesh, W, walk);
+    degenerate[worker] = local_degenerate;
+  });
+  FaceTermsSummary summary;
+  for (const std::size_t d : degenerate) summary.degenerate_faces += d;
+  return summary;
 }
 
 }  // namespace
@@ -215,25 +324,26 @@ void accumulate_range(std::span<const Index> face_offsets, std::span<const Index
 template <class T>
 void accumulate_vertex_terms(const MeshView<T>& mesh, Weighting weighting, int threads, NormalsWorkspace& workspace) {
   workspace.vertex_sums.assign(mesh.vertex_count(), {});
-  const bool weighted = weighting == Weighting::angle || weighting == Weighting::max;
-  const bool triangles = mesh.corner_count() == 3 * mesh.face_count() &&
-                         std::adjacent_find(mesh.face_offsets.begin(), mesh.face_offsets.end(),
-                                            [](Index a, Index b) { return b - a != 3; }) == mesh.face_offsets.end();
   parallel_for(mesh.vertex_count(), threads, 1 << 15, [&](int, std::size_t begin, std::size_t end) {
-    const auto run = [&](auto weighted_tag, auto size_tag) {
+    with_scatter_flags(mesh, weighting, [&](auto weighted_tag, auto size_tag) {
       accumulate_range<decltype(weighted_tag)::value, decltype(size_tag)::value>(
           mesh.face_offsets, mesh.face_indices, workspace.face_terms, workspace.corner_weights,
           static_cast<Index>(begin), static_cast<Index>(end), workspace.vertex_sums);
-    };
-    using yes = std::true_type;
-    using no = std::false_type;
-    using three = std::integral_constant<int, 3>;
-    using any = std::integral_constant<int, 0>;
-    if (weighted)
-      triangles ? run(yes{}, three{}) : run(yes{}, any{});
-    else
-      triangles ? run(no{}, three{}) : run(no{}, any{});
+    });
   });
+}
+
+template <class T>
+FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting,
+                                  int threads, NormalsWorkspace& workspace) {
+  switch (weighting) {
+    case Weighting::uniform: return fused_sums<T, Weighting::uniform>(mesh, adjacency, threads, workspace);
+    case Weighting::area: return fused_sums<T, Weighting::area>(mesh, adjacency, threads, workspace);
+    case Weighting::angle: return fused_sums<T, Weighting::angle>(mesh, adjacency, threads, workspace);
+    case Weighting::max: return fused_sums<T, Weighting::max>(mesh, adjacency, threads, workspace);
+    case Weighting::quadric: break;
+  }
+  throw std::logic_error("sum_vertex_terms: the quadric fit has no per-corner terms");
 }
 
 template <class T>
@@ -253,5 +363,9 @@ template FaceTermsSummary compute_face_terms(const MeshView<float>&, Weighting, 
 template FaceTermsSummary compute_face_terms(const MeshView<double>&, Weighting, int, NormalsWorkspace&);
 template void accumulate_vertex_terms(const MeshView<float>&, Weighting, int, NormalsWorkspace&);
 template void accumulate_vertex_terms(const MeshView<double>&, Weighting, int, NormalsWorkspace&);
+template FaceTermsSummary sum_vertex_terms(const MeshView<float>&, const VertexCorners&, Weighting, int,
+                                           NormalsWorkspace&);
+template FaceTermsSummary sum_vertex_terms(const MeshView<double>&, const VertexCorners&, Weighting, int,
+                                           NormalsWorkspace&);
 
 }  // namespace normals::detail

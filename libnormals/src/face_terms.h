@@ -50,6 +50,13 @@ FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting
 template <class T>
 void accumulate_vertex_terms(const MeshView<T>& mesh, Weighting weighting, int threads, NormalsWorkspace& workspace);
 
+// The sums of accumulate_vertex_terms, bit for bit, without storing any per-face array: the face pass and the
+// scatter fused over blocks of faces (what vertex normals need; corner normals keep the terms for their fans).
+// Returns what compute_face_terms would.
+template <class T>
+FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting,
+                                  int threads, NormalsWorkspace& workspace);
+
 // Whether a vertex's or fan's sum of terms (with the sum of their 1-norms in sum[3]) over `entries` corners is
 // plainly nonzero, so that its direction is the normal (see the top of this file). A single corner always
 // takes the careful path, which gives its face's normal bit for bit.
@@ -102,9 +109,6 @@ class TermGatherer {
     if (unit_terms_) return {{term[0], term[1], term[2]}, NormalStatus::ok};
     return {careful_.direction(face), NormalStatus::ok};
   }
-
-  // The careful path for a whole vertex whose accumulated sum was not plainly nonzero.
-  VertexResult careful_vertex(std::size_t v) { return careful_.vertex(v); }
 
   void prefetch(Index face) const { __builtin_prefetch(&terms_[face]); }
 

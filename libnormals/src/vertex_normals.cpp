@@ -55,12 +55,13 @@ void finish_accumulated(const MeshView<T>& mesh, const VertexCorners& adjacency,
       const double length = s[3] > 0 ? s[3] : 1.0;
       normals[v] = detail::from_double<T>({s[0] / length + 0.0, s[1] / length + 0.0, s[2] / length + 0.0});
     }
-    detail::TermGatherer<T> gather(mesh, adjacency, weighting, scratch);
+    detail::FanGatherer<T, detail::RecomputedFaces<T>> gather(mesh, adjacency, weighting,
+                                                              detail::RecomputedFaces<T>{&mesh});
     StatusCounts local;
     for (std::size_t v = begin; v < end; ++v) {
       NormalStatus result = NormalStatus::ok;
       if (sums[v][3] == 0) {
-        const detail::VertexResult careful = gather.careful_vertex(v);
+        const detail::VertexResult careful = gather.vertex(v);
         normals[v] = detail::from_double<T>(careful.normal);
         result = careful.status;
         local.add(result);
@@ -116,8 +117,7 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
   } else {
     check_structure(mesh, "per_vertex_normals");
     report.degenerate_faces =
-        detail::compute_face_terms(mesh, options.weighting, options.threads, scratch).degenerate_faces;
-    detail::accumulate_vertex_terms(mesh, options.weighting, options.threads, scratch);
+        detail::sum_vertex_terms(mesh, adjacency, options.weighting, options.threads, scratch).degenerate_faces;
     finish_accumulated(mesh, adjacency, options.weighting, options.threads, scratch, normals, status, report);
   }
   return report;

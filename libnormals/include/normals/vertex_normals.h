@@ -62,6 +62,7 @@ struct NormalsWorkspace {
   std::vector<std::array<double, 4>> face_terms;
   std::vector<double> corner_weights;
   std::vector<std::array<double, 4>> vertex_sums;
+  std::vector<std::uint8_t> vertex_owners;
 };
 
 // Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status
