@@ -191,7 +191,8 @@ void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
     if (PlyElement* face = ply->find("face")) {
       PlyProperty* indices = face->find("vertex_indices");
       if (!indices) indices = face->find("vertex_index");
-      if (indices) flip_corner_values(ply->mesh.face_offsets, flipped, indices->values);
+      if (indices && indices->column == PlyColumn::own)
+        flip_corner_values(ply->mesh.face_offsets, flipped, indices->values);
     }
     flip_corner_values(ply->mesh.face_offsets, flipped, ply->mesh.face_indices);
   } else if (std::holds_alternative<GltfDocument>(file.document)) {

@@ -302,7 +302,12 @@ Header parse_header(std::string_view bytes, const std::string& path) {
   return header;
 }
 
-void read_element(DataReader& reader, PlyElement& element, std::vector<Location>* record_locations,
+// Reads an element's records. The mesh's properties go straight into `document`'s mesh and normals, checked
+// as they are read (so that no per-record locations need keeping): the vertex element's x, y, z (finite) and
+// nx, ny, nz, and the face element's vertex index list (at least 3 items, each an index below the vertex
+// count) once the vertex element has been read; a face element before the vertex element keeps its own
+// values, to be checked when the vertices are known.
+void read_element(DataReader& reader, PlyElement& element, PlyDocument& document, bool vertices_known,
                   const Progress& progress, std::size_t total) {
   // Reject counts the remaining bytes cannot hold before allocating anything for them.
   std::size_t min_record = 0;
@@ -314,22 +319,74 @@ void read_element(DataReader& reader, PlyElement& element, std::vector<Location>
     reader.fail(reader.location(), "element '" + element.name + "' declares " + std::to_string(element.count) +
                                        " records, more than the file's remaining " +
                                        std::to_string(reader.remaining()) + " bytes can hold");
+  const bool is_vertex = element.name == "vertex";
+  const bool is_face = element.name == "face";
+  PolygonMesh& mesh = document.mesh;
   for (PlyProperty& p : element.properties) {
     p.values.clear();
+    p.list_offsets.clear();
+    p.column = PlyColumn::own;
+    if (is_vertex && !p.is_list) {
+      static constexpr std::pair<std::string_view, PlyColumn> names[] = {{"x", PlyColumn::x},   {"y", PlyColumn::y},
+                                                                         {"z", PlyColumn::z},   {"nx", PlyColumn::nx},
+                                                                         {"ny", PlyColumn::ny}, {"nz", PlyColumn::nz}};
+      for (const auto& [name, column] : names)
+        if (p.name == name) p.column = column;
+    }
+    if (is_face && vertices_known && p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index") &&
+        std::none_of(element.properties.begin(), element.properties.end(),
+                     [&](const PlyProperty& q) { return q.column == PlyColumn::vertex_indices; }))
+      p.column = PlyColumn::vertex_indices;
+    if (p.column != PlyColumn::own) continue;
     p.values.reserve(p.is_list ? element.count * 3 : element.count);
     if (p.is_list) {
       p.list_offsets.assign(1, 0);
       p.list_offsets.reserve(element.count + 1);
     }
   }
-  if (record_locations) record_locations->reserve(element.count);
+  const auto has = [&](PlyColumn column) {
+    return std::any_of(element.properties.begin(), element.properties.end(),
+                       [&](const PlyProperty& p) { return p.column == column; });
+  };
+  const bool positions = is_vertex && has(PlyColumn::x) && has(PlyColumn::y) && has(PlyColumn::z);
+  const bool normals = is_vertex && has(PlyColumn::nx) && has(PlyColumn::ny) && has(PlyColumn::nz);
+  if (is_vertex && !positions)
+    for (PlyProperty& p : element.properties)
+      if (p.column != PlyColumn::own && p.column != PlyColumn::nx && p.column != PlyColumn::ny &&
+          p.column != PlyColumn::nz)
+        p.column = PlyColumn::own, p.values.reserve(element.count);
+  if (is_vertex && !normals)
+    for (PlyProperty& p : element.properties)
+      if (p.column == PlyColumn::nx || p.column == PlyColumn::ny || p.column == PlyColumn::nz)
+        p.column = PlyColumn::own, p.values.reserve(element.count);
+  if (positions) mesh.positions.resize(element.count);
+  if (normals) document.normals.resize(element.count);
+  const bool face_list = is_face && has(PlyColumn::vertex_indices);
+  if (face_list) {
+    mesh.face_offsets.assign(1, 0);
+    mesh.face_offsets.reserve(element.count + 1);
+    mesh.face_indices.clear();
+    mesh.face_indices.reserve(element.count * 3);
+  }
+  const double vertex_count = static_cast<double>(mesh.positions.size());
+
   for (std::size_t r = 0; r < element.count; ++r) {
     if (progress && (r & 0xffff) == 0) progress(reader.position(), total);
-    if (record_locations) record_locations->push_back(reader.location());
+    const Location record = reader.location();
     for (PlyProperty& p : element.properties) {
       const ValueName name{element.name, r, p.name};
       if (!p.is_list) {
-        p.values.push_back(reader.read(p.type, name));
+        const double value = reader.read(p.type, name);
+        switch (p.column) {
+          case PlyColumn::own: p.values.push_back(value); break;
+          case PlyColumn::x: mesh.positions[r].x = value; break;
+          case PlyColumn::y: mesh.positions[r].y = value; break;
+          case PlyColumn::z: mesh.positions[r].z = value; break;
+          case PlyColumn::nx: document.normals[r].x = value; break;
+          case PlyColumn::ny: document.normals[r].y = value; break;
+          case PlyColumn::nz: document.normals[r].z = value; break;
+          case PlyColumn::vertex_indices: break;
+        }
         continue;
       }
       const Location where = reader.location();
@@ -339,11 +396,86 @@ void read_element(DataReader& reader, PlyElement& element, std::vector<Location>
       if (length > static_cast<double>(reader.remaining() / item_bytes + 1))
         reader.fail(where, name.text() + ": list length " + std::to_string(static_cast<std::int64_t>(length)) +
                                " exceeds the file");
-      for (std::size_t i = 0; i < static_cast<std::size_t>(length); ++i) p.values.push_back(reader.read(p.type, name));
+      const auto items = static_cast<std::size_t>(length);
+      if (p.column == PlyColumn::vertex_indices) {
+        if (items < 3)
+          reader.fail(record, "face " + std::to_string(r) + " has " + std::to_string(items) +
+                                  " vertices (a face needs at least 3)");
+        for (std::size_t i = 0; i < items; ++i) {
+          const double index = reader.read(p.type, name);
+          if (!(index >= 0) || index >= vertex_count || index != std::floor(index))
+            reader.fail(record, "face " + std::to_string(r) + ": vertex index " +
+                                    std::to_string(static_cast<std::int64_t>(index)) + " out of range (" +
+                                    std::to_string(mesh.positions.size()) + " vertices)");
+          mesh.face_indices.push_back(static_cast<Index>(index));
+        }
+        if (mesh.face_indices.size() > std::numeric_limits<Index>::max())
+          reader.fail(where, "more than 2^32-1 corners");
+        mesh.face_offsets.push_back(static_cast<Index>(mesh.face_indices.size()));
+        if (repeats_a_vertex(std::span(mesh.face_indices).last(items)))
+          document.warnings.push_back("face " + std::to_string(r) + " repeats a vertex (kept)");
+        continue;
+      }
+      for (std::size_t i = 0; i < items; ++i) p.values.push_back(reader.read(p.type, name));
       if (p.values.size() > std::numeric_limits<Index>::max()) reader.fail(where, "more than 2^32-1 list items");
       p.list_offsets.push_back(static_cast<Index>(p.values.size()));
     }
+    if (positions && !is_finite(mesh.positions[r]))
+      reader.fail(record, "vertex " + std::to_string(r) + ": coordinate is not finite");
   }
+}
+
+// The location of record `record` of `target`, found by reading the data again: for errors found only after
+// reading, in the rare files whose faces come before their vertices.
+Location locate_record(std::string_view bytes, std::size_t data_begin, std::size_t data_line, const std::string& path,
+                       const PlyDocument& document, const PlyElement& target, std::size_t record) {
+  DataReader reader(bytes, data_begin, data_line, document.encoding, path);
+  for (const PlyElement& element : document.elements) {
+    const std::size_t rows = &element == &target ? record : element.count;
+    for (std::size_t r = 0; r < rows; ++r)
+      for (const PlyProperty& p : element.properties) {
+        const ValueName name{element.name, r, p.name};
+        const auto items = p.is_list ? static_cast<std::size_t>(reader.read(p.count_type, name)) : 1;
+        for (std::size_t i = 0; i < items; ++i) reader.read(p.type, name);
+      }
+    if (&element == &target) return reader.location();
+  }
+  return {};
+}
+
+// A face element read before the vertex element kept its index lists as values: check them now and move
+// them into the mesh.
+void import_face_lists(std::string_view bytes, std::size_t data_begin, std::size_t data_line, const std::string& path,
+                       const PlyElement& face, PlyProperty& indices, PlyDocument& document) {
+  PolygonMesh& mesh = document.mesh;
+  const auto fail = [&](std::size_t f, const std::string& what) {
+    const Location where = locate_record(bytes, data_begin, data_line, path, document, face, f);
+    throw IoError(path, where.line, where.byte, what);
+  };
+  mesh.face_indices.clear();
+  mesh.face_indices.reserve(indices.values.size());
+  mesh.face_offsets.assign(1, 0);
+  mesh.face_offsets.reserve(face.count + 1);
+  for (std::size_t f = 0; f < face.count; ++f) {
+    const Index begin = indices.list_offsets[f];
+    const Index end = indices.list_offsets[f + 1];
+    if (end - begin < 3)
+      fail(f,
+           "face " + std::to_string(f) + " has " + std::to_string(end - begin) + " vertices (a face needs at least 3)");
+    for (Index i = begin; i < end; ++i) {
+      const double index = indices.values[i];
+      if (!(index >= 0) || index >= static_cast<double>(mesh.positions.size()) || index != std::floor(index))
+        fail(f, "face " + std::to_string(f) + ": vertex index " + std::to_string(static_cast<std::int64_t>(index)) +
+                    " out of range (" + std::to_string(mesh.positions.size()) + " vertices)");
+      mesh.face_indices.push_back(static_cast<Index>(index));
+    }
+    mesh.face_offsets.push_back(static_cast<Index>(mesh.face_indices.size()));
+    if (repeats_a_vertex(std::span(mesh.face_indices).last(end - begin)))
+      document.warnings.push_back("face " + std::to_string(f) + " repeats a vertex (kept)");
+  }
+  indices.values = {};
+  indices.list_offsets = {};
+  indices.column = PlyColumn::vertex_indices;
 }
 
 const PlyProperty* face_index_property(const PlyElement& face) {
@@ -379,61 +511,25 @@ PlyDocument read_ply(std::string_view bytes, const std::string& path, const Prog
   Header header = parse_header(bytes, path);
   PlyDocument& document = header.document;
   DataReader reader(bytes, header.data_begin, header.data_line, document.encoding, path);
-  std::vector<Location> vertex_locations, face_locations;
+  bool vertices_known = false;
   for (PlyElement& element : document.elements) {
-    std::vector<Location>* locations =
-        element.name == "vertex" ? &vertex_locations : (element.name == "face" ? &face_locations : nullptr);
-    read_element(reader, element, locations, progress, bytes.size());
+    read_element(reader, element, document, vertices_known, progress, bytes.size());
+    vertices_known = vertices_known || element.name == "vertex";
   }
 
   if (progress) progress(bytes.size(), bytes.size());
   const PlyElement* vertex = document.find("vertex");
   if (!vertex) throw IoError(path, 0, -1, "no vertex element");
-  const PlyProperty* x = vertex->find("x");
-  const PlyProperty* y = vertex->find("y");
-  const PlyProperty* z = vertex->find("z");
-  if (!x || !y || !z || x->is_list || y->is_list || z->is_list)
+  if (!vertex->find("x") || vertex->find("x")->column != PlyColumn::x)
     throw IoError(path, 0, -1, "the vertex element has no scalar x, y, z properties");
-  auto& positions = document.mesh.positions;
-  positions.resize(vertex->count);
-  for (std::size_t v = 0; v < vertex->count; ++v) {
-    positions[v] = {x->values[v], y->values[v], z->values[v]};
-    if (!is_finite(positions[v]))
-      reader.fail(vertex_locations[v], "vertex " + std::to_string(v) + ": coordinate is not finite");
-  }
-  const PlyProperty* nx = vertex->find("nx");
-  const PlyProperty* ny = vertex->find("ny");
-  const PlyProperty* nz = vertex->find("nz");
-  if (nx && ny && nz && !nx->is_list && !ny->is_list && !nz->is_list) {
-    document.normals.resize(vertex->count);
-    for (std::size_t v = 0; v < vertex->count; ++v) document.normals[v] = {nx->values[v], ny->values[v], nz->values[v]};
-  }
 
-  const PlyElement* face = document.find("face");
+  PlyElement* face = document.find("face");
   if (face) {
-    const PlyProperty* indices = face_index_property(*face);
-    if (!indices) throw IoError(path, 0, -1, "the face element has no vertex_indices list");
-    auto& mesh = document.mesh;
-    mesh.face_indices.reserve(indices->values.size());
-    mesh.face_offsets.reserve(face->count + 1);
-    for (std::size_t f = 0; f < face->count; ++f) {
-      const Index begin = indices->list_offsets[f];
-      const Index end = indices->list_offsets[f + 1];
-      if (end - begin < 3)
-        reader.fail(face_locations[f], "face " + std::to_string(f) + " has " + std::to_string(end - begin) +
-                                           " vertices (a face needs at least 3)");
-      for (Index i = begin; i < end; ++i) {
-        const double index = indices->values[i];
-        if (!(index >= 0) || index >= static_cast<double>(vertex->count) || index != std::floor(index))
-          reader.fail(face_locations[f], "face " + std::to_string(f) + ": vertex index " +
-                                             std::to_string(static_cast<std::int64_t>(index)) + " out of range (" +
-                                             std::to_string(vertex->count) + " vertices)");
-        mesh.face_indices.push_back(static_cast<Index>(index));
-      }
-      mesh.face_offsets.push_back(static_cast<Index>(mesh.face_indices.size()));
-      if (repeats_a_vertex(std::span(mesh.face_indices).last(end - begin)))
-        document.warnings.push_back("face " + std::to_string(f) + " repeats a vertex (kept)");
-    }
+    PlyProperty* indices = face->find("vertex_indices");
+    if (!indices || !indices->is_list) indices = face->find("vertex_index");
+    if (!indices || !indices->is_list) throw IoError(path, 0, -1, "the face element has no vertex_indices list");
+    if (indices->column == PlyColumn::own)
+      import_face_lists(bytes, header.data_begin, header.data_line, path, *face, *indices, document);
   }
   return document;
 }
@@ -446,13 +542,14 @@ PlyDocument make_ply_document(const PolygonMesh& mesh) {
     for (int i = 0; i < 3; ++i)
       exact_in_float = exact_in_float && static_cast<double>(static_cast<float>(p[i])) == p[i];
   PlyElement vertex{"vertex", mesh.vertex_count(), {}};
-  for (int i = 0; i < 3; ++i) {
-    PlyProperty coordinate{
-        std::string(1, "xyz"[i]), exact_in_float ? PlyType::float32 : PlyType::float64, false, PlyType::uint8, {}, {}};
-    coordinate.values.reserve(mesh.vertex_count());
-    for (const Vec3d& p : mesh.positions) coordinate.values.push_back(p[i]);
-    vertex.properties.push_back(std::move(coordinate));
-  }
+  for (int i = 0; i < 3; ++i)
+    vertex.properties.push_back({std::string(1, "xyz"[i]),
+                                 exact_in_float ? PlyType::float32 : PlyType::float64,
+                                 false,
+                                 PlyType::uint8,
+                                 {},
+                                 {},
+                                 static_cast<PlyColumn>(static_cast<int>(PlyColumn::x) + i)});
   document.elements.push_back(std::move(vertex));
   Index largest_face = 0;
   for (std::size_t f = 0; f < mesh.face_count(); ++f)
@@ -462,9 +559,8 @@ PlyDocument make_ply_document(const PolygonMesh& mesh) {
                       true,
                       largest_face <= 255 ? PlyType::uint8 : PlyType::uint32,
                       {},
-                      {}};
-  indices.values.assign(mesh.face_indices.begin(), mesh.face_indices.end());
-  indices.list_offsets.assign(mesh.face_offsets.begin(), mesh.face_offsets.end());
+                      {},
+                      PlyColumn::vertex_indices};
   PlyElement face{"face", mesh.face_count(), {}};
   face.properties.push_back(std::move(indices));
   document.elements.push_back(std::move(face));
@@ -552,13 +648,29 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
       store_value(out, type, value, swap);
     }
   };
+  const PolygonMesh& mesh = document.mesh;
+  const auto scalar = [&](const PlyProperty& p, std::size_t r) -> double {
+    switch (p.column) {
+      case PlyColumn::own: break;
+      case PlyColumn::x: return mesh.positions[r].x;
+      case PlyColumn::y: return mesh.positions[r].y;
+      case PlyColumn::z: return mesh.positions[r].z;
+      case PlyColumn::nx: return document.normals[r].x;
+      case PlyColumn::ny: return document.normals[r].y;
+      case PlyColumn::nz: return document.normals[r].z;
+      case PlyColumn::vertex_indices: break;
+    }
+    return p.values[r];
+  };
   auto write_property = [&](const PlyProperty& p, PlyType type, std::size_t r, bool first) {
-    if (!p.is_list) return write_value(type, p.values[r], first);
-    const Index begin = p.list_offsets[r];
-    const Index end = p.list_offsets[r + 1];
+    if (!p.is_list) return write_value(type, scalar(p, r), first);
+    const bool in_mesh = p.column == PlyColumn::vertex_indices;
+    const Index begin = in_mesh ? mesh.face_offsets[r] : p.list_offsets[r];
+    const Index end = in_mesh ? mesh.face_offsets[r + 1] : p.list_offsets[r + 1];
     write_value(p.count_type, end - begin, first);
     const bool remap = &p == face_indices && normals.per_corner();
-    for (Index i = begin; i < end; ++i) write_value(type, remap ? split.corner_vertex[i] : p.values[i], false);
+    for (Index i = begin; i < end; ++i)
+      write_value(type, remap ? split.corner_vertex[i] : (in_mesh ? mesh.face_indices[i] : p.values[i]), false);
   };
   for (const PlyElement& element : document.elements) {
     const std::size_t rows = &element == vertex ? vertex_rows : element.count;

@@ -1,9 +1,10 @@
 // PLY (ascii, binary little and big endian): a document that keeps every element, property, comment and
 // obj_info line, so that writing it back loses nothing.
 //
-// The vertex element's x, y, z and the face element's vertex_indices (or vertex_index) list also fill the
-// document's mesh; nx, ny, nz fill its normals. Values of every type are held as double, which represents
-// each PLY type (up to 32-bit integers and float64) exactly.
+// The vertex element's x, y, z and the face element's vertex_indices (or vertex_index) list fill the
+// document's mesh, and nx, ny, nz its normals: those properties hold no values of their own (their column
+// says where the values are), so a large file's mesh is in memory once. Other values, of every type, are held
+// as double, which represents each PLY type (up to 32-bit integers and float64) exactly.
 #pragma once
 
 #include <cstdint>
@@ -20,13 +21,18 @@ namespace normals::io {
 enum class PlyType : std::uint8_t { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
 enum class PlyEncoding : std::uint8_t { ascii, binary_little_endian, binary_big_endian };
 
+// Where a property's values are: its own `values`, or the document's mesh (positions, face_indices with
+// face_offsets) or normals.
+enum class PlyColumn : std::uint8_t { own, x, y, z, nx, ny, nz, vertex_indices };
+
 struct PlyProperty {
   std::string name;
   PlyType type = PlyType::float32;  // of the value, or of a list's items
   bool is_list = false;
   PlyType count_type = PlyType::uint8;  // of a list's length
-  std::vector<double> values;           // scalars: one per record; lists: every item, record after record
-  std::vector<Index> list_offsets;      // lists: record r's items are [list_offsets[r], list_offsets[r+1])
+  std::vector<double> values;           // own column: scalars one per record; lists every item in record order
+  std::vector<Index> list_offsets;      // own list: record r's items are [list_offsets[r], list_offsets[r+1])
+  PlyColumn column = PlyColumn::own;    // not own: values and list_offsets are empty
 };
 
 struct PlyElement {
