@@ -219,3 +219,41 @@ TEST(PlyWriter, PerCornerNormalsSplitOnlyWhereNeeded) {
 
 }  // namespace
 }  // namespace normals::io
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "normals/io/mesh_file.h"
+
+namespace normals::io {
+namespace {
+
+// A file output is written in pieces as it grows (one or more drains for these sizes): the bytes must be those
+// of the whole output made in memory, for OBJ and for PLY in each encoding.
+TEST(FileOutput, DrainedFileEqualsTheOutputMadeInMemory) {
+  const PolygonMesh mesh = testing::make_icosphere(7);
+  std::vector<Vec3d> values(mesh.vertex_count());
+  for (std::size_t v = 0; v < values.size(); ++v) values[v] = normalized_or_zero(mesh.positions[v]);
+  const NormalsAttribute normals{values, {}};
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "normals_drain_test.out";
+  for (const auto& [format, encoding] :
+       {std::pair{FileFormat::obj, PlyEncoding::ascii}, std::pair{FileFormat::ply, PlyEncoding::ascii},
+        std::pair{FileFormat::ply, PlyEncoding::binary_big_endian}}) {
+    const MeshFile file = make_mesh_file(mesh, format);
+    WriteOptions options;
+    options.ply_encoding = encoding;
+    std::string in_memory;
+    write_mesh(file, format, normals, options, in_memory);
+    ASSERT_GT(in_memory.size(), drain_threshold);
+    write_mesh_file(path.string(), file, format, normals, options);
+    std::ifstream stream(path, std::ios::binary);
+    std::ostringstream written;
+    written << stream.rdbuf();
+    EXPECT_TRUE(written.str() == in_memory) << to_string(format);
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace normals::io

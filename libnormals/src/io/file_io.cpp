@@ -88,35 +88,67 @@ FileContents::~FileContents() {
   if (mapping_) ::munmap(mapping_, size_);
 }
 
-void write_file_atomically(const std::string& path, const std::function<void(std::string& out)>& produce) {
-  std::string content;
-  produce(content);
-  if (path == "-") {
-    if (std::fwrite(content.data(), 1, content.size(), stdout) != content.size() || std::fflush(stdout) != 0)
-      throw IoError("<stdout>", 0, -1, "cannot write");
-    return;
-  }
-  const std::filesystem::path target(path);
-  const std::filesystem::path directory = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  std::string temporary = (directory / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
-  const int fd = ::mkstemp(temporary.data());
-  if (fd < 0)
-    throw IoError(path, 0, -1, std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
-  auto fail = [&](const char* what) {
-    const int saved = errno;
-    ::close(fd);
-    ::unlink(temporary.c_str());
-    throw IoError(path, 0, -1, std::string(what) + ": " + std::strerror(saved));
-  };
+namespace {
+
+void write_all(int fd, std::string_view bytes, const std::function<void(const char*)>& fail) {
   std::size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
       fail("cannot write");
     }
     written += static_cast<std::size_t>(n);
   }
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::string& out, const Drain& drain)>& produce) {
+  std::string content;
+  if (path == "-") {
+    const Drain to_stdout = [](std::string& out) {
+      if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size())
+        throw IoError("<stdout>", 0, -1, "cannot write");
+      out.clear();
+    };
+    produce(content, to_stdout);
+    to_stdout(content);
+    if (std::fflush(stdout) != 0) throw IoError("<stdout>", 0, -1, "cannot write");
+    return;
+  }
+  const std::filesystem::path target(path);
+  const std::filesystem::path directory = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "." + string.
+  std::string hidden(1, '.');
+  hidden += target.filename().string();
+  hidden += ".tmp.XXXXXX";
+  std::string temporary = (directory / hidden).string();
+  const int fd = ::mkstemp(temporary.data());
+  if (fd < 0)
+    throw IoError(path, 0, -1, std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
+  bool cleaned_up = false;
+  const auto fail = [&](const char* what) {
+    const int saved = errno;
+    ::close(fd);
+    ::unlink(temporary.c_str());
+    cleaned_up = true;
+    throw IoError(path, 0, -1, std::string(what) + ": " + std::strerror(saved));
+  };
+  try {
+    produce(content, [&](std::string& out) {
+      write_all(fd, out, fail);
+      out.clear();
+    });
+  } catch (...) {
+    if (!cleaned_up) {  // produce itself failed: no partial file stays behind
+      ::close(fd);
+      ::unlink(temporary.c_str());
+    }
+    throw;
+  }
+  write_all(fd, content, fail);
   // mkstemp creates 0600; give the file the permissions an ordinary new file would get.
   const mode_t mask = ::umask(0);
   ::umask(mask);
@@ -131,6 +163,10 @@ void write_file_atomically(const std::string& path, const std::function<void(std
     ::unlink(temporary.c_str());
     throw IoError(path, 0, -1, std::string("cannot rename into place: ") + std::strerror(saved));
   }
+}
+
+void write_file_atomically(const std::string& path, const std::function<void(std::string& out)>& produce) {
+  write_file_atomically(path, [&](std::string& out, const Drain&) { produce(out); });
 }
 
 }  // namespace normals::io

@@ -205,15 +205,15 @@ void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
 }
 
 void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
-                std::string& out) {
+                std::string& out, const Drain& drain) {
   switch (format) {
     case FileFormat::obj:
-      if (const auto* obj = std::get_if<ObjDocument>(&file.document)) return write_obj(*obj, normals, out);
-      return write_obj(make_obj_document(file.mesh()), normals, out);
+      if (const auto* obj = std::get_if<ObjDocument>(&file.document)) return write_obj(*obj, normals, out, drain);
+      return write_obj(make_obj_document(file.mesh()), normals, out, drain);
     case FileFormat::ply:
       if (const auto* ply = std::get_if<PlyDocument>(&file.document))
-        return write_ply(*ply, normals, out, options.ply_encoding);
-      return write_ply(make_ply_document(file.mesh()), normals, out, options.ply_encoding);
+        return write_ply(*ply, normals, out, options.ply_encoding, drain);
+      return write_ply(make_ply_document(file.mesh()), normals, out, options.ply_encoding, drain);
     case FileFormat::gltf:
     case FileFormat::glb:
       if (const auto* gltf = std::get_if<GltfDocument>(&file.document))
@@ -229,7 +229,8 @@ void write_mesh_file(const std::string& path, const MeshFile& file, FileFormat f
                      const WriteOptions& options) {
   if (!can_write_normals(format))
     throw IoError(path, 0, -1, std::string(to_string(format)) + " cannot carry vertex normals (write .obj or .ply)");
-  write_file_atomically(path, [&](std::string& out) { write_mesh(file, format, normals, options, out); });
+  write_file_atomically(
+      path, [&](std::string& out, const Drain& drain) { write_mesh(file, format, normals, options, out, drain); });
 }
 
 }  // namespace normals::io

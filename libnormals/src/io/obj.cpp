@@ -232,7 +232,7 @@ ObjDocument make_obj_document(const PolygonMesh& mesh) {
   return document;
 }
 
-void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out) {
+void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out, const Drain& drain) {
   const auto& statements = document.statements;
   auto first_of = [&](ObjStatementKind kind) {
     return std::find_if(statements.begin(), statements.end(), [kind](const ObjStatement& s) { return s.kind == kind; });
@@ -240,7 +240,8 @@ void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std
   auto insert_at = first_of(ObjStatementKind::normal);
   if (insert_at == statements.end()) insert_at = first_of(ObjStatementKind::face);
 
-  out.reserve(out.size() + document.text.size() + normals.values.size() * 40 + document.mesh.corner_count() * 12);
+  if (!drain)
+    out.reserve(out.size() + document.text.size() + normals.values.size() * 40 + document.mesh.corner_count() * 12);
   const PolygonMesh& mesh = document.mesh;
   const bool writes_normals = normals.per_corner() || !normals.values.empty();
   std::size_t face = 0;
@@ -249,6 +250,7 @@ void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std
       for (const Vec3d& n : normals.values) {
         append_statement(out, "vn ", n);
         out += '\n';
+        maybe_drain(out, drain);
       }
     }
     switch (it->kind) {
@@ -272,6 +274,7 @@ void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std
       }
       default: out.append(document.text, it->begin, it->end - it->begin); out += '\n';
     }
+    maybe_drain(out, drain);
   }
 }
 

@@ -568,7 +568,7 @@ PlyDocument make_ply_document(const PolygonMesh& mesh) {
 }
 
 void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
-               std::optional<PlyEncoding> requested_encoding) {
+               std::optional<PlyEncoding> requested_encoding, const Drain& drain) {
   const PlyEncoding encoding = requested_encoding.value_or(document.encoding);
   const PlyElement* vertex = document.find("vertex");
   const PlyElement* face = document.find("face");
@@ -692,6 +692,7 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
         }
       }
       if (ascii) out += '\n';
+      maybe_drain(out, drain);
     }
   }
 }

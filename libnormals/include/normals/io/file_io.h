@@ -33,9 +33,22 @@ class FileContents {
   std::string owned_;        // the bytes when not mapped
 };
 
-// Calls produce(out) to get the content, writes it to a temporary file beside path, and renames it into place
-// only when everything succeeded, so a failure (an exception from produce, a full disk) leaves no partial file
-// and the previous content of path intact. path "-" writes to standard output once produce has succeeded.
+// What a writer calls at record boundaries with the output it has produced so far: a file-backed caller passes
+// one that writes the text out and clears it, so that a large output is never whole in memory. Empty: keep
+// everything in `out`. maybe_drain calls it once `out` holds drain_threshold bytes.
+using Drain = std::function<void(std::string& out)>;
+constexpr std::size_t drain_threshold = std::size_t{1} << 22;
+inline void maybe_drain(std::string& out, const Drain& drain) {
+  if (drain && out.size() >= drain_threshold) drain(out);
+}
+
+// Calls produce(out, drain) to get the content, writes it (as drained, then the rest) to a temporary file beside
+// path, and renames it into place only when everything succeeded, so a failure (an exception from produce, a
+// full disk) leaves no partial file and the previous content of path intact. path "-" writes to standard
+// output as it goes.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::string& out, const Drain& drain)>& produce);
+// For content made whole: produce(out).
 void write_file_atomically(const std::string& path, const std::function<void(std::string& out)>& produce);
 
 }  // namespace normals::io

@@ -7,6 +7,7 @@
 #include <variant>
 #include <vector>
 
+#include "normals/io/file_io.h"
 #include "normals/io/gltf.h"
 #include "normals/io/normals_attribute.h"
 #include "normals/io/obj.h"
@@ -68,8 +69,9 @@ struct WriteOptions {
 
 // Appends `file` in `format` with `normals` to out: faithfully when the format is the file's own, as a fresh
 // document of the mesh otherwise. Throws IoError for a format that cannot carry normals.
+// `drain` (file_io.h) takes the text out as it grows, for OBJ and PLY.
 void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
-                std::string& out);
+                std::string& out, const Drain& drain = {});
 
 // write_mesh into path ("-" is standard output) through a temporary file renamed into place.
 void write_mesh_file(const std::string& path, const MeshFile& file, FileFormat format, const NormalsAttribute& normals,

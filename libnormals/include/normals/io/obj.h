@@ -53,6 +53,6 @@ ObjDocument make_obj_document(const PolygonMesh& mesh);
 // Appends the document to out with `normals` in place of the file's own: all statements in their order,
 // vn lines where the first vn stood (or before the first face), faces rewritten as v/vt/vn. Empty `normals`
 // (no values, no corner_values) write the document without any normals: no vn, faces as v or v/vt.
-void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out);
+void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out, const Drain& drain = {});
 
 }  // namespace normals::io

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "normals/io/file_io.h"
 #include "normals/io/normals_attribute.h"
 #include "normals/io/progress.h"
 #include "normals/mesh.h"
@@ -75,7 +76,7 @@ PlyDocument make_ply_document(const PolygonMesh& mesh);
 // VertexSplit describes: every vertex property is copied to the copies and the face lists are rewritten.
 // Empty `normals` write the vertex element's properties as they are (a mesh without normals stays so).
 void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
-               std::optional<PlyEncoding> encoding = std::nullopt);
+               std::optional<PlyEncoding> encoding = std::nullopt, const Drain& drain = {});
 
 std::string_view to_string(PlyType type);
 
