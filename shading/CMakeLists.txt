@@ -22,5 +22,7 @@ target_include_directories(normals_shading PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(normals_shading PUBLIC normals_core normals_io
-  PRIVATE PkgConfig::OSMESA PNG::PNG nlohmann_json::nlohmann_json $<BUILD_INTERFACE:normals_warnings>)
+  PRIVATE PNG::PNG nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:normals_warnings>)
+# OSMesa's headers only: render.cpp loads the library when it first renders (see there).
+target_include_directories(normals_shading PRIVATE ${OSMESA_INCLUDE_DIRS})
 set_target_properties(normals_shading PROPERTIES EXPORT_NAME shading POSITION_INDEPENDENT_CODE ON)

@@ -2,7 +2,10 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include "normals/shading/render.h"
 
+#include <dlfcn.h>
+
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -13,11 +16,96 @@
 #include "normals/shading/lighting.h"
 
 namespace normals::shading {
+namespace {
+
+// OSMesa is loaded when the first context is made, not linked: it brings LLVM, whose relocations cost every
+// run of the program ~70 ms and ~50 MiB at start-up, though only rendering needs it. The functions used are
+// pointers of the GL prototypes' types, named like them, so that calls in this namespace reach them.
+#define NORMALS_OSMESA_FUNCTIONS(X) \
+  X(OSMesaCreateContextExt)         \
+  X(OSMesaDestroyContext)           \
+  X(OSMesaMakeCurrent)              \
+  X(OSMesaPixelStore)               \
+  X(glAttachShader)                 \
+  X(glBindBuffer)                   \
+  X(glBufferData)                   \
+  X(glClear)                        \
+  X(glClearColor)                   \
+  X(glColorPointer)                 \
+  X(glCompileShader)                \
+  X(glCreateProgram)                \
+  X(glCreateShader)                 \
+  X(glDeleteBuffers)                \
+  X(glDeleteProgram)                \
+  X(glDeleteShader)                 \
+  X(glDisable)                      \
+  X(glDisableClientState)           \
+  X(glDrawRangeElements)            \
+  X(glEnable)                       \
+  X(glEnableClientState)            \
+  X(glFinish)                       \
+  X(glGenBuffers)                   \
+  X(glGetProgramInfoLog)            \
+  X(glGetProgramiv)                 \
+  X(glGetShaderInfoLog)             \
+  X(glGetShaderiv)                  \
+  X(glGetUniformLocation)           \
+  X(glLightModelfv)                 \
+  X(glLightModeli)                  \
+  X(glLightf)                       \
+  X(glLightfv)                      \
+  X(glLinkProgram)                  \
+  X(glLoadMatrixd)                  \
+  X(glMaterialf)                    \
+  X(glMaterialfv)                   \
+  X(glMatrixMode)                   \
+  X(glNormalPointer)                \
+  X(glPopAttrib)                    \
+  X(glPushAttrib)                   \
+  X(glShadeModel)                   \
+  X(glShaderSource)                 \
+  X(glUniform1f)                    \
+  X(glUniform4f)                    \
+  X(glUseProgram)                   \
+  X(glVertexPointer)                \
+  X(glViewport)
+#define NORMALS_DECLARE(name) decltype(&::name) name = nullptr;
+NORMALS_OSMESA_FUNCTIONS(NORMALS_DECLARE)
+#undef NORMALS_DECLARE
+
+void load_osmesa() {
+  static std::once_flag once;
+  static std::string failure;
+  std::call_once(once, [] {
+    void* library = ::dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_LOCAL);
+    if (!library) library = ::dlopen("libOSMesa.so", RTLD_NOW | RTLD_LOCAL);
+    if (!library) {
+      const char* why = ::dlerror();
+      failure = std::string("OSMesa: cannot load libOSMesa.so.8 (Debian package libosmesa6): ") + (why ? why : "");
+      return;
+    }
+    using GetProcAddress = OSMESAproc (*)(const char*);
+    const auto get_proc_address = reinterpret_cast<GetProcAddress>(::dlsym(library, "OSMesaGetProcAddress"));
+    const auto find = [&](const char* name) -> void* {
+      if (void* symbol = ::dlsym(library, name)) return symbol;
+      return get_proc_address ? reinterpret_cast<void*>(get_proc_address(name)) : nullptr;
+    };
+#define NORMALS_LOAD(name)                              \
+  name = reinterpret_cast<decltype(name)>(find(#name)); \
+  if (!name && failure.empty()) failure = "OSMesa: no function " #name;
+    NORMALS_OSMESA_FUNCTIONS(NORMALS_LOAD)
+#undef NORMALS_LOAD
+  });
+  if (!failure.empty()) throw std::runtime_error(failure);
+}
+
+}  // namespace
 
 // An OSMesa context current on an RGBA8 buffer, top row first; released on destruction.
 struct OffscreenRenderer::Context {
   Context(int width, int height)
       : width_(width), height_(height), buffer_(static_cast<std::size_t>(width) * height * 4) {
+    load_osmesa();
     context_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
     if (!context_) throw std::runtime_error("OSMesa: cannot create a context");
     if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, width, height)) {
