@@ -83,7 +83,6 @@ struct Computed {
 Computed compute_normals(const io::MeshFile& file, const PolygonMesh& mesh, const ComputeOptions& options,
                          Weighting weighting, std::size_t welded_away) {
   const MeshView<double> mesh_view = view(mesh);
-  const VertexCorners adjacency = build_vertex_corners(mesh_view);
 
   io::SharpEdgeSources sources;
   sources.smoothing_groups = !options.ignore_smoothing_groups;
@@ -101,14 +100,16 @@ Computed compute_normals(const io::MeshFile& file, const PolygonMesh& mesh, cons
   Computed result;
   if (!per_corner) {
     result.normals.values.resize(mesh.vertex_count());
+    // Without an adjacency of our own: the library builds only what it needs (less memory for a large file).
     const NormalsReport report =
-        per_vertex_normals(mesh_view, adjacency, {weighting, options.threads}, std::span(result.normals.values));
+        per_vertex_normals(mesh_view, {weighting, options.threads}, std::span(result.normals.values));
     result.stats = line("degenerate faces", report.degenerate_faces) +
                    line("fallback vertices", report.fallback_vertices) +
                    line("undefined vertices", report.undefined_vertices) +
                    line("isolated vertices", report.isolated_vertices - welded_away);
     return result;
   }
+  const VertexCorners adjacency = build_vertex_corners(mesh_view);
   std::vector<Vec3d> corner_normals(mesh.corner_count());
   const CornerNormalsOptions corner_options{weighting, options.crease.value_or(180.0), options.threads};
   const CornerNormalsReport report = per_corner_normals(

@@ -113,6 +113,22 @@ TEST(FastPath, MixedFaceKindsInOneMesh) {
       ASSERT_EQ(corners[c], one[v]) << to_string(w) << " corner " << c;
     }
     EXPECT_EQ(one[p + 3], (Vec3d{0, 0, 1})) << to_string(w);  // the huge triangle alone at its corner
+
+    // Without an adjacency from the caller: the same bits, statuses and report (the degenerate triangle's
+    // vertices take the careful path, for which the adjacency is then built).
+    for (const int threads : {1, 2}) {
+      std::vector<Vec3d> without(mixed.vertex_count());
+      std::vector<NormalStatus> status_with(mixed.vertex_count()), status_without(mixed.vertex_count());
+      const NormalsReport with_report =
+          per_vertex_normals(view(mixed), adjacency, {w, threads}, std::span(one), std::span(status_with));
+      const NormalsReport without_report =
+          per_vertex_normals(view(mixed), {w, threads}, std::span(without), std::span(status_without));
+      EXPECT_EQ(std::memcmp(one.data(), without.data(), one.size() * sizeof(Vec3d)), 0) << to_string(w);
+      EXPECT_EQ(status_with, status_without) << to_string(w);
+      EXPECT_EQ(with_report.degenerate_faces, without_report.degenerate_faces);
+      EXPECT_EQ(with_report.undefined_vertices, without_report.undefined_vertices);
+      EXPECT_GT(without_report.undefined_vertices, 0u) << to_string(w);  // the collinear triangle's vertices
+    }
   }
 }
 

@@ -265,7 +265,7 @@ void with_scatter_flags(const MeshView<T>& mesh, Weighting weighting, const Run&
 // face, so that on a mesh whose faces are in any spatial order the workers mostly walk their own shares.
 // Degenerate faces are counted by the owner of their first corner's vertex.
 template <class T, Weighting W>
-FaceTermsSummary fused_sums(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads,
+FaceTermsSummary fused_sums(const MeshView<T>& mesh, const FirstFace& first_face, int threads,
                             NormalsWorkspace& workspace) {
   constexpr std::size_t block = 512;
   constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
@@ -278,9 +278,8 @@ FaceTermsSummary fused_sums(const MeshView<T>& mesh, const VertexCorners& adjace
   if (workers > 1)
     parallel_for(vertices, workers, 1 << 15, [&](int, std::size_t begin, std::size_t end) {
       for (std::size_t v = begin; v < end; ++v) {
-        const Index first = adjacency.offsets[v];
-        const std::size_t face = first == adjacency.offsets[v + 1] ? 0 : adjacency.faces[first];
-        owner[v] = static_cast<std::uint8_t>(face * static_cast<std::size_t>(workers) / faces);
+        const Index face = first_face(v);  // no face: an isolated vertex, worker 0's
+        owner[v] = static_cast<std::uint8_t>(face >= faces ? 0 : std::size_t{face} * workers / faces);
       }
     });
   std::size_t degenerate[max_workers] = {};
@@ -334,13 +333,13 @@ void accumulate_vertex_terms(const MeshView<T>& mesh, Weighting weighting, int t
 }
 
 template <class T>
-FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting,
+FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting,
                                   int threads, NormalsWorkspace& workspace) {
   switch (weighting) {
-    case Weighting::uniform: return fused_sums<T, Weighting::uniform>(mesh, adjacency, threads, workspace);
-    case Weighting::area: return fused_sums<T, Weighting::area>(mesh, adjacency, threads, workspace);
-    case Weighting::angle: return fused_sums<T, Weighting::angle>(mesh, adjacency, threads, workspace);
-    case Weighting::max: return fused_sums<T, Weighting::max>(mesh, adjacency, threads, workspace);
+    case Weighting::uniform: return fused_sums<T, Weighting::uniform>(mesh, first_face, threads, workspace);
+    case Weighting::area: return fused_sums<T, Weighting::area>(mesh, first_face, threads, workspace);
+    case Weighting::angle: return fused_sums<T, Weighting::angle>(mesh, first_face, threads, workspace);
+    case Weighting::max: return fused_sums<T, Weighting::max>(mesh, first_face, threads, workspace);
     case Weighting::quadric: break;
   }
   throw std::logic_error("sum_vertex_terms: the quadric fit has no per-corner terms");
@@ -363,9 +362,8 @@ template FaceTermsSummary compute_face_terms(const MeshView<float>&, Weighting, 
 template FaceTermsSummary compute_face_terms(const MeshView<double>&, Weighting, int, NormalsWorkspace&);
 template void accumulate_vertex_terms(const MeshView<float>&, Weighting, int, NormalsWorkspace&);
 template void accumulate_vertex_terms(const MeshView<double>&, Weighting, int, NormalsWorkspace&);
-template FaceTermsSummary sum_vertex_terms(const MeshView<float>&, const VertexCorners&, Weighting, int,
-                                           NormalsWorkspace&);
-template FaceTermsSummary sum_vertex_terms(const MeshView<double>&, const VertexCorners&, Weighting, int,
+template FaceTermsSummary sum_vertex_terms(const MeshView<float>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
+template FaceTermsSummary sum_vertex_terms(const MeshView<double>&, const FirstFace&, Weighting, int,
                                            NormalsWorkspace&);
 
 }  // namespace normals::detail

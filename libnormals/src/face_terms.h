@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <span>
 
@@ -53,8 +54,11 @@ void accumulate_vertex_terms(const MeshView<T>& mesh, Weighting weighting, int t
 // The sums of accumulate_vertex_terms, bit for bit, without storing any per-face array: the face pass and the
 // scatter fused over blocks of faces (what vertex normals need; corner normals keep the terms for their fans).
 // Returns what compute_face_terms would.
+// first_face(v): the smallest face with a corner at v (anything >= the face count for none), which decides
+// the worker that owns v.
+using FirstFace = std::function<Index(std::size_t v)>;
 template <class T>
-FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting,
+FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting,
                                   int threads, NormalsWorkspace& workspace);
 
 // Whether a vertex's or fan's sum of terms (with the sum of their 1-norms in sum[3]) over `entries` corners is

@@ -1,6 +1,8 @@
 #include "normals/vertex_normals.h"
 
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "face_pass.h"
 #include "face_terms.h"
@@ -29,15 +31,15 @@ void add_counts(std::span<const StatusCounts> counts, NormalsReport& report) {
 }
 
 // The fast path's vertices, from the accumulated sums: where a sum is plainly nonzero its direction, else the
-// careful gather. The first two loops are branch-free so that they vectorize; the third handles the rest.
-template <class T>
-void finish_accumulated(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, int threads,
-                        NormalsWorkspace& scratch, std::span<Vec3<T>> normals, std::span<NormalStatus> status,
-                        NormalsReport& report) {
-  StatusCounts counts[detail::max_workers] = {};
+// careful gather. The first two loops are branch-free so that they vectorize; the rest handles the others,
+// with the full adjacency asked of `adjacency` only if there are any.
+template <class T, class Adjacency>
+void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets, const Adjacency& adjacency,
+                        Weighting weighting, int threads, NormalsWorkspace& scratch, std::span<Vec3<T>> normals,
+                        std::span<NormalStatus> status, NormalsReport& report) {
+  std::array<double, 4>* sums = scratch.vertex_sums.data();
+  std::size_t careful_vertices[detail::max_workers] = {};
   detail::parallel_for(mesh.vertex_count(), threads, 1 << 13, [&](int worker, std::size_t begin, std::size_t end) {
-    std::array<double, 4>* sums = scratch.vertex_sums.data();
-    const Index* offsets = adjacency.offsets.data();
     // The length of each plainly nonzero sum (detail::plainly_nonzero, written with selects) replaces its
     // 1-norm; 0 marks the others.
     for (std::size_t v = begin; v < end; ++v) {
@@ -50,27 +52,57 @@ void finish_accumulated(const MeshView<T>& mesh, const VertexCorners& adjacency,
       s[3] = std::sqrt(plain ? squared : 0.0);
     }
     // normalized_or_zero's bits: inside these bounds it divides by the plain length.
+    std::size_t careful = 0;
     for (std::size_t v = begin; v < end; ++v) {
       const std::array<double, 4>& s = sums[v];
       const double length = s[3] > 0 ? s[3] : 1.0;
       normals[v] = detail::from_double<T>({s[0] / length + 0.0, s[1] / length + 0.0, s[2] / length + 0.0});
+      careful += s[3] == 0;
+      if (!status.empty()) status[v] = NormalStatus::ok;
     }
-    detail::FanGatherer<T, detail::RecomputedFaces<T>> gather(mesh, adjacency, weighting,
-                                                              detail::RecomputedFaces<T>{&mesh});
+    careful_vertices[worker] = careful;
+  });
+  std::size_t any = 0;
+  for (const std::size_t c : careful_vertices) any += c;
+  if (any == 0) return;
+  const VertexCorners& full = adjacency();
+  StatusCounts counts[detail::max_workers] = {};
+  detail::parallel_for(mesh.vertex_count(), threads, 1 << 13, [&](int worker, std::size_t begin, std::size_t end) {
+    detail::FanGatherer<T, detail::RecomputedFaces<T>> gather(mesh, full, weighting, detail::RecomputedFaces<T>{&mesh});
     StatusCounts local;
     for (std::size_t v = begin; v < end; ++v) {
-      NormalStatus result = NormalStatus::ok;
-      if (sums[v][3] == 0) {
-        const detail::VertexResult careful = gather.vertex(v);
-        normals[v] = detail::from_double<T>(careful.normal);
-        result = careful.status;
-        local.add(result);
-      }
-      if (!status.empty()) status[v] = result;
+      if (sums[v][3] != 0) continue;
+      const detail::VertexResult result = gather.vertex(v);
+      normals[v] = detail::from_double<T>(result.normal);
+      if (!status.empty()) status[v] = result.status;
+      local.add(result.status);
     }
     counts[worker] = local;
   });
   add_counts(counts, report);
+}
+
+// Per-vertex corner counts (as offsets) and each vertex's first face (no_face for none): what the fast path
+// needs of the adjacency, in one walk over the faces.
+struct VertexIncidence {
+  std::vector<Index> offsets;
+  std::vector<Index> first_face;
+};
+constexpr Index no_face = std::numeric_limits<Index>::max();
+
+template <class T>
+VertexIncidence incidence_of(const MeshView<T>& mesh) {
+  VertexIncidence incidence;
+  incidence.offsets.assign(mesh.vertex_count() + 1, 0);
+  incidence.first_face.assign(mesh.vertex_count(), no_face);
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+      const Index v = mesh.face_indices[c];
+      ++incidence.offsets[v + 1];
+      if (incidence.first_face[v] == no_face) incidence.first_face[v] = static_cast<Index>(f);
+    }
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) incidence.offsets[v + 1] += incidence.offsets[v];
+  return incidence;
 }
 
 // The quadric path: gathers every vertex with a gatherer made per worker (it holds per-worker scratch).
@@ -116,19 +148,49 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
     });
   } else {
     check_structure(mesh, "per_vertex_normals");
+    const auto first_face = [&](std::size_t v) {
+      const Index first = adjacency.offsets[v];
+      return first == adjacency.offsets[v + 1] ? no_face : adjacency.faces[first];
+    };
     report.degenerate_faces =
-        detail::sum_vertex_terms(mesh, adjacency, options.weighting, options.threads, scratch).degenerate_faces;
-    finish_accumulated(mesh, adjacency, options.weighting, options.threads, scratch, normals, status, report);
+        detail::sum_vertex_terms(mesh, first_face, options.weighting, options.threads, scratch).degenerate_faces;
+    finish_accumulated(
+        mesh, adjacency.offsets, [&]() -> const VertexCorners& { return adjacency; }, options.weighting,
+        options.threads, scratch, normals, status, report);
   }
+  return report;
+}
+
+template <class T>
+NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexNormalsOptions& options,
+                                 std::span<Vec3<T>> normals, std::span<NormalStatus> status,
+                                 NormalsWorkspace* workspace) {
+  check_structure(mesh, "per_vertex_normals");
+  if (options.weighting == Weighting::quadric)
+    return per_vertex_normals(mesh, build_vertex_corners(mesh), options, normals, status, workspace);
+  const std::size_t vertices = mesh.vertex_count();
+  if (normals.size() != vertices) throw std::invalid_argument("per_vertex_normals: normals.size() != vertex count");
+  if (!status.empty() && status.size() != vertices)
+    throw std::invalid_argument("per_vertex_normals: status.size() != vertex count");
+  NormalsWorkspace own_workspace;
+  NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
+  NormalsReport report;
+  const VertexIncidence incidence = incidence_of(mesh);
+  report.degenerate_faces =
+      detail::sum_vertex_terms(
+          mesh, [&](std::size_t v) { return incidence.first_face[v]; }, options.weighting, options.threads, scratch)
+          .degenerate_faces;
+  VertexCorners adjacency;  // built only if some vertex needs the careful gather
+  finish_accumulated(
+      mesh, incidence.offsets, [&]() -> const VertexCorners& { return adjacency = build_vertex_corners(mesh); },
+      options.weighting, options.threads, scratch, normals, status, report);
   return report;
 }
 
 std::vector<Vec3d> per_vertex_normals(const PolygonMesh& mesh, const VertexNormalsOptions& options,
                                       NormalsReport* report) {
-  const MeshView<double> mesh_view = view(mesh);
-  const VertexCorners adjacency = build_vertex_corners(mesh_view);
   std::vector<Vec3d> normals(mesh.vertex_count());
-  const NormalsReport result = per_vertex_normals(mesh_view, adjacency, options, std::span(normals));
+  const NormalsReport result = per_vertex_normals(view(mesh), options, std::span(normals));
   if (report) *report = result;
   return normals;
 }
@@ -137,5 +199,9 @@ template NormalsReport per_vertex_normals(const MeshView<float>&, const VertexCo
                                           std::span<Vec3<float>>, std::span<NormalStatus>, NormalsWorkspace*);
 template NormalsReport per_vertex_normals(const MeshView<double>&, const VertexCorners&, const VertexNormalsOptions&,
                                           std::span<Vec3<double>>, std::span<NormalStatus>, NormalsWorkspace*);
+template NormalsReport per_vertex_normals(const MeshView<float>&, const VertexNormalsOptions&, std::span<Vec3<float>>,
+                                          std::span<NormalStatus>, NormalsWorkspace*);
+template NormalsReport per_vertex_normals(const MeshView<double>&, const VertexNormalsOptions&, std::span<Vec3<double>>,
+                                          std::span<NormalStatus>, NormalsWorkspace*);
 
 }  // namespace normals

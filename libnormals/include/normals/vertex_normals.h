@@ -74,7 +74,15 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
                                  const VertexNormalsOptions& options, std::span<Vec3<T>> normals,
                                  std::span<NormalStatus> status = {}, NormalsWorkspace* workspace = nullptr);
 
-// Convenience: builds the adjacency and returns the normals.
+// The same normals for a caller without an adjacency (a one-off computation, a large mesh): only per-vertex
+// corner counts are built, and the full adjacency only if some vertex needs the careful gather (a vanishing
+// sum) or for the quadric fit, so the memory beyond the mesh and the normals is about 45 bytes per vertex.
+template <class T>
+NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexNormalsOptions& options,
+                                 std::span<Vec3<T>> normals, std::span<NormalStatus> status = {},
+                                 NormalsWorkspace* workspace = nullptr);
+
+// Convenience: returns the normals.
 std::vector<Vec3d> per_vertex_normals(const PolygonMesh& mesh, const VertexNormalsOptions& options = {},
                                       NormalsReport* report = nullptr);
 
