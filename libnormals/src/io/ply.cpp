@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "normals/io/io_error.h"
 #include "normals/io/normals_attribute.h"
@@ -188,6 +189,12 @@ class DataReader {
 
   std::size_t position() const { return position_; }
 
+  // Binary data only: the bytes from the current position on, and a step past n of them (the caller has
+  // checked that they are there).
+  const char* here() const { return bytes_.data() + position_; }
+  void skip(std::size_t n) { position_ += n; }
+  bool swaps() const { return swap_; }
+
  private:
   void skip_whitespace() {
     while (position_ < bytes_.size()) {
@@ -302,6 +309,82 @@ Header parse_header(std::string_view bytes, const std::string& path) {
   return header;
 }
 
+// The binary layouts nearly every file has, read without a per-value dispatch: an element of scalar
+// properties only (fixed-size records: the whole element's size is checked once), and a face element whose one
+// property is its vertex index list with an 8-bit count and 32-bit indices. Values go where read_element's
+// would, with the same checks and messages. Returns false, having read nothing, for any other element.
+bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions, bool normals,
+                      bool face_list, double vertex_count) {
+  PolygonMesh& mesh = document.mesh;
+  const bool swap = reader.swaps();
+  if (face_list) {
+    if (element.properties.size() != 1) return false;
+    const PlyProperty& p = element.properties.front();
+    if (p.count_type != PlyType::uint8 || (p.type != PlyType::int32 && p.type != PlyType::uint32)) return false;
+    const bool is_signed = p.type == PlyType::int32;
+    for (std::size_t r = 0; r < element.count; ++r) {
+      const Location record = reader.location();
+      const auto what = [&] {  // built only for an error
+        return "truncated binary data while reading face " + std::to_string(r) + " property '" + p.name + "'";
+      };
+      if (reader.remaining() < 1) reader.fail(record, what() + " (list length)");
+      const std::size_t items = static_cast<std::uint8_t>(*reader.here());
+      if (items < 3)
+        reader.fail(record, "face " + std::to_string(r) + " has " + std::to_string(items) +
+                                " vertices (a face needs at least 3)");
+      if (reader.remaining() < 1 + 4 * items) {
+        // Where the item-by-item reader stops: at the first index that is not all there.
+        const std::size_t complete = (reader.remaining() - 1) / 4;
+        reader.fail({0, record.byte + static_cast<std::int64_t>(1 + 4 * complete)}, what());
+      }
+      const char* data = reader.here() + 1;
+      for (std::size_t i = 0; i < items; ++i) {
+        const double index = is_signed ? static_cast<double>(load<std::int32_t>(data + 4 * i, swap))
+                                       : static_cast<double>(load<std::uint32_t>(data + 4 * i, swap));
+        if (!(index >= 0) || index >= vertex_count)
+          reader.fail(record, "face " + std::to_string(r) + ": vertex index " +
+                                  std::to_string(static_cast<std::int64_t>(index)) + " out of range (" +
+                                  std::to_string(mesh.positions.size()) + " vertices)");
+        mesh.face_indices.push_back(static_cast<Index>(index));
+      }
+      reader.skip(1 + 4 * items);
+      if (mesh.face_indices.size() > std::numeric_limits<Index>::max()) reader.fail(record, "more than 2^32-1 corners");
+      mesh.face_offsets.push_back(static_cast<Index>(mesh.face_indices.size()));
+      if (repeats_a_vertex(std::span(mesh.face_indices).last(items)))
+        document.warnings.push_back("face " + std::to_string(r) + " repeats a vertex (kept)");
+    }
+    return true;
+  }
+  std::size_t record_size = 0;
+  for (const PlyProperty& p : element.properties) {
+    if (p.is_list) return false;
+    record_size += info(p.type).size;
+  }
+  if (element.count > 0 && reader.remaining() / record_size < element.count) return false;  // the slow path says where
+  for (std::size_t r = 0; r < element.count; ++r) {
+    const char* data = reader.here();
+    for (PlyProperty& p : element.properties) {
+      const double value = load_value(p.type, data, swap);
+      data += info(p.type).size;
+      switch (p.column) {
+        case PlyColumn::own: p.values.push_back(value); break;
+        case PlyColumn::x: mesh.positions[r].x = value; break;
+        case PlyColumn::y: mesh.positions[r].y = value; break;
+        case PlyColumn::z: mesh.positions[r].z = value; break;
+        case PlyColumn::nx: document.normals[r].x = value; break;
+        case PlyColumn::ny: document.normals[r].y = value; break;
+        case PlyColumn::nz: document.normals[r].z = value; break;
+        case PlyColumn::vertex_indices: break;
+      }
+    }
+    if (positions && !is_finite(mesh.positions[r]))
+      reader.fail(reader.location(), "vertex " + std::to_string(r) + ": coordinate is not finite");
+    reader.skip(record_size);
+  }
+  (void)normals;
+  return true;
+}
+
 // Reads an element's records. The mesh's properties go straight into `document`'s mesh and normals, checked
 // as they are read (so that no per-record locations need keeping): the vertex element's x, y, z (finite) and
 // nx, ny, nz, and the face element's vertex index list (at least 3 items, each an index below the vertex
@@ -370,6 +453,8 @@ void read_element(DataReader& reader, PlyElement& element, PlyDocument& document
   }
   const double vertex_count = static_cast<double>(mesh.positions.size());
 
+  if (!reader.ascii() && read_binary_fast(reader, element, document, positions, normals, face_list, vertex_count))
+    return;
   for (std::size_t r = 0; r < element.count; ++r) {
     if (progress && (r & 0xffff) == 0) progress(reader.position(), total);
     const Location record = reader.location();
@@ -531,7 +616,7 @@ PlyDocument read_ply(std::string_view bytes, const std::string& path, const Prog
     if (indices->column == PlyColumn::own)
       import_face_lists(bytes, header.data_begin, header.data_line, path, *face, *indices, document);
   }
-  return document;
+  return std::move(document);  // a member of header: without the move, a copy of the whole mesh
 }
 
 PlyDocument make_ply_document(const PolygonMesh& mesh) {
