@@ -1,5 +1,6 @@
 // Mesh file throughput (MB/s of file): our readers and writers beside OpenMesh's read_mesh/write_mesh on the
 // same files, a 655k-vertex icosphere as binary PLY (~25 MB) and ASCII OBJ, in one run.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -65,6 +66,20 @@ void our_write(benchmark::State& state, const char* extension) {
   fs::remove(out);
 }
 
+// The memory-copy bound for a file of this size: its bytes copied once (from the page cache, as a reader gets
+// them), into a buffer reused across iterations.
+void copy_file_bytes(benchmark::State& state, const char* extension) {
+  const std::string& path = sample_file(extension);
+  const std::shared_ptr<const io::FileContents> contents = io::FileContents::open(path);
+  const std::string_view bytes = contents->view();
+  std::vector<char> copy(bytes.size());
+  for (auto _ : state) {
+    std::memcpy(copy.data(), bytes.data(), bytes.size());
+    benchmark::DoNotOptimize(copy.data());
+  }
+  set_throughput(state, path);
+}
+
 void openmesh_read(benchmark::State& state, const char* extension) {
   const std::string& path = sample_file(extension);
   for (auto _ : state) benchmark::DoNotOptimize(openmesh_read_vertex_count(path));
@@ -80,6 +95,7 @@ void openmesh_write(benchmark::State& state, const char* extension) {
   fs::remove(out);
 }
 
+BENCHMARK_CAPTURE(copy_file_bytes, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(our_read, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_read, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(our_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();

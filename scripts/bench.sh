@@ -1,39 +1,64 @@
 #!/usr/bin/env bash
-# Runs the benchmark suite (build/bin/normals_bench) and prints summary tables: each of ours beside the peers
-# measured in the same run, as ratios. Huge pages are requested for the whole run (as the CLI does), so that
-# first-touch page faults, which cost ~10 us per 4 KiB page on these machines, do not dominate anyone.
-# Usage: scripts/bench.sh [extra Google Benchmark flags]
+# Runs the benchmark suite (build/bin/normals_bench) and prints summary tables in Markdown: each of ours beside
+# the peers and the memory-bandwidth bound measured in the same run, as ratios. Huge pages are requested for
+# the whole run (as the CLI does), so that first-touch page faults, which cost ~10 us per 4 KiB page on these
+# machines, do not dominate anyone.
+# Usage: scripts/bench.sh [extra Google Benchmark flags], e.g. --benchmark_filter=ico655k
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -x build/bin/normals_bench ] || bash scripts/setup.sh
 command -v python3 >/dev/null || { apt-get update -qq && apt-get install -y -qq python3 >/dev/null; }
 out=build/bench-results.json
-GLIBC_TUNABLES=glibc.malloc.hugetlb=1 build/bin/normals_bench --benchmark_min_time=0.5 --benchmark_format=json "$@" >"$out"
+GLIBC_TUNABLES=glibc.malloc.hugetlb=1 build/bin/normals_bench --benchmark_min_time=0.3 --benchmark_format=json "$@" >"$out"
 python3 - "$out" <<'PY'
 import json, sys
-runs = {b["name"].replace("/real_time", ""): b for b in json.load(open(sys.argv[1]))["benchmarks"]}
+data = json.load(open(sys.argv[1]))
+runs = {b["name"].replace("/real_time", ""): b for b in data["benchmarks"]}
 def ms(name): return runs[name]["real_time"] if name in runs else None
-print(f"machine: {json.load(open(sys.argv[1]))['context'].get('num_cpus')} cpus; times are medians of Google Benchmark runs, ms\n")
-weights = ["uniform", "area", "angle", "max"]
-for level, size in [(6, "41k"), (8, "655k")]:
-    om, cg, bw = ms(f"peer/openmesh_update_normals/{level}"), ms(f"peer/cgal_compute_vertex_normals/{level}"), ms(f"stream_copy/{level}")
-    print(f"vertex normals, icosphere {size} vertices: OpenMesh update_normals {om:.2f}, CGAL {cg:.2f}, memcpy bound {bw:.3f}")
-    print(f"  {'method':<22}{'ms':>9}{'vs OpenMesh':>13}{'vs CGAL':>9}{'x bound':>9}")
-    for scalar in ["double", "float"]:
+context = data["context"]
+print(f"{context.get('num_cpus')} CPUs at {context.get('mhz_per_cpu')} MHz, {context.get('host_name')}, "
+      f"{context.get('date')}; times are Google Benchmark means in ms, ratios within this run\n")
+meshes = ["icosphere 41k", "icosphere 655k", "icosphere 2.6M", "shuffled icosphere 655k", "refined_elephant 44k"]
+weights = ["uniform", "area", "angle", "max", "quadric"]
+for m, label in enumerate(meshes):
+    om, cg = ms(f"peer/openmesh_update_normals/{m}"), ms(f"peer/cgal_compute_vertex_normals/{m}")
+    bound = {t: ms(f"stream_copy/{m}/{t}") for t in (1, 2)}
+    if om is None or bound[1] is None: continue
+    vertices = runs[f"peer/openmesh_update_normals/{m}"]["vertices"]
+    print(f"### {label} ({vertices:,.0f} vertices)\n")
+    print(f"OpenMesh update_normals {om:.2f} ms, CGAL compute_vertex_normals {cg:.2f} ms, "
+          f"bandwidth bound (memcpy of the minimum traffic) {bound[1]:.3f} ms on 1 thread, {bound[2]:.3f} on 2\n")
+    print("| method | threads | ms | ns/vertex | x bound | vs OpenMesh | vs CGAL |")
+    print("|---|---|---|---|---|---|---|")
+    def row(name, method, t):
+        r = runs.get(name)
+        if not r: return
+        t_ms = r["real_time"]
+        print(f"| {method} | {t} | {t_ms:.2f} | {r['ns_per_vertex']:.1f} | {t_ms / bound[t]:.1f} | "
+              f"{om / t_ms:.2f}x | {cg / t_ms:.2f}x |")
+    for t in (1, 2): row(f"face_normals/{m}/{t}", "face normals, double", t)
+    for scalar in ("double", "float"):
         for i, w in enumerate(weights):
-            for t in [1, 2]:
-                m = ms(f"our_vertex_normals<{scalar}>/{level}/{i}/{t}")
-                if m: print(f"  {w+' '+scalar+' t'+str(t):<22}{m:>9.2f}{om/m:>12.2f}x{cg/m:>8.2f}x{m/bw:>8.1f}x")
-    for crease in [2, 30]:
-        for t in [1, 2]:
-            m = ms(f"our_corner_normals/{level}/{crease}/{t}")
-            v = ms(f"our_vertex_normals<double>/{level}/2/{t}")
-            if m: print(f"  corners {crease:>2} deg t{t:<9}{m:>9.2f}{om/m:>12.2f}x{cg/m:>8.2f}x   ({m/v:.2f}x angle vertex normals)")
-    print()
-print("file I/O, icosphere 655k vertices (binary PLY 33 MB, ASCII OBJ 141 MB)")
-print(f"  {'':<16}{'ours ms':>9}{'OpenMesh ms':>13}{'speed-up':>10}{'ours MB/s':>11}")
-for op in ["read", "write"]:
-    for fmt in ["binary_ply", "ascii_obj"]:
+            for t in (1, 2): row(f"vertex_normals<{scalar}>/{m}/{i}/{t}", f"vertex {w}, {scalar}", t)
+    for crease in (1, 300):
+        for t in (1, 2):
+            row(f"corner_normals/{m}/{crease}/{t}", f"corners angle, crease {crease / 10:g} deg", t)
+    row(f"vertex_normals_with_adjacency/{m}/1", "vertex area, adjacency rebuilt", 1)
+    angle = {t: ms(f"vertex_normals<double>/{m}/2/{t}") for t in (1, 2)}
+    area = {t: ms(f"vertex_normals<double>/{m}/1/{t}") for t in (1, 2)}
+    corners = {t: ms(f"corner_normals/{m}/300/{t}") for t in (1, 2)}
+    print(f"\nangle / area: {angle[1] / area[1]:.2f} (1 thread), {angle[2] / area[2]:.2f} (2); "
+          f"corners (crease 30) / angle vertex normals: {corners[1] / angle[1]:.2f}, {corners[2] / angle[2]:.2f}; "
+          f"2 threads / 1 thread, area: {area[1] / area[2]:.2f}x faster\n")
+print("### File I/O, icosphere 655k (binary PLY with float positions, ASCII OBJ)\n")
+print("| operation | ours ms | OpenMesh ms | speed-up | ours MB/s | x memcpy of the file |")
+print("|---|---|---|---|---|---|")
+copy = ms("copy_file_bytes/binary_ply")
+for op in ("read", "write"):
+    for fmt in ("binary_ply", "ascii_obj"):
         a, b = runs.get(f"our_{op}/{fmt}"), runs.get(f"openmesh_{op}/{fmt}")
-        if a and b: print(f"  {op+' '+fmt:<16}{a['real_time']:>9.1f}{b['real_time']:>13.1f}{b['real_time']/a['real_time']:>9.1f}x{a['MB/s']:>11.0f}")
+        if a and b:
+            bound = f"{a['real_time'] / copy:.0f}" if copy and fmt == "binary_ply" else ""
+            print(f"| {op} {fmt} | {a['real_time']:.1f} | {b['real_time']:.1f} | {b['real_time'] / a['real_time']:.1f}x "
+                  f"| {a['MB/s']:.0f} | {bound} |")
 PY

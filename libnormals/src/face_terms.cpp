@@ -272,11 +272,11 @@ FaceTermsSummary fused_sums(const MeshView<T>& mesh, const FirstFace& first_face
   const std::size_t faces = mesh.face_count();
   const std::size_t vertices = mesh.vertex_count();
   workspace.vertex_sums.assign(vertices, {});
-  const int workers = resolve_thread_count(threads, faces, 1 << 15);
+  const int workers = resolve_thread_count(threads, faces, light_items_per_worker);
   std::vector<std::uint8_t>& owner = workspace.vertex_owners;
   owner.resize(workers > 1 ? vertices : 0);
   if (workers > 1)
-    parallel_for(vertices, workers, 1 << 15, [&](int, std::size_t begin, std::size_t end) {
+    parallel_for(vertices, workers, light_items_per_worker, [&](int, std::size_t begin, std::size_t end) {
       for (std::size_t v = begin; v < end; ++v) {
         const Index face = first_face(v);  // no face: an isolated vertex, worker 0's
         owner[v] = static_cast<std::uint8_t>(face >= faces ? 0 : std::size_t{face} * workers / faces);

@@ -39,46 +39,50 @@ void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets,
                         std::span<NormalStatus> status, NormalsReport& report) {
   std::array<double, 4>* sums = scratch.vertex_sums.data();
   std::size_t careful_vertices[detail::max_workers] = {};
-  detail::parallel_for(mesh.vertex_count(), threads, 1 << 13, [&](int worker, std::size_t begin, std::size_t end) {
-    // The length of each plainly nonzero sum (detail::plainly_nonzero, written with selects) replaces its
-    // 1-norm; 0 marks the others.
-    for (std::size_t v = begin; v < end; ++v) {
-      std::array<double, 4>& s = sums[v];
-      const Index entries = offsets[v + 1] - offsets[v];
-      const double slack = 4 * static_cast<double>(entries + 4) * detail::unit_roundoff;
-      const double above = (detail::vanishing_fraction * (1 + slack) + 2 * slack) * s[3];
-      const double squared = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
-      const bool plain = (entries >= 2) & (s[3] > 0x1p-400) & (s[3] < 0x1p+400) & (squared > above * above);
-      s[3] = std::sqrt(plain ? squared : 0.0);
-    }
-    // normalized_or_zero's bits: inside these bounds it divides by the plain length.
-    std::size_t careful = 0;
-    for (std::size_t v = begin; v < end; ++v) {
-      const std::array<double, 4>& s = sums[v];
-      const double length = s[3] > 0 ? s[3] : 1.0;
-      normals[v] = detail::from_double<T>({s[0] / length + 0.0, s[1] / length + 0.0, s[2] / length + 0.0});
-      careful += s[3] == 0;
-      if (!status.empty()) status[v] = NormalStatus::ok;
-    }
-    careful_vertices[worker] = careful;
-  });
+  detail::parallel_for(
+      mesh.vertex_count(), threads, detail::light_items_per_worker,
+      [&](int worker, std::size_t begin, std::size_t end) {
+        // The length of each plainly nonzero sum (detail::plainly_nonzero, written with selects) replaces its
+        // 1-norm; 0 marks the others.
+        for (std::size_t v = begin; v < end; ++v) {
+          std::array<double, 4>& s = sums[v];
+          const Index entries = offsets[v + 1] - offsets[v];
+          const double slack = 4 * static_cast<double>(entries + 4) * detail::unit_roundoff;
+          const double above = (detail::vanishing_fraction * (1 + slack) + 2 * slack) * s[3];
+          const double squared = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+          const bool plain = (entries >= 2) & (s[3] > 0x1p-400) & (s[3] < 0x1p+400) & (squared > above * above);
+          s[3] = std::sqrt(plain ? squared : 0.0);
+        }
+        // normalized_or_zero's bits: inside these bounds it divides by the plain length.
+        std::size_t careful = 0;
+        for (std::size_t v = begin; v < end; ++v) {
+          const std::array<double, 4>& s = sums[v];
+          const double length = s[3] > 0 ? s[3] : 1.0;
+          normals[v] = detail::from_double<T>({s[0] / length + 0.0, s[1] / length + 0.0, s[2] / length + 0.0});
+          careful += s[3] == 0;
+          if (!status.empty()) status[v] = NormalStatus::ok;
+        }
+        careful_vertices[worker] = careful;
+      });
   std::size_t any = 0;
   for (const std::size_t c : careful_vertices) any += c;
   if (any == 0) return;
   const VertexCorners& full = adjacency();
   StatusCounts counts[detail::max_workers] = {};
-  detail::parallel_for(mesh.vertex_count(), threads, 1 << 13, [&](int worker, std::size_t begin, std::size_t end) {
-    detail::FanGatherer<T, detail::RecomputedFaces<T>> gather(mesh, full, weighting, detail::RecomputedFaces<T>{&mesh});
-    StatusCounts local;
-    for (std::size_t v = begin; v < end; ++v) {
-      if (sums[v][3] != 0) continue;
-      const detail::VertexResult result = gather.vertex(v);
-      normals[v] = detail::from_double<T>(result.normal);
-      if (!status.empty()) status[v] = result.status;
-      local.add(result.status);
-    }
-    counts[worker] = local;
-  });
+  detail::parallel_for(mesh.vertex_count(), threads, detail::light_items_per_worker,
+                       [&](int worker, std::size_t begin, std::size_t end) {
+                         detail::FanGatherer<T, detail::RecomputedFaces<T>> gather(mesh, full, weighting,
+                                                                                   detail::RecomputedFaces<T>{&mesh});
+                         StatusCounts local;
+                         for (std::size_t v = begin; v < end; ++v) {
+                           if (sums[v][3] != 0) continue;
+                           const detail::VertexResult result = gather.vertex(v);
+                           normals[v] = detail::from_double<T>(result.normal);
+                           if (!status.empty()) status[v] = result.status;
+                           local.add(result.status);
+                         }
+                         counts[worker] = local;
+                       });
   add_counts(counts, report);
 }
 
