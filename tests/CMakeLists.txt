@@ -25,7 +25,7 @@ add_executable(normals_io_tests
   ply_test.cpp
   stl_test.cpp
 )
-target_link_libraries(normals_io_tests PRIVATE normals_io normals_test_support GTest::gtest_main normals_warnings)
+target_link_libraries(normals_io_tests PRIVATE normals_io normals_test_support tinygltf GTest::gtest_main normals_warnings)
 target_compile_definitions(normals_io_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(normals_io_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,13 +1,18 @@
 // Round trips over the corpus in data/io/: every file read, written back with normals, and read again gives
 // the same elements, attributes, groups and statements, plus the normals.
+#include <array>
 #include <cstring>
 #include <filesystem>
 #include <set>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#define TINYGLTF_NO_STB_IMAGE  // as the library includes it
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#include <tiny_gltf.h>
 
 #include "normals/io/file_io.h"
+#include "normals/io/gltf.h"
 #include "normals/io/mesh_file.h"
 #include "normals/io/obj.h"
 #include "normals/io/ply.h"
@@ -157,6 +162,115 @@ TEST(Corpus, CoversEveryFormat) {
   std::set<std::string> extensions;
   for (const std::string& f : corpus()) extensions.insert(fs::path(f).extension().string());
   EXPECT_EQ(extensions, (std::set<std::string>{".glb", ".gltf", ".obj", ".off", ".ply", ".stl"}));
+}
+
+}  // namespace
+}  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+// The first primitive's TEXCOORD_0 at each of its corners (float VEC2, through its indices).
+std::vector<std::array<float, 2>> corner_texcoords(const std::string& bytes, bool binary) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string error, warning;
+  const auto data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const bool ok =
+      binary
+          ? loader.LoadBinaryFromMemory(&model, &error, &warning, data, static_cast<unsigned>(bytes.size()))
+          : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(), static_cast<unsigned>(bytes.size()), "");
+  EXPECT_TRUE(ok) << error;
+  if (!ok) return {};
+  const auto element = [&](int accessor_index, std::size_t i) {
+    const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(accessor_index)];
+    const tinygltf::BufferView& v = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
+    const std::size_t size = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(a.componentType) *
+                                                      tinygltf::GetNumComponentsInType(a.type));
+    return model.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset + a.byteOffset +
+           i * (v.byteStride ? v.byteStride : size);
+  };
+  const tinygltf::Primitive& primitive = model.meshes[0].primitives[0];
+  const tinygltf::Accessor& indices = model.accessors[static_cast<std::size_t>(primitive.indices)];
+  std::vector<std::array<float, 2>> result;
+  for (std::size_t i = 0; i < indices.count; ++i) {
+    const unsigned char* at = element(primitive.indices, i);
+    std::uint32_t index = 0;
+    if (indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) index = *at;
+    if (indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+      std::uint16_t i16;
+      std::memcpy(&i16, at, 2);
+      index = i16;
+    }
+    if (indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) std::memcpy(&index, at, 4);
+    std::array<float, 2> uv;
+    std::memcpy(uv.data(), element(primitive.attributes.at("TEXCOORD_0"), index), 8);
+    result.push_back(uv);
+  }
+  return result;
+}
+
+// Per-corner normals in glTF: each corner of every triangle its own normal (crease 0 on a non-planar quad and
+// a strip), so every primitive's vertices split; read back, each corner must show its normal and its vertex's
+// position and texture coordinate, in both .gltf and .glb.
+TEST(GltfWriter, CornerNormalsSplitVerticesAndCarryEveryAttribute) {
+  for (const char* name : {"quad.gltf", "quad.glb"}) {
+    const MeshFile file = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/io/gltf/" + name);
+    const PolygonMesh& mesh = file.mesh();
+    const auto& document = std::get<GltfDocument>(file.document);
+    NormalsAttribute normals;
+    for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+      normals.values.push_back(normalized_or_zero(Vec3d{1, static_cast<double>(c), 2}));
+      normals.corner_values.push_back(static_cast<Index>(c));
+    }
+    std::string bytes;
+    write_mesh(file, file.format, normals, {}, bytes);
+    const GltfDocument again = read_gltf(bytes, "again", file.format == FileFormat::glb);
+    ASSERT_EQ(again.mesh.corner_count(), mesh.corner_count()) << name;
+    ASSERT_EQ(again.normals.size(), again.mesh.vertex_count()) << name;
+    ASSERT_EQ(again.primitives.size(), document.primitives.size());
+    for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+      const Index v = again.mesh.face_indices[c];
+      const Vec3d n = normals.values[c];
+      EXPECT_EQ(again.normals[v], (Vec3d{static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)}))
+          << name << " corner " << c;
+      EXPECT_EQ(again.mesh.positions[v], mesh.positions[mesh.face_indices[c]]) << name << " corner " << c;
+    }
+    // Every corner of a triangle was given its own normal: as many vertices as corners (the quad's shared
+    // diagonal, the strip's shared edges all split).
+    EXPECT_EQ(again.mesh.vertex_count(), mesh.corner_count()) << name;
+    // The texture coordinates went with their vertices: the first primitive's per-corner coordinates, read
+    // with tinygltf itself, are the same before and after.
+    EXPECT_EQ(
+        corner_texcoords(bytes, file.format == FileFormat::glb),
+        corner_texcoords(read_file(std::string(NORMALS_DATA_DIR) + "/io/gltf/" + name), file.format == FileFormat::glb))
+        << name;
+  }
+}
+
+}  // namespace
+}  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+// Reoriented faces in glTF (--write-oriented): the primitives' index lists are rewritten from the mesh, strips
+// and fans included, and read back as the flipped faces.
+TEST(GltfWriter, ReorientedFacesAreWrittenAsNewIndexLists) {
+  MeshFile file = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/io/gltf/quad.gltf");
+  std::vector<std::uint8_t> flipped(file.mesh().face_count(), 0);
+  for (std::size_t f = 0; f < flipped.size(); f += 2) flipped[f] = 1;
+  flip_faces(file, flipped);
+  const PolygonMesh& mesh = file.mesh();
+  std::vector<Vec3d> values(mesh.vertex_count(), Vec3d{0, 0, 1});
+  std::string bytes;
+  write_mesh(file, FileFormat::gltf, {values, {}}, {}, bytes);
+  const GltfDocument again = read_gltf(bytes, "again", false);
+  EXPECT_EQ(again.mesh.positions, mesh.positions);
+  EXPECT_EQ(again.mesh.face_offsets, mesh.face_offsets);
+  EXPECT_EQ(again.mesh.face_indices, mesh.face_indices);
+  const MeshFile original = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/io/gltf/quad.gltf");
+  EXPECT_NE(again.mesh.face_indices, original.mesh().face_indices);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The only translation unit that includes tinygltf (Debian's libtinygltf-dev, implementation in the shared
+// The only library translation unit that includes tinygltf (Debian's libtinygltf-dev, implementation in the shared
 // library); image decoding is never used.
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -179,6 +179,7 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
       } else {
         for (std::size_t i = 0; i < positions.count(); ++i) order.push_back(static_cast<Index>(i));
       }
+      const auto first_face = static_cast<Index>(mesh.face_count());
       const auto add = [&](Index a, Index b, Index c) { mesh.add_face({first + a, first + b, first + c}); };
       if (mode == TINYGLTF_MODE_TRIANGLES) {
         if (order.size() % 3 != 0)
@@ -191,8 +192,9 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
       } else {
         for (std::size_t i = 1; i + 1 < order.size(); ++i) add(order[0], order[i], order[i + 1]);
       }
-      document.primitives.push_back(
-          {static_cast<int>(m), static_cast<int>(p), first, static_cast<Index>(positions.count())});
+      document.primitives.push_back({static_cast<int>(m), static_cast<int>(p), first,
+                                     static_cast<Index>(positions.count()), first_face,
+                                     static_cast<Index>(mesh.face_count() - first_face)});
       const auto normal = primitive.attributes.find("NORMAL");
       if (normal != primitive.attributes.end()) {
         const AccessorReader normals(model, normal->second, path, what + " NORMAL");
@@ -210,13 +212,142 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
   return document;
 }
 
+namespace {
+
+// Appends bytes to buffer 0, 4-byte aligned, as a new buffer view; returns the view's index.
+int append_view(tinygltf::Model& model, const std::vector<unsigned char>& bytes, int target) {
+  if (model.buffers.empty()) model.buffers.emplace_back();
+  std::vector<unsigned char>& buffer = model.buffers.front().data;
+  buffer.resize((buffer.size() + 3) / 4 * 4);
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = buffer.size();
+  view.byteLength = bytes.size();
+  view.target = target;
+  buffer.insert(buffer.end(), bytes.begin(), bytes.end());
+  model.bufferViews.push_back(view);
+  return static_cast<int>(model.bufferViews.size() - 1);
+}
+
+// A copy of accessor `index` whose element i is the old element sources[i]; returns the new accessor.
+int copy_elements(tinygltf::Model& model, int index, const std::vector<Index>& sources) {
+  const tinygltf::Accessor old = model.accessors[static_cast<std::size_t>(index)];
+  if (old.sparse.isSparse || old.bufferView < 0)
+    throw GltfWriteError("glTF: a sparse accessor (or one without data) cannot be split at creases");
+  const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(old.bufferView)];
+  const auto size = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(old.componentType) *
+                                             tinygltf::GetNumComponentsInType(old.type));
+  const std::size_t stride = view.byteStride ? view.byteStride : size;
+  const std::vector<unsigned char>& data = model.buffers[static_cast<std::size_t>(view.buffer)].data;
+  std::vector<unsigned char> bytes(sources.size() * size);
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    const std::size_t from = view.byteOffset + old.byteOffset + sources[i] * stride;
+    if (sources[i] >= old.count || from + size > data.size())
+      throw GltfWriteError("glTF: an accessor is shorter than its primitive's vertex count");
+    std::memcpy(bytes.data() + i * size, data.data() + from, size);
+  }
+  tinygltf::Accessor copy = old;
+  copy.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ARRAY_BUFFER);
+  copy.byteOffset = 0;
+  copy.count = sources.size();
+  model.accessors.push_back(copy);
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+// Float VEC3 normals as a new accessor (with the min and max glTF requires of attributes).
+int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values) {
+  std::vector<unsigned char> bytes(values.size() * 12);
+  std::array<double, 3> low{1, 1, 1}, high{-1, -1, -1};
+  for (std::size_t v = 0; v < values.size(); ++v) {
+    const float components[3] = {static_cast<float>(values[v].x), static_cast<float>(values[v].y),
+                                 static_cast<float>(values[v].z)};
+    std::memcpy(bytes.data() + v * 12, components, sizeof components);
+    for (int i = 0; i < 3; ++i) {
+      low[i] = std::min(low[i], double(components[i]));
+      high[i] = std::max(high[i], double(components[i]));
+    }
+  }
+  tinygltf::Accessor accessor;
+  accessor.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ARRAY_BUFFER);
+  accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  accessor.type = TINYGLTF_TYPE_VEC3;
+  accessor.count = values.size();
+  accessor.minValues.assign(low.begin(), low.end());
+  accessor.maxValues.assign(high.begin(), high.end());
+  model.accessors.push_back(accessor);
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+// The primitive as an indexed triangle list of `indices` (32-bit, in a new accessor).
+void set_triangle_list(tinygltf::Model& model, tinygltf::Primitive& primitive,
+                       const std::vector<std::uint32_t>& indices) {
+  std::vector<unsigned char> bytes(indices.size() * 4);
+  std::memcpy(bytes.data(), indices.data(), bytes.size());
+  tinygltf::Accessor accessor;
+  accessor.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  accessor.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  accessor.type = TINYGLTF_TYPE_SCALAR;
+  accessor.count = indices.size();
+  model.accessors.push_back(accessor);
+  primitive.indices = static_cast<int>(model.accessors.size() - 1);
+  primitive.mode = TINYGLTF_MODE_TRIANGLES;
+}
+
+// Per-corner normals: each primitive keeps its vertices (in their order, with the normal of their first
+// corner's fan) and gains a copy for each further fan, attributes and morph targets copied.
+void split_primitive(tinygltf::Model& model, const GltfDocument& document, const GltfPrimitive& p,
+                     const VertexSplit& split, const NormalsAttribute& normals, std::vector<Index>& local) {
+  constexpr Index unset = ~Index(0);
+  const PolygonMesh& mesh = document.mesh;
+  std::vector<Index> sources(p.vertex_count);
+  for (Index v = 0; v < p.vertex_count; ++v) sources[v] = v;
+  std::vector<Index> outputs(p.vertex_count);  // per local vertex: the split's output vertex
+  for (Index v = 0; v < p.vertex_count; ++v) outputs[v] = p.first_vertex + v;
+  std::vector<std::uint32_t> indices;
+  const Index first_corner = mesh.face_offsets[p.first_face];
+  const Index last_corner = mesh.face_offsets[p.first_face + p.face_count];
+  for (Index c = first_corner; c < last_corner; ++c) {
+    const Index o = split.corner_vertex[c];
+    if (o < mesh.vertex_count()) {
+      local[o] = o - p.first_vertex;
+    } else if (local[o] == unset) {
+      local[o] = static_cast<Index>(sources.size());
+      sources.push_back(split.source_vertex[o] - p.first_vertex);
+      outputs.push_back(o);
+    }
+    indices.push_back(local[o]);
+  }
+  for (Index c = first_corner; c < last_corner; ++c) local[split.corner_vertex[c]] = unset;
+
+  tinygltf::Primitive& primitive =
+      model.meshes[static_cast<std::size_t>(p.mesh)].primitives[static_cast<std::size_t>(p.primitive)];
+  for (auto& [name, accessor] : primitive.attributes)
+    if (name != "NORMAL") accessor = copy_elements(model, accessor, sources);
+  for (auto& target : primitive.targets)
+    for (auto& [name, accessor] : target) accessor = copy_elements(model, accessor, sources);
+  std::vector<Vec3d> values(outputs.size());
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const Index n = split.normal[outputs[i]];
+    values[i] = n < normals.values.size() ? normals.values[n] : Vec3d{};  // a vertex no corner uses: zero
+  }
+  primitive.attributes["NORMAL"] = normal_accessor(model, values);
+  set_triangle_list(model, primitive, indices);
+}
+
+}  // namespace
+
 void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, bool binary, std::string& out) {
-  if (normals.per_corner())
-    throw std::invalid_argument("glTF output takes one normal per vertex: creases need split vertices");
-  if (normals.values.size() != document.mesh.vertex_count())
+  if (!normals.per_corner() && normals.values.size() != document.mesh.vertex_count())
     throw std::invalid_argument("write_gltf: one normal per vertex expected");
   tinygltf::Model model = document.model->model;  // a copy: the document stays as read
   if (document.primitives.empty()) {
+    out += serialize(model, binary);
+    return;
+  }
+  if (normals.per_corner()) {
+    const VertexSplit split = split_vertices_by_corner_normals(document.mesh, normals.corner_values);
+    std::vector<Index> local(split.source_vertex.size(), ~Index(0));
+    for (const GltfPrimitive& p : document.primitives) split_primitive(model, document, p, split, normals, local);
     out += serialize(model, binary);
     return;
   }
@@ -250,9 +381,16 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, b
     accessor.minValues.assign(low.begin(), low.end());
     accessor.maxValues.assign(high.begin(), high.end());
     model.accessors.push_back(accessor);
-    model.meshes[static_cast<std::size_t>(p.mesh)]
-        .primitives[static_cast<std::size_t>(p.primitive)]
-        .attributes["NORMAL"] = static_cast<int>(model.accessors.size() - 1);
+    tinygltf::Primitive& primitive =
+        model.meshes[static_cast<std::size_t>(p.mesh)].primitives[static_cast<std::size_t>(p.primitive)];
+    primitive.attributes["NORMAL"] = static_cast<int>(model.accessors.size() - 1);
+    if (document.faces_rewritten) {
+      const PolygonMesh& mesh = document.mesh;
+      std::vector<std::uint32_t> indices;
+      for (Index c = mesh.face_offsets[p.first_face]; c < mesh.face_offsets[p.first_face + p.face_count]; ++c)
+        indices.push_back(mesh.face_indices[c] - p.first_vertex);
+      set_triangle_list(model, primitive, indices);
+    }
   }
   out += serialize(model, binary);
 }

@@ -195,9 +195,10 @@ void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
         flip_corner_values(ply->mesh.face_offsets, flipped, indices->values);
     }
     flip_corner_values(ply->mesh.face_offsets, flipped, ply->mesh.face_indices);
-  } else if (std::holds_alternative<GltfDocument>(file.document)) {
-    throw IoError("", 0, -1,
-                  "glTF faces cannot be rewritten reoriented (--write-oriented): their indices live in shared buffers");
+  } else if (auto* gltf = std::get_if<GltfDocument>(&file.document)) {
+    // Its indices live in shared buffers: the writer gives the primitives new index lists from the mesh.
+    flip_corner_values(gltf->mesh.face_offsets, flipped, gltf->mesh.face_indices);
+    gltf->faces_rewritten = true;
   } else {
     auto& mesh = std::get<PolygonMesh>(file.document);
     flip_corner_values(mesh.face_offsets, flipped, mesh.face_indices);

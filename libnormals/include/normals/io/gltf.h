@@ -22,6 +22,8 @@ struct GltfPrimitive {
   int primitive = 0;
   Index first_vertex = 0;
   Index vertex_count = 0;
+  Index first_face = 0;  // its triangles in the plain mesh (strips and fans as triangles)
+  Index face_count = 0;
 };
 
 struct GltfDocument {
@@ -31,6 +33,7 @@ struct GltfDocument {
   std::vector<Vec3d> normals;             // the primitives' own NORMAL attributes; empty unless all have one
   std::vector<std::string> warnings;      // primitives skipped (points, lines), tinygltf's warnings
   bool binary = false;                    // read from .glb
+  bool faces_rewritten = false;           // mesh faces changed (reoriented): written as indexed triangle lists
 };
 
 // Reads a .gltf (buffers and images resolved relative to its directory) or .glb file. Images are not decoded.
@@ -41,9 +44,12 @@ struct GltfWriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Appends the model with `normals` (one per vertex of document.mesh) as each primitive's NORMAL attribute, as
-// .glb when binary, else .gltf with its buffers embedded (one file). Per-corner normals are refused
-// (std::invalid_argument): glTF carries one normal per vertex, and its vertices are shared by all attributes.
+// Appends the model with `normals` as each primitive's NORMAL attribute, as .glb when binary, else .gltf with
+// its buffers embedded (one file). Per-vertex normals leave everything else as it was. Per-corner normals
+// (creases) split each primitive's vertices where their corners disagree: every attribute and morph target is
+// copied to the copies (new accessors; the old ones stay in the file), and the primitive becomes an indexed
+// triangle list; so does every primitive when faces_rewritten. Sparse accessors cannot be split that way
+// (GltfWriteError).
 void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, bool binary, std::string& out);
 
 }  // namespace normals::io
