@@ -106,20 +106,8 @@ class CornerFans {
       if (v < sides_[i].other) ++counts.by_kind[static_cast<int>(kind)];
       i = j;
     }
-    // Each fan, in the order of its first corner: gather its entries and write its normal to its corners.
-    std::size_t fans_here = 0;
-    for (Index slot = 0; slot < k; ++slot) {
-      if (find_root(parent_, slot) != slot) continue;
-      entries_.clear();
-      for (Index member = slot; member < k; ++member)
-        if (find_root(parent_, member) == slot) entries_.push_back(begin + member);
-      const detail::VertexResult result = gather_.fan(entries_);
-      counts.fallback += result.status == NormalStatus::fallback;
-      counts.undefined += result.status == NormalStatus::undefined;
-      for (const Index entry : entries_)
-        corner_normals[adjacency_.corners[entry]] = detail::from_double<T>(result.normal);
-      ++fans_here;
-    }
+    const std::size_t fans_here = write_fans(
+        begin, k, [&](Index slot) { return find_root(parent_, slot); }, corner_normals, counts);
     counts.fans += fans_here;
     counts.split_vertices += fans_here > 1;
   }
@@ -224,21 +212,31 @@ class CornerFans {
       return true;
     }
 
-    std::size_t fans_here = 0;
-    for (Index slot = 0; slot < k; ++slot) {
-      if (root_of(root, slot) != slot) continue;
-      entries_.clear();
-      for (Index member = slot; member < k; ++member)
-        if (root_of(root, member) == slot) entries_.push_back(begin + member);
-      const detail::VertexResult result = gather_.fan(entries_);
-      local.fallback += result.status == NormalStatus::fallback;
-      local.undefined += result.status == NormalStatus::undefined;
-      for (const Index entry : entries_)
-        corner_normals[adjacency_.corners[entry]] = detail::from_double<T>(result.normal);
-      ++fans_here;
-    }
+    const std::size_t fans_here = write_fans(
+        begin, k, [&](Index slot) { return root_of(root, slot); }, corner_normals, local);
     add_counts(local, fans_here, counts);
     return true;
+  }
+
+  // Each fan (the slots with one root), in the order of its first corner: gathers its entries and writes its
+  // normal to its corners. Returns the number of fans.
+  template <class RootOf>
+  std::size_t write_fans(Index begin, Index k, const RootOf& root_of_slot, std::span<Vec3<T>> corner_normals,
+                         Counts& counts) {
+    std::size_t fans = 0;
+    for (Index slot = 0; slot < k; ++slot) {
+      if (root_of_slot(slot) != slot) continue;
+      entries_.clear();
+      for (Index member = slot; member < k; ++member)
+        if (root_of_slot(member) == slot) entries_.push_back(begin + member);
+      const detail::VertexResult result = gather_.fan(entries_);
+      counts.fallback += result.status == NormalStatus::fallback;
+      counts.undefined += result.status == NormalStatus::undefined;
+      for (const Index entry : entries_)
+        corner_normals[adjacency_.corners[entry]] = detail::from_double<T>(result.normal);
+      ++fans;
+    }
+    return fans;
   }
 
   static void add_counts(const Counts& local, std::size_t fans_here, Counts& counts) {

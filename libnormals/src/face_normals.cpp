@@ -139,8 +139,7 @@ std::size_t compute_face_normals(const MeshView<T>& mesh, std::span<Vec3<Out>> n
       local_degenerate += face.normal == Vec3d{};
     };
     for (std::size_t f = begin; f < end;) {
-      std::size_t run_end = f;
-      while (run_end < end && mesh.face_offsets[run_end + 1] - mesh.face_offsets[run_end] == 3) ++run_end;
+      const std::size_t run_end = triangle_run_end(mesh.face_offsets, f, end);
       if (run_end == f) {
         careful(f++);
         continue;

@@ -152,8 +152,7 @@ std::size_t face_terms_range(const MeshView<T>& mesh, std::size_t begin, std::si
         careful_face_terms(mesh, W, static_cast<Index>(f), out.term(f), out.weights_from(mesh.face_offsets[f]));
   };
   for (std::size_t f = begin; f < end;) {
-    std::size_t run_end = f;
-    while (run_end < end && mesh.face_offsets[run_end + 1] - mesh.face_offsets[run_end] == 3) ++run_end;
+    const std::size_t run_end = triangle_run_end(mesh.face_offsets, f, end);
     if (run_end == f) {
       careful(f++);
       continue;

@@ -61,6 +61,13 @@ const T* flat_coordinates(std::span<const Vec3<T>> positions) {
   return &positions.data()->x;
 }
 
+// The end of the run of triangles starting at face f (f itself when it is no triangle), at most `end`: the
+// stretch the fast loops take in one go.
+inline std::size_t triangle_run_end(std::span<const Index> face_offsets, std::size_t f, std::size_t end) {
+  while (f < end && face_offsets[f + 1] - face_offsets[f] == 3) ++f;
+  return f;
+}
+
 // Component-wise, so that compilers see selects of doubles (which they vectorize) rather than struct copies.
 inline double select(bool condition, double a, double b) {
   return condition ? a : b;

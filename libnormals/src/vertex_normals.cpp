@@ -30,6 +30,27 @@ void add_counts(std::span<const StatusCounts> counts, NormalsReport& report) {
   }
 }
 
+// Gathers every vertex `wanted` selects with a gatherer made per worker (it holds per-worker scratch): the
+// quadric path (all vertices) and the fast path's careful ones.
+template <class T, class MakeGatherer, class Wanted>
+void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<T>> normals, std::span<NormalStatus> status,
+                     NormalsReport& report, const MakeGatherer& make_gatherer, const Wanted& wanted) {
+  StatusCounts counts[detail::max_workers] = {};
+  detail::parallel_for(vertices, threads, 1 << 13, [&](int worker, std::size_t begin, std::size_t end) {
+    auto gather = make_gatherer();
+    StatusCounts local;
+    for (std::size_t v = begin; v < end; ++v) {
+      if (!wanted(v)) continue;
+      const detail::VertexResult result = gather.vertex(v);
+      normals[v] = detail::from_double<T>(result.normal);
+      if (!status.empty()) status[v] = result.status;
+      local.add(result.status);
+    }
+    counts[worker] = local;
+  });
+  add_counts(counts, report);
+}
+
 // The fast path's vertices, from the accumulated sums: where a sum is plainly nonzero its direction, else the
 // careful gather. The first two loops are branch-free so that they vectorize; the rest handles the others,
 // with the full adjacency asked of `adjacency` only if there are any.
@@ -68,22 +89,10 @@ void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets,
   for (const std::size_t c : careful_vertices) any += c;
   if (any == 0) return;
   const VertexCorners& full = adjacency();
-  StatusCounts counts[detail::max_workers] = {};
-  detail::parallel_for(mesh.vertex_count(), threads, detail::light_items_per_worker,
-                       [&](int worker, std::size_t begin, std::size_t end) {
-                         detail::FanGatherer<T, detail::RecomputedFaces<T>> gather(mesh, full, weighting,
-                                                                                   detail::RecomputedFaces<T>{&mesh});
-                         StatusCounts local;
-                         for (std::size_t v = begin; v < end; ++v) {
-                           if (sums[v][3] != 0) continue;
-                           const detail::VertexResult result = gather.vertex(v);
-                           normals[v] = detail::from_double<T>(result.normal);
-                           if (!status.empty()) status[v] = result.status;
-                           local.add(result.status);
-                         }
-                         counts[worker] = local;
-                       });
-  add_counts(counts, report);
+  gather_vertices(
+      mesh.vertex_count(), threads, normals, status, report,
+      [&] { return detail::FanGatherer<T, detail::RecomputedFaces<T>>(mesh, full, weighting, {&mesh}); },
+      [&](std::size_t v) { return sums[v][3] == 0; });
 }
 
 // Per-vertex corner counts (as offsets) and each vertex's first face (no_face for none): what the fast path
@@ -109,25 +118,6 @@ VertexIncidence incidence_of(const MeshView<T>& mesh) {
   return incidence;
 }
 
-// The quadric path: gathers every vertex with a gatherer made per worker (it holds per-worker scratch).
-template <class T, class MakeGatherer>
-void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<T>> normals, std::span<NormalStatus> status,
-                     NormalsReport& report, const MakeGatherer& make_gatherer) {
-  StatusCounts counts[detail::max_workers] = {};
-  detail::parallel_for(vertices, threads, 1 << 13, [&](int worker, std::size_t begin, std::size_t end) {
-    auto gather = make_gatherer();
-    StatusCounts local;
-    for (std::size_t v = begin; v < end; ++v) {
-      const detail::VertexResult result = gather.vertex(v);
-      normals[v] = detail::from_double<T>(result.normal);
-      if (!status.empty()) status[v] = result.status;
-      local.add(result.status);
-    }
-    counts[worker] = local;
-  });
-  add_counts(counts, report);
-}
-
 }  // namespace
 
 template <class T>
@@ -147,9 +137,10 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_vertex_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
-    gather_vertices(vertices, options.threads, normals, status, report, [&] {
-      return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces);
-    });
+    gather_vertices(
+        vertices, options.threads, normals, status, report,
+        [&] { return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces); },
+        [](std::size_t) { return true; });
   } else {
     check_structure(mesh, "per_vertex_normals");
     const auto first_face = [&](std::size_t v) {

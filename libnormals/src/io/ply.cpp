@@ -309,6 +309,20 @@ Header parse_header(std::string_view bytes, const std::string& path) {
   return header;
 }
 
+// Record r's value of scalar property p, where its column says.
+inline void store_scalar(PlyProperty& p, std::size_t r, double value, PlyDocument& document) {
+  switch (p.column) {
+    case PlyColumn::own: p.values.push_back(value); break;
+    case PlyColumn::x: document.mesh.positions[r].x = value; break;
+    case PlyColumn::y: document.mesh.positions[r].y = value; break;
+    case PlyColumn::z: document.mesh.positions[r].z = value; break;
+    case PlyColumn::nx: document.normals[r].x = value; break;
+    case PlyColumn::ny: document.normals[r].y = value; break;
+    case PlyColumn::nz: document.normals[r].z = value; break;
+    case PlyColumn::vertex_indices: break;
+  }
+}
+
 // The binary layouts nearly every file has, read without a per-value dispatch: an element of scalar
 // properties only (fixed-size records: the whole element's size is checked once), and a face element whose one
 // property is its vertex index list with an 8-bit count and 32-bit indices. Values go where read_element's
@@ -366,16 +380,7 @@ bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& docu
     for (PlyProperty& p : element.properties) {
       const double value = load_value(p.type, data, swap);
       data += info(p.type).size;
-      switch (p.column) {
-        case PlyColumn::own: p.values.push_back(value); break;
-        case PlyColumn::x: mesh.positions[r].x = value; break;
-        case PlyColumn::y: mesh.positions[r].y = value; break;
-        case PlyColumn::z: mesh.positions[r].z = value; break;
-        case PlyColumn::nx: document.normals[r].x = value; break;
-        case PlyColumn::ny: document.normals[r].y = value; break;
-        case PlyColumn::nz: document.normals[r].z = value; break;
-        case PlyColumn::vertex_indices: break;
-      }
+      store_scalar(p, r, value, document);
     }
     if (positions && !is_finite(mesh.positions[r]))
       reader.fail(reader.location(), "vertex " + std::to_string(r) + ": coordinate is not finite");
@@ -462,16 +467,7 @@ void read_element(DataReader& reader, PlyElement& element, PlyDocument& document
       const ValueName name{element.name, r, p.name};
       if (!p.is_list) {
         const double value = reader.read(p.type, name);
-        switch (p.column) {
-          case PlyColumn::own: p.values.push_back(value); break;
-          case PlyColumn::x: mesh.positions[r].x = value; break;
-          case PlyColumn::y: mesh.positions[r].y = value; break;
-          case PlyColumn::z: mesh.positions[r].z = value; break;
-          case PlyColumn::nx: document.normals[r].x = value; break;
-          case PlyColumn::ny: document.normals[r].y = value; break;
-          case PlyColumn::nz: document.normals[r].z = value; break;
-          case PlyColumn::vertex_indices: break;
-        }
+        store_scalar(p, r, value, document);
         continue;
       }
       const Location where = reader.location();
