@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "face_pass.h"
 #include "face_terms.h"
@@ -79,13 +81,7 @@ class CornerFans {
     if (k <= max_fast_corners && fast_vertex(v, corner_normals, counts, vertex_sums)) return;
     sides_.clear();
     for (Index slot = 0; slot < k; ++slot) {
-      const Index corner = adjacency_.corners[begin + slot];
-      const Index face = adjacency_.faces[begin + slot];
-      const Index first = mesh_.face_offsets[face];
-      const Index size = mesh_.face_offsets[face + 1] - first;
-      const Index local = corner - first;
-      const Index next = mesh_.face_indices[first + (local + 1 == size ? 0 : local + 1)];
-      const Index prev = mesh_.face_indices[first + (local == 0 ? size - 1 : local - 1)];
+      const auto [next, prev] = neighbours(begin + slot);
       if (next != v) sides_.push_back({next, slot, true});
       if (prev != v) sides_.push_back({prev, slot, false});
     }
@@ -115,6 +111,17 @@ class CornerFans {
  private:
   static constexpr Index max_fast_corners = 16;
 
+  // The vertices after and before the corner of adjacency entry i in its face.
+  std::pair<Index, Index> neighbours(Index i) const {
+    const Index corner = adjacency_.corners[i];
+    const Index face = adjacency_.faces[i];
+    const Index first = mesh_.face_offsets[face];
+    const Index size = mesh_.face_offsets[face + 1] - first;
+    const Index local = corner - first;
+    return {mesh_.face_indices[first + (local + 1 == size ? 0 : local + 1)],
+            mesh_.face_indices[first + (local == 0 ? size - 1 : local - 1)]};
+  }
+
   // The common vertex without sorting or allocating: every neighbour w is the next vertex of at most one corner
   // and the previous vertex of at most one (so every edge is a boundary or a consistently oriented manifold
   // edge), and no face repeats v or folds back (next != prev). Fans are then the chains of corners linked
@@ -126,13 +133,7 @@ class CornerFans {
     const Index k = adjacency_.offsets[v + 1] - begin;
     Index next[max_fast_corners], prev[max_fast_corners], root[max_fast_corners];
     for (Index slot = 0; slot < k; ++slot) {
-      const Index corner = adjacency_.corners[begin + slot];
-      const Index face = adjacency_.faces[begin + slot];
-      const Index first = mesh_.face_offsets[face];
-      const Index size = mesh_.face_offsets[face + 1] - first;
-      const Index local = corner - first;
-      next[slot] = mesh_.face_indices[first + (local + 1 == size ? 0 : local + 1)];
-      prev[slot] = mesh_.face_indices[first + (local == 0 ? size - 1 : local - 1)];
+      std::tie(next[slot], prev[slot]) = neighbours(begin + slot);
       if (next[slot] == v || prev[slot] == v || next[slot] == prev[slot]) return false;
       root[slot] = slot;
     }
