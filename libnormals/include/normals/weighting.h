@@ -18,7 +18,7 @@ enum class Weighting {
             // one-ring (two-ring below five neighbours; a corner's fan uses its own faces only; no refinement
             // at a sharp feature, where a neighbour lies over 30 degrees off the tangent plane). O(h^2) on
             // irregular meshes where every weighting above is O(h): more accurate than all of them from
-            // about 30 edges around a surface on; on coarser meshes Max is. About 3x the cost of angle.
+            // about 30 edges around a surface on; on coarser meshes Max is. About 20x the cost of angle (~1 us/vertex).
 };
 
 std::string_view to_string(Weighting weighting);
