@@ -97,7 +97,7 @@ template <class T, class Out, bool WithAreas>
   const Index* __restrict corner = mesh.face_indices.data() + mesh.face_offsets[begin];
   const T* __restrict coordinates = flat_coordinates(mesh.positions);
   Vec3<Out>* __restrict normal = normals.data() + begin;
-  Out* __restrict area = areas.data() + begin;
+  Out* __restrict area = areas.empty() ? nullptr : areas.data() + begin;  // no arithmetic on null data
   std::size_t degenerate = 0;
   for (std::size_t k = 0; k < end - begin; ++k) {
     const Vec3d p0 = load_position(coordinates, corner[3 * k]);

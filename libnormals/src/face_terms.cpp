@@ -74,8 +74,9 @@ template <class T, Weighting W>
   const Index* __restrict corner = mesh.face_indices.data() + first;
   const T* __restrict coordinates = flat_coordinates(mesh.positions);
   FaceTerm* __restrict term = out.terms.data() + (begin - out.face_base);
-  double* __restrict weight = out.weights.data() + (first - out.corner_base);  // angle and max only
-  double* __restrict sine = out.sines.data() + (begin - out.face_base);        // angle only
+  // Empty for the weightings that do not use them: no arithmetic on their null data.
+  double* __restrict weight = out.weights.empty() ? nullptr : out.weights.data() + (first - out.corner_base);
+  double* __restrict sine = out.sines.empty() ? nullptr : out.sines.data() + (begin - out.face_base);
   std::size_t degenerate = 0;
   const std::size_t count = end - begin;
   for (std::size_t k = 0; k < count; ++k) {

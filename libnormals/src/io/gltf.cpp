@@ -282,7 +282,7 @@ int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values) {
 void set_triangle_list(tinygltf::Model& model, tinygltf::Primitive& primitive,
                        const std::vector<std::uint32_t>& indices) {
   std::vector<unsigned char> bytes(indices.size() * 4);
-  std::memcpy(bytes.data(), indices.data(), bytes.size());
+  if (!bytes.empty()) std::memcpy(bytes.data(), indices.data(), bytes.size());  // memcpy of null is undefined
   tinygltf::Accessor accessor;
   accessor.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
   accessor.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
