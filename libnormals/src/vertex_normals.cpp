@@ -71,7 +71,9 @@ void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets,
           const double slack = 4 * static_cast<double>(entries + 4) * detail::unit_roundoff;
           const double above = (detail::vanishing_fraction * (1 + slack) + 2 * slack) * s[3];
           const double squared = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
-          const bool plain = (entries >= 2) & (s[3] > 0x1p-400) & (s[3] < 0x1p+400) & (squared > above * above);
+          // Bitwise on ints, not && on bools: no branches, so that the loop vectorizes.
+          const int plain =
+              int{entries >= 2} & int{s[3] > 0x1p-400} & int{s[3] < 0x1p+400} & int{squared > above * above};
           s[3] = std::sqrt(plain ? squared : 0.0);
         }
         // normalized_or_zero's bits: inside these bounds it divides by the plain length.
