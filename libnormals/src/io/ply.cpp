@@ -407,8 +407,9 @@ void read_element(DataReader& reader, PlyElement& element, PlyDocument& document
     reader.fail(reader.location(), "element '" + element.name + "' declares " + std::to_string(element.count) +
                                        " records, more than the file's remaining " +
                                        std::to_string(reader.remaining()) + " bytes can hold");
-  const bool is_vertex = element.name == "vertex";
-  const bool is_face = element.name == "face";
+  // The first element of each name is the mesh's (as document.find gives it); a repeated one keeps its own.
+  const bool is_vertex = &element == document.find("vertex");
+  const bool is_face = &element == document.find("face");
   PolygonMesh& mesh = document.mesh;
   for (PlyProperty& p : element.properties) {
     p.values.clear();
