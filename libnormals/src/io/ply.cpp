@@ -327,8 +327,8 @@ inline void store_scalar(PlyProperty& p, std::size_t r, double value, PlyDocumen
 // properties only (fixed-size records: the whole element's size is checked once), and a face element whose one
 // property is its vertex index list with an 8-bit count and 32-bit indices. Values go where read_element's
 // would, with the same checks and messages. Returns false, having read nothing, for any other element.
-bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions, bool normals,
-                      bool face_list, double vertex_count) {
+bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions, bool face_list,
+                      double vertex_count) {
   PolygonMesh& mesh = document.mesh;
   const bool swap = reader.swaps();
   if (face_list) {
@@ -386,7 +386,6 @@ bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& docu
       reader.fail(reader.location(), "vertex " + std::to_string(r) + ": coordinate is not finite");
     reader.skip(record_size);
   }
-  (void)normals;
   return true;
 }
 
@@ -459,8 +458,7 @@ void read_element(DataReader& reader, PlyElement& element, PlyDocument& document
   }
   const double vertex_count = static_cast<double>(mesh.positions.size());
 
-  if (!reader.ascii() && read_binary_fast(reader, element, document, positions, normals, face_list, vertex_count))
-    return;
+  if (!reader.ascii() && read_binary_fast(reader, element, document, positions, face_list, vertex_count)) return;
   for (std::size_t r = 0; r < element.count; ++r) {
     if (progress && (r & 0xffff) == 0) progress(reader.position(), total);
     const Location record = reader.location();
