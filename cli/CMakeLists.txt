@@ -14,6 +14,7 @@ add_executable(normals_cli
   generate_command.cpp
   implicit_command.cpp
   main.cpp
+  normals_options.cpp
   parameters.cpp
   progress_bar.cpp
   render_command.cpp

@@ -6,9 +6,10 @@
 
 #include "commands.h"
 #include "normals/angular_error.h"
-#include "normals/corner_normals.h"
+#include "normals/io/file_normals.h"
 #include "normals/io/mesh_file.h"
-#include "normals/vertex_normals.h"
+#include "normals/methods.h"
+#include "normals_options.h"
 
 namespace normals::cli {
 namespace {
@@ -16,9 +17,8 @@ namespace {
 struct CompareOptions {
   std::string first;
   std::string second;
-  std::string method;
-  std::optional<double> crease;
-  int threads = 0;
+  NormalsOptions normals;
+  bool with_method = false;  // --method given
 };
 
 bool usable(Vec3d n) {
@@ -60,30 +60,26 @@ void print(const std::string& what, std::span<const Vec3d> a, std::span<const Ve
 }
 
 int run_compare(const CompareOptions& options) {
-  if (options.second.empty() == options.method.empty())
+  if (options.second.empty() == !options.with_method)
     throw CLI::ValidationError("compare", "give either a second file B or --method M");
   const io::MeshFile a = io::read_mesh_file(options.first);
   const std::optional<io::NormalsAttribute> own = io::file_normals(a);
   const PolygonMesh& mesh = a.mesh();
 
-  if (!options.method.empty()) {
-    const auto weighting = parse_weighting(options.method);
-    if (!weighting) throw CLI::ValidationError("--method", "unknown weighting '" + options.method + "'");
+  if (options.with_method) {
     if (!own) throw std::invalid_argument(options.first + ": has no normals of its own to compare with");
-    const MeshView<double> mesh_view = view(mesh);
-    const VertexCorners adjacency = build_vertex_corners(mesh_view);
-    const std::string what = options.first + " against " + options.method +
-                             (options.crease ? " with a crease of " + std::to_string(*options.crease) + " deg" : "");
-    if (options.crease || own->per_corner()) {
-      std::vector<Vec3d> computed(mesh.corner_count());
-      per_corner_normals(mesh_view, adjacency, {*weighting, options.crease.value_or(180.0), options.threads}, {},
-                         std::span(computed));
-      print(what, per_corner(mesh, *own), computed, "corner");
-    } else {
-      std::vector<Vec3d> computed(mesh.vertex_count());
-      per_vertex_normals(mesh_view, adjacency, {*weighting, options.threads}, std::span(computed));
-      print(what, own->values, computed, "vertex");
-    }
+    const io::FileNormals computed =
+        io::compute_file_normals(a, normals_request(options.normals, mesh.vertex_count()));
+    // Set against the file's normals as compute would have written them: rounded to their storage precision.
+    io::NormalsAttribute method = computed.normals;
+    if (io::stores_normals_as_float(a))
+      for (Vec3d& n : method.values) n = {double(float(n.x)), double(float(n.y)), double(float(n.z))};
+    const std::string what = options.first + " against " + options.normals.method +
+                             (options.normals.crease ? " with a crease of " + std::to_string(*options.normals.crease) + " deg" : "");
+    if (!own->per_corner() && !method.per_corner())
+      print(what, own->values, method.values, "vertex");
+    else
+      print(what, per_corner(mesh, *own), per_corner(mesh, method), "corner");
     return 0;
   }
 
@@ -114,11 +110,15 @@ Command add_compare_command(CLI::App& app) {
       app.add_subcommand("compare", "Angular differences between the normals of two files, or of a file and a method");
   sub->add_option("A", options->first, "Mesh with normals")->required();
   sub->add_option("B", options->second, "Second mesh with normals, same faces");
-  sub->add_option("--method", options->method, "Compare A's own normals with this weighting's instead");
-  sub->add_option("--crease", options->crease, "With --method: corner normals with this crease angle (degrees)")
-      ->check(CLI::Range(0.0, 180.0));
-  sub->add_option("--threads", options->threads, "Worker threads (0 = all)")->capture_default_str();
-  return [options] { return run_compare(*options); };
+  NormalsOptionSet set;
+  set.method_flag = "--method,-w,--weighting";
+  CLI::Option* method = add_normals_options(*sub, options->normals, set);
+  sub->footer("With --method: A's own normals against the normals compute would write for A with the same options.\n"
+              "Methods:\n" + method_help());
+  return [options, method] {
+    options->with_method = method->count() > 0;
+    return run_compare(*options);
+  };
 }
 
 }  // namespace normals::cli

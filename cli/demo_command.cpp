@@ -33,7 +33,8 @@ shading::Image real_mesh_render(const std::string& path, std::optional<double> c
   object.front = object.back = shading::notes_material();
   scene.objects = {object};
   scene.shading = mode;
-  scene.crease_degrees = crease;
+  scene.normals.crease_degrees = crease;
+  scene.normals.keep_existing = !crease;
   const shading::EffectPlan plan = shading::make_plan(scene);
   return shading::render(scene, plan, shading::prepare_objects(scene, plan), shading::RenderPath::shader);
 }

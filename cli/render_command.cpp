@@ -3,6 +3,8 @@
 #include <string>
 
 #include "commands.h"
+#include "normals/methods.h"
+#include "normals_options.h"
 #include "normals/shading/render.h"
 #include "normals/shading/scene_file.h"
 
@@ -14,8 +16,9 @@ struct RenderOptions {
   std::string scene_file;
   std::string shading;
   std::string specular;
-  std::string weighting;
-  std::optional<double> crease;
+  NormalsOptions normals;
+  bool normals_given = false;     // some normals option given
+  bool normals_computed = false;  // --weighting or --crease given: compute instead of showing the file's own
   std::string output;
   std::string size;
   std::string path = "auto";
@@ -49,8 +52,15 @@ int run_render(const RenderOptions& options) {
     scene.specular_model = shading::SpecularModel::blinn;
   else if (!options.specular.empty())
     throw CLI::ValidationError("--specular", "expected phong or blinn");
-  if (!options.weighting.empty()) scene.weighting = options.weighting;
-  if (options.crease) scene.crease_degrees = options.crease;
+  if (options.normals_given) {
+    // Normals options on the command line replace the scene's request; a method or crease means computed
+    // normals instead of a file's own.
+    NormalsOptions chosen = options.normals;
+    scene.exact_normals = chosen.method == "exact";
+    if (scene.exact_normals) chosen.method = "angle";
+    scene.normals = normals_request(chosen, 0);
+    scene.normals.keep_existing = !options.normals_computed;
+  }
   if (!options.size.empty()) {
     int w = 0, h = 0;
     char extra = 0;
@@ -80,8 +90,8 @@ int run_render(const RenderOptions& options) {
     std::printf("path               %s\n", path == shading::RenderPath::shader
                                                ? "shader (GLSL generated for this plan)"
                                                : "fixed function (glLight, glMaterial)");
-    std::printf("normals computed   %zu face, %zu vertex, %zu corner, %zu exact\n", computed.face, computed.vertex,
-                computed.corner, computed.exact);
+    std::printf("normals computed   %zu face, %zu vertex, %zu corner, %zu exact; from the file %zu; sharp edges %zu\n",
+                computed.face, computed.vertex, computed.corner, computed.exact, computed.file, computed.sharp_edges);
   }
   shading::write_png(options.output, shading::render(scene, plan, objects, path));
   return 0;
@@ -96,14 +106,21 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--scene", options->scene_file, "Scene file (JSON; see data/scenes/example.json)");
   sub->add_option("--shading", options->shading, "flat | gouraud | phong (default: the scene's, gouraud)");
   sub->add_option("--specular", options->specular, "phong (v.r) | blinn (n.h) (default: the scene's, blinn)");
-  sub->add_option("--weighting", options->weighting, "Vertex normals: a weighting, or exact for surfaces");
-  sub->add_option("--crease", options->crease, "Corner normals with this crease angle (degrees)")
-      ->check(CLI::Range(0.0, 180.0));
+  NormalsOptionSet set;
+  set.exact = true;
+  set.sharp_edge_file = false;  // its indices name one file's vertices; a scene has several
+  CLI::Option* method = add_normals_options(*sub, options->normals, set);
   sub->add_option("-o,--output", options->output, "Output PNG")->required();
   sub->add_option("--size", options->size, "Image size WIDTHxHEIGHT (default: the scene's, 512x512)");
   sub->add_option("--path", options->path, "auto | fixed-function | shader")->capture_default_str();
   sub->add_flag("--explain", options->explain, "Print the effects in play, on or off, and why");
-  return [options] { return run_render(*options); };
+  sub->footer("A mesh file's own normals are shown where it has them; --weighting or --crease computes them instead.\n"
+              "Methods:\n" + method_help());
+  return [options, method, sub] {
+    options->normals_computed = method->count() > 0 || sub->count("--crease") > 0;
+    options->normals_given = normals_options_given(*sub);
+    return run_render(*options);
+  };
 }
 
 }  // namespace normals::cli

@@ -17,7 +17,7 @@ add_library(normals_core
   src/surfaces/tessellate.cpp
   src/vertex_corners.cpp
   src/vertex_normals.cpp
-  src/weighting.cpp
+  src/methods.cpp
   src/weld.cpp
 )
 add_library(normals::core ALIAS normals_core)
@@ -39,6 +39,7 @@ set_target_properties(normals_core PROPERTIES EXPORT_NAME core POSITION_INDEPEND
 # I/O: OBJ, PLY and OFF reading and writing into the plain mesh model.
 add_library(normals_io
   src/io/file_io.cpp
+  src/io/file_normals.cpp
   src/io/gltf.cpp
   src/io/io_error.cpp
   src/io/mesh_file.cpp

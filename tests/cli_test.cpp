@@ -249,7 +249,7 @@ TEST_F(Cli, KeepSharpFromNormals) {
   const ProgramRun r =
       run("compute " + in.string() + " -o " + file("out.obj").string() + " --keep-sharp-from-normals --stats");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("edges split by the file's normals 1\n"), std::string::npos);
+  EXPECT_NE(r.err.find("edges where the file's normals differ 1\n"), std::string::npos);
   EXPECT_NE(r.err.find("  marked 1\n"), std::string::npos);
 }
 
@@ -281,10 +281,13 @@ TEST_F(Cli, KeepExistingKeepsTheFilesNormalsAndCountsTheRest) {
 TEST_F(Cli, WeldRemovesShadingSeamsAndKeepsTheVertices) {
   // Two triangles folded along x = 1, the fold's vertices duplicated (a UV seam): 6 vertices, no shared edge.
   const fs::path in = write("seam.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 1 0 0\nv 2 0 1\nv 1 1 0\nf 1 2 3\nf 4 5 6\n");
-  ASSERT_EQ(run("compute " + in.string() + " -o " + file("seam.obj").string()).exit_code, 0);
-  const auto seam = std::get<io::ObjDocument>(io::read_mesh_file(file("seam.obj").string()).document);
+  ASSERT_EQ(run("compute " + in.string() + " -o " + file("unwelded.obj").string() + " --no-weld").exit_code, 0);
+  const auto seam = std::get<io::ObjDocument>(io::read_mesh_file(file("unwelded.obj").string()).document);
   EXPECT_EQ(seam.normals[1], (Vec3d{0, 0, 1}));  // each side keeps its own face normal
-  const ProgramRun r = run("compute " + in.string() + " -o " + file("welded.obj").string() + " --weld --stats");
+  // Welding exactly is the default; --weld 0 says so explicitly.
+  const ProgramRun d = run("compute " + in.string() + " -o " + file("default.obj").string());
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const ProgramRun r = run("compute " + in.string() + " -o " + file("welded.obj").string() + " --weld 0 --stats");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("welded vertices 2\n"), std::string::npos);
   EXPECT_NE(r.err.find("isolated vertices 0\n"), std::string::npos);
@@ -293,6 +296,7 @@ TEST_F(Cli, WeldRemovesShadingSeamsAndKeepsTheVertices) {
   EXPECT_EQ(welded.normals[1], welded.normals[3]);  // the seam's two copies now share one normal
   EXPECT_LT(testing::angle_between(welded.normals[1], {-1, 0, 1}), 0.4);
   EXPECT_EQ(welded.mesh.face_indices, seam.mesh.face_indices);
+  EXPECT_EQ(slurp(file("default.obj")), slurp(file("welded.obj")));
 }
 
 TEST_F(Cli, OrientFlipsInconsistentFacesOutward) {

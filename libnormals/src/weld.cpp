@@ -33,28 +33,52 @@ struct TripleHash {
   }
 };
 
+std::array<std::uint64_t, 3> position_bits(Vec3d p) {
+  return {std::bit_cast<std::uint64_t>(p.x + 0.0), std::bit_cast<std::uint64_t>(p.y + 0.0),
+          std::bit_cast<std::uint64_t>(p.z + 0.0)};  // + 0.0: -0 welds with +0
+}
+
+// Exact welding is an equivalence, so no union-find: each vertex's representative is the first vertex with its
+// coordinates, found in an open-addressing table (a node-based map costs several times more on large meshes,
+// and this runs on every file by default).
+std::vector<Index> exact_representatives(const PolygonMesh& mesh) {
+  const std::size_t n = mesh.vertex_count();
+  std::vector<Index> representative(n);
+  std::size_t slots = 16;
+  while (slots < 2 * n) slots *= 2;
+  constexpr Index empty_slot = ~Index(0);
+  std::vector<Index> table(slots, empty_slot);
+  const TripleHash hash;
+  for (std::size_t v = 0; v < n; ++v) {
+    representative[v] = static_cast<Index>(v);
+    const Vec3d p = mesh.positions[v];
+    if (!is_finite(p)) continue;
+    const std::array<std::uint64_t, 3> key = position_bits(p);
+    for (std::size_t slot = hash(key) & (slots - 1);; slot = (slot + 1) & (slots - 1)) {
+      const Index other = table[slot];
+      if (other == empty_slot) {
+        table[slot] = static_cast<Index>(v);
+        break;
+      }
+      if (position_bits(mesh.positions[other]) == key) {
+        representative[v] = other;
+        break;
+      }
+    }
+  }
+  return representative;
+}
+
 }  // namespace
 
 std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
   if (!(tolerance >= 0) || !std::isfinite(tolerance))
     throw std::invalid_argument("weld_vertices: tolerance must be finite and >= 0");
+  if (tolerance == 0) return exact_representatives(mesh);
   const std::size_t n = mesh.vertex_count();
   std::vector<Index> parent(n);
   for (std::size_t v = 0; v < n; ++v) parent[v] = static_cast<Index>(v);
-  if (tolerance == 0) {
-    // Exact: bit-identical coordinates (with -0 taken as +0).
-    std::unordered_map<std::array<std::uint64_t, 3>, Index, TripleHash> first;
-    first.reserve(n);
-    for (std::size_t v = 0; v < n; ++v) {
-      const Vec3d p = mesh.positions[v];
-      if (!is_finite(p)) continue;
-      const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(p.x + 0.0),
-                                             std::bit_cast<std::uint64_t>(p.y + 0.0),
-                                             std::bit_cast<std::uint64_t>(p.z + 0.0)};
-      const auto [it, inserted] = first.try_emplace(key, static_cast<Index>(v));
-      if (!inserted) unite(parent, it->second, static_cast<Index>(v));
-    }
-  } else {
+  {
     // Within tolerance: a grid of cells the size of the tolerance; close pairs lie in neighbouring cells.
     std::unordered_map<std::array<std::int64_t, 3>, std::vector<Index>, TripleHash> cells;
     const auto cell_of = [&](Vec3d p) {

@@ -1,5 +1,7 @@
 #include "normals/shading/demo.h"
 
+#include "normals/methods.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -44,7 +46,7 @@ Scene sphere_demo_scene(int size) {
 SphereDemo run_sphere_demo(const SphereDemoOptions& options) {
   SphereDemo demo;
   Scene scene = sphere_demo_scene(options.size);
-  scene.weighting = options.weighting;
+  scene.normals.method = parse_method(options.weighting);
   OffscreenRenderer renderer(options.size, options.size);
   const ExactImage exact = render_exact_ellipsoid(scene, {{1, 1, 1}, identity_matrix(), scene.objects[0].front});
   demo.exact = exact.image;

@@ -41,7 +41,7 @@ EffectPlan make_plan(const Scene& scene) {
   plan.per_pixel = scene.shading == ShadingMode::phong;
   plan.normals = scene.shading == ShadingMode::flat
                      ? NormalSource::face
-                     : (scene.crease_degrees ? NormalSource::corner : NormalSource::vertex);
+                     : (scene.exact_normals ? NormalSource::exact : NormalSource::request);
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& light = scene.lights[i];
     LightPlan l;
@@ -72,9 +72,11 @@ std::string EffectPlan::explain() const {
   std::snprintf(line, sizeof line, "shading            %s: %s\n", mode,
                 per_pixel ? "normals interpolated, lit per pixel" : "lit per vertex, colours interpolated");
   out += line;
-  const char* source = normals == NormalSource::face     ? "face normals (flat shading needs nothing else)"
-                       : normals == NormalSource::corner ? "corner normals (a crease angle is set)"
-                                                         : "vertex normals";
+  const char* source = normals == NormalSource::face    ? "face normals (flat shading needs nothing else)"
+                       : normals == NormalSource::exact ? "the analytic surfaces' exact normals"
+                                                        : "a file's own where it has them, else vertex normals, or corner "
+                                                          "normals where edges are sharp (crease, smoothing groups, split "
+                                                          "normals)";
   out += std::string("normals            ") + source + "\n";
   std::snprintf(line, sizeof line, "emission           %s %s\n", on_off(emission),
                 emission ? "(a material emits)" : "(every material's emission is zero)");

@@ -5,29 +5,58 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "normals/corner_normals.h"
 #include "normals/face_normals.h"
+#include "normals/io/file_normals.h"
 #include "normals/io/mesh_file.h"
 #include "normals/shading/render.h"
 #include "normals/surfaces/tessellate.h"
-#include "normals/vertex_normals.h"
 
 namespace normals::shading {
 namespace {
 
 struct Geometry {
-  PolygonMesh mesh;
+  io::MeshFile file;                                  // a mesh file as read, or the surface's tessellation
   std::optional<surfaces::TessellatedSurface> exact;  // analytic surfaces only
 };
 
 Geometry load(const ObjectSource& source) {
-  if (!source.mesh_path.empty()) return {io::read_mesh_file(source.mesh_path).mesh(), std::nullopt};
+  if (!source.mesh_path.empty()) return {io::read_mesh_file(source.mesh_path), std::nullopt};
   const auto surface = surfaces::make_surface(source.surface, source.parameters);
   const auto kind = surfaces::parse_tessellation(source.tessellation);
   if (!kind) throw std::invalid_argument("unknown tessellation '" + source.tessellation + "'");
   surfaces::TessellatedSurface t = surfaces::tessellate(*surface, {.kind = *kind, .resolution = source.resolution});
-  PolygonMesh mesh = t.mesh;
-  return {std::move(mesh), std::move(t)};
+  io::MeshFile file = io::make_mesh_file(t.mesh, io::FileFormat::ply);
+  return {std::move(file), std::move(t)};
+}
+
+// One normal per corner, from whichever source the plan calls for.
+std::vector<Vec3d> normals_per_corner(const Scene& scene, const EffectPlan& plan, const Geometry& g,
+                                  const std::string& name, NormalsComputed& counts) {
+  const PolygonMesh& mesh = g.file.mesh();
+  std::vector<Vec3d> corners(mesh.corner_count());
+  if (plan.normals == NormalSource::face) {
+    std::vector<Vec3d> face_normals(mesh.face_count());
+    per_face_normals(view(mesh), std::span(face_normals));
+    counts.face += face_normals.size();
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+      for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) corners[c] = face_normals[f];
+  } else if (plan.normals == NormalSource::exact) {
+    if (!g.exact) throw std::invalid_argument("weighting 'exact' needs an analytic surface, not the mesh " + name);
+    corners = g.exact->corner_normals;
+    counts.exact += corners.size();
+  } else {
+    const io::FileNormals normals = io::compute_file_normals(g.file, scene.normals);
+    const io::NormalsAttribute& n = normals.normals;
+    for (std::size_t c = 0; c < mesh.corner_count(); ++c)
+      corners[c] = n.values[n.per_corner() ? n.corner_values[c] : mesh.face_indices[c]];
+    const io::FileNormalsReport& r = normals.report;
+    const std::size_t made = scene.normals.keep_existing ? r.computed : (r.per_corner ? mesh.corner_count()
+                                                                                       : mesh.vertex_count());
+    (r.per_corner ? counts.corner : counts.vertex) += made;
+    counts.file += r.kept;
+    counts.sharp_edges += r.per_corner ? r.corners.sharp_edges : 0;
+  }
+  return corners;
 }
 
 // Centre of the bounding box and the radius of the sphere about it holding every vertex.
@@ -72,36 +101,11 @@ Vec3f to_float(Vec3d v) {
 std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan& plan, NormalsComputed* computed) {
   NormalsComputed counts;
   std::vector<DrawableObject> objects;
-  const bool exact = scene.weighting == "exact";
-  const std::optional<Weighting> weighting = parse_weighting(scene.weighting);
-  if (!exact && !weighting) throw std::invalid_argument("unknown weighting '" + scene.weighting + "'");
   for (const SceneObject& object : scene.objects) {
     const Geometry g = load(object.source);
-    const PolygonMesh& mesh = g.mesh;
-    const MeshView<double> mesh_view = view(mesh);
-    // One normal per corner, from whichever source the plan calls for.
-    std::vector<Vec3d> corner_normals(mesh.corner_count());
-    if (plan.normals == NormalSource::face) {
-      std::vector<Vec3d> face_normals(mesh.face_count());
-      per_face_normals(mesh_view, std::span(face_normals));
-      counts.face += face_normals.size();
-      for (std::size_t f = 0; f < mesh.face_count(); ++f)
-        for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) corner_normals[c] = face_normals[f];
-    } else if (exact) {
-      if (!g.exact)
-        throw std::invalid_argument("weighting 'exact' needs an analytic surface, not the mesh " +
-                                    object.source.mesh_path);
-      corner_normals = g.exact->corner_normals;
-      counts.exact += corner_normals.size();
-    } else if (plan.normals == NormalSource::corner) {
-      const VertexCorners adjacency = build_vertex_corners(mesh_view);
-      per_corner_normals(mesh_view, adjacency, {*weighting, *scene.crease_degrees, 0}, {}, std::span(corner_normals));
-      counts.corner += corner_normals.size();
-    } else {
-      const std::vector<Vec3d> vertex_normals = per_vertex_normals(mesh, {*weighting, 0});
-      counts.vertex += vertex_normals.size();
-      for (std::size_t c = 0; c < mesh.corner_count(); ++c) corner_normals[c] = vertex_normals[mesh.face_indices[c]];
-    }
+    const PolygonMesh& mesh = g.file.mesh();
+    const std::vector<Vec3d> corner_normals =
+        normals_per_corner(scene, plan, g, object.source.mesh_path, counts);
 
     DrawableObject d;
     d.model = object.fit_to_unit_sphere ? multiply(object.transform.matrix(), unit_sphere_fit(mesh))

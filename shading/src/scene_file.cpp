@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "normals/io/file_io.h"
+#include "normals/methods.h"
 
 namespace normals::shading {
 namespace {
@@ -187,6 +188,27 @@ void read_object(Reader& r, SceneObject& o, const std::filesystem::path& base) {
   }
 }
 
+// "weighting" (a registered method, or "exact" for analytic surfaces), "crease_degrees", and "file_normals"
+// (whether a mesh file's own normals are shown; by default they are unless the scene names a method or crease).
+void read_normals(Reader& r, Scene& scene) {
+  std::string method;
+  r.text("weighting", method);
+  if (method == "exact")
+    scene.exact_normals = true;
+  else if (!method.empty()) {
+    const MethodInfo* info = find_method(method);
+    if (!info) r.fail(r.field("weighting"), unknown_method_message(method) + ", or exact");
+    scene.normals.method = info->weighting;
+  }
+  if (r.find("crease_degrees")) {
+    double crease = 180;
+    r.number("crease_degrees", crease, 0, 180);
+    scene.normals.crease_degrees = crease;
+  }
+  scene.normals.keep_existing = method.empty() && !scene.normals.crease_degrees;
+  r.boolean("file_normals", scene.normals.keep_existing);
+}
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& file, const std::string& base_directory) {
@@ -242,12 +264,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
     sr.boolean("local_viewer", scene.local_viewer);
     sr.boolean("two_sided", scene.two_sided);
     sr.boolean("separate_specular", scene.separate_specular);
-    sr.text("weighting", scene.weighting);
-    if (sr.find("crease_degrees")) {
-      double crease = 180;
-      sr.number("crease_degrees", crease, 0, 180);
-      scene.crease_degrees = crease;
-    }
+    read_normals(sr, scene);
   }
   return scene;
 }

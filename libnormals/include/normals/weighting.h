@@ -1,4 +1,4 @@
-// The vertex-normal weightings, selectable by name.
+// The vertex-normal weightings; their names, descriptions and the list of all are the registry's (methods.h).
 #pragma once
 
 #include <optional>

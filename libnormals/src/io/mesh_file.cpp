@@ -40,11 +40,26 @@ std::string_view to_string(FileFormat format) {
   return "";
 }
 
+std::span<const FileFormat> all_file_formats() {
+  static constexpr FileFormat formats[] = {FileFormat::obj, FileFormat::ply,  FileFormat::off,
+                                           FileFormat::stl, FileFormat::gltf, FileFormat::glb};
+  return formats;
+}
+
 std::optional<FileFormat> parse_file_format(std::string_view name) {
-  for (const FileFormat f :
-       {FileFormat::obj, FileFormat::ply, FileFormat::off, FileFormat::stl, FileFormat::gltf, FileFormat::glb})
+  for (const FileFormat f : all_file_formats())
     if (to_string(f) == name) return f;
   return std::nullopt;
+}
+
+std::string formats_help() {
+  std::string read, write;
+  for (const FileFormat f : all_file_formats()) {
+    read += (read.empty() ? "" : ", ") + std::string(to_string(f));
+    if (can_write_normals(f)) write += (write.empty() ? "" : ", ") + std::string(to_string(f));
+  }
+  return "Reads " + read + " (by extension, else by content). Writes " + write +
+         " (gltf and glb from a glTF input); off and stl cannot carry vertex normals.";
 }
 
 std::optional<FileFormat> format_from_extension(std::string_view path) {
@@ -123,6 +138,16 @@ std::optional<NormalsAttribute> file_normals(const MeshFile& file) {
   if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) own = &gltf->normals;
   if (!own || own->empty()) return std::nullopt;
   return NormalsAttribute{*own, {}};
+}
+
+bool stores_normals_as_float(const MeshFile& file) {
+  if (std::holds_alternative<GltfDocument>(file.document)) return true;
+  if (const auto* ply = std::get_if<PlyDocument>(&file.document)) {
+    const PlyElement* vertex = ply->find("vertex");
+    const PlyProperty* nx = vertex ? vertex->find("nx") : nullptr;
+    return nx && nx->type == PlyType::float32;
+  }
+  return false;
 }
 
 KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& computed) {

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <unordered_map>
 
 #include "normals/io/file_io.h"
+#include "normals/io/file_normals.h"
 #include "normals/io/io_error.h"
 #include "normals/io/text_scanner.h"
 
@@ -16,28 +18,49 @@ std::uint64_t edge_key(Index a, Index b) {
   return (std::uint64_t(lo) << 32) | hi;
 }
 
-// Edges whose two faces give an endpoint different normal references.
-std::vector<std::array<Index, 2>> corner_normal_splits(const PolygonMesh& mesh,
-                                                       const std::vector<Index>& corner_normals) {
+// The file's normal at corner c, or nullptr where it has no usable one.
+const Vec3d* corner_normal(const NormalsAttribute& normals, std::span<const Index> file_indices, std::size_t c) {
+  const Index i = normals.per_corner() ? normals.corner_values[c] : file_indices[c];
+  if (i >= normals.values.size()) return nullptr;
+  const Vec3d& n = normals.values[i];
+  return is_finite(n) && n != Vec3d{} ? &n : nullptr;
+}
+
+bool normals_differ(const Vec3d* a, const Vec3d* b) {
+  static const double cos_limit = std::cos(split_normal_degrees * 3.14159265358979323846 / 180);
+  if (!a || !b) return false;  // no normal on one side: nothing authored to keep
+  return dot(*a, *b) < cos_limit * length(*a) * length(*b);
+}
+
+}  // namespace
+
+std::vector<std::array<Index, 2>> edges_where_normals_differ(std::span<const Index> file_indices,
+                                                             std::span<const Index> face_offsets,
+                                                             std::span<const Index> welded_indices,
+                                                             const NormalsAttribute& normals, bool only_at_splits) {
+  // Per edge of the welded connectivity: the first face side's corners at its low and high endpoint.
   struct Seen {
-    Index normal_at_low, normal_at_high;
+    Index corner_at_low, corner_at_high;
     bool sharp;
   };
   std::unordered_map<std::uint64_t, Seen> edges;
-  edges.reserve(mesh.corner_count());
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    const Index first = mesh.face_offsets[f];
-    const Index size = mesh.face_offsets[f + 1] - first;
+  edges.reserve(welded_indices.size());
+  const auto endpoint_differs = [&](Index c, Index d) {
+    if (only_at_splits && file_indices[c] == file_indices[d]) return false;
+    return normals_differ(corner_normal(normals, file_indices, c), corner_normal(normals, file_indices, d));
+  };
+  for (std::size_t f = 0; f + 1 < face_offsets.size(); ++f) {
+    const Index first = face_offsets[f];
+    const Index size = face_offsets[f + 1] - first;
     for (Index i = 0; i < size; ++i) {
       const Index ca = first + i, cb = first + (i + 1 == size ? 0 : i + 1);
-      const Index a = mesh.face_indices[ca], b = mesh.face_indices[cb];
+      const Index a = welded_indices[ca], b = welded_indices[cb];
       if (a == b) continue;
-      const Seen here = a < b ? Seen{corner_normals[ca], corner_normals[cb], false}
-                              : Seen{corner_normals[cb], corner_normals[ca], false};
+      const Seen here = a < b ? Seen{ca, cb, false} : Seen{cb, ca, false};
       const auto [it, inserted] = edges.try_emplace(edge_key(a, b), here);
-      if (!inserted &&
-          (it->second.normal_at_low != here.normal_at_low || it->second.normal_at_high != here.normal_at_high))
-        it->second.sharp = true;
+      if (!inserted && !it->second.sharp)
+        it->second.sharp = endpoint_differs(it->second.corner_at_low, here.corner_at_low) ||
+                           endpoint_differs(it->second.corner_at_high, here.corner_at_high);
     }
   }
   std::vector<std::array<Index, 2>> sharp;
@@ -47,8 +70,6 @@ std::vector<std::array<Index, 2>> corner_normal_splits(const PolygonMesh& mesh,
   return sharp;
 }
 
-}  // namespace
-
 FileSharpEdges find_file_sharp_edges(const MeshFile& file, const SharpEdgeSources& sources) {
   FileSharpEdges result;
   const PolygonMesh& mesh = file.mesh();
@@ -56,10 +77,6 @@ FileSharpEdges find_file_sharp_edges(const MeshFile& file, const SharpEdgeSource
     const bool has_groups = std::any_of(obj->statements.begin(), obj->statements.end(),
                                         [](const ObjStatement& s) { return s.kind == ObjStatementKind::smoothing; });
     if (sources.smoothing_groups && has_groups) result.face_smoothing_groups = obj->face_smoothing_groups;
-    if (sources.corner_normal_splits) {
-      result.edges = corner_normal_splits(mesh, obj->corner_normals);
-      result.normal_split_edges = result.edges.size();
-    }
   }
   if (const auto* ply = std::get_if<PlyDocument>(&file.document); ply && sources.ply_edge_element) {
     if (const PlyElement* edge = ply->find("edge")) {

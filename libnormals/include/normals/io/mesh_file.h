@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -18,11 +19,14 @@ namespace normals::io {
 enum class FileFormat { obj, ply, off, stl, gltf, glb };
 
 std::string_view to_string(FileFormat format);
+std::span<const FileFormat> all_file_formats();
 std::optional<FileFormat> parse_file_format(std::string_view name);  // "obj", "ply", "off", "stl", "gltf", "glb"
 // By the file name's extension, case-insensitively; nullopt for an unknown one.
 std::optional<FileFormat> format_from_extension(std::string_view path);
 // Whether a format can be written with vertex normals (OBJ, PLY; glTF and GLB from a glTF input).
 bool can_write_normals(FileFormat format);
+// Which formats are read and which written, in one sentence for help texts.
+std::string formats_help();
 
 // A file as read: the format's document, which keeps what the format carries beyond the mesh.
 struct MeshFile {
@@ -50,6 +54,10 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
 // The file's own normals: per corner for OBJ (a corner without a vn reference has corner_values no_index),
 // per vertex for PLY, OFF and glTF (a vertex may hold a zero or non-finite one); nullopt when it has none.
 std::optional<NormalsAttribute> file_normals(const MeshFile& file);
+
+// Whether the file stores its normals in single precision (PLY float nx, glTF), so that computed normals
+// must be rounded to float to be set against them.
+bool stores_normals_as_float(const MeshFile& file);
 
 struct KeptNormals {
   NormalsAttribute normals;

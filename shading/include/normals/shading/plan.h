@@ -18,12 +18,14 @@ struct LightPlan {
   bool ambient = false, diffuse = false, specular = false;  // terms with non-zero light and material colours
 };
 
-enum class NormalSource { face, vertex, corner };
+// face: flat shading needs nothing else; exact: the analytic surfaces' own; request: the scene's normals request
+// (a file's own normals, or vertex or corner normals as its sharp edges call for).
+enum class NormalSource { face, exact, request };
 
 struct EffectPlan {
   ShadingMode shading = ShadingMode::gouraud;
   bool per_pixel = false;  // phong shading
-  NormalSource normals = NormalSource::vertex;
+  NormalSource normals = NormalSource::request;
   std::vector<LightPlan> lights;  // only the lights that contribute a term
   bool emission = false;          // some material emits
   bool global_ambient = false;    // global ambient and some material ambient non-zero

@@ -31,11 +31,13 @@ struct DrawableObject {
 
 // How many normals preparing the objects computed, of each kind: only those the plan needs.
 struct NormalsComputed {
-  std::size_t face = 0, vertex = 0, corner = 0, exact = 0;
+  std::size_t face = 0, vertex = 0, corner = 0, exact = 0;  // computed, of each kind
+  std::size_t file = 0;                                     // taken from the files' own (vertices or corners)
+  std::size_t sharp_edges = 0;                              // found by the corner normals, every reason
 };
 
-// Reads or tessellates every object, computes the normals the plan needs (face normals for flat shading;
-// vertex normals by scene.weighting, or the surface's exact ones for "exact"; corner normals with a crease)
+// Reads or tessellates every object, computes the normals the plan needs (face normals for flat shading; the
+// surface's exact ones; or the scene's normals request, io/file_normals.h, which keeps a file's own normals)
 // and fans polygons into triangles. Throws io::IoError for unreadable meshes, std::invalid_argument for an
 // unknown weighting, surface or tessellation.
 std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan& plan,

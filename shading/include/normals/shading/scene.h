@@ -12,9 +12,17 @@
 #include <utility>
 #include <vector>
 
+#include "normals/io/file_normals.h"
 #include "normals/vec3.h"
 
 namespace normals::shading {
+
+// The request of a render: the file's own normals kept where it has them.
+inline io::NormalsRequest render_normals_request() {
+  io::NormalsRequest request;
+  request.keep_existing = true;
+  return request;
+}
 
 using Rgba = std::array<double, 4>;
 
@@ -92,8 +100,11 @@ struct Scene {
   bool local_viewer = false;
   bool two_sided = false;
   bool separate_specular = false;
-  std::string weighting = "angle";       // vertex normals for gouraud and phong: a weighting, or "exact" (surfaces)
-  std::optional<double> crease_degrees;  // corner normals with this crease instead of vertex normals
+  // The normals of gouraud and phong shading, as every command takes them (normals/io/file_normals.h): by
+  // default a mesh file's own normals where it has them (as every viewer shows them), the rest computed by the
+  // request's method, crease and sharp-edge sources (the file's smoothing groups among them).
+  io::NormalsRequest normals = render_normals_request();
+  bool exact_normals = false;  // analytic surfaces: their exact normals instead of computed ones
   Rgba background{0, 0, 0, 1};
 };
 

@@ -1,0 +1,211 @@
+#include "normals/io/file_normals.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "normals/io/sharp_edges.h"
+#include "normals/weld.h"
+
+namespace normals::io {
+namespace {
+
+void check_request(const NormalsRequest& request, std::size_t vertex_count) {
+  if (request.crease_degrees && !(*request.crease_degrees >= 0 && *request.crease_degrees <= 180))
+    throw std::invalid_argument("crease angle must lie in [0, 180] degrees");
+  if (request.weld && !(*request.weld >= 0 && *request.weld <= 1))
+    throw std::invalid_argument("weld tolerance must lie in [0, 1] (a fraction of the bounding-box diagonal)");
+  for (const auto& [a, b] : request.sharp_edges)
+    if (a >= vertex_count || b >= vertex_count)
+      throw std::invalid_argument("sharp edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                                  "): vertex index out of range (" + std::to_string(vertex_count) + " vertices)");
+}
+
+// Step 1: each vertex's representative, or empty when no two vertices weld.
+std::vector<Index> weld_representatives(const PolygonMesh& mesh, double relative_tolerance) {
+  double tolerance = 0;
+  if (relative_tolerance > 0) {
+    tolerance = relative_tolerance * bounding_box_diagonal(mesh);
+    // A diagonal that overflows (coordinates near the double range) cannot scale a tolerance: weld exactly.
+    if (!std::isfinite(tolerance)) tolerance = 0;
+  }
+  std::vector<Index> representative = weld_vertices(mesh, tolerance);
+  for (std::size_t v = 0; v < representative.size(); ++v)
+    if (representative[v] != v) return representative;
+  return {};
+}
+
+// Step 3: every sharp edge of the request's sources, in the computation's vertex indices.
+struct Marks {
+  std::vector<std::uint32_t> face_smoothing_groups;
+  std::vector<std::array<Index, 2>> edges;
+};
+
+Marks collect_marks(const MeshFile& file, const NormalsRequest& request, std::span<const Index> welded_indices,
+                    const std::vector<Index>& representative, FileNormalsReport& report) {
+  SharpEdgeSources sources;
+  sources.smoothing_groups = request.smoothing_groups;
+  sources.ply_edge_element = request.ply_edge_element;
+  FileSharpEdges found = find_file_sharp_edges(file, sources);
+  Marks marks{std::move(found.face_smoothing_groups), std::move(found.edges)};
+  report.ply_edges = found.ply_edges;
+  report.listed_edges = request.sharp_edges.size();
+  marks.edges.insert(marks.edges.end(), request.sharp_edges.begin(), request.sharp_edges.end());
+  const bool look = request.sharp_from_normals == SharpFromNormals::all ||
+                    (request.sharp_from_normals == SharpFromNormals::splits && !representative.empty());
+  if (look) {
+    if (const std::optional<NormalsAttribute> own = file_normals(file)) {
+      const auto differ = edges_where_normals_differ(file.mesh().face_indices, file.mesh().face_offsets,
+                                                     welded_indices, *own,
+                                                     request.sharp_from_normals == SharpFromNormals::splits);
+      report.normal_split_edges = differ.size();
+      marks.edges.insert(marks.edges.end(), differ.begin(), differ.end());
+    }
+  }
+  if (!representative.empty())
+    for (auto& edge : marks.edges) edge = {representative[edge[0]], representative[edge[1]]};
+  return marks;
+}
+
+// Step 4 without sharp edges: one normal per vertex, every welded copy taking its representative's.
+NormalsAttribute vertex_normals_of(const PolygonMesh& mesh, const NormalsRequest& request,
+                                   const std::vector<Index>& representative, FileNormalsReport& report) {
+  NormalsAttribute normals;
+  normals.values.resize(mesh.vertex_count());
+  // Without an adjacency of our own: the library builds only what it needs (less memory for a large file).
+  report.vertices = per_vertex_normals(view(mesh), {request.method, request.threads}, std::span(normals.values));
+  report.vertices.isolated_vertices -= report.welded_vertices;  // welded away, not isolated in the file
+  for (std::size_t v = 0; v < representative.size(); ++v) normals.values[v] = normals.values[representative[v]];
+  return normals;
+}
+
+// Step 4 with sharp edges: corner normals, back in the file's corner order.
+NormalsAttribute corner_normals_of(const PolygonMesh& file_mesh, const PolygonMesh& mesh, const Marks& marks,
+                                   const NormalsRequest& request, const std::vector<std::uint8_t>& flipped,
+                                   FileNormalsReport& report) {
+  const MeshView<double> mesh_view = view(mesh);
+  const VertexCorners adjacency = build_vertex_corners(mesh_view);
+  std::vector<Vec3d> corner_normals(mesh.corner_count());
+  report.crease_degrees = request.crease_degrees.value_or(180.0);
+  report.corners = per_corner_normals(mesh_view, adjacency, {request.method, report.crease_degrees, request.threads},
+                                      {marks.face_smoothing_groups, marks.edges}, std::span(corner_normals));
+  report.corners.isolated_vertices -= report.welded_vertices;
+  if (!flipped.empty()) flip_corner_values(mesh.face_offsets, flipped, corner_normals);  // an involution
+  NormalsAttribute normals = deduplicate_corner_normals(corner_normals);
+  report.distinct_normals = normals.values.size();
+  return per_vertex_where_possible(file_mesh, std::move(normals));
+}
+
+std::string line(const char* label, std::size_t value) {
+  return std::string(label) + " " + std::to_string(value) + "\n";
+}
+
+}  // namespace
+
+FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& request) {
+  const PolygonMesh& file_mesh = file.mesh();
+  check_request(request, file_mesh.vertex_count());
+  FileNormals result;
+  FileNormalsReport& report = result.report;
+  report.method = std::string(to_string(request.method));
+
+  // The file's own mesh unless welding or orienting needs another: no copy otherwise.
+  std::optional<PolygonMesh> prepared;
+  const PolygonMesh* mesh = &file_mesh;
+  std::vector<Index> representative;
+  if (request.weld) {
+    representative = weld_representatives(file_mesh, *request.weld);
+    for (std::size_t v = 0; v < representative.size(); ++v) report.welded_vertices += representative[v] != v;
+    if (!representative.empty()) {
+      prepared = welded_connectivity(file_mesh, representative);
+      mesh = &*prepared;
+    }
+  }
+  // Sharp edges are vertex pairs, found before orienting changes the corner order.
+  const Marks marks = collect_marks(file, request, mesh->face_indices, representative, report);
+  if (request.orient) {
+    Orientation orientation = orient_faces(*mesh);
+    prepared = with_faces_flipped(*mesh, orientation.flipped);
+    mesh = &*prepared;
+    report.flipped_faces = orientation.flipped_faces;
+    report.components = orientation.components;
+    report.closed_components = orientation.closed_components;
+    report.non_orientable_components = orientation.non_orientable_components;
+    result.flipped = std::move(orientation.flipped);
+  }
+
+  report.per_corner = request.crease_degrees || !marks.face_smoothing_groups.empty() || !marks.edges.empty();
+  NormalsAttribute computed = report.per_corner
+                                  ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped, report)
+                                  : vertex_normals_of(*mesh, request, representative, report);
+  if (request.keep_existing) {
+    KeptNormals kept = keep_existing_normals(file, computed);
+    result.normals = std::move(kept.normals);
+    report.kept = kept.kept;
+    report.computed = kept.computed;
+    report.kept_per_corner = result.normals.per_corner();
+  } else {
+    result.normals = std::move(computed);
+  }
+  return result;
+}
+
+void apply_orientation(MeshFile& file, FileNormals& normals) {
+  if (normals.flipped.empty()) return;
+  flip_faces(file, normals.flipped);
+  if (normals.normals.per_corner())
+    flip_corner_values(file.mesh().face_offsets, normals.flipped, normals.normals.corner_values);
+}
+
+std::string report_lines(const FileNormalsReport& r, bool keep_existing) {
+  std::string text = "weighting " + r.method + "\n";
+  text += line("welded vertices", r.welded_vertices);
+  if (r.components)
+    text += line("flipped faces", r.flipped_faces) + line("components", r.components) +
+            line("  closed (turned outward)", r.closed_components) +
+            line("  non-orientable", r.non_orientable_components);
+  if (!r.per_corner) {
+    text += line("degenerate faces", r.vertices.degenerate_faces) +
+            line("fallback vertices", r.vertices.fallback_vertices) +
+            line("undefined vertices", r.vertices.undefined_vertices) +
+            line("isolated vertices", r.vertices.isolated_vertices);
+  } else {
+    const CornerNormalsReport& c = r.corners;
+    char crease[64];
+    std::snprintf(crease, sizeof crease, "crease %g degrees\n", r.crease_degrees);
+    text += crease + line("degenerate faces", c.degenerate_faces) + line("sharp edges", c.sharp_edges) +
+            line("  by crease angle", c.crease_edges) + line("  by smoothing groups", c.smoothing_group_edges) +
+            line("  marked", c.marked_edges) + line("  non-manifold", c.non_manifold_edges) +
+            line("  inconsistently oriented", c.inconsistent_edges) + line("boundary edges", c.boundary_edges) +
+            line("fans", c.fans) + line("split vertices", c.split_vertices) +
+            line("distinct normals", r.distinct_normals) + line("fallback fans", c.fallback_fans) +
+            line("undefined fans", c.undefined_fans) + line("isolated vertices", c.isolated_vertices);
+    if (r.ply_edges) text += line("PLY edge element edges", r.ply_edges);
+    if (r.normal_split_edges) text += line("edges where the file's normals differ", r.normal_split_edges);
+    if (r.listed_edges) text += line("edges from --sharp-edges", r.listed_edges);
+  }
+  if (keep_existing)
+    text += "kept normals " + std::to_string(r.kept) + (r.kept_per_corner ? " corners" : " vertices") + ", computed " +
+            std::to_string(r.computed) + "\n";
+  return text;
+}
+
+NormalsAttribute per_vertex_where_possible(const PolygonMesh& mesh, NormalsAttribute normals) {
+  if (!normals.per_corner()) return normals;
+  std::vector<Index> first(mesh.vertex_count(), no_index);
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+    Index& seen = first[mesh.face_indices[c]];
+    const Index value = normals.corner_values[c];
+    if (seen == no_index)
+      seen = value;
+    else if (seen != value)
+      return normals;
+  }
+  NormalsAttribute per_vertex;
+  per_vertex.values.resize(mesh.vertex_count());  // a vertex no corner uses: zero, as isolated vertices get
+  for (std::size_t v = 0; v < first.size(); ++v)
+    if (first[v] != no_index) per_vertex.values[v] = normals.values[first[v]];
+  return per_vertex;
+}
+
+}  // namespace normals::io
