@@ -68,14 +68,14 @@ int run_compare(const CompareOptions& options) {
 
   if (options.with_method) {
     if (!own) throw std::invalid_argument(options.first + ": has no normals of its own to compare with");
-    const io::FileNormals computed =
-        io::compute_file_normals(a, normals_request(options.normals, mesh.vertex_count()));
+    const io::FileNormals computed = io::compute_file_normals(a, normals_request(options.normals, mesh.vertex_count()));
     // Set against the file's normals as compute would have written them: rounded to their storage precision.
     io::NormalsAttribute method = computed.normals;
     if (io::stores_normals_as_float(a))
       for (Vec3d& n : method.values) n = {double(float(n.x)), double(float(n.y)), double(float(n.z))};
-    const std::string what = options.first + " against " + options.normals.method +
-                             (options.normals.crease ? " with a crease of " + std::to_string(*options.normals.crease) + " deg" : "");
+    const std::string what =
+        options.first + " against " + options.normals.method +
+        (options.normals.crease ? " with a crease of " + std::to_string(*options.normals.crease) + " deg" : "");
     if (!own->per_corner() && !method.per_corner())
       print(what, own->values, method.values, "vertex");
     else
@@ -113,8 +113,10 @@ Command add_compare_command(CLI::App& app) {
   NormalsOptionSet set;
   set.method_flag = "--method,-w,--weighting";
   CLI::Option* method = add_normals_options(*sub, options->normals, set);
-  sub->footer("With --method: A's own normals against the normals compute would write for A with the same options.\n"
-              "Methods:\n" + method_help());
+  sub->footer(
+      "With --method: A's own normals against the normals compute would write for A with the same options.\n"
+      "Methods:\n" +
+      method_help());
   return [options, method] {
     options->with_method = method->count() > 0;
     return run_compare(*options);

@@ -65,7 +65,8 @@ int run_compute(const ComputeOptions& options) {
     throw CLI::ValidationError("--in-place", "needs a file, not standard input");
   const std::string output = options.in_place ? options.input : options.output;
   const io::FileFormat format = output_format(options, output);
-  if (options.write_oriented && !options.normals.orient) throw CLI::ValidationError("--write-oriented", "needs --orient");
+  if (options.write_oriented && !options.normals.orient)
+    throw CLI::ValidationError("--write-oriented", "needs --orient");
 
   auto start = std::chrono::steady_clock::now();
   io::MeshFile file = [&] {
@@ -111,8 +112,7 @@ int run_compute(const ComputeOptions& options) {
 Command add_compute_command(CLI::App& app) {
   auto options = std::make_shared<ComputeOptions>();
   CLI::App* command = app.add_subcommand("compute", "Compute normals and write the mesh back with them");
-  command->add_option("input", options->input, "Input mesh ('-' for standard input)")
-      ->required();
+  command->add_option("input", options->input, "Input mesh ('-' for standard input)")->required();
   command->add_option("-o,--output", options->output,
                       "Output mesh, format by extension ('-' for standard output, with --format)");
   command->add_flag("--in-place", options->in_place, "Write over the input (atomically, through a temporary file)");
@@ -127,13 +127,13 @@ Command add_compute_command(CLI::App& app) {
                     "Keep the file's own normals where it has them; compute only the missing ones");
   command->add_flag("--write-oriented", options->write_oriented, "With --orient: also write the faces reoriented");
   command->add_flag("-q,--quiet", options->quiet, "No warnings on stderr");
-  command->footer(io::formats_help() +
-                  "\n\nMethods (--weighting):\n" + method_help() +
-                  "\nVertices at the same position are one vertex for the computation (--weld EPS within a tolerance,\n"
-                  "--no-weld off), so UV and material seams get no shading seam; where the file's own normals differ\n"
-                  "across such a split the edge stays sharp (an authored hard edge). Without --crease and without sharp\n"
-                  "edges, one normal per vertex is written; otherwise one per face corner (OBJ: v/vt/vn with\n"
-                  "deduplicated vn; PLY and glTF: vertices split only where their corners' normals differ).");
+  command->footer(
+      io::formats_help() + "\n\nMethods (--weighting):\n" + method_help() +
+      "\nVertices at the same position are one vertex for the computation (--weld EPS within a tolerance,\n"
+      "--no-weld off), so UV and material seams get no shading seam; where the file's own normals differ\n"
+      "across such a split the edge stays sharp (an authored hard edge). Without --crease and without sharp\n"
+      "edges, one normal per vertex is written; otherwise one per face corner (OBJ: v/vt/vn with\n"
+      "deduplicated vn; PLY and glTF: vertices split only where their corners' normals differ).");
   return [command, options] { return run_compute(*options); };
 }
 

@@ -23,10 +23,12 @@ CLI::Option* add_normals_options(CLI::App& command, NormalsOptions& options, con
   std::vector<std::string> names;
   for (const MethodInfo& m : registered_methods()) names.emplace_back(m.name);
   if (set.exact) names.emplace_back("exact");
-  CLI::Option* method = command.add_option(set.method_flag, options.method, "Normal method: " + method_names(", ") +
-                                                           (set.exact ? ", or exact (analytic surfaces)" : ""))
-      ->check(CLI::IsMember(names))
-      ->capture_default_str();
+  CLI::Option* method =
+      command
+          .add_option(set.method_flag, options.method,
+                      "Normal method: " + method_names(", ") + (set.exact ? ", or exact (analytic surfaces)" : ""))
+          ->check(CLI::IsMember(names))
+          ->capture_default_str();
   command
       .add_option("--crease", options.crease,
                   "Corner normals: edges whose faces meet at more than DEG degrees are sharp (0: all, 180: none)")
@@ -56,16 +58,16 @@ CLI::Option* add_normals_options(CLI::App& command, NormalsOptions& options, con
   }
   if (set.threads)
     command
-        .add_option("--threads", options.threads,
-                    "Worker threads (0: all cores); results are identical for any count")
+        .add_option("--threads", options.threads, "Worker threads (0: all cores); results are identical for any count")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
   return method;
 }
 
 bool normals_options_given(const CLI::App& command) {
-  for (const char* name : {"--weighting", "--method", "--crease", "--ignore-smoothing-groups", "--keep-sharp-from-normals",
-                           "--ignore-normal-splits", "--sharp-edges", "--weld", "--no-weld", "--orient", "--threads"}) {
+  for (const char* name :
+       {"--weighting", "--method", "--crease", "--ignore-smoothing-groups", "--keep-sharp-from-normals",
+        "--ignore-normal-splits", "--sharp-edges", "--weld", "--no-weld", "--orient", "--threads"}) {
     try {
       if (command.count(name) > 0) return true;
     } catch (const CLI::OptionNotFound&) {

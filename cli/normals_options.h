@@ -12,16 +12,16 @@
 namespace normals::cli {
 
 struct NormalsOptions {
-  std::string method = "angle";            // a registered method (normals/methods.h)
-  std::optional<double> crease;            // degrees in [0, 180]; none: no crease angle
-  bool ignore_smoothing_groups = false;    // OBJ `s` groups are sharp edges unless set
-  bool keep_sharp_from_normals = false;    // every edge across which the file's normals differ stays sharp
-  bool ignore_normal_splits = false;       // welded copies with different normals are not kept sharp
-  std::string sharp_edges_file;            // more sharp edges, two 0-based vertex indices a line
-  std::optional<double> weld;              // relative weld tolerance; default exact
-  bool no_weld = false;                    // compute over the file's vertices as they are
-  bool orient = false;                     // consistent face orientation first
-  int threads = 0;                         // 0: all cores
+  std::string method = "angle";          // a registered method (normals/methods.h)
+  std::optional<double> crease;          // degrees in [0, 180]; none: no crease angle
+  bool ignore_smoothing_groups = false;  // OBJ `s` groups are sharp edges unless set
+  bool keep_sharp_from_normals = false;  // every edge across which the file's normals differ stays sharp
+  bool ignore_normal_splits = false;     // welded copies with different normals are not kept sharp
+  std::string sharp_edges_file;          // more sharp edges, two 0-based vertex indices a line
+  std::optional<double> weld;            // relative weld tolerance; default exact
+  bool no_weld = false;                  // compute over the file's vertices as they are
+  bool orient = false;                   // consistent face orientation first
+  int threads = 0;                       // 0: all cores
 };
 
 // Which optional options a command takes besides method and crease.
@@ -30,7 +30,7 @@ struct NormalsOptionSet {
   bool sharp_edge_file = true;  // --sharp-edges
   bool weld_and_orient = true;
   bool threads = true;
-  bool exact = false;         // --weighting exact (analytic surfaces' own normals: render)
+  bool exact = false;  // --weighting exact (analytic surfaces' own normals: render)
   std::string method_flag = "-w,--weighting";
 };
 

@@ -4,9 +4,9 @@
 
 #include "commands.h"
 #include "normals/methods.h"
-#include "normals_options.h"
 #include "normals/shading/render.h"
 #include "normals/shading/scene_file.h"
+#include "normals_options.h"
 
 namespace normals::cli {
 namespace {
@@ -114,8 +114,10 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--size", options->size, "Image size WIDTHxHEIGHT (default: the scene's, 512x512)");
   sub->add_option("--path", options->path, "auto | fixed-function | shader")->capture_default_str();
   sub->add_flag("--explain", options->explain, "Print the effects in play, on or off, and why");
-  sub->footer("A mesh file's own normals are shown where it has them; --weighting or --crease computes them instead.\n"
-              "Methods:\n" + method_help());
+  sub->footer(
+      "A mesh file's own normals are shown where it has them; --weighting or --crease computes them instead.\n"
+      "Methods:\n" +
+      method_help());
   return [options, method, sub] {
     options->normals_computed = method->count() > 0 || sub->count("--crease") > 0;
     options->normals_given = normals_options_given(*sub);

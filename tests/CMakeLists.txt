@@ -20,6 +20,7 @@ gtest_discover_tests(normals_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(normals_io_tests
   corpus_test.cpp
+  file_normals_test.cpp
   obj_test.cpp
   off_test.cpp
   ply_test.cpp
@@ -30,7 +31,8 @@ target_compile_definitions(normals_io_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_
 gtest_discover_tests(normals_io_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(normals_cli_tests cli_test.cpp)
-target_link_libraries(normals_cli_tests PRIVATE normals_io normals_test_support GTest::gtest_main normals_warnings)
+target_link_libraries(normals_cli_tests PRIVATE normals_io normals_shading normals_test_support GTest::gtest_main
+                                                normals_warnings)
 target_compile_definitions(normals_cli_tests PRIVATE
   NORMALS_BINARY="$<TARGET_FILE:normals_cli>"
   NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

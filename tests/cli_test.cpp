@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 
 #include "normals/io/mesh_file.h"
+#include "normals/methods.h"
+#include "normals/shading/image.h"
 #include "normals/surfaces/tessellate.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
@@ -471,6 +473,139 @@ TEST_F(Cli, ImplicitPolygonizesWithGradientNormals) {
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.err, "error: " + file("bad.json").string() + ": shape.union[0].sphere.r: must be positive\n");
   EXPECT_EQ(run("implicit torus --gradient best -o " + file("x.ply").string()).exit_code, 2);
+}
+
+// A glTF file (buffers embedded as a data URI) of a triangle mesh, positions as floats, with per-vertex
+// normals when given: what an exporter writes.
+std::string gltf_text(const PolygonMesh& mesh, const std::vector<Vec3d>& normals = {}) {
+  std::string bytes;
+  const auto put_float = [&](double x) {
+    const float f = static_cast<float>(x);
+    bytes.append(reinterpret_cast<const char*>(&f), 4);
+  };
+  Vec3d low = mesh.positions[0], high = low;
+  for (const Vec3d& p : mesh.positions)
+    for (int i = 0; i < 3; ++i) {
+      put_float(p[i]);
+      low[i] = std::min(low[i], double(float(p[i])));
+      high[i] = std::max(high[i], double(float(p[i])));
+    }
+  const std::size_t index_offset = bytes.size();
+  for (const Index v : mesh.face_indices) bytes.append(reinterpret_cast<const char*>(&v), 4);
+  const std::size_t normal_offset = bytes.size();
+  for (const Vec3d& n : normals)
+    for (int i = 0; i < 3; ++i) put_float(n[i]);
+  static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string base64;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t word = 0;
+    for (std::size_t k = 0; k < 3; ++k) word = word << 8 | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k) base64 += k <= n ? alphabet[(word >> (18 - 6 * k)) & 63] : '=';
+  }
+  const auto number = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", x);
+    return std::string(text);
+  };
+  const std::string n = std::to_string(mesh.vertex_count()), k = std::to_string(mesh.corner_count());
+  std::string json = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)";
+  json += R"("meshes":[{"primitives":[{"attributes":{"POSITION":0)" +
+          std::string(normals.empty() ? "" : R"(,"NORMAL":2)") + R"(},"indices":1}]}],)";
+  json += R"("buffers":[{"byteLength":)" + std::to_string(bytes.size()) +
+          R"(,"uri":"data:application/octet-stream;base64,)" + base64 + R"("}],)";
+  json += R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":)" + std::to_string(index_offset) +
+          R"(},{"buffer":0,"byteOffset":)" + std::to_string(index_offset) + R"(,"byteLength":)" +
+          std::to_string(normal_offset - index_offset) + "}";
+  if (!normals.empty())
+    json += R"(,{"buffer":0,"byteOffset":)" + std::to_string(normal_offset) + R"(,"byteLength":)" +
+            std::to_string(bytes.size() - normal_offset) + "}";
+  json += R"(],"accessors":[{"bufferView":0,"componentType":5126,"count":)" + n + R"(,"type":"VEC3","min":[)" +
+          number(low.x) + "," + number(low.y) + "," + number(low.z) + "],\"max\":[" + number(high.x) + "," +
+          number(high.y) + "," + number(high.z) + "]}," + R"({"bufferView":1,"componentType":5125,"count":)" + k +
+          R"(,"type":"SCALAR"})";
+  if (!normals.empty()) json += R"(,{"bufferView":2,"componentType":5126,"count":)" + n + R"(,"type":"VEC3"})";
+  return json + "]}\n";
+}
+
+// The largest angle `compare` printed.
+double compared_max(const std::string& out) {
+  const std::size_t at = out.find("  max ");
+  return at == std::string::npos ? -1 : std::stod(out.substr(at + 6));
+}
+
+// compute and compare agree for every registered method, format, crease and sharp-edge source: compare
+// recomputes with the options compute took, from the same file, and finds exactly the normals it wrote.
+TEST_F(Cli, CompareFindsWhatComputeWroteForEveryMethodAndFormat) {
+  const fs::path torus_obj = file("torus.obj"), torus_ply = file("torus.ply");
+  ASSERT_EQ(run("generate torus --tessellation irregular --resolution 16 -q -o " + torus_obj.string()).exit_code, 0);
+  ASSERT_EQ(run("generate torus --tessellation irregular --resolution 16 --float-positions -q -o " + torus_ply.string())
+                .exit_code,
+            0);
+  const fs::path torus_gltf = write("torus.gltf", gltf_text(io::read_mesh_file(torus_ply.string()).mesh()));
+  const std::pair<std::string, fs::path> inputs[] = {
+      {"obj with smoothing groups", fs::path(NORMALS_DATA_DIR) / "meshes/cube.obj"},
+      {"obj", torus_obj},
+      {"ply", torus_ply},
+      {"gltf", torus_gltf}};
+  for (const auto& [what, in] : inputs)
+    for (const MethodInfo& method : registered_methods())
+      for (const std::string crease : {"", " --crease 30"}) {
+        SCOPED_TRACE(what + ", " + std::string(method.name) + crease);
+        const fs::path out = file("out" + in.extension().string());
+        const std::string options = " --weighting " + std::string(method.name) + crease;
+        const ProgramRun c = run("compute " + in.string() + " -o " + out.string() + options);
+        ASSERT_EQ(c.exit_code, 0) << c.err;
+        const ProgramRun r = run("compare " + out.string() + " --method " + std::string(method.name) + crease);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_NE(r.out.find(" 0 left out"), std::string::npos) << r.out;
+        EXPECT_LE(compared_max(r.out), 1e-6) << r.out;
+        EXPECT_GE(compared_max(r.out), 0) << r.out;
+      }
+}
+
+TEST_F(Cli, RenderHonoursSmoothingGroupsAndSaysSo) {
+  const fs::path cube = fs::path(NORMALS_DATA_DIR) / "meshes/cube.obj";
+  std::string text = slurp(cube), without;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.starts_with("s ")) without += line + "\n";
+  const fs::path smooth = write("smooth.obj", without);
+  const ProgramRun a = run("render " + cube.string() + " -o " + file("groups.png").string() + " --explain");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("normals computed   0 face, 0 vertex, 24 corner, 0 exact; from the file 0; sharp edges 8\n"),
+            std::string::npos)
+      << a.out;
+  const ProgramRun b = run("render " + smooth.string() + " -o " + file("smooth.png").string() + " --explain");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_NE(b.out.find("normals computed   0 face, 8 vertex, 0 corner"), std::string::npos) << b.out;
+  const shading::ImageDifference d = shading::compare_images(shading::read_png(file("groups.png").string()),
+                                                             shading::read_png(file("smooth.png").string()), 2);
+  EXPECT_GT(d.max_channel, 20);
+  EXPECT_GT(d.pixels_over, 1000u);
+}
+
+TEST_F(Cli, RenderShowsTheFilesOwnNormals) {
+  // A quad facing the camera whose own normals point away from it and from the light: lit by ambient alone,
+  // 0.2 (global) x 0.2 (material) = 0.04 of 255, where its computed normal (0, 0, 1) is lit.
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const fs::path quad =
+      write("quad.ply", header + "-1 -1 0 0 0 -1\n1 -1 0 0 0 -1\n1 1 0 0 0 -1\n-1 1 0 0 0 -1\n4 0 1 2 3\n");
+  const ProgramRun own = run("render " + quad.string() + " -o " + file("own.png").string() + " --explain");
+  ASSERT_EQ(own.exit_code, 0) << own.err;
+  EXPECT_NE(own.out.find("0 vertex, 0 corner, 0 exact; from the file 4;"), std::string::npos) << own.out;
+  ASSERT_EQ(run("render " + quad.string() + " -o " + file("computed.png").string() + " --weighting angle").exit_code,
+            0);
+  const shading::Image a = shading::read_png(file("own.png").string());
+  const shading::Image b = shading::read_png(file("computed.png").string());
+  const std::uint8_t* centre = a.pixel(a.width / 2, a.height / 2);
+  EXPECT_EQ(int(centre[0]), shading::to_byte(0.04));
+  EXPECT_EQ(int(centre[1]), shading::to_byte(0.04));
+  EXPECT_EQ(int(centre[2]), shading::to_byte(0.04));
+  EXPECT_GT(int(b.pixel(b.width / 2, b.height / 2)[0]), 100);
 }
 
 }  // namespace

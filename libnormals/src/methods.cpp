@@ -13,8 +13,7 @@ constexpr std::array<MethodInfo, 5> methods{{
     {Weighting::area, "area", "faces weighted by area: the sum of area vectors", MethodKind::weight, ""},
     {Weighting::angle, "angle", "faces weighted by the corner angle (Thuermer & Wuethrich): the default",
      MethodKind::weight, ""},
-    {Weighting::max, "max", "Nelson Max's weights, exact when the one-ring lies on a sphere", MethodKind::weight,
-     ""},
+    {Weighting::max, "max", "Nelson Max's weights, exact when the one-ring lies on a sphere", MethodKind::weight, ""},
     {Weighting::quadric, "quadric", "the max normal refined by a least-squares quadric fit: second order",
      MethodKind::fit, "one-ring (two-ring below 5 neighbours); no refinement beyond 30 degrees off the tangent plane"},
 }};

@@ -1,13 +1,12 @@
 #include "normals/shading/demo.h"
 
-#include "normals/methods.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 
 #include "normals/angular_error.h"
+#include "normals/methods.h"
 #include "normals/shading/exact_render.h"
 #include "normals/shading/sheet.h"
 #include "normals/surfaces/tessellate.h"

@@ -72,11 +72,12 @@ std::string EffectPlan::explain() const {
   std::snprintf(line, sizeof line, "shading            %s: %s\n", mode,
                 per_pixel ? "normals interpolated, lit per pixel" : "lit per vertex, colours interpolated");
   out += line;
-  const char* source = normals == NormalSource::face    ? "face normals (flat shading needs nothing else)"
-                       : normals == NormalSource::exact ? "the analytic surfaces' exact normals"
-                                                        : "a file's own where it has them, else vertex normals, or corner "
-                                                          "normals where edges are sharp (crease, smoothing groups, split "
-                                                          "normals)";
+  const char* source = normals == NormalSource::face ? "face normals (flat shading needs nothing else)"
+                       : normals == NormalSource::exact
+                           ? "the analytic surfaces' exact normals"
+                           : "a file's own where it has them, else vertex normals, or corner "
+                             "normals where edges are sharp (crease, smoothing groups, split "
+                             "normals)";
   out += std::string("normals            ") + source + "\n";
   std::snprintf(line, sizeof line, "emission           %s %s\n", on_off(emission),
                 emission ? "(a material emits)" : "(every material's emission is zero)");

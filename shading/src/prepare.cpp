@@ -31,7 +31,7 @@ Geometry load(const ObjectSource& source) {
 
 // One normal per corner, from whichever source the plan calls for.
 std::vector<Vec3d> normals_per_corner(const Scene& scene, const EffectPlan& plan, const Geometry& g,
-                                  const std::string& name, NormalsComputed& counts) {
+                                      const std::string& name, NormalsComputed& counts) {
   const PolygonMesh& mesh = g.file.mesh();
   std::vector<Vec3d> corners(mesh.corner_count());
   if (plan.normals == NormalSource::face) {
@@ -50,9 +50,10 @@ std::vector<Vec3d> normals_per_corner(const Scene& scene, const EffectPlan& plan
     for (std::size_t c = 0; c < mesh.corner_count(); ++c)
       corners[c] = n.values[n.per_corner() ? n.corner_values[c] : mesh.face_indices[c]];
     const io::FileNormalsReport& r = normals.report;
-    const std::size_t made = scene.normals.keep_existing ? r.computed : (r.per_corner ? mesh.corner_count()
-                                                                                       : mesh.vertex_count());
-    (r.per_corner ? counts.corner : counts.vertex) += made;
+    if (scene.normals.keep_existing)
+      (r.kept_per_corner ? counts.corner : counts.vertex) += r.computed;
+    else
+      (r.per_corner ? counts.corner : counts.vertex) += r.per_corner ? mesh.corner_count() : mesh.vertex_count();
     counts.file += r.kept;
     counts.sharp_edges += r.per_corner ? r.corners.sharp_edges : 0;
   }
@@ -104,8 +105,7 @@ std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan
   for (const SceneObject& object : scene.objects) {
     const Geometry g = load(object.source);
     const PolygonMesh& mesh = g.file.mesh();
-    const std::vector<Vec3d> corner_normals =
-        normals_per_corner(scene, plan, g, object.source.mesh_path, counts);
+    const std::vector<Vec3d> corner_normals = normals_per_corner(scene, plan, g, object.source.mesh_path, counts);
 
     DrawableObject d;
     d.model = object.fit_to_unit_sphere ? multiply(object.transform.matrix(), unit_sphere_fit(mesh))

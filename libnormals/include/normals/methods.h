@@ -20,8 +20,8 @@ enum class MethodKind {
 
 struct MethodInfo {
   Weighting weighting;
-  std::string_view name;        // as typed on a command line: "angle"
-  std::string_view summary;     // one line, for --help
+  std::string_view name;     // as typed on a command line: "angle"
+  std::string_view summary;  // one line, for --help
   MethodKind kind;
   std::string_view parameters;  // its fixed parameters, in words ("" for none)
 };

@@ -55,9 +55,8 @@ Marks collect_marks(const MeshFile& file, const NormalsRequest& request, std::sp
                     (request.sharp_from_normals == SharpFromNormals::splits && !representative.empty());
   if (look) {
     if (const std::optional<NormalsAttribute> own = file_normals(file)) {
-      const auto differ = edges_where_normals_differ(file.mesh().face_indices, file.mesh().face_offsets,
-                                                     welded_indices, *own,
-                                                     request.sharp_from_normals == SharpFromNormals::splits);
+      const auto differ = edges_where_normals_differ(file.mesh().face_indices, file.mesh().face_offsets, welded_indices,
+                                                     *own, request.sharp_from_normals == SharpFromNormals::splits);
       report.normal_split_edges = differ.size();
       marks.edges.insert(marks.edges.end(), differ.begin(), differ.end());
     }
@@ -138,7 +137,12 @@ FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& req
   NormalsAttribute computed = report.per_corner
                                   ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped, report)
                                   : vertex_normals_of(*mesh, request, representative, report);
-  if (request.keep_existing) {
+  if (request.keep_existing && !file_normals(file)) {
+    // Nothing of the file's own to keep: every normal is computed.
+    report.computed = report.per_corner ? file_mesh.corner_count() : file_mesh.vertex_count();
+    report.kept_per_corner = report.per_corner;
+    result.normals = std::move(computed);
+  } else if (request.keep_existing) {
     KeptNormals kept = keep_existing_normals(file, computed);
     result.normals = std::move(kept.normals);
     report.kept = kept.kept;

@@ -35,16 +35,16 @@ enum class SharpFromNormals {
 };
 
 struct NormalsRequest {
-  Weighting method = Weighting::angle;        // a registered method (methods.h)
-  std::optional<double> crease_degrees;       // sharp beyond this dihedral angle, in [0, 180]; none: no crease
-  bool smoothing_groups = true;               // OBJ `s` groups separate sharp edges
-  bool ply_edge_element = true;               // a PLY `edge` element lists sharp edges
+  Weighting method = Weighting::angle;   // a registered method (methods.h)
+  std::optional<double> crease_degrees;  // sharp beyond this dihedral angle, in [0, 180]; none: no crease
+  bool smoothing_groups = true;          // OBJ `s` groups separate sharp edges
+  bool ply_edge_element = true;          // a PLY `edge` element lists sharp edges
   SharpFromNormals sharp_from_normals = SharpFromNormals::splits;
   std::vector<std::array<Index, 2>> sharp_edges;  // more sharp edges, as pairs of the file's vertex indices
-  std::optional<double> weld = 0.0;           // weld tolerance, times the bounding-box diagonal; none: no welding
-  bool orient = false;                        // make faces consistently oriented before computing
-  bool keep_existing = false;                 // keep the file's usable normals, compute only the missing ones
-  int threads = 0;                            // worker threads; 0 = all; results are identical for any count
+  std::optional<double> weld = 0.0;               // weld tolerance, times the bounding-box diagonal; none: no welding
+  bool orient = false;                            // make faces consistently oriented before computing
+  bool keep_existing = false;                     // keep the file's usable normals, compute only the missing ones
+  int threads = 0;                                // worker threads; 0 = all; results are identical for any count
 };
 
 // Normals more than this far apart across a welded split (or an edge, with SharpFromNormals::all) make the edge
@@ -53,19 +53,19 @@ struct NormalsRequest {
 inline constexpr double split_normal_degrees = 0.1;
 
 struct FileNormalsReport {
-  std::string method;                     // the method's registered name
-  std::size_t welded_vertices = 0;        // file vertices that share another's position (step 1)
+  std::string method;               // the method's registered name
+  std::size_t welded_vertices = 0;  // file vertices that share another's position (step 1)
   std::size_t flipped_faces = 0, components = 0, closed_components = 0, non_orientable_components = 0;
-  bool per_corner = false;                // corner normals were computed (something may be sharp)
+  bool per_corner = false;  // corner normals were computed (something may be sharp)
   double crease_degrees = 180;
-  CornerNormalsReport corners;            // per_corner: the fans and sharp edges
-  NormalsReport vertices;                 // otherwise: the vertex statuses
-  std::size_t ply_edges = 0;              // sharp-edge sources, before merging
+  CornerNormalsReport corners;  // per_corner: the fans and sharp edges
+  NormalsReport vertices;       // otherwise: the vertex statuses
+  std::size_t ply_edges = 0;    // sharp-edge sources, before merging
   std::size_t normal_split_edges = 0;
   std::size_t listed_edges = 0;
-  std::size_t distinct_normals = 0;       // per_corner: distinct corner normals written
-  std::size_t kept = 0, computed = 0;     // keep_existing: corners (or vertices) of each kind
-  bool kept_per_corner = false;           // keep_existing: whether those counts are of corners
+  std::size_t distinct_normals = 0;    // per_corner: distinct corner normals written
+  std::size_t kept = 0, computed = 0;  // keep_existing: corners (or vertices) of each kind
+  bool kept_per_corner = false;        // keep_existing: whether those counts are of corners
 };
 
 struct FileNormals {

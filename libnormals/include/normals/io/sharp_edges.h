@@ -18,8 +18,8 @@ struct FileSharpEdges {
 };
 
 struct SharpEdgeSources {
-  bool smoothing_groups = true;       // OBJ `s` groups, when the file has any
-  bool ply_edge_element = true;       // every edge of a PLY `edge` element (vertex1, vertex2)
+  bool smoothing_groups = true;  // OBJ `s` groups, when the file has any
+  bool ply_edge_element = true;  // every edge of a PLY `edge` element (vertex1, vertex2)
 };
 
 FileSharpEdges find_file_sharp_edges(const MeshFile& file, const SharpEdgeSources& sources = {});

@@ -1,0 +1,177 @@
+// The pipeline from a loaded file to its normals (normals/io/file_normals.h): welding by default, sharp edges
+// from the file's normals across welded splits, vertex or corner normals, mapped back to the file's vertices.
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "normals/io/file_normals.h"
+#include "normals/methods.h"
+#include "normals/vertex_normals.h"
+#include "test_support.h"
+
+namespace normals {
+namespace {
+
+constexpr int rings = 12, segments = 24;
+
+// A UV sphere as exporters write it: (rings + 1) x (segments + 1) vertices, the seam column (j = segments)
+// and each pole row duplicated, triangles at the poles, quads elsewhere. With `split` false the same faces
+// over one vertex per position (what welding should reproduce).
+PolygonMesh uv_sphere(bool split) {
+  const auto point = [](int i, int j) -> Vec3d {
+    if (i == 0) return {0, 0, 1};
+    if (i == rings) return {0, 0, -1};
+    const double theta = std::numbers::pi * i / rings, phi = 2 * std::numbers::pi * (j % segments) / segments;
+    return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+  };
+  PolygonMesh mesh;
+  const auto index = [&](int i, int j) -> Index {
+    if (split) return static_cast<Index>(i * (segments + 1) + j);
+    if (i == 0) return 0;
+    if (i == rings) return static_cast<Index>(1 + (rings - 1) * segments);
+    return static_cast<Index>(1 + (i - 1) * segments + j % segments);
+  };
+  if (split) {
+    for (int i = 0; i <= rings; ++i)
+      for (int j = 0; j <= segments; ++j) mesh.positions.push_back(point(i, j));
+  } else {
+    mesh.positions.push_back(point(0, 0));
+    for (int i = 1; i < rings; ++i)
+      for (int j = 0; j < segments; ++j) mesh.positions.push_back(point(i, j));
+    mesh.positions.push_back(point(rings, 0));
+  }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const Index a = index(i, j), b = index(i + 1, j), c = index(i + 1, j + 1), d = index(i, j + 1);
+      if (i == 0)
+        mesh.add_face({a, b, c});
+      else if (i == rings - 1)
+        mesh.add_face({a, b, d});
+      else
+        mesh.add_face({a, b, c, d});
+    }
+  return mesh;
+}
+
+io::MeshFile ply_file(const PolygonMesh& mesh, std::vector<Vec3d> normals = {}) {
+  io::MeshFile file = io::make_mesh_file(mesh, io::FileFormat::ply);
+  std::get<io::PlyDocument>(file.document).normals = std::move(normals);
+  return file;
+}
+
+TEST(FileNormals, SeamSplitSphereGetsTheUnsplitSpheresNormalsOnEveryCopy) {
+  const PolygonMesh split = uv_sphere(true), unsplit = uv_sphere(false);
+  ASSERT_EQ(split.vertex_count(), std::size_t{(rings + 1) * (segments + 1)});
+  // Where each split vertex lies in the unsplit sphere.
+  const auto unsplit_vertex = [](std::size_t v) -> std::size_t {
+    const int i = static_cast<int>(v) / (segments + 1), j = static_cast<int>(v) % (segments + 1);
+    if (i == 0) return 0;
+    if (i == rings) return 1 + (rings - 1) * segments;
+    return 1 + (i - 1) * segments + j % segments;
+  };
+  for (const MethodInfo& method : registered_methods()) {
+    SCOPED_TRACE(std::string(method.name));
+    io::NormalsRequest request;
+    request.method = method.weighting;
+    const io::FileNormals result = io::compute_file_normals(ply_file(split), request);
+    ASSERT_FALSE(result.normals.per_corner());
+    EXPECT_EQ(result.report.welded_vertices, std::size_t{2 * segments + (rings - 1)});  // poles and seam
+    const std::vector<Vec3d> truth = per_vertex_normals(unsplit, {method.weighting});
+    for (std::size_t v = 0; v < split.vertex_count(); ++v)
+      ASSERT_LT(testing::angle_between(result.normals.values[v], truth[unsplit_vertex(v)]), 1e-12) << "vertex " << v;
+
+    // Welding off: today's result, the seam's copies apart.
+    request.weld.reset();
+    const io::FileNormals apart = io::compute_file_normals(ply_file(split), request);
+    const std::vector<Vec3d> plain = per_vertex_normals(split, {method.weighting});
+    EXPECT_EQ(apart.normals.values, plain);
+    const std::size_t seam_copy = 5 * (segments + 1) + segments, seam_first = 5 * (segments + 1);
+    EXPECT_GT(testing::angle_between(apart.normals.values[seam_copy], apart.normals.values[seam_first]), 1e-3);
+  }
+}
+
+// A glTF-style hard-edged cube: 24 vertices, four per face, each carrying its face's normal.
+TEST(FileNormals, HardEdgedCubeKeepsItsSixFaceNormals) {
+  PolygonMesh cube;
+  std::vector<Vec3d> normals;
+  for (int axis = 0; axis < 3; ++axis)
+    for (const double side : {-1.0, 1.0}) {
+      Vec3d n{};
+      n[axis] = side;
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      const Index first = static_cast<Index>(cube.positions.size());
+      for (const auto& [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+        Vec3d p = n;
+        p[u] = a;
+        p[w] = b * side;  // counter-clockwise seen from outside
+        cube.positions.push_back(p);
+        normals.push_back(n);
+      }
+      cube.add_face({first, first + 1, first + 2, first + 3});
+    }
+  const io::FileNormals result = io::compute_file_normals(ply_file(cube, normals), {});
+  EXPECT_EQ(result.report.welded_vertices, 16u);
+  EXPECT_EQ(result.report.normal_split_edges, 12u);
+  ASSERT_FALSE(result.normals.per_corner());  // every file vertex has one normal: the file keeps its 24
+  EXPECT_EQ(result.normals.values, normals);
+
+  // The same cube without normals of its own is one smooth surface once welded.
+  const io::FileNormals smooth = io::compute_file_normals(ply_file(cube), {});
+  ASSERT_FALSE(smooth.normals.per_corner());
+  const double third = 1 / std::sqrt(3.0);
+  for (std::size_t v = 0; v < 24; ++v)
+    EXPECT_LT(testing::angle_between(smooth.normals.values[v], cube.positions[v] * third), 1e-15);
+
+  // Split normals that agree (a UV seam) leave the edge smooth; --ignore-normal-splits ignores them all.
+  io::NormalsRequest ignore;
+  ignore.sharp_from_normals = io::SharpFromNormals::off;
+  EXPECT_EQ(io::compute_file_normals(ply_file(cube, normals), ignore).normals.values, smooth.normals.values);
+}
+
+TEST(FileNormals, SharpEdgesListedInFileIndicesFollowTheWeld) {
+  // Two triangles folded at x = 1 with the fold split; the user marks the fold by the second copy's indices.
+  PolygonMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, 0, 0}, {2, 0, 1}, {1, 1, 0}};
+  mesh.add_face({0, 1, 2});
+  mesh.add_face({3, 4, 5});
+  io::NormalsRequest request;
+  request.sharp_edges = {{3, 5}};
+  const io::FileNormals result = io::compute_file_normals(ply_file(mesh), request);
+  // Sharp: each face keeps its own normal, so every file vertex has one, and they are written per vertex.
+  ASSERT_FALSE(result.normals.per_corner());
+  EXPECT_EQ(result.report.corners.marked_edges, 1u);
+  EXPECT_EQ(result.normals.values[1], (Vec3d{0, 0, 1}));
+  EXPECT_LT(testing::angle_between(result.normals.values[3], {-1, 0, 1}), 1e-15);
+  request.sharp_edges = {{3, 6}};
+  EXPECT_THROW(io::compute_file_normals(ply_file(mesh), request), std::invalid_argument);
+}
+
+TEST(FileNormals, PerVertexWherePossible) {
+  PolygonMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  mesh.add_face({0, 1, 2});
+  mesh.add_face({1, 3, 2});
+  io::NormalsAttribute corners{{{0, 0, 1}, {1, 0, 0}}, {0, 0, 0, 0, 0, 0}};
+  io::NormalsAttribute collapsed = io::per_vertex_where_possible(mesh, corners);
+  EXPECT_FALSE(collapsed.per_corner());
+  EXPECT_EQ(collapsed.values, (std::vector<Vec3d>{{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}}));
+  corners.corner_values[3] = 1;  // vertex 1's corners now disagree
+  EXPECT_TRUE(io::per_vertex_where_possible(mesh, corners).per_corner());
+}
+
+TEST(Methods, RegistryNamesEveryWeightingOnce) {
+  EXPECT_EQ(method_names(), "uniform, area, angle, max, quadric");
+  for (const MethodInfo& m : registered_methods()) {
+    EXPECT_EQ(find_method(m.name), &m);
+    EXPECT_EQ(to_string(m.weighting), m.name);
+    EXPECT_FALSE(m.summary.empty());
+  }
+  EXPECT_EQ(registered_methods().size(), all_weightings().size());
+  EXPECT_EQ(find_method("cubic"), nullptr);
+  EXPECT_THROW(parse_method("cubic"), std::invalid_argument);
+  EXPECT_EQ(unknown_method_message("cubic"), "unknown method 'cubic' (known: uniform, area, angle, max, quadric)");
+}
+
+}  // namespace
+}  // namespace normals
