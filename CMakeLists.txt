@@ -14,7 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(NORMALS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NORMALS_BUILD_BENCH "Build the Google Benchmark suite" ON)
-option(NORMALS_BUILD_ADAPTERS "Build the OpenMesh and CGAL adapters" ON)
+option(NORMALS_BUILD_ADAPTERS "Build what needs OpenMesh or CGAL (adapters, peers, the polygonizer) when they are found" ON)
 option(NORMALS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(NORMALS_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NORMALS_NATIVE_ARCH "Compile the normal methods for this machine's instruction set (-march=native); turn off for binaries that must run elsewhere" ON)
@@ -42,12 +42,32 @@ add_library(normals_warnings INTERFACE)
 target_compile_options(normals_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 find_package(Threads REQUIRED)
+include(GNUInstallDirs)
+
+# OpenMesh and CGAL are optional: without them the library, the shading stage and the program are built, and
+# what needs them (their adapters, the peers in `normals accuracy`, the polygonizer of `normals implicit`)
+# says it is not built. CMAKE_DISABLE_FIND_PACKAGE_<name> leaves one out on purpose.
+set(NORMALS_HAVE_OPENMESH OFF)
+set(NORMALS_HAVE_CGAL OFF)
+if(NORMALS_BUILD_ADAPTERS)
+  find_package(OpenMesh QUIET)
+  find_package(CGAL QUIET)
+  set(NORMALS_HAVE_OPENMESH ${OpenMesh_FOUND})
+  set(NORMALS_HAVE_CGAL ${CGAL_FOUND})
+endif()
+message(STATUS "normals: OpenMesh ${NORMALS_HAVE_OPENMESH}, CGAL ${NORMALS_HAVE_CGAL}")
+# The package's optional components, as built here (cmake/normalsConfig.cmake.in offers these).
+set(NORMALS_COMPONENTS shading)
+if(NORMALS_HAVE_OPENMESH)
+  list(APPEND NORMALS_COMPONENTS openmesh)
+endif()
+if(NORMALS_HAVE_CGAL)
+  list(APPEND NORMALS_COMPONENTS cgal polygonize)
+endif()
 
 add_subdirectory(libnormals)
-if(NORMALS_BUILD_ADAPTERS)
-  add_subdirectory(peers)
-  add_subdirectory(accuracy)
-endif()
+add_subdirectory(peers)
+add_subdirectory(accuracy)
 add_subdirectory(shading)
 add_subdirectory(cli)
 
@@ -61,3 +81,12 @@ endif()
 if(NORMALS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The package: the core export set and one per component, and the config that finds each one's dependencies.
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/normalsConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/normalsConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/normalsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/normalsConfig.cmake ${PROJECT_BINARY_DIR}/normalsConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)

@@ -91,6 +91,8 @@ std::vector<std::string> default_methods() {
 std::string check_method(const std::string& name) {
   for (const std::string& known : default_methods())
     if (known == name) return {};
+  if (const auto peer = peers::parse_peer_method(name); peer && !peers::peer_built(*peer))
+    return "peer '" + name + "' was not built (its library was not found when this program was configured)";
   std::string list;
   for (const std::string& known : default_methods()) list += (list.empty() ? "" : ", ") + known;
   return "unknown method '" + name + "' (known: " + list + ")";

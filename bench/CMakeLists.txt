@@ -1,5 +1,5 @@
 # Benchmarks (Google Benchmark), run by hand: scripts/bench.sh. Peers run in the same binary.
-if(NOT NORMALS_BUILD_TESTS OR NOT NORMALS_BUILD_ADAPTERS)
+if(NOT NORMALS_BUILD_TESTS OR NOT NORMALS_HAVE_OPENMESH OR NOT NORMALS_HAVE_CGAL)
   message(STATUS "bench/ needs the test support and the adapters' dependencies; skipped")
   return()
 endif()

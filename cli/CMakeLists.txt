@@ -1,8 +1,5 @@
-# The CLI's accuracy harness runs the peers: without the adapters' dependencies there is no CLI.
-if(NOT NORMALS_BUILD_ADAPTERS)
-  message(STATUS "cli/ needs the adapters' dependencies (the accuracy harness runs the peers); skipped")
-  return()
-endif()
+# The `normals` program. Without CGAL `normals implicit` says it was built without its polygonizer; without
+# OpenMesh or CGAL `normals accuracy` runs without those peers.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
@@ -21,7 +18,11 @@ add_executable(normals_cli
   shape_file.cpp
 )
 set_target_properties(normals_cli PROPERTIES OUTPUT_NAME normals)
-target_link_libraries(normals_cli PRIVATE normals_core normals_io normals_accuracy normals_shading normals_polygonize CLI11::CLI11
+target_link_libraries(normals_cli PRIVATE normals_core normals_io normals_accuracy normals_shading CLI11::CLI11
   nlohmann_json::nlohmann_json normals_warnings)
+if(NORMALS_HAVE_CGAL)
+  target_link_libraries(normals_cli PRIVATE normals_polygonize)
+  target_compile_definitions(normals_cli PRIVATE NORMALS_HAVE_POLYGONIZE)
+endif()
 target_compile_definitions(normals_cli PRIVATE NORMALS_VERSION="${PROJECT_VERSION}")
 install(TARGETS normals_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,13 +6,25 @@
 
 #include "commands.h"
 #include "normals/implicit/gradient.h"
+#ifdef NORMALS_HAVE_POLYGONIZE
 #include "normals/implicit/polygonize.h"
+#endif
 #include "normals/io/mesh_file.h"
 #include "parameters.h"
 #include "shape_file.h"
 
 namespace normals::cli {
 namespace {
+
+PolygonMesh polygonized(const implicit::ImplicitShape& shape, double facet_size) {
+#ifdef NORMALS_HAVE_POLYGONIZE
+  return implicit::polygonize(shape, {.facet_size = facet_size});
+#else
+  (void)shape;
+  (void)facet_size;
+  throw std::runtime_error("implicit: this program was built without CGAL, so without its polygonizer (CGAL Mesh_3)");
+#endif
+}
 
 struct ImplicitOptions {
   std::string shape;
@@ -40,7 +52,7 @@ int run_implicit(const ImplicitOptions& options) {
           : read_shape_file(options.shape_file);
 
   auto start = std::chrono::steady_clock::now();
-  const PolygonMesh mesh = implicit::polygonize(shape, {.facet_size = options.facet_size});
+  const PolygonMesh mesh = polygonized(shape, options.facet_size);
   const double mesh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   start = std::chrono::steady_clock::now();

@@ -1,6 +1,3 @@
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
-
 # Core: the mesh model and every normal method. Depends on nothing but the standard library and threads.
 add_library(normals_core
   src/angular_error.cpp
@@ -56,18 +53,26 @@ add_library(normals::io ALIAS normals_io)
 target_link_libraries(normals_io PUBLIC normals_core PRIVATE tinygltf $<BUILD_INTERFACE:normals_warnings>)
 set_target_properties(normals_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 
-set(normals_install_targets normals_core normals_io)
+install(TARGETS normals_core normals_io EXPORT normalsTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The core headers; the adapters' only with their component.
+install(DIRECTORY include/normals DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN adapters EXCLUDE
+  PATTERN polygonize.h EXCLUDE)
+install(EXPORT normalsTargets NAMESPACE normals:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)
 
-if(NORMALS_BUILD_ADAPTERS)
-  find_package(OpenMesh REQUIRED)
-  find_package(CGAL REQUIRED)
-
+if(NORMALS_HAVE_OPENMESH)
   # OpenMesh adapter: a header template over the user's traits, so it is an interface target.
   add_library(normals_openmesh INTERFACE)
   add_library(normals::openmesh ALIAS normals_openmesh)
   target_link_libraries(normals_openmesh INTERFACE normals_core OpenMeshCore)
   set_target_properties(normals_openmesh PROPERTIES EXPORT_NAME openmesh)
+  install(TARGETS normals_openmesh EXPORT normalsOpenMeshTargets)
+  install(FILES include/normals/adapters/openmesh.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/normals/adapters)
+  install(EXPORT normalsOpenMeshTargets NAMESPACE normals:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)
+endif()
 
+if(NORMALS_HAVE_CGAL)
   # CGAL adapter: CGAL is heavy to compile, so it lives in one .cpp and the header only forward-declares.
   add_library(normals_cgal src/adapters/cgal_surface_mesh.cpp)
   add_library(normals::cgal ALIAS normals_cgal)
@@ -80,19 +85,10 @@ if(NORMALS_BUILD_ADAPTERS)
   target_link_libraries(normals_polygonize PUBLIC normals_core PRIVATE CGAL::CGAL $<BUILD_INTERFACE:normals_warnings>)
   set_target_properties(normals_polygonize PROPERTIES EXPORT_NAME polygonize POSITION_INDEPENDENT_CODE ON)
 
-  list(APPEND normals_install_targets normals_openmesh normals_cgal normals_polygonize)
+  install(TARGETS normals_cgal normals_polygonize EXPORT normalsCgalTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES include/normals/adapters/cgal_surface_mesh.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/normals/adapters)
+  install(FILES include/normals/implicit/polygonize.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/normals/implicit)
+  install(EXPORT normalsCgalTargets NAMESPACE normals:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)
 endif()
-
-install(TARGETS ${normals_install_targets} EXPORT normalsTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/normals DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT normalsTargets NAMESPACE normals:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)
-configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/normalsConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/normalsConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/normalsConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/normalsConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/normalsConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normals)

@@ -1,9 +1,15 @@
 # The peers (OpenMesh, CGAL) behind a plain interface, for the benchmarks and the CLI's accuracy harness.
-# Internal: built only with the adapters' dependencies, never installed.
-add_library(normals_peers STATIC
-  cgal_peer.cpp
-  openmesh_peer.cpp
-  peers.cpp
-)
+# Internal, never installed; each peer is built when its library was found (peers.cpp lists only those).
+add_library(normals_peers STATIC peers.cpp)
 target_include_directories(normals_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(normals_peers PUBLIC normals_core PRIVATE OpenMeshCore CGAL::CGAL normals_warnings)
+target_link_libraries(normals_peers PUBLIC normals_core PRIVATE normals_warnings)
+if(NORMALS_HAVE_OPENMESH)
+  target_sources(normals_peers PRIVATE openmesh_peer.cpp)
+  target_link_libraries(normals_peers PRIVATE OpenMeshCore)
+  target_compile_definitions(normals_peers PRIVATE NORMALS_HAVE_OPENMESH)
+endif()
+if(NORMALS_HAVE_CGAL)
+  target_sources(normals_peers PRIVATE cgal_peer.cpp)
+  target_link_libraries(normals_peers PRIVATE CGAL::CGAL)
+  target_compile_definitions(normals_peers PRIVATE NORMALS_HAVE_CGAL)
+endif()

@@ -1,6 +1,9 @@
 #include "peers.h"
 
 #include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace normals::peers {
 
@@ -8,8 +11,20 @@ std::unique_ptr<Peer> make_openmesh_double_peer(const PolygonMesh& mesh, bool ar
 std::unique_ptr<Peer> make_cgal_peer(const PolygonMesh& mesh);                        // cgal_peer.cpp
 
 namespace {
-constexpr std::array methods{PeerMethod::openmesh, PeerMethod::openmesh_area, PeerMethod::cgal};
+// Only the peers whose library was found when configuring (the other names still parse, to be refused by
+// make_peer with a reason).
+std::vector<PeerMethod> built_methods() {
+  std::vector<PeerMethod> built;
+#ifdef NORMALS_HAVE_OPENMESH
+  built.insert(built.end(), {PeerMethod::openmesh, PeerMethod::openmesh_area});
+#endif
+#ifdef NORMALS_HAVE_CGAL
+  built.push_back(PeerMethod::cgal);
+#endif
+  return built;
 }
+constexpr std::array methods{PeerMethod::openmesh, PeerMethod::openmesh_area, PeerMethod::cgal};
+}  // namespace
 
 std::string_view to_string(PeerMethod method) {
   switch (method) {
@@ -27,14 +42,29 @@ std::optional<PeerMethod> parse_peer_method(std::string_view name) {
 }
 
 std::span<const PeerMethod> all_peer_methods() {
-  return methods;
+  static const std::vector<PeerMethod> built = built_methods();
+  return built;
+}
+
+bool peer_built(PeerMethod method) {
+  for (const PeerMethod m : all_peer_methods())
+    if (m == method) return true;
+  return false;
 }
 
 std::unique_ptr<Peer> make_peer(PeerMethod method, const PolygonMesh& mesh) {
+  if (!peer_built(method))
+    throw std::invalid_argument("peer '" + std::string(to_string(method)) +
+                                "' was not built (its library was not found when configuring)");
   switch (method) {
+#ifdef NORMALS_HAVE_OPENMESH
     case PeerMethod::openmesh: return make_openmesh_double_peer(mesh, false);
     case PeerMethod::openmesh_area: return make_openmesh_double_peer(mesh, true);
+#endif
+#ifdef NORMALS_HAVE_CGAL
     case PeerMethod::cgal: return make_cgal_peer(mesh);
+#endif
+    default: break;
   }
   return nullptr;
 }

@@ -28,9 +28,10 @@ enum class PeerMethod {
 };
 std::string_view to_string(PeerMethod method);
 std::optional<PeerMethod> parse_peer_method(std::string_view name);  // "openmesh", "openmesh-area", "cgal"
-std::span<const PeerMethod> all_peer_methods();
+std::span<const PeerMethod> all_peer_methods();  // those built (their library found when configuring)
+bool peer_built(PeerMethod method);
 
-// In double precision, for accuracy. Faces beyond triangles are fanned from their first corner (the peers'
+// In double precision, for accuracy. Throws std::invalid_argument for a peer that was not built. Faces beyond triangles are fanned from their first corner (the peers'
 // triangle meshes take nothing else).
 std::unique_ptr<Peer> make_peer(PeerMethod method, const PolygonMesh& mesh);
 

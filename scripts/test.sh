@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: installs what is missing, builds build/ and runs every test, then builds
 # build-sanitize/ with AddressSanitizer and UndefinedBehaviorSanitizer and runs every test again, then runs
-# each libFuzzer target on a fixed, reproducible set of inputs (FUZZ_RUNS, default 150000 each, from seed 1;
+# the program built without CGAL and OpenMesh, then each libFuzzer target on a fixed, reproducible set of inputs (FUZZ_RUNS, default 150000 each, from seed 1;
 # scripts/fuzz.sh SECONDS for longer, open-ended runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,5 +15,6 @@ step "build (ASan+UBSan)" env BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo
 step "tests (ASan+UBSan)" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp":print_suppressions=0 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
+step "build and run without CGAL, OpenMesh" bash scripts/test_without_peers.sh
 step "fuzzing (${FUZZ_RUNS:-150000} inputs per reader)" env FUZZ_RUNS="${FUZZ_RUNS:-150000}" bash scripts/fuzz.sh
 print_step_times

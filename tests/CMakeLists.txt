@@ -1,3 +1,8 @@
+# The suite covers the whole build: the peers, the adapters and the polygonizer are tested with the rest.
+if(NOT NORMALS_HAVE_OPENMESH OR NOT NORMALS_HAVE_CGAL)
+  message(STATUS "tests/ needs OpenMesh and CGAL (the peers, adapters and polygonizer are tested); skipped")
+  return()
+endif()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -56,26 +61,24 @@ target_link_libraries(normals_shading_tests PRIVATE normals_shading normals_test
 target_compile_definitions(normals_shading_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(normals_shading_tests DISCOVERY_TIMEOUT 60)
 
-if(NORMALS_BUILD_ADAPTERS)
-  add_executable(normals_accuracy_tests accuracy_test.cpp)
-  target_link_libraries(normals_accuracy_tests PRIVATE normals_accuracy normals_test_support GTest::gtest_main
+add_executable(normals_accuracy_tests accuracy_test.cpp)
+target_link_libraries(normals_accuracy_tests PRIVATE normals_accuracy normals_test_support GTest::gtest_main
+                                                     normals_warnings)
+gtest_discover_tests(normals_accuracy_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(normals_polygonize_tests polygonize_test.cpp)
+target_link_libraries(normals_polygonize_tests PRIVATE normals_polygonize normals_test_support GTest::gtest_main
                                                        normals_warnings)
-  gtest_discover_tests(normals_accuracy_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(normals_polygonize_tests DISCOVERY_TIMEOUT 60)
 
-  add_executable(normals_polygonize_tests polygonize_test.cpp)
-  target_link_libraries(normals_polygonize_tests PRIVATE normals_polygonize normals_test_support GTest::gtest_main
-                                                         normals_warnings)
-  gtest_discover_tests(normals_polygonize_tests DISCOVERY_TIMEOUT 60)
+add_executable(normals_hard_case_peer_tests hard/peers_on_hard_cases_test.cpp)
+target_link_libraries(normals_hard_case_peer_tests PRIVATE normals_io normals_peers GTest::gtest_main normals_warnings)
+target_compile_definitions(normals_hard_case_peer_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(normals_hard_case_peer_tests DISCOVERY_TIMEOUT 60)
 
-  add_executable(normals_hard_case_peer_tests hard/peers_on_hard_cases_test.cpp)
-  target_link_libraries(normals_hard_case_peer_tests PRIVATE normals_io normals_peers GTest::gtest_main normals_warnings)
-  target_compile_definitions(normals_hard_case_peer_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  gtest_discover_tests(normals_hard_case_peer_tests DISCOVERY_TIMEOUT 60)
-
-  add_executable(normals_adapter_tests adapters_test.cpp)
-  target_link_libraries(normals_adapter_tests PRIVATE normals_openmesh normals_cgal normals_test_support CGAL::CGAL GTest::gtest_main)
-  gtest_discover_tests(normals_adapter_tests DISCOVERY_TIMEOUT 60)
-endif()
+add_executable(normals_adapter_tests adapters_test.cpp)
+target_link_libraries(normals_adapter_tests PRIVATE normals_openmesh normals_cgal normals_test_support CGAL::CGAL GTest::gtest_main)
+gtest_discover_tests(normals_adapter_tests DISCOVERY_TIMEOUT 60)
 
 if(NOT NORMALS_SANITIZE)  # an instrumented static library cannot be linked by an uninstrumented consumer
   add_test(NAME install_and_find_package
