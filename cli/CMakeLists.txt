@@ -15,7 +15,6 @@ add_executable(normals_cli
   parameters.cpp
   progress_bar.cpp
   render_command.cpp
-  shape_file.cpp
 )
 set_target_properties(normals_cli PROPERTIES OUTPUT_NAME normals)
 target_link_libraries(normals_cli PRIVATE normals_core normals_io normals_accuracy normals_shading CLI11::CLI11

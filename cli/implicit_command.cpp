@@ -10,8 +10,8 @@
 #include "normals/implicit/polygonize.h"
 #endif
 #include "normals/io/mesh_file.h"
+#include "normals/io/shape_file.h"
 #include "parameters.h"
-#include "shape_file.h"
 
 namespace normals::cli {
 namespace {
@@ -49,7 +49,7 @@ int run_implicit(const ImplicitOptions& options) {
   const implicit::ImplicitShape shape =
       options.shape_file.empty()
           ? implicit::make_implicit_shape(options.shape, parse_parameters(options.parameters, "--param"))
-          : read_shape_file(options.shape_file);
+          : io::read_shape_file(options.shape_file);
 
   auto start = std::chrono::steady_clock::now();
   const PolygonMesh mesh = polygonized(shape, options.facet_size);

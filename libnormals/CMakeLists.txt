@@ -39,18 +39,24 @@ add_library(normals_io
   src/io/file_normals.cpp
   src/io/gltf.cpp
   src/io/io_error.cpp
+  src/io/json_reader.cpp
   src/io/mesh_file.cpp
   src/io/normals_attribute.cpp
   src/io/obj.cpp
   src/io/off.cpp
   src/io/ply.cpp
+  src/io/shape_file.cpp
   src/io/sharp_edges.cpp
   src/io/stl.cpp
   src/io/text_scanner.cpp
 )
 add_library(normals::io ALIAS normals_io)
 # Debian ships tinygltf as a shared library whose CMake package lacks its targets file: link it by name.
-target_link_libraries(normals_io PUBLIC normals_core PRIVATE tinygltf $<BUILD_INTERFACE:normals_warnings>)
+# nlohmann's JSON is header-only and used only inside (scenes and shapes): nothing to find for a consumer.
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(normals_io PUBLIC normals_core
+  PRIVATE tinygltf $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:normals_warnings>)
+target_include_directories(normals_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(normals_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 
 install(TARGETS normals_core normals_io EXPORT normalsTargets

@@ -31,8 +31,8 @@ std::optional<PeerMethod> parse_peer_method(std::string_view name);  // "openmes
 std::span<const PeerMethod> all_peer_methods();  // those built (their library found when configuring)
 bool peer_built(PeerMethod method);
 
-// In double precision, for accuracy. Throws std::invalid_argument for a peer that was not built. Faces beyond triangles are fanned from their first corner (the peers'
-// triangle meshes take nothing else).
+// In double precision, for accuracy. Throws std::invalid_argument for a peer that was not built. Faces beyond triangles
+// are fanned from their first corner (the peers' triangle meshes take nothing else).
 std::unique_ptr<Peer> make_peer(PeerMethod method, const PolygonMesh& mesh);
 
 // OpenMesh's default TriMesh (float), as most of its users run it: the benchmarks' speed peer.

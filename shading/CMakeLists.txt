@@ -25,6 +25,8 @@ target_link_libraries(normals_shading PUBLIC normals_core normals_io
   PRIVATE PNG::PNG $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:normals_warnings>)
 # OSMesa's headers only: render.cpp loads the library when it first renders (see there).
 target_include_directories(normals_shading PRIVATE ${OSMESA_INCLUDE_DIRS})
+# The libraries' one JSON reading layer (io/json_reader.h), internal to them.
+target_include_directories(normals_shading PRIVATE ${PROJECT_SOURCE_DIR}/libnormals/src)
 set_target_properties(normals_shading PROPERTIES EXPORT_NAME shading POSITION_INDEPENDENT_CODE ON)
 
 # The `shading` component of the package: OSMesa is loaded at run time, so only libpng is a link dependency.

@@ -1,11 +1,12 @@
 // The pipeline from a loaded file to its normals (normals/io/file_normals.h): welding by default, sharp edges
 // from the file's normals across welded splits, vertex or corner normals, mapped back to the file's vertices.
+#include "normals/io/file_normals.h"
+
 #include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
-#include "normals/io/file_normals.h"
 #include "normals/methods.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"

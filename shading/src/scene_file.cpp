@@ -4,123 +4,15 @@
 #include <filesystem>
 #include <set>
 
-#include <nlohmann/json.hpp>
-
+#include "io/json_reader.h"
 #include "normals/io/file_io.h"
 #include "normals/methods.h"
 
 namespace normals::shading {
 namespace {
 
-using nlohmann::json;
-
-// Reads fields of one JSON object, reporting "FILE: path.to.field: what" and refusing unknown fields (a typo
-// would otherwise be silently ignored).
-class Reader {
- public:
-  Reader(const std::string& file, const json& value, std::string path)
-      : file_(file), value_(value), path_(std::move(path)) {
-    if (!value.is_object()) fail(path_, "expected an object");
-  }
-  ~Reader() noexcept(false) {
-    if (std::uncaught_exceptions()) return;
-    for (const auto& [key, _] : value_.items())
-      if (!seen_.count(key)) fail(field(key), "unknown field");
-  }
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
-
-  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw SceneError(file_ + ": " + path + ": " + what);
-  }
-  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const json* find(const std::string& key) {
-    seen_.insert(key);
-    const auto it = value_.find(key);
-    return it == value_.end() ? nullptr : &*it;
-  }
-
-  void number(const std::string& key, double& out, double low, double high) {
-    const json* v = find(key);
-    if (!v) return;
-    if (!v->is_number()) fail(field(key), "expected a number");
-    const double x = v->get<double>();
-    if (!(x >= low && x <= high)) fail(field(key), "must lie in [" + format(low) + ", " + format(high) + "]");
-    out = x;
-  }
-  void integer(const std::string& key, int& out, int low, int high) {
-    const json* v = find(key);
-    if (!v) return;
-    if (!v->is_number_integer()) fail(field(key), "expected a whole number");
-    const auto x = v->get<long long>();
-    if (x < low || x > high)
-      fail(field(key), "must lie in [" + std::to_string(low) + ", " + std::to_string(high) + "]");
-    out = static_cast<int>(x);
-  }
-  void boolean(const std::string& key, bool& out) {
-    const json* v = find(key);
-    if (!v) return;
-    if (!v->is_boolean()) fail(field(key), "expected true or false");
-    out = v->get<bool>();
-  }
-  void text(const std::string& key, std::string& out) {
-    const json* v = find(key);
-    if (!v) return;
-    if (!v->is_string()) fail(field(key), "expected a string");
-    out = v->get<std::string>();
-  }
-  template <std::size_t n>
-  void numbers(const std::string& key, std::array<double, n>& out, std::size_t at_least = n) {
-    const json* v = find(key);
-    if (!v) return;
-    if (!v->is_array() || v->size() < at_least || v->size() > n)
-      fail(field(key), at_least == n ? "expected an array of " + std::to_string(n) + " numbers"
-                                     : "expected an array of " + std::to_string(at_least) + " to " + std::to_string(n) +
-                                           " numbers");
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      if (!(*v)[i].is_number()) fail(field(key) + "[" + std::to_string(i) + "]", "expected a number");
-      out[i] = (*v)[i].get<double>();
-      if (!std::isfinite(out[i])) fail(field(key) + "[" + std::to_string(i) + "]", "must be finite");
-    }
-  }
-  void vector(const std::string& key, Vec3d& out) {
-    std::array<double, 3> a{out.x, out.y, out.z};
-    numbers(key, a);
-    out = {a[0], a[1], a[2]};
-  }
-  void color(const std::string& key, Rgba& out) {
-    numbers(key, out, 3);
-    for (std::size_t i = 0; i < 4; ++i)
-      if (out[i] < 0) fail(field(key) + "[" + std::to_string(i) + "]", "colours cannot be negative");
-  }
-  template <class Enum>
-  void choice(const std::string& key, Enum& out, std::initializer_list<std::pair<const char*, Enum>> options) {
-    const json* v = find(key);
-    if (!v) return;
-    std::string names;
-    for (const auto& [name, value] : options) {
-      names += (names.empty() ? "" : ", ") + std::string(name);
-      if (v->is_string() && v->get<std::string>() == name) {
-        out = value;
-        return;
-      }
-    }
-    fail(field(key), "expected one of " + names);
-  }
-  const json& value() const { return value_; }
-  const std::string& file() const { return file_; }
-
- private:
-  static std::string format(double x) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", x);
-    return text;
-  }
-  const std::string& file_;
-  const json& value_;
-  std::string path_;
-  std::set<std::string> seen_;
-};
+using Reader = io::detail::JsonReader;
+using io::detail::json;
 
 void read_material(Reader& r, Material& m) {
   r.color("ambient", m.ambient);
@@ -212,12 +104,7 @@ void read_normals(Reader& r, Scene& scene) {
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& file, const std::string& base_directory) {
-  json document;
-  try {
-    document = json::parse(text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    throw SceneError(file + ": not JSON: " + e.what());
-  }
+  const json document = io::detail::parse_json(text, file);
   Scene scene;
   Reader r(file, document, "");
   if (const json* c = r.find("camera")) {

@@ -6,17 +6,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "normals/io/io_error.h"
 #include "normals/shading/scene.h"
 
 namespace normals::shading {
 
-struct SceneError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// "FILE: path.to.field: what", as every reader of this project's files says it.
+using SceneError = io::IoError;
 
 // Mesh paths in the scene are relative to base_directory. Throws SceneError.
 Scene parse_scene(const std::string& text, const std::string& file, const std::string& base_directory);
-// Throws io::IoError when unreadable, SceneError when invalid.
+// Throws io::IoError when unreadable or invalid.
 Scene load_scene(const std::string& path);
 
 }  // namespace normals::shading
