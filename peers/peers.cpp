@@ -16,7 +16,8 @@ namespace {
 std::vector<PeerMethod> built_methods() {
   std::vector<PeerMethod> built;
 #ifdef NORMALS_HAVE_OPENMESH
-  built.insert(built.end(), {PeerMethod::openmesh, PeerMethod::openmesh_area});
+  built.push_back(PeerMethod::openmesh);
+  built.push_back(PeerMethod::openmesh_area);
 #endif
 #ifdef NORMALS_HAVE_CGAL
   built.push_back(PeerMethod::cgal);

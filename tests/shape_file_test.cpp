@@ -1,7 +1,8 @@
 // Implicit shape files, read by the same strict JSON layer as scenes.
+#include "normals/io/shape_file.h"
+
 #include <gtest/gtest.h>
 
-#include "normals/io/shape_file.h"
 #include "test_support.h"
 
 namespace normals {
@@ -43,8 +44,9 @@ TEST(ShapeFile, RefusesWhatItDoesNotKnowNamingIt) {
   EXPECT_EQ(error(R"({"difference": [{"sphere": {}}]})"),
             "s.json: shape.difference: expected an array of at least two shapes");
   EXPECT_EQ(error(R"({"sphere": {}, "box": {}})"), "s.json: shape: expected an object with one key: the shape's kind");
-  EXPECT_EQ(error("{"), "s.json: not JSON: parse error at line 1, column 2: syntax error while parsing object key - "
-                        "unexpected end of input; expected string literal");
+  EXPECT_EQ(error("{"),
+            "s.json: not JSON: parse error at line 1, column 2: syntax error while parsing object key - "
+            "unexpected end of input; expected string literal");
 }
 
 TEST(ShapeFile, DeepNestingIsRefusedAtOnce) {

@@ -12,14 +12,12 @@
 #include "face_terms.h"
 #include "fan_gatherer.h"
 #include "parallel.h"
+#include "union_find.h"
 
 namespace normals {
 namespace {
 
-std::uint64_t edge_key(Index a, Index b) {
-  const auto [lo, hi] = std::minmax(a, b);
-  return (std::uint64_t(lo) << 32) | hi;
-}
+using detail::find_root;
 
 enum class EdgeKind : std::uint8_t { smooth, boundary, non_manifold, inconsistent, marked, smoothing_group, crease };
 
@@ -35,12 +33,6 @@ struct EdgeSide {
   Index slot;
   bool outgoing;
 };
-
-// Union-find over the few corners of one vertex.
-Index find_root(std::vector<Index>& parent, Index i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
 
 // Gatherer: detail::TermGatherer or detail::FanGatherer (fan() and direction()).
 template <class T, class Gatherer>
@@ -94,11 +86,7 @@ class CornerFans {
       std::size_t j = i;
       while (j < sides_.size() && sides_[j].other == sides_[i].other) ++j;
       const EdgeKind kind = classify_edge(v, begin, std::span(sides_).subspan(i, j - i));
-      if (kind == EdgeKind::smooth) {
-        const Index a = find_root(parent_, sides_[i].slot);
-        const Index b = find_root(parent_, sides_[i + 1].slot);
-        parent_[std::max(a, b)] = std::min(a, b);
-      }
+      if (kind == EdgeKind::smooth) detail::unite(parent_, sides_[i].slot, sides_[i + 1].slot);
       if (v < sides_[i].other) ++counts.by_kind[static_cast<int>(kind)];
       i = j;
     }
@@ -373,7 +361,12 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
     check_structure(mesh, "per_corner_normals");
     report.degenerate_faces =
         detail::compute_face_terms(mesh, options.weighting, options.threads, scratch).degenerate_faces;
-    detail::accumulate_vertex_terms(mesh, options.weighting, options.threads, scratch);
+    // A vertex's first face is its first adjacency entry's: entries are in face order.
+    const auto first_face = [&](std::size_t v) {
+      return adjacency.offsets[v] == adjacency.offsets[v + 1] ? static_cast<Index>(mesh.face_count())
+                                                              : adjacency.faces[adjacency.offsets[v]];
+    };
+    detail::accumulate_vertex_terms(mesh, first_face, options.weighting, options.threads, scratch);
     sums = scratch.vertex_sums;
     gather_fans([&] { return detail::TermGatherer<T>(mesh, adjacency, options.weighting, scratch); });
   }

@@ -26,10 +26,7 @@ FaceNormal from_area_vector(Vec3d area_vector, double error_bound, double invers
   area_vector = scale * area_vector;
   const double magnitude = std::sqrt(dot(area_vector, area_vector));
   if (!(magnitude > error_bound * scale) || !std::isfinite(magnitude)) return {};
-  // Dividing (not multiplying by a reciprocal) rounds each component once: axis-aligned normals come out exact.
-  // Adding +0 turns a -0 component into +0, so equal directions have equal bits.
-  return {{area_vector.x / magnitude + 0.0, area_vector.y / magnitude + 0.0, area_vector.z / magnitude + 0.0},
-          0.5 * (magnitude / scale) * inverse_scale_squared};
+  return {divided_by_length(area_vector, magnitude), 0.5 * (magnitude / scale) * inverse_scale_squared};
 }
 
 FaceNormal triangle_normal(Vec3d p0, Vec3d p1, Vec3d p2) {
@@ -37,11 +34,8 @@ FaceNormal triangle_normal(Vec3d p0, Vec3d p1, Vec3d p2) {
   const double inverse_scale_squared = 1.0 / (t.scale * t.scale);
   if (detail::decidable_directly(t)) {
     if (!(t.squared_length > t.bound_squared)) return {};
-    // Dividing (not multiplying by a reciprocal) rounds each component once: axis-aligned normals come out
-    // exact. Adding +0 turns a -0 component into +0, so equal directions have equal bits.
     const double magnitude = std::sqrt(t.squared_length);
-    return {{t.cross.x / magnitude + 0.0, t.cross.y / magnitude + 0.0, t.cross.z / magnitude + 0.0},
-            0.5 * magnitude * inverse_scale_squared};
+    return {divided_by_length(t.cross, magnitude), 0.5 * magnitude * inverse_scale_squared};
   }
   // A subnormal squared length, or non-finite input: the rescaling path.
   return from_area_vector(t.cross, std::sqrt(t.bound_squared), inverse_scale_squared);
@@ -100,19 +94,12 @@ template <class T, class Out, bool WithAreas>
   Out* __restrict area = areas.empty() ? nullptr : areas.data() + begin;  // no arithmetic on null data
   std::size_t degenerate = 0;
   for (std::size_t k = 0; k < end - begin; ++k) {
-    const Vec3d p0 = load_position(coordinates, corner[3 * k]);
-    const Vec3d p1 = load_position(coordinates, corner[3 * k + 1]);
-    const Vec3d p2 = load_position(coordinates, corner[3 * k + 2]);
-    const TriangleCross t = cross_of_edges(p1 - p0, p2 - p1, p0 - p2);
-    const bool judged = judged_unscaled(t);
-    const bool zero = judged & !(t.squared_length > t.bound_squared);
-    const bool live = judged & !zero;
-    degenerate += zero;
-    const double magnitude = std::sqrt(live ? t.squared_length : 1.0);
-    const Vec3d unit{t.cross.x / magnitude + 0.0, t.cross.y / magnitude + 0.0, t.cross.z / magnitude + 0.0};
+    const RunTriangle r = run_triangle(coordinates, corner + 3 * k);
+    degenerate += r.zero;
+    const Vec3d unit = divided_by_length(r.t.cross, r.magnitude);
     constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
-    normal[k] = from_double<Out>(select(live, unit, select(zero, Vec3d{}, Vec3d{not_a_number, 0, 0})));
-    if constexpr (WithAreas) area[k] = static_cast<Out>(live ? 0.5 * magnitude : 0.0);
+    normal[k] = from_double<Out>(select(r.live, unit, select(r.zero, Vec3d{}, Vec3d{not_a_number, 0, 0})));
+    if constexpr (WithAreas) area[k] = static_cast<Out>(r.live ? 0.5 * r.magnitude : 0.0);
   }
   return degenerate;
 }
@@ -129,27 +116,20 @@ std::size_t compute_face_normals(const MeshView<T>& mesh, std::span<Vec3<Out>> n
 
   std::size_t degenerate[max_workers] = {};
   parallel_for(faces, threads, 1 << 14, [&](int worker, std::size_t begin, std::size_t end) {
-    std::size_t local_degenerate = 0;
-    const auto careful = [&](std::size_t f) {
+    const auto careful = [&](std::size_t f) -> std::size_t {
       const Index first = mesh.face_offsets[f];
       const FaceNormal face =
           face_normal(mesh.positions, mesh.face_indices.subspan(first, mesh.face_offsets[f + 1] - first));
       normals[f] = from_double<Out>(face.normal);
       if (!areas.empty()) areas[f] = static_cast<Out>(face.area);
-      local_degenerate += face.normal == Vec3d{};
+      return face.normal == Vec3d{};
     };
-    for (std::size_t f = begin; f < end;) {
-      const std::size_t run_end = triangle_run_end(mesh.face_offsets, f, end);
-      if (run_end == f) {
-        careful(f++);
-        continue;
-      }
-      local_degenerate += areas.empty() ? triangle_normals<T, Out, false>(mesh, f, run_end, normals, areas)
-                                        : triangle_normals<T, Out, true>(mesh, f, run_end, normals, areas);
-      for (std::size_t g = f; g < run_end; ++g)
-        if (std::isnan(normals[g].x)) careful(g);
-      f = run_end;
-    }
+    const auto fast = [&](std::size_t run_begin, std::size_t run_end) {
+      return areas.empty() ? triangle_normals<T, Out, false>(mesh, run_begin, run_end, normals, areas)
+                           : triangle_normals<T, Out, true>(mesh, run_begin, run_end, normals, areas);
+    };
+    const std::size_t local_degenerate = walk_triangle_runs(
+        mesh.face_offsets, begin, end, fast, [&](std::size_t f) { return std::isnan(normals[f].x); }, careful);
     degenerate[worker] = local_degenerate;
   });
   std::size_t total = 0;

@@ -80,10 +80,8 @@ template <class T, Weighting W>
   std::size_t degenerate = 0;
   const std::size_t count = end - begin;
   for (std::size_t k = 0; k < count; ++k) {
-    const Vec3d p0 = load_position(coordinates, corner[3 * k]);
-    const Vec3d p1 = load_position(coordinates, corner[3 * k + 1]);
-    const Vec3d p2 = load_position(coordinates, corner[3 * k + 2]);
-    const TriangleCross t = cross_of_edges(p1 - p0, p2 - p1, p0 - p2);
+    const RunTriangle r = run_triangle(coordinates, corner + 3 * k);
+    const TriangleCross& t = r.t;
     const Vec3d& e0 = t.edges[0];
     const Vec3d& e1 = t.edges[1];
     const Vec3d& e2 = t.edges[2];
@@ -91,11 +89,8 @@ template <class T, Weighting W>
     const double l1 = t.edge_squared[1];
     const double l2 = t.edge_squared[2];
     const Vec3d c = t.cross;
-    const double q = t.squared_length;
-    const double bound = t.bound_squared;
-    const bool judged = judged_unscaled(t);
-    const bool zero = judged & !(q > bound);
-    const bool live = judged & !zero;
+    const bool zero = r.zero;
+    const bool live = r.live;
     degenerate += zero;
     Vec3d v;
     if constexpr (W == Weighting::area) {
@@ -108,8 +103,8 @@ template <class T, Weighting W>
       weight[3 * k + 2] = live ? 1 / (l1 * l2) : 0.0;
     } else {
       // The bits of face_normals.h's triangle normal.
-      const double magnitude = std::sqrt(live ? q : 1.0);
-      v = {c.x / magnitude + 0.0, c.y / magnitude + 0.0, c.z / magnitude + 0.0};
+      const double magnitude = r.magnitude;
+      v = divided_by_length(c, magnitude);
       if constexpr (W == Weighting::angle) {
         // Every corner's sine part is |cross| (twice the area), from the two shortest edges: more accurate on
         // slivers than each corner's own cross product.
@@ -146,25 +141,18 @@ void corner_angles(std::size_t begin, std::size_t end, std::span<const Index> fa
 // carefully. Returns the number of degenerate faces.
 template <class T, Weighting W>
 std::size_t face_terms_range(const MeshView<T>& mesh, std::size_t begin, std::size_t end, const TermsOut& out) {
-  std::size_t degenerate = 0;
-  const auto careful = [&](std::size_t f) {
+  const auto careful = [&](std::size_t f) -> std::size_t {
     if constexpr (W == Weighting::angle) out.sine(f) = -1;  // weights final
-    degenerate +=
-        careful_face_terms(mesh, W, static_cast<Index>(f), out.term(f), out.weights_from(mesh.face_offsets[f]));
+    return careful_face_terms(mesh, W, static_cast<Index>(f), out.term(f), out.weights_from(mesh.face_offsets[f]));
   };
-  for (std::size_t f = begin; f < end;) {
-    const std::size_t run_end = triangle_run_end(mesh.face_offsets, f, end);
-    if (run_end == f) {
-      careful(f++);
-      continue;
-    }
-    degenerate += triangle_terms<T, W>(mesh, f, run_end, out);
-    for (std::size_t g = f; g < run_end; ++g)
-      if (std::isnan(out.term(g)[0])) careful(g);
-    if constexpr (W == Weighting::angle) corner_angles(f, run_end, mesh.face_offsets, out);
-    f = run_end;
-  }
-  return degenerate;
+  const auto fast = [&](std::size_t run_begin, std::size_t run_end) {
+    const std::size_t degenerate = triangle_terms<T, W>(mesh, run_begin, run_end, out);
+    // The faces triangle_terms marks keep their weights (sine -1), so the careful redo may follow.
+    if constexpr (W == Weighting::angle) corner_angles(run_begin, run_end, mesh.face_offsets, out);
+    return degenerate;
+  };
+  return walk_triangle_runs(
+      mesh.face_offsets, begin, end, fast, [&](std::size_t f) { return std::isnan(out.term(f)[0]); }, careful);
 }
 
 template <class T, Weighting W>
@@ -222,19 +210,6 @@ inline void scatter_face(std::size_t f, const FaceTerm& face_term, const double*
   }
 }
 
-// One worker's share of the scatter over stored terms: every face in order.
-template <bool Weighted, int Size>
-void accumulate_range(std::span<const Index> face_offsets, std::span<const Index> face_indices,
-                      std::span<const FaceTerm> terms, std::span<const double> weights, Index vertex_begin,
-                      Index vertex_end, std::span<FaceTerm> sums) {
-  const std::size_t faces = face_offsets.size() - 1;
-  const Index owned = vertex_end - vertex_begin;
-  // Unsigned: also false below the range.
-  const auto owns = [&](Index v) { return v - vertex_begin < owned; };
-  for (std::size_t f = 0; f < faces; ++f)
-    scatter_face<Weighted, Size>(f, terms[f], weights.data(), 0, face_offsets, face_indices.data(), owns, sums.data());
-}
-
 // Whether a mesh is all triangles (then its corners of face f are 3f..3f+2).
 template <class T>
 bool all_triangles(const MeshView<T>& mesh) {
@@ -258,15 +233,16 @@ void with_scatter_flags(const MeshView<T>& mesh, Weighting weighting, const Run&
     triangles ? run(no{}, three{}) : run(no{}, any{});
 }
 
-// The face pass and the scatter in one walk over blocks of faces, so that no per-face array is stored: each
-// worker computes the terms of every block that touches one of its vertices (into block buffers, with the same
-// code as compute_face_terms, so the same bits) and adds them to its vertices; a block touching two workers'
-// vertices is computed by both. Vertex v belongs to the worker whose share of the face array holds v's first
-// face, so that on a mesh whose faces are in any spatial order the workers mostly walk their own shares.
-// Degenerate faces are counted by the owner of their first corner's vertex.
+// The one scatter: every vertex's terms summed in the order of its corners, by walking blocks of faces in
+// order. The terms are the stored ones (`stored`: compute_face_terms's, for corner normals) or, so that no
+// per-face array is stored (vertex normals), computed block by block into buffers with the same code
+// (face_terms_range), so the same bits. Vertex v belongs to the worker whose share of the face array holds v's
+// first face, so that on a mesh whose faces are in any spatial order the workers mostly walk their own shares;
+// a block touching two workers' vertices is walked by both. Computing, degenerate faces are counted by the
+// owner of their first corner's vertex.
 template <class T, Weighting W>
-FaceTermsSummary fused_sums(const MeshView<T>& mesh, const FirstFace& first_face, int threads,
-                            NormalsWorkspace& workspace) {
+FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_face, int threads,
+                              NormalsWorkspace& workspace, bool stored) {
   constexpr std::size_t block = 512;
   constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
   const std::size_t faces = mesh.face_count();
@@ -287,8 +263,8 @@ FaceTermsSummary fused_sums(const MeshView<T>& mesh, const FirstFace& first_face
     const auto me = static_cast<std::uint8_t>(worker);
     const auto owns = [&](Index v) { return workers == 1 || owner[v] == me; };
     const Index* indices = mesh.face_indices.data();
-    std::vector<FaceTerm> terms(block);
-    std::vector<double> sines(W == Weighting::angle ? block : 0);
+    std::vector<FaceTerm> terms(stored ? 0 : block);
+    std::vector<double> sines(W == Weighting::angle && !stored ? block : 0);
     std::vector<double> weights;
     std::size_t local_degenerate = 0;
     const auto walk = [&](auto weighted_tag, auto size_tag) {
@@ -299,14 +275,22 @@ FaceTermsSummary fused_sums(const MeshView<T>& mesh, const FirstFace& first_face
         bool touches = workers == 1;
         for (Index c = corner_begin; c < corner_end && !touches; ++c) touches = owns(indices[c]);
         if (!touches) continue;
-        if (weighted) weights.resize(corner_end - corner_begin);
-        const TermsOut out{terms, sines, weights, begin, corner_begin};
-        face_terms_range<T, W>(mesh, begin, end, out);
+        // The block's terms and weights, and the corner its weights start at.
+        const FaceTerm* block_terms = workspace.face_terms.data() + begin;
+        const double* block_weights = workspace.corner_weights.data();
+        Index weight_base = 0;
+        if (!stored) {
+          if (weighted) weights.resize(corner_end - corner_begin);
+          face_terms_range<T, W>(mesh, begin, end, TermsOut{terms, sines, weights, begin, corner_begin});
+          block_terms = terms.data();
+          block_weights = weights.data();
+          weight_base = corner_begin;
+        }
         for (std::size_t f = begin; f < end; ++f) {
-          const FaceTerm& term = terms[f - begin];
-          local_degenerate += term[3] == 0 && owns(indices[mesh.face_offsets[f]]);
+          const FaceTerm& term = block_terms[f - begin];
+          if (!stored) local_degenerate += term[3] == 0 && owns(indices[mesh.face_offsets[f]]);
           scatter_face<decltype(weighted_tag)::value, decltype(size_tag)::value>(
-              f, term, weights.data(), corner_begin, mesh.face_offsets, indices, owns, workspace.vertex_sums.data());
+              f, term, block_weights, weight_base, mesh.face_offsets, indices, owns, workspace.vertex_sums.data());
         }
       }
     };
@@ -318,31 +302,31 @@ FaceTermsSummary fused_sums(const MeshView<T>& mesh, const FirstFace& first_face
   return summary;
 }
 
+template <class T>
+FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting, int threads,
+                              NormalsWorkspace& workspace, bool stored) {
+  switch (weighting) {
+    case Weighting::uniform: return scatter_sums<T, Weighting::uniform>(mesh, first_face, threads, workspace, stored);
+    case Weighting::area: return scatter_sums<T, Weighting::area>(mesh, first_face, threads, workspace, stored);
+    case Weighting::angle: return scatter_sums<T, Weighting::angle>(mesh, first_face, threads, workspace, stored);
+    case Weighting::max: return scatter_sums<T, Weighting::max>(mesh, first_face, threads, workspace, stored);
+    case Weighting::quadric: break;
+  }
+  throw std::logic_error("scatter_sums: the quadric fit has no per-corner terms");
+}
+
 }  // namespace
 
 template <class T>
-void accumulate_vertex_terms(const MeshView<T>& mesh, Weighting weighting, int threads, NormalsWorkspace& workspace) {
-  workspace.vertex_sums.assign(mesh.vertex_count(), {});
-  parallel_for(mesh.vertex_count(), threads, 1 << 15, [&](int, std::size_t begin, std::size_t end) {
-    with_scatter_flags(mesh, weighting, [&](auto weighted_tag, auto size_tag) {
-      accumulate_range<decltype(weighted_tag)::value, decltype(size_tag)::value>(
-          mesh.face_offsets, mesh.face_indices, workspace.face_terms, workspace.corner_weights,
-          static_cast<Index>(begin), static_cast<Index>(end), workspace.vertex_sums);
-    });
-  });
+void accumulate_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting, int threads,
+                             NormalsWorkspace& workspace) {
+  scatter_sums(mesh, first_face, weighting, threads, workspace, true);
 }
 
 template <class T>
 FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting,
                                   int threads, NormalsWorkspace& workspace) {
-  switch (weighting) {
-    case Weighting::uniform: return fused_sums<T, Weighting::uniform>(mesh, first_face, threads, workspace);
-    case Weighting::area: return fused_sums<T, Weighting::area>(mesh, first_face, threads, workspace);
-    case Weighting::angle: return fused_sums<T, Weighting::angle>(mesh, first_face, threads, workspace);
-    case Weighting::max: return fused_sums<T, Weighting::max>(mesh, first_face, threads, workspace);
-    case Weighting::quadric: break;
-  }
-  throw std::logic_error("sum_vertex_terms: the quadric fit has no per-corner terms");
+  return scatter_sums(mesh, first_face, weighting, threads, workspace, false);
 }
 
 template <class T>
@@ -360,8 +344,8 @@ FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting
 
 template FaceTermsSummary compute_face_terms(const MeshView<float>&, Weighting, int, NormalsWorkspace&);
 template FaceTermsSummary compute_face_terms(const MeshView<double>&, Weighting, int, NormalsWorkspace&);
-template void accumulate_vertex_terms(const MeshView<float>&, Weighting, int, NormalsWorkspace&);
-template void accumulate_vertex_terms(const MeshView<double>&, Weighting, int, NormalsWorkspace&);
+template void accumulate_vertex_terms(const MeshView<float>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
+template void accumulate_vertex_terms(const MeshView<double>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
 template FaceTermsSummary sum_vertex_terms(const MeshView<float>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
 template FaceTermsSummary sum_vertex_terms(const MeshView<double>&, const FirstFace&, Weighting, int,
                                            NormalsWorkspace&);

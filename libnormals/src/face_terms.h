@@ -43,20 +43,21 @@ template <class T>
 FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting, int threads,
                                     NormalsWorkspace& workspace);
 
-// Sums every vertex's terms in the order of its corners (the adjacency's order, so the sums are the
-// gather's, bit for bit) into workspace.vertex_sums, by walking the faces in order. Each worker owns a range
-// of vertices and walks all faces, so the order of additions is the same for any thread count. Walking faces
-// in order is what makes it fast: faces near in the file share vertices, while the faces around one vertex
-// are scattered over the face array.
-template <class T>
-void accumulate_vertex_terms(const MeshView<T>& mesh, Weighting weighting, int threads, NormalsWorkspace& workspace);
-
-// The sums of accumulate_vertex_terms, bit for bit, without storing any per-face array: the face pass and the
-// scatter fused over blocks of faces (what vertex normals need; corner normals keep the terms for their fans).
-// Returns what compute_face_terms would.
 // first_face(v): the smallest face with a corner at v (anything >= the face count for none), which decides
 // the worker that owns v.
 using FirstFace = std::function<Index(std::size_t v)>;
+
+// Sums every vertex's stored terms (compute_face_terms's) in the order of its corners (the adjacency's order,
+// so the sums are the gather's, bit for bit) into workspace.vertex_sums, walking the faces in order: faces near
+// in the file share vertices, while the faces around one vertex are scattered over the face array. The order of
+// additions is the same for any thread count.
+template <class T>
+void accumulate_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting, int threads,
+                             NormalsWorkspace& workspace);
+
+// The same sums, bit for bit, without storing any per-face array: the face pass and the same scatter fused
+// over blocks of faces (what vertex normals need; corner normals keep the terms for their fans). Returns what
+// compute_face_terms would.
 template <class T>
 FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting,
                                   int threads, NormalsWorkspace& workspace);
@@ -65,11 +66,7 @@ FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& firs
 // plainly nonzero, so that its direction is the normal (see the top of this file). A single corner always
 // takes the careful path, which gives its face's normal bit for bit.
 inline bool plainly_nonzero(const FaceTerm& sum, std::size_t entries) {
-  const double norm_sum = sum[3];
-  if (entries < 2 || !(norm_sum > 0x1p-400 && norm_sum < 0x1p+400)) return false;
-  const double slack = 4 * static_cast<double>(entries + 4) * unit_roundoff;
-  const double above = (vanishing_fraction * (1 + slack) + 2 * slack) * norm_sum;
-  return sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2] > above * above;
+  return plainly_nonzero(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2], sum[3], entries) != 0;
 }
 
 template <class T>

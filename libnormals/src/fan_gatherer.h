@@ -25,14 +25,35 @@ constexpr double vanishing_fraction = 0x1p-30;
 
 enum class Verdict { nonzero, zero, undecided };
 
+// The thresholds, as fractions of the summed magnitudes, that the exact |sum| of k terms is above (nonzero)
+// or below (zero) for certain when a sum computed in one particular order lies beyond them: the vanishing
+// fraction widened by the recursive-summation error bound. Every path decides with these (classify, the fast
+// path's plainly_nonzero), so that they all agree.
+inline double nonzero_fraction(std::size_t k) {
+  const double slack = 4 * static_cast<double>(k + 4) * unit_roundoff;
+  return vanishing_fraction * (1 + slack) + 2 * slack;
+}
+inline double zero_fraction(std::size_t k) {
+  const double slack = 4 * static_cast<double>(k + 4) * unit_roundoff;
+  return vanishing_fraction * (1 - slack) - 2 * slack;
+}
+
+// The fast path's verdict on a sum of k >= 2 terms whose 1-norms add up to norm_sum (which bounds the sum of
+// their lengths): 1 where the sum is plainly nonzero, so its direction is the normal; 0 for every other sum
+// (vanishing, undecided, one term, a magnitude whose square is not a normal double), which the careful path
+// decides. An int computed without branches, so that loops over vertices vectorize.
+inline int plainly_nonzero(double squared_sum, double norm_sum, std::size_t k) {
+  const double above = nonzero_fraction(k) * norm_sum;
+  return int{k >= 2} & int{norm_sum > 0x1p-400} & int{norm_sum < 0x1p+400} & int{squared_sum > above * above};
+}
+
 // Whether |sum| <= vanishing_fraction * magnitude holds for the exact sum of k terms, judged on a sum computed
 // in one particular order. Undecided when the recursive-summation error bound straddles the threshold: then
 // only a canonical order gives an answer independent of the input order.
 inline Verdict classify(Vec3d sum, double magnitude, std::size_t k) {
   if (magnitude == 0) return Verdict::zero;  // every term is exactly zero, in any order
-  const double slack = 4 * static_cast<double>(k + 4) * unit_roundoff;
-  double above = vanishing_fraction * (1 + slack) + 2 * slack;
-  double below = vanishing_fraction * (1 - slack) - 2 * slack;
+  double above = nonzero_fraction(k);
+  double below = zero_fraction(k);
   double squared;
   if (magnitude > 0x1p-400 && magnitude < 0x1p+400) {
     squared = dot(sum, sum);

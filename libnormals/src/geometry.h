@@ -162,6 +162,53 @@ inline bool judged_unscaled(const TriangleCross& t) {
   return (t.longest_squared > 0x1p-398) & (t.longest_squared < 0x1p+480) & decidable_directly(t);
 }
 
+// One triangle of the branch-free runs (face normals and face terms, so both have the same bits): the cross of
+// its two shortest edges, and whether the loop decides the face itself (judged_unscaled) as degenerate
+// (zero) or not (live); magnitude is |cross| for a live face and 1 otherwise, so that
+// divided_by_length(t.cross, magnitude) is triangle_normal's unit normal. Neither flag: rescaling needed,
+// the face goes the careful way.
+struct RunTriangle {
+  TriangleCross t;
+  bool zero;
+  bool live;
+  double magnitude;
+};
+
+template <class T>
+inline RunTriangle run_triangle(const T* __restrict coordinates, const Index* __restrict corners) {
+  const Vec3d p0 = load_position(coordinates, corners[0]);
+  const Vec3d p1 = load_position(coordinates, corners[1]);
+  const Vec3d p2 = load_position(coordinates, corners[2]);
+  RunTriangle r;
+  r.t = cross_of_edges(p1 - p0, p2 - p1, p0 - p2);
+  const bool judged = judged_unscaled(r.t);
+  r.zero = judged & !(r.t.squared_length > r.t.bound_squared);
+  r.live = judged & !r.zero;
+  r.magnitude = std::sqrt(r.live ? r.t.squared_length : 1.0);
+  return r;
+}
+
+// Walks faces [begin, end) as the fast loops do: each run of triangles through fast(run_begin, run_end),
+// which returns its degenerate faces and marks the faces it could not judge (marked(f)), redone by careful(f)
+// (which returns 1 for a degenerate face), as is every polygon. Returns the number of degenerate faces.
+template <class Fast, class Marked, class Careful>
+std::size_t walk_triangle_runs(std::span<const Index> face_offsets, std::size_t begin, std::size_t end,
+                               const Fast& fast, const Marked& marked, const Careful& careful) {
+  std::size_t degenerate = 0;
+  for (std::size_t f = begin; f < end;) {
+    const std::size_t run_end = triangle_run_end(face_offsets, f, end);
+    if (run_end == f) {
+      degenerate += careful(f++);
+      continue;
+    }
+    degenerate += fast(f, run_end);
+    for (std::size_t g = f; g < run_end; ++g)
+      if (marked(g)) degenerate += careful(g);
+    f = run_end;
+  }
+  return degenerate;
+}
+
 // atan2(s, c) for s >= 0, in [0, pi], with a relative error of a few units in the last place: Cephes' rational
 // approximation of atan on [0, tan(pi/8)] after an exact-enough reduction, with one division for the
 // reduction and one for the approximation. Several times cheaper than std::atan2, and needs no branches.

@@ -26,8 +26,7 @@ Orientation orient_faces(const PolygonMesh& mesh) {
     for (Index i = 0; i < size; ++i) {
       const Index a = mesh.face_indices[first + i], b = mesh.face_indices[first + (i + 1 == size ? 0 : i + 1)];
       if (a == b) continue;
-      const auto [lo, hi] = std::minmax(a, b);
-      sides.push_back({(std::uint64_t(lo) << 32) | hi, static_cast<Index>(f), a < b});
+      sides.push_back({edge_key(a, b), static_cast<Index>(f), a < b});
     }
   }
   std::sort(sides.begin(), sides.end(),

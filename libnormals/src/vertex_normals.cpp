@@ -63,25 +63,18 @@ void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets,
   detail::parallel_for(
       mesh.vertex_count(), threads, detail::light_items_per_worker,
       [&](int worker, std::size_t begin, std::size_t end) {
-        // The length of each plainly nonzero sum (detail::plainly_nonzero, written with selects) replaces its
-        // 1-norm; 0 marks the others.
+        // The length of each plainly nonzero sum replaces its 1-norm; 0 marks the others.
         for (std::size_t v = begin; v < end; ++v) {
           std::array<double, 4>& s = sums[v];
-          const Index entries = offsets[v + 1] - offsets[v];
-          const double slack = 4 * static_cast<double>(entries + 4) * detail::unit_roundoff;
-          const double above = (detail::vanishing_fraction * (1 + slack) + 2 * slack) * s[3];
           const double squared = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
-          // Bitwise on ints, not && on bools: no branches, so that the loop vectorizes.
-          const int plain =
-              int{entries >= 2} & int{s[3] > 0x1p-400} & int{s[3] < 0x1p+400} & int{squared > above * above};
-          s[3] = std::sqrt(plain ? squared : 0.0);
+          s[3] = std::sqrt(detail::plainly_nonzero(squared, s[3], offsets[v + 1] - offsets[v]) ? squared : 0.0);
         }
         // normalized_or_zero's bits: inside these bounds it divides by the plain length.
         std::size_t careful = 0;
         for (std::size_t v = begin; v < end; ++v) {
           const std::array<double, 4>& s = sums[v];
           const double length = s[3] > 0 ? s[3] : 1.0;
-          normals[v] = detail::from_double<T>({s[0] / length + 0.0, s[1] / length + 0.0, s[2] / length + 0.0});
+          normals[v] = detail::from_double<T>(divided_by_length(Vec3d{s[0], s[1], s[2]}, length));
           careful += s[3] == 0;
           if (!status.empty()) status[v] = NormalStatus::ok;
         }

@@ -8,19 +8,13 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "union_find.h"
+
 namespace normals {
 namespace {
 
-Index find_root(std::vector<Index>& parent, Index i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
-void unite(std::vector<Index>& parent, Index a, Index b) {
-  a = find_root(parent, a);
-  b = find_root(parent, b);
-  if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the smaller index is the root: order-independent
-}
+using detail::find_root;
+using detail::unite;
 
 // Hash of three 64-bit words (grid cells, or coordinate bits).
 struct TripleHash {

@@ -52,6 +52,12 @@ inline MeshView<double> view(const PolygonMesh& mesh) {
   return {mesh.positions, mesh.face_offsets, mesh.face_indices};
 }
 
+// An undirected edge {a, b} as one 64-bit key, (min << 32) | max: equal for both directions, and ordered as
+// the (min, max) pairs are.
+inline std::uint64_t edge_key(Index a, Index b) {
+  return a < b ? (std::uint64_t{a} << 32) | b : (std::uint64_t{b} << 32) | a;
+}
+
 // Whether a face lists some vertex twice (readers warn about it; the normal functions accept it).
 bool repeats_a_vertex(std::span<const Index> face);
 

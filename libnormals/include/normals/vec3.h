@@ -74,6 +74,14 @@ T length(Vec3<T> a) {
   return std::ldexp(std::sqrt(dot(s, s)), -k);
 }
 
+// a / length, the one way this project normalizes (every path that must agree bit for bit uses it): dividing,
+// not multiplying by a reciprocal, rounds each component once, so axis-aligned normals come out exact; adding
+// +0 turns a -0 component into +0, so equal directions have equal bits.
+template <class T>
+Vec3<T> divided_by_length(Vec3<T> a, T length) {
+  return {a.x / length + T(0), a.y / length + T(0), a.z / length + T(0)};
+}
+
 // Unit vector along a, or the zero vector when a is zero or not finite (never NaN).
 template <class T>
 Vec3<T> normalized_or_zero(Vec3<T> a) {
@@ -82,9 +90,7 @@ Vec3<T> normalized_or_zero(Vec3<T> a) {
     if (!(m > 0) || !std::isfinite(m)) return {};
     a = times_power_of_two(a, -std::ilogb(m));
   }
-  // Dividing (not multiplying by a reciprocal) rounds each component once; adding +0 turns -0 into +0.
-  const T l = std::sqrt(dot(a, a));
-  return {a.x / l + T(0), a.y / l + T(0), a.z / l + T(0)};
+  return divided_by_length(a, std::sqrt(dot(a, a)));
 }
 
 template <class T>

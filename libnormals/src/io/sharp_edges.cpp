@@ -13,11 +13,6 @@
 namespace normals::io {
 namespace {
 
-std::uint64_t edge_key(Index a, Index b) {
-  const auto [lo, hi] = std::minmax(a, b);
-  return (std::uint64_t(lo) << 32) | hi;
-}
-
 // The file's normal at corner c, or nullptr where it has no usable one.
 const Vec3d* corner_normal(const NormalsAttribute& normals, std::span<const Index> file_indices, std::size_t c) {
   const Index i = normals.per_corner() ? normals.corner_values[c] : file_indices[c];
