@@ -8,6 +8,7 @@
 #include "normals/io/file_io.h"
 #include "normals/shading/demo.h"
 #include "normals/shading/sheet.h"
+#include "normals_options.h"
 
 namespace normals::cli {
 namespace {
@@ -112,7 +113,7 @@ Command add_demo_command(CLI::App& app) {
   sub->add_option("-o,--output", options->directory, "Output directory")->capture_default_str();
   sub->add_option("--mesh", options->mesh, "A real mesh for the sheet's last row (e.g. CGAL's elephant)");
   sub->add_option("--crease", options->crease, "Corner normals with this crease angle for --mesh (degrees)")
-      ->check(CLI::Range(0.0, 180.0));
+      ->check(number_in(0, 180));
   sub->add_option("--size", options->size, "Measurement image size, pixels (a multiple of 256)")
       ->check(CLI::Range(256, 4096))
       ->capture_default_str();

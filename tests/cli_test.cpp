@@ -608,5 +608,30 @@ TEST_F(Cli, RenderShowsTheFilesOwnNormals) {
   EXPECT_GT(int(b.pixel(b.width / 2, b.height / 2)[0]), 100);
 }
 
+TEST_F(Cli, NormalsOptionsAreCheckedAlikeInEveryCommand) {
+  const std::string cube = NORMALS_DATA_DIR "/meshes/cube.obj";
+  for (const std::string command :
+       {"compute " + cube + " -o " + file("o.obj").string(), "compare " + cube + " --method angle",
+        "render " + cube + " -o " + file("o.png").string()}) {
+    SCOPED_TRACE(command);
+    const ProgramRun nan = run(command + " --crease nan");
+    EXPECT_EQ(nan.exit_code, 2);
+    EXPECT_EQ(nan.err, "error: --crease: 'nan' is not in [0, 180]\nRun with --help for usage.\n");
+    const ProgramRun weld = run(command + " --weld nan");
+    EXPECT_EQ(weld.exit_code, 2);
+    EXPECT_NE(weld.err.find("--weld: 'nan' is not in [0, 1]"), std::string::npos) << weld.err;
+  }
+  const ProgramRun unknown = run("compute " + cube + " -o " + file("o.obj").string() + " --weighting cubic");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("cubic not in {" + method_names(",") + "}"), std::string::npos) << unknown.err;
+  EXPECT_FALSE(fs::exists(file("o.obj")));
+  // Every registered method is in every command's help.
+  for (const std::string command : {"compute", "compare", "render"}) {
+    const ProgramRun help = run(command + " --help");
+    for (const MethodInfo& m : registered_methods())
+      EXPECT_NE(help.out.find("  " + std::string(m.name) + " "), std::string::npos) << command << " " << m.name;
+  }
+}
+
 }  // namespace
 }  // namespace normals

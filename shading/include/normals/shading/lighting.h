@@ -1,5 +1,5 @@
-// The lighting equation on the CPU, per point, exactly as Mesa's fixed function evaluates it
-// (../shared/notes/gl-lighting-as-mesa-does-it.md), with the (v.r) Phong specular besides GL's (n.h) Blinn:
+// The lighting equation on the CPU, per point, exactly as Mesa's fixed function evaluates it (checked against
+// Mesa by the conformance tests), with the (v.r) Phong specular besides GL's (n.h) Blinn:
 //
 //   primary   = e_m + a_m a_global + sum_i att_i spot_i (a_m a_i + max(n.l_i, 0) d_m d_i)
 //   secondary = sum_i att_i spot_i f_i s_m s_i max(spec_i, 0)^shininess,  f_i = (n.l_i > 0)
