@@ -9,6 +9,7 @@
 
 #include "normals/methods.h"
 #include "normals/vertex_normals.h"
+#include "normals/weld.h"
 #include "test_support.h"
 
 namespace normals {
@@ -146,6 +147,34 @@ TEST(FileNormals, SharpEdgesListedInFileIndicesFollowTheWeld) {
   EXPECT_LT(testing::angle_between(result.normals.values[3], {-1, 0, 1}), 1e-15);
   request.sharp_edges = {{3, 6}};
   EXPECT_THROW(io::compute_file_normals(ply_file(mesh), request), std::invalid_argument);
+}
+
+TEST(FileNormals, ClosedSurfacesAreNotWeldedAtPointsTheyShare) {
+  // Two closed tetrahedra touching at one point, each with its own copy of it: no open edge, so no seam to
+  // weld, and each keeps its own normal there.
+  PolygonMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+  for (const Index base : {0u, 4u}) {
+    mesh.add_face({base, base + 2, base + 1});
+    mesh.add_face({base, base + 1, base + 3});
+    mesh.add_face({base, base + 3, base + 2});
+    mesh.add_face({base + 1, base + 2, base + 3});
+  }
+  EXPECT_TRUE(every_edge_paired(mesh));
+  const io::FileNormals result = io::compute_file_normals(ply_file(mesh), {});
+  EXPECT_EQ(result.report.welded_vertices, 0u);
+  EXPECT_EQ(result.normals.values, per_vertex_normals(mesh));
+  EXPECT_LT(testing::angle_between(result.normals.values[0], Vec3d{-1, -1, -1}), 1e-15);
+  // One face removed leaves open edges: the shared point is welded.
+  PolygonMesh open = mesh;
+  open.face_offsets.pop_back();
+  open.face_indices.resize(open.face_indices.size() - 3);
+  EXPECT_FALSE(every_edge_paired(open));
+  EXPECT_EQ(io::compute_file_normals(ply_file(open), {}).report.welded_vertices, 1u);
+  // A reversed face leaves its edges unpaired too.
+  PolygonMesh flipped = mesh;
+  std::swap(flipped.face_indices[1], flipped.face_indices[2]);
+  EXPECT_FALSE(every_edge_paired(flipped));
 }
 
 TEST(FileNormals, PerVertexWherePossible) {

@@ -33,28 +33,37 @@ std::array<std::uint64_t, 3> position_bits(Vec3d p) {
 }
 
 // Exact welding is an equivalence, so no union-find: each vertex's representative is the first vertex with its
-// coordinates, found in an open-addressing table (a node-based map costs several times more on large meshes,
-// and this runs on every file by default).
+// coordinates, found in an open-addressing table. This runs on every file by default, so it is built for
+// speed: each slot holds a vertex and 32 bits of its hash (a probe reads a vertex's coordinates only when those
+// match), and the slot of the vertex a few steps ahead is prefetched, so that the table's cache misses overlap
+// instead of following one another (a node-based map is several times slower on large meshes).
 std::vector<Index> exact_representatives(const PolygonMesh& mesh) {
   const std::size_t n = mesh.vertex_count();
   std::vector<Index> representative(n);
-  std::size_t slots = 16;
-  while (slots < 2 * n) slots *= 2;
-  constexpr Index empty_slot = ~Index(0);
-  std::vector<Index> table(slots, empty_slot);
+  // At most 2/3 full; any size, a hash's high bits scaled to it (fresh memory costs as much as the probes).
+  const std::size_t slots = n + n / 2 + 16;
+  const auto slot_of = [slots](std::uint64_t h) { return static_cast<std::size_t>((h >> 32) * slots >> 32); };
+  constexpr std::uint64_t empty_slot = ~std::uint64_t{0};
+  std::vector<std::uint64_t> table(slots, empty_slot);  // (hash >> 32) << 32 | vertex
   const TripleHash hash;
+  const auto hash_of = [&](std::size_t v) -> std::uint64_t { return hash(position_bits(mesh.positions[v])); };
+  constexpr std::size_t ahead = 16;
   for (std::size_t v = 0; v < n; ++v) {
+    if (v + ahead < n) __builtin_prefetch(&table[slot_of(hash_of(v + ahead))]);
     representative[v] = static_cast<Index>(v);
     const Vec3d p = mesh.positions[v];
     if (!is_finite(p)) continue;
     const std::array<std::uint64_t, 3> key = position_bits(p);
-    for (std::size_t slot = hash(key) & (slots - 1);; slot = (slot + 1) & (slots - 1)) {
-      const Index other = table[slot];
-      if (other == empty_slot) {
-        table[slot] = static_cast<Index>(v);
+    const std::uint64_t h = hash(key);
+    const std::uint64_t tag = h >> 32 << 32;
+    for (std::size_t slot = slot_of(h);; slot = slot + 1 == slots ? 0 : slot + 1) {
+      const std::uint64_t entry = table[slot];
+      if (entry == empty_slot) {
+        table[slot] = tag | v;
         break;
       }
-      if (position_bits(mesh.positions[other]) == key) {
+      const auto other = static_cast<Index>(entry);
+      if ((entry & ~std::uint64_t{0xffffffffu}) == tag && position_bits(mesh.positions[other]) == key) {
         representative[v] = other;
         break;
       }
@@ -104,6 +113,26 @@ std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
   }
   for (std::size_t v = 0; v < n; ++v) parent[v] = find_root(parent, static_cast<Index>(v));
   return parent;
+}
+
+bool every_edge_paired(const PolygonMesh& mesh) {
+  // The sum over directed edges of f(a, b) - f(b, a): each edge and its reverse cancel, so it is zero when
+  // every edge is paired, and for any other mesh nonzero but with probability 2^-64 (f mixes its inputs).
+  const auto f = [](Index a, Index b) {
+    std::uint64_t h = (std::uint64_t{a} << 32 | b) * 0x9E3779B97F4A7C15ull;
+    h ^= h >> 31;
+    h *= 0xBF58476D1CE4E5B9ull;
+    return h ^ (h >> 29);
+  };
+  std::uint64_t sum = 0;
+  for (std::size_t face = 0; face + 1 < mesh.face_offsets.size(); ++face) {
+    const Index first = mesh.face_offsets[face], last = mesh.face_offsets[face + 1];
+    for (Index c = first; c < last; ++c) {
+      const Index a = mesh.face_indices[c], b = mesh.face_indices[c + 1 == last ? first : c + 1];
+      sum += f(a, b) - f(b, a);
+    }
+  }
+  return sum == 0;
 }
 
 PolygonMesh welded_connectivity(const PolygonMesh& mesh, const std::vector<Index>& representative) {

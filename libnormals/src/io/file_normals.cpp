@@ -21,8 +21,11 @@ void check_request(const NormalsRequest& request, std::size_t vertex_count) {
                                   "): vertex index out of range (" + std::to_string(vertex_count) + " vertices)");
 }
 
-// Step 1: each vertex's representative, or empty when no two vertices weld.
+// Step 1: each vertex's representative, or empty when no two vertices weld. A seam leaves open edges on both
+// sides, so a surface whose every edge is paired has none to weld (and two closed pieces that merely touch at
+// a point stay apart): it is computed as it is, at the cost of one pass over its corners.
 std::vector<Index> weld_representatives(const PolygonMesh& mesh, double relative_tolerance) {
+  if (every_edge_paired(mesh)) return {};
   double tolerance = 0;
   if (relative_tolerance > 0) {
     tolerance = relative_tolerance * bounding_box_diagonal(mesh);
@@ -81,7 +84,7 @@ NormalsAttribute vertex_normals_of(const PolygonMesh& mesh, const NormalsRequest
 // Step 4 with sharp edges: corner normals, back in the file's corner order.
 NormalsAttribute corner_normals_of(const PolygonMesh& file_mesh, const PolygonMesh& mesh, const Marks& marks,
                                    const NormalsRequest& request, const std::vector<std::uint8_t>& flipped,
-                                   FileNormalsReport& report) {
+                                   bool keep_per_corner, FileNormalsReport& report) {
   const MeshView<double> mesh_view = view(mesh);
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
   std::vector<Vec3d> corner_normals(mesh.corner_count());
@@ -92,7 +95,9 @@ NormalsAttribute corner_normals_of(const PolygonMesh& file_mesh, const PolygonMe
   if (!flipped.empty()) flip_corner_values(mesh.face_offsets, flipped, corner_normals);  // an involution
   NormalsAttribute normals = deduplicate_corner_normals(corner_normals);
   report.distinct_normals = normals.values.size();
-  return per_vertex_where_possible(file_mesh, std::move(normals));
+  // OBJ carries normals per corner anyway (deduplicated vn lines); the formats with one normal per vertex are
+  // written per vertex where that loses nothing, so that a glTF keeps its primitives as they are.
+  return keep_per_corner ? normals : per_vertex_where_possible(file_mesh, std::move(normals));
 }
 
 std::string line(const char* label, std::size_t value) {
@@ -134,9 +139,9 @@ FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& req
   }
 
   report.per_corner = request.crease_degrees || !marks.face_smoothing_groups.empty() || !marks.edges.empty();
-  NormalsAttribute computed = report.per_corner
-                                  ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped, report)
-                                  : vertex_normals_of(*mesh, request, representative, report);
+  NormalsAttribute computed = report.per_corner ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped,
+                                                                    file.format == FileFormat::obj, report)
+                                                : vertex_normals_of(*mesh, request, representative, report);
   if (request.keep_existing && !file_normals(file)) {
     // Nothing of the file's own to keep: every normal is computed.
     report.computed = report.per_corner ? file_mesh.corner_count() : file_mesh.vertex_count();

@@ -10,8 +10,9 @@
 //      elements, a user's list, and the file's own normals where they differ across an edge. By default only
 //      across a welded split: a split whose copies carry different normals is how glTF and PLY files author a
 //      hard edge, so it stays sharp; copies that agree (a UV seam) are smooth;
-//   4. vertex normals when nothing is sharp, else crease-aware corner normals (corner_normals.h), written
-//      per vertex again wherever every corner of a file vertex got the same normal;
+//   4. vertex normals when nothing is sharp, else crease-aware corner normals (corner_normals.h), given per
+//      vertex again (but for OBJ, which carries them per corner) wherever every corner of each file vertex
+//      got the same normal;
 //   5. keep-existing (optional): the file's own normals where it has usable ones.
 #pragma once
 
