@@ -5,6 +5,7 @@
 #include <string>
 
 #include "commands.h"
+#include "normals/io/file_io.h"
 #include "normals/io/file_normals.h"
 #include "normals/io/mesh_file.h"
 #include "normals/methods.h"
@@ -64,6 +65,8 @@ int run_compute(const ComputeOptions& options) {
   if (options.in_place && options.input == "-")
     throw CLI::ValidationError("--in-place", "needs a file, not standard input");
   const std::string output = options.in_place ? options.input : options.output;
+  if (!options.in_place && io::same_file(options.input, output))
+    throw CLI::ValidationError("-o", "'" + output + "' is the input file: give --in-place to overwrite it");
   const io::FileFormat format = output_format(options, output);
   if (options.write_oriented && !options.normals.orient)
     throw CLI::ValidationError("--write-oriented", "needs --orient");

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "commands.h"
+#include "normals/io/file_io.h"
 #include "normals/io/io_error.h"
 
 namespace {
@@ -37,6 +38,7 @@ void restart_with_huge_pages(char** argv) {
 
 int main(int argc, char** argv) {
   restart_with_huge_pages(argv);
+  normals::io::install_signal_cleanup();  // Ctrl-C during a write leaves no temporary file
   CLI::App app{"normals: accurate, robust and fast surface normals"};
   app.set_version_flag("--version", std::string("normals ") + NORMALS_VERSION);
   app.require_subcommand(1);
@@ -65,6 +67,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const normals::io::IoError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: not enough memory for this input\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

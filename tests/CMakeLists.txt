@@ -26,6 +26,7 @@ gtest_discover_tests(normals_tests DISCOVERY_TIMEOUT 60)
 add_executable(normals_io_tests
   corpus_test.cpp
   file_normals_test.cpp
+  hostile_input_test.cpp
   shape_file_test.cpp
   obj_test.cpp
   off_test.cpp

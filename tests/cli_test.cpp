@@ -1,4 +1,7 @@
 // End-to-end tests of the `normals` program: exit codes, messages, and what is (not) left on disk.
+#include <unistd.h>
+
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -631,6 +634,85 @@ TEST_F(Cli, NormalsOptionsAreCheckedAlikeInEveryCommand) {
     for (const MethodInfo& m : registered_methods())
       EXPECT_NE(help.out.find("  " + std::string(m.name) + " "), std::string::npos) << command << " " << m.name;
   }
+}
+
+TEST_F(Cli, ReplacingAFileChangesNothingButItsContent) {
+  const std::string cube = NORMALS_DATA_DIR "/meshes/cube.obj";
+  // The output is the input, by any name: refused without --in-place, and the input untouched.
+  const fs::path in = write("in.obj", slurp(cube));
+  for (const std::string name : {in.string(), (in.parent_path() / "." / "in.obj").string()}) {
+    const ProgramRun same = run("compute " + in.string() + " -o " + name);
+    EXPECT_EQ(same.exit_code, 2);
+    EXPECT_EQ(same.err, "error: -o: '" + name +
+                            "' is the input file: give --in-place to overwrite it\nRun with --help for usage.\n");
+  }
+  EXPECT_EQ(slurp(in), slurp(cube));
+  // Mode and owner kept.
+  const fs::path out = write("out.obj", "old");
+  fs::permissions(out, fs::perms::owner_read | fs::perms::owner_write);
+  ASSERT_EQ(run("compute " + cube + " -o " + out.string()).exit_code, 0);
+  EXPECT_EQ(fs::status(out).permissions(), fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_NE(slurp(out), "old");
+  // A read-only file is not replaced (even by root, who could).
+  const fs::path locked = write("locked.obj", "old");
+  fs::permissions(locked, fs::perms::owner_read);
+  const ProgramRun ro = run("compute " + cube + " -o " + locked.string());
+  EXPECT_EQ(ro.exit_code, 1);
+  EXPECT_EQ(ro.err, "error: " + locked.string() + ": is read-only: it is not replaced\n");
+  EXPECT_EQ(slurp(locked), "old");
+  // A symbolic link is written through: its target replaced, the link kept.
+  const fs::path target = write("target.obj", "old");
+  fs::create_symlink(target, file("link.obj"));
+  ASSERT_EQ(run("compute " + cube + " -o " + file("link.obj").string()).exit_code, 0);
+  EXPECT_TRUE(fs::is_symlink(file("link.obj")));
+  EXPECT_NE(slurp(target), "old");
+  // A file with another hard link is refused rather than unlinked from it.
+  fs::create_hard_link(target, file("hard.obj"));
+  const ProgramRun hard = run("compute " + cube + " -o " + file("hard.obj").string());
+  EXPECT_EQ(hard.exit_code, 1);
+  EXPECT_EQ(hard.err, "error: " + file("hard.obj").string() +
+                          ": has 1 other hard link(s), which replacing it would break: write to another name\n");
+  // A device is written to, never replaced.
+  ASSERT_EQ(run("compute " + cube + " -o /dev/null --format obj").exit_code, 0);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  // No temporary file is left anywhere.
+  for (const std::string& name : listing()) EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+}
+
+TEST_F(Cli, ErrorsAreOneLineWhateverTheFileName) {
+  const fs::path odd = write("bad\nname.obj", "v 0 0 0\nf 1 2 3\n");
+  const ProgramRun r = run("compute '" + odd.string() + "' -o " + file("o.obj").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("bad\\nname.obj:2: "), std::string::npos) << r.err;
+  // A long output name still gets its temporary file beside it.
+  const std::string long_name = std::string(250, 'n') + ".obj";
+  EXPECT_EQ(
+      run("compute " + std::string(NORMALS_DATA_DIR) + "/meshes/cube.obj -o " + file(long_name).string()).exit_code, 0);
+  EXPECT_TRUE(fs::exists(file(long_name)));
+}
+
+TEST_F(Cli, ATerminatedWriteLeavesNoTemporaryFile) {
+  // A large output, and SIGTERM as soon as its temporary file appears.
+  const fs::path big = file("big.ply");
+  ASSERT_EQ(run("generate sphere --tessellation ico --resolution 1200 -q -o " + big.string()).exit_code, 0);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::execl(NORMALS_BINARY, NORMALS_BINARY, "compute", big.c_str(), "-o", file("out.obj").c_str(), "--ascii",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  bool seen = false;
+  for (int i = 0; i < 20000 && !seen; ++i) {
+    for (const std::string& name : listing()) seen = seen || name.find(".tmp.") != std::string::npos;
+    if (!seen) ::usleep(500);
+  }
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(seen) << "the temporary file never appeared";
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+  for (const std::string& name : listing()) EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
 }
 
 }  // namespace

@@ -3,7 +3,11 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <climits>
+#include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -55,6 +59,70 @@ std::string read_file(const std::string& path) {
   return content;
 }
 
+namespace {
+
+// Mappings whose file may shrink under us (another process truncating it): a read past the new end raises
+// SIGBUS. The handler puts a page of zeros where the vanished page was and marks the mapping, so reading goes
+// on harmlessly and the reader reports the change afterwards (FileContents::changed) instead of dying.
+constexpr int guarded_slots = 16;
+struct GuardedMapping {
+  std::atomic<const char*> begin{nullptr};
+  std::atomic<std::size_t> size{0};
+  std::atomic<bool> changed{false};
+};
+GuardedMapping guarded[guarded_slots];
+struct sigaction previous_bus_action {};
+
+void on_bus_error(int signal, siginfo_t* info, void* context) {
+  const char* address = static_cast<const char*>(info->si_addr);
+  for (GuardedMapping& m : guarded) {
+    const char* begin = m.begin.load();
+    if (begin && address >= begin && address < begin + m.size.load()) {
+      const long page = ::sysconf(_SC_PAGESIZE);
+      void* at = reinterpret_cast<void*>(reinterpret_cast<std::uintptr_t>(address) & ~std::uintptr_t(page - 1));
+      if (::mmap(at, static_cast<std::size_t>(page), PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED, -1, 0) !=
+          MAP_FAILED) {
+        m.changed.store(true);
+        return;
+      }
+    }
+  }
+  // Not ours: as it would have been without this handler.
+  if (previous_bus_action.sa_flags & SA_SIGINFO) {
+    if (previous_bus_action.sa_sigaction) return previous_bus_action.sa_sigaction(signal, info, context);
+  } else if (previous_bus_action.sa_handler != SIG_DFL && previous_bus_action.sa_handler != SIG_IGN) {
+    return previous_bus_action.sa_handler(signal);
+  }
+  ::signal(SIGBUS, SIG_DFL);
+  ::raise(SIGBUS);
+}
+
+int guard_mapping(const char* begin, std::size_t size) {
+  static const bool installed = [] {
+    struct sigaction action {};
+    action.sa_sigaction = on_bus_error;
+    action.sa_flags = SA_SIGINFO;
+    sigemptyset(&action.sa_mask);
+    return ::sigaction(SIGBUS, &action, &previous_bus_action) == 0;
+  }();
+  if (!installed) return -1;
+  for (int i = 0; i < guarded_slots; ++i) {
+    const char* expected = nullptr;
+    if (guarded[i].begin.compare_exchange_strong(expected, begin)) {
+      guarded[i].size.store(size);
+      guarded[i].changed.store(false);
+      return i;
+    }
+  }
+  return -1;  // every slot taken: the caller reads the file instead
+}
+
+}  // namespace
+
+bool FileContents::changed() const {
+  return guard_ >= 0 && guarded[guard_].changed.load();
+}
+
 std::shared_ptr<const FileContents> FileContents::hold(std::string bytes) {
   std::shared_ptr<FileContents> contents(new FileContents);
   contents->owned_ = std::move(bytes);
@@ -77,7 +145,13 @@ std::shared_ptr<const FileContents> FileContents::open(const std::string& path) 
   void* mapping = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
   ::close(fd);
   if (mapping == MAP_FAILED) return hold(read_file(path));
+  const int guard = guard_mapping(static_cast<const char*>(mapping), size);
+  if (guard < 0) {
+    ::munmap(mapping, size);
+    return hold(read_file(path));
+  }
   std::shared_ptr<FileContents> contents(new FileContents);
+  contents->guard_ = guard;
   contents->mapping_ = mapping;
   contents->data_ = static_cast<const char*>(mapping);
   contents->size_ = size;
@@ -85,7 +159,10 @@ std::shared_ptr<const FileContents> FileContents::open(const std::string& path) 
 }
 
 FileContents::~FileContents() {
-  if (mapping_) ::munmap(mapping_, size_);
+  if (!mapping_) return;
+  ::munmap(mapping_, size_);
+  guarded[guard_].size.store(0);
+  guarded[guard_].begin.store(nullptr);
 }
 
 namespace {
@@ -104,10 +181,86 @@ void write_all(int fd, std::string_view bytes, const std::function<void(const ch
 
 }  // namespace
 
+namespace {
+
+// The temporary file being written, for the signal handler: unlink is async-signal-safe, so Ctrl-C or
+// SIGTERM mid-write leaves nothing behind (install_signal_cleanup).
+char pending_temporary[PATH_MAX + 1];
+std::atomic<bool> pending{false};
+
+void remove_pending_and_reraise(int signal) {
+  if (pending.load()) ::unlink(pending_temporary);
+  ::signal(signal, SIG_DFL);
+  ::raise(signal);
+}
+
+// A hidden name beside the target, within NAME_MAX however long the target's name is.
+std::string temporary_name(const std::filesystem::path& target) {
+  constexpr std::size_t suffix = 12;  // ".tmp.XXXXXX" and the leading '.'
+  std::string name = target.filename().string();
+  if (name.size() + suffix > NAME_MAX) name.resize(NAME_MAX - suffix);
+  const std::filesystem::path directory = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  std::string hidden(1, '.');  // appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "." + string
+  hidden += name;
+  hidden += ".tmp.XXXXXX";
+  return (directory / hidden).string();
+}
+
+// Writes everything produce makes to fd as it drains; `fail` throws.
+void produce_into(int fd, const std::function<void(std::string& out, const Drain& drain)>& produce,
+                  const std::function<void(const char*)>& fail) {
+  std::string content;
+  produce(content, [&](std::string& out) {
+    write_all(fd, out, fail);
+    out.clear();
+  });
+  write_all(fd, content, fail);
+}
+
+// Standard output, a terminal, a FIFO, /dev/null: written to as they are, as a shell redirection would.
+void write_in_place(const std::string& path, const std::function<void(std::string& out, const Drain& drain)>& produce) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) throw IoError(path, 0, -1, std::string("cannot open: ") + std::strerror(errno));
+  const auto fail = [&](const char* what) {
+    const int saved = errno;
+    ::close(fd);
+    throw IoError(path, 0, -1, std::string(what) + ": " + std::strerror(saved));
+  };
+  try {
+    produce_into(fd, produce, fail);
+  } catch (const IoError&) {
+    throw;
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+}
+
+}  // namespace
+
+void install_signal_cleanup() {
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) {
+    struct sigaction current {};
+    ::sigaction(signal, nullptr, &current);
+    if (current.sa_handler == SIG_IGN) continue;  // ignored on purpose (nohup): keep it so
+    ::signal(signal, remove_pending_and_reraise);
+  }
+}
+
+static std::filesystem::path replaced_target(const std::string& path) {
+  // A symbolic link is written through: its target is replaced, the link stays.
+  std::error_code ec;
+  if (!std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec))) return path;
+  const std::filesystem::path target = std::filesystem::canonical(path, ec);
+  if (ec) throw IoError(path, 0, -1, "is a symbolic link to nowhere: " + ec.message());
+  return target;
+}
+
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::string& out, const Drain& drain)>& produce) {
-  std::string content;
   if (path == "-") {
+    std::string content;
     const Drain to_stdout = [](std::string& out) {
       if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size())
         throw IoError("<stdout>", 0, -1, "cannot write");
@@ -118,51 +271,75 @@ void write_file_atomically(const std::string& path,
     if (std::fflush(stdout) != 0) throw IoError("<stdout>", 0, -1, "cannot write");
     return;
   }
-  const std::filesystem::path target(path);
-  const std::filesystem::path directory = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "." + string.
-  std::string hidden(1, '.');
-  hidden += target.filename().string();
-  hidden += ".tmp.XXXXXX";
-  std::string temporary = (directory / hidden).string();
+  const std::filesystem::path target = replaced_target(path);
+  struct stat existing {};
+  const bool exists = ::stat(target.c_str(), &existing) == 0;
+  if (exists) {
+    if (S_ISCHR(existing.st_mode) || S_ISFIFO(existing.st_mode)) return write_in_place(path, produce);
+    if (S_ISDIR(existing.st_mode)) throw IoError(path, 0, -1, "is a directory");
+    if (!S_ISREG(existing.st_mode)) throw IoError(path, 0, -1, "is not a regular file: it is not replaced");
+    // Replacing must not change what the file is: refused where it would.
+    if ((existing.st_mode & 0222) == 0 || ::access(target.c_str(), W_OK) != 0)
+      throw IoError(path, 0, -1, "is read-only: it is not replaced");
+    if (existing.st_nlink > 1)
+      throw IoError(path, 0, -1,
+                    "has " + std::to_string(existing.st_nlink - 1) +
+                        " other hard link(s), which replacing it would break: write to another name");
+  }
+  std::string temporary = temporary_name(target);
   const int fd = ::mkstemp(temporary.data());
   if (fd < 0)
     throw IoError(path, 0, -1, std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
-  bool cleaned_up = false;
+  std::memcpy(pending_temporary, temporary.c_str(), std::min(temporary.size() + 1, sizeof pending_temporary));
+  pending.store(temporary.size() < sizeof pending_temporary);
+  const auto forget = [&] {
+    pending.store(false);
+    ::unlink(temporary.c_str());
+  };
   const auto fail = [&](const char* what) {
     const int saved = errno;
     ::close(fd);
-    ::unlink(temporary.c_str());
-    cleaned_up = true;
+    forget();
     throw IoError(path, 0, -1, std::string(what) + ": " + std::strerror(saved));
   };
   try {
-    produce(content, [&](std::string& out) {
-      write_all(fd, out, fail);
-      out.clear();
-    });
+    produce_into(fd, produce, fail);
+  } catch (const IoError&) {
+    throw;  // fail cleaned up
   } catch (...) {
-    if (!cleaned_up) {  // produce itself failed: no partial file stays behind
-      ::close(fd);
-      ::unlink(temporary.c_str());
-    }
+    ::close(fd);  // produce itself failed: no partial file stays behind
+    forget();
     throw;
   }
-  write_all(fd, content, fail);
-  // mkstemp creates 0600; give the file the permissions an ordinary new file would get.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
+  if (exists) {
+    // The replaced file's permissions and owner; a new one gets those an ordinary new file would.
+    if (::fchmod(fd, existing.st_mode & 07777) != 0) fail("cannot keep its permissions");
+    if (::fchown(fd, existing.st_uid, existing.st_gid) != 0 && existing.st_uid != ::geteuid())
+      fail("cannot keep its owner");
+  } else {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::fchmod(fd, 0666 & ~mask);  // mkstemp creates 0600
+  }
   if (::fsync(fd) != 0) fail("cannot flush");
   if (::close(fd) != 0) {
-    ::unlink(temporary.c_str());
-    throw IoError(path, 0, -1, std::string("cannot close: ") + std::strerror(errno));
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const int saved = errno;
-    ::unlink(temporary.c_str());
+    forget();
+    throw IoError(path, 0, -1, std::string("cannot close: ") + std::strerror(saved));
+  }
+  if (std::rename(temporary.c_str(), target.c_str()) != 0) {
+    const int saved = errno;
+    forget();
     throw IoError(path, 0, -1, std::string("cannot rename into place: ") + std::strerror(saved));
   }
+  pending.store(false);
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa {
+  }, sb{};
+  return a != "-" && b != "-" && ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
 }
 
 void write_file_atomically(const std::string& path, const std::function<void(std::string& out)>& produce) {

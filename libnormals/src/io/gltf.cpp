@@ -4,16 +4,26 @@
 #define TINYGLTF_NO_STB_IMAGE_WRITE
 #include "normals/io/gltf.h"
 
+#include <fcntl.h>
 #include <tiny_gltf.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
+#include <nlohmann/json.hpp>
+#include <sys/stat.h>
+
+#include "byte_range.h"
+#include "io/json_reader.h"
 #include "normals/io/io_error.h"
 
 namespace normals::io {
@@ -32,6 +42,164 @@ bool keep_image_uri(const std::string*, const std::string*, const tinygltf::Imag
                     void*) {
   *out_uri = image->uri;
   return true;
+}
+
+// What a glTF file may make us read: only the buffers it names, and only regular files inside its own folder
+// (after resolving "..", symbolic links and the current directory, which tinygltf also searches). Images
+// are never opened (they are carried by URI, not decoded).
+struct Confinement {
+  std::filesystem::path directory;             // canonical
+  std::vector<std::filesystem::path> allowed;  // canonical paths of the buffer URIs
+};
+
+std::string url_decoded(const std::string& uri) {
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(static_cast<unsigned char>(uri[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(uri[i + 2]))) {
+      out += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+std::optional<std::filesystem::path> confined_path(const std::string& path, const Confinement& c) {
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::weakly_canonical(std::filesystem::absolute(path, ec), ec);
+  if (ec || std::find(c.allowed.begin(), c.allowed.end(), p) == c.allowed.end()) return std::nullopt;
+  const auto [d, q] = std::mismatch(c.directory.begin(), c.directory.end(), p.begin(), p.end());
+  if (d != c.directory.end()) return std::nullopt;
+  struct stat info {};
+  if (::stat(p.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return std::nullopt;  // no FIFO, device, folder
+  return p;
+}
+
+bool confined_exists(const std::string& path, void* data) {
+  return confined_path(path, *static_cast<const Confinement*>(data)).has_value();
+}
+
+std::string unexpanded(const std::string& path, void*) {
+  return path;  // no "~" or environment expansion: a URI names a file beside the model
+}
+
+bool confined_read(std::vector<unsigned char>* out, std::string* error, const std::string& path, void* data) {
+  const std::optional<std::filesystem::path> p = confined_path(path, *static_cast<const Confinement*>(data));
+  if (!p) {
+    *error = "not a file beside the model";
+    return false;
+  }
+  const int fd = ::open(p->c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  struct stat info {};
+  if (fd < 0 || ::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    if (fd >= 0) ::close(fd);
+    *error = "cannot open";
+    return false;
+  }
+  out->resize(static_cast<std::size_t>(info.st_size));
+  std::size_t got = 0;
+  while (got < out->size()) {
+    const ssize_t n = ::read(fd, out->data() + got, out->size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  out->resize(got);
+  return true;
+}
+
+bool no_write(std::string* error, const std::string&, const std::vector<unsigned char>&, void*) {
+  *error = "writing external files is not done here";
+  return false;
+}
+
+// The JSON of a .gltf, or the JSON chunk of a .glb (empty when the container is malformed: tinygltf then says
+// what is wrong).
+std::string_view gltf_json(std::string_view bytes, bool binary) {
+  if (!binary) return bytes;
+  if (bytes.size() < 20) return {};
+  std::uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  if (bytes.compare(16, 4, "JSON") != 0 || length > bytes.size() - 20) return {};
+  return bytes.substr(20, length);
+}
+
+// Reads the structure of the JSON without building it: refuses nesting beyond the depth limit (tinygltf's
+// recursive parser would overflow the stack) and collects the buffers' URIs.
+class GltfScan : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  std::vector<std::string> buffer_uris;
+  bool too_deep = false;
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t& text) override {
+    // ["buffers"][i]["uri"]: the document's key "buffers", an array, an object's key "uri".
+    if (stack_.size() == 3 && stack_[0].key == "buffers" && !stack_[1].object && stack_[2].key == "uri")
+      buffer_uris.push_back(text);
+    return value();
+  }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(true); }
+  bool key(string_t& text) override {
+    stack_.back().key = text;
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(false); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+
+ private:
+  struct Frame {
+    bool object;
+    std::string key;
+  };
+  bool open(bool object) {
+    if (stack_.size() >= static_cast<std::size_t>(detail::json_depth_limit)) {
+      too_deep = true;
+      return false;
+    }
+    stack_.push_back({object, {}});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return value();
+  }
+  bool value() { return true; }
+  std::vector<Frame> stack_;
+};
+
+// tinygltf's messages, one per line with a trailing newline: joined into one line.
+std::string one_line(const std::string& text) {
+  std::string out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    if (line.empty()) continue;
+    out += (out.empty() ? "" : "; ") + line;
+  }
+  return out;
+}
+
+// tinygltf's warnings without the lines about images it could not load: they are not opened on purpose.
+std::string without_image_notes(const std::string& warning, const tinygltf::Model& model) {
+  std::string out;
+  std::istringstream lines(warning);
+  for (std::string line; std::getline(lines, line);) {
+    bool image = line.starts_with("Failed to load external 'uri' for image");
+    for (const tinygltf::Image& i : model.images)
+      image = image || (!i.uri.empty() && line.find("File not found : " + url_decoded(i.uri)) == 0);
+    if (!image) out += line + "\n";
+  }
+  return out;
 }
 
 // Element `i` of an accessor as doubles (components), checking every bound on the way.
@@ -53,12 +221,12 @@ class AccessorReader {
     if (components_ <= 0 || component_size_ <= 0) fail("unknown accessor type");
     stride_ = view.byteStride ? view.byteStride : static_cast<std::size_t>(components_ * component_size_);
     const std::size_t element = static_cast<std::size_t>(components_ * component_size_);
-    const std::size_t begin = view.byteOffset + accessor_->byteOffset;
-    if (accessor_->count > 0 &&
-        (begin > data.size() || (accessor_->count - 1) * stride_ + element > data.size() - begin ||
-         accessor_->byteOffset + (accessor_->count - 1) * stride_ + element > view.byteLength))
-      fail("accessor reaches beyond its buffer");
-    base_ = data.data() + begin;
+    // The view inside its buffer, the accessor's elements inside its view: every sum and product checked.
+    if (!detail::bytes_inside(view.byteOffset, view.byteLength, data.size()))
+      fail("buffer view " + std::to_string(accessor_->bufferView) + " reaches beyond its buffer");
+    if (!detail::elements_inside(accessor_->byteOffset, accessor_->count, stride_, element, view.byteLength))
+      fail("accessor reaches beyond its buffer view");
+    base_ = data.data() + view.byteOffset + accessor_->byteOffset;
   }
   std::size_t count() const { return accessor_->count; }
   int components() const { return components_; }
@@ -115,6 +283,36 @@ std::string serialize(const tinygltf::Model& model, bool binary) {
   return bytes;
 }
 
+// Every attribute and morph target of a primitive names an accessor that exists and lies inside its buffer
+// (the writer copies them at creases): checked here, where the file is named, without reading the data.
+void check_attributes(const tinygltf::Model& model, const tinygltf::Primitive& primitive, const std::string& path,
+                      const std::string& what) {
+  const auto check = [&](const std::string& name, int index) {
+    const std::string here = what + " " + name;
+    if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
+      throw IoError(path, 0, -1, here + ": accessor " + std::to_string(index) + " does not exist");
+    const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
+    const int size = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+    const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+    if (size <= 0 || components <= 0) throw IoError(path, 0, -1, here + ": unknown accessor type");
+    if (a.bufferView < 0) return;  // all zeros (or sparse): no bytes of its own
+    if (static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size())
+      throw IoError(path, 0, -1, here + ": buffer view " + std::to_string(a.bufferView) + " does not exist");
+    const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
+    if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size())
+      throw IoError(path, 0, -1, here + ": buffer " + std::to_string(view.buffer) + " does not exist");
+    const std::size_t element = static_cast<std::size_t>(size * components);
+    const std::size_t stride = view.byteStride ? view.byteStride : element;
+    if (!detail::bytes_inside(view.byteOffset, view.byteLength,
+                              model.buffers[static_cast<std::size_t>(view.buffer)].data.size()) ||
+        !detail::elements_inside(a.byteOffset, a.count, stride, element, view.byteLength))
+      throw IoError(path, 0, -1, here + ": accessor reaches beyond its buffer");
+  };
+  for (const auto& [name, index] : primitive.attributes) check(name, index);
+  for (std::size_t t = 0; t < primitive.targets.size(); ++t)
+    for (const auto& [name, index] : primitive.targets[t]) check("target " + std::to_string(t) + " " + name, index);
+}
+
 }  // namespace
 
 GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool binary) {
@@ -122,17 +320,31 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
   document.binary = binary;
   document.model = std::make_shared<GltfModel>();
   tinygltf::Model& model = document.model->model;
+  GltfScan scan;
+  const std::string_view json = gltf_json(bytes, binary);
+  nlohmann::json::sax_parse(json.begin(), json.end(), &scan, nlohmann::json::input_format_t::json, false, true);
+  if (scan.too_deep)
+    throw IoError(path, 0, -1, "nested deeper than " + std::to_string(detail::json_depth_limit) + " levels");
+  std::error_code ec;
+  const std::string base_dir = path == "-" ? "." : std::filesystem::path(path).parent_path().string();
+  Confinement confinement;
+  confinement.directory =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(base_dir.empty() ? "." : base_dir, ec), ec);
+  for (const std::string& uri : scan.buffer_uris)
+    if (!uri.starts_with("data:"))
+      confinement.allowed.push_back(std::filesystem::weakly_canonical(confinement.directory / url_decoded(uri), ec));
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_image, nullptr);
+  loader.SetFsCallbacks({confined_exists, unexpanded, confined_read, no_write, &confinement});
   std::string error, warning;
-  const std::string base_dir = path == "-" ? "." : std::filesystem::path(path).parent_path().string();
   const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &error, &warning,
                                                        reinterpret_cast<const unsigned char*>(bytes.data()),
                                                        static_cast<unsigned int>(bytes.size()), base_dir)
                          : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
                                                       static_cast<unsigned int>(bytes.size()), base_dir);
-  if (!ok) throw IoError(path, 0, -1, "not a readable glTF file: " + (error.empty() ? warning : error));
-  if (!warning.empty()) document.warnings.push_back(" tinygltf: " + warning);
+  if (!ok) throw IoError(path, 0, -1, "not a readable glTF file: " + one_line(error.empty() ? warning : error));
+  if (const std::string rest = one_line(without_image_notes(warning, model)); !rest.empty())
+    document.warnings.push_back(" tinygltf: " + rest);
   for (std::size_t b = 0; b < model.buffers.size(); ++b)
     if (model.buffers[b].data.empty())
       throw IoError(path, 0, -1, "buffer " + std::to_string(b) + " is empty (glTF requires byteLength >= 1)");
@@ -140,6 +352,19 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
   PolygonMesh& mesh = document.mesh;
   std::vector<Vec3d> own_normals;
   bool all_have_normals = true;
+  // Primitives that repeat another's POSITION, indices and mode share its vertices and faces: read once, so
+  // a small file cannot make us hold its data thousands of times over. What is read beyond that is bounded
+  // by what the file could hold without sharing.
+  std::map<std::tuple<int, int, int>, std::size_t> first_reader;
+  std::size_t elements = 0;
+  const std::size_t element_budget = 8 * bytes.size() + (std::size_t{1} << 20);
+  const auto count_elements = [&](std::size_t n, const std::string& what) {
+    elements += n;
+    if (elements > element_budget)
+      throw IoError(path, 0, -1,
+                    what + ": the accessors refer to more data than the file holds (over " +
+                        std::to_string(element_budget) + " elements from " + std::to_string(bytes.size()) + " bytes)");
+  };
   for (std::size_t m = 0; m < model.meshes.size(); ++m) {
     for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
       const tinygltf::Primitive& primitive = model.meshes[m].primitives[p];
@@ -152,7 +377,19 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
       }
       const auto position = primitive.attributes.find("POSITION");
       if (position == primitive.attributes.end()) throw IoError(path, 0, -1, what + ": no POSITION attribute");
+      check_attributes(model, primitive, path, what);
+      const auto key = std::tuple{position->second, primitive.indices, mode};
+      if (const auto seen = first_reader.find(key); seen != first_reader.end()) {
+        GltfPrimitive again = document.primitives[seen->second];
+        again.mesh = static_cast<int>(m);
+        again.primitive = static_cast<int>(p);
+        document.primitives.push_back(again);
+        all_have_normals = all_have_normals && primitive.attributes.count("NORMAL") > 0;
+        continue;
+      }
+      first_reader.emplace(key, document.primitives.size());
       const AccessorReader positions(model, position->second, path, what + " POSITION");
+      count_elements(positions.count(), what + " POSITION");
       if (positions.components() != 3 || positions.component_type() != TINYGLTF_COMPONENT_TYPE_FLOAT)
         positions.fail("POSITION must be float VEC3");
       const auto first = static_cast<Index>(mesh.positions.size());
@@ -164,6 +401,7 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
       std::vector<Index> order;  // the primitive's vertex sequence, as given by its indices or implied
       if (primitive.indices >= 0) {
         const AccessorReader indices(model, primitive.indices, path, what + " indices");
+        count_elements(indices.count(), what + " indices");
         const int type = indices.component_type();
         if (indices.components() != 1 ||
             (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
@@ -229,22 +467,35 @@ int append_view(tinygltf::Model& model, const std::vector<unsigned char>& bytes,
   return static_cast<int>(model.bufferViews.size() - 1);
 }
 
-// A copy of accessor `index` whose element i is the old element sources[i]; returns the new accessor.
+// A copy of accessor `index` whose element i is the old element sources[i]; returns the new accessor. Every
+// index and range the file gave is checked again here: the writer trusts nothing the reader did not read.
 int copy_elements(tinygltf::Model& model, int index, const std::vector<Index>& sources) {
+  if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
+    throw GltfWriteError("glTF: accessor " + std::to_string(index) + " does not exist");
   const tinygltf::Accessor old = model.accessors[static_cast<std::size_t>(index)];
   if (old.sparse.isSparse || old.bufferView < 0)
     throw GltfWriteError("glTF: a sparse accessor (or one without data) cannot be split at creases");
+  if (static_cast<std::size_t>(old.bufferView) >= model.bufferViews.size())
+    throw GltfWriteError("glTF: accessor " + std::to_string(index) + ": buffer view does not exist");
   const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(old.bufferView)];
-  const auto size = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(old.componentType) *
-                                             tinygltf::GetNumComponentsInType(old.type));
+  if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size())
+    throw GltfWriteError("glTF: accessor " + std::to_string(index) + ": buffer does not exist");
+  const int component_size = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(old.componentType));
+  const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(old.type));
+  if (component_size <= 0 || components <= 0)
+    throw GltfWriteError("glTF: accessor " + std::to_string(index) + ": unknown type");
+  const auto size = static_cast<std::size_t>(component_size * components);
   const std::size_t stride = view.byteStride ? view.byteStride : size;
   const std::vector<unsigned char>& data = model.buffers[static_cast<std::size_t>(view.buffer)].data;
+  if (!detail::bytes_inside(view.byteOffset, view.byteLength, data.size()) ||
+      !detail::elements_inside(old.byteOffset, old.count, stride, size, view.byteLength))
+    throw GltfWriteError("glTF: accessor " + std::to_string(index) + " reaches beyond its buffer");
+  const unsigned char* base = data.data() + view.byteOffset + old.byteOffset;
   std::vector<unsigned char> bytes(sources.size() * size);
   for (std::size_t i = 0; i < sources.size(); ++i) {
-    const std::size_t from = view.byteOffset + old.byteOffset + sources[i] * stride;
-    if (sources[i] >= old.count || from + size > data.size())
-      throw GltfWriteError("glTF: an accessor is shorter than its primitive's vertex count");
-    std::memcpy(bytes.data() + i * size, data.data() + from, size);
+    if (sources[i] >= old.count)
+      throw GltfWriteError("glTF: accessor " + std::to_string(index) + " is shorter than its primitive's vertex count");
+    std::memcpy(bytes.data() + i * size, base + sources[i] * stride, size);
   }
   tinygltf::Accessor copy = old;
   copy.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ARRAY_BUFFER);

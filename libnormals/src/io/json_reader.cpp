@@ -23,8 +23,11 @@ json parse_json(const std::string& text, const std::string& file) {
       throw IoError(file, 0, -1, "nested deeper than " + std::to_string(json_depth_limit) + " levels");
     return true;
   };
+  // A UTF-8 byte-order mark is not JSON's, but some editors write one.
+  const std::string_view body =
+      std::string_view(text).starts_with("\xEF\xBB\xBF") ? std::string_view(text).substr(3) : std::string_view(text);
   try {
-    return json::parse(text, limit_depth, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+    return json::parse(body, limit_depth, /*allow_exceptions=*/true, /*ignore_comments=*/true);
   } catch (const json::exception& e) {
     // nlohmann's text begins with its exception's class ("[json.exception.parse_error.101] "): keep the words.
     std::string what = e.what();

@@ -84,7 +84,10 @@ const PolygonMesh& MeshFile::mesh() const {
 }
 
 MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format, const Progress& progress) {
-  const std::shared_ptr<const FileContents> contents = FileContents::open(path);
+  std::shared_ptr<const FileContents> contents = FileContents::open(path);
+  // A UTF-8 byte-order mark (some Windows tools write one) is no statement: the text starts after it.
+  if (contents->view().starts_with("\xEF\xBB\xBF"))
+    contents = FileContents::hold(std::string(contents->view().substr(3)));
   const std::string_view bytes = contents->view();
   if (!format && path != "-") format = format_from_extension(path);
   if (!format) format = format_from_content(bytes);
@@ -111,6 +114,7 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
     case FileFormat::gltf:
     case FileFormat::glb: take(read_gltf(bytes, path, *format == FileFormat::glb)); break;
   }
+  if (contents->changed()) throw IoError(path, 0, -1, "the file shrank while it was being read");
   if (file.mesh().face_count() == 0)
     throw IoError(path, 0, -1, "has no faces (a point cloud?): normals are computed from faces");
   return file;
@@ -255,8 +259,15 @@ void write_mesh_file(const std::string& path, const MeshFile& file, FileFormat f
                      const WriteOptions& options) {
   if (!can_write_normals(format))
     throw IoError(path, 0, -1, std::string(to_string(format)) + " cannot carry vertex normals (write .obj or .ply)");
-  write_file_atomically(
-      path, [&](std::string& out, const Drain& drain) { write_mesh(file, format, normals, options, out, drain); });
+  try {
+    write_file_atomically(
+        path, [&](std::string& out, const Drain& drain) { write_mesh(file, format, normals, options, out, drain); });
+  } catch (const IoError& e) {
+    if (!e.path().empty()) throw;
+    throw IoError(path, 0, -1, e.description());  // a writer's error: it names the output
+  } catch (const GltfWriteError& e) {
+    throw IoError(path, 0, -1, e.what());
+  }
 }
 
 }  // namespace normals::io

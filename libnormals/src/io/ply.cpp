@@ -16,6 +16,15 @@
 namespace normals::io {
 namespace {
 
+// What is wrong with a face's vertex index: as the file gives it (1.5 is not "1"), never cast when not whole.
+std::string bad_vertex_index(std::size_t face, double index, std::size_t vertices) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", index);
+  const std::string head = "face " + std::to_string(face) + ": vertex index " + text;
+  if (index != std::floor(index)) return head + " is not a whole number";
+  return head + " out of range (" + std::to_string(vertices) + " vertices)";
+}
+
 struct TypeInfo {
   PlyType type;
   std::string_view names[2];
@@ -356,9 +365,7 @@ bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& docu
         const double index = is_signed ? static_cast<double>(load<std::int32_t>(data + 4 * i, swap))
                                        : static_cast<double>(load<std::uint32_t>(data + 4 * i, swap));
         if (!(index >= 0) || index >= vertex_count)
-          reader.fail(record, "face " + std::to_string(r) + ": vertex index " +
-                                  std::to_string(static_cast<std::int64_t>(index)) + " out of range (" +
-                                  std::to_string(mesh.positions.size()) + " vertices)");
+          reader.fail(record, bad_vertex_index(r, index, mesh.positions.size()));
         mesh.face_indices.push_back(static_cast<Index>(index));
       }
       reader.skip(1 + 4 * items);
@@ -484,9 +491,7 @@ void read_element(DataReader& reader, PlyElement& element, PlyDocument& document
         for (std::size_t i = 0; i < items; ++i) {
           const double index = reader.read(p.type, name);
           if (!(index >= 0) || index >= vertex_count || index != std::floor(index))
-            reader.fail(record, "face " + std::to_string(r) + ": vertex index " +
-                                    std::to_string(static_cast<std::int64_t>(index)) + " out of range (" +
-                                    std::to_string(mesh.positions.size()) + " vertices)");
+            reader.fail(record, bad_vertex_index(r, index, mesh.positions.size()));
           mesh.face_indices.push_back(static_cast<Index>(index));
         }
         if (mesh.face_indices.size() > std::numeric_limits<Index>::max())
@@ -545,8 +550,7 @@ void import_face_lists(std::string_view bytes, std::size_t data_begin, std::size
     for (Index i = begin; i < end; ++i) {
       const double index = indices.values[i];
       if (!(index >= 0) || index >= static_cast<double>(mesh.positions.size()) || index != std::floor(index))
-        fail(f, "face " + std::to_string(f) + ": vertex index " + std::to_string(static_cast<std::int64_t>(index)) +
-                    " out of range (" + std::to_string(mesh.positions.size()) + " vertices)");
+        fail(f, bad_vertex_index(f, index, mesh.positions.size()));
       mesh.face_indices.push_back(static_cast<Index>(index));
     }
     mesh.face_offsets.push_back(static_cast<Index>(mesh.face_indices.size()));

@@ -13,13 +13,17 @@ std::string read_file(const std::string& path);
 
 // The bytes of a file, held for as long as anything refers to them: a regular file is memory-mapped (no copy,
 // no fresh memory to fault in: 141 MB in ~9 ms here, against 30-580 ms for read() into a new buffer); standard
-// input, pipes and the like are read into memory.
+// input, pipes and the like are read into memory. A mapped file that another process truncates does not kill
+// the reader with SIGBUS: the missing pages read as zeros and changed() says so.
 class FileContents {
  public:
   static std::shared_ptr<const FileContents> open(const std::string& path);  // throws IoError
   static std::shared_ptr<const FileContents> hold(std::string bytes);
 
   std::string_view view() const { return {data_, size_}; }
+  // Whether the mapped file shrank while it was being read (its vanished pages read as zeros): the reader
+  // must then refuse what it read.
+  bool changed() const;
 
   ~FileContents();
   FileContents(const FileContents&) = delete;
@@ -30,6 +34,7 @@ class FileContents {
   const char* data_ = nullptr;
   std::size_t size_ = 0;
   void* mapping_ = nullptr;  // set when mapped
+  int guard_ = -1;           // its slot in the SIGBUS guard, when mapped
   std::string owned_;        // the bytes when not mapped
 };
 
@@ -44,11 +49,21 @@ inline void maybe_drain(std::string& out, const Drain& drain) {
 
 // Calls produce(out, drain) to get the content, writes it (as drained, then the rest) to a temporary file beside
 // path, and renames it into place only when everything succeeded, so a failure (an exception from produce, a
-// full disk) leaves no partial file and the previous content of path intact. path "-" writes to standard
-// output as it goes.
+// full disk, a signal when install_signal_cleanup was called) leaves no partial file and the previous content
+// of path intact. Replacing an existing file keeps its permissions and owner; a symbolic link is written
+// through (its target replaced, the link kept); a read-only file, one with other hard links, a directory or a
+// block device or socket is refused (IoError); a character device or FIFO (/dev/null, a terminal) is written
+// to as it is. path "-" writes to standard output as it goes.
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::string& out, const Drain& drain)>& produce);
 // For content made whole: produce(out).
 void write_file_atomically(const std::string& path, const std::function<void(std::string& out)>& produce);
+
+// Makes SIGINT, SIGTERM, SIGHUP and SIGPIPE remove the temporary file write_file_atomically is writing before
+// the process ends as it would have (for programs; a library caller may have its own handlers).
+void install_signal_cleanup();
+
+// Whether two paths name the same file (device and inode), so that an output never silently overwrites its input.
+bool same_file(const std::string& a, const std::string& b);
 
 }  // namespace normals::io

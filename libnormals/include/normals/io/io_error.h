@@ -16,6 +16,7 @@ class IoError : public std::runtime_error {
   const std::string& path() const { return path_; }
   std::size_t line() const { return line_; }
   std::int64_t byte_offset() const { return byte_offset_; }
+  const std::string& description() const { return description_; }  // the "what", without the place
 
   // "FILE:LINE: what", "FILE: byte N: what" or "FILE: what".
   static std::string format(const std::string& path, std::size_t line, std::int64_t byte_offset,
@@ -23,6 +24,7 @@ class IoError : public std::runtime_error {
 
  private:
   std::string path_;
+  std::string description_;
   std::size_t line_;
   std::int64_t byte_offset_;
 };

@@ -1,0 +1,103 @@
+// What hostile or damaged input must not do: wrong answers with exit 0, reads past a buffer or outside the
+// input's folder, memory amplification, a SIGBUS when the mapped input shrinks.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "normals/io/file_io.h"
+#include "normals/io/io_error.h"
+#include "normals/io/mesh_file.h"
+#include "normals/vertex_normals.h"
+#include "test_support.h"
+
+namespace normals {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("normals_hostile_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+TEST(HostileInput, ByteOrderMarkIsSkippedNotAStatement) {
+  // Before: the mark made the first line an unknown statement, every index shifted, and the normals came out
+  // wrong with exit 0.
+  const io::MeshFile file = io::read_mesh_file(NORMALS_DATA_DIR "/io/obj/byte_order_mark.obj");
+  EXPECT_TRUE(file.warnings.empty());
+  ASSERT_EQ(file.mesh().vertex_count(), 4u);
+  EXPECT_EQ(file.mesh().positions[0], (Vec3d{0, 0, 0}));
+  for (const Vec3d& n : per_vertex_normals(file.mesh())) EXPECT_EQ(n, (Vec3d{0, 0, 1}));
+}
+
+TEST(HostileInput, PrimitivesSharingAnAccessorAreReadOnce) {
+  // 2000 primitives over one 300-vertex accessor and one index accessor: one copy of the geometry, not 2000.
+  const io::MeshFile file = io::read_mesh_file(NORMALS_DATA_DIR "/io/gltf/shared_accessor.gltf");
+  const auto& gltf = std::get<io::GltfDocument>(file.document);
+  EXPECT_EQ(file.mesh().vertex_count(), 300u);
+  EXPECT_EQ(file.mesh().face_count(), 298u);
+  ASSERT_EQ(gltf.primitives.size(), 2000u);
+  for (const io::GltfPrimitive& p : gltf.primitives) {
+    EXPECT_EQ(p.first_vertex, 0u);
+    EXPECT_EQ(p.face_count, 298u);
+  }
+}
+
+TEST(HostileInput, BuffersResolveOnlyInsideTheModelsFolder) {
+  // A buffer in the current directory (tinygltf also searches it) or beside the folder is not read.
+  const fs::path dir = scratch("model");
+  fs::create_directories(dir);
+  const std::string positions(36, '\0');
+  std::ofstream(dir.parent_path() / "outside.bin", std::ios::binary) << positions;
+  std::ofstream(dir / "inside.bin", std::ios::binary) << positions;
+  const auto model = [&](const std::string& uri) {
+    const fs::path path = dir / "m.gltf";
+    std::ofstream(path) << R"({"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+                        << R"("buffers":[{"byteLength":36,"uri":")" << uri << R"("}],)"
+                        << R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+                        << R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}]})";
+    return path.string();
+  };
+  EXPECT_NO_THROW(io::read_gltf(io::read_file(model("inside.bin")), model("inside.bin"), false));
+  EXPECT_EQ(testing::error_message([&] { io::read_gltf(io::read_file(model("../outside.bin")), model("../outside.bin"), false); }),
+            model("../outside.bin") + ": not a readable glTF file: File not found : ../outside.bin");
+  const fs::path previous = fs::current_path();
+  fs::current_path(dir.parent_path());
+  const std::string in_cwd = model("outside.bin");
+  EXPECT_EQ(testing::error_message([&] { io::read_gltf(io::read_file(in_cwd), in_cwd, false); }),
+            in_cwd + ": not a readable glTF file: File not found : outside.bin");
+  fs::current_path(previous);
+  fs::remove_all(dir.parent_path());
+}
+
+TEST(HostileInput, AMappedFileThatShrinksIsAnErrorNotASignal) {
+  const fs::path path = scratch("shrinking.bin");
+  std::ofstream(path, std::ios::binary) << std::string(1 << 20, 'x');
+  const auto contents = io::FileContents::open(path.string());
+  ASSERT_EQ(::truncate(path.c_str(), 0), 0);
+  std::size_t sum = 0;
+  for (const char c : contents->view()) sum += static_cast<unsigned char>(c);  // SIGBUS before the guard
+  EXPECT_LT(sum, std::size_t{'x'} << 20);  // the vanished pages read as zeros
+  EXPECT_TRUE(contents->changed());
+  fs::remove_all(path.parent_path());
+}
+
+TEST(HostileInput, SameFileIsFoundByInodeNotByName) {
+  const fs::path path = scratch("a.obj");
+  std::ofstream(path) << "v 0 0 0\n";
+  const fs::path link = scratch("b.obj");
+  fs::remove(link);
+  fs::create_symlink(path, link);
+  EXPECT_TRUE(io::same_file(path.string(), (path.parent_path() / "." / "a.obj").string()));
+  EXPECT_TRUE(io::same_file(path.string(), link.string()));
+  EXPECT_FALSE(io::same_file(path.string(), "-"));
+  fs::remove_all(path.parent_path());
+}
+
+}  // namespace
+}  // namespace normals
