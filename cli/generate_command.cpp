@@ -62,7 +62,8 @@ Command add_generate_command(CLI::App& app) {
   sub->add_option("surface", options->surface, "Surface: " + names)->required();
   sub->add_option("--param", options->parameters, "Surface parameter NAME=VALUE (repeatable), e.g. R=1 r=0.4");
   sub->add_option("--tessellation", options->tessellation, "uv | ico | irregular")->capture_default_str();
-  sub->add_option("--resolution", options->resolution, "Edges around the longest closed loop (at least 3)")
+  sub->add_option("--resolution", options->resolution, "Edges around the longest closed loop")
+      ->check(CLI::Range(3, surfaces::max_resolution))
       ->capture_default_str();
   sub->add_option("--jitter", options->jitter, "irregular: jitter as a fraction of a cell, in [0, 0.25)")
       ->capture_default_str();

@@ -1,8 +1,13 @@
 // `normals implicit SHAPE --gradient METHOD -o OUT.ply`: a polygonized implicit surface with gradient normals.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <string>
+
+#include <sys/resource.h>
 
 #include "commands.h"
 #include "normals/implicit/gradient.h"
@@ -11,17 +16,43 @@
 #endif
 #include "normals/io/mesh_file.h"
 #include "normals/io/shape_file.h"
+#include "normals_options.h"
 #include "parameters.h"
 
 namespace normals::cli {
 namespace {
 
-PolygonMesh polygonized(const implicit::ImplicitShape& shape, double facet_size) {
+// Mesh_3 has no budget of its own, and some legal shapes (a tiny facet size on a large shape) take hours:
+// the process's CPU time is limited around it, and running out ends the program with a message.
+void on_time_limit(int) {
+  static const char message[] =
+      "error: implicit: polygonizing ran out of its time budget (--time-limit SECONDS raises it; 0: none)\n";
+  (void)!::write(2, message, sizeof message - 1);
+  ::_exit(1);
+}
+
+void limit_cpu_time(double seconds) {
+  if (seconds <= 0) return;
+  rusage used{};
+  ::getrusage(RUSAGE_SELF, &used);
+  const double spent = static_cast<double>(used.ru_utime.tv_sec + used.ru_stime.tv_sec);
+  rlimit limit{};
+  ::getrlimit(RLIMIT_CPU, &limit);
+  const auto wanted = static_cast<rlim_t>(std::ceil(spent + seconds));
+  if (limit.rlim_max != RLIM_INFINITY && wanted > limit.rlim_max) return;  // a tighter limit is already set
+  limit.rlim_cur = wanted;
+  ::signal(SIGXCPU, on_time_limit);
+  ::setrlimit(RLIMIT_CPU, &limit);
+}
+
+PolygonMesh polygonized(const implicit::ImplicitShape& shape, double facet_size, double time_limit) {
 #ifdef NORMALS_HAVE_POLYGONIZE
+  limit_cpu_time(time_limit);
   return implicit::polygonize(shape, {.facet_size = facet_size});
 #else
   (void)shape;
   (void)facet_size;
+  (void)time_limit;
   throw std::runtime_error("implicit: this program was built without CGAL, so without its polygonizer (CGAL Mesh_3)");
 #endif
 }
@@ -34,6 +65,7 @@ struct ImplicitOptions {
   std::optional<double> step;
   bool single_precision = false;
   double facet_size = 0;
+  double time_limit = 300;  // CPU seconds for polygonizing; 0: none
   std::string output;
   bool quiet = false;
 };
@@ -52,7 +84,14 @@ int run_implicit(const ImplicitOptions& options) {
           : io::read_shape_file(options.shape_file);
 
   auto start = std::chrono::steady_clock::now();
-  const PolygonMesh mesh = polygonized(shape, options.facet_size);
+  const PolygonMesh mesh = [&] {
+    try {
+      return polygonized(shape, options.facet_size, options.time_limit);
+    } catch (const std::invalid_argument& e) {  // a shape refused: say which
+      throw std::invalid_argument((options.shape_file.empty() ? "implicit " + options.shape : options.shape_file) +
+                                  ": " + e.what());
+    }
+  }();
   const double mesh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   start = std::chrono::steady_clock::now();
@@ -105,7 +144,11 @@ Command add_implicit_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--step", options->step, "Finite-difference step (default: the automatic rule)");
   sub->add_flag("--float", options->single_precision, "Evaluate the gradients in float");
-  sub->add_option("--facet-size", options->facet_size, "Largest facet circumradius (default: feature size / 3)");
+  sub->add_option("--facet-size", options->facet_size, "Largest facet circumradius (default: feature size / 3)")
+      ->check(number_in(0, 1e100));
+  sub->add_option("--time-limit", options->time_limit, "CPU seconds polygonizing may take (0: no limit)")
+      ->check(number_in(0, 1e9))
+      ->capture_default_str();
   sub->add_option("-o,--output", options->output, "Output .ply or .obj")->required();
   sub->add_flag("-q,--quiet", options->quiet, "No summary on stderr");
   return [options] { return run_implicit(*options); };

@@ -715,5 +715,38 @@ TEST_F(Cli, ATerminatedWriteLeavesNoTemporaryFile) {
   for (const std::string& name : listing()) EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
 }
 
+TEST_F(Cli, ImplicitRefusesWhatItCannotFinish) {
+  for (const auto& [text, why] :
+       {std::pair<std::string, std::string>{R"({"plane": {"normal": [0, 0, 1], "offset": 0}})",
+                                            "the surface is not bounded (a plane or a cone reaches infinity): "
+                                            "intersect it with a bounded shape"},
+        {R"({"double_cone": {"angle": 30}})",
+         "the surface is not bounded (a plane or a cone reaches infinity): intersect it with a bounded shape"},
+        {R"({"transform": {"scale": 1e200, "shape": {"sphere": {}}}})",
+         "the shape's size or position lies beyond 1e+-100 (Mesh_3 squares its coordinates): rescale it"},
+        {R"({"transform": {"scale": 1e-200, "shape": {"sphere": {}}}})",
+         "the shape's size or position lies beyond 1e+-100 (Mesh_3 squares its coordinates): rescale it"}}) {
+    const fs::path shape = write("shape.json", text);
+    const ProgramRun r = run("implicit --shape-file " + shape.string() + " -o " + file("s.ply").string());
+    EXPECT_EQ(r.exit_code, 1) << text;
+    EXPECT_EQ(r.err, "error: " + shape.string() + ": " + why + "\n");
+  }
+  // A bounded piece of a plane is fine.
+  EXPECT_EQ(run("implicit --shape-file " +
+                write("piece.json", R"({"intersection": [{"plane": {}}, {"box": {"a": 0.5, "b": 0.5, "c": 0.5}}]})")
+                    .string() +
+                " -q -o " + file("p.ply").string())
+                .exit_code,
+            0);
+  // A legal shape that would take too long ends at its time budget with a message.
+  const ProgramRun slow = run("implicit torus --facet-size 0.002 --time-limit 1 -o " + file("t.ply").string());
+  EXPECT_EQ(slow.exit_code, 1);
+  EXPECT_EQ(slow.err,
+            "error: implicit: polygonizing ran out of its time budget (--time-limit SECONDS raises it; 0: none)\n");
+  EXPECT_FALSE(fs::exists(file("t.ply")));
+  // Sizes beyond what a mesh can index are usage errors, not undefined behaviour.
+  EXPECT_EQ(run("generate sphere --resolution 2147483647 -o " + file("g.ply").string()).exit_code, 2);
+}
+
 }  // namespace
 }  // namespace normals

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -11,6 +12,7 @@
 #include "normals/io/file_io.h"
 #include "normals/io/io_error.h"
 #include "normals/io/mesh_file.h"
+#include "normals/io/ply.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
 
@@ -64,7 +66,8 @@ TEST(HostileInput, BuffersResolveOnlyInsideTheModelsFolder) {
     return path.string();
   };
   EXPECT_NO_THROW(io::read_gltf(io::read_file(model("inside.bin")), model("inside.bin"), false));
-  EXPECT_EQ(testing::error_message([&] { io::read_gltf(io::read_file(model("../outside.bin")), model("../outside.bin"), false); }),
+  EXPECT_EQ(testing::error_message(
+                [&] { io::read_gltf(io::read_file(model("../outside.bin")), model("../outside.bin"), false); }),
             model("../outside.bin") + ": not a readable glTF file: File not found : ../outside.bin");
   const fs::path previous = fs::current_path();
   fs::current_path(dir.parent_path());
@@ -82,7 +85,7 @@ TEST(HostileInput, AMappedFileThatShrinksIsAnErrorNotASignal) {
   ASSERT_EQ(::truncate(path.c_str(), 0), 0);
   std::size_t sum = 0;
   for (const char c : contents->view()) sum += static_cast<unsigned char>(c);  // SIGBUS before the guard
-  EXPECT_LT(sum, std::size_t{'x'} << 20);  // the vanished pages read as zeros
+  EXPECT_LT(sum, std::size_t{'x'} << 20);                                      // the vanished pages read as zeros
   EXPECT_TRUE(contents->changed());
   fs::remove_all(path.parent_path());
 }
@@ -97,6 +100,44 @@ TEST(HostileInput, SameFileIsFoundByInodeNotByName) {
   EXPECT_TRUE(io::same_file(path.string(), link.string()));
   EXPECT_FALSE(io::same_file(path.string(), "-"));
   fs::remove_all(path.parent_path());
+}
+
+TEST(HostileInput, AHugePolygonCostsLinearTime) {
+  // One face of 200000 corners: every vertex's normal is the face's, found once (before: the face's normal
+  // was recomputed at each corner, minutes of work).
+  PolygonMesh mesh;
+  std::vector<Index> face;
+  constexpr int k = 200000;
+  for (int i = 0; i < k; ++i) {
+    const double a = 2 * 3.14159265358979323846 * i / k;
+    mesh.positions.push_back({std::cos(a), std::sin(a), 0});
+    face.push_back(static_cast<Index>(i));
+  }
+  mesh.add_face(face);
+  NormalsReport report;
+  const std::vector<Vec3d> normals = per_vertex_normals(mesh, {}, &report);
+  for (const Vec3d& n : normals) ASSERT_EQ(n, (Vec3d{0, 0, 1}));
+}
+
+TEST(HostileInput, APlyHeaderOfManyPropertiesCostsLinearTime) {
+  std::string text = "ply\nformat ascii 1.0\nelement vertex 3\n";
+  constexpr int k = 200000;
+  for (int i = 0; i < k; ++i) text += "property uchar p" + std::to_string(i) + "\n";
+  text +=
+      "property float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+      "end_header\n";
+  std::string zeros;
+  for (int i = 0; i < k; ++i) zeros += "0 ";
+  text += zeros + "0 0 0\n" + zeros + "1 0 0\n" + zeros + "0 1 0\n3 0 1 2\n";
+  const io::PlyDocument document = io::read_ply(text, "many.ply");
+  EXPECT_EQ(document.elements[0].properties.size(), std::size_t{k + 3});
+  EXPECT_EQ(document.mesh.positions[1], (Vec3d{1, 0, 0}));
+  // A name declared twice is still found.
+  EXPECT_EQ(testing::error_message([] {
+              io::read_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nend_header\n",
+                           "twice.ply");
+            }),
+            "twice.ply:5: property 'x' declared twice");
 }
 
 }  // namespace

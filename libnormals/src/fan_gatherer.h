@@ -163,14 +163,39 @@ struct PrecomputedFaces {
 
 // ... or computed again where needed (the fallback of the fast gather, face_terms.h, which has no unit
 // normals of its own): the same function, so the same bits.
+// Faces of this many corners or more are worth remembering: a triangle is cheaper to recompute than to look up.
+constexpr Index large_face_corners = 16;
+
 template <class T>
 struct RecomputedFaces {
   const MeshView<T>* mesh;
+  // The normals of the faces of large_face_corners or more corners, computed once (large_face_normals),
+  // sorted by face: recomputing a k-gon's normal at each of its k vertices would cost O(k^2).
+  const std::vector<std::pair<Index, FaceNormal>>* large = nullptr;
+
   FaceNormal operator()(Index face) const {
     const Index first = mesh->face_offsets[face];
-    return face_normal(mesh->positions, mesh->face_indices.subspan(first, mesh->face_offsets[face + 1] - first));
+    const Index size = mesh->face_offsets[face + 1] - first;
+    if (large && size >= large_face_corners) {
+      const auto it = std::lower_bound(large->begin(), large->end(), face,
+                                       [](const std::pair<Index, FaceNormal>& e, Index f) { return e.first < f; });
+      if (it != large->end() && it->first == face) return it->second;
+    }
+    return face_normal(mesh->positions, mesh->face_indices.subspan(first, size));
   }
 };
+
+// The faces RecomputedFaces looks up rather than recomputes, with their normals, in face order.
+template <class T>
+std::vector<std::pair<Index, FaceNormal>> large_face_normals(const MeshView<T>& mesh) {
+  std::vector<std::pair<Index, FaceNormal>> large;
+  for (std::size_t f = 0; f + 1 < mesh.face_offsets.size(); ++f) {
+    const Index first = mesh.face_offsets[f], size = mesh.face_offsets[f + 1] - first;
+    if (size >= large_face_corners)
+      large.emplace_back(static_cast<Index>(f), face_normal(mesh.positions, mesh.face_indices.subspan(first, size)));
+  }
+  return large;
+}
 
 // Sums weighted face normals over a set of a vertex's adjacency entries (all of them for a vertex normal, one
 // fan's for a corner normal) and applies the degeneracy policy of vertex_normals.h, carefully: exact

@@ -84,9 +84,12 @@ void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets,
   for (const std::size_t c : careful_vertices) any += c;
   if (any == 0) return;
   const VertexCorners& full = adjacency();
+  const auto large = detail::large_face_normals(mesh);
   gather_vertices(
       mesh.vertex_count(), threads, normals, status, report,
-      [&] { return detail::FanGatherer<T, detail::RecomputedFaces<T>>(mesh, full, weighting, {&mesh}); },
+      [&] {
+        return detail::FanGatherer<T, detail::RecomputedFaces<T>>(mesh, full, weighting, {&mesh, &large});
+      },
       [&](std::size_t v) { return sums[v][3] == 0; });
 }
 

@@ -264,6 +264,7 @@ struct Summary {
   bool distance;
   double feature;
   Bounds bounds;
+  bool bounded = true;  // false: the surface reaches infinity (a plane, a cone), clipped only by `bounds`
 };
 
 Bounds box_bounds(Vec3d half) {
@@ -287,7 +288,7 @@ Summary summarize(const ImplicitNode& n) {
     case NodeKind::cylinder:
       expects(2, 0);
       return {true, std::min(k[0], 0.5 * k[1]), box_bounds({k[0], k[0], 0.5 * k[1]})};
-    case NodeKind::plane: expects(4, 0); return {true, 1, box_bounds({1, 1, 1})};
+    case NodeKind::plane: expects(4, 0); return {true, 1, box_bounds({1, 1, 1}), false};
     case NodeKind::tanglecube: expects(1, 0); return {false, k[0], box_bounds({2.8 * k[0], 2.8 * k[0], 2.8 * k[0]})};
     case NodeKind::blobby: {
       expects(5, 0);
@@ -302,7 +303,7 @@ Summary summarize(const ImplicitNode& n) {
         }
       return {false, 1 / std::sqrt(k[1]), b};
     }
-    case NodeKind::double_cone: expects(1, 0); return {false, 1, box_bounds({1, 1, 1})};
+    case NodeKind::double_cone: expects(1, 0); return {false, 1, box_bounds({1, 1, 1}), false};
     case NodeKind::unite:
     case NodeKind::intersect:
     case NodeKind::subtract:
@@ -316,6 +317,11 @@ Summary summarize(const ImplicitNode& n) {
       for (std::size_t i = 1; i < n.children.size(); ++i) {
         const Summary c = summarize(n.children[i]);
         s.distance = s.distance && c.distance && !smooth;
+        // A union is bounded when every part is, an intersection when any is, a difference when its first is.
+        if (n.kind == NodeKind::unite || n.kind == NodeKind::smooth_unite)
+          s.bounded = s.bounded && c.bounded;
+        else if (n.kind == NodeKind::intersect || n.kind == NodeKind::smooth_intersect)
+          s.bounded = s.bounded || c.bounded;
         s.feature = std::min(s.feature, c.feature);
         for (int a = 0; a < 3; ++a)
           if (n.kind == NodeKind::unite || n.kind == NodeKind::smooth_unite) {
@@ -342,7 +348,8 @@ Summary summarize(const ImplicitNode& n) {
       const Summary c = summarize(n.children[0]);
       Summary s{c.distance && k[12] == k[13] && k[13] == k[14],
                 c.feature * std::min({k[12], k[13], k[14]}),
-                {{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}}};
+                {{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}},
+                c.bounded};
       for (int corner = 0; corner < 8; ++corner) {
         const Vec3d local{corner & 1 ? c.bounds.high.x : c.bounds.low.x, corner & 2 ? c.bounds.high.y : c.bounds.low.y,
                           corner & 4 ? c.bounds.high.z : c.bounds.low.z};
@@ -433,9 +440,22 @@ const std::vector<NamedShape>& named_shapes() {
 
 }  // namespace
 
+std::string unpolygonizable_reason(const ImplicitShape& shape) {
+  if (!shape.is_bounded())
+    return "the surface is not bounded (a plane or a cone reaches infinity): intersect it with a bounded shape";
+  const Bounds b = shape.bounds();
+  const double extent = max_abs_component(b.high - b.low);
+  const double reach = std::max(max_abs_component(b.low), max_abs_component(b.high));
+  // Mesh_3 squares coordinates and distances: beyond these they overflow or vanish in double.
+  if (!(reach <= 1e100) || !(extent >= 1e-100) || !(shape.feature_size() >= 1e-100))
+    return "the shape's size or position lies beyond 1e+-100 (Mesh_3 squares its coordinates): rescale it";
+  return {};
+}
+
 ImplicitShape::ImplicitShape(ImplicitNode root) : root_(std::move(root)) {
   const Summary s = summarize(root_);
   is_distance_ = s.distance;
+  is_bounded_ = s.bounded;
   feature_size_ = s.feature;
   const Vec3d margin = 0.1 * (s.bounds.high - s.bounds.low) + Vec3d{1e-3, 1e-3, 1e-3} * s.feature;
   bounds_ = {s.bounds.low - margin, s.bounds.high + margin};

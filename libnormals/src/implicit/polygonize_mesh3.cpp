@@ -106,6 +106,7 @@ std::vector<std::pair<Point, Point>> seed_segments(const ImplicitShape& shape, i
 }  // namespace
 
 PolygonMesh polygonize(const ImplicitShape& shape, const PolygonizeOptions& options) {
+  if (const std::string why = unpolygonizable_reason(shape); !why.empty()) throw std::invalid_argument(why);
   std::vector<std::pair<Point, Point>> seeds = seed_segments(shape, std::max(4, options.seed_grid));
   if (seeds.empty())
     throw std::runtime_error("polygonize: no surface inside the shape's bounds (f never changes sign)");

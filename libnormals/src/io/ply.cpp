@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <unordered_set>
 #include <utility>
 
 #include "normals/io/io_error.h"
@@ -245,6 +246,7 @@ Header parse_header(std::string_view bytes, const std::string& path) {
   std::size_t position = 0;
   std::size_t line = 0;
   bool have_format = false;
+  std::unordered_set<std::string> element_property_names;
   auto next_line = [&]() -> std::string_view {
     if (position >= bytes.size()) throw IoError(path, line, -1, "header ends without end_header");
     const std::size_t newline = bytes.find('\n', position);
@@ -283,6 +285,7 @@ Header parse_header(std::string_view bytes, const std::string& path) {
         fail("malformed element line (expected 'element NAME COUNT')");
       element.count = static_cast<std::size_t>(count);
       document.elements.push_back(std::move(element));
+      element_property_names.clear();
     } else if (keyword == "property") {
       if (document.elements.empty()) fail("property before any element");
       PlyProperty property;
@@ -301,11 +304,9 @@ Header parse_header(std::string_view bytes, const std::string& path) {
       property.type = *type;
       property.name = std::string(scanner.token());
       if (property.name.empty() || !scanner.at_line_end()) fail("malformed property line");
-      auto& properties = document.elements.back().properties;
-      if (std::any_of(properties.begin(), properties.end(),
-                      [&](const PlyProperty& p) { return p.name == property.name; }))
-        fail("property '" + property.name + "' declared twice");
-      properties.push_back(std::move(property));
+      // A set of the element's names so far: a header of k properties costs O(k), not O(k^2).
+      if (!element_property_names.insert(property.name).second) fail("property '" + property.name + "' declared twice");
+      document.elements.back().properties.push_back(std::move(property));
     } else if (keyword == "end_header") {
       if (!have_format) fail("no format line before end_header");
       break;

@@ -204,6 +204,9 @@ std::optional<Tessellation> parse_tessellation(std::string_view name) {
 
 TessellatedSurface tessellate(const ParametricSurface& surface, const TessellationOptions& options) {
   if (options.resolution < 3) throw std::invalid_argument("tessellate: resolution must be at least 3");
+  // Beyond this the vertex count (about resolution^2 / 2) no longer fits the 32-bit indices of a mesh.
+  if (options.resolution > max_resolution)
+    throw std::invalid_argument("tessellate: resolution must be at most " + std::to_string(max_resolution));
   if (!(options.jitter >= 0 && options.jitter < 0.25))
     throw std::invalid_argument("tessellate: jitter must lie in [0, 0.25)");
   MeshBuilder builder;

@@ -50,6 +50,11 @@ struct Bounds {
   Vec3d low, high;
 };
 
+class ImplicitShape;
+// Why a shape cannot be polygonized (empty when it can): an unbounded surface, or coordinates whose squares
+// overflow or vanish. polygonize refuses such shapes with this reason rather than run without end.
+std::string unpolygonizable_reason(const ImplicitShape& shape);
+
 class ImplicitShape {
  public:
   explicit ImplicitShape(ImplicitNode root);
@@ -72,6 +77,7 @@ class ImplicitShape {
 
   bool is_distance() const { return is_distance_; }      // f is a signed distance (|grad f| = 1 off creases)
   double feature_size() const { return feature_size_; }  // smallest characteristic length (radius, half extent)
+  bool is_bounded() const { return is_bounded_; }        // false: the surface reaches infinity (a plane, a cone)
   Bounds bounds() const { return bounds_; }              // a box holding the surface, with a margin
   const ImplicitNode& root() const { return root_; }
 
@@ -79,6 +85,7 @@ class ImplicitShape {
   ImplicitNode root_;
   bool is_distance_;
   double feature_size_;
+  bool is_bounded_ = true;
   Bounds bounds_;
 };
 

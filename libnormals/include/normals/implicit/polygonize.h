@@ -18,7 +18,8 @@ struct PolygonizeOptions {
 // A closed, manifold triangle mesh of f = 0 inside shape.bounds(), outward oriented. CGAL 5.5 seeds Mesh_3
 // from one component only; here every connected inside region of the seed grid contributes initial points, so
 // every component found by the grid is meshed (components thinner than a grid cell can still be missed).
-// Throws std::runtime_error when no sign change is found (no surface inside the bounds).
+// Throws std::runtime_error when no sign change is found (no surface inside the bounds), std::invalid_argument
+// for a shape unpolygonizable_reason refuses (unbounded, or out of the range Mesh_3 computes in).
 PolygonMesh polygonize(const ImplicitShape& shape, const PolygonizeOptions& options = {});
 
 }  // namespace normals::implicit

@@ -29,9 +29,12 @@ enum class Tessellation { uv, ico, irregular };
 std::string_view to_string(Tessellation tessellation);
 std::optional<Tessellation> parse_tessellation(std::string_view name);
 
+// The finest tessellation: about 2^31 / 4 vertices, within the 32-bit indices of a mesh.
+inline constexpr int max_resolution = 40000;
+
 struct TessellationOptions {
   Tessellation kind = Tessellation::uv;  // uv: the parametric grid
-  int resolution = 32;                   // edges around the longest closed loop; at least 3
+  int resolution = 32;                   // edges around the longest closed loop; in [3, max_resolution]
   double jitter = 0.2;                   // irregular only: fraction of a cell, in [0, 0.25)
   std::uint64_t seed = 1;                // irregular only
 };
