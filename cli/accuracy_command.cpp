@@ -48,8 +48,9 @@ int run_accuracy(const AccuracyOptions& options) {
       } catch (const std::exception&) {
         end = 0;
       }
-      if (end != text.size() || n < 3)
-        throw CLI::ValidationError("--resolutions", "'" + text + "' is not a whole number of at least 3");
+      if (end != text.size() || n < 3 || n > surfaces::max_resolution)
+        throw CLI::ValidationError("--resolutions", "'" + text + "' is not a whole number in [3, " +
+                                                        std::to_string(surfaces::max_resolution) + "]");
       grid.resolutions.push_back(n);
     }
   }

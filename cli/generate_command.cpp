@@ -39,7 +39,14 @@ int run_generate(const GenerateOptions& options) {
       options.format.empty() ? io::format_from_extension(options.output) : io::parse_file_format(options.format);
   if (!format || (*format != io::FileFormat::obj && *format != io::FileFormat::ply))
     throw CLI::ValidationError("-o", "generate writes .obj or .ply (or give --format obj|ply)");
-  const auto surface = surfaces::make_surface(options.surface, parse_parameters(options.parameters, "--param"));
+  if (!(options.jitter >= 0 && options.jitter < 0.25)) throw CLI::ValidationError("--jitter", "must lie in [0, 0.25)");
+  const auto surface = [&] {
+    try {
+      return surfaces::make_surface(options.surface, parse_parameters(options.parameters, "--param"));
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError("--param", e.what());
+    }
+  }();
   surfaces::TessellatedSurface t = surfaces::tessellate(
       *surface, {.kind = *kind, .resolution = options.resolution, .jitter = options.jitter, .seed = options.seed});
   if (options.float_positions)

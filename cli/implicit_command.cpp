@@ -78,10 +78,16 @@ int run_implicit(const ImplicitOptions& options) {
   const auto format = io::format_from_extension(options.output);
   if (!format || (*format != io::FileFormat::ply && *format != io::FileFormat::obj))
     throw CLI::ValidationError("-o", "implicit writes .ply or .obj");
-  const implicit::ImplicitShape shape =
-      options.shape_file.empty()
-          ? implicit::make_implicit_shape(options.shape, parse_parameters(options.parameters, "--param"))
-          : io::read_shape_file(options.shape_file);
+  if (options.step && !(*options.step > 0 && std::isfinite(*options.step)))
+    throw CLI::ValidationError("--step", "must be positive and finite");
+  const implicit::ImplicitShape shape = [&] {
+    if (!options.shape_file.empty()) return io::read_shape_file(options.shape_file);
+    try {
+      return implicit::make_implicit_shape(options.shape, parse_parameters(options.parameters, "--param"));
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError("--param", e.what());
+    }
+  }();
 
   auto start = std::chrono::steady_clock::now();
   const PolygonMesh mesh = [&] {

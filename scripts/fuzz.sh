@@ -10,7 +10,8 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_gltf_reader fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader fuzz_mesh_normals)
+((${#targets[@]})) || targets=(fuzz_gltf_reader fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader fuzz_mesh_normals
+  fuzz_shape_reader fuzz_scene_reader)
 
 CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNORMALS_BUILD_FUZZERS=ON -DNORMALS_SANITIZE=ON \
   -DNORMALS_BUILD_TESTS=OFF -DNORMALS_BUILD_BENCH=OFF -DNORMALS_BUILD_ADAPTERS=OFF >/dev/null
@@ -34,13 +35,20 @@ for target in "${targets[@]}"; do
     echo "--- $target for ${seconds}s"
   fi
   mkdir -p "$corpus"
-  # Readers are seeded by the round-trip corpus of data/io/, the mesh target by raw byte seeds of its own.
-  seeds=data/io/$format
-  [ -d "$seeds" ] || seeds=tests/fuzz/seeds/$format
+  # Readers are seeded by the round-trip corpus of data/io/ (the glTF reader also by the bad glTF files, whose
+  # accessor and view arithmetic is the hostile part), shapes and scenes by data/shapes and data/scenes, the
+  # mesh target by raw byte seeds of its own.
+  seeds=(data/io/$format)
+  case $format in
+    gltf) seeds+=(build-fuzz/bad-gltf-seeds) && mkdir -p build-fuzz/bad-gltf-seeds && cp data/bad/*.gltf build-fuzz/bad-gltf-seeds/ ;;
+    shape) seeds=(data/shapes) ;;
+    scene) seeds=(data/scenes) ;;
+  esac
+  [ -d "${seeds[0]}" ] || seeds=(tests/fuzz/seeds/$format)
   log=build-fuzz/$target.log
   status=0
   build-fuzz/bin/"$target" "${limits[@]}" -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
-    -artifact_prefix=build-fuzz/artifacts/"$target"- -print_final_stats=1 "$corpus" "$seeds" \
+    -artifact_prefix=build-fuzz/artifacts/"$target"- -print_final_stats=1 "$corpus" "${seeds[@]}" \
     >"$log" 2>&1 || status=$?
   grep -E "^(stat::number_of_executed_units|stat::new_units_added|SUMMARY|fuzz invariant)" "$log" || true
   if [ "$status" -ne 0 ]; then

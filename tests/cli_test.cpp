@@ -381,9 +381,12 @@ TEST_F(Cli, GenerateWritesTheTessellationWithExactNormalsOnRequest) {
   EXPECT_EQ(std::get<io::ObjDocument>(cylinder.document).normals.size(), 8u + 2u);  // 8 radial, 2 axial
 
   EXPECT_EQ(run("generate torus --param R -o " + file("x.obj").string()).exit_code, 2);
+  // A parameter out of range is a usage error naming the option.
   const ProgramRun bad = run("generate torus --param r=2 -o " + file("x.obj").string());
-  EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_EQ(bad.err, "error: torus: r must be below R (a ring torus)\n");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, "error: --param: torus: r must be below R (a ring torus)\nRun with --help for usage.\n");
+  EXPECT_EQ(run("generate torus --param r=nan -o " + file("x.obj").string()).exit_code, 2);
+  EXPECT_EQ(run("generate torus --jitter nan -o " + file("x.obj").string()).exit_code, 2);
   EXPECT_EQ(run("generate torus --tessellation ico -o " + file("x.obj").string()).exit_code, 1);
   EXPECT_EQ(listing(), (std::vector<std::string>{"c.obj", "plain.obj", "torus.ply"}));
 }

@@ -58,6 +58,7 @@ void read_object(Reader& r, SceneObject& o, const std::filesystem::path& base) {
         o.source.parameters.emplace_back(key, value.get<double>());
       }
     }
+    s.done();
   }
   if (const json* t = r.find("transform")) {
     Reader tr(r.file(), *t, r.field("transform"));
@@ -67,16 +68,19 @@ void read_object(Reader& r, SceneObject& o, const std::filesystem::path& base) {
     tr.vector("scale", o.transform.scale);
     if (o.transform.scale.x == 0 || o.transform.scale.y == 0 || o.transform.scale.z == 0)
       tr.fail(tr.field("scale"), "no component may be zero");
+    tr.done();
   }
   r.boolean("fit_to_unit_sphere", o.fit_to_unit_sphere);
   if (const json* m = r.find("material")) {
     Reader mr(r.file(), *m, r.field("material"));
     read_material(mr, o.front);
+    mr.done();
     o.back = o.front;
   }
   if (const json* m = r.find("back_material")) {
     Reader mr(r.file(), *m, r.field("back_material"));
     read_material(mr, o.back);
+    mr.done();
   }
 }
 
@@ -120,6 +124,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
     if (!(scene.camera.far > scene.camera.near)) cr.fail("camera.far", "must exceed camera.near");
     if (length(cross(scene.camera.target - scene.camera.eye, scene.camera.up)) == 0)
       cr.fail("camera.up", "must not be parallel to the viewing direction (or eye equal to target)");
+    cr.done();
   }
   r.color("global_ambient", scene.global_ambient);
   r.color("background", scene.background);
@@ -131,6 +136,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
       Light light = default_light(static_cast<int>(i));
       Reader lr(file, (*lights)[i], "lights[" + std::to_string(i) + "]");
       read_light(lr, light);
+      lr.done();
       scene.lights.push_back(light);
     }
   }
@@ -140,6 +146,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
       SceneObject o;
       Reader orr(file, (*objects)[i], "objects[" + std::to_string(i) + "]");
       read_object(orr, o, base_directory);
+      orr.done();
       scene.objects.push_back(o);
     }
   }
@@ -152,7 +159,9 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
     sr.boolean("two_sided", scene.two_sided);
     sr.boolean("separate_specular", scene.separate_specular);
     read_normals(sr, scene);
+    sr.done();
   }
+  r.done();
   return scene;
 }
 

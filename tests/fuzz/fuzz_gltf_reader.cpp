@@ -24,5 +24,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // refused with a message rather than written unreadable: allowed
   }
   fuzz::check_same_mesh(document.mesh, io::read_gltf(out, "fuzz-out.gltf", binary).mesh);
+  // The split at creases, as `compute --crease` writes it: every attribute and morph target copied to the
+  // split vertices, so every accessor index, view and range the file gives is used. Two normals alternating
+  // over the corners split every vertex with more than one corner.
+  if (document.mesh.corner_count() == 0) return 0;  // nothing per corner (read_mesh_file refuses such files)
+  io::NormalsAttribute corners{{{0, 0, 1}, {1, 0, 0}}, std::vector<Index>(document.mesh.corner_count())};
+  for (std::size_t c = 0; c < corners.corner_values.size(); ++c) corners.corner_values[c] = c % 2;
+  std::string split;
+  try {
+    io::write_gltf(document, corners, binary, split);
+  } catch (const io::GltfWriteError&) {
+    return 0;
+  }
+  const io::GltfDocument again = io::read_gltf(split, "fuzz-split.gltf", binary);
+  if (again.mesh.face_count() != document.mesh.face_count()) fuzz::fail("the split changed the face count");
   return 0;
 }

@@ -177,12 +177,18 @@ class GltfScan : public nlohmann::json_sax<nlohmann::json> {
   std::vector<Frame> stack_;
 };
 
-// tinygltf's messages, one per line with a trailing newline: joined into one line.
+// tinygltf's messages, one per line with a trailing newline: joined into one line, in words.
 std::string one_line(const std::string& text) {
   std::string out;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {
     while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    // nlohmann's exception class ("[json.exception.parse_error.101] ") is no word for a user: dropped.
+    for (std::size_t at; (at = line.find("[json.exception.")) != std::string::npos;) {
+      const std::size_t end = line.find("] ", at);
+      if (end == std::string::npos) break;
+      line.erase(at, end + 2 - at);
+    }
     if (line.empty()) continue;
     out += (out.empty() ? "" : "; ") + line;
   }

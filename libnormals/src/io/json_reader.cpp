@@ -42,8 +42,7 @@ JsonReader::JsonReader(const std::string& file, const json& value, std::string p
   if (!value.is_object()) fail(path_.empty() ? "document" : path_, "expected an object");
 }
 
-JsonReader::~JsonReader() noexcept(false) {
-  if (std::uncaught_exceptions()) return;
+void JsonReader::done() const {
   for (const auto& [key, _] : value_.items())
     if (!seen_.count(key)) fail(field(key), "unknown field");
 }

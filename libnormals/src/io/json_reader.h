@@ -30,8 +30,9 @@ json parse_json(const std::string& text, const std::string& file);
 class JsonReader {
  public:
   JsonReader(const std::string& file, const json& value, std::string path);
-  // Refuses the fields nobody asked for (unless an exception is already on its way).
-  ~JsonReader() noexcept(false);
+  // Refuses the fields nobody asked for: call it once every field is read. (Not the destructor's job: a
+  // destructor that throws while a function returns leaks the returned value with GCC 12 and clang 14.)
+  void done() const;
   JsonReader(const JsonReader&) = delete;
   JsonReader& operator=(const JsonReader&) = delete;
 

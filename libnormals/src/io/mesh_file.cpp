@@ -85,11 +85,13 @@ const PolygonMesh& MeshFile::mesh() const {
 
 MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format, const Progress& progress) {
   std::shared_ptr<const FileContents> contents = FileContents::open(path);
-  // A UTF-8 byte-order mark (some Windows tools write one) is no statement: the text starts after it.
-  if (contents->view().starts_with("\xEF\xBB\xBF"))
-    contents = FileContents::hold(std::string(contents->view().substr(3)));
-  const std::string_view bytes = contents->view();
   if (!format && path != "-") format = format_from_extension(path);
+  // A UTF-8 byte-order mark (some Windows tools write one) is no statement: the text starts after it. A
+  // binary STL's 80-byte header may begin with anything, so there only before "solid".
+  const std::string_view head = contents->view();
+  if (head.starts_with("\xEF\xBB\xBF") && (format != FileFormat::stl || head.substr(3).starts_with("solid")))
+    contents = FileContents::hold(std::string(head.substr(3)));
+  const std::string_view bytes = contents->view();
   if (!format) format = format_from_content(bytes);
   if (!format) format = FileFormat::obj;  // OBJ has no signature; its parser reports what it cannot read
 

@@ -39,6 +39,7 @@ struct ShapeParser {
     r.positive("k", k);
     const json* shapes = r.find("shapes");
     if (!shapes) fail(here, "needs 'shapes'");
+    r.done();
     return with_children({kind, {k}, {}}, *shapes, here + ".shapes", true);
   }
 
@@ -61,6 +62,7 @@ struct ShapeParser {
     if (a == Vec3d{}) fail(here + ".rotate_axis", "must not be zero");
     const json* shape = r.find("shape");
     if (!shape) fail(here, "needs 'shape'");
+    r.done();
     const double angle = degrees * std::numbers::pi / 180;
     const double c = std::cos(angle), sn = std::sin(angle), k = 1 - c;
     // Columns of the rotation (Rodrigues), as glRotate builds it.
@@ -79,6 +81,7 @@ struct ShapeParser {
     r.number("offset", offset, -1e300, 1e300);
     const Vec3d n = normalized_or_zero(normal);
     if (n == Vec3d{}) fail(here + ".normal", "must not be zero");
+    r.done();
     return {NodeKind::plane, {n.x, n.y, n.z, offset}, {}};
   }
 
@@ -117,6 +120,7 @@ struct ShapeParser {
       r.positive(name, v);
       n.parameters.push_back(v);
     }
+    r.done();
     return n;
   }
 };
