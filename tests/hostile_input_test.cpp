@@ -8,8 +8,10 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "normals/io/file_io.h"
+#include "normals/io/file_normals.h"
 #include "normals/io/io_error.h"
 #include "normals/io/mesh_file.h"
 #include "normals/io/ply.h"
@@ -138,6 +140,34 @@ TEST(HostileInput, APlyHeaderOfManyPropertiesCostsLinearTime) {
                            "twice.ply");
             }),
             "twice.ply:5: property 'x' declared twice");
+}
+
+TEST(HostileInput, ABufferNamingAFifoIsRefusedNotWaitedOn) {
+  const fs::path dir = scratch("fifo");
+  fs::create_directories(dir);
+  ASSERT_EQ(::mkfifo((dir / "buffer.bin").c_str(), 0600), 0);
+  const fs::path path = dir / "m.gltf";
+  std::ofstream(path)
+      << R"({"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+      << R"("buffers":[{"byteLength":36,"uri":"buffer.bin"}],"bufferViews":[{"buffer":0,"byteLength":36}],)"
+      << R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}],)"
+      << R"("images":[{"uri":"buffer.bin"}]})";
+  EXPECT_EQ(testing::error_message([&] { io::read_mesh_file(path.string()); }),
+            path.string() + ": not a readable glTF file: File not found : buffer.bin");
+  fs::remove_all(dir.parent_path());
+}
+
+TEST(HostileInput, WeldingCoordinatesNearTheDoubleRangeWorks) {
+  // The bounding-box diagonal overflows: a relative tolerance cannot be scaled, so the weld is exact.
+  PolygonMesh mesh;
+  mesh.positions = {{-1.7e308, 0, 0}, {1.7e308, 0, 0}, {0, 1, 0}, {1.7e308, 0, 0}};
+  mesh.add_face({0, 1, 2});
+  mesh.add_face({2, 1, 3});
+  io::NormalsRequest request;
+  request.weld = 1e-3;
+  const io::FileNormals result = io::compute_file_normals(io::make_mesh_file(mesh, io::FileFormat::ply), request);
+  EXPECT_EQ(result.report.welded_vertices, 1u);
+  for (const Vec3d& n : result.normals.values) EXPECT_TRUE(is_finite(n));
 }
 
 }  // namespace
