@@ -38,7 +38,7 @@ Scene with_effects(int up_to) {
     s.objects[0].front.specular = {1, 1, 1, 1};
     s.objects[0].front.shininess = 60;
   }
-  if (up_to >= point) s.lights[0].position[3] = 1;
+  if (up_to >= point) (*s.lights[0].position)[3] = 1;
   if (up_to >= attenuation) s.lights[0].quadratic_attenuation = 0.05;
   if (up_to >= spot) {
     s.lights[0].spot_cutoff = 40;

@@ -183,6 +183,33 @@ std::vector<Configuration> configurations() {
     all.push_back({"separate specular", s, {}});
   }
   {
+    // GL 2.1 applies the spot cone to directional lights too (only attenuation is positional): the cone at
+    // (0, 0, -1) holds the light's direction 30 degrees off its axis, so the lit colour is scaled by cos^10.
+    Scene s = base_scene();
+    s.lights[0].position = {0.3, 0.5, 1, 0};
+    s.lights[0].spot_direction = {0, 0, -1};
+    s.lights[0].spot_cutoff = 40;
+    s.lights[0].spot_exponent = 10;
+    all.push_back({"spot on a directional light", s, {}});
+  }
+  {
+    // A camera off the z axis (30 degrees up; the probe turned to face it): GL's default position (a
+    // headlight) and spot direction are in eye space, not the world's.
+    Scene s = base_scene();
+    s.camera.eye = {0, 1.5, 3 * std::cos(std::numbers::pi / 6)};
+    Transform facing;
+    facing.rotate_axis = {1, 0, 0};
+    facing.rotate_degrees = -30;
+    s.lights[0].position.reset();
+    s.lights[0].spot_direction.reset();
+    s.lights[0].spot_cutoff = 60;
+    s.lights[0].spot_exponent = 2;
+    all.push_back({"default position and spot direction, camera off the axis", s, facing});
+    Scene w = s;
+    w.lights[0].position = {1, 1, 1, 0};  // given in world space; its spot direction still GL's, in eye space
+    all.push_back({"world position, default spot direction, camera off the axis", w, facing});
+  }
+  {
     Scene s = base_scene();
     s.lights[0].position = {0.4, 0.3, 1, 0};
     Transform t;
@@ -201,6 +228,40 @@ TEST(Shading, CpuEquationMatchesMesaFixedFunctionWithinOneLevel) {
     EXPECT_GT(r.lit_probes, r.probes / 3) << c.name;  // the probes did see light
     EXPECT_LE(r.max_difference, 1) << c.name;
   }
+}
+
+TEST(Shading, GlDefaultsAreInEyeSpace) {
+  // The default light's position is the eye's (0, 0, 1, 0) (a headlight) under any view, not the world's.
+  Scene scene = base_scene();
+  scene.camera.eye = {0, 1.5, 2.6};
+  scene.lights[0].position.reset();
+  const Vec3d n = normalized_or_zero(scene.camera.eye);  // faces the camera
+  const Material m = shiny_material();
+  const auto colour = [&](const Scene& s) {
+    return shade(eye_space_lighting(s), m, {0, 0, -3}, transform_normal(view_matrix(s.camera), n));
+  };
+  Scene eye = scene, world = scene;
+  eye.lights[0].position = {0, 0, 1, 0};
+  eye.lights[0].space = LightSpace::eye;
+  world.lights[0].position = {0, 0, 1, 0};
+  EXPECT_EQ(colour(scene), colour(eye));
+  EXPECT_NE(colour(scene), colour(world));
+  // The default spot direction likewise: (0, 0, -1) in eye space, whatever space the light's position is in.
+  scene.lights[0].position = {0, 1, 1, 0};
+  scene.lights[0].spot_cutoff = 60;
+  eye = scene;
+  eye.lights[0].spot_direction = {0, 0, -1};
+  eye.lights[0].space = LightSpace::eye;
+  eye.lights[0].position = std::array<double, 4>{0, 0, 0, 0};
+  const EyeLight by_default = eye_space_lighting(scene).lights[0];
+  EXPECT_EQ(by_default.spot_direction, (Vec3d{0, 0, -1}));
+  // The plan says so.
+  const std::string explained = make_plan(scene).explain();
+  EXPECT_NE(explained.find("spot           on  (cutoff below 180; it applies to directional lights too), GL's default "
+                           "direction (0, 0, -1) in eye space"),
+            std::string::npos)
+      << explained;
+  EXPECT_NE(explained.find("attenuation    off (directional: GL never attenuates it)"), std::string::npos) << explained;
 }
 
 TEST(Shading, ShaderPathMatchesTheCpuEquationInBothSpecularModels) {
@@ -244,18 +305,26 @@ Scene sphere_scene(ShadingMode mode) {
 }
 
 TEST(Shading, ShaderGouraudAndFlatMatchTheFixedFunctionImage) {
-  for (const ShadingMode mode : {ShadingMode::gouraud, ShadingMode::flat}) {
-    const Scene scene = sphere_scene(mode);
-    const EffectPlan plan = make_plan(scene);
-    const auto objects = prepare_objects(scene, plan);
-    const Image fixed = render(scene, plan, objects, RenderPath::fixed_function);
-    const Image shader = render(scene, plan, objects, RenderPath::shader);
-    const ImageDifference d = compare_images(fixed, shader, 1);
-    EXPECT_EQ(d.pixels_over, 0u) << "max difference " << d.max_channel;
-    // Not a blank image: the sphere covers about a fifth of it.
-    const ImageDifference against_black = compare_images(fixed, make_image(256, 256), 0);
-    EXPECT_GT(against_black.pixels_over, 256u * 256 / 8);
-  }
+  for (const bool separate : {false, true})
+    for (const ShadingMode mode : {ShadingMode::gouraud, ShadingMode::flat}) {
+      Scene scene = sphere_scene(mode);
+      if (separate) {
+        // Saturated highlights, where adding the two colours per vertex and per fragment differ most (GL
+        // interpolates primary and secondary apart): 25 levels off before.
+        scene.separate_specular = true;
+        scene.objects[0].front.diffuse = scene.objects[0].back.diffuse = {1, 0.9, 0.6, 1};
+        scene.objects[0].front.shininess = scene.objects[0].back.shininess = 8;
+      }
+      const EffectPlan plan = make_plan(scene);
+      const auto objects = prepare_objects(scene, plan);
+      const Image fixed = render(scene, plan, objects, RenderPath::fixed_function);
+      const Image shader = render(scene, plan, objects, RenderPath::shader);
+      const ImageDifference d = compare_images(fixed, shader, 1);
+      EXPECT_EQ(d.pixels_over, 0u) << "max difference " << d.max_channel << (separate ? ", separate specular" : "");
+      // Not a blank image: the sphere covers about a fifth of it.
+      const ImageDifference against_black = compare_images(fixed, make_image(256, 256), 0);
+      EXPECT_GT(against_black.pixels_over, 256u * 256 / 8);
+    }
 }
 
 TEST(Shading, ThePlanHasOnlyWhatTheSceneCallsFor) {

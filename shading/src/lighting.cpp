@@ -53,11 +53,15 @@ Vec3d transform_normal(const Matrix4& m, Vec3d n) {
 LightingSetup eye_space_lighting(const Scene& scene) {
   LightingSetup setup{scene.global_ambient, {}, scene.specular_model, scene.local_viewer, scene.separate_specular};
   const Matrix4 view = view_matrix(scene.camera);
+  const Matrix4 identity = identity_matrix();
   for (const Light& light : scene.lights) {
-    const Matrix4 m = light.space == LightSpace::world ? view : identity_matrix();
+    // Each field in its own space: a default (unset) position or spot direction is GL's, in eye space.
+    const Matrix4& m = position_space(light) == LightSpace::world ? view : identity;
+    const Matrix4& ms = spot_direction_space(light) == LightSpace::world ? view : identity;
     EyeLight e;
-    const Vec3d p{light.position[0], light.position[1], light.position[2]};
-    const double w = light.position[3];
+    const std::array<double, 4> position = light_position(light);
+    const Vec3d p{position[0], position[1], position[2]};
+    const double w = position[3];
     if (w == 0) {
       const Vec3d d = normalized_or_zero(transform_direction(m, p));
       e.position = {d.x, d.y, d.z, 0};
@@ -68,8 +72,7 @@ LightingSetup eye_space_lighting(const Scene& scene) {
     e.ambient = light.ambient;
     e.diffuse = light.diffuse;
     e.specular = light.specular;
-    const Vec3d s = light.spot_direction;
-    e.spot_direction = normalized_or_zero(transform_direction(m, s));
+    e.spot_direction = normalized_or_zero(transform_direction(ms, light_spot_direction(light)));
     e.spot_exponent = light.spot_exponent;
     e.cos_cutoff = light.spot_cutoff == 180 ? -2 : std::max(0.0, std::cos(light.spot_cutoff * std::numbers::pi / 180));
     e.constant = light.constant_attenuation;
@@ -94,10 +97,11 @@ Rgba shade(const LightingSetup& setup, const Material& m, Vec3d p, Vec3d n) {
       const double d = length(to_light);
       l = normalized_or_zero(to_light);
       attenuation = 1 / (light.constant + light.linear * d + light.quadratic * d * d);
-      if (light.cos_cutoff > -2) {
-        const double s = dot(-l, light.spot_direction);
-        attenuation *= s > light.cos_cutoff ? std::pow(s, light.spot_exponent) : 0;
-      }
+    }
+    // The spot applies to directional lights too (GL 2.1 exempts only their attenuation), with l their direction.
+    if (light.cos_cutoff > -2) {
+      const double s = dot(-l, light.spot_direction);
+      attenuation *= s > light.cos_cutoff ? std::pow(s, light.spot_exponent) : 0;
     }
     const double diffuse = std::max(dot(n, l), 0.0);
     double specular = 0;

@@ -46,10 +46,13 @@ EffectPlan make_plan(const Scene& scene) {
     const Light& light = scene.lights[i];
     LightPlan l;
     l.index = static_cast<int>(i);
-    l.directional = light.position[3] == 0;
+    l.directional = light_position(light)[3] == 0;
+    // GL 2.1 exempts directional lights from attenuation only: their spot cone applies, along their direction.
     l.attenuated = !l.directional && (light.constant_attenuation != 1 || light.linear_attenuation != 0 ||
                                       light.quadratic_attenuation != 0);
-    l.spot = !l.directional && light.spot_cutoff != 180;
+    l.spot = light.spot_cutoff != 180;
+    l.default_position = !light.position;
+    l.default_spot_direction = !light.spot_direction;
     l.ambient = some_product(scene, light.ambient, &Material::ambient);
     l.diffuse = some_product(scene, light.diffuse, &Material::diffuse);
     l.specular = some_product(scene, light.specular, &Material::specular);
@@ -88,9 +91,19 @@ std::string EffectPlan::explain() const {
   std::snprintf(line, sizeof line, "lights             %zu contributing\n", lights.size());
   out += line;
   for (const LightPlan& l : lights) {
-    std::snprintf(line, sizeof line, "  light %d          %s%s%s | ambient %s diffuse %s specular %s\n", l.index,
-                  l.directional ? "directional" : "positional", l.attenuated ? ", attenuated" : "",
-                  l.spot ? ", spot" : "", on_off(l.ambient), on_off(l.diffuse), on_off(l.specular));
+    std::snprintf(line, sizeof line, "  light %d          %s%s | ambient %s diffuse %s specular %s\n", l.index,
+                  l.directional ? "directional" : "positional",
+                  l.default_position ? " (GL's default position, in eye space)" : "", on_off(l.ambient),
+                  on_off(l.diffuse), on_off(l.specular));
+    out += line;
+    std::snprintf(line, sizeof line, "    attenuation    %s %s\n", on_off(l.attenuated),
+                  l.directional  ? "(directional: GL never attenuates it)"
+                  : l.attenuated ? "(k0, k1, k2 not 1, 0, 0)"
+                                 : "(k0, k1, k2 are 1, 0, 0)");
+    out += line;
+    std::snprintf(line, sizeof line, "    spot           %s %s%s\n", on_off(l.spot),
+                  l.spot ? "(cutoff below 180; it applies to directional lights too)" : "(cutoff 180)",
+                  l.spot && l.default_spot_direction ? ", GL's default direction (0, 0, -1) in eye space" : "");
     out += line;
   }
   std::snprintf(line, sizeof line, "specular           %s %s\n", on_off(specular),

@@ -192,18 +192,19 @@ void render_fixed_function(const Scene& scene, const EffectPlan& plan, std::span
   for (const LightPlan& l : plan.lights) {
     const Light& light = scene.lights[static_cast<std::size_t>(l.index)];
     const GLenum id = GL_LIGHT0 + static_cast<GLenum>(l.index);
-    glLoadMatrixd(light.space == LightSpace::world ? view.data() : identity_matrix().data());
-    const std::array<GLfloat, 4> position{
-        static_cast<GLfloat>(light.position[0]), static_cast<GLfloat>(light.position[1]),
-        static_cast<GLfloat>(light.position[2]), static_cast<GLfloat>(light.position[3])};
+    // A default position or spot direction is GL's initial state: set under the identity, in eye space.
+    glLoadMatrixd(position_space(light) == LightSpace::world ? view.data() : identity_matrix().data());
+    const std::array<double, 4> p = light_position(light);
+    const std::array<GLfloat, 4> position{static_cast<GLfloat>(p[0]), static_cast<GLfloat>(p[1]),
+                                          static_cast<GLfloat>(p[2]), static_cast<GLfloat>(p[3])};
     glLightfv(id, GL_POSITION, position.data());
     glLightfv(id, GL_AMBIENT, rgba(l.ambient ? light.ambient : black).data());
     glLightfv(id, GL_DIFFUSE, rgba(l.diffuse ? light.diffuse : black).data());
     glLightfv(id, GL_SPECULAR, rgba(l.specular ? light.specular : black).data());
     if (l.spot) {
-      const GLfloat direction[3] = {static_cast<GLfloat>(light.spot_direction.x),
-                                    static_cast<GLfloat>(light.spot_direction.y),
-                                    static_cast<GLfloat>(light.spot_direction.z)};
+      glLoadMatrixd(spot_direction_space(light) == LightSpace::world ? view.data() : identity_matrix().data());
+      const Vec3d d = light_spot_direction(light);
+      const GLfloat direction[3] = {static_cast<GLfloat>(d.x), static_cast<GLfloat>(d.y), static_cast<GLfloat>(d.z)};
       glLightfv(id, GL_SPOT_DIRECTION, direction);
       glLightf(id, GL_SPOT_CUTOFF, static_cast<GLfloat>(light.spot_cutoff));
       glLightf(id, GL_SPOT_EXPONENT, static_cast<GLfloat>(light.spot_exponent));

@@ -72,6 +72,19 @@ Material notes_material() {
   return m;
 }
 
+std::array<double, 4> light_position(const Light& light) {
+  return light.position.value_or(std::array<double, 4>{0, 0, 1, 0});
+}
+Vec3d light_spot_direction(const Light& light) {
+  return light.spot_direction.value_or(Vec3d{0, 0, -1});
+}
+LightSpace position_space(const Light& light) {
+  return light.position ? light.space : LightSpace::eye;
+}
+LightSpace spot_direction_space(const Light& light) {
+  return light.spot_direction ? light.space : LightSpace::eye;
+}
+
 Scene notes_example_scene() {
   Scene scene;
   Light light = default_light(0);

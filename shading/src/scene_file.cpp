@@ -23,13 +23,21 @@ void read_material(Reader& r, Material& m) {
 }
 
 void read_light(Reader& r, Light& light) {
-  r.numbers("position", light.position);
-  if (light.position[3] != 0 && light.position[3] != 1) r.fail(r.field("position") + "[3]", "w must be 0 or 1");
+  if (r.find("position")) {
+    std::array<double, 4> position{};
+    r.numbers("position", position);
+    if (position[3] != 0 && position[3] != 1) r.fail(r.field("position") + "[3]", "w must be 0 or 1");
+    light.position = position;
+  }
   r.choice("space", light.space, {{"world", LightSpace::world}, {"eye", LightSpace::eye}});
   r.color("ambient", light.ambient);
   r.color("diffuse", light.diffuse);
   r.color("specular", light.specular);
-  r.vector("spot_direction", light.spot_direction);
+  if (r.find("spot_direction")) {
+    Vec3d direction{};
+    r.vector("spot_direction", direction);
+    light.spot_direction = direction;
+  }
   r.number("spot_exponent", light.spot_exponent, 0, 128);
   r.number("spot_cutoff", light.spot_cutoff, 0, 180);
   if (light.spot_cutoff > 90 && light.spot_cutoff != 180)

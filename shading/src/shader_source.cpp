@@ -40,7 +40,14 @@ std::string light_code(const LightPlan& l, const EffectPlan& plan) {
   return s + "  }\n";
 }
 
-// Uniforms and the function lit(p, n, m): eye-space position, unit normal, material.
+// Whether the primary and secondary colours travel apart to the fragment: separate specular lit per vertex,
+// where GL interpolates the two colours separately and adds them per fragment.
+bool split_colours(const EffectPlan& plan) {
+  return plan.separate_specular && !plan.per_pixel;
+}
+
+// Uniforms and the function lit(p, n, m): eye-space position, unit normal, material (with split colours,
+// lit(p, n, m, secondary) returns the clamped primary colour and the clamped secondary apart).
 std::string lighting_code(const EffectPlan& plan) {
   // The material has only the fields some term reads (diffuse always: it carries the alpha).
   bool ambient = plan.global_ambient;
@@ -62,7 +69,8 @@ std::string lighting_code(const EffectPlan& plan) {
     if (l.spot) s += "uniform vec4 " + n + "_spot;  // direction, cos(cutoff)\n";
     if (l.attenuated || l.spot) s += "uniform vec4 " + n + "_attenuation;  // k0, k1, k2, spot exponent\n";
   }
-  s += "vec4 lit(vec3 p, vec3 n, Material m) {\n";
+  s += split_colours(plan) ? "vec4 lit(vec3 p, vec3 n, Material m, out vec3 secondary_colour) {\n"
+                           : "vec4 lit(vec3 p, vec3 n, Material m) {\n";
   s += std::string("  vec3 primary = ") + (plan.emission ? "m.emission.rgb" : "vec3(0.0)") +
        (plan.global_ambient ? " + m.ambient.rgb * global_ambient.rgb" : "") + ";\n";
   if (plan.specular) {
@@ -72,6 +80,8 @@ std::string lighting_code(const EffectPlan& plan) {
   for (const LightPlan& l : plan.lights) s += light_code(l, plan);
   if (!plan.specular)
     s += "  vec3 color = clamp(primary, 0.0, 1.0);\n";
+  else if (split_colours(plan))
+    s += "  secondary_colour = clamp(secondary, 0.0, 1.0);\n  vec3 color = clamp(primary, 0.0, 1.0);\n";
   else if (plan.separate_specular)
     s += "  vec3 color = clamp(clamp(primary, 0.0, 1.0) + clamp(secondary, 0.0, 1.0), 0.0, 1.0);\n";
   else
@@ -98,11 +108,17 @@ std::string vertex_shader_source(const EffectPlan& plan) {
   // Per vertex: lit here, the colours interpolated (gouraud) or taken from the last vertex (flat), as GL does.
   const std::string qualifier = plan.shading == ShadingMode::flat ? "flat out" : "out";
   s += lighting_code(plan);
+  const bool split = split_colours(plan);
   s += qualifier + " vec4 front_color;\n";
   if (plan.two_sided) s += qualifier + " vec4 back_color;\n";
-  s += "void main() {\n  vec4 p = gl_ModelViewMatrix * gl_Vertex;\n  vec3 n = unit(gl_NormalMatrix * gl_Normal);\n"
-       "  front_color = lit(p.xyz, n, front_material);\n";
-  if (plan.two_sided) s += "  back_color = lit(p.xyz, -n, back_material);\n";
+  if (split) s += qualifier + " vec3 front_secondary;\n";
+  if (split && plan.two_sided) s += qualifier + " vec3 back_secondary;\n";
+  s += "void main() {\n  vec4 p = gl_ModelViewMatrix * gl_Vertex;\n  vec3 n = unit(gl_NormalMatrix * gl_Normal);\n";
+  s += split ? "  front_color = lit(p.xyz, n, front_material, front_secondary);\n"
+             : "  front_color = lit(p.xyz, n, front_material);\n";
+  if (plan.two_sided)
+    s += split ? "  back_color = lit(p.xyz, -n, back_material, back_secondary);\n"
+               : "  back_color = lit(p.xyz, -n, back_material);\n";
   s += "  gl_Position = gl_ProjectionMatrix * p;\n}\n";
   return s;
 }
@@ -124,8 +140,18 @@ std::string fragment_shader_source(const EffectPlan& plan) {
   const std::string qualifier = plan.shading == ShadingMode::flat ? "flat in" : "in";
   s += qualifier + " vec4 front_color;\n";
   if (plan.two_sided) s += qualifier + " vec4 back_color;\n";
-  s += plan.two_sided ? "void main() { gl_FragColor = gl_FrontFacing ? front_color : back_color; }\n"
-                      : "void main() { gl_FragColor = front_color; }\n";
+  if (!split_colours(plan)) {
+    s += plan.two_sided ? "void main() { gl_FragColor = gl_FrontFacing ? front_color : back_color; }\n"
+                        : "void main() { gl_FragColor = front_color; }\n";
+    return s;
+  }
+  // The two colours interpolated apart, added here, as GL does with separate specular.
+  s += qualifier + " vec3 front_secondary;\n";
+  if (plan.two_sided) s += qualifier + " vec3 back_secondary;\n";
+  s += "vec4 sum(vec4 primary, vec3 secondary) { return vec4(clamp(primary.rgb + secondary, 0.0, 1.0), primary.a); }\n";
+  s += plan.two_sided ? "void main() {\n  gl_FragColor = gl_FrontFacing ? sum(front_color, front_secondary)\n"
+                        "                               : sum(back_color, back_secondary);\n}\n"
+                      : "void main() { gl_FragColor = sum(front_color, front_secondary); }\n";
   return s;
 }
 

@@ -11,11 +11,12 @@
 namespace normals::shading {
 
 struct LightPlan {
-  int index = 0;                                            // in Scene::lights
-  bool directional = false;                                 // w = 0
-  bool attenuated = false;                                  // positional with k0 != 1, k1 or k2 != 0
-  bool spot = false;                                        // positional with a cutoff below 180
-  bool ambient = false, diffuse = false, specular = false;  // terms with non-zero light and material colours
+  int index = 0;                                                  // in Scene::lights
+  bool directional = false;                                       // w = 0
+  bool attenuated = false;                                        // positional with k0 != 1, k1 or k2 != 0
+  bool spot = false;                                              // a cutoff below 180 (directional lights too)
+  bool default_position = false, default_spot_direction = false;  // GL's initial values, in eye space
+  bool ambient = false, diffuse = false, specular = false;        // terms with non-zero light and material colours
 };
 
 // face: flat shading needs nothing else; exact: the analytic surfaces' own; request: the scene's normals request

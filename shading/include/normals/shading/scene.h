@@ -38,17 +38,25 @@ struct Camera {
 enum class LightSpace { world, eye };  // eye: fixed to the camera (a headlight), as set under an identity modelview
 
 struct Light {
-  std::array<double, 4> position{0, 0, 1, 0};  // w = 0: directional (towards the light), w = 1: positional
-  LightSpace space = LightSpace::world;
+  // w = 0: directional (towards the light), w = 1: positional. Unset: GL's initial (0, 0, 1, 0) in eye space, a
+  // headlight, whatever `space` says (GL's initial state is in eye coordinates).
+  std::optional<std::array<double, 4>> position;
+  LightSpace space = LightSpace::world;  // of the position and spot direction the scene gives
   Rgba ambient{0, 0, 0, 1};
-  Rgba diffuse{0, 0, 0, 1};   // light 0: (1, 1, 1, 1)
-  Rgba specular{0, 0, 0, 1};  // light 0: (1, 1, 1, 1)
-  Vec3d spot_direction{0, 0, -1};
-  double spot_exponent = 0;  // [0, 128]
-  double spot_cutoff = 180;  // degrees, [0, 90] or 180 (no spot)
+  Rgba diffuse{0, 0, 0, 1};             // light 0: (1, 1, 1, 1)
+  Rgba specular{0, 0, 0, 1};            // light 0: (1, 1, 1, 1)
+  std::optional<Vec3d> spot_direction;  // unset: GL's initial (0, 0, -1) in eye space
+  double spot_exponent = 0;             // [0, 128]
+  double spot_cutoff = 180;             // degrees, [0, 90] or 180 (no spot)
   double constant_attenuation = 1, linear_attenuation = 0, quadratic_attenuation = 0;  // >= 0
 };
 Light default_light(int index);  // GL's defaults: light 0 white, the others dark
+
+// A light's position and spot direction with GL's defaults filled in, and the space each is in.
+std::array<double, 4> light_position(const Light& light);
+Vec3d light_spot_direction(const Light& light);
+LightSpace position_space(const Light& light);
+LightSpace spot_direction_space(const Light& light);
 
 struct Material {
   Rgba ambient{0.2, 0.2, 0.2, 1};
