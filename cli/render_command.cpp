@@ -22,6 +22,7 @@ struct RenderOptions {
   std::string output;
   std::string size;
   std::string path = "auto";
+  std::string view;  // empty: the preview's iso view without a scene, the scene's camera with one
   bool explain = false;
 };
 
@@ -70,6 +71,12 @@ int run_render(const RenderOptions& options) {
     scene.camera.height = h;
   }
 
+  if (!options.view.empty() || options.scene_file.empty()) {
+    const std::optional<shading::ViewAngles> view =
+        shading::parse_view(options.view.empty() ? std::string_view("iso") : std::string_view(options.view));
+    if (!view) throw CLI::ValidationError("--view", std::string("expected ") + shading::view_names);
+    shading::look_from(scene, *view);
+  }
   const shading::EffectPlan plan = shading::make_plan(scene);
   shading::RenderPath path;
   if (options.path == "shader")
@@ -113,6 +120,9 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("-o,--output", options->output, "Output PNG")->required();
   sub->add_option("--size", options->size, "Image size WIDTHxHEIGHT (default: the scene's, 512x512)");
   sub->add_option("--path", options->path, "auto | fixed-function | shader")->capture_default_str();
+  sub->add_option("--view", options->view,
+                  std::string("Where to look from: ") + shading::view_names +
+                      " (default without a scene: iso; the mesh fills the frame, the light turns with the view)");
   sub->add_flag("--explain", options->explain, "Print the effects in play, on or off, and why");
   sub->footer(
       "A mesh file's own normals are shown where it has them; --weighting or --crease computes them instead.\n"

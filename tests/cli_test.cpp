@@ -13,6 +13,7 @@
 #include "normals/io/mesh_file.h"
 #include "normals/methods.h"
 #include "normals/shading/image.h"
+#include "normals/shading/scene.h"
 #include "normals/surfaces/tessellate.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
@@ -754,6 +755,43 @@ TEST_F(Cli, ImplicitRefusesWhatItCannotFinish) {
   EXPECT_FALSE(fs::exists(file("t.ply")));
   // Sizes beyond what a mesh can index are usage errors, not undefined behaviour.
   EXPECT_EQ(run("generate sphere --resolution 2147483647 -o " + file("g.ply").string()).exit_code, 2);
+}
+
+// The lit region's bounding box (as a fraction of the image side) and how much of that box it fills.
+struct Silhouette {
+  double width = 0, height = 0, fill = 0;
+};
+Silhouette silhouette_of(const shading::Image& image) {
+  int x0 = image.width, x1 = -1, y0 = image.height, y1 = -1;
+  std::size_t covered = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      if (p[0] + p[1] + p[2] == 0) continue;
+      ++covered;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  if (x1 < 0) return {};
+  const double box = double(x1 - x0 + 1) * (y1 - y0 + 1);
+  return {double(x1 - x0 + 1) / image.width, double(y1 - y0 + 1) / image.height, covered / box};
+}
+
+TEST_F(Cli, TheDefaultPreviewLooksAtAMeshFromThreeQuartersAndFillsTheFrame) {
+  const std::string cube = NORMALS_DATA_DIR "/meshes/cube.obj";
+  ASSERT_EQ(run("render " + cube + " -o " + file("iso.png").string() + " --size 256x256").exit_code, 0);
+  const Silhouette iso = silhouette_of(shading::read_png(file("iso.png").string()));
+  // A hexagon fills 3/4 of its bounding box where a square fills all of it; it spans most of the frame.
+  EXPECT_GT(iso.fill, 0.65);
+  EXPECT_LT(iso.fill, 0.85);
+  EXPECT_GT(iso.width, 0.75);
+  EXPECT_GT(iso.height, 0.75);
+  ASSERT_EQ(run("render " + cube + " -o " + file("front.png").string() + " --size 256x256 --view front").exit_code, 0);
+  const Silhouette front = silhouette_of(shading::read_png(file("front.png").string()));
+  EXPECT_GT(front.fill, 0.97);  // face-on: a square
+  EXPECT_EQ(run("render " + cube + " -o " + file("a.png").string() + " --size 64x64 --view 30,20").exit_code, 0);
+  const ProgramRun bad = run("render " + cube + " -o " + file("b.png").string() + " --view sideways");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, std::string("error: --view: expected ") + shading::view_names + "\nRun with --help for usage.\n");
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 #include "normals/shading/scene.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <utility>
 
 namespace normals::shading {
 
@@ -83,6 +86,51 @@ LightSpace position_space(const Light& light) {
 }
 LightSpace spot_direction_space(const Light& light) {
   return light.spot_direction ? light.space : LightSpace::eye;
+}
+
+std::optional<ViewAngles> parse_view(std::string_view text) {
+  static const std::pair<std::string_view, ViewAngles> named[] = {
+      {"front", {0, 0}}, {"back", {180, 0}},   {"left", {-90, 0}}, {"right", {90, 0}},
+      {"top", {0, 90}},  {"bottom", {0, -90}}, {"iso", {}}};
+  for (const auto& [name, view] : named)
+    if (text == name) return view;
+  double azimuth = 0, elevation = 0;
+  char extra = 0;
+  const std::string copy(text);
+  if (std::sscanf(copy.c_str(), "%lf,%lf%c", &azimuth, &elevation, &extra) != 2 || !std::isfinite(azimuth) ||
+      !(elevation >= -90 && elevation <= 90))
+    return std::nullopt;
+  return ViewAngles{azimuth, elevation};
+}
+
+void look_from(Scene& scene, const ViewAngles& view, double fill) {
+  const double a = view.azimuth_degrees * std::numbers::pi / 180, e = view.elevation_degrees * std::numbers::pi / 180;
+  const Vec3d back{std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a)};  // from the target to the eye
+  // The view's right and up: from the front view's by the same turn (straight above or below, the up vector
+  // follows the azimuth, so the picture does not spin).
+  const Vec3d right{std::cos(a), 0, -std::sin(a)};
+  const Vec3d up = cross(back, right);
+  Camera& camera = scene.camera;
+  const double half_fov = camera.fov_y_degrees * std::numbers::pi / 360;
+  const double aspect = std::min(1.0, static_cast<double>(camera.width) / camera.height);
+  // The sphere's angular radius should be `fill` of the half field of view across the smaller side.
+  const double half_angle = std::atan(fill * aspect * std::tan(half_fov));
+  const double distance = 1 / std::sin(half_angle);
+  camera.target = {0, 0, 0};
+  camera.eye = distance * back;
+  camera.up = up;
+  camera.near = std::max(1e-3, distance - 2);
+  camera.far = distance + 2;
+  for (Light& light : scene.lights) {
+    if (!light.position || light.space != LightSpace::world) continue;
+    std::array<double, 4>& p = *light.position;
+    const Vec3d q = p[0] * right + p[1] * up + p[2] * back;
+    p = {q.x, q.y, q.z, p[3]};
+    if (light.spot_direction) {
+      const Vec3d d = *light.spot_direction;
+      light.spot_direction = d.x * right + d.y * up + d.z * back;
+    }
+  }
 }
 
 Scene notes_example_scene() {

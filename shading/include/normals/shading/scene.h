@@ -9,6 +9,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -115,6 +116,22 @@ struct Scene {
   bool exact_normals = false;  // analytic surfaces: their exact normals instead of computed ones
   Rgba background{0, 0, 0, 1};
 };
+
+// Where a preview looks from: azimuth about +y from the front (+z), elevation above the xz plane, in degrees.
+struct ViewAngles {
+  double azimuth_degrees = 45;
+  double elevation_degrees = 35.264389682754654;  // atan(1 / sqrt 2): isometric, a cube's outline a hexagon
+};
+
+// "front", "back", "left", "right", "top", "bottom", "iso" (the default), or "AZ,EL" in degrees (elevation in
+// [-90, 90]); nullopt for anything else.
+std::optional<ViewAngles> parse_view(std::string_view text);
+inline constexpr const char* view_names = "front, back, left, right, top, bottom, iso, or AZ,EL in degrees";
+
+// Looks at the unit sphere (where fit_to_unit_sphere puts a mesh) from `view`, near enough that the sphere
+// fills `fill` of the image's smaller side; lights whose position is given in world space turn with the
+// view, so that they stand where they stood relative to the front view (the lit side keeps facing the camera).
+void look_from(Scene& scene, const ViewAngles& view, double fill = 0.95);
 
 // The course notes' material: ambient 0.2, diffuse (1, 0.8, 0), specular 1, shininess 100.
 Material notes_material();
