@@ -1,6 +1,7 @@
 // End-to-end tests of the `normals` program: exit codes, messages, and what is (not) left on disk.
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -601,10 +602,11 @@ TEST_F(Cli, RenderShowsTheFilesOwnNormals) {
       "property list uchar int vertex_indices\nend_header\n";
   const fs::path quad =
       write("quad.ply", header + "-1 -1 0 0 0 -1\n1 -1 0 0 0 -1\n1 1 0 0 0 -1\n-1 1 0 0 0 -1\n4 0 1 2 3\n");
-  const ProgramRun own = run("render " + quad.string() + " -o " + file("own.png").string() + " --explain");
+  const ProgramRun own = run("render " + quad.string() + " -o " + file("own.png").string() + " --explain --view front");
   ASSERT_EQ(own.exit_code, 0) << own.err;
   EXPECT_NE(own.out.find("0 vertex, 0 corner, 0 exact; from the file 4;"), std::string::npos) << own.out;
-  ASSERT_EQ(run("render " + quad.string() + " -o " + file("computed.png").string() + " --weighting angle").exit_code,
+  ASSERT_EQ(run("render " + quad.string() + " -o " + file("computed.png").string() + " --weighting angle --view front")
+                .exit_code,
             0);
   const shading::Image a = shading::read_png(file("own.png").string());
   const shading::Image b = shading::read_png(file("computed.png").string());
@@ -704,18 +706,18 @@ TEST_F(Cli, ErrorsAreOneLineWhateverTheFileName) {
 TEST_F(Cli, ATerminatedWriteLeavesNoTemporaryFile) {
   // A large output, and SIGTERM as soon as its temporary file appears.
   const fs::path big = file("big.ply");
-  ASSERT_EQ(run("generate sphere --tessellation ico --resolution 1200 -q -o " + big.string()).exit_code, 0);
+  ASSERT_EQ(run("generate sphere --tessellation ico --resolution 1800 -q -o " + big.string()).exit_code, 0);
   const pid_t child = ::fork();
   if (child == 0) {
     ::execl(NORMALS_BINARY, NORMALS_BINARY, "compute", big.c_str(), "-o", file("out.obj").c_str(), "--ascii",
             static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  // Polled without sleeping, for up to a minute (a loaded machine may take long to start the child).
   bool seen = false;
-  for (int i = 0; i < 20000 && !seen; ++i) {
+  const auto start = std::chrono::steady_clock::now();
+  while (!seen && std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
     for (const std::string& name : listing()) seen = seen || name.find(".tmp.") != std::string::npos;
-    if (!seen) ::usleep(500);
-  }
   ::kill(child, SIGTERM);
   int status = 0;
   ::waitpid(child, &status, 0);
