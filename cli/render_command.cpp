@@ -22,6 +22,7 @@ struct RenderOptions {
   std::string output;
   std::string size;
   std::string path = "auto";
+  std::string color = "lit";
   std::string view;  // empty: the preview's iso view without a scene, the scene's camera with one
   bool explain = false;
 };
@@ -77,12 +78,20 @@ int run_render(const RenderOptions& options) {
     if (!view) throw CLI::ValidationError("--view", std::string("expected ") + shading::view_names);
     shading::look_from(scene, *view);
   }
+  if (options.color == "normals")
+    scene.color = shading::ColorMode::normals;
+  else if (options.color != "lit")
+    throw CLI::ValidationError("--color", "expected lit or normals");
   const shading::EffectPlan plan = shading::make_plan(scene);
   shading::RenderPath path;
+  if (options.path == "shader" && scene.color != shading::ColorMode::lit)
+    throw CLI::ValidationError("--path", "--color normals is drawn by the fixed function: give --path auto");
   if (options.path == "shader")
     path = shading::RenderPath::shader;
   else if (options.path == "fixed-function")
     path = shading::RenderPath::fixed_function;
+  else if (options.path == "auto" && scene.color != shading::ColorMode::lit)
+    path = shading::RenderPath::fixed_function;  // unlit colours are drawn by the fixed function
   else if (options.path == "auto")
     path = plan.per_pixel || (plan.specular && plan.specular_model == shading::SpecularModel::phong)
                ? shading::RenderPath::shader
@@ -120,6 +129,9 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("-o,--output", options->output, "Output PNG")->required();
   sub->add_option("--size", options->size, "Image size WIDTHxHEIGHT (default: the scene's, 512x512)");
   sub->add_option("--path", options->path, "auto | fixed-function | shader")->capture_default_str();
+  sub->add_option("--color", options->color,
+                  "lit (the lighting) | normals (0.5 n + 0.5 of the world-space unit normal, unlit)")
+      ->capture_default_str();
   sub->add_option("--view", options->view,
                   std::string("Where to look from: ") + shading::view_names +
                       " (default without a scene: iso; the mesh fills the frame, the light turns with the view)");

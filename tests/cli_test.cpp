@@ -796,5 +796,37 @@ TEST_F(Cli, TheDefaultPreviewLooksAtAMeshFromThreeQuartersAndFillsTheFrame) {
   EXPECT_EQ(bad.err, std::string("error: --view: expected ") + shading::view_names + "\nRun with --help for usage.\n");
 }
 
+TEST_F(Cli, NormalsAsColoursDecodeBackToTheSpheresNormals) {
+  ASSERT_EQ(run("generate sphere --resolution 96 -q -o " + file("s.obj").string()).exit_code, 0);
+  ASSERT_EQ(run("render " + file("s.obj").string() + " --color normals --view front --size 256x256 -o " +
+                file("n.png").string())
+                .exit_code,
+            0);
+  const shading::Image image = shading::read_png(file("n.png").string());
+  const auto decoded = [&](int x, int y) {
+    const std::uint8_t* p = image.pixel(x, y);
+    return Vec3d{p[0] / 127.5 - 1, p[1] / 127.5 - 1, p[2] / 127.5 - 1};
+  };
+  int left = image.width, right = -1, top = image.height, bottom = -1;
+  std::size_t covered = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      if (p[0] + p[1] + p[2] == 0) continue;
+      ++covered;
+      const Vec3d n = decoded(x, y);
+      ASSERT_NEAR(length(n), 1, 0.03) << x << " " << y;  // unit, to the colours' 8 bits
+      ASSERT_GT(n.z, -0.02) << x << " " << y;            // seen from the front: every normal faces it
+      left = std::min(left, x), right = std::max(right, x), top = std::min(top, y), bottom = std::max(bottom, y);
+    }
+  ASSERT_GT(covered, 256u * 256 / 2);
+  const int cx = (left + right) / 2, cy = (top + bottom) / 2;
+  EXPECT_LT(testing::angle_between(decoded(cx, cy), {0, 0, 1}), 0.05);
+  // Towards the outline the normals turn to +x at the right, +y at the top (row 0 is the top).
+  EXPECT_GT(decoded(right - 2, cy).x, 0.8);
+  EXPECT_GT(decoded(cx, top + 2).y, 0.8);
+  EXPECT_LT(decoded(left + 2, cy).x, -0.8);
+}
+
 }  // namespace
 }  // namespace normals

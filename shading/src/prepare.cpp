@@ -8,6 +8,7 @@
 #include "normals/face_normals.h"
 #include "normals/io/file_normals.h"
 #include "normals/io/mesh_file.h"
+#include "normals/shading/lighting.h"
 #include "normals/shading/render.h"
 #include "normals/surfaces/tessellate.h"
 
@@ -97,6 +98,14 @@ Vec3f to_float(Vec3d v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
 }
 
+// 0.5 n + 0.5 of the unit world-space normal (the model matrix's inverse transpose applied); a zero normal is
+// mid-grey, the colour of n = 0.
+std::array<float, 4> normal_colour(const Matrix4& model, Vec3d n) {
+  const Vec3d w = normalized_or_zero(transform_normal(model, n));
+  return {static_cast<float>(0.5 * w.x + 0.5), static_cast<float>(0.5 * w.y + 0.5), static_cast<float>(0.5 * w.z + 0.5),
+          1.0f};
+}
+
 }  // namespace
 
 std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan& plan, NormalsComputed* computed) {
@@ -123,6 +132,7 @@ std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan
       if (added) {
         d.positions.push_back(to_float(mesh.positions[key.vertex]));
         d.normals.push_back(n);
+        if (scene.color == ColorMode::normals) d.colors.push_back(normal_colour(d.model, corner_normals[c]));
       }
       return it->second;
     };

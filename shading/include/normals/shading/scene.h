@@ -67,8 +67,11 @@ struct Material {
   double shininess = 0;  // [0, 128]
 };
 
-enum class ShadingMode { flat, gouraud, phong };  // face normals; lit per vertex; normals interpolated, lit per pixel
-enum class SpecularModel { phong, blinn };        // (v.r)^s as the course notes write it; (n.h)^s as GL computes it
+enum class ShadingMode { flat, gouraud, phong };
+// What the colour of a surface shows: the lighting, or the normals themselves as 0.5 n + 0.5 with n the unit
+// world-space normal (x red, y green, z blue: the usual normal-map colours), unlit.
+enum class ColorMode { lit, normals };      // face normals; lit per vertex; normals interpolated, lit per pixel
+enum class SpecularModel { phong, blinn };  // (v.r)^s as the course notes write it; (n.h)^s as GL computes it
 
 // Column-major 4x4, as OpenGL takes it.
 using Matrix4 = std::array<double, 16>;
@@ -114,6 +117,7 @@ struct Scene {
   // request's method, crease and sharp-edge sources (the file's smoothing groups among them).
   io::NormalsRequest normals = render_normals_request();
   bool exact_normals = false;  // analytic surfaces: their exact normals instead of computed ones
+  ColorMode color = ColorMode::lit;
   Rgba background{0, 0, 0, 1};
 };
 
