@@ -759,23 +759,32 @@ TEST_F(Cli, ImplicitRefusesWhatItCannotFinish) {
   EXPECT_EQ(run("generate sphere --resolution 2147483647 -o " + file("g.ply").string()).exit_code, 2);
 }
 
-// The lit region's bounding box (as a fraction of the image side) and how much of that box it fills.
+// The pixels that are not background (black), and their bounding box.
 struct Silhouette {
-  double width = 0, height = 0, fill = 0;
-};
-Silhouette silhouette_of(const shading::Image& image) {
-  int x0 = image.width, x1 = -1, y0 = image.height, y1 = -1;
+  int left = 0, right = -1, top = 0, bottom = -1;  // pixel bounds, inclusive
   std::size_t covered = 0;
+  double width = 0, height = 0, fill = 0;  // the box as fractions of the image, and how much of it is covered
+};
+template <class Each>
+Silhouette silhouette_of(const shading::Image& image, const Each& each) {
+  Silhouette s{image.width, -1, image.height, -1};
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) {
       const std::uint8_t* p = image.pixel(x, y);
       if (p[0] + p[1] + p[2] == 0) continue;
-      ++covered;
-      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      ++s.covered;
+      s.left = std::min(s.left, x), s.right = std::max(s.right, x);
+      s.top = std::min(s.top, y), s.bottom = std::max(s.bottom, y);
+      each(x, y);
     }
-  if (x1 < 0) return {};
-  const double box = double(x1 - x0 + 1) * (y1 - y0 + 1);
-  return {double(x1 - x0 + 1) / image.width, double(y1 - y0 + 1) / image.height, covered / box};
+  if (s.right < 0) return {};
+  s.width = double(s.right - s.left + 1) / image.width;
+  s.height = double(s.bottom - s.top + 1) / image.height;
+  s.fill = s.covered / (double(s.right - s.left + 1) * (s.bottom - s.top + 1));
+  return s;
+}
+Silhouette silhouette_of(const shading::Image& image) {
+  return silhouette_of(image, [](int, int) {});
 }
 
 TEST_F(Cli, TheDefaultPreviewLooksAtAMeshFromThreeQuartersAndFillsTheFrame) {
@@ -807,19 +816,18 @@ TEST_F(Cli, NormalsAsColoursDecodeBackToTheSpheresNormals) {
     const std::uint8_t* p = image.pixel(x, y);
     return Vec3d{p[0] / 127.5 - 1, p[1] / 127.5 - 1, p[2] / 127.5 - 1};
   };
-  int left = image.width, right = -1, top = image.height, bottom = -1;
-  std::size_t covered = 0;
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const std::uint8_t* p = image.pixel(x, y);
-      if (p[0] + p[1] + p[2] == 0) continue;
-      ++covered;
-      const Vec3d n = decoded(x, y);
-      ASSERT_NEAR(length(n), 1, 0.03) << x << " " << y;  // unit, to the colours' 8 bits
-      ASSERT_GT(n.z, -0.02) << x << " " << y;            // seen from the front: every normal faces it
-      left = std::min(left, x), right = std::max(right, x), top = std::min(top, y), bottom = std::max(bottom, y);
+  bool all_unit_and_facing = true;
+  const Silhouette disc = silhouette_of(image, [&](int x, int y) {
+    const Vec3d n = decoded(x, y);
+    // Unit to the colours' 8 bits, and seen from the front every normal faces the camera.
+    if (std::fabs(length(n) - 1) > 0.03 || n.z < -0.02) {
+      ADD_FAILURE() << "pixel " << x << " " << y << ": " << n.x << " " << n.y << " " << n.z;
+      all_unit_and_facing = false;
     }
-  ASSERT_GT(covered, 256u * 256 / 2);
+  });
+  ASSERT_TRUE(all_unit_and_facing);
+  ASSERT_GT(disc.covered, 256u * 256 / 2);
+  const int left = disc.left, right = disc.right, top = disc.top, bottom = disc.bottom;
   const int cx = (left + right) / 2, cy = (top + bottom) / 2;
   EXPECT_LT(testing::angle_between(decoded(cx, cy), {0, 0, 1}), 0.05);
   // Towards the outline the normals turn to +x at the right, +y at the top (row 0 is the top).
