@@ -1,6 +1,7 @@
 #include "normals/io/file_io.h"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -287,14 +288,25 @@ void write_file_atomically(const std::string& path,
                         " other hard link(s), which replacing it would break: write to another name");
   }
   std::string temporary = temporary_name(target);
+  // The file and its registration for the signal handler come into being together: the cleanup signals wait
+  // (blocked) until the name is registered, so none can leave the file behind.
+  sigset_t cleanup_signals, previous_mask;
+  sigemptyset(&cleanup_signals);
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) sigaddset(&cleanup_signals, signal);
+  ::pthread_sigmask(SIG_BLOCK, &cleanup_signals, &previous_mask);
   const int fd = ::mkstemp(temporary.data());
+  const int mkstemp_error = errno;
+  if (fd >= 0) {
+    std::memcpy(pending_temporary, temporary.c_str(), std::min(temporary.size() + 1, sizeof pending_temporary));
+    pending.store(temporary.size() < sizeof pending_temporary);
+  }
+  ::pthread_sigmask(SIG_SETMASK, &previous_mask, nullptr);
   if (fd < 0)
-    throw IoError(path, 0, -1, std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
-  std::memcpy(pending_temporary, temporary.c_str(), std::min(temporary.size() + 1, sizeof pending_temporary));
-  pending.store(temporary.size() < sizeof pending_temporary);
+    throw IoError(path, 0, -1,
+                  std::string("cannot create a temporary file beside it: ") + std::strerror(mkstemp_error));
   const auto forget = [&] {
+    ::unlink(temporary.c_str());  // before forgetting it: a signal in between finds nothing left to remove
     pending.store(false);
-    ::unlink(temporary.c_str());
   };
   const auto fail = [&](const char* what) {
     const int saved = errno;
