@@ -112,7 +112,7 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("B", options->second, "Second mesh with normals, same faces");
   NormalsOptionSet set;
   set.method_flag = "--method,-w,--weighting";
-  CLI::Option* method = add_normals_options(*sub, options->normals, set);
+  CLI::Option* method = add_normals_options(*sub, options->normals, set).method;
   sub->footer(
       "With --method: A's own normals against the normals compute would write for A with the same options.\n"
       "Methods:\n" +

@@ -31,24 +31,30 @@ void on_time_limit(int) {
   ::_exit(1);
 }
 
-void limit_cpu_time(double seconds) {
-  if (seconds <= 0) return;
+// Limits the CPU time from now on to `seconds` more (none for 0); returns the limit it replaced.
+rlimit limit_cpu_time(double seconds) {
+  rlimit previous{};
+  ::getrlimit(RLIMIT_CPU, &previous);
+  if (seconds <= 0) return previous;
   rusage used{};
   ::getrusage(RUSAGE_SELF, &used);
   const double spent = static_cast<double>(used.ru_utime.tv_sec + used.ru_stime.tv_sec);
-  rlimit limit{};
-  ::getrlimit(RLIMIT_CPU, &limit);
+  rlimit limit = previous;
   const auto wanted = static_cast<rlim_t>(std::ceil(spent + seconds));
-  if (limit.rlim_max != RLIM_INFINITY && wanted > limit.rlim_max) return;  // a tighter limit is already set
+  if (limit.rlim_max != RLIM_INFINITY && wanted > limit.rlim_max) return previous;  // a tighter limit is set
   limit.rlim_cur = wanted;
   ::signal(SIGXCPU, on_time_limit);
   ::setrlimit(RLIMIT_CPU, &limit);
+  return previous;
 }
 
 PolygonMesh polygonized(const implicit::ImplicitShape& shape, double facet_size, double time_limit) {
 #ifdef NORMALS_HAVE_POLYGONIZE
-  limit_cpu_time(time_limit);
-  return implicit::polygonize(shape, {.facet_size = facet_size});
+  const rlimit previous = limit_cpu_time(time_limit);
+  PolygonMesh mesh = implicit::polygonize(shape, {.facet_size = facet_size});
+  ::setrlimit(RLIMIT_CPU, &previous);  // the budget is polygonizing's: computing and writing are not limited
+  ::signal(SIGXCPU, SIG_DFL);
+  return mesh;
 #else
   (void)shape;
   (void)facet_size;

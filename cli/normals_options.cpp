@@ -1,5 +1,6 @@
 #include "normals_options.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "normals/io/sharp_edges.h"
@@ -19,62 +20,62 @@ CLI::Validator number_in(double low, double high) {
       "NUMBER in " + range);
 }
 
-CLI::Option* add_normals_options(CLI::App& command, NormalsOptions& options, const NormalsOptionSet& set) {
+NormalsOptionHandles add_normals_options(CLI::App& command, NormalsOptions& options, const NormalsOptionSet& set) {
+  NormalsOptionHandles handles;
+  const auto keep = [&handles](CLI::Option* option) {
+    handles.all.push_back(option);
+    return option;
+  };
   std::vector<std::string> names;
   for (const MethodInfo& m : registered_methods()) names.emplace_back(m.name);
   if (set.exact) names.emplace_back("exact");
-  CLI::Option* method =
+  handles.method =
+      keep(command
+               .add_option(set.method_flag, options.method,
+                           "Normal method: " + method_names(", ") + (set.exact ? ", or exact (analytic surfaces)" : ""))
+               ->check(CLI::IsMember(names))
+               ->capture_default_str());
+  handles.crease = keep(
       command
-          .add_option(set.method_flag, options.method,
-                      "Normal method: " + method_names(", ") + (set.exact ? ", or exact (analytic surfaces)" : ""))
-          ->check(CLI::IsMember(names))
-          ->capture_default_str();
-  command
-      .add_option("--crease", options.crease,
-                  "Corner normals: edges whose faces meet at more than DEG degrees are sharp (0: all, 180: none)")
-      ->check(number_in(0, 180));
+          .add_option("--crease", options.crease,
+                      "Corner normals: edges whose faces meet at more than DEG degrees are sharp (0: all, 180: none)")
+          ->check(number_in(0, 180)));
   if (set.sharp_sources) {
-    command.add_flag("--ignore-smoothing-groups", options.ignore_smoothing_groups,
-                     "Do not take OBJ smoothing groups (s) as sharp edges");
-    command.add_flag("--keep-sharp-from-normals", options.keep_sharp_from_normals,
-                     "Every edge across which the file's own normals differ stays sharp");
-    command.add_flag("--ignore-normal-splits", options.ignore_normal_splits,
-                     "Welded copies of a vertex with different normals of the file's own do not keep their edge sharp");
+    keep(command.add_flag("--ignore-smoothing-groups", options.ignore_smoothing_groups,
+                          "Do not take OBJ smoothing groups (s) as sharp edges"));
+    keep(command.add_flag("--keep-sharp-from-normals", options.keep_sharp_from_normals,
+                          "Every edge across which the file's own normals differ stays sharp"));
+    keep(command.add_flag("--ignore-normal-splits", options.ignore_normal_splits,
+                          "Welded copies of a vertex with different normals of the file's own do not keep their edge "
+                          "sharp"));
   }
   if (set.sharp_edge_file)
-    command.add_option("--sharp-edges", options.sharp_edges_file,
-                       "File of sharp edges, one a line: two 0-based vertex indices");
+    keep(command.add_option("--sharp-edges", options.sharp_edges_file,
+                            "File of sharp edges, one a line: two 0-based vertex indices"));
   if (set.weld_and_orient) {
-    command
-        .add_option("--weld", options.weld,
-                    "Weld vertices by position within EPS times the bounding-box diagonal (default: exactly equal "
-                    "positions); the file's vertices are kept")
-        ->expected(0, 1)
-        ->default_str("0")
-        ->check(number_in(0, 1));
-    command.add_flag("--no-weld", options.no_weld, "Compute over the file's vertices as they are, seams included");
-    command.add_flag("--orient", options.orient,
-                     "Make faces consistently oriented per connected component (outward when closed) first");
+    keep(command
+             .add_option("--weld", options.weld,
+                         "Weld vertices by position within EPS times the bounding-box diagonal (default: exactly "
+                         "equal positions); the file's vertices are kept")
+             ->expected(0, 1)
+             ->default_str("0")
+             ->check(number_in(0, 1)));
+    keep(
+        command.add_flag("--no-weld", options.no_weld, "Compute over the file's vertices as they are, seams included"));
+    keep(command.add_flag("--orient", options.orient,
+                          "Make faces consistently oriented per connected component (outward when closed) first"));
   }
   if (set.threads)
-    command
-        .add_option("--threads", options.threads, "Worker threads (0: all cores); results are identical for any count")
-        ->check(CLI::NonNegativeNumber)
-        ->capture_default_str();
-  return method;
+    keep(command
+             .add_option("--threads", options.threads,
+                         "Worker threads (0: all cores); results are identical for any count")
+             ->check(CLI::NonNegativeNumber)
+             ->capture_default_str());
+  return handles;
 }
 
-bool normals_options_given(const CLI::App& command) {
-  for (const char* name :
-       {"--weighting", "--method", "--crease", "--ignore-smoothing-groups", "--keep-sharp-from-normals",
-        "--ignore-normal-splits", "--sharp-edges", "--weld", "--no-weld", "--orient", "--threads"}) {
-    try {
-      if (command.count(name) > 0) return true;
-    } catch (const CLI::OptionNotFound&) {
-      // not one of this command's
-    }
-  }
-  return false;
+bool NormalsOptionHandles::any_given() const {
+  return std::any_of(all.begin(), all.end(), [](const CLI::Option* o) { return o->count() > 0; });
 }
 
 io::NormalsRequest normals_request(const NormalsOptions& options, std::size_t vertex_count) {

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -34,11 +35,15 @@ struct NormalsOptionSet {
   std::string method_flag = "-w,--weighting";
 };
 
-// Returns the method's option (a command may want to know whether it was given).
-CLI::Option* add_normals_options(CLI::App& command, NormalsOptions& options, const NormalsOptionSet& set = {});
+// The options registered, so that a command can tell which were given.
+struct NormalsOptionHandles {
+  CLI::Option* method = nullptr;
+  CLI::Option* crease = nullptr;
+  std::vector<CLI::Option*> all;  // every one registered, method and crease included
+  bool any_given() const;
+};
 
-// Whether any of the options add_normals_options registers was given to `command`.
-bool normals_options_given(const CLI::App& command);
+NormalsOptionHandles add_normals_options(CLI::App& command, NormalsOptions& options, const NormalsOptionSet& set = {});
 
 // The request the options make. Reads the --sharp-edges file (IoError naming it), checks its indices against
 // the file's vertex count. The method must not be "exact".

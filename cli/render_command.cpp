@@ -125,7 +125,7 @@ Command add_render_command(CLI::App& app) {
   NormalsOptionSet set;
   set.exact = true;
   set.sharp_edge_file = false;  // its indices name one file's vertices; a scene has several
-  CLI::Option* method = add_normals_options(*sub, options->normals, set);
+  const NormalsOptionHandles normals = add_normals_options(*sub, options->normals, set);
   sub->add_option("-o,--output", options->output, "Output PNG")->required();
   sub->add_option("--size", options->size, "Image size WIDTHxHEIGHT (default: the scene's, 512x512)");
   sub->add_option("--path", options->path, "auto | fixed-function | shader")->capture_default_str();
@@ -140,9 +140,9 @@ Command add_render_command(CLI::App& app) {
       "A mesh file's own normals are shown where it has them; --weighting or --crease computes them instead.\n"
       "Methods:\n" +
       method_help());
-  return [options, method, sub] {
-    options->normals_computed = method->count() > 0 || sub->count("--crease") > 0;
-    options->normals_given = normals_options_given(*sub);
+  return [options, normals] {
+    options->normals_computed = normals.method->count() > 0 || normals.crease->count() > 0;
+    options->normals_given = normals.any_given();
     return run_render(*options);
   };
 }

@@ -558,7 +558,7 @@ TEST_F(Cli, CompareFindsWhatComputeWroteForEveryMethodAndFormat) {
       {"gltf", torus_gltf}};
   for (const auto& [what, in] : inputs)
     for (const MethodInfo& method : registered_methods())
-      for (const std::string crease : {"", " --crease 30"}) {
+      for (const std::string& crease : {std::string(), std::string(" --crease 30")}) {
         SCOPED_TRACE(what + ", " + std::string(method.name) + crease);
         const fs::path out = file("out" + in.extension().string());
         const std::string options = " --weighting " + std::string(method.name) + crease;
@@ -619,7 +619,7 @@ TEST_F(Cli, RenderShowsTheFilesOwnNormals) {
 
 TEST_F(Cli, NormalsOptionsAreCheckedAlikeInEveryCommand) {
   const std::string cube = NORMALS_DATA_DIR "/meshes/cube.obj";
-  for (const std::string command :
+  for (const std::string& command :
        {"compute " + cube + " -o " + file("o.obj").string(), "compare " + cube + " --method angle",
         "render " + cube + " -o " + file("o.png").string()}) {
     SCOPED_TRACE(command);
@@ -635,8 +635,8 @@ TEST_F(Cli, NormalsOptionsAreCheckedAlikeInEveryCommand) {
   EXPECT_NE(unknown.err.find("cubic not in {" + method_names(",") + "}"), std::string::npos) << unknown.err;
   EXPECT_FALSE(fs::exists(file("o.obj")));
   // Every registered method is in every command's help.
-  for (const std::string command : {"compute", "compare", "render"}) {
-    const ProgramRun help = run(command + " --help");
+  for (const char* command : {"compute", "compare", "render"}) {
+    const ProgramRun help = run(std::string(command) + " --help");
     for (const MethodInfo& m : registered_methods())
       EXPECT_NE(help.out.find("  " + std::string(m.name) + " "), std::string::npos) << command << " " << m.name;
   }
@@ -646,7 +646,7 @@ TEST_F(Cli, ReplacingAFileChangesNothingButItsContent) {
   const std::string cube = NORMALS_DATA_DIR "/meshes/cube.obj";
   // The output is the input, by any name: refused without --in-place, and the input untouched.
   const fs::path in = write("in.obj", slurp(cube));
-  for (const std::string name : {in.string(), (in.parent_path() / "." / "in.obj").string()}) {
+  for (const std::string& name : {in.string(), (in.parent_path() / "." / "in.obj").string()}) {
     const ProgramRun same = run("compute " + in.string() + " -o " + name);
     EXPECT_EQ(same.exit_code, 2);
     EXPECT_EQ(same.err, "error: -o: '" + name +
@@ -780,7 +780,7 @@ Silhouette silhouette_of(const shading::Image& image, const Each& each) {
   if (s.right < 0) return {};
   s.width = double(s.right - s.left + 1) / image.width;
   s.height = double(s.bottom - s.top + 1) / image.height;
-  s.fill = s.covered / (double(s.right - s.left + 1) * (s.bottom - s.top + 1));
+  s.fill = static_cast<double>(s.covered) / (double(s.right - s.left + 1) * (s.bottom - s.top + 1));
   return s;
 }
 Silhouette silhouette_of(const shading::Image& image) {

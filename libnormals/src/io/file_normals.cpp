@@ -142,7 +142,7 @@ FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& req
   NormalsAttribute computed = report.per_corner ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped,
                                                                     file.format == FileFormat::obj, report)
                                                 : vertex_normals_of(*mesh, request, representative, report);
-  if (request.keep_existing && !file_normals(file)) {
+  if (request.keep_existing && !has_file_normals(file)) {
     // Nothing of the file's own to keep: every normal is computed.
     report.computed = report.per_corner ? file_mesh.corner_count() : file_mesh.vertex_count();
     report.kept_per_corner = report.per_corner;

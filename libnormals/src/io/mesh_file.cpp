@@ -146,6 +146,13 @@ std::optional<NormalsAttribute> file_normals(const MeshFile& file) {
   return NormalsAttribute{*own, {}};
 }
 
+bool has_file_normals(const MeshFile& file) {
+  if (const auto* obj = std::get_if<ObjDocument>(&file.document)) return !obj->normals.empty();
+  if (const auto* ply = std::get_if<PlyDocument>(&file.document)) return !ply->normals.empty();
+  if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) return !gltf->normals.empty();
+  return false;
+}
+
 bool stores_normals_as_float(const MeshFile& file) {
   if (std::holds_alternative<GltfDocument>(file.document)) return true;
   if (const auto* ply = std::get_if<PlyDocument>(&file.document)) {

@@ -54,6 +54,8 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
 // The file's own normals: per corner for OBJ (a corner without a vn reference has corner_values no_index),
 // per vertex for PLY, OFF and glTF (a vertex may hold a zero or non-finite one); nullopt when it has none.
 std::optional<NormalsAttribute> file_normals(const MeshFile& file);
+// Whether file_normals has anything to give, without copying it.
+bool has_file_normals(const MeshFile& file);
 
 // Whether the file stores its normals in single precision (PLY float nx, glTF), so that computed normals
 // must be rounded to float to be set against them.
