@@ -251,5 +251,25 @@ TEST(CornerNormals, PreconditionsAreChecked) {
   EXPECT_THROW(per_corner_normals(view(cube), adjacency, {}, {too_few, {}}, std::span(out)), std::invalid_argument);
 }
 
+// Found by the mesh fuzzer: a needle whose corner at its far tip has two edges equal to rounding, so that their
+// own cross product cancels to zero. The corner still has an angle (the face has an area): the vertex normal
+// is the face's, with status ok, exactly the single-corner fan's normal at crease 180.
+TEST(CornerNormals, ASliverTipCountsItsAngleOnBothPaths) {
+  PolygonMesh mesh;
+  mesh.positions = {{1e-300, 0, 1.0408340855860843e-17},
+                    {0, 0, 5.4210108624275222e-20},
+                    {-6.9388939039072284e-18, -5.6843418860808015e-14, 1}};
+  mesh.add_face({1, 2, 0});
+  const VertexCorners adjacency = build_vertex_corners(view(mesh));
+  std::vector<Vec3d> vertex(3), corner(3), face(1);
+  std::vector<NormalStatus> status(3);
+  per_vertex_normals(view(mesh), adjacency, {Weighting::angle, 1}, std::span(vertex), std::span(status));
+  per_corner_normals(view(mesh), adjacency, {Weighting::angle, 180, 1}, {}, std::span(corner));
+  per_face_normals(view(mesh), std::span(face));
+  EXPECT_EQ(status[2], NormalStatus::ok);  // before: fallback, its normal an ulp away from the face's
+  EXPECT_EQ(vertex[2], face[0]);
+  EXPECT_EQ(corner[1], vertex[2]);
+}
+
 }  // namespace
 }  // namespace normals

@@ -115,6 +115,10 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
   double sine_part, cosine_part;
   if (size == 3) {
     sine_part = length(c);
+    // On a sliver the corner's own edges can be equal to rounding and their cross product cancel to zero,
+    // while the face (judged by its two shortest edges, as the fast path's weights are) has an area: the
+    // corner's angle is then tiny, not zero, so the two paths agree on whether it counts.
+    if (sine_part == 0 && face_area > 0 && std::isfinite(face_area)) sine_part = 2 * face_area * scale * scale;
     cosine_part = dot(e1, e2);
   } else {
     sine_part = dot(c, face_normal);
