@@ -13,6 +13,7 @@ add_executable(normals_cli
   main.cpp
   normals_options.cpp
   parameters.cpp
+  preview_command.cpp
   progress_bar.cpp
   render_command.cpp
 )

@@ -15,6 +15,7 @@ Command add_generate_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_accuracy_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
+Command add_preview_command(CLI::App& app);
 Command add_demo_command(CLI::App& app);
 Command add_implicit_command(CLI::App& app);
 

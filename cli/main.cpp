@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   commands["compare"] = normals::cli::add_compare_command(app);
   commands["accuracy"] = normals::cli::add_accuracy_command(app);
   commands["render"] = normals::cli::add_render_command(app);
+  commands["preview"] = normals::cli::add_preview_command(app);
   commands["demo"] = normals::cli::add_demo_command(app);
   commands["implicit"] = normals::cli::add_implicit_command(app);
 

@@ -1,11 +1,14 @@
 // `normals render [IN] [--scene FILE.json] -o OUT.png`: the mesh lit by the classic local illumination model.
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "normals/methods.h"
 #include "normals/shading/render.h"
 #include "normals/shading/scene_file.h"
+#include "normals/shading/sheet.h"
 #include "normals_options.h"
 
 namespace normals::cli {
@@ -23,9 +26,70 @@ struct RenderOptions {
   std::string size;
   std::string path = "auto";
   std::string color = "lit";
+  std::string against = "file";  // the error view's reference: a method, or the file's own normals
+  double error_scale = 0;        // the top of the error view's colour bar in degrees; 0: the largest error
+  std::vector<std::string> edges;
   std::string view;  // empty: the preview's iso view without a scene, the scene's camera with one
   bool explain = false;
 };
+
+// --color, --against, --error-scale, --edges into the scene.
+void set_color_view(const RenderOptions& options, shading::Scene& scene) {
+  if (options.color == "normals")
+    scene.color = shading::ColorMode::normals;
+  else if (options.color == "status")
+    scene.color = shading::ColorMode::status;
+  else if (options.color == "error")
+    scene.color = shading::ColorMode::error;
+  else if (options.color != "lit")
+    throw CLI::ValidationError("--color", "expected lit, normals, status or error");
+  // Unlit colours need no per-pixel lighting: interpolated per vertex they are the same picture.
+  if (scene.color != shading::ColorMode::lit && scene.shading == shading::ShadingMode::phong)
+    scene.shading = shading::ShadingMode::gouraud;
+  if (options.against != "file") {
+    const std::optional<Weighting> method = parse_weighting(options.against);
+    if (!method) throw CLI::ValidationError("--against", unknown_method_message(options.against) + " (or file)");
+    scene.error_reference.method = method;
+  }
+  scene.error_reference.scale_degrees = options.error_scale;
+  for (const std::string& kind : options.edges) {
+    const bool all = kind == "all";
+    if (!all && kind != "sharp" && kind != "boundary" && kind != "non-manifold")
+      throw CLI::ValidationError("--edges", "expected sharp, boundary, non-manifold or all, not '" + kind + "'");
+    scene.edges.sharp = scene.edges.sharp || all || kind == "sharp";
+    scene.edges.boundary = scene.edges.boundary || all || kind == "boundary";
+    scene.edges.non_manifold = scene.edges.non_manifold || all || kind == "non-manifold";
+  }
+}
+
+std::string counted(const char* label, std::size_t count) {
+  return std::string(label) + " " + std::to_string(count);
+}
+
+// The status view's legend, the error view's colour bar, the edge lines' legend: in white over a dark
+// background, black over a light one.
+void annotate(const shading::Scene& scene, const shading::NormalsComputed& c, shading::Image& image) {
+  const auto& b = scene.background;
+  const std::uint32_t text = 0.3 * b[0] + 0.59 * b[1] + 0.11 * b[2] < 0.5 ? 0xffffffffu : 0x000000ffu;
+  std::vector<shading::LegendEntry> legend;
+  if (scene.color == shading::ColorMode::status) {
+    legend.push_back({shading::status_color(NormalStatus::fallback), counted("fallback", c.fallback_vertices)});
+    legend.push_back({shading::status_color(NormalStatus::undefined), counted("undefined", c.undefined_vertices)});
+    legend.push_back({shading::status_color(NormalStatus::isolated), counted("isolated", c.isolated_vertices)});
+    legend.push_back({shading::degenerate_face_color, counted("degenerate faces", c.degenerate_faces)});
+  }
+  if (scene.edges.sharp) legend.push_back({shading::edge_color(EdgeKind::crease), counted("sharp", c.sharp_lines)});
+  if (scene.edges.boundary)
+    legend.push_back({shading::edge_color(EdgeKind::boundary), counted("boundary", c.boundary_lines)});
+  if (scene.edges.non_manifold)
+    legend.push_back({shading::edge_color(EdgeKind::non_manifold), counted("non-manifold", c.non_manifold_lines)});
+  shading::draw_legend(image, legend, text);
+  if (scene.color == shading::ColorMode::error) {
+    char label[64];
+    std::snprintf(label, sizeof label, "%.3g DEG", c.error_scale_degrees);
+    shading::draw_colour_bar(image, label, text);
+  }
+}
 
 int run_render(const RenderOptions& options) {
   if (options.input.empty() && options.scene_file.empty())
@@ -78,14 +142,12 @@ int run_render(const RenderOptions& options) {
     if (!view) throw CLI::ValidationError("--view", std::string("expected ") + shading::view_names);
     shading::look_from(scene, *view);
   }
-  if (options.color == "normals")
-    scene.color = shading::ColorMode::normals;
-  else if (options.color != "lit")
-    throw CLI::ValidationError("--color", "expected lit or normals");
+  set_color_view(options, scene);
   const shading::EffectPlan plan = shading::make_plan(scene);
   shading::RenderPath path;
   if (options.path == "shader" && scene.color != shading::ColorMode::lit)
-    throw CLI::ValidationError("--path", "--color normals is drawn by the fixed function: give --path auto");
+    throw CLI::ValidationError("--path",
+                               "--color " + options.color + " is drawn by the fixed function: give --path auto");
   if (options.path == "shader")
     path = shading::RenderPath::shader;
   else if (options.path == "fixed-function")
@@ -109,7 +171,9 @@ int run_render(const RenderOptions& options) {
     std::printf("normals computed   %zu face, %zu vertex, %zu corner, %zu exact; from the file %zu; sharp edges %zu\n",
                 computed.face, computed.vertex, computed.corner, computed.exact, computed.file, computed.sharp_edges);
   }
-  shading::write_png(options.output, shading::render(scene, plan, objects, path));
+  shading::Image image = shading::render(scene, plan, objects, path);
+  annotate(scene, computed, image);
+  shading::write_png(options.output, image);
   return 0;
 }
 
@@ -130,8 +194,19 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--size", options->size, "Image size WIDTHxHEIGHT (default: the scene's, 512x512)");
   sub->add_option("--path", options->path, "auto | fixed-function | shader")->capture_default_str();
   sub->add_option("--color", options->color,
-                  "lit (the lighting) | normals (0.5 n + 0.5 of the world-space unit normal, unlit)")
+                  "lit (the lighting) | normals (0.5 n + 0.5 of the world-space unit normal, unlit) | status (each "
+                  "vertex's: fallback, undefined, isolated; degenerate faces; with a legend) | error (the angle to "
+                  "--against, as a heat map with a colour bar in degrees)")
       ->capture_default_str();
+  sub->add_option("--against", options->against,
+                  "The error view's reference: a method (the same options otherwise), or 'file' (its own normals)")
+      ->capture_default_str();
+  sub->add_option("--error-scale", options->error_scale,
+                  "The error view's colour bar tops out at this many degrees (0: the largest error)")
+      ->check(number_in(0, 180));
+  sub->add_option("--edges", options->edges,
+                  "Draw these edges as lines: sharp, boundary, non-manifold, all (repeat or separate by commas)")
+      ->delimiter(',');
   sub->add_option("--view", options->view,
                   std::string("Where to look from: ") + shading::view_names +
                       " (default without a scene: iso; the mesh fills the frame, the light turns with the view)");

@@ -11,6 +11,7 @@ add_library(normals_shading
   src/lighting.cpp
   src/plan.cpp
   src/prepare.cpp
+  src/preview.cpp
   src/render.cpp
   src/scene.cpp
   src/scene_file.cpp

@@ -836,5 +836,92 @@ TEST_F(Cli, NormalsAsColoursDecodeBackToTheSpheresNormals) {
   EXPECT_LT(decoded(left + 2, cy).x, -0.8);
 }
 
+TEST_F(Cli, PreviewWritesOneLabelledSheetOfFourPanels) {
+  const std::string cube = NORMALS_DATA_DIR "/meshes/cube.obj";
+  const ProgramRun r = run("preview " + cube + " --size 256 -o " + file("sheet.png").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, file("sheet.png").string() +
+                       ": 8 vertices, 6 faces; at 30 degrees 12 sharp and 0 boundary edges; 0 fallback, 0 undefined, 0 "
+                       "isolated vertices\n");
+  const shading::Image sheet = shading::read_png(file("sheet.png").string());
+  ASSERT_EQ(sheet.width, 512);
+  ASSERT_EQ(sheet.height, 512 + 32);
+  // Every panel shows the cube: lit yellow in the first three, the normals' colours in the fourth.
+  for (int panel = 0; panel < 4; ++panel) {
+    const int x0 = (panel % 2) * 256, y0 = 32 + (panel / 2) * 256;
+    std::size_t cube_pixels = 0, pure_normal_colours = 0;
+    for (int y = y0 + 40; y < y0 + 256; ++y)
+      for (int x = x0; x < x0 + 256; ++x) {
+        const std::uint8_t* p = sheet.pixel(x, y);
+        cube_pixels += p[0] > 60 && std::abs(p[0] - p[2]) > 40;
+        // A face normal along an axis: one channel 255 or 0, the others 128.
+        const auto mid = [](int v) { return std::abs(v - 128) <= 2; };
+        pure_normal_colours += (mid(p[0]) + mid(p[1]) + mid(p[2])) == 2;
+      }
+    EXPECT_GT(cube_pixels, 10000u) << "panel " << panel;
+    if (panel == 3) {
+      EXPECT_GT(pure_normal_colours, 20000u);
+    }
+  }
+  EXPECT_EQ(run("preview " + cube + " --size 10 -o " + file("x.png").string()).exit_code, 2);
+  const ProgramRun missing = run("preview " + file("none.obj").string() + " -o " + file("x.png").string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("none.obj"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(file("x.png")));
+}
+
+TEST_F(Cli, ColourViewsAndEdgeLinesRefuseWhatTheyCannotShow) {
+  const std::string cube = NORMALS_DATA_DIR "/meshes/cube.obj";
+  for (const char* view : {"status", "error --against uniform", "normals --edges all", "lit --edges sharp,boundary"})
+    EXPECT_EQ(run("render " + cube + " --size 64x64 --color " + std::string(view) + " -o " + file("v.png").string())
+                  .exit_code,
+              0)
+        << view;
+  const ProgramRun edges = run("render " + cube + " --edges creases -o " + file("v.png").string());
+  EXPECT_EQ(edges.exit_code, 2);
+  EXPECT_EQ(
+      edges.err,
+      "error: --edges: expected sharp, boundary, non-manifold or all, not 'creases'\nRun with --help for usage.\n");
+  const ProgramRun against = run("render " + cube + " --color error --against best -o " + file("v.png").string());
+  EXPECT_EQ(against.exit_code, 2);
+  EXPECT_NE(against.err.find("--against"), std::string::npos) << against.err;
+  const ProgramRun own = run("render " + cube + " --color error -o " + file("w.png").string());
+  EXPECT_EQ(own.exit_code, 1);
+  EXPECT_EQ(own.err,
+            std::string("error: ") + cube + " has no normals of its own to compare with: name a method instead\n");
+  EXPECT_FALSE(fs::exists(file("w.png")));
+  const ProgramRun shader = run("render " + cube + " --color status --path shader -o " + file("w.png").string());
+  EXPECT_EQ(shader.exit_code, 2);
+}
+
+// What `compute` writes, the error view against the file's own normals shows as zero: the same method.
+TEST_F(Cli, ErrorViewOfTheNormalsComputeWroteIsZero) {
+  ASSERT_EQ(run("generate torus --tessellation irregular --resolution 24 -q -o " + file("t.obj").string()).exit_code,
+            0);
+  ASSERT_EQ(run("compute " + file("t.obj").string() + " -w max -o " + file("n.obj").string()).exit_code, 0);
+  ASSERT_EQ(
+      run("render " + file("n.obj").string() + " --color error -w max --size 128x128 -o " + file("zero.png").string())
+          .exit_code,
+      0);
+  ASSERT_EQ(run("render " + file("n.obj").string() + " --color error -w uniform --size 128x128 -o " +
+                file("some.png").string())
+                .exit_code,
+            0);
+  // Zero: every surface pixel the colour map's bottom (0.1, 0.1, 0.5); otherwise far more colours than that.
+  const auto bottom_colour_share = [](const shading::Image& image) {
+    std::size_t bottom = 0, covered = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width * 3 / 4; ++x) {  // left of the colour bar
+        const std::uint8_t* p = image.pixel(x, y);
+        if (p[0] + p[1] + p[2] == 0 || (p[0] > 200 && p[1] > 200)) continue;  // background, text
+        ++covered;
+        bottom += std::abs(p[0] - 26) <= 2 && std::abs(p[1] - 26) <= 2 && std::abs(p[2] - 128) <= 2;
+      }
+    return covered ? static_cast<double>(bottom) / static_cast<double>(covered) : 0.0;
+  };
+  EXPECT_GT(bottom_colour_share(shading::read_png(file("zero.png").string())), 0.99);
+  EXPECT_LT(bottom_colour_share(shading::read_png(file("some.png").string())), 0.5);
+}
+
 }  // namespace
 }  // namespace normals

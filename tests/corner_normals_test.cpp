@@ -1,5 +1,6 @@
 #include "normals/corner_normals.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -190,6 +191,48 @@ TEST(CornerNormals, NonManifoldAndInconsistentEdgesAreSharp) {
   EXPECT_EQ(f.report.inconsistent_edges, 1u);
   EXPECT_EQ(f.normals[0], (Vec3d{0, 0, 1}));
   EXPECT_EQ(f.normals[3], (Vec3d{0, 0, -1}));
+}
+
+// The details: every edge that is not smooth with its reason, sorted, and each corner's fan status.
+TEST(CornerNormals, DetailsListTheEdgesAndStatuses) {
+  PolygonMesh fin;  // the fin above plus a zero-area triangle whose fan is undefined: (5, 6, 7) collinear
+  fin.positions = {{0, 0, 0},        {1, 0, 0}, {0.5, 1, 0}, {0.5, -1, 0.01},
+                   {0.5, -1, -0.01}, {3, 0, 0}, {4, 0, 0},   {5, 0, 0}};
+  fin.add_face({0, 1, 2});
+  fin.add_face({1, 0, 3});
+  fin.add_face({1, 0, 4});
+  fin.add_face({5, 6, 7});
+  for (const int threads : {1, 2}) {
+    std::vector<Vec3d> normals(fin.corner_count());
+    std::vector<NormalStatus> status(fin.corner_count(), NormalStatus::isolated);
+    std::vector<ClassifiedEdge> edges;
+    per_corner_normals(view(fin), build_vertex_corners(view(fin)), {Weighting::angle, 180, threads}, {},
+                       std::span(normals), nullptr, {std::span(status), &edges});
+    const std::vector<ClassifiedEdge> expected = {{0, 1, EdgeKind::non_manifold}, {0, 2, EdgeKind::boundary},
+                                                  {0, 3, EdgeKind::boundary},     {0, 4, EdgeKind::boundary},
+                                                  {1, 2, EdgeKind::boundary},     {1, 3, EdgeKind::boundary},
+                                                  {1, 4, EdgeKind::boundary},     {5, 6, EdgeKind::boundary},
+                                                  {5, 7, EdgeKind::boundary},     {6, 7, EdgeKind::boundary}};
+    EXPECT_EQ(edges, expected);
+    for (std::size_t c = 0; c < 9; ++c) EXPECT_EQ(status[c], NormalStatus::ok) << c;
+    for (std::size_t c = 9; c < 12; ++c) EXPECT_EQ(status[c], NormalStatus::undefined) << c;
+  }
+  // A crease and a mark, named as such; smooth edges are not listed.
+  const PolygonMesh cube = testing::make_cube();
+  const std::array<Index, 2> marked[] = {{0, 1}};
+  std::vector<Vec3d> normals(cube.corner_count());
+  std::vector<ClassifiedEdge> edges;
+  per_corner_normals(view(cube), build_vertex_corners(view(cube)), {Weighting::angle, 30, 1}, {{}, marked},
+                     std::span(normals), nullptr, {.edges = &edges});
+  ASSERT_EQ(edges.size(), 12u);
+  std::size_t creases = 0;
+  for (const ClassifiedEdge& e : edges) {
+    EXPECT_LT(e.a, e.b);
+    creases += e.kind == EdgeKind::crease;
+  }
+  EXPECT_EQ(creases, 11u);
+  const bool one_marked = std::count(edges.begin(), edges.end(), ClassifiedEdge{0, 1, EdgeKind::marked}) == 1;
+  EXPECT_TRUE(one_marked) << "edge 0-1 of the cube is listed as marked";
 }
 
 TEST(CornerNormals, SmoothingGroups) {

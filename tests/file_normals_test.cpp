@@ -93,6 +93,37 @@ TEST(FileNormals, SeamSplitSphereGetsTheUnsplitSpheresNormalsOnEveryCopy) {
   }
 }
 
+// The details (statuses and edges that are not smooth) in the file's vertex indices, the same whether the
+// normals are vertex normals (no crease) or corner normals (a crease nothing exceeds).
+TEST(FileNormals, DetailsNameTheFilesVerticesOnBothPaths) {
+  PolygonMesh open = uv_sphere(true);  // without the north cap's ring of triangles, and with a vertex of no face
+  PolygonMesh mesh;
+  mesh.positions = open.positions;
+  mesh.positions.push_back({5, 5, 5});
+  for (std::size_t f = segments; f < open.face_count(); ++f)
+    mesh.add_face(
+        std::span(open.face_indices).subspan(open.face_offsets[f], open.face_offsets[f + 1] - open.face_offsets[f]));
+  std::vector<ClassifiedEdge> rim;  // row 1, its seam copy (j = segments) welded to j = 0
+  for (Index j = 0; j + 1 < segments; ++j) rim.push_back({segments + 1 + j, segments + 2 + j, EdgeKind::boundary});
+  rim.insert(rim.begin() + 1, {segments + 1, 2 * segments, EdgeKind::boundary});
+  for (const std::optional<double> crease : {std::optional<double>(), std::optional<double>(60.0)}) {
+    io::NormalsRequest request;
+    request.crease_degrees = crease;
+    request.details = true;
+    const io::FileNormals result = io::compute_file_normals(ply_file(mesh), request);
+    ASSERT_EQ(result.report.per_corner, crease.has_value());
+    EXPECT_EQ(result.details.edges, rim);
+    ASSERT_EQ(result.details.vertex_status.size(), mesh.vertex_count());
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      // The north pole's copies, the south pole's last copy (the triangles there use j < segments), the extra.
+      const bool unused = v <= std::size_t{segments} || v + 2 >= mesh.vertex_count();
+      EXPECT_EQ(result.details.vertex_status[v], unused ? NormalStatus::isolated : NormalStatus::ok) << v;
+    }
+  }
+  const io::FileNormals plain = io::compute_file_normals(ply_file(mesh), {});
+  EXPECT_TRUE(plain.details.edges.empty() && plain.details.vertex_status.empty());
+}
+
 // A glTF-style hard-edged cube: 24 vertices, four per face, each carrying its face's normal.
 TEST(FileNormals, HardEdgedCubeKeepsItsSixFaceNormals) {
   PolygonMesh cube;

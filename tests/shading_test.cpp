@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include "normals/io/file_normals.h"
 #include "normals/shading/demo.h"
 #include "normals/shading/exact_render.h"
 #include "normals/shading/lighting.h"
+#include "normals/shading/preview.h"
 #include "normals/shading/render.h"
 #include "normals/shading/scene_file.h"
 #include "test_support.h"
@@ -431,6 +433,139 @@ TEST(Shading, TheAnnotatedExampleSceneLoadsAndRenders) {
   const Image image = render(scene, plan, prepare_objects(scene, plan), RenderPath::shader);
   EXPECT_EQ(image.width, scene.camera.width);
   EXPECT_GT(compare_images(image, make_image(image.width, image.height), 0).pixels_over, 1000u);
+}
+
+// A file seen from the front by the colour views, filling the frame.
+Scene view_scene(const std::string& path, ColorMode color, int pixels = 256) {
+  Scene scene = notes_example_scene();
+  scene.camera.width = scene.camera.height = pixels;
+  SceneObject object;
+  object.source.mesh_path = path;
+  object.fit_to_unit_sphere = true;
+  scene.objects = {object};
+  look_from(scene, *parse_view("20,25"));
+  scene.color = color;
+  return scene;
+}
+
+// Where a point of an object lands in the image: clip = P V M p, then the viewport (row 0 at the top).
+std::array<int, 2> pixel_of(const Scene& scene, const DrawableObject& object, Vec3f point) {
+  const Matrix4 clip = multiply(projection_matrix(scene.camera), multiply(view_matrix(scene.camera), object.model));
+  const Vec3d p{point.x, point.y, point.z};
+  const Vec3d c = transform_point(clip, p);
+  const double w = clip[3] * p.x + clip[7] * p.y + clip[11] * p.z + clip[15];
+  return {static_cast<int>(std::floor((c.x / w + 1) / 2 * scene.camera.width)),
+          static_cast<int>(std::floor((1 - c.y / w) / 2 * scene.camera.height))};
+}
+
+bool near_colour(const std::uint8_t* pixel, const std::array<float, 4>& colour, int tolerance = 3) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(int{pixel[k]} - int{to_byte(colour[static_cast<std::size_t>(k)])}) > tolerance) return false;
+  return true;
+}
+
+// The status view marks each hard case's vertices that are not ok where they are, in their status's colour.
+TEST(Views, StatusMarksTheHardCasesVerticesWhereTheyAre) {
+  const struct {
+    const char* file;
+    NormalStatus status;
+    std::size_t count;
+  } cases[] = {{"polygon_repeats_vertex.obj", NormalStatus::fallback, 1},
+               {"knife_edge_two_sided_triangle.obj", NormalStatus::undefined, 3},
+               {"isolated_vertices_octahedron2.obj", NormalStatus::isolated, 2}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.file);
+    const std::string path = std::string(NORMALS_DATA_DIR) + "/hard/" + c.file;
+    const Scene scene = view_scene(path, ColorMode::status);
+    const EffectPlan plan = make_plan(scene);
+    NormalsComputed counts;
+    const auto objects = prepare_objects(scene, plan, &counts);
+    EXPECT_EQ(c.status == NormalStatus::fallback    ? counts.fallback_vertices
+              : c.status == NormalStatus::undefined ? counts.undefined_vertices
+                                                    : counts.isolated_vertices,
+              c.count);
+    // The marks are the library's statuses, at those vertices' positions.
+    io::NormalsRequest request;
+    request.details = true;
+    const io::MeshFile file = io::read_mesh_file(path);
+    const io::FileNormals normals = io::compute_file_normals(file, request);
+    std::vector<Vec3f> expected;
+    for (std::size_t v = 0; v < file.mesh().vertex_count(); ++v)
+      if (normals.details.vertex_status[v] == c.status) {
+        const Vec3d p = file.mesh().positions[v];
+        expected.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
+      }
+    ASSERT_EQ(expected.size(), c.count);
+    const Image image = render(scene, plan, objects, RenderPath::fixed_function);
+    for (const Vec3f& point : expected) {
+      const auto it = std::find(objects[0].mark_points.begin(), objects[0].mark_points.end(), point);
+      ASSERT_NE(it, objects[0].mark_points.end());
+      EXPECT_EQ(objects[0].mark_colors[it - objects[0].mark_points.begin()], status_color(c.status));
+      const auto [x, y] = pixel_of(scene, objects[0], point);
+      ASSERT_TRUE(x >= 0 && y >= 0 && x < scene.camera.width && y < scene.camera.height);
+      EXPECT_TRUE(near_colour(image.pixel(x, y), status_color(c.status)))
+          << x << " " << y << ": " << int{image.pixel(x, y)[0]} << " " << int{image.pixel(x, y)[1]} << " "
+          << int{image.pixel(x, y)[2]};
+    }
+  }
+  // A zero-area triangle is outlined and marked as a degenerate face.
+  const Scene scene = view_scene(NORMALS_DATA_DIR "/hard/zero_area_triangle_fan6_lift0.5.obj", ColorMode::status);
+  NormalsComputed counts;
+  const auto objects = prepare_objects(scene, make_plan(scene), &counts);
+  EXPECT_EQ(counts.degenerate_faces, 1u);
+  EXPECT_EQ(counts.undefined_vertices, 1u);
+  EXPECT_EQ(objects[0].line_points.size(), 6u);  // its three edges
+}
+
+// Edge lines: the cube's twelve edges at crease 30, none at 180, in the sharp colour on the image.
+TEST(Views, SharpEdgesAreDrawnAsLinesOverTheShading) {
+  Scene scene = view_scene(NORMALS_DATA_DIR "/meshes/cube.obj", ColorMode::lit);
+  scene.edges.sharp = scene.edges.boundary = true;
+  scene.normals.crease_degrees = 30;
+  const EffectPlan plan = make_plan(scene);
+  NormalsComputed counts;
+  const auto objects = prepare_objects(scene, plan, &counts);
+  EXPECT_EQ(counts.sharp_lines, 12u);
+  EXPECT_EQ(counts.boundary_lines, 0u);
+  ASSERT_EQ(objects[0].line_points.size(), 24u);
+  const auto sharp_pixels = [&](const Image& image) {
+    std::size_t n = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) n += near_colour(image.pixel(x, y), edge_color(EdgeKind::crease), 8);
+    return n;
+  };
+  // The nine edges in sight, each over 100 pixels long: more than 600 pixels in that colour.
+  EXPECT_GT(sharp_pixels(render(scene, plan, objects, RenderPath::fixed_function)), 600u);
+  EXPECT_GT(sharp_pixels(render(scene, plan, objects, RenderPath::shader)), 600u);
+  scene.normals.crease_degrees = 180;
+  scene.normals.smoothing_groups = false;  // its `s 1` and `s 2` would keep eight edges sharp
+  const auto smooth = prepare_objects(scene, plan, &counts);
+  EXPECT_EQ(counts.sharp_lines, 0u);
+  EXPECT_EQ(sharp_pixels(render(scene, plan, smooth, RenderPath::fixed_function)), 0u);
+}
+
+// The error view: a method against itself is zero everywhere; against another, the largest angle sets the
+// scale; a file with no normals of its own has none to compare with.
+TEST(Views, ErrorAgainstAMethodOrTheFilesOwnNormals) {
+  Scene scene = view_scene("", ColorMode::error);
+  scene.objects[0].source.surface = "ellipsoid";
+  scene.objects[0].source.tessellation = "irregular";
+  scene.objects[0].source.resolution = 16;
+  scene.error_reference.method = Weighting::angle;
+  NormalsComputed counts;
+  const auto same = prepare_objects(scene, make_plan(scene), &counts);
+  EXPECT_EQ(counts.largest_error_degrees, 0.0);
+  for (const auto& colour : same[0].colors) EXPECT_EQ(colour, same[0].colors[0]);
+  // Uniform weighting on an irregular mesh leans towards wherever the triangles crowd.
+  scene.error_reference.method = Weighting::uniform;
+  prepare_objects(scene, make_plan(scene), &counts);
+  EXPECT_GT(counts.largest_error_degrees, 1.0);
+  EXPECT_EQ(counts.error_scale_degrees, counts.largest_error_degrees);
+  scene.error_reference.scale_degrees = 90;
+  prepare_objects(scene, make_plan(scene), &counts);
+  EXPECT_EQ(counts.error_scale_degrees, 90.0);
+  scene.error_reference.method.reset();
+  EXPECT_THROW(prepare_objects(scene, make_plan(scene), &counts), std::invalid_argument);
 }
 
 TEST(Demo, SilhouetteDeviationIsTheSagittaAndInteriorErrorFallsFromFlatToPhong) {

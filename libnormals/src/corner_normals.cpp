@@ -19,8 +19,6 @@ namespace {
 
 using detail::find_root;
 
-enum class EdgeKind : std::uint8_t { smooth, boundary, non_manifold, inconsistent, marked, smoothing_group, crease };
-
 struct Counts {
   std::size_t by_kind[7] = {};
   std::size_t fans = 0, split_vertices = 0, fallback = 0, undefined = 0, isolated = 0;
@@ -39,7 +37,8 @@ template <class T, class Gatherer>
 class CornerFans {
  public:
   CornerFans(const MeshView<T>& mesh, const VertexCorners& adjacency, const CornerNormalsOptions& options,
-             const SharpEdgeMarks& marks, const std::vector<std::uint64_t>& marked, Gatherer gather)
+             const SharpEdgeMarks& marks, const std::vector<std::uint64_t>& marked, Gatherer gather,
+             std::span<NormalStatus> corner_status, std::vector<ClassifiedEdge>* edges)
       : mesh_(mesh),
         adjacency_(adjacency),
         marks_(marks),
@@ -48,7 +47,9 @@ class CornerFans {
         sin_crease_(std::sin(options.crease_degrees * std::numbers::pi / 180)),
         every_edge_sharp_(options.crease_degrees == 0),
         no_crease_(options.crease_degrees >= 180),
-        gather_(std::move(gather)) {}
+        gather_(std::move(gather)),
+        corner_status_(corner_status),
+        edges_(edges) {}
 
   // Asks for the face data vertex(w) will read: the faces around a vertex lie anywhere in the face array, and
   // waiting for each in turn dominates this pass.
@@ -87,7 +88,7 @@ class CornerFans {
       while (j < sides_.size() && sides_[j].other == sides_[i].other) ++j;
       const EdgeKind kind = classify_edge(v, begin, std::span(sides_).subspan(i, j - i));
       if (kind == EdgeKind::smooth) detail::unite(parent_, sides_[i].slot, sides_[i + 1].slot);
-      if (v < sides_[i].other) ++counts.by_kind[static_cast<int>(kind)];
+      if (v < sides_[i].other) count_edge(v, sides_[i].other, kind, counts);
       i = j;
     }
     const std::size_t fans_here = write_fans(
@@ -169,7 +170,7 @@ class CornerFans {
       }
       closed = closed && b < k;
       all_smooth = all_smooth && kind == EdgeKind::smooth;
-      if (v < next[a]) ++local.by_kind[static_cast<int>(kind)];
+      if (v < next[a]) count_edge(v, next[a], kind, local);
     }
     // With every next vertex matched, so is every previous one (both are k distinct values).
     if (!closed) {
@@ -177,7 +178,7 @@ class CornerFans {
         // A previous vertex that is no corner's next vertex: a boundary edge seen from this side only.
         bool matched = false;
         for (Index a = 0; a < k; ++a) matched = matched || next[a] == prev[c];
-        if (!matched && v < prev[c]) ++local.by_kind[static_cast<int>(EdgeKind::boundary)];
+        if (!matched && v < prev[c]) count_edge(v, prev[c], EdgeKind::boundary, local);
       }
     }
     // The usual vertex: one closed ring of smooth edges (not two rings touching at v), so one fan of all its
@@ -197,6 +198,8 @@ class CornerFans {
       local.undefined += result.status == NormalStatus::undefined;
       const Vec3<T> normal = detail::from_double<T>(result.normal);
       for (Index i = begin; i < begin + k; ++i) corner_normals[adjacency_.corners[i]] = normal;
+      if (!corner_status_.empty())
+        for (Index i = begin; i < begin + k; ++i) corner_status_[adjacency_.corners[i]] = result.status;
       add_counts(local, 1, counts);
       return true;
     }
@@ -223,9 +226,17 @@ class CornerFans {
       counts.undefined += result.status == NormalStatus::undefined;
       for (const Index entry : entries_)
         corner_normals[adjacency_.corners[entry]] = detail::from_double<T>(result.normal);
+      if (!corner_status_.empty())
+        for (const Index entry : entries_) corner_status_[adjacency_.corners[entry]] = result.status;
       ++fans;
     }
     return fans;
+  }
+
+  // Each edge once, from its smaller vertex.
+  void count_edge(Index v, Index w, EdgeKind kind, Counts& counts) {
+    ++counts.by_kind[static_cast<int>(kind)];
+    if (edges_ && kind != EdgeKind::smooth) edges_->push_back({v, w, kind});
   }
 
   static void add_counts(const Counts& local, std::size_t fans_here, Counts& counts) {
@@ -305,6 +316,8 @@ class CornerFans {
   bool every_edge_sharp_;
   bool no_crease_;
   Gatherer gather_;
+  std::span<NormalStatus> corner_status_;  // details asked for, or empty / null
+  std::vector<ClassifiedEdge>* edges_;
   std::vector<EdgeSide> sides_;  // scratch, reused across the vertices of one worker
   std::vector<Index> parent_;
   std::vector<Index> entries_;
@@ -315,7 +328,8 @@ class CornerFans {
 template <class T>
 CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
                                        const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
-                                       std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace) {
+                                       std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace,
+                                       const CornerNormalsDetails& details) {
   const std::size_t vertices = mesh.vertex_count();
   if (corner_normals.size() != mesh.corner_count())
     throw std::invalid_argument("per_corner_normals: corner_normals.size() != corner count");
@@ -323,6 +337,8 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
     throw std::invalid_argument("per_corner_normals: one smoothing group per face expected");
   if (!(options.crease_degrees >= 0 && options.crease_degrees <= 180))
     throw std::invalid_argument("per_corner_normals: crease angle must be in [0, 180] degrees");
+  if (!details.corner_status.empty() && details.corner_status.size() != mesh.corner_count())
+    throw std::invalid_argument("per_corner_normals: corner_status.size() != corner count");
   std::vector<std::uint64_t> marked;
   marked.reserve(marks.sharp_edges.size());
   for (const auto& [a, b] : marks.sharp_edges) {
@@ -338,10 +354,12 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
   NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
   CornerNormalsReport report;
   Counts counts[detail::max_workers] = {};
-  std::span<const std::array<double, 4>> sums;  // the fast path's vertex sums, when there is one
+  std::vector<ClassifiedEdge> edges[detail::max_workers];  // each worker's, for details.edges
+  std::span<const std::array<double, 4>> sums;             // the fast path's vertex sums, when there is one
   const auto gather_fans = [&](const auto& make_gatherer) {
     detail::parallel_for(vertices, options.threads, 1 << 12, [&](int worker, std::size_t begin, std::size_t end) {
-      CornerFans fans(mesh, adjacency, options, marks, marked, make_gatherer());
+      CornerFans fans(mesh, adjacency, options, marks, marked, make_gatherer(), details.corner_status,
+                      details.edges ? &edges[worker] : nullptr);
       Counts local;
       constexpr std::size_t ahead = 8;  // vertices between asking for a vertex's faces and using them
       for (std::size_t v = begin; v < end; ++v) {
@@ -383,6 +401,12 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
     report.undefined_fans += c.undefined;
     report.isolated_vertices += c.isolated;
   }
+  if (details.edges) {
+    details.edges->clear();
+    for (const auto& found : edges) details.edges->insert(details.edges->end(), found.begin(), found.end());
+    std::sort(details.edges->begin(), details.edges->end(),
+              [](const ClassifiedEdge& x, const ClassifiedEdge& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  }
   report.sharp_edges = report.non_manifold_edges + report.inconsistent_edges + report.marked_edges +
                        report.smoothing_group_edges + report.crease_edges;
   return report;
@@ -390,9 +414,10 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
 
 template CornerNormalsReport per_corner_normals(const MeshView<float>&, const VertexCorners&,
                                                 const CornerNormalsOptions&, const SharpEdgeMarks&,
-                                                std::span<Vec3<float>>, NormalsWorkspace*);
+                                                std::span<Vec3<float>>, NormalsWorkspace*, const CornerNormalsDetails&);
 template CornerNormalsReport per_corner_normals(const MeshView<double>&, const VertexCorners&,
                                                 const CornerNormalsOptions&, const SharpEdgeMarks&,
-                                                std::span<Vec3<double>>, NormalsWorkspace*);
+                                                std::span<Vec3<double>>, NormalsWorkspace*,
+                                                const CornerNormalsDetails&);
 
 }  // namespace normals

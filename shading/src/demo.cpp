@@ -133,18 +133,10 @@ Image normal_error_view(const std::string& surface_name, const std::string& tess
   Image image = render(scene, make_plan(scene), objects, RenderPath::fixed_function);
 
   // The colour bar on the right, labelled with its ends.
-  const int bar_x = size - size / 12, bar_top = size / 8, bar_bottom = size - size / 8, bar_width = size / 40;
-  for (int y = bar_top; y < bar_bottom; ++y) {
-    const auto c = error_color(1 - static_cast<double>(y - bar_top) / (bar_bottom - bar_top));
-    for (int x = bar_x; x < bar_x + bar_width; ++x)
-      for (int k = 0; k < 3; ++k) image.pixel(x, y)[k] = to_byte(c[static_cast<std::size_t>(k)]);
-  }
-  const int scale_text = std::max(1, size / 256);
   char label[64];
   std::snprintf(label, sizeof label, "%.2f", largest);
-  draw_text(image, label, bar_x - text_width(label, scale_text) / 2, bar_top - 10 * scale_text, scale_text,
-            0x000000ffu);
-  draw_text(image, "0", bar_x, bar_bottom + 3 * scale_text, scale_text, 0x000000ffu);
+  draw_colour_bar(image, label, 0x000000ffu);
+  const int scale_text = text_scale(image);
   std::snprintf(label, sizeof label, "%s %s N=%d, %s (DEG)", surface_name.c_str(), tessellation.c_str(), resolution,
                 weighting.c_str());
   draw_text(image, label, 4 * scale_text, 4 * scale_text, scale_text, 0x000000ffu);

@@ -4,6 +4,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -40,6 +41,7 @@ namespace {
   X(glDeleteShader)                 \
   X(glDisable)                      \
   X(glDisableClientState)           \
+  X(glDrawArrays)                   \
   X(glDrawRangeElements)            \
   X(glEnable)                       \
   X(glEnableClientState)            \
@@ -54,12 +56,15 @@ namespace {
   X(glLightModeli)                  \
   X(glLightf)                       \
   X(glLightfv)                      \
+  X(glLineWidth)                    \
   X(glLinkProgram)                  \
   X(glLoadMatrixd)                  \
   X(glMaterialf)                    \
   X(glMaterialfv)                   \
   X(glMatrixMode)                   \
   X(glNormalPointer)                \
+  X(glPointSize)                    \
+  X(glPolygonOffset)                \
   X(glPopAttrib)                    \
   X(glPushAttrib)                   \
   X(glShadeModel)                   \
@@ -185,6 +190,52 @@ void draw_triangles(const DrawableObject& object) {
   glDeleteBuffers(3, buffers);
 }
 
+// Points with a colour each, as `mode` (GL_LINES, GL_POINTS), unlit, by the fixed function.
+void draw_unlit(GLenum mode, const std::vector<Vec3f>& points, const std::vector<std::array<float, 4>>& colors) {
+  if (points.empty()) return;
+  GLuint buffers[2];
+  glGenBuffers(2, buffers);
+  glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(points.size() * sizeof(points[0])), points.data(),
+               GL_STREAM_DRAW);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, buffers[1]);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(colors.size() * sizeof(colors[0])), colors.data(),
+               GL_STREAM_DRAW);
+  glEnableClientState(GL_COLOR_ARRAY);
+  glColorPointer(4, GL_FLOAT, 0, nullptr);
+  glDrawArrays(mode, 0, static_cast<GLsizei>(points.size()));
+  glDisableClientState(GL_COLOR_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glDeleteBuffers(2, buffers);
+}
+
+// The surface pushed back in depth so that lines and marks on it win the depth test; it changes no colour.
+bool has_overlay(const DrawableObject& object) {
+  return !object.line_points.empty() || !object.mark_points.empty();
+}
+
+// Lines and marks over the surface, sized for the image (visible at 1024 pixels, not blotting out 256).
+void draw_overlay(const DrawableObject& object, int image_height) {
+  if (!has_overlay(object)) return;
+  glDisable(GL_LIGHTING);
+  glLineWidth(std::max(1.0f, static_cast<float>(image_height) / 400));
+  draw_unlit(GL_LINES, object.line_points, object.line_colors);
+  glPointSize(std::max(3.0f, static_cast<float>(image_height) / 100));
+  draw_unlit(GL_POINTS, object.mark_points, object.mark_colors);
+}
+
+void draw_surface(const DrawableObject& object) {
+  if (has_overlay(object)) {
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1, 1);
+  }
+  draw_triangles(object);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+}
+
 void render_fixed_function(const Scene& scene, const EffectPlan& plan, std::span<const DrawableObject> objects) {
   begin_frame(scene);
   const Matrix4 view = view_matrix(scene.camera);
@@ -236,7 +287,8 @@ void render_fixed_function(const Scene& scene, const EffectPlan& plan, std::span
       glMaterialfv(face, GL_EMISSION, rgba(plan.emission ? material->emission : black).data());
       glMaterialf(face, GL_SHININESS, static_cast<GLfloat>(material->shininess));
     }
-    draw_triangles(object);
+    draw_surface(object);
+    draw_overlay(object, scene.camera.height);
   }
 }
 
@@ -304,7 +356,12 @@ void render_shader(const Scene& scene, const EffectPlan& plan, std::span<const D
     glLoadMatrixd(multiply(view, object.model).data());
     set_material(program, "front_material", object.front);
     set_material(program, "back_material", object.back);
-    draw_triangles(object);
+    draw_surface(object);
+    if (has_overlay(object)) {
+      glUseProgram(0);
+      draw_overlay(object, scene.camera.height);
+      glUseProgram(program);
+    }
   }
   glUseProgram(0);
   glDeleteProgram(program);
@@ -320,9 +377,12 @@ Image OffscreenRenderer::render(const Scene& scene, const EffectPlan& plan, std:
                                 RenderPath path) {
   if (scene.camera.width != context_->width_ || scene.camera.height != context_->height_)
     throw std::invalid_argument("render: the camera's size is not the renderer's");
-  if (path == RenderPath::fixed_function && plan.per_pixel)
+  // Objects drawn in colours of their own are not lit: what the fixed function lacks does not matter to them.
+  const bool lit =
+      std::any_of(objects.begin(), objects.end(), [](const DrawableObject& o) { return o.colors.empty(); });
+  if (path == RenderPath::fixed_function && lit && plan.per_pixel)
     throw std::invalid_argument("the fixed-function path has no per-pixel (phong) shading: use the shader path");
-  if (path == RenderPath::fixed_function && plan.specular && plan.specular_model == SpecularModel::phong)
+  if (path == RenderPath::fixed_function && lit && plan.specular && plan.specular_model == SpecularModel::phong)
     throw std::invalid_argument("the fixed-function path computes blinn (n.h) specular only: use the shader path");
   if (scene.lights.size() > 8) throw std::invalid_argument("at most 8 lights (GL_MAX_LIGHTS)");
   context_->make_current();

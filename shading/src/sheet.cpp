@@ -100,4 +100,41 @@ std::array<double, 3> error_color(double t) {
   return c;
 }
 
+int text_scale(const Image& image) {
+  return std::max(1, std::min(image.width, image.height) / 256);
+}
+
+void draw_colour_bar(Image& image, const std::string& top_label, std::uint32_t text_rgba) {
+  const int size = std::min(image.width, image.height);
+  const int bar_x = image.width - size / 12, bar_top = image.height / 8, bar_bottom = image.height - image.height / 8;
+  const int bar_width = std::max(2, size / 40);
+  for (int y = bar_top; y < bar_bottom; ++y) {
+    const auto c = error_color(1 - static_cast<double>(y - bar_top) / (bar_bottom - bar_top));
+    for (int x = bar_x; x < bar_x + bar_width && x < image.width; ++x)
+      for (int k = 0; k < 3; ++k) image.pixel(x, y)[k] = to_byte(c[static_cast<std::size_t>(k)]);
+  }
+  const int scale = text_scale(image);
+  // The top label centred over the bar but kept inside the image.
+  const int label_x = std::min(bar_x - text_width(top_label, scale) / 2, image.width - text_width(top_label, scale));
+  draw_text(image, top_label, std::max(0, label_x), bar_top - 10 * scale, scale, text_rgba);
+  draw_text(image, "0", bar_x, bar_bottom + 3 * scale, scale, text_rgba);
+}
+
+void draw_legend(Image& image, std::span<const LegendEntry> entries, std::uint32_t text_rgba) {
+  const int scale = text_scale(image);
+  const int line = 10 * scale, square = 7 * scale;
+  int y = image.height - 4 * scale - line * static_cast<int>(entries.size());
+  for (const LegendEntry& entry : entries) {
+    for (int j = 0; j < square; ++j)
+      for (int i = 0; i < square; ++i) {
+        const int px = 4 * scale + i, py = y + j;
+        if (px >= image.width || py < 0 || py >= image.height) continue;
+        for (int k = 0; k < 3; ++k) image.pixel(px, py)[k] = to_byte(entry.color[static_cast<std::size_t>(k)]);
+        image.pixel(px, py)[3] = 255;
+      }
+    draw_text(image, entry.text, 4 * scale + square + 3 * scale, y, scale, text_rgba);
+    y += line;
+  }
+}
+
 }  // namespace normals::shading

@@ -22,6 +22,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "normals/mesh.h"
 #include "normals/vertex_corners.h"
@@ -38,6 +39,21 @@ struct CornerNormalsOptions {
   Weighting weighting = Weighting::angle;  // as for vertex normals
   double crease_degrees = 180;             // dihedral angle above which an edge is sharp, in [0, 180]
   int threads = 0;                         // worker threads; 0 = all hardware threads
+};
+
+// Why an edge is or is not sharp: the first reason that applies, in the order of the list above.
+enum class EdgeKind : std::uint8_t { smooth, boundary, non_manifold, inconsistent, marked, smoothing_group, crease };
+
+struct ClassifiedEdge {
+  Index a, b;  // a < b, vertex indices
+  EdgeKind kind;
+  bool operator==(const ClassifiedEdge&) const = default;
+};
+
+// What per_corner_normals can return beside the normals, element by element; each only when asked for.
+struct CornerNormalsDetails {
+  std::span<NormalStatus> corner_status;         // empty, or one per corner: its fan's status (ok, fallback, undefined)
+  std::vector<ClassifiedEdge>* edges = nullptr;  // null, or set to every edge that is not smooth, sorted by (a, b)
 };
 
 struct CornerNormalsReport {
@@ -58,10 +74,12 @@ struct CornerNormalsReport {
 
 // Writes corner_count() corner normals. Preconditions (std::invalid_argument otherwise): check_structure(mesh);
 // adjacency built from this connectivity; corner_normals.size() == corner_count(); smoothing groups empty or
-// one per face; marked edges' indices below vertex_count(); crease in [0, 180].
+// one per face; marked edges' indices below vertex_count(); crease in [0, 180]; details.corner_status empty or
+// of corner_count(). The details, like the normals, are the same for any thread count.
 template <class T>
 CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
                                        const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
-                                       std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace = nullptr);
+                                       std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace = nullptr,
+                                       const CornerNormalsDetails& details = {});
 
 }  // namespace normals

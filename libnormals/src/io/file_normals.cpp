@@ -69,30 +69,71 @@ Marks collect_marks(const MeshFile& file, const NormalsRequest& request, std::sp
   return marks;
 }
 
+// The more severe of two statuses of one vertex's fans (isolated never meets another).
+NormalStatus worse(NormalStatus a, NormalStatus b) {
+  return static_cast<std::uint8_t>(a) > static_cast<std::uint8_t>(b) ? a : b;
+}
+
+// Per file vertex, from one status per corner in the file's corner order.
+std::vector<NormalStatus> vertex_status_of(const PolygonMesh& file_mesh, std::span<const NormalStatus> corner_status) {
+  std::vector<NormalStatus> status(file_mesh.vertex_count(), NormalStatus::isolated);
+  std::vector<std::uint8_t> used(file_mesh.vertex_count(), 0);
+  for (std::size_t c = 0; c < file_mesh.corner_count(); ++c) {
+    const Index v = file_mesh.face_indices[c];
+    status[v] = used[v] ? worse(status[v], corner_status[c]) : corner_status[c];
+    used[v] = 1;
+  }
+  return status;
+}
+
 // Step 4 without sharp edges: one normal per vertex, every welded copy taking its representative's.
-NormalsAttribute vertex_normals_of(const PolygonMesh& mesh, const NormalsRequest& request,
-                                   const std::vector<Index>& representative, FileNormalsReport& report) {
+NormalsAttribute vertex_normals_of(const PolygonMesh& file_mesh, const PolygonMesh& mesh, const NormalsRequest& request,
+                                   const std::vector<Index>& representative, FileNormals& result) {
+  FileNormalsReport& report = result.report;
   NormalsAttribute normals;
   normals.values.resize(mesh.vertex_count());
+  std::vector<NormalStatus> status(request.details ? mesh.vertex_count() : 0);
   // Without an adjacency of our own: the library builds only what it needs (less memory for a large file).
-  report.vertices = per_vertex_normals(view(mesh), {request.method, request.threads}, std::span(normals.values));
+  report.vertices =
+      per_vertex_normals(view(mesh), {request.method, request.threads}, std::span(normals.values), std::span(status));
   report.vertices.isolated_vertices -= report.welded_vertices;  // welded away, not isolated in the file
   for (std::size_t v = 0; v < representative.size(); ++v) normals.values[v] = normals.values[representative[v]];
+  if (request.details) {
+    // Through the corners, as the corner normals give them: a welded copy no face uses is isolated.
+    std::vector<NormalStatus> corner_status(mesh.corner_count());
+    for (std::size_t c = 0; c < corner_status.size(); ++c) {
+      const Index v = file_mesh.face_indices[c];  // not the oriented mesh's corner c, which may be another vertex
+      corner_status[c] = status[representative.empty() ? v : representative[v]];
+    }
+    result.details.vertex_status = vertex_status_of(file_mesh, corner_status);
+    // The edges as corner normals classify them (their normals unused: these are the vertex normals').
+    const MeshView<double> mesh_view = view(mesh);
+    std::vector<Vec3d> unused(mesh.corner_count());
+    per_corner_normals(mesh_view, build_vertex_corners(mesh_view), {request.method, 180.0, request.threads}, {},
+                       std::span(unused), nullptr, {.edges = &result.details.edges});
+  }
   return normals;
 }
 
 // Step 4 with sharp edges: corner normals, back in the file's corner order.
 NormalsAttribute corner_normals_of(const PolygonMesh& file_mesh, const PolygonMesh& mesh, const Marks& marks,
                                    const NormalsRequest& request, const std::vector<std::uint8_t>& flipped,
-                                   bool keep_per_corner, FileNormalsReport& report) {
+                                   bool keep_per_corner, FileNormals& result) {
+  FileNormalsReport& report = result.report;
   const MeshView<double> mesh_view = view(mesh);
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
   std::vector<Vec3d> corner_normals(mesh.corner_count());
+  std::vector<NormalStatus> corner_status(request.details ? mesh.corner_count() : 0);
   report.crease_degrees = request.crease_degrees.value_or(180.0);
   report.corners = per_corner_normals(mesh_view, adjacency, {request.method, report.crease_degrees, request.threads},
-                                      {marks.face_smoothing_groups, marks.edges}, std::span(corner_normals));
+                                      {marks.face_smoothing_groups, marks.edges}, std::span(corner_normals), nullptr,
+                                      {std::span(corner_status), request.details ? &result.details.edges : nullptr});
   report.corners.isolated_vertices -= report.welded_vertices;
-  if (!flipped.empty()) flip_corner_values(mesh.face_offsets, flipped, corner_normals);  // an involution
+  if (!flipped.empty()) {  // an involution
+    flip_corner_values(mesh.face_offsets, flipped, corner_normals);
+    if (request.details) flip_corner_values(mesh.face_offsets, flipped, corner_status);
+  }
+  if (request.details) result.details.vertex_status = vertex_status_of(file_mesh, corner_status);
   NormalsAttribute normals = deduplicate_corner_normals(corner_normals);
   report.distinct_normals = normals.values.size();
   // OBJ carries normals per corner anyway (deduplicated vn lines); the formats with one normal per vertex are
@@ -140,8 +181,8 @@ FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& req
 
   report.per_corner = request.crease_degrees || !marks.face_smoothing_groups.empty() || !marks.edges.empty();
   NormalsAttribute computed = report.per_corner ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped,
-                                                                    file.format == FileFormat::obj, report)
-                                                : vertex_normals_of(*mesh, request, representative, report);
+                                                                    file.format == FileFormat::obj, result)
+                                                : vertex_normals_of(file_mesh, *mesh, request, representative, result);
   if (request.keep_existing && !has_file_normals(file)) {
     // Nothing of the file's own to keep: every normal is computed.
     report.computed = report.per_corner ? file_mesh.corner_count() : file_mesh.vertex_count();

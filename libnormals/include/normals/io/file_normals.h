@@ -46,6 +46,7 @@ struct NormalsRequest {
   bool orient = false;                            // make faces consistently oriented before computing
   bool keep_existing = false;                     // keep the file's usable normals, compute only the missing ones
   int threads = 0;                                // worker threads; 0 = all; results are identical for any count
+  bool details = false;                           // also return each vertex's status and the edges that are not smooth
 };
 
 // Normals more than this far apart across a welded split (or an edge, with SharpFromNormals::all) make the edge
@@ -69,10 +70,22 @@ struct FileNormalsReport {
   bool kept_per_corner = false;        // keep_existing: whether those counts are of corners
 };
 
+// What the computation found, element by element (NormalsRequest::details), for views that show it.
+struct FileNormalsDetails {
+  // Per file vertex: isolated where no face uses it, else the worst status of its fans (undefined over
+  // fallback over ok); a welded copy that a face uses has its representative's fans.
+  std::vector<NormalStatus> vertex_status;
+  // Every edge that is not smooth, with why (corner_normals.h), as pairs of file vertex indices (a welded
+  // vertex's representative), sorted. Without sharp edges the normals are vertex normals, which smooth across
+  // non-manifold and inconsistent edges too; those edges are still listed, as the corner normals classify them.
+  std::vector<ClassifiedEdge> edges;
+};
+
 struct FileNormals {
   NormalsAttribute normals;  // per file vertex or per corner, in the file's own face order: what the writers take
   std::vector<std::uint8_t> flipped;  // orient: per face, 1 where the computation reversed it
   FileNormalsReport report;
+  FileNormalsDetails details;  // request.details only; empty otherwise
 };
 
 // The normals `file` gets under `request`. Throws std::invalid_argument for a request out of range (crease,

@@ -22,9 +22,15 @@ struct DrawableObject {
   std::vector<Vec3f> positions;          // object space, one per drawn vertex
   std::vector<Vec3f> normals;            // one per drawn vertex, unit (zero where a method has none)
   std::vector<std::uint32_t> triangles;  // 3 per triangle, into positions and normals; the last is provoking
-  // Unlit colours per drawn vertex (the normal-error view): when not empty the object is drawn with these,
-  // interpolated, and no lighting. Fixed-function path only.
+  // Unlit colours per drawn vertex (the colour views): when not empty the object is drawn with these,
+  // interpolated, and no lighting. Fixed-function path only (the shader path lights every object).
   std::vector<std::array<float, 4>> colors;
+  // Drawn over the surface, unlit, in object space: line segments (two points each) and point marks, with a
+  // colour per point.
+  std::vector<Vec3f> line_points;
+  std::vector<std::array<float, 4>> line_colors;
+  std::vector<Vec3f> mark_points;
+  std::vector<std::array<float, 4>> mark_colors;
   Matrix4 model = identity_matrix();
   Material front, back;
 };
@@ -34,12 +40,18 @@ struct NormalsComputed {
   std::size_t face = 0, vertex = 0, corner = 0, exact = 0;  // computed, of each kind
   std::size_t file = 0;                                     // taken from the files' own (vertices or corners)
   std::size_t sharp_edges = 0;                              // found by the corner normals, every reason
+  // What the views show (status, error, edge lines), summed over the objects:
+  std::size_t fallback_vertices = 0, undefined_vertices = 0, isolated_vertices = 0, degenerate_faces = 0;
+  std::size_t sharp_lines = 0, boundary_lines = 0, non_manifold_lines = 0;  // edges drawn, by EdgeLines' kinds
+  double largest_error_degrees = 0;                                         // the error view's largest angle
+  double error_scale_degrees = 0;                                           // the top of its colour scale
 };
 
 // Reads or tessellates every object, computes the normals the plan needs (face normals for flat shading; the
 // surface's exact ones; or the scene's normals request, io/file_normals.h, which keeps a file's own normals)
-// and fans polygons into triangles. Throws io::IoError for unreadable meshes, std::invalid_argument for an
-// unknown weighting, surface or tessellation.
+// and fans polygons into triangles; adds the colours of the scene's colour view and its edge lines. Throws
+// io::IoError for unreadable meshes, std::invalid_argument for an unknown weighting, surface or tessellation,
+// and for an error view against a file's own normals where a file has none.
 std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan& plan,
                                             NormalsComputed* computed = nullptr);
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -67,10 +68,37 @@ struct Material {
   double shininess = 0;  // [0, 128]
 };
 
-enum class ShadingMode { flat, gouraud, phong };
-// What the colour of a surface shows: the lighting, or the normals themselves as 0.5 n + 0.5 with n the unit
-// world-space normal (x red, y green, z blue: the usual normal-map colours), unlit.
-enum class ColorMode { lit, normals };      // face normals; lit per vertex; normals interpolated, lit per pixel
+enum class ShadingMode { flat, gouraud, phong };  // face normals; lit per vertex; normals interpolated, lit per pixel
+// What the colour of a surface shows, lit or (all but `lit`) unlit and drawn by the fixed function:
+enum class ColorMode {
+  lit,      // the lighting
+  normals,  // 0.5 n + 0.5, n the unit world-space normal (x red, y green, z blue: the usual normal-map colours)
+  status,   // each vertex's status (status_color), shaded by a headlight so the shape shows; degenerate faces
+            // and every vertex that is not ok marked with a point
+  error,    // the angle between the normals and the reference's, error_color from 0 to the error scale
+};
+// The marks of the status view.
+std::array<float, 4> status_color(NormalStatus status);
+inline constexpr std::array<float, 4> degenerate_face_color{0.1f, 0.75f, 0.95f, 1};
+
+// Which edges (corner_normals.h's classification under the scene's normals request) are drawn as lines.
+struct EdgeLines {
+  bool sharp = false;         // crease, smoothing group, marked, inconsistently oriented
+  bool boundary = false;      // one face side
+  bool non_manifold = false;  // more than two face sides
+  bool any() const { return sharp || boundary || non_manifold; }
+  bool drawn(EdgeKind kind) const {
+    return kind == EdgeKind::boundary ? boundary : kind == EdgeKind::non_manifold ? non_manifold : sharp;
+  }
+};
+std::array<float, 4> edge_color(EdgeKind kind);
+
+// What the error view compares with.
+struct ErrorReference {
+  std::optional<Weighting> method;  // the same request with this method; none: each file's own normals
+  double scale_degrees = 0;         // the top of the colour scale; 0: the largest error of the scene
+};
+
 enum class SpecularModel { phong, blinn };  // (v.r)^s as the course notes write it; (n.h)^s as GL computes it
 
 // Column-major 4x4, as OpenGL takes it.
@@ -88,6 +116,7 @@ struct Transform {
 
 // What an object is: a mesh file, or an analytic surface tessellated here (its exact normals available).
 struct ObjectSource {
+  std::shared_ptr<const io::MeshFile> mesh;  // a file already read (preview draws one several times); or
   std::string mesh_path;  // a mesh file (any format read_mesh_file reads); or, when empty, the surface below
   std::string surface = "sphere";
   std::vector<std::pair<std::string, double>> parameters;
@@ -118,6 +147,8 @@ struct Scene {
   io::NormalsRequest normals = render_normals_request();
   bool exact_normals = false;  // analytic surfaces: their exact normals instead of computed ones
   ColorMode color = ColorMode::lit;
+  ErrorReference error_reference;  // ColorMode::error only
+  EdgeLines edges;                 // none by default
   Rgba background{0, 0, 0, 1};
 };
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <string>
 
 #include "normals/shading/image.h"
@@ -18,5 +19,19 @@ int draw_text(Image& image, const std::string& text, int x, int y, int scale, st
 int text_width(const std::string& text, int scale);
 // The colour map of the normal-error view: 0 -> dark blue, 0.5 -> green, 1 -> yellow-red (perceptually ordered).
 std::array<double, 3> error_color(double t);
+
+// error_color from 0 (bottom) to 1 (top) as a bar near the image's right edge, its top labelled `top_label`
+// and its bottom "0", in `text_rgba`.
+void draw_colour_bar(Image& image, const std::string& top_label, std::uint32_t text_rgba);
+
+// Coloured squares with their labels, one a line, from the image's bottom-left corner upwards.
+struct LegendEntry {
+  std::array<float, 4> color;
+  std::string text;
+};
+void draw_legend(Image& image, std::span<const LegendEntry> entries, std::uint32_t text_rgba);
+
+// The text scale that suits an image: 1 up to 255 pixels high, then one more per 256.
+int text_scale(const Image& image);
 
 }  // namespace normals::shading
