@@ -223,7 +223,7 @@ TEST(CornerNormals, DetailsListTheEdgesAndStatuses) {
   std::vector<Vec3d> normals(cube.corner_count());
   std::vector<ClassifiedEdge> edges;
   per_corner_normals(view(cube), build_vertex_corners(view(cube)), {Weighting::angle, 30, 1}, {{}, marked},
-                     std::span(normals), nullptr, {.edges = &edges});
+                     std::span(normals), nullptr, {{}, &edges});
   ASSERT_EQ(edges.size(), 12u);
   std::size_t creases = 0;
   for (const ClassifiedEdge& e : edges) {

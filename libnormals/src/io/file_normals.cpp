@@ -110,7 +110,7 @@ NormalsAttribute vertex_normals_of(const PolygonMesh& file_mesh, const PolygonMe
     const MeshView<double> mesh_view = view(mesh);
     std::vector<Vec3d> unused(mesh.corner_count());
     per_corner_normals(mesh_view, build_vertex_corners(mesh_view), {request.method, 180.0, request.threads}, {},
-                       std::span(unused), nullptr, {.edges = &result.details.edges});
+                       std::span(unused), nullptr, {{}, &result.details.edges});
   }
   return normals;
 }
