@@ -37,10 +37,11 @@ int run_preview(const PreviewCommandOptions& options) {
   const shading::Preview result = shading::make_preview(std::move(file), preview);
   shading::write_png(options.output, result.sheet);
   const shading::PreviewCounts& c = result.counts;
-  std::printf("%s: %zu vertices, %zu faces; at %g degrees %zu sharp and %zu boundary edges; %zu fallback, "
-              "%zu undefined, %zu isolated vertices\n",
-              options.output.c_str(), c.vertices, c.faces, preview.crease_degrees, c.sharp_edges, c.boundary_edges,
-              c.fallback_vertices, c.undefined_vertices, c.isolated_vertices);
+  std::printf(
+      "%s: %zu vertices, %zu faces; at %g degrees %zu sharp and %zu boundary edges; %zu fallback, "
+      "%zu undefined, %zu isolated vertices\n",
+      options.output.c_str(), c.vertices, c.faces, preview.crease_degrees, c.sharp_edges, c.boundary_edges,
+      c.fallback_vertices, c.undefined_vertices, c.isolated_vertices);
   return 0;
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on bundled data: installs what is missing, builds build/, renders the demo (flat, gouraud and
 # phong against the exact sphere, measured; out/demo/), computes normals for bundled meshes and real meshes from
-# Debian's CGAL data (out/), and runs the accuracy harness (out/accuracy.txt, out/accuracy.png).
+# Debian's CGAL data (out/), previews fandisk and the hard cases (out/fandisk_preview.png,
+# out/hard_cases_status.png), and runs the accuracy harness (out/accuracy.txt, out/accuracy.png).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/steps.sh
@@ -24,6 +25,11 @@ run_examples() {
 step "demo: flat vs smooth vs exact, measured" \
   "$normals" demo -o out/demo --mesh build/cgal-data/data/meshes/elephant.off
 step "compute normals" run_examples
+previews() {
+  "$normals" preview build/cgal-data/data/meshes/fandisk.off -o out/fandisk_preview.png --size 512
+  "$normals" render --scene data/scenes/hard_cases.json --color status --edges all -o out/hard_cases_status.png
+}
+step "previews: fandisk's sheet, the hard cases' statuses and edges" previews
 step "accuracy harness (default grid)" \
   "$normals" accuracy -o out/accuracy.txt --plot out/accuracy.png
 echo "outputs in out/: $(ls out | tr '\n' ' ')"

@@ -273,8 +273,9 @@ PreparedObject prepare_object(const Scene& scene, const EffectPlan& plan, const 
                                       : object.transform.matrix();
   d.front = object.front;
   d.back = object.back;
-  if (scene.edges.any()) add_edge_lines(scene, mesh, requested.details, d, counts);
+  // Marks first: where a degenerate face's outline lies on a listed edge, the first line drawn shows.
   if (scene.color == ColorMode::status) add_status_marks(mesh, requested.details, d, counts);
+  if (scene.edges.any()) add_edge_lines(scene, mesh, requested.details, d, counts);
   if (scene.color == ColorMode::error) {
     p.corner_error = corner_errors(scene, file, requested, name);
     for (const float e : p.corner_error)

@@ -45,7 +45,8 @@ void count_crease_aware(const io::MeshFile& file, const PreviewOptions& options,
   request.keep_existing = false;
   request.details = true;
   const io::FileNormals normals = io::compute_file_normals(file, request);
-  for (const ClassifiedEdge& e : normals.details.edges) ++(e.kind == EdgeKind::boundary ? counts.boundary_edges : counts.sharp_edges);
+  for (const ClassifiedEdge& e : normals.details.edges)
+    ++(e.kind == EdgeKind::boundary ? counts.boundary_edges : counts.sharp_edges);
   for (const NormalStatus s : normals.details.vertex_status) {
     counts.fallback_vertices += s == NormalStatus::fallback;
     counts.undefined_vertices += s == NormalStatus::undefined;

@@ -13,17 +13,17 @@
 namespace normals::shading {
 
 struct PreviewOptions {
-  int panel_size = 1024;        // pixels, each of the four square panels
-  double crease_degrees = 30;   // the crease-aware panel's angle, in [0, 180]
-  ViewAngles view;              // iso
-  io::NormalsRequest request;   // method, sharp sources, weld, orient of the smooth and crease-aware panels
-  std::string title;            // the first header line (the file's name)
+  int panel_size = 1024;       // pixels, each of the four square panels
+  double crease_degrees = 30;  // the crease-aware panel's angle, in [0, 180]
+  ViewAngles view;             // iso
+  io::NormalsRequest request;  // method, sharp sources, weld, orient of the smooth and crease-aware panels
+  std::string title;           // the first header line (the file's name)
 };
 
 // What the sheet's header says, for callers that print it too.
 struct PreviewCounts {
   std::size_t vertices = 0, faces = 0;
-  std::size_t sharp_edges = 0, boundary_edges = 0;     // at the crease angle
+  std::size_t sharp_edges = 0, boundary_edges = 0;  // at the crease angle
   std::size_t fallback_vertices = 0, undefined_vertices = 0, isolated_vertices = 0;
 };
 
