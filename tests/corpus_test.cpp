@@ -1,5 +1,7 @@
 // Round trips over the corpus in data/io/: every file read, written back with normals, and read again gives
 // the same elements, attributes, groups and statements, plus the normals.
+#include <unistd.h>
+
 #include <array>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include <tiny_gltf.h>
 
 #include "normals/io/file_io.h"
+#include "normals/io/file_normals.h"
 #include "normals/io/gltf.h"
 #include "normals/io/mesh_file.h"
 #include "normals/io/obj.h"
@@ -25,7 +28,9 @@ namespace fs = std::filesystem;
 std::vector<std::string> corpus() {
   std::vector<std::string> files;
   for (const auto& entry : fs::recursive_directory_iterator(NORMALS_DATA_DIR "/io"))
-    if (entry.is_regular_file()) files.push_back(fs::relative(entry.path(), NORMALS_DATA_DIR "/io").string());
+    // Mesh files only: a glTF's .bin buffer and .png texture lie beside it.
+    if (entry.is_regular_file() && format_from_extension(entry.path().string()))
+      files.push_back(fs::relative(entry.path(), NORMALS_DATA_DIR "/io").string());
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -99,7 +104,8 @@ TEST_P(Corpus, RoundTripKeepsEverythingAndAddsNormals) {
     for (const Vec3d& n : normals.values)
       in_float.push_back({static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)});
     EXPECT_EQ(again.normals, in_float);
-    // Everything but the added normals is the same model: compare the JSON, NORMAL attributes removed.
+    // Everything but the added normals is the same model: compare the JSON, NORMAL attributes removed and
+    // accessors named by what they hold (the replaced ones are gone, so the others are renumbered).
     const auto json_of = [&](const std::string& content) {
       std::string text = content;
       if (file.format == FileFormat::glb) {
@@ -108,17 +114,29 @@ TEST_P(Corpus, RoundTripKeepsEverythingAndAddsNormals) {
         text = content.substr(20, length);
       }
       nlohmann::json j = nlohmann::json::parse(text);
+      const auto described = [&](const nlohmann::json& index) {
+        nlohmann::json a = j["accessors"][index.get<std::size_t>()];
+        a.erase("bufferView");
+        a.erase("byteOffset");
+        return a;
+      };
       for (auto& m : j["meshes"])
         for (auto& p : m["primitives"]) {
           p["attributes"].erase("NORMAL");
+          for (auto& [name, index] : p["attributes"].items()) index = described(index);
+          if (p.contains("indices")) p["indices"] = described(p["indices"]);
           if (!p.contains("mode")) p["mode"] = 4;  // the default, which tinygltf writes out
         }
       return j;
     };
     const nlohmann::json before = json_of(read_file(std::string(NORMALS_DATA_DIR) + "/io/" + GetParam()));
     const nlohmann::json after = json_of(bytes);
-    for (const char* key : {"asset", "scene", "scenes", "nodes", "materials", "meshes", "extras"})
-      EXPECT_EQ(after[key], before[key]) << key;
+    for (const char* key : {"asset", "scene", "scenes", "nodes", "materials", "meshes", "extras"}) {
+      EXPECT_EQ(after.contains(key), before.contains(key)) << key;
+      if (after.contains(key) && before.contains(key)) {
+        EXPECT_EQ(after.at(key), before.at(key)) << key;
+      }
+    }
   } else if (out_format == FileFormat::obj) {
     const ObjDocument again = read_obj(bytes, "again.obj");
     const auto& before = std::get<ObjDocument>(file.document);
@@ -271,6 +289,113 @@ TEST(GltfWriter, ReorientedFacesAreWrittenAsNewIndexLists) {
   EXPECT_EQ(again.mesh.face_indices, mesh.face_indices);
   const MeshFile original = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/io/gltf/quad.gltf");
   EXPECT_NE(again.mesh.face_indices, original.mesh().face_indices);
+}
+
+}  // namespace
+}  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+// The JSON and the binary chunk of a .glb, checked as the container format says (a reader of our own,
+// beside tinygltf): magic, version, a JSON chunk, then a BIN chunk.
+struct Glb {
+  nlohmann::json json;
+  std::string bin;
+};
+Glb parse_glb(const std::string& bytes) {
+  const auto word = [&](std::size_t at) {
+    std::uint32_t w = 0;
+    if (at + 4 <= bytes.size()) std::memcpy(&w, bytes.data() + at, 4);
+    return w;
+  };
+  EXPECT_EQ(bytes.substr(0, 4), "glTF");
+  EXPECT_EQ(word(4), 2u);
+  EXPECT_EQ(word(8), bytes.size());
+  const std::uint32_t json_length = word(12);
+  EXPECT_EQ(bytes.substr(16, 4), "JSON");
+  Glb glb{nlohmann::json::parse(bytes.substr(20, json_length)), {}};
+  const std::size_t bin_at = 20 + json_length;
+  EXPECT_LE(bin_at + 8, bytes.size()) << "no BIN chunk";
+  if (bin_at + 8 <= bytes.size()) {
+    EXPECT_EQ(bytes.substr(bin_at + 4, 4), std::string("BIN\0", 4));
+    glb.bin = bytes.substr(bin_at + 8, word(bin_at));
+  }
+  return glb;
+}
+
+// Every accessor is referenced by a primitive (no skins or animations here), every buffer view by an accessor
+// or an image, each lies inside its buffer, and the buffers hold little besides their views (padding).
+void expect_nothing_dead(const nlohmann::json& j) {
+  std::set<std::size_t> accessors, views;
+  for (const auto& mesh : j["meshes"])
+    for (const auto& p : mesh["primitives"]) {
+      for (const auto& [name, index] : p["attributes"].items()) accessors.insert(index.get<std::size_t>());
+      if (p.contains("indices")) accessors.insert(p["indices"].get<std::size_t>());
+    }
+  EXPECT_EQ(accessors.size(), j["accessors"].size());
+  for (const auto& a : j["accessors"]) views.insert(a["bufferView"].get<std::size_t>());
+  if (j.contains("images"))
+    for (const auto& image : j["images"])
+      if (image.contains("bufferView")) views.insert(image["bufferView"].get<std::size_t>());
+  EXPECT_EQ(views.size(), j["bufferViews"].size());
+  std::vector<std::size_t> covered(j["buffers"].size(), 0);
+  for (const auto& v : j["bufferViews"]) {
+    const std::size_t b = v["buffer"], offset = v.value("byteOffset", std::size_t{0}), length = v["byteLength"];
+    EXPECT_LE(offset + length, j["buffers"][b]["byteLength"].get<std::size_t>());
+    covered[b] += length;
+  }
+  for (std::size_t b = 0; b < covered.size(); ++b)
+    EXPECT_LE(j["buffers"][b]["byteLength"].get<std::size_t>(), covered[b] + 3 * j["bufferViews"].size());
+}
+
+// An exporter's box (24 vertices split for UVs and hard normals, two materials over one vertex array, a
+// texture beside it; its buffer external or a data URI) written elsewhere as .glb and .gltf, with vertex and
+// with crease normals: one self-contained file, nothing unreferenced, no bigger than the input and its new
+// normals, the texture still reachable, and it reads back.
+TEST(GltfWriter, ExporterFilesWrittenElsewhereAreSelfContainedWithNothingDead) {
+  const fs::path source = fs::path(NORMALS_DATA_DIR) / "io/gltf/exporter";
+  const fs::path elsewhere = fs::temp_directory_path() / ("normals_gltf_" + std::to_string(::getpid()));
+  fs::create_directories(elsewhere / "sub");
+  for (const char* input : {"box.gltf", "box_embedded.gltf"})
+    for (const bool crease : {false, true})
+      for (const char* output : {"sub/out.glb", "sub/out.gltf"}) {
+        SCOPED_TRACE(std::string(input) + (crease ? " --crease 30 " : " ") + output);
+        const MeshFile file = read_mesh_file((source / input).string());
+        NormalsRequest request;
+        if (crease) request.crease_degrees = 30;
+        const FileNormals normals = compute_file_normals(file, request);
+        const fs::path out = elsewhere / output;
+        const FileFormat format = *format_from_extension(out.string());
+        write_mesh_file(out.string(), file, format, normals.normals);
+        const std::string bytes = read_file(out.string());
+        nlohmann::json j;
+        if (format == FileFormat::glb) {
+          const Glb glb = parse_glb(bytes);
+          j = glb.json;
+          ASSERT_EQ(j["buffers"].size(), 1u);
+          EXPECT_FALSE(j["buffers"][0].contains("uri"));
+          EXPECT_GE(j["buffers"][0]["byteLength"].get<std::size_t>() + 3, glb.bin.size());
+          // The input's 840 bytes less its own normals (288), plus one normal per vertex (the two primitives
+          // over one vertex array share theirs).
+          EXPECT_LE(glb.bin.size(), 840u - 288 + 288 + 3);
+        } else {
+          j = nlohmann::json::parse(bytes);
+          for (const auto& b : j["buffers"]) EXPECT_TRUE(b["uri"].get<std::string>().starts_with("data:"));
+        }
+        expect_nothing_dead(j);
+        const fs::path image = out.parent_path() / j["images"][0]["uri"].get<std::string>();
+        EXPECT_TRUE(fs::exists(image) && fs::equivalent(image, source / "box.png")) << image;
+        const MeshFile again = read_mesh_file(out.string());
+        EXPECT_EQ(again.mesh().positions, file.mesh().positions);
+        EXPECT_EQ(again.mesh().face_indices, file.mesh().face_indices);
+        // Hard edges kept: every corner's normal is its face's (the file's own, split at the box's edges).
+        const auto& own = std::get<GltfDocument>(file.document).normals;
+        for (std::size_t c = 0; c < again.mesh().corner_count(); ++c)
+          EXPECT_EQ(std::get<GltfDocument>(again.document).normals[again.mesh().face_indices[c]],
+                    own[file.mesh().face_indices[c]]);
+      }
+  fs::remove_all(elsewhere);
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::check_normals(document.mesh);
   std::string out;
   try {
-    io::write_gltf(document, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}}, binary, out);
+    io::write_gltf(document, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}}, {binary, ""}, out);
   } catch (const io::GltfWriteError&) {
     return 0;  // refused with a message rather than written unreadable: allowed
   }
@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (std::size_t c = 0; c < corners.corner_values.size(); ++c) corners.corner_values[c] = c % 2;
   std::string split;
   try {
-    io::write_gltf(document, corners, binary, split);
+    io::write_gltf(document, corners, {binary, ""}, split);
   } catch (const io::GltfWriteError&) {
     return 0;
   }

@@ -122,15 +122,31 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_unit_or_zero<float>(normals_f, 1e-6);
 
     std::vector<Vec3d> vertex(mesh.vertex_count());
-    per_vertex_normals(view(mesh), adjacency, {w, 1}, std::span(vertex));
+    std::vector<NormalStatus> vertex_status(mesh.vertex_count());
+    per_vertex_normals(view(mesh), adjacency, {w, 1}, std::span(vertex), std::span(vertex_status));
     for (const double crease : {180.0, 30.0, 0.0}) {
       std::vector<Vec3d> corners(mesh.corner_count());
-      per_corner_normals(view(mesh), adjacency, {w, crease, 1}, {}, std::span(corners));
+      std::vector<NormalStatus> corner_status(mesh.corner_count(), NormalStatus::isolated);
+      std::vector<ClassifiedEdge> edges;
+      const CornerNormalsReport report = per_corner_normals(view(mesh), adjacency, {w, crease, 1}, {},
+                                                            std::span(corners), nullptr, {corner_status, &edges});
       check_unit_or_zero<double>(corners, 1e-15);
+      // The details agree with the report: every edge that is not smooth listed once, in order.
+      if (edges.size() != report.sharp_edges + report.boundary_edges) fuzz::fail("listed edges differ from the report");
+      for (std::size_t i = 0; i < edges.size(); ++i)
+        if (edges[i].a >= edges[i].b || edges[i].kind == EdgeKind::smooth ||
+            (i > 0 && (edges[i - 1].a > edges[i].a || (edges[i - 1].a == edges[i].a && edges[i - 1].b >= edges[i].b))))
+          fuzz::fail("listed edges not sorted, not smooth-free or not a < b");
+      for (const NormalStatus status : corner_status)
+        if (status == NormalStatus::isolated) fuzz::fail("a corner's status was not written");
       if (crease != 180) continue;
-      for (std::size_t c = 0; c < mesh.corner_count(); ++c)
-        if (single_fan[mesh.face_indices[c]] && corners[c] != vertex[mesh.face_indices[c]])
+      for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+        const Index v = mesh.face_indices[c];
+        if (single_fan[v] && corners[c] != vertex[v])
           fuzz::fail("corner normal at crease 180 differs from the vertex normal at a single-fan vertex");
+        if (single_fan[v] && corner_status[c] != vertex_status[v])
+          fuzz::fail("corner status at crease 180 differs from the vertex status at a single-fan vertex");
+      }
     }
   }
   return 0;

@@ -333,6 +333,7 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
     throw IoError(path, 0, -1, "nested deeper than " + std::to_string(detail::json_depth_limit) + " levels");
   std::error_code ec;
   const std::string base_dir = path == "-" ? "." : std::filesystem::path(path).parent_path().string();
+  document.directory = base_dir.empty() ? "." : base_dir;
   Confinement confinement;
   confinement.directory =
       std::filesystem::weakly_canonical(std::filesystem::absolute(base_dir.empty() ? "." : base_dir, ec), ec);
@@ -512,7 +513,11 @@ int copy_elements(tinygltf::Model& model, int index, const std::vector<Index>& s
 }
 
 // Float VEC3 normals as a new accessor (with the min and max glTF requires of attributes).
-int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values) {
+// Normals written already, by their bytes: primitives over one POSITION accessor (an exporter's one vertex
+// array, split into a primitive per material) share one NORMAL accessor when their normals agree.
+using WrittenNormals = std::map<std::vector<unsigned char>, int>;
+
+int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values, WrittenNormals& written) {
   std::vector<unsigned char> bytes(values.size() * 12);
   std::array<double, 3> low{1, 1, 1}, high{-1, -1, -1};
   for (std::size_t v = 0; v < values.size(); ++v) {
@@ -524,6 +529,7 @@ int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values) {
       high[i] = std::max(high[i], double(components[i]));
     }
   }
+  if (const auto same = written.find(bytes); same != written.end()) return same->second;
   tinygltf::Accessor accessor;
   accessor.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ARRAY_BUFFER);
   accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
@@ -532,7 +538,9 @@ int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values) {
   accessor.minValues.assign(low.begin(), low.end());
   accessor.maxValues.assign(high.begin(), high.end());
   model.accessors.push_back(accessor);
-  return static_cast<int>(model.accessors.size() - 1);
+  const int index = static_cast<int>(model.accessors.size() - 1);
+  written.emplace(std::move(bytes), index);
+  return index;
 }
 
 // The primitive as an indexed triangle list of `indices` (32-bit, in a new accessor).
@@ -548,6 +556,40 @@ void set_triangle_list(tinygltf::Model& model, tinygltf::Primitive& primitive,
   model.accessors.push_back(accessor);
   primitive.indices = static_cast<int>(model.accessors.size() - 1);
   primitive.mode = TINYGLTF_MODE_TRIANGLES;
+}
+
+// glTF requires unit normals: a zero one (a vertex no face of its primitive uses, or one the policy leaves
+// undefined) is written as the file's own normal at that vertex where it had a unit one, else as +z.
+Vec3d gltf_normal(Vec3d n, const GltfDocument& document, Index vertex) {
+  if (n != Vec3d{}) return n;
+  if (vertex < document.normals.size()) {
+    const Vec3d own = document.normals[vertex];
+    if (std::isfinite(own.x) && std::isfinite(own.y) && std::isfinite(own.z) && std::abs(length(own) - 1) < 1e-3)
+      return own;
+  }
+  return {0, 0, 1};
+}
+
+tinygltf::Primitive& primitive_of(tinygltf::Model& model, const GltfPrimitive& p) {
+  return model.meshes[static_cast<std::size_t>(p.mesh)].primitives[static_cast<std::size_t>(p.primitive)];
+}
+
+// The primitive written already that `p` repeats (the same vertices, faces and other attributes, as the
+// reader found them: read once), or null. Its outputs are shared, not written again: a small file of a
+// thousand primitives over one accessor would otherwise grow a thousandfold.
+const tinygltf::Primitive* done_before(const tinygltf::Model& model, const GltfDocument& document,
+                                       const GltfPrimitive& p) {
+  const tinygltf::Primitive& original =
+      document.model->model.meshes[static_cast<std::size_t>(p.mesh)].primitives[static_cast<std::size_t>(p.primitive)];
+  for (const GltfPrimitive& q : document.primitives) {
+    if (&q == &p) return nullptr;
+    if (q.first_vertex != p.first_vertex || q.first_face != p.first_face) continue;
+    const tinygltf::Primitive& other = document.model->model.meshes[static_cast<std::size_t>(q.mesh)]
+                                           .primitives[static_cast<std::size_t>(q.primitive)];
+    if (other.attributes == original.attributes && other.targets == original.targets)
+      return &model.meshes[static_cast<std::size_t>(q.mesh)].primitives[static_cast<std::size_t>(q.primitive)];
+  }
+  return nullptr;
 }
 
 // Per-corner normals: each primitive keeps its vertices (in their order, with the normal of their first
@@ -576,8 +618,7 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   }
   for (Index c = first_corner; c < last_corner; ++c) local[split.corner_vertex[c]] = unset;
 
-  tinygltf::Primitive& primitive =
-      model.meshes[static_cast<std::size_t>(p.mesh)].primitives[static_cast<std::size_t>(p.primitive)];
+  tinygltf::Primitive& primitive = primitive_of(model, p);
   for (auto& [name, accessor] : primitive.attributes)
     if (name != "NORMAL") accessor = copy_elements(model, accessor, sources);
   for (auto& target : primitive.targets)
@@ -585,62 +626,30 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   std::vector<Vec3d> values(outputs.size());
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const Index n = split.normal[outputs[i]];
-    values[i] = n < normals.values.size() ? normals.values[n] : Vec3d{};  // a vertex no corner uses: zero
+    const Vec3d value = n < normals.values.size() ? normals.values[n] : Vec3d{};  // a vertex no corner uses
+    values[i] = gltf_normal(value, document, p.first_vertex + sources[i]);
   }
-  primitive.attributes["NORMAL"] = normal_accessor(model, values);
+  WrittenNormals none;  // split primitives' vertices differ: nothing to share
+  primitive.attributes["NORMAL"] = normal_accessor(model, values, none);
   set_triangle_list(model, primitive, indices);
 }
 
-}  // namespace
-
-void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, bool binary, std::string& out) {
-  if (!normals.per_corner() && normals.values.size() != document.mesh.vertex_count())
-    throw std::invalid_argument("write_gltf: one normal per vertex expected");
-  tinygltf::Model model = document.model->model;  // a copy: the document stays as read
-  if (document.primitives.empty()) {
-    out += serialize(model, binary);
-    return;
-  }
-  if (normals.per_corner()) {
-    const VertexSplit split = split_vertices_by_corner_normals(document.mesh, normals.corner_values);
-    std::vector<Index> local(split.source_vertex.size(), ~Index(0));
-    for (const GltfPrimitive& p : document.primitives) split_primitive(model, document, p, split, normals, local);
-    out += serialize(model, binary);
-    return;
-  }
-  if (model.buffers.empty()) model.buffers.emplace_back();
-  std::vector<unsigned char>& buffer = model.buffers.front().data;
+// Per-vertex normals: each primitive's NORMAL a new accessor of its vertices' normals; its faces rewritten as a
+// triangle list when they were reoriented.
+void set_vertex_normals(tinygltf::Model& model, const GltfDocument& document, const NormalsAttribute& normals) {
+  WrittenNormals written;
   for (const GltfPrimitive& p : document.primitives) {
-    buffer.resize((buffer.size() + 3) / 4 * 4);  // float data 4-byte aligned
-    const std::size_t offset = buffer.size();
-    buffer.resize(offset + std::size_t(p.vertex_count) * 12);
-    std::array<double, 3> low{1, 1, 1}, high{-1, -1, -1};
-    for (Index v = 0; v < p.vertex_count; ++v) {
-      const Vec3d n = normals.values[p.first_vertex + v];
-      const float components[3] = {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)};
-      std::memcpy(buffer.data() + offset + std::size_t(v) * 12, components, sizeof components);
-      for (int i = 0; i < 3; ++i) {
-        low[i] = std::min(low[i], double(components[i]));
-        high[i] = std::max(high[i], double(components[i]));
-      }
+    tinygltf::Primitive& primitive = primitive_of(model, p);
+    if (const tinygltf::Primitive* same = done_before(model, document, p)) {
+      primitive.attributes["NORMAL"] = same->attributes.at("NORMAL");
+      primitive.indices = same->indices;
+      primitive.mode = same->mode;
+      continue;
     }
-    tinygltf::BufferView view;
-    view.buffer = 0;
-    view.byteOffset = offset;
-    view.byteLength = std::size_t(p.vertex_count) * 12;
-    view.target = TINYGLTF_TARGET_ARRAY_BUFFER;
-    model.bufferViews.push_back(view);
-    tinygltf::Accessor accessor;
-    accessor.bufferView = static_cast<int>(model.bufferViews.size() - 1);
-    accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-    accessor.type = TINYGLTF_TYPE_VEC3;
-    accessor.count = p.vertex_count;
-    accessor.minValues.assign(low.begin(), low.end());
-    accessor.maxValues.assign(high.begin(), high.end());
-    model.accessors.push_back(accessor);
-    tinygltf::Primitive& primitive =
-        model.meshes[static_cast<std::size_t>(p.mesh)].primitives[static_cast<std::size_t>(p.primitive)];
-    primitive.attributes["NORMAL"] = static_cast<int>(model.accessors.size() - 1);
+    std::vector<Vec3d> values(p.vertex_count);
+    for (Index v = 0; v < p.vertex_count; ++v)
+      values[v] = gltf_normal(normals.values[p.first_vertex + v], document, p.first_vertex + v);
+    primitive.attributes["NORMAL"] = normal_accessor(model, values, written);
     if (document.faces_rewritten) {
       const PolygonMesh& mesh = document.mesh;
       std::vector<std::uint32_t> indices;
@@ -649,7 +658,202 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, b
       set_triangle_list(model, primitive, indices);
     }
   }
-  out += serialize(model, binary);
+}
+
+// Extensions known to refer to no accessor, buffer view or buffer (materials, lights, texture transforms and
+// formats, quantisation): with any other in use, every accessor and view is kept as it is.
+bool safe_to_compact(const tinygltf::Model& model) {
+  for (const std::string& name : model.extensionsUsed) {
+    const bool safe = name.starts_with("KHR_materials_") || name == "KHR_texture_transform" ||
+                      name == "KHR_lights_punctual" || name == "KHR_mesh_quantization" ||
+                      name == "KHR_texture_basisu" || name == "EXT_texture_webp";
+    if (!safe) return false;
+  }
+  return true;
+}
+
+// New indices for the used elements (-1 for the others), and how many there are.
+std::vector<int> renumbering(const std::vector<char>& used) {
+  std::vector<int> index(used.size(), -1);
+  int next = 0;
+  for (std::size_t i = 0; i < used.size(); ++i)
+    if (used[i]) index[i] = next++;
+  return index;
+}
+
+template <class T>
+void keep_used(std::vector<T>& elements, const std::vector<char>& used) {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < elements.size(); ++i)
+    if (used[i]) {
+      if (kept != i) elements[kept] = std::move(elements[i]);  // never onto itself: a self-move empties it
+      ++kept;
+    }
+  elements.resize(kept);
+}
+
+// Drops the accessors nothing refers to (a replaced NORMAL, every attribute a crease split copied) and the
+// buffer views only they used, renumbering the references. Buffers' bytes follow in lay_out_buffers.
+void remove_unreferenced(tinygltf::Model& model) {
+  if (!safe_to_compact(model)) return;
+  std::vector<char> accessor_used(model.accessors.size(), 0);
+  const auto use = [&](int a) {
+    if (a >= 0 && static_cast<std::size_t>(a) < accessor_used.size()) accessor_used[static_cast<std::size_t>(a)] = 1;
+  };
+  for (const tinygltf::Mesh& mesh : model.meshes)
+    for (const tinygltf::Primitive& primitive : mesh.primitives) {
+      use(primitive.indices);
+      for (const auto& [name, a] : primitive.attributes) use(a);
+      for (const auto& target : primitive.targets)
+        for (const auto& [name, a] : target) use(a);
+    }
+  for (const tinygltf::Skin& skin : model.skins) use(skin.inverseBindMatrices);
+  for (const tinygltf::Animation& animation : model.animations)
+    for (const tinygltf::AnimationSampler& sampler : animation.samplers) {
+      use(sampler.input);
+      use(sampler.output);
+    }
+  std::vector<char> view_used(model.bufferViews.size(), 0);
+  const auto use_view = [&](int v) {
+    if (v >= 0 && static_cast<std::size_t>(v) < view_used.size()) view_used[static_cast<std::size_t>(v)] = 1;
+  };
+  for (std::size_t a = 0; a < model.accessors.size(); ++a)
+    if (accessor_used[a]) {
+      const tinygltf::Accessor& accessor = model.accessors[a];
+      use_view(accessor.bufferView);
+      if (accessor.sparse.isSparse) {  // otherwise its views are tinygltf's defaults, not references
+        use_view(accessor.sparse.indices.bufferView);
+        use_view(accessor.sparse.values.bufferView);
+      }
+    }
+  for (const tinygltf::Image& image : model.images) use_view(image.bufferView);
+
+  const std::vector<int> accessor_index = renumbering(accessor_used);
+  const std::vector<int> view_index = renumbering(view_used);
+  const auto accessor = [&](int& a) {
+    if (a >= 0 && static_cast<std::size_t>(a) < accessor_index.size()) a = accessor_index[static_cast<std::size_t>(a)];
+  };
+  const auto view = [&](int& v) {
+    if (v >= 0 && static_cast<std::size_t>(v) < view_index.size()) v = view_index[static_cast<std::size_t>(v)];
+  };
+  for (tinygltf::Mesh& mesh : model.meshes)
+    for (tinygltf::Primitive& primitive : mesh.primitives) {
+      accessor(primitive.indices);
+      for (auto& [name, a] : primitive.attributes) accessor(a);
+      for (auto& target : primitive.targets)
+        for (auto& [name, a] : target) accessor(a);
+    }
+  for (tinygltf::Skin& skin : model.skins) accessor(skin.inverseBindMatrices);
+  for (tinygltf::Animation& animation : model.animations)
+    for (tinygltf::AnimationSampler& sampler : animation.samplers) {
+      accessor(sampler.input);
+      accessor(sampler.output);
+    }
+  keep_used(model.accessors, accessor_used);
+  for (tinygltf::Accessor& a : model.accessors) {
+    view(a.bufferView);
+    if (a.sparse.isSparse) {
+      view(a.sparse.indices.bufferView);
+      view(a.sparse.values.bufferView);
+    }
+  }
+  for (tinygltf::Image& image : model.images) view(image.bufferView);
+  keep_used(model.bufferViews, view_used);
+}
+
+// Each buffer rebuilt from the bytes its views cover, in view order, each view at an offset with the same
+// remainder mod 4 as before (so every accessor stays aligned to its components); bytes no view covers are
+// dropped. For .glb, every buffer goes into buffer 0, the BIN chunk (an external or data-URI buffer included:
+// a GLB carries its data inside). Without safe_to_compact, buffers are only merged for .glb.
+void lay_out_buffers(tinygltf::Model& model, bool binary) {
+  if (model.buffers.empty()) return;
+  const bool compact = safe_to_compact(model);
+  if (!compact && !binary) return;
+  const std::size_t buffer_count = binary ? 1 : model.buffers.size();
+  std::vector<std::vector<unsigned char>> data(buffer_count);
+  std::vector<std::size_t> base(model.buffers.size(), 0);  // without compacting: where each old buffer starts
+  if (!compact)
+    for (std::size_t b = 0; b < model.buffers.size(); ++b) {
+      std::vector<unsigned char>& target = data[0];
+      target.resize((target.size() + 3) / 4 * 4);
+      base[b] = target.size();
+      target.insert(target.end(), model.buffers[b].data.begin(), model.buffers[b].data.end());
+    }
+  for (tinygltf::BufferView& view : model.bufferViews) {
+    const auto b = static_cast<std::size_t>(view.buffer);
+    if (view.buffer < 0 || b >= model.buffers.size()) continue;  // refused on reading
+    const std::size_t target_buffer = binary ? 0 : b;
+    if (compact) {
+      const std::vector<unsigned char>& source = model.buffers[b].data;
+      if (!detail::bytes_inside(view.byteOffset, view.byteLength, source.size()))
+        throw GltfWriteError("glTF: buffer view reaches beyond its buffer");
+      std::vector<unsigned char>& target = data[target_buffer];
+      std::size_t offset = (target.size() + 3) / 4 * 4 + view.byteOffset % 4;
+      target.resize(offset);
+      target.insert(target.end(), source.begin() + static_cast<std::ptrdiff_t>(view.byteOffset),
+                    source.begin() + static_cast<std::ptrdiff_t>(view.byteOffset + view.byteLength));
+      view.byteOffset = offset;
+    } else {
+      view.byteOffset += base[b];
+    }
+    view.buffer = static_cast<int>(target_buffer);
+  }
+  if (binary) {
+    tinygltf::Buffer merged;
+    merged.name = model.buffers[0].name;
+    model.buffers = {merged};
+  }
+  for (std::size_t b = 0; b < buffer_count; ++b) {
+    model.buffers[b].data = std::move(data[b]);
+    model.buffers[b].uri.clear();  // written into the file: the BIN chunk, or a data URI in a .gltf
+    if (model.buffers[b].data.empty()) model.buffers[b].data.resize(4);  // glTF requires byteLength >= 1
+  }
+}
+
+// A relative image URI names a file beside the input: made relative to the output's folder so that it still
+// names that file (data: URIs and absolute ones are left as they are).
+void rebase_image_uris(tinygltf::Model& model, const std::string& from, const std::string& to) {
+  if (from == to) return;
+  for (tinygltf::Image& image : model.images) {
+    if (image.uri.empty() || image.uri.starts_with("data:") || image.uri.find("://") != std::string::npos) continue;
+    const std::filesystem::path file = url_decoded(image.uri);
+    if (file.is_absolute()) continue;
+    std::error_code ec;
+    const std::filesystem::path source = std::filesystem::absolute(std::filesystem::path(from) / file, ec);
+    const std::filesystem::path target = std::filesystem::absolute(to.empty() ? "." : to, ec);
+    const std::filesystem::path relative = source.lexically_normal().lexically_relative(target.lexically_normal());
+    if (!ec && !relative.empty()) image.uri = relative.generic_string();
+  }
+}
+
+}  // namespace
+
+void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, const GltfWriteOptions& options,
+                std::string& out) {
+  if (!normals.per_corner() && normals.values.size() != document.mesh.vertex_count())
+    throw std::invalid_argument("write_gltf: one normal per vertex expected");
+  tinygltf::Model model = document.model->model;  // a copy: the document stays as read
+  if (normals.per_corner()) {
+    const VertexSplit split = split_vertices_by_corner_normals(document.mesh, normals.corner_values);
+    std::vector<Index> local(split.source_vertex.size(), ~Index(0));
+    for (const GltfPrimitive& p : document.primitives) {
+      if (const tinygltf::Primitive* same = done_before(model, document, p)) {
+        tinygltf::Primitive& primitive = primitive_of(model, p);
+        primitive.attributes = same->attributes;
+        primitive.targets = same->targets;
+        primitive.indices = same->indices;
+        primitive.mode = same->mode;
+        continue;
+      }
+      split_primitive(model, document, p, split, normals, local);
+    }
+  } else {
+    set_vertex_normals(model, document, normals);
+  }
+  remove_unreferenced(model);
+  lay_out_buffers(model, options.binary);
+  rebase_image_uris(model, document.directory, options.target_directory);
+  out += serialize(model, options.binary);
 }
 
 }  // namespace normals::io

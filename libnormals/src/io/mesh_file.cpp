@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 
 #include "normals/io/file_io.h"
 #include "normals/io/io_error.h"
@@ -256,7 +257,7 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
     case FileFormat::gltf:
     case FileFormat::glb:
       if (const auto* gltf = std::get_if<GltfDocument>(&file.document))
-        return write_gltf(*gltf, normals, format == FileFormat::glb, out);
+        return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory}, out);
       throw IoError("", 0, -1, "glTF output needs a glTF input (write .obj or .ply)");
     case FileFormat::off:
     case FileFormat::stl: break;
@@ -268,9 +269,14 @@ void write_mesh_file(const std::string& path, const MeshFile& file, FileFormat f
                      const WriteOptions& options) {
   if (!can_write_normals(format))
     throw IoError(path, 0, -1, std::string(to_string(format)) + " cannot carry vertex normals (write .obj or .ply)");
+  WriteOptions here = options;
+  if (here.target_directory.empty() && path != "-") {
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    here.target_directory = (folder.empty() ? std::filesystem::path(".") : folder).string();
+  }
   try {
     write_file_atomically(
-        path, [&](std::string& out, const Drain& drain) { write_mesh(file, format, normals, options, out, drain); });
+        path, [&](std::string& out, const Drain& drain) { write_mesh(file, format, normals, here, out, drain); });
   } catch (const IoError& e) {
     if (!e.path().empty()) throw;
     throw IoError(path, 0, -1, e.description());  // a writer's error: it names the output

@@ -33,6 +33,7 @@ struct GltfDocument {
   std::vector<Vec3d> normals;             // the primitives' own NORMAL attributes; empty unless all have one
   std::vector<std::string> warnings;      // primitives skipped (points, lines), tinygltf's warnings
   bool binary = false;                    // read from .glb
+  std::string directory;                  // the folder its relative URIs are relative to ("." for standard input)
   bool faces_rewritten = false;           // mesh faces changed (reoriented): written as indexed triangle lists
 };
 
@@ -44,12 +45,22 @@ struct GltfWriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Appends the model with `normals` as each primitive's NORMAL attribute, as .glb when binary, else .gltf with
-// its buffers embedded (one file). Per-vertex normals leave everything else as it was. Per-corner normals
-// (creases) split each primitive's vertices where their corners disagree: every attribute and morph target is
-// copied to the copies (new accessors; the old ones stay in the file), and the primitive becomes an indexed
-// triangle list; so does every primitive when faces_rewritten. Sparse accessors cannot be split that way
-// (GltfWriteError).
-void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, bool binary, std::string& out);
+struct GltfWriteOptions {
+  bool binary = false;           // .glb (every buffer in its BIN chunk), else .gltf (buffers embedded as data URIs)
+  std::string target_directory;  // the output's folder, which relative image URIs are rewritten to resolve from;
+                                 // the document's own directory when empty
+};
+
+// Appends the model with `normals` as each primitive's NORMAL attribute: one self-contained file, a .glb with
+// all its binary data in the BIN chunk (whatever the input: data URIs, external .bin files, a .glb) or a .gltf
+// with its buffers embedded. Per-vertex normals leave everything else as it was. Per-corner normals (creases)
+// split each primitive's vertices where their corners disagree: every attribute and morph target is copied to
+// the copies, and the primitive becomes an indexed triangle list; so does every primitive when
+// faces_rewritten. What nothing refers to afterwards (the replaced accessors, their buffer views and bytes) is
+// not written and indices are renumbered, unless an extension in use that may refer to accessors or views is
+// not known here (then all is kept). Images are carried by URI, rebased to the output's folder. Sparse
+// accessors cannot be split (GltfWriteError).
+void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, const GltfWriteOptions& options,
+                std::string& out);
 
 }  // namespace normals::io

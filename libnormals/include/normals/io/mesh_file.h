@@ -75,6 +75,9 @@ void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped);
 struct WriteOptions {
   std::optional<PlyEncoding>
       ply_encoding;  // PLY output encoding; default: the input's, binary little-endian for others
+  // The output's folder, for references to other files (OBJ mtllib, glTF image URIs) that must still resolve
+  // from there; empty: the input's own folder (nothing rewritten). write_mesh_file sets it from its path.
+  std::string target_directory;
 };
 
 // Appends `file` in `format` with `normals` to out: faithfully when the format is the file's own, as a fresh
