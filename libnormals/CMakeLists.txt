@@ -45,6 +45,7 @@ add_library(normals_io
   src/io/obj.cpp
   src/io/off.cpp
   src/io/ply.cpp
+  src/io/relative_reference.cpp
   src/io/shape_file.cpp
   src/io/sharp_edges.cpp
   src/io/stl.cpp

@@ -1,8 +1,14 @@
 #include "normals/io/obj.h"
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include "normals/io/io_error.h"
+#include "normals/io/mesh_file.h"
 #include "test_support.h"
 
 namespace normals::io {
@@ -141,6 +147,40 @@ TEST(ObjWriter, MeshFromAnotherFormatUsesShortestRoundTripNumbers) {
 
 namespace normals::io {
 namespace {
+
+// Written into another folder, the material libraries still name the same files: the bundled cube's
+// `mtllib cube.mtl`, and an exporter's library whose name holds a space.
+TEST(ObjWriter, MaterialLibrariesStayReachableFromAnotherFolder) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("normals_mtl_" + std::to_string(::getpid()));
+  fs::create_directories(root / "in");
+  fs::create_directories(root / "out" / "deeper");
+  std::ofstream(root / "in" / "two materials.mtl") << "newmtl red\nKd 1 0 0\n";
+  const std::string text = "mtllib two materials.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+  std::ofstream(root / "in" / "tri.obj") << text;
+  const struct {
+    fs::path input, library;
+  } cases[] = {{fs::path(NORMALS_DATA_DIR) / "meshes/cube.obj", fs::path(NORMALS_DATA_DIR) / "meshes/cube.mtl"},
+               {root / "in" / "tri.obj", root / "in" / "two materials.mtl"}};
+  for (const auto& c : cases)
+    for (const fs::path& output : {root / "out" / "a.obj", root / "out" / "deeper" / "b.obj", root / "in" / "c.obj"}) {
+      SCOPED_TRACE(c.input.string() + " -> " + output.string());
+      const MeshFile file = read_mesh_file(c.input.string());
+      write_mesh_file(output.string(), file, FileFormat::obj, {std::vector<Vec3d>(file.mesh().vertex_count()), {}});
+      const ObjDocument written = read_obj(read_file(output.string()), output.string());
+      std::string name;
+      for (const ObjStatement& s : written.statements) {
+        const std::string_view line = written.text.substr(s.begin, s.end - s.begin);
+        if (line.starts_with("mtllib ")) name = std::string(line.substr(7));
+      }
+      ASSERT_FALSE(name.empty());
+      EXPECT_TRUE(fs::equivalent(output.parent_path() / name, c.library)) << name;
+      if (output.parent_path() == c.input.parent_path()) {
+        EXPECT_EQ(output.parent_path() / name, c.library);  // unchanged
+      }
+    }
+  fs::remove_all(root);
+}
 
 TEST(ObjReader, ReportsProgressMonotonicallyToTheEnd) {
   std::string text;

@@ -25,6 +25,7 @@
 #include "byte_range.h"
 #include "io/json_reader.h"
 #include "normals/io/io_error.h"
+#include "relative_reference.h"
 
 namespace normals::io {
 
@@ -61,6 +62,23 @@ std::string url_decoded(const std::string& uri) {
       i += 2;
     } else {
       out += uri[i];
+    }
+  }
+  return out;
+}
+
+// A relative path as a URI reference: everything but unreserved characters and '/' percent-encoded.
+std::string url_encoded(const std::string& path) {
+  std::string out;
+  for (const char c : path) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
+      out += c;
+    } else {
+      static constexpr char hex[] = "0123456789ABCDEF";
+      out += '%';
+      out += hex[u >> 4];
+      out += hex[u & 15];
     }
   }
   return out;
@@ -515,7 +533,7 @@ int copy_elements(tinygltf::Model& model, int index, const std::vector<Index>& s
 // Float VEC3 normals as a new accessor (with the min and max glTF requires of attributes).
 // Normals written already, by their bytes: primitives over one POSITION accessor (an exporter's one vertex
 // array, split into a primitive per material) share one NORMAL accessor when their normals agree.
-using WrittenNormals = std::map<std::vector<unsigned char>, int>;
+using WrittenNormals = std::map<std::string, int>;
 
 int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values, WrittenNormals& written) {
   std::vector<unsigned char> bytes(values.size() * 12);
@@ -529,7 +547,8 @@ int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values, Wr
       high[i] = std::max(high[i], double(components[i]));
     }
   }
-  if (const auto same = written.find(bytes); same != written.end()) return same->second;
+  std::string key(bytes.begin(), bytes.end());
+  if (const auto same = written.find(key); same != written.end()) return same->second;
   tinygltf::Accessor accessor;
   accessor.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ARRAY_BUFFER);
   accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
@@ -539,7 +558,7 @@ int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values, Wr
   accessor.maxValues.assign(high.begin(), high.end());
   model.accessors.push_back(accessor);
   const int index = static_cast<int>(model.accessors.size() - 1);
-  written.emplace(std::move(bytes), index);
+  written.emplace(std::move(key), index);
   return index;
 }
 
@@ -813,16 +832,11 @@ void lay_out_buffers(tinygltf::Model& model, bool binary) {
 // A relative image URI names a file beside the input: made relative to the output's folder so that it still
 // names that file (data: URIs and absolute ones are left as they are).
 void rebase_image_uris(tinygltf::Model& model, const std::string& from, const std::string& to) {
-  if (from == to) return;
   for (tinygltf::Image& image : model.images) {
     if (image.uri.empty() || image.uri.starts_with("data:") || image.uri.find("://") != std::string::npos) continue;
-    const std::filesystem::path file = url_decoded(image.uri);
-    if (file.is_absolute()) continue;
-    std::error_code ec;
-    const std::filesystem::path source = std::filesystem::absolute(std::filesystem::path(from) / file, ec);
-    const std::filesystem::path target = std::filesystem::absolute(to.empty() ? "." : to, ec);
-    const std::filesystem::path relative = source.lexically_normal().lexically_relative(target.lexically_normal());
-    if (!ec && !relative.empty()) image.uri = relative.generic_string();
+    const std::string file = url_decoded(image.uri);
+    const std::string rebased = detail::rebased_reference(file, from, to);
+    if (rebased != file) image.uri = url_encoded(rebased);
   }
 }
 

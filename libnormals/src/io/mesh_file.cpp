@@ -248,7 +248,8 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
                 std::string& out, const Drain& drain) {
   switch (format) {
     case FileFormat::obj:
-      if (const auto* obj = std::get_if<ObjDocument>(&file.document)) return write_obj(*obj, normals, out, drain);
+      if (const auto* obj = std::get_if<ObjDocument>(&file.document))
+        return write_obj(*obj, normals, out, drain, options.target_directory);
       return write_obj(make_obj_document(file.mesh()), normals, out, drain);
     case FileFormat::ply:
       if (const auto* ply = std::get_if<PlyDocument>(&file.document))

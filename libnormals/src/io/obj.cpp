@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 
 #include "normals/io/io_error.h"
 #include "normals/io/text_scanner.h"
+#include "relative_reference.h"
 
 namespace normals::io {
 namespace {
@@ -113,6 +116,8 @@ ObjDocument read_obj(std::string text, const std::string& path, const Progress& 
 ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::string& path, const Progress& progress) {
   ObjDocument document;
   document.storage = std::move(contents);
+  const std::filesystem::path folder = std::filesystem::path(path == "-" ? "" : path).parent_path();
+  document.directory = (folder.empty() ? std::filesystem::path(".") : folder).string();
   document.text = document.storage->view();
   const std::string_view all = document.text;
   std::vector<std::uint32_t> face_lines;  // to name the line of a face whose index turns out out of range
@@ -232,7 +237,38 @@ ObjDocument make_obj_document(const PolygonMesh& mesh) {
   return document;
 }
 
-void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out, const Drain& drain) {
+namespace {
+
+bool is_mtllib(std::string_view statement) {
+  return statement.starts_with("mtllib") && statement.size() > 6 && (statement[6] == ' ' || statement[6] == '\t');
+}
+
+// "mtllib NAMES" with each name relative to `to` instead of `from`. The names are the whole rest of the line
+// when that names a file (exporters write one name, which may hold spaces), else its blank-separated words.
+std::string rebased_mtllib(std::string_view statement, const std::string& from, const std::string& to) {
+  std::string rest(statement.substr(7));
+  while (!rest.empty() && (rest.front() == ' ' || rest.front() == '\t')) rest.erase(rest.begin());
+  while (!rest.empty() && (rest.back() == ' ' || rest.back() == '\t')) rest.pop_back();
+  std::vector<std::string> names;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(std::filesystem::path(from) / rest, ec)) {
+    names.push_back(rest);
+  } else {
+    std::istringstream words(rest);
+    for (std::string word; words >> word;) names.push_back(word);
+  }
+  std::string line = "mtllib";
+  for (const std::string& name : names) {
+    line += ' ';
+    line += detail::rebased_reference(name, from, to);
+  }
+  return line;
+}
+
+}  // namespace
+
+void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out, const Drain& drain,
+               const std::string& target_directory) {
   const auto& statements = document.statements;
   auto first_of = [&](ObjStatementKind kind) {
     return std::find_if(statements.begin(), statements.end(), [kind](const ObjStatement& s) { return s.kind == kind; });
@@ -272,7 +308,14 @@ void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std
         ++face;
         break;
       }
-      default: out.append(document.text, it->begin, it->end - it->begin); out += '\n';
+      default: {
+        const std::string_view text = document.text.substr(it->begin, it->end - it->begin);
+        if (!target_directory.empty() && is_mtllib(text))
+          out += rebased_mtllib(text, document.directory, target_directory);
+        else
+          out.append(text);
+        out += '\n';
+      }
     }
     maybe_drain(out, drain);
   }

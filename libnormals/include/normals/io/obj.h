@@ -40,6 +40,7 @@ struct ObjDocument {
   std::vector<Index> corner_normals;                 // per corner: 0-based vn index or no_index
   std::vector<std::uint32_t> face_smoothing_groups;  // per face: the group of the last `s` before it; 0 = off
   std::vector<std::string> warnings;                 // "LINE: what" for recoverable oddities (faces repeating a vertex)
+  std::string directory;                             // where its mtllib names are relative to ("." for standard input)
 };
 
 // Parses OBJ text; path names the file in errors (IoError with the line).
@@ -52,7 +53,10 @@ ObjDocument make_obj_document(const PolygonMesh& mesh);
 
 // Appends the document to out with `normals` in place of the file's own: all statements in their order,
 // vn lines where the first vn stood (or before the first face), faces rewritten as v/vt/vn. Empty `normals`
-// (no values, no corner_values) write the document without any normals: no vn, faces as v or v/vt.
-void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out, const Drain& drain = {});
+// (no values, no corner_values) write the document without any normals: no vn, faces as v or v/vt. With a
+// target_directory (the output's folder) other than the document's, each mtllib name is rewritten as a path
+// relative to it that names the same .mtl file, so the materials stay reachable.
+void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out, const Drain& drain = {},
+               const std::string& target_directory = {});
 
 }  // namespace normals::io
