@@ -91,7 +91,11 @@ int run_compute(const ComputeOptions& options) {
   io::WriteOptions write_options;
   if (options.binary) write_options.ply_encoding = io::PlyEncoding::binary_little_endian;
   if (options.ascii) write_options.ply_encoding = io::PlyEncoding::ascii;
+  std::vector<std::string> not_carried;
+  write_options.not_carried = &not_carried;
   io::write_mesh_file(output, file, format, computed.normals, write_options);
+  if (!options.quiet)
+    for (const std::string& line : not_carried) std::fprintf(stderr, "warning: %s: %s\n", output.c_str(), line.c_str());
   const double write_ms = milliseconds_since(start);
 
   if (options.stats) {

@@ -38,6 +38,7 @@ add_library(normals_io
   src/io/file_io.cpp
   src/io/file_normals.cpp
   src/io/gltf.cpp
+  src/io/gltf_obj.cpp
   src/io/io_error.cpp
   src/io/json_reader.cpp
   src/io/mesh_file.cpp

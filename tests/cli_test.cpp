@@ -692,10 +692,12 @@ TEST_F(Cli, ErrorsAreOneLineWhateverTheFileName) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("bad\\nname.obj:2: "), std::string::npos) << r.err;
   // A writer's refusal names the output.
+  fs::create_directories(file("c.glb"));
   const ProgramRun glb =
       run("compute " + std::string(NORMALS_DATA_DIR) + "/meshes/cube.obj -o " + file("c.glb").string());
   EXPECT_EQ(glb.exit_code, 1);
-  EXPECT_EQ(glb.err, "error: " + file("c.glb").string() + ": glTF output needs a glTF input (write .obj or .ply)\n");
+  EXPECT_EQ(glb.err, "error: " + file("c.glb").string() + ": is a directory\n");
+  fs::remove(file("c.glb"));
   // A long output name still gets its temporary file beside it.
   const std::string long_name = std::string(250, 'n') + ".obj";
   EXPECT_EQ(

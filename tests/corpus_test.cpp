@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <set>
@@ -16,6 +17,7 @@
 #include "normals/io/file_io.h"
 #include "normals/io/file_normals.h"
 #include "normals/io/gltf.h"
+#include "normals/io/io_error.h"
 #include "normals/io/mesh_file.h"
 #include "normals/io/obj.h"
 #include "normals/io/ply.h"
@@ -396,6 +398,125 @@ TEST(GltfWriter, ExporterFilesWrittenElsewhereAreSelfContainedWithNothingDead) {
                     own[file.mesh().face_indices[c]]);
       }
   fs::remove_all(elsewhere);
+}
+
+}  // namespace
+}  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+// Each face as a comparable record: its material's name and, per corner, position and texture coordinate
+// (rounded to float, as both formats hold them here), starting from its smallest corner.
+using FaceRecord = std::tuple<std::string, std::vector<std::array<float, 5>>>;
+std::vector<FaceRecord> face_records(const GltfDocument& d) {
+  std::vector<FaceRecord> faces;
+  for (const GltfPrimitive& p : d.primitives)
+    for (Index f = p.first_face; f < p.first_face + p.face_count; ++f) {
+      std::vector<std::array<float, 5>> corners;
+      for (Index c = d.mesh.face_offsets[f]; c < d.mesh.face_offsets[f + 1]; ++c) {
+        const Index v = d.mesh.face_indices[c];
+        const Vec3d x = d.mesh.positions[v];
+        corners.push_back({static_cast<float>(x.x), static_cast<float>(x.y), static_cast<float>(x.z),
+                           static_cast<float>(d.texcoords[v][0]), static_cast<float>(d.texcoords[v][1])});
+      }
+      std::rotate(corners.begin(), std::min_element(corners.begin(), corners.end()), corners.end());
+      faces.emplace_back(d.materials[static_cast<std::size_t>(p.material)].name, corners);
+    }
+  std::sort(faces.begin(), faces.end());
+  return faces;
+}
+
+// glTF -> OBJ -> glTF: positions, texture coordinates (V flipped and back) and which material each face has
+// survive; the OBJ shares its positions, names its objects and materials, and its .mtl beside it has the base
+// colours and the texture, reachable from there.
+TEST(Conversions, GltfToObjToGltfKeepsPositionsTexcoordsAndMaterials) {
+  const fs::path source = fs::path(NORMALS_DATA_DIR) / "io/gltf/exporter/box.gltf";
+  const fs::path folder = fs::temp_directory_path() / ("normals_convert_" + std::to_string(::getpid()));
+  fs::create_directories(folder);
+  const MeshFile gltf = read_mesh_file(source.string());
+  std::vector<std::string> not_carried;
+  WriteOptions options;
+  options.not_carried = &not_carried;
+  write_mesh_file((folder / "box.obj").string(), gltf, FileFormat::obj, compute_file_normals(gltf, {}).normals,
+                  options);
+  EXPECT_TRUE(not_carried.empty()) << not_carried.front();
+  const MeshFile obj = read_mesh_file((folder / "box.obj").string());
+  EXPECT_EQ(obj.mesh().vertex_count(), 8u);  // welded: glTF's 24 split vertices are 8 positions
+  const std::string text = read_file((folder / "box.obj").string());
+  for (const char* line : {"mtllib box.mtl\n", "o BoxMesh\n", "usemtl Red\n", "usemtl Blue\n"})
+    EXPECT_NE(text.find(line), std::string::npos) << line;
+  const std::string mtl = read_file((folder / "box.mtl").string());
+  EXPECT_NE(mtl.find("newmtl Red\nKd 0.8 0.1 0.1\nd 1\nmap_Kd "), std::string::npos) << mtl;
+  const std::string texture =
+      mtl.substr(mtl.find("map_Kd ") + 7, mtl.find('\n', mtl.find("map_Kd ")) - mtl.find("map_Kd ") - 7);
+  EXPECT_TRUE(fs::equivalent(folder / texture, source.parent_path() / "box.png")) << texture;
+
+  write_mesh_file((folder / "again.gltf").string(), obj, FileFormat::gltf, compute_file_normals(obj, {}).normals);
+  const MeshFile again = read_mesh_file((folder / "again.gltf").string());
+  const auto& before = std::get<GltfDocument>(gltf.document);
+  const auto& after = std::get<GltfDocument>(again.document);
+  ASSERT_EQ(after.texcoords.size(), after.mesh.vertex_count());
+  const std::vector<FaceRecord> a = face_records(before), b = face_records(after);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t f = 0; f < a.size(); ++f) {
+    EXPECT_EQ(std::get<0>(a[f]), std::get<0>(b[f]));
+    const auto& ca = std::get<1>(a[f]);
+    const auto& cb = std::get<1>(b[f]);
+    ASSERT_EQ(ca.size(), cb.size());
+    for (std::size_t c = 0; c < ca.size(); ++c)
+      for (std::size_t k = 0; k < 5; ++k) EXPECT_NEAR(ca[c][k], cb[c][k], k < 3 ? 0 : 1e-7) << f << " " << c;
+  }
+  // A file whose nodes move its meshes says the OBJ cannot carry that.
+  const MeshFile quad = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/io/gltf/quad.gltf");
+  not_carried.clear();
+  write_mesh_file((folder / "quad.obj").string(), quad, FileFormat::obj, compute_file_normals(quad, {}).normals,
+                  options);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_TRUE(not_carried[0].starts_with("OBJ cannot carry the glTF's node transforms")) << not_carried[0];
+  fs::remove_all(folder);
+}
+
+// OBJ, PLY, OFF and STL into glTF: valid files (tinygltf reads them back) with the same triangles' positions,
+// and the normals given.
+TEST(Conversions, EveryFormatWritesGltf) {
+  const fs::path folder = fs::temp_directory_path() / ("normals_to_gltf_" + std::to_string(::getpid()));
+  fs::create_directories(folder);
+  for (const std::string& name : corpus()) {
+    const MeshFile file = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/io/" + name);
+    if (file.format == FileFormat::gltf || file.format == FileFormat::glb) continue;
+    SCOPED_TRACE(name);
+    const FileNormals normals = compute_file_normals(file, {});
+    for (const FileFormat format : {FileFormat::gltf, FileFormat::glb}) {
+      const fs::path out = folder / (std::string("out.") + std::string(to_string(format)));
+      fs::remove(out);            // the last file's
+      bool beyond_float = false;  // OFF files with coordinates near the double range
+      for (const Vec3d& p : file.mesh().positions)
+        beyond_float = beyond_float || !std::isfinite(static_cast<float>(p.x)) ||
+                       !std::isfinite(static_cast<float>(p.y)) || !std::isfinite(static_cast<float>(p.z));
+      if (beyond_float) {
+        try {
+          write_mesh_file(out.string(), file, format, normals.normals);
+          ADD_FAILURE() << "written with positions beyond float range";
+        } catch (const IoError& e) {
+          EXPECT_NE(std::string(e.what()).find("glTF stores positions as floats"), std::string::npos) << e.what();
+        }
+        EXPECT_FALSE(fs::exists(out));
+        continue;
+      }
+      write_mesh_file(out.string(), file, format, normals.normals);
+      const MeshFile again = read_mesh_file(out.string());
+      const auto& document = std::get<GltfDocument>(again.document);
+      // Fanned into triangles: as many as the polygons' corners less two each.
+      std::size_t triangles = 0;
+      for (std::size_t f = 0; f < file.mesh().face_count(); ++f)
+        triangles += file.mesh().face_offsets[f + 1] - file.mesh().face_offsets[f] - 2;
+      EXPECT_EQ(again.mesh().face_count(), triangles);
+      EXPECT_EQ(document.normals.size(), again.mesh().vertex_count());
+      for (const Vec3d& n : document.normals) EXPECT_NEAR(length(n), 1.0, 1e-6);
+    }
+  }
+  fs::remove_all(folder);
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include "byte_range.h"
 #include "io/json_reader.h"
 #include "normals/io/io_error.h"
+#include "normals/io/text_scanner.h"
 #include "relative_reference.h"
 
 namespace normals::io {
@@ -284,6 +285,43 @@ class AccessorReader {
   const unsigned char* base_ = nullptr;
 };
 
+// Appends the primitive's TEXCOORD_0 (float, or normalized unsigned byte or short, as glTF allows) to `out`;
+// returns whether every primitive so far had one.
+bool read_texcoords(const tinygltf::Model& model, const tinygltf::Primitive& primitive, std::size_t count,
+                    const std::string& path, const std::string& what, bool so_far,
+                    std::vector<std::array<double, 2>>& out) {
+  const auto found = primitive.attributes.find("TEXCOORD_0");
+  if (!so_far || found == primitive.attributes.end()) return false;
+  const AccessorReader uv(model, found->second, path, what + " TEXCOORD_0");
+  if (uv.components() != 2 || uv.count() != count) return false;
+  const int type = uv.component_type();
+  const double scale = type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1.0 / 255
+                       : type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 1.0 / 65535
+                                                                        : 1.0;
+  for (std::size_t i = 0; i < count; ++i) out.push_back({uv.get(i, 0) * scale, uv.get(i, 1) * scale});
+  return true;
+}
+
+// The materials as far as other formats can carry them: name, base colour, base colour texture's URI.
+void read_materials(const tinygltf::Model& model, GltfDocument& document) {
+  for (const tinygltf::Mesh& mesh : model.meshes) document.mesh_names.push_back(mesh.name);
+  for (const tinygltf::Material& m : model.materials) {
+    GltfMaterial material;
+    material.name = m.name;
+    const std::vector<double>& factor = m.pbrMetallicRoughness.baseColorFactor;
+    for (std::size_t i = 0; i < 4 && i < factor.size(); ++i) material.base_color[i] = factor[i];
+    const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
+    if (texture >= 0 && static_cast<std::size_t>(texture) < model.textures.size()) {
+      const int image = model.textures[static_cast<std::size_t>(texture)].source;
+      if (image >= 0 && static_cast<std::size_t>(image) < model.images.size()) {
+        const std::string& uri = model.images[static_cast<std::size_t>(image)].uri;
+        if (!uri.starts_with("data:")) material.base_color_texture = url_decoded(uri);
+      }
+    }
+    document.materials.push_back(std::move(material));
+  }
+}
+
 // The model as .gltf or .glb bytes. tinygltf accepts some models on reading that it then writes in a form it
 // cannot read back (members of the wrong JSON type, say): the output is read back once, and refused rather
 // than written when that fails.
@@ -377,6 +415,8 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
   PolygonMesh& mesh = document.mesh;
   std::vector<Vec3d> own_normals;
   bool all_have_normals = true;
+  std::vector<std::array<double, 2>> own_texcoords;
+  bool all_have_texcoords = true;
   // Primitives that repeat another's POSITION, indices and mode share its vertices and faces: read once, so
   // a small file cannot make us hold its data thousands of times over. What is read beyond that is bounded
   // by what the file could hold without sharing.
@@ -408,6 +448,7 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
         GltfPrimitive again = document.primitives[seen->second];
         again.mesh = static_cast<int>(m);
         again.primitive = static_cast<int>(p);
+        again.material = primitive.material;
         document.primitives.push_back(again);
         all_have_normals = all_have_normals && primitive.attributes.count("NORMAL") > 0;
         continue;
@@ -457,7 +498,9 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
       }
       document.primitives.push_back({static_cast<int>(m), static_cast<int>(p), first,
                                      static_cast<Index>(positions.count()), first_face,
-                                     static_cast<Index>(mesh.face_count() - first_face)});
+                                     static_cast<Index>(mesh.face_count() - first_face), primitive.material});
+      all_have_texcoords =
+          read_texcoords(model, primitive, positions.count(), path, what, all_have_texcoords, own_texcoords);
       const auto normal = primitive.attributes.find("NORMAL");
       if (normal != primitive.attributes.end()) {
         const AccessorReader normals(model, normal->second, path, what + " NORMAL");
@@ -472,6 +515,8 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
     }
   }
   if (all_have_normals && own_normals.size() == mesh.vertex_count()) document.normals = std::move(own_normals);
+  if (all_have_texcoords && own_texcoords.size() == mesh.vertex_count()) document.texcoords = std::move(own_texcoords);
+  read_materials(model, document);
   return document;
 }
 
@@ -842,6 +887,52 @@ void rebase_image_uris(tinygltf::Model& model, const std::string& from, const st
 
 }  // namespace
 
+std::string gltf_features_obj_lacks(const GltfDocument& document) {
+  const tinygltf::Model& model = document.model->model;
+  std::vector<std::string> lacking;
+  const auto has = [&](bool present, const char* what) {
+    if (present) lacking.emplace_back(what);
+  };
+  has(std::any_of(model.nodes.begin(), model.nodes.end(),
+                  [](const tinygltf::Node& n) {
+                    return !n.translation.empty() || !n.rotation.empty() || !n.scale.empty() || !n.matrix.empty();
+                  }),
+      "node transforms (positions are written in each mesh's own space)");
+  bool colours = false, more_texcoords = false, targets = false, points_or_lines = false;
+  for (const tinygltf::Mesh& mesh : model.meshes)
+    for (const tinygltf::Primitive& p : mesh.primitives) {
+      colours = colours || p.attributes.count("COLOR_0");
+      more_texcoords = more_texcoords || p.attributes.count("TEXCOORD_1");
+      targets = targets || !p.targets.empty();
+      const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+      points_or_lines = points_or_lines || mode < TINYGLTF_MODE_TRIANGLES;
+    }
+  has(colours, "vertex colours");
+  has(more_texcoords, "texture coordinate sets after the first");
+  has(document.texcoords.empty() && !document.primitives.empty() &&
+          std::any_of(model.meshes.begin(), model.meshes.end(),
+                      [](const tinygltf::Mesh& m) {
+                        return std::any_of(m.primitives.begin(), m.primitives.end(), [](const tinygltf::Primitive& p) {
+                          return p.attributes.count("TEXCOORD_0");
+                        });
+                      }),
+      "texture coordinates (not every primitive has them)");
+  has(targets, "morph targets");
+  has(points_or_lines, "points and lines");
+  has(!model.skins.empty(), "skins");
+  has(!model.animations.empty(), "animations");
+  has(!model.cameras.empty(), "cameras");
+  has(std::any_of(model.materials.begin(), model.materials.end(),
+                  [](const tinygltf::Material& m) {
+                    return m.normalTexture.index >= 0 || m.occlusionTexture.index >= 0 ||
+                           m.emissiveTexture.index >= 0 || m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0;
+                  }),
+      "textures other than base colour");
+  std::string text;
+  for (const std::string& what : lacking) text += (text.empty() ? "" : ", ") + what;
+  return text;
+}
+
 void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, const GltfWriteOptions& options,
                 std::string& out) {
   if (!normals.per_corner() && normals.values.size() != document.mesh.vertex_count())
@@ -868,6 +959,122 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, c
   lay_out_buffers(model, options.binary);
   rebase_image_uris(model, document.directory, options.target_directory);
   out += serialize(model, options.binary);
+}
+
+namespace {
+
+// One primitive's vertices: a vertex per distinct (position, normal, texcoord, colour) of its corners.
+struct NewPrimitive {
+  std::vector<Vec3d> positions, normals;
+  std::vector<std::array<float, 2>> texcoords;
+  std::vector<std::array<float, 4>> colors;
+  std::vector<std::uint32_t> indices;
+  std::map<std::tuple<Index, Index, std::array<float, 2>, std::array<float, 4>>, std::uint32_t> seen;
+};
+
+void add_corner(NewPrimitive& p, const PolygonMesh& mesh, const NormalsAttribute& normals,
+                const MeshAttributes& attributes, Index c) {
+  const Index v = mesh.face_indices[c];
+  const bool has_normals = normals.per_corner() || !normals.values.empty();
+  const Index n = normals.per_corner() ? normals.corner_values[c] : v;
+  const std::array<float, 2> uv = attributes.texcoords.empty() ? std::array<float, 2>{} : attributes.texcoords[c];
+  const std::array<float, 4> colour = attributes.colors.empty() ? std::array<float, 4>{} : attributes.colors[c];
+  const auto [it, added] = p.seen.try_emplace({v, n, uv, colour}, static_cast<std::uint32_t>(p.positions.size()));
+  if (added) {
+    p.positions.push_back(mesh.positions[v]);
+    if (has_normals) {
+      const Vec3d value = normals.values[n];
+      p.normals.push_back(value == Vec3d{} ? Vec3d{0, 0, 1} : value);  // glTF requires unit normals
+    }
+    if (!attributes.texcoords.empty()) p.texcoords.push_back({uv[0], 1 - uv[1]});  // glTF's v runs downwards
+    if (!attributes.colors.empty()) p.colors.push_back(colour);
+  }
+  p.indices.push_back(it->second);
+}
+
+template <std::size_t N>
+int float_accessor(tinygltf::Model& model, const std::vector<std::array<float, N>>& values, int type) {
+  std::vector<unsigned char> bytes(values.size() * N * 4);
+  if (!bytes.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
+  tinygltf::Accessor accessor;
+  accessor.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ARRAY_BUFFER);
+  accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  accessor.type = type;
+  accessor.count = values.size();
+  model.accessors.push_back(accessor);
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+int position_accessor(tinygltf::Model& model, const std::vector<Vec3d>& positions) {
+  std::vector<std::array<float, 3>> values;
+  std::array<double, 3> low{}, high{};
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const std::array<float, 3> p{static_cast<float>(positions[i].x), static_cast<float>(positions[i].y),
+                                 static_cast<float>(positions[i].z)};
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+      std::string where;
+      for (const double x : {positions[i].x, positions[i].y, positions[i].z}) {
+        where += where.empty() ? "(" : ", ";
+        append_number(where, x);
+      }
+      throw GltfWriteError("glTF stores positions as floats: a vertex at " + where + ") is beyond their range");
+    }
+    for (std::size_t k = 0; k < 3; ++k) {
+      low[k] = i == 0 ? p[k] : std::min(low[k], double(p[k]));
+      high[k] = i == 0 ? p[k] : std::max(high[k], double(p[k]));
+    }
+    values.push_back(p);
+  }
+  const int index = float_accessor(model, values, TINYGLTF_TYPE_VEC3);
+  model.accessors.back().minValues.assign(low.begin(), low.end());
+  model.accessors.back().maxValues.assign(high.begin(), high.end());
+  return index;
+}
+
+}  // namespace
+
+void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, const MeshAttributes& attributes,
+                    bool binary, std::string& out) {
+  const std::size_t groups = std::max<std::size_t>(1, attributes.material_names.size());
+  std::vector<NewPrimitive> primitives(groups);
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    NewPrimitive& p = primitives[attributes.face_materials.empty() ? 0 : attributes.face_materials[f]];
+    const Index first = mesh.face_offsets[f];
+    for (Index k = first + 1; k + 1 < mesh.face_offsets[f + 1]; ++k)
+      for (const Index c : {first, k, k + 1}) add_corner(p, mesh, normals, attributes, c);
+  }
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "normals";
+  tinygltf::Mesh gltf_mesh;
+  for (std::size_t g = 0; g < groups; ++g) {
+    NewPrimitive& p = primitives[g];
+    if (p.indices.empty()) continue;
+    tinygltf::Primitive primitive;
+    primitive.attributes["POSITION"] = position_accessor(model, p.positions);
+    WrittenNormals written;
+    if (!p.normals.empty()) primitive.attributes["NORMAL"] = normal_accessor(model, p.normals, written);
+    if (!p.texcoords.empty())
+      primitive.attributes["TEXCOORD_0"] = float_accessor(model, p.texcoords, TINYGLTF_TYPE_VEC2);
+    if (!p.colors.empty()) primitive.attributes["COLOR_0"] = float_accessor(model, p.colors, TINYGLTF_TYPE_VEC4);
+    set_triangle_list(model, primitive, p.indices);
+    if (!attributes.material_names.empty()) {
+      primitive.material = static_cast<int>(model.materials.size());
+      tinygltf::Material material;
+      material.name = attributes.material_names[g];
+      model.materials.push_back(material);
+    }
+    gltf_mesh.primitives.push_back(primitive);
+  }
+  model.meshes.push_back(gltf_mesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  model.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  out += serialize(model, binary);
 }
 
 }  // namespace normals::io

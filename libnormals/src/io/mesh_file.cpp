@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <map>
 
+#include "gltf_obj.h"
 #include "normals/io/file_io.h"
 #include "normals/io/io_error.h"
 #include "normals/io/off.h"
 #include "normals/io/stl.h"
+#include "normals/io/text_scanner.h"
 #include "normals/orientation.h"
 
 namespace normals::io {
@@ -60,7 +63,7 @@ std::string formats_help() {
     if (can_write_normals(f)) write += (write.empty() ? "" : ", ") + std::string(to_string(f));
   }
   return "Reads " + read + " (by extension, else by content). Writes " + write +
-         " (gltf and glb from a glTF input); off and stl cannot carry vertex normals.";
+         "; off and stl cannot carry vertex normals.";
 }
 
 std::optional<FileFormat> format_from_extension(std::string_view path) {
@@ -244,12 +247,100 @@ void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
   }
 }
 
+namespace {
+
+// OBJ: vt values per corner, and per face the material of the last `usemtl` before it (one primitive each).
+MeshAttributes obj_attributes(const ObjDocument& obj) {
+  MeshAttributes a;
+  std::vector<std::array<float, 2>> vt;
+  std::map<std::string, std::uint32_t> material_index;
+  std::uint32_t current = 0;
+  bool any_material = false;
+  for (const ObjStatement& s : obj.statements) {
+    const std::string_view text = obj.text.substr(s.begin, s.end - s.begin);
+    if (s.kind == ObjStatementKind::texcoord) {
+      TextScanner scan(text.substr(2));
+      double u = 0, v = 0;
+      scan.read_double(u);
+      scan.read_double(v);
+      vt.push_back({static_cast<float>(u), static_cast<float>(v)});
+    } else if (s.kind == ObjStatementKind::other && text.starts_with("usemtl ")) {
+      std::string name(text.substr(7));
+      while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.pop_back();
+      const auto [it, added] =
+          material_index.try_emplace(name, static_cast<std::uint32_t>(a.material_names.size() + 1));
+      if (added) a.material_names.push_back(name);
+      current = it->second;
+      any_material = true;
+    } else if (s.kind == ObjStatementKind::face) {
+      a.face_materials.push_back(current);
+    }
+  }
+  if (any_material) {
+    a.material_names.insert(a.material_names.begin(), "default");  // faces before any usemtl
+  } else {
+    a.face_materials.clear();
+  }
+  const bool all_have_texcoords =
+      std::all_of(obj.corner_texcoords.begin(), obj.corner_texcoords.end(), [&](Index t) { return t < vt.size(); });
+  if (!vt.empty() && all_have_texcoords)
+    for (const Index t : obj.corner_texcoords) a.texcoords.push_back(vt[t]);
+  return a;
+}
+
+// PLY: texture coordinates (u v, s t, texture_u texture_v) and colours (red green blue [alpha], 8-bit or
+// float) of the vertex element, per corner.
+MeshAttributes ply_attributes(const PlyDocument& ply) {
+  MeshAttributes a;
+  const PlyElement* vertex = ply.find("vertex");
+  if (!vertex) return a;
+  const auto column = [&](std::initializer_list<const char*> names) -> const PlyProperty* {
+    for (const char* name : names)
+      if (const PlyProperty* p = vertex->find(name); p && !p->is_list && p->values.size() == vertex->count) return p;
+    return nullptr;
+  };
+  const PlyProperty* u = column({"u", "s", "texture_u"});
+  const PlyProperty* v = column({"v", "t", "texture_v"});
+  const PlyProperty* red = column({"red", "r"});
+  const PlyProperty* green = column({"green", "g"});
+  const PlyProperty* blue = column({"blue", "b"});
+  const PlyProperty* alpha = column({"alpha", "a"});
+  const auto unit = [](const PlyProperty* p, std::size_t i) {
+    const double x = p->values[i];
+    return static_cast<float>(p->type == PlyType::uint8 ? x / 255 : p->type == PlyType::uint16 ? x / 65535 : x);
+  };
+  for (const Index i : ply.mesh.face_indices) {
+    if (i >= vertex->count) break;
+    if (u && v) a.texcoords.push_back({static_cast<float>(u->values[i]), static_cast<float>(v->values[i])});
+    if (red && green && blue)
+      a.colors.push_back({unit(red, i), unit(green, i), unit(blue, i), alpha ? unit(alpha, i) : 1});
+  }
+  if (a.texcoords.size() != ply.mesh.corner_count()) a.texcoords.clear();
+  if (a.colors.size() != ply.mesh.corner_count()) a.colors.clear();
+  return a;
+}
+
+MeshAttributes attributes_of(const MeshFile& file) {
+  if (const auto* obj = std::get_if<ObjDocument>(&file.document)) return obj_attributes(*obj);
+  if (const auto* ply = std::get_if<PlyDocument>(&file.document)) return ply_attributes(*ply);
+  return {};
+}
+
+}  // namespace
+
 void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
                 std::string& out, const Drain& drain) {
   switch (format) {
     case FileFormat::obj:
       if (const auto* obj = std::get_if<ObjDocument>(&file.document))
         return write_obj(*obj, normals, out, drain, options.target_directory);
+      if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
+        const detail::GltfAsObj converted = detail::gltf_as_obj(*gltf, normals, options.material_library);
+        if (options.not_carried)
+          if (const std::string lacking = gltf_features_obj_lacks(*gltf); !lacking.empty())
+            options.not_carried->push_back("OBJ cannot carry the glTF's " + lacking);
+        return write_obj(converted.document, converted.normals, out, drain);
+      }
       return write_obj(make_obj_document(file.mesh()), normals, out, drain);
     case FileFormat::ply:
       if (const auto* ply = std::get_if<PlyDocument>(&file.document))
@@ -259,7 +350,7 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
     case FileFormat::glb:
       if (const auto* gltf = std::get_if<GltfDocument>(&file.document))
         return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory}, out);
-      throw IoError("", 0, -1, "glTF output needs a glTF input (write .obj or .ply)");
+      return write_new_gltf(file.mesh(), normals, attributes_of(file), format == FileFormat::glb, out);
     case FileFormat::off:
     case FileFormat::stl: break;
   }
@@ -271,11 +362,20 @@ void write_mesh_file(const std::string& path, const MeshFile& file, FileFormat f
   if (!can_write_normals(format))
     throw IoError(path, 0, -1, std::string(to_string(format)) + " cannot carry vertex normals (write .obj or .ply)");
   WriteOptions here = options;
+  const std::filesystem::path output(path);
   if (here.target_directory.empty() && path != "-") {
-    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    const std::filesystem::path folder = output.parent_path();
     here.target_directory = (folder.empty() ? std::filesystem::path(".") : folder).string();
   }
+  // An OBJ from a glTF: its materials in a library beside it, named after it.
+  const auto* gltf = std::get_if<GltfDocument>(&file.document);
+  const bool library = format == FileFormat::obj && gltf && !gltf->materials.empty() && path != "-";
+  if (library && here.material_library.empty()) here.material_library = output.stem().string() + ".mtl";
   try {
+    if (library)
+      write_file_atomically(
+          (output.parent_path() / here.material_library).string(),
+          [&](std::string& out, const Drain&) { out += detail::gltf_material_library(*gltf, here.target_directory); });
     write_file_atomically(
         path, [&](std::string& out, const Drain& drain) { write_mesh(file, format, normals, here, out, drain); });
   } catch (const IoError& e) {

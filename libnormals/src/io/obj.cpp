@@ -107,6 +107,16 @@ void append_statement(std::string& out, const char* keyword, Vec3d p) {
   append_number(out, p.z);
 }
 
+// The same for values that were floats: the shortest text that reads back to the same float.
+void append_float_statement(std::string& out, const char* keyword, Vec3d p) {
+  out += keyword;
+  append_number(out, static_cast<float>(p.x));
+  out += ' ';
+  append_number(out, static_cast<float>(p.y));
+  out += ' ';
+  append_number(out, static_cast<float>(p.z));
+}
+
 }  // namespace
 
 ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress) {
@@ -217,21 +227,50 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
   return document;
 }
 
-ObjDocument make_obj_document(const PolygonMesh& mesh) {
+ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) {
   ObjDocument document;
   document.mesh = mesh;
   std::string text;
   std::uint32_t line = 1;
+  const auto statement = [&](ObjStatementKind kind, const std::string& words) {
+    const std::size_t begin = text.size();
+    text += words;
+    document.statements.push_back({kind, line++, begin, text.size()});
+  };
+  if (!extras.material_library.empty()) statement(ObjStatementKind::other, "mtllib " + extras.material_library);
   for (const Vec3d& p : mesh.positions) {
     const std::size_t begin = text.size();
-    append_statement(text, "v ", p);
+    if (extras.float_positions)
+      append_float_statement(text, "v ", p);
+    else
+      append_statement(text, "v ", p);
     document.statements.push_back({ObjStatementKind::vertex, line++, begin, text.size()});
   }
-  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+  for (const auto& [u, v] : extras.texcoords) {
+    const std::size_t begin = text.size();
+    text += "vt ";
+    append_number(text, static_cast<float>(u));  // texture coordinates come from floats (glTF)
+    text += ' ';
+    append_number(text, static_cast<float>(v));
+    document.statements.push_back({ObjStatementKind::texcoord, line++, begin, text.size()});
+  }
+  std::string object, material;
+  auto group = extras.groups.begin();
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    for (; group != extras.groups.end() && group->first_face == f; ++group) {
+      if (!group->object.empty() && group->object != object) statement(ObjStatementKind::other, "o " + group->object);
+      if (!group->material.empty() && group->material != material)
+        statement(ObjStatementKind::other, "usemtl " + group->material);
+      object = group->object;
+      material = group->material;
+    }
     document.statements.push_back({ObjStatementKind::face, line++, text.size(), text.size()});
+  }
   document.storage = FileContents::hold(std::move(text));
   document.text = document.storage->view();
-  document.corner_texcoords.assign(mesh.corner_count(), no_index);
+  document.texcoord_count = extras.texcoords.size();
+  document.corner_texcoords = extras.corner_texcoords;
+  if (document.corner_texcoords.empty()) document.corner_texcoords.assign(mesh.corner_count(), no_index);
   document.corner_normals.assign(mesh.corner_count(), no_index);
   document.face_smoothing_groups.assign(mesh.face_count(), 0);
   return document;

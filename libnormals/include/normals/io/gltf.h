@@ -4,6 +4,8 @@
 // materials, nodes, animations, extras). tinygltf stays out of this header.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -24,6 +26,14 @@ struct GltfPrimitive {
   Index vertex_count = 0;
   Index first_face = 0;  // its triangles in the plain mesh (strips and fans as triangles)
   Index face_count = 0;
+  int material = -1;  // index into GltfDocument::materials, or -1
+};
+
+// What a conversion to another format can carry of a glTF material.
+struct GltfMaterial {
+  std::string name;                              // as the file names it (may be empty)
+  std::array<double, 4> base_color{1, 1, 1, 1};  // pbrMetallicRoughness.baseColorFactor
+  std::string base_color_texture;                // the base colour texture's image URI (decoded), or empty
 };
 
 struct GltfDocument {
@@ -31,10 +41,14 @@ struct GltfDocument {
   PolygonMesh mesh;
   std::vector<GltfPrimitive> primitives;  // the triangle primitives, in mesh and primitive order
   std::vector<Vec3d> normals;             // the primitives' own NORMAL attributes; empty unless all have one
-  std::vector<std::string> warnings;      // primitives skipped (points, lines), tinygltf's warnings
-  bool binary = false;                    // read from .glb
-  std::string directory;                  // the folder its relative URIs are relative to ("." for standard input)
-  bool faces_rewritten = false;           // mesh faces changed (reoriented): written as indexed triangle lists
+  std::vector<std::array<double, 2>>
+      texcoords;                        // TEXCOORD_0 per vertex (glTF's v, downwards); empty unless all have it
+  std::vector<GltfMaterial> materials;  // every material of the file, in order
+  std::vector<std::string> mesh_names;  // per glTF mesh
+  std::vector<std::string> warnings;    // primitives skipped (points, lines), tinygltf's warnings
+  bool binary = false;                  // read from .glb
+  std::string directory;                // the folder its relative URIs are relative to ("." for standard input)
+  bool faces_rewritten = false;         // mesh faces changed (reoriented): written as indexed triangle lists
 };
 
 // Reads a .gltf (buffers and images resolved relative to its directory) or .glb file. Images are not decoded.
@@ -44,6 +58,10 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
 struct GltfWriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// What the file holds that an OBJ cannot carry, as a comma-separated list ("node transforms, skins"), or
+// empty: the conversion keeps positions, TEXCOORD_0, normals, meshes as objects and materials' base colours.
+std::string gltf_features_obj_lacks(const GltfDocument& document);
 
 struct GltfWriteOptions {
   bool binary = false;           // .glb (every buffer in its BIN chunk), else .gltf (buffers embedded as data URIs)
@@ -62,5 +80,19 @@ struct GltfWriteOptions {
 // accessors cannot be split (GltfWriteError).
 void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, const GltfWriteOptions& options,
                 std::string& out);
+
+// What a mesh from another format brings to a new glTF file, per corner of the mesh.
+struct MeshAttributes {
+  std::vector<std::array<float, 2>> texcoords;  // empty, or per corner (OBJ's v, upwards)
+  std::vector<std::array<float, 4>> colors;     // empty, or per corner, RGBA in [0, 1]
+  std::vector<std::uint32_t> face_materials;    // empty, or per face: index into material_names
+  std::vector<std::string> material_names;      // one primitive per material
+};
+
+// A new glTF model of `mesh`: one mesh of one triangle primitive per material (polygons fanned), a vertex per
+// distinct (position, normal, texcoord, colour) within it, 32-bit indices; POSITION with its bounds, NORMAL
+// (unit, zero ones as +z), TEXCOORD_0 (v flipped to glTF's), COLOR_0; materials by name only.
+void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, const MeshAttributes& attributes,
+                    bool binary, std::string& out);
 
 }  // namespace normals::io

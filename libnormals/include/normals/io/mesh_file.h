@@ -23,7 +23,7 @@ std::span<const FileFormat> all_file_formats();
 std::optional<FileFormat> parse_file_format(std::string_view name);  // "obj", "ply", "off", "stl", "gltf", "glb"
 // By the file name's extension, case-insensitively; nullopt for an unknown one.
 std::optional<FileFormat> format_from_extension(std::string_view path);
-// Whether a format can be written with vertex normals (OBJ, PLY; glTF and GLB from a glTF input).
+// Whether a format can be written with vertex normals (OBJ, PLY, glTF, GLB).
 bool can_write_normals(FileFormat format);
 // Which formats are read and which written, in one sentence for help texts.
 std::string formats_help();
@@ -78,6 +78,11 @@ struct WriteOptions {
   // The output's folder, for references to other files (OBJ mtllib, glTF image URIs) that must still resolve
   // from there; empty: the input's own folder (nothing rewritten). write_mesh_file sets it from its path.
   std::string target_directory;
+  // An OBJ written from a glTF names its material library so ("" : none); write_mesh_file sets it to the
+  // output's name with .mtl and writes the library beside it.
+  std::string material_library;
+  // When not null, receives one line naming what the output format cannot carry of the input, if anything.
+  std::vector<std::string>* not_carried = nullptr;
 };
 
 // Appends `file` in `format` with `normals` to out: faithfully when the format is the file's own, as a fresh

@@ -6,6 +6,7 @@
 // written back digit for digit. Line continuations (a trailing backslash), CRLF and trailing blanks are read.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -48,8 +49,23 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
                      const Progress& progress = {});
 ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress = {});
 
-// A document holding just a mesh, for writing a mesh that came from another format.
-ObjDocument make_obj_document(const PolygonMesh& mesh);
+// What a document made from another format carries besides the mesh (a glTF's texture coordinates,
+// objects and materials).
+struct ObjExtras {
+  std::string material_library;                  // the mtllib name; empty: none
+  std::vector<std::array<double, 2>> texcoords;  // vt values, OBJ's convention (v upwards)
+  std::vector<Index> corner_texcoords;           // per corner: into texcoords, or no_index; empty: none
+  struct Group {
+    Index first_face;      // from this face on
+    std::string object;    // `o` when it changes (empty: none)
+    std::string material;  // `usemtl` when it changes (empty: none)
+  };
+  std::vector<Group> groups;     // in face order
+  bool float_positions = false;  // the positions were floats (glTF): printed as the shortest float text
+};
+
+// A document holding a mesh (and what `extras` gives), for writing a mesh that came from another format.
+ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras = {});
 
 // Appends the document to out with `normals` in place of the file's own: all statements in their order,
 // vn lines where the first vn stood (or before the first face), faces rewritten as v/vt/vn. Empty `normals`

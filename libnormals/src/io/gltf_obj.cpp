@@ -1,0 +1,111 @@
+#include "gltf_obj.h"
+
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "normals/io/text_scanner.h"
+#include "normals/weld.h"
+#include "relative_reference.h"
+
+namespace normals::io::detail {
+namespace {
+
+// Names OBJ can use: the glTF's where it gives one, else KIND_N; repeats made unique with a suffix.
+std::vector<std::string> unique_names(const std::vector<std::string>& given, const std::string& kind) {
+  std::vector<std::string> names;
+  std::set<std::string> taken;
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    std::string name = given[i].empty() ? kind + "_" + std::to_string(i) : given[i];
+    for (char& c : name)
+      if (c == '\n' || c == '\r') c = ' ';  // one line of OBJ
+    std::string candidate = name;
+    for (int k = 2; taken.count(candidate); ++k) candidate = name + "_" + std::to_string(k);
+    taken.insert(candidate);
+    names.push_back(candidate);
+  }
+  return names;
+}
+
+std::vector<std::string> material_names(const GltfDocument& gltf) {
+  std::vector<std::string> names;
+  for (const GltfMaterial& m : gltf.materials) names.push_back(m.name);
+  return unique_names(names, "material");
+}
+
+}  // namespace
+
+std::string gltf_material_library(const GltfDocument& gltf, const std::string& target_directory) {
+  const std::vector<std::string> names = material_names(gltf);
+  std::string text = "# materials of a glTF file: base colour and base colour texture\n";
+  for (std::size_t m = 0; m < gltf.materials.size(); ++m) {
+    const GltfMaterial& material = gltf.materials[m];
+    text += "newmtl " + names[m] + "\nKd ";
+    for (int i = 0; i < 3; ++i) {
+      append_number(text, material.base_color[static_cast<std::size_t>(i)]);
+      text += i < 2 ? " " : "\n";
+    }
+    text += "d ";
+    append_number(text, material.base_color[3]);
+    text += '\n';
+    if (!material.base_color_texture.empty())
+      text += "map_Kd " + rebased_reference(material.base_color_texture, gltf.directory, target_directory) + "\n";
+  }
+  return text;
+}
+
+GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals, const std::string& library_name) {
+  const PolygonMesh& plain = gltf.mesh;
+  // Positions welded exactly: glTF splits vertices for every attribute, OBJ indexes each attribute apart.
+  const std::vector<Index> representative = weld_vertices(plain, 0);
+  std::vector<Index> welded(plain.vertex_count());
+  PolygonMesh mesh;
+  for (std::size_t v = 0; v < plain.vertex_count(); ++v) {
+    if (representative[v] == v) {
+      welded[v] = static_cast<Index>(mesh.positions.size());
+      mesh.positions.push_back(plain.positions[v]);
+    } else {
+      welded[v] = welded[representative[v]];
+    }
+  }
+  mesh.face_offsets = plain.face_offsets;
+  mesh.face_indices.reserve(plain.corner_count());
+  for (const Index v : plain.face_indices) mesh.face_indices.push_back(welded[v]);
+
+  ObjExtras extras;
+  extras.float_positions = true;  // glTF positions are floats
+  if (!gltf.materials.empty()) extras.material_library = library_name;
+  if (!gltf.texcoords.empty()) {
+    std::map<std::array<double, 2>, Index> seen;
+    for (const Index v : plain.face_indices) {
+      const std::array<double, 2> uv{gltf.texcoords[v][0], 1 - gltf.texcoords[v][1]};  // glTF's v runs downwards
+      const auto [it, added] = seen.try_emplace(uv, static_cast<Index>(extras.texcoords.size()));
+      if (added) extras.texcoords.push_back(uv);
+      extras.corner_texcoords.push_back(it->second);
+    }
+  }
+  const std::vector<std::string> objects = unique_names(gltf.mesh_names, "mesh");
+  const std::vector<std::string> materials = material_names(gltf);
+  for (const GltfPrimitive& p : gltf.primitives) {
+    const std::string material = p.material >= 0 && static_cast<std::size_t>(p.material) < materials.size()
+                                     ? materials[static_cast<std::size_t>(p.material)]
+                                     : std::string();
+    const std::string object =
+        static_cast<std::size_t>(p.mesh) < objects.size() ? objects[static_cast<std::size_t>(p.mesh)] : std::string();
+    extras.groups.push_back({p.first_face, object, material});
+  }
+
+  GltfAsObj result;
+  result.document = make_obj_document(mesh, extras);
+  // Per corner, the distinct values only (none: written without normals).
+  std::map<std::tuple<double, double, double>, Index> seen;
+  for (std::size_t c = 0; c < plain.corner_count() && (normals.per_corner() || !normals.values.empty()); ++c) {
+    const Vec3d n = normals.values[normals.per_corner() ? normals.corner_values[c] : plain.face_indices[c]];
+    const auto [it, added] = seen.try_emplace({n.x, n.y, n.z}, static_cast<Index>(result.normals.values.size()));
+    if (added) result.normals.values.push_back(n);
+    result.normals.corner_values.push_back(it->second);
+  }
+  return result;
+}
+
+}  // namespace normals::io::detail
