@@ -521,3 +521,43 @@ TEST(Conversions, EveryFormatWritesGltf) {
 
 }  // namespace
 }  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+// PLY -> OBJ: texture coordinates become vt (per corner, distinct values), and what OBJ cannot carry (the
+// colours) is named; OBJ -> PLY names the texture coordinates and materials it drops.
+TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
+  const fs::path folder = fs::temp_directory_path() / ("normals_ply_obj_" + std::to_string(::getpid()));
+  fs::create_directories(folder);
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float u\nproperty float v\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0 0 0 255 0 0\n1 0 0 1 0 0 255 0\n1 1 0 1 1 0 0 255\n0 1 0 0 1 9 9 9\n3 0 1 2\n3 0 2 3\n";
+  write_file_atomically((folder / "in.ply").string(), [&](std::string& out, const Drain&) { out += ply; });
+  const MeshFile file = read_mesh_file((folder / "in.ply").string());
+  std::vector<std::string> not_carried;
+  WriteOptions options;
+  options.not_carried = &not_carried;
+  write_mesh_file((folder / "out.obj").string(), file, FileFormat::obj, compute_file_normals(file, {}).normals,
+                  options);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_EQ(not_carried[0], "OBJ cannot carry the PLY's vertex red, vertex green, vertex blue");
+  const ObjDocument obj = read_obj(read_file((folder / "out.obj").string()), "out.obj");
+  EXPECT_EQ(obj.texcoord_count, 4u);
+  const std::string text = read_file((folder / "out.obj").string());
+  EXPECT_NE(text.find("vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("f 1/1/1 2/2/2 3/3/3\nf 1/1/1 3/3/3 4/4/4\n"), std::string::npos) << text;
+
+  const MeshFile cube = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/meshes/cube.obj");
+  not_carried.clear();
+  write_mesh_file((folder / "cube.ply").string(), cube, FileFormat::ply, compute_file_normals(cube, {}).normals,
+                  options);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_EQ(not_carried[0], "PLY cannot carry the OBJ's texture coordinates, materials");
+  fs::remove_all(folder);
+}
+
+}  // namespace
+}  // namespace normals::io

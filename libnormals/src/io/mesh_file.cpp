@@ -328,28 +328,88 @@ MeshAttributes attributes_of(const MeshFile& file) {
 
 }  // namespace
 
+namespace {
+
+// A line for WriteOptions::not_carried: "TARGET cannot carry the SOURCE's a, b".
+void report_lacking(const WriteOptions& options, FileFormat target, FileFormat source, const std::string& lacking) {
+  if (!options.not_carried || lacking.empty()) return;
+  const auto shown = [](FileFormat f) {  // as the formats' own documents write their names
+    constexpr const char* names[] = {"OBJ", "PLY", "OFF", "STL", "glTF", "GLB"};
+    return std::string(names[static_cast<int>(f)]);
+  };
+  options.not_carried->push_back(shown(target) + " cannot carry the " + shown(source) + "'s " + lacking);
+}
+
+// The vertex properties and elements of a PLY beyond what a conversion keeps.
+std::string ply_extras_lost(const PlyDocument& ply, bool keeps_texcoords) {
+  std::string lost;
+  for (const PlyElement& e : ply.elements)
+    for (const PlyProperty& p : e.properties) {
+      const bool kept =
+          (e.name == "vertex" &&
+           (p.name == "x" || p.name == "y" || p.name == "z" || p.name == "nx" || p.name == "ny" || p.name == "nz" ||
+            (keeps_texcoords && (p.name == "u" || p.name == "v" || p.name == "s" || p.name == "t")))) ||
+          (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index"));
+      if (!kept) lost += (lost.empty() ? "" : ", ") + e.name + " " + p.name;
+    }
+  return lost;
+}
+
+void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const WriteOptions& options, std::string& out,
+                  const Drain& drain) {
+  if (const auto* obj = std::get_if<ObjDocument>(&file.document))
+    return write_obj(*obj, normals, out, drain, options.target_directory);
+  if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
+    const detail::GltfAsObj converted = detail::gltf_as_obj(*gltf, normals, options.material_library);
+    report_lacking(options, FileFormat::obj, file.format, gltf_features_obj_lacks(*gltf));
+    return write_obj(converted.document, converted.normals, out, drain);
+  }
+  ObjExtras extras;
+  if (const auto* ply = std::get_if<PlyDocument>(&file.document)) {
+    // Texture coordinates as vt, one per distinct value.
+    std::map<std::array<float, 2>, Index> seen;
+    for (const std::array<float, 2>& uv : ply_attributes(*ply).texcoords) {
+      const auto [it, added] = seen.try_emplace(uv, static_cast<Index>(extras.texcoords.size()));
+      if (added) extras.texcoords.push_back({uv[0], uv[1]});
+      extras.corner_texcoords.push_back(it->second);
+    }
+    report_lacking(options, FileFormat::obj, file.format, ply_extras_lost(*ply, true));
+  }
+  return write_obj(make_obj_document(file.mesh(), extras), normals, out, drain);
+}
+
+void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const WriteOptions& options, std::string& out,
+                  const Drain& drain) {
+  if (const auto* ply = std::get_if<PlyDocument>(&file.document))
+    return write_ply(*ply, normals, out, options.ply_encoding, drain);
+  const MeshAttributes a = attributes_of(file);
+  std::string lacking;
+  const auto lack = [&](bool present, const char* what) {
+    if (present) lacking += (lacking.empty() ? "" : ", ") + std::string(what);
+  };
+  lack(!a.texcoords.empty(), "texture coordinates");
+  lack(!a.material_names.empty(), "materials");
+  if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
+    lack(!gltf->texcoords.empty(), "texture coordinates");
+    lack(!gltf->materials.empty(), "materials");
+  }
+  report_lacking(options, FileFormat::ply, file.format, lacking);
+  return write_ply(make_ply_document(file.mesh()), normals, out, options.ply_encoding, drain);
+}
+
+}  // namespace
+
 void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
                 std::string& out, const Drain& drain) {
   switch (format) {
-    case FileFormat::obj:
-      if (const auto* obj = std::get_if<ObjDocument>(&file.document))
-        return write_obj(*obj, normals, out, drain, options.target_directory);
-      if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
-        const detail::GltfAsObj converted = detail::gltf_as_obj(*gltf, normals, options.material_library);
-        if (options.not_carried)
-          if (const std::string lacking = gltf_features_obj_lacks(*gltf); !lacking.empty())
-            options.not_carried->push_back("OBJ cannot carry the glTF's " + lacking);
-        return write_obj(converted.document, converted.normals, out, drain);
-      }
-      return write_obj(make_obj_document(file.mesh()), normals, out, drain);
-    case FileFormat::ply:
-      if (const auto* ply = std::get_if<PlyDocument>(&file.document))
-        return write_ply(*ply, normals, out, options.ply_encoding, drain);
-      return write_ply(make_ply_document(file.mesh()), normals, out, options.ply_encoding, drain);
+    case FileFormat::obj: return write_as_obj(file, normals, options, out, drain);
+    case FileFormat::ply: return write_as_ply(file, normals, options, out, drain);
     case FileFormat::gltf:
     case FileFormat::glb:
       if (const auto* gltf = std::get_if<GltfDocument>(&file.document))
         return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory}, out);
+      if (const auto* ply = std::get_if<PlyDocument>(&file.document))
+        report_lacking(options, format, file.format, ply_extras_lost(*ply, true));
       return write_new_gltf(file.mesh(), normals, attributes_of(file), format == FileFormat::glb, out);
     case FileFormat::off:
     case FileFormat::stl: break;
