@@ -580,29 +580,47 @@ int copy_elements(tinygltf::Model& model, int index, const std::vector<Index>& s
 // array, split into a primitive per material) share one NORMAL accessor when their normals agree.
 using WrittenNormals = std::map<std::string, int>;
 
-int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values, WrittenNormals& written) {
-  std::vector<unsigned char> bytes(values.size() * 12);
-  std::array<double, 3> low{1, 1, 1}, high{-1, -1, -1};
-  for (std::size_t v = 0; v < values.size(); ++v) {
-    const float components[3] = {static_cast<float>(values[v].x), static_cast<float>(values[v].y),
-                                 static_cast<float>(values[v].z)};
-    std::memcpy(bytes.data() + v * 12, components, sizeof components);
-    for (int i = 0; i < 3; ++i) {
-      low[i] = std::min(low[i], double(components[i]));
-      high[i] = std::max(high[i], double(components[i]));
-    }
-  }
-  std::string key(bytes.begin(), bytes.end());
-  if (const auto same = written.find(key); same != written.end()) return same->second;
+// A new accessor of `count` tightly packed elements, its `size` bytes appended to buffer 0.
+int add_accessor(tinygltf::Model& model, const void* data, std::size_t size, int target, int component_type, int type,
+                 std::size_t count) {
+  std::vector<unsigned char> bytes(size);
+  if (size) std::memcpy(bytes.data(), data, size);  // memcpy of null is undefined
   tinygltf::Accessor accessor;
-  accessor.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ARRAY_BUFFER);
-  accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  accessor.type = TINYGLTF_TYPE_VEC3;
-  accessor.count = values.size();
-  accessor.minValues.assign(low.begin(), low.end());
-  accessor.maxValues.assign(high.begin(), high.end());
+  accessor.bufferView = append_view(model, bytes, target);
+  accessor.componentType = component_type;
+  accessor.type = type;
+  accessor.count = count;
   model.accessors.push_back(accessor);
-  const int index = static_cast<int>(model.accessors.size() - 1);
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+std::vector<std::array<float, 3>> as_floats(const std::vector<Vec3d>& values) {
+  std::vector<std::array<float, 3>> floats(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i)
+    floats[i] = {static_cast<float>(values[i].x), static_cast<float>(values[i].y), static_cast<float>(values[i].z)};
+  return floats;
+}
+
+// Float VEC3 values as a new accessor with their bounds (glTF requires them of POSITION).
+int vec3_accessor(tinygltf::Model& model, const std::vector<std::array<float, 3>>& values) {
+  const int index = add_accessor(model, values.data(), values.size() * 12, TINYGLTF_TARGET_ARRAY_BUFFER,
+                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, values.size());
+  tinygltf::Accessor& accessor = model.accessors.back();
+  for (std::size_t k = 0; k < 3 && !values.empty(); ++k) {
+    const auto [low, high] =
+        std::minmax_element(values.begin(), values.end(), [k](const auto& a, const auto& b) { return a[k] < b[k]; });
+    accessor.minValues.push_back((*low)[k]);
+    accessor.maxValues.push_back((*high)[k]);
+  }
+  return index;
+}
+
+// Float VEC3 normals as a new accessor, or the one written before with the same values.
+int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values, WrittenNormals& written) {
+  const std::vector<std::array<float, 3>> floats = as_floats(values);
+  std::string key(reinterpret_cast<const char*>(floats.data()), floats.size() * 12);
+  if (const auto same = written.find(key); same != written.end()) return same->second;
+  const int index = vec3_accessor(model, floats);
   written.emplace(std::move(key), index);
   return index;
 }
@@ -610,15 +628,8 @@ int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values, Wr
 // The primitive as an indexed triangle list of `indices` (32-bit, in a new accessor).
 void set_triangle_list(tinygltf::Model& model, tinygltf::Primitive& primitive,
                        const std::vector<std::uint32_t>& indices) {
-  std::vector<unsigned char> bytes(indices.size() * 4);
-  if (!bytes.empty()) std::memcpy(bytes.data(), indices.data(), bytes.size());  // memcpy of null is undefined
-  tinygltf::Accessor accessor;
-  accessor.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-  accessor.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-  accessor.type = TINYGLTF_TYPE_SCALAR;
-  accessor.count = indices.size();
-  model.accessors.push_back(accessor);
-  primitive.indices = static_cast<int>(model.accessors.size() - 1);
+  primitive.indices = add_accessor(model, indices.data(), indices.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER,
+                                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
   primitive.mode = TINYGLTF_MODE_TRIANGLES;
 }
 
@@ -994,41 +1005,22 @@ void add_corner(NewPrimitive& p, const PolygonMesh& mesh, const NormalsAttribute
 
 template <std::size_t N>
 int float_accessor(tinygltf::Model& model, const std::vector<std::array<float, N>>& values, int type) {
-  std::vector<unsigned char> bytes(values.size() * N * 4);
-  if (!bytes.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
-  tinygltf::Accessor accessor;
-  accessor.bufferView = append_view(model, bytes, TINYGLTF_TARGET_ARRAY_BUFFER);
-  accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  accessor.type = type;
-  accessor.count = values.size();
-  model.accessors.push_back(accessor);
-  return static_cast<int>(model.accessors.size() - 1);
+  return add_accessor(model, values.data(), values.size() * N * 4, TINYGLTF_TARGET_ARRAY_BUFFER,
+                      TINYGLTF_COMPONENT_TYPE_FLOAT, type, values.size());
 }
 
 int position_accessor(tinygltf::Model& model, const std::vector<Vec3d>& positions) {
-  std::vector<std::array<float, 3>> values;
-  std::array<double, 3> low{}, high{};
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    const std::array<float, 3> p{static_cast<float>(positions[i].x), static_cast<float>(positions[i].y),
-                                 static_cast<float>(positions[i].z)};
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-      std::string where;
-      for (const double x : {positions[i].x, positions[i].y, positions[i].z}) {
-        where += where.empty() ? "(" : ", ";
-        append_number(where, x);
-      }
-      throw GltfWriteError("glTF stores positions as floats: a vertex at " + where + ") is beyond their range");
+  const std::vector<std::array<float, 3>> floats = as_floats(positions);
+  for (std::size_t i = 0; i < floats.size(); ++i) {
+    if (std::isfinite(floats[i][0]) && std::isfinite(floats[i][1]) && std::isfinite(floats[i][2])) continue;
+    std::string where;
+    for (const double x : {positions[i].x, positions[i].y, positions[i].z}) {
+      where += where.empty() ? "(" : ", ";
+      append_number(where, x);
     }
-    for (std::size_t k = 0; k < 3; ++k) {
-      low[k] = i == 0 ? p[k] : std::min(low[k], double(p[k]));
-      high[k] = i == 0 ? p[k] : std::max(high[k], double(p[k]));
-    }
-    values.push_back(p);
+    throw GltfWriteError("glTF stores positions as floats: a vertex at " + where + ") is beyond their range");
   }
-  const int index = float_accessor(model, values, TINYGLTF_TYPE_VEC3);
-  model.accessors.back().minValues.assign(low.begin(), low.end());
-  model.accessors.back().maxValues.assign(high.begin(), high.end());
-  return index;
+  return vec3_accessor(model, floats);
 }
 
 }  // namespace
