@@ -5,6 +5,7 @@
 #include "fuzz_support.h"
 #include "normals/io/gltf.h"
 #include "normals/io/io_error.h"
+#include "normals/io/mesh_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace normals;
@@ -24,6 +25,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // refused with a message rather than written unreadable: allowed
   }
   fuzz::check_same_mesh(document.mesh, io::read_gltf(out, "fuzz-out.gltf", binary).mesh);
+  // Into OBJ (welded positions, texture coordinates, objects, materials): read back, the same faces.
+  const std::size_t faces = document.mesh.face_count();
+  const io::MeshFile file{io::FileFormat::gltf, document, {}, {}};
+  io::WriteOptions options;
+  options.material_library = "fuzz.mtl";
+  std::string obj;
+  io::write_mesh(file, io::FileFormat::obj, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}},
+                 options, obj);
+  if (io::read_obj(obj, "fuzz-out.obj").mesh.face_count() != faces) fuzz::fail("the OBJ written has other faces");
   // The split at creases, as `compute --crease` writes it: every attribute and morph target copied to the
   // split vertices, so every accessor index, view and range the file gives is used. Two normals alternating
   // over the corners split every vertex with more than one corner.
