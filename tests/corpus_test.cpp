@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -557,6 +558,59 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   ASSERT_EQ(not_carried.size(), 1u);
   EXPECT_EQ(not_carried[0], "PLY cannot carry the OBJ's texture coordinates, materials");
   fs::remove_all(folder);
+}
+
+}  // namespace
+}  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+// Found by the glTF fuzzer: a TEXCOORD_0 with a NaN became `vt nan` in the OBJ, which no reader takes.
+// Texture coordinates that are not all finite are not carried (and the warning says so).
+TEST(Conversions, NonFiniteTextureCoordinatesAreNotCarried) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, std::nanf(""), 0, 1, 1};  // 3 positions, 3 texcoords
+  tinygltf::Buffer buffer;
+  buffer.data.assign(reinterpret_cast<const unsigned char*>(data), reinterpret_cast<const unsigned char*>(data) + 60);
+  model.buffers.push_back(buffer);
+  for (const auto& [offset, length] : {std::pair{0, 36}, std::pair{36, 24}}) {
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = static_cast<std::size_t>(offset);
+    view.byteLength = static_cast<std::size_t>(length);
+    model.bufferViews.push_back(view);
+  }
+  for (const auto& [view, type] : {std::pair{0, TINYGLTF_TYPE_VEC3}, std::pair{1, TINYGLTF_TYPE_VEC2}}) {
+    tinygltf::Accessor accessor;
+    accessor.bufferView = view;
+    accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    accessor.type = type;
+    accessor.count = 3;
+    if (view == 0) accessor.minValues = {0, 0, 0}, accessor.maxValues = {1, 1, 0};
+    model.accessors.push_back(accessor);
+  }
+  tinygltf::Primitive primitive;
+  primitive.attributes = {{"POSITION", 0}, {"TEXCOORD_0", 1}};
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(primitive);
+  model.meshes.push_back(mesh);
+  std::ostringstream stream;
+  tinygltf::TinyGLTF writer;
+  ASSERT_TRUE(writer.WriteGltfSceneToStream(&model, stream, false, false));
+  const MeshFile file{FileFormat::gltf, read_gltf(stream.str(), "nan.gltf", false), {}, {}};
+  EXPECT_TRUE(std::get<GltfDocument>(file.document).texcoords.empty());
+  std::vector<std::string> not_carried;
+  WriteOptions options;
+  options.not_carried = &not_carried;
+  std::string obj;
+  write_mesh(file, FileFormat::obj, compute_file_normals(file, {}).normals, options, obj);
+  const ObjDocument again = read_obj(obj, "again.obj");
+  EXPECT_EQ(again.mesh.face_count(), 1u);
+  EXPECT_EQ(again.texcoord_count, 0u);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_NE(not_carried[0].find("texture coordinates"), std::string::npos) << not_carried[0];
 }
 
 }  // namespace

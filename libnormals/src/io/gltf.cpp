@@ -298,7 +298,11 @@ bool read_texcoords(const tinygltf::Model& model, const tinygltf::Primitive& pri
   const double scale = type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1.0 / 255
                        : type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 1.0 / 65535
                                                                         : 1.0;
-  for (std::size_t i = 0; i < count; ++i) out.push_back({uv.get(i, 0) * scale, uv.get(i, 1) * scale});
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::array<double, 2> value{uv.get(i, 0) * scale, uv.get(i, 1) * scale};
+    if (!std::isfinite(value[0]) || !std::isfinite(value[1])) return false;  // not texture coordinates to carry
+    out.push_back(value);
+  }
   return true;
 }
 
@@ -927,7 +931,7 @@ std::string gltf_features_obj_lacks(const GltfDocument& document) {
                           return p.attributes.count("TEXCOORD_0");
                         });
                       }),
-      "texture coordinates (not every primitive has them)");
+      "texture coordinates (not every primitive has finite ones)");
   has(targets, "morph targets");
   has(points_or_lines, "points and lines");
   has(!model.skins.empty(), "skins");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -281,8 +282,10 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
   } else {
     a.face_materials.clear();
   }
-  const bool all_have_texcoords =
-      std::all_of(obj.corner_texcoords.begin(), obj.corner_texcoords.end(), [&](Index t) { return t < vt.size(); });
+  // Every corner with one, each finite as a float (glTF's type).
+  const bool all_have_texcoords = std::all_of(obj.corner_texcoords.begin(), obj.corner_texcoords.end(), [&](Index t) {
+    return t < vt.size() && std::isfinite(vt[t][0]) && std::isfinite(vt[t][1]);
+  });
   if (!vt.empty() && all_have_texcoords)
     for (const Index t : obj.corner_texcoords) a.texcoords.push_back(vt[t]);
   return a;
@@ -315,8 +318,13 @@ MeshAttributes ply_attributes(const PlyDocument& ply) {
     if (red && green && blue)
       a.colors.push_back({unit(red, i), unit(green, i), unit(blue, i), alpha ? unit(alpha, i) : 1});
   }
-  if (a.texcoords.size() != ply.mesh.corner_count()) a.texcoords.clear();
-  if (a.colors.size() != ply.mesh.corner_count()) a.colors.clear();
+  const auto finite = [](const auto& values) {
+    return std::all_of(values.begin(), values.end(), [](const auto& value) {
+      return std::all_of(value.begin(), value.end(), [](float x) { return std::isfinite(x); });
+    });
+  };
+  if (a.texcoords.size() != ply.mesh.corner_count() || !finite(a.texcoords)) a.texcoords.clear();
+  if (a.colors.size() != ply.mesh.corner_count() || !finite(a.colors)) a.colors.clear();
   return a;
 }
 
