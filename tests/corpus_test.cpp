@@ -615,3 +615,21 @@ TEST(Conversions, NonFiniteTextureCoordinatesAreNotCarried) {
 
 }  // namespace
 }  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+// Found by the OBJ fuzzer: an OBJ material name that is not UTF-8 made tinygltf's JSON writer throw. glTF
+// strings are UTF-8: the bytes that are not become U+FFFD.
+TEST(Conversions, ObjMaterialNamesBecomeUtf8InGltf) {
+  const std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl gr\xfa y \xe2\x82\xac\nf 1 2 3\n";
+  const MeshFile file{FileFormat::obj, read_obj(text, "odd.obj"), {}, {}};
+  std::string glb;
+  write_mesh(file, FileFormat::glb, compute_file_normals(file, {}).normals, {}, glb);
+  const GltfDocument again = read_gltf(glb, "again.glb", true);
+  ASSERT_EQ(again.materials.size(), 1u);
+  EXPECT_EQ(again.materials[0].name, "gr\xef\xbf\xbd y \xe2\x82\xac");  // the euro sign was UTF-8 already
+}
+
+}  // namespace
+}  // namespace normals::io

@@ -333,8 +333,13 @@ std::string serialize(const tinygltf::Model& model, bool binary) {
   tinygltf::TinyGLTF writer;
   writer.SetImageWriter(keep_image_uri, nullptr);
   std::ostringstream stream;
-  if (!writer.WriteGltfSceneToStream(&model, stream, !binary, binary))
-    throw GltfWriteError("tinygltf could not write the model");
+  bool written = false;
+  try {
+    written = writer.WriteGltfSceneToStream(&model, stream, !binary, binary);
+  } catch (const std::exception& e) {  // nlohmann's, from a string that is not UTF-8, say
+    throw GltfWriteError(std::string("tinygltf could not write the model: ") + e.what());
+  }
+  if (!written) throw GltfWriteError("tinygltf could not write the model");
   std::string bytes = stream.str();
   tinygltf::Model check;
   tinygltf::TinyGLTF reader;
@@ -978,6 +983,38 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, c
 
 namespace {
 
+// `text` with every byte that is not part of a well-formed UTF-8 sequence replaced by U+FFFD.
+std::string valid_utf8(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char lead = byte(i);
+    const std::size_t length = lead < 0x80           ? 1
+                               : (lead >> 5) == 0x6  ? 2
+                               : (lead >> 4) == 0xE  ? 3
+                               : (lead >> 3) == 0x1E ? 4
+                                                     : 0;
+    bool ok = length > 0 && i + length <= text.size() && !(length == 2 && lead < 0xC2);
+    for (std::size_t k = 1; ok && k < length; ++k) ok = (byte(i + k) & 0xC0) == 0x80;
+    if (ok && length == 3) {
+      const unsigned second = byte(i + 1);
+      ok = !(lead == 0xE0 && second < 0xA0) && !(lead == 0xED && second >= 0xA0);  // overlong, surrogates
+    }
+    if (ok && length == 4) {
+      const unsigned second = byte(i + 1);
+      ok = lead <= 0xF4 && !(lead == 0xF0 && second < 0x90) && !(lead == 0xF4 && second >= 0x90);
+    }
+    if (ok) {
+      out.append(text, i, length);
+      i += length;
+    } else {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    }
+  }
+  return out;
+}
+
 // One primitive's vertices: a vertex per distinct (position, normal, texcoord, colour) of its corners.
 struct NewPrimitive {
   std::vector<Vec3d> positions, normals;
@@ -1057,7 +1094,7 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
     if (!attributes.material_names.empty()) {
       primitive.material = static_cast<int>(model.materials.size());
       tinygltf::Material material;
-      material.name = attributes.material_names[g];
+      material.name = valid_utf8(attributes.material_names[g]);  // JSON text: an OBJ's bytes may not be
       model.materials.push_back(material);
     }
     gltf_mesh.primitives.push_back(primitive);
