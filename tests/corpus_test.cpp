@@ -633,3 +633,34 @@ TEST(Conversions, ObjMaterialNamesBecomeUtf8InGltf) {
 
 }  // namespace
 }  // namespace normals::io
+
+namespace normals::io {
+namespace {
+
+// Found by the glTF fuzzer: two primitives drawing the same vertices and indices (read once, as one) but with
+// different other attributes were split apart at creases, so the output read back with its faces twice. Split
+// primitives over the same vertices now share their copies, normals and index list.
+TEST(GltfWriter, RepeatedPrimitivesStayRepeatedAfterASplit) {
+  nlohmann::json j =
+      nlohmann::json::parse(read_file(std::string(NORMALS_DATA_DIR) + "/io/gltf/exporter/box_embedded.gltf"));
+  auto& primitives = j["meshes"][0]["primitives"];
+  primitives[1]["indices"] = primitives[0]["indices"];
+  primitives[0]["attributes"].erase("NORMAL");
+  primitives[0]["attributes"]["_EXTRA"] = 1;  // the normals' accessor under another name
+  const GltfDocument document = read_gltf(j.dump(), "repeated.gltf", false);
+  ASSERT_EQ(document.primitives.size(), 2u);
+  ASSERT_EQ(document.mesh.face_count(), 6u);  // the second repeats the first
+  NormalsAttribute corners{{{0, 0, 1}, {1, 0, 0}}, std::vector<Index>(document.mesh.corner_count())};
+  for (std::size_t c = 0; c < corners.corner_values.size(); ++c) corners.corner_values[c] = c % 2;
+  std::string split;
+  write_gltf(document, corners, {}, split);
+  const GltfDocument again = read_gltf(split, "split.gltf", false);
+  EXPECT_EQ(again.mesh.face_count(), 6u);
+  const nlohmann::json out = nlohmann::json::parse(split);
+  EXPECT_EQ(out["meshes"][0]["primitives"][0]["attributes"]["POSITION"],
+            out["meshes"][0]["primitives"][1]["attributes"]["POSITION"]);
+  EXPECT_EQ(out["meshes"][0]["primitives"][0]["indices"], out["meshes"][0]["primitives"][1]["indices"]);
+}
+
+}  // namespace
+}  // namespace normals::io

@@ -678,8 +678,36 @@ const tinygltf::Primitive* done_before(const tinygltf::Model& model, const GltfD
 
 // Per-corner normals: each primitive keeps its vertices (in their order, with the normal of their first
 // corner's fan) and gains a copy for each further fan, attributes and morph targets copied.
+// What split primitives over the same vertices (those the reader found repeating another's) share, so that
+// they still repeat each other afterwards: the same copies, normals and index list.
+struct SplitShare {
+  std::map<std::pair<int, Index>, int> copies;  // (accessor, first vertex) -> its copy
+  struct Made {
+    std::vector<Index> sources;  // per output vertex: the primitive's vertex it copies
+    int normal, indices;         // accessors
+  };
+  std::map<Index, Made> made;  // by first vertex
+};
+
 void split_primitive(tinygltf::Model& model, const GltfDocument& document, const GltfPrimitive& p,
-                     const VertexSplit& split, const NormalsAttribute& normals, std::vector<Index>& local) {
+                     const VertexSplit& split, const NormalsAttribute& normals, std::vector<Index>& local,
+                     SplitShare& share) {
+  tinygltf::Primitive& primitive = primitive_of(model, p);
+  const auto copy = [&](int& accessor, const std::vector<Index>& sources) {
+    const auto [it, added] = share.copies.try_emplace({accessor, p.first_vertex}, -1);
+    if (added) it->second = copy_elements(model, accessor, sources);
+    accessor = it->second;
+  };
+  if (const auto made = share.made.find(p.first_vertex); made != share.made.end()) {
+    for (auto& [name, accessor] : primitive.attributes)
+      if (name != "NORMAL") copy(accessor, made->second.sources);
+    for (auto& target : primitive.targets)
+      for (auto& [name, accessor] : target) copy(accessor, made->second.sources);
+    primitive.attributes["NORMAL"] = made->second.normal;
+    primitive.indices = made->second.indices;
+    primitive.mode = TINYGLTF_MODE_TRIANGLES;
+    return;
+  }
   constexpr Index unset = ~Index(0);
   const PolygonMesh& mesh = document.mesh;
   std::vector<Index> sources(p.vertex_count);
@@ -702,11 +730,10 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   }
   for (Index c = first_corner; c < last_corner; ++c) local[split.corner_vertex[c]] = unset;
 
-  tinygltf::Primitive& primitive = primitive_of(model, p);
   for (auto& [name, accessor] : primitive.attributes)
-    if (name != "NORMAL") accessor = copy_elements(model, accessor, sources);
+    if (name != "NORMAL") copy(accessor, sources);
   for (auto& target : primitive.targets)
-    for (auto& [name, accessor] : target) accessor = copy_elements(model, accessor, sources);
+    for (auto& [name, accessor] : target) copy(accessor, sources);
   std::vector<Vec3d> values(outputs.size());
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const Index n = split.normal[outputs[i]];
@@ -716,6 +743,7 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   WrittenNormals none;  // split primitives' vertices differ: nothing to share
   primitive.attributes["NORMAL"] = normal_accessor(model, values, none);
   set_triangle_list(model, primitive, indices);
+  share.made[p.first_vertex] = {std::move(sources), primitive.attributes["NORMAL"], primitive.indices};
 }
 
 // Per-vertex normals: each primitive's NORMAL a new accessor of its vertices' normals; its faces rewritten as a
@@ -961,17 +989,9 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, c
   if (normals.per_corner()) {
     const VertexSplit split = split_vertices_by_corner_normals(document.mesh, normals.corner_values);
     std::vector<Index> local(split.source_vertex.size(), ~Index(0));
-    for (const GltfPrimitive& p : document.primitives) {
-      if (const tinygltf::Primitive* same = done_before(model, document, p)) {
-        tinygltf::Primitive& primitive = primitive_of(model, p);
-        primitive.attributes = same->attributes;
-        primitive.targets = same->targets;
-        primitive.indices = same->indices;
-        primitive.mode = same->mode;
-        continue;
-      }
-      split_primitive(model, document, p, split, normals, local);
-    }
+    SplitShare share;
+    for (const GltfPrimitive& p : document.primitives)
+      split_primitive(model, document, p, split, normals, local, share);
   } else {
     set_vertex_normals(model, document, normals);
   }
