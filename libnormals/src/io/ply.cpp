@@ -97,24 +97,25 @@ double load_value(PlyType type, const char* data, bool swap) {
 }
 
 template <class T>
-void store(std::string& out, T value, bool swap) {
-  char bytes[sizeof value];
-  std::memcpy(bytes, &value, sizeof value);
-  if (swap) std::reverse(bytes, bytes + sizeof value);
-  out.append(bytes, sizeof value);
+char* store(char* at, T value, bool swap) {
+  std::memcpy(at, &value, sizeof value);
+  if (swap) std::reverse(at, at + sizeof value);
+  return at + sizeof value;
 }
 
-void store_value(std::string& out, PlyType type, double value, bool swap) {
+// Stores `value` as `type` at `at` (room for it already made); returns the byte after it.
+char* store_value(char* at, PlyType type, double value, bool swap) {
   switch (type) {
-    case PlyType::int8: return store(out, static_cast<std::int8_t>(value), swap);
-    case PlyType::uint8: return store(out, static_cast<std::uint8_t>(value), swap);
-    case PlyType::int16: return store(out, static_cast<std::int16_t>(value), swap);
-    case PlyType::uint16: return store(out, static_cast<std::uint16_t>(value), swap);
-    case PlyType::int32: return store(out, static_cast<std::int32_t>(value), swap);
-    case PlyType::uint32: return store(out, static_cast<std::uint32_t>(value), swap);
-    case PlyType::float32: return store(out, static_cast<float>(value), swap);
-    case PlyType::float64: return store(out, value, swap);
+    case PlyType::int8: return store(at, static_cast<std::int8_t>(value), swap);
+    case PlyType::uint8: return store(at, static_cast<std::uint8_t>(value), swap);
+    case PlyType::int16: return store(at, static_cast<std::int16_t>(value), swap);
+    case PlyType::uint16: return store(at, static_cast<std::uint16_t>(value), swap);
+    case PlyType::int32: return store(at, static_cast<std::int32_t>(value), swap);
+    case PlyType::uint32: return store(at, static_cast<std::uint32_t>(value), swap);
+    case PlyType::float32: return store(at, static_cast<float>(value), swap);
+    case PlyType::float64: return store(at, value, swap);
   }
+  return at;
 }
 
 void append_text_value(std::string& out, PlyType type, double value) {
@@ -725,12 +726,15 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
 
   const bool ascii = encoding == PlyEncoding::ascii;
   const bool swap = (encoding == PlyEncoding::binary_little_endian) != host_is_little_endian();
+  // Binary values are stored straight into `out` at `cursor`, which a block of rows has made room for:
+  // appending value by value was most of the time spent writing.
+  char* cursor = nullptr;
   auto write_value = [&](PlyType type, double value, bool first) {
     if (ascii) {
       if (!first) out += ' ';
       append_text_value(out, type, value);
     } else {
-      store_value(out, type, value, swap);
+      cursor = store_value(cursor, type, value, swap);
     }
   };
   const PolygonMesh& mesh = document.mesh;
@@ -757,26 +761,55 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
     for (Index i = begin; i < end; ++i)
       write_value(type, remap ? split.corner_vertex[i] : (in_mesh ? mesh.face_indices[i] : p.values[i]), false);
   };
+  // A row's size in bytes (binary): its scalars' and its lists' counts and items.
+  auto property_bytes = [&](const PlyProperty& p, PlyType type, std::size_t r) -> std::size_t {
+    if (!p.is_list) return info(type).size;
+    const bool in_mesh = p.column == PlyColumn::vertex_indices;
+    const Index begin = in_mesh ? mesh.face_offsets[r] : p.list_offsets[r];
+    const Index end = in_mesh ? mesh.face_offsets[r + 1] : p.list_offsets[r + 1];
+    return info(p.count_type).size + std::size_t(end - begin) * info(type).size;
+  };
+  auto row_bytes = [&](const PlyElement& element, std::size_t r) {
+    std::size_t bytes = 0;
+    if (&element == vertex)
+      for (const Column& c : vertex_columns)
+        bytes += c.normal_component >= 0 ? info(c.type).size : property_bytes(*c.property, c.type, source_row(r));
+    else
+      for (const PlyProperty& p : element.properties) bytes += property_bytes(p, p.type, r);
+    return bytes;
+  };
+  auto write_row = [&](const PlyElement& element, std::size_t r) {
+    bool first = true;
+    if (&element == vertex) {
+      const Vec3d n = writes_normals ? normal_of_row(r) : Vec3d{};
+      for (const Column& c : vertex_columns) {
+        if (c.normal_component >= 0)
+          write_value(c.type, n[c.normal_component], first);
+        else
+          write_property(*c.property, c.type, source_row(r), first);
+        first = false;
+      }
+    } else {
+      for (const PlyProperty& p : element.properties) {
+        write_property(p, p.type, r, first);
+        first = false;
+      }
+    }
+    if (ascii) out += '\n';
+  };
+  constexpr std::size_t block_rows = 4096;
   for (const PlyElement& element : document.elements) {
     const std::size_t rows = &element == vertex ? vertex_rows : element.count;
-    for (std::size_t r = 0; r < rows; ++r) {
-      bool first = true;
-      if (&element == vertex) {
-        const Vec3d n = writes_normals ? normal_of_row(r) : Vec3d{};
-        for (const Column& c : vertex_columns) {
-          if (c.normal_component >= 0)
-            write_value(c.type, n[c.normal_component], first);
-          else
-            write_property(*c.property, c.type, source_row(r), first);
-          first = false;
-        }
-      } else {
-        for (const PlyProperty& p : element.properties) {
-          write_property(p, p.type, r, first);
-          first = false;
-        }
+    for (std::size_t block = 0; block < rows; block += block_rows) {
+      const std::size_t end = std::min(rows, block + block_rows);
+      if (!ascii) {
+        std::size_t bytes = 0;
+        for (std::size_t r = block; r < end; ++r) bytes += row_bytes(element, r);
+        const std::size_t at = out.size();
+        out.resize(at + bytes);
+        cursor = out.data() + at;
       }
-      if (ascii) out += '\n';
+      for (std::size_t r = block; r < end; ++r) write_row(element, r);
       maybe_drain(out, drain);
     }
   }
