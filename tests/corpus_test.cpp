@@ -185,11 +185,6 @@ TEST(Corpus, CoversEveryFormat) {
   EXPECT_EQ(extensions, (std::set<std::string>{".glb", ".gltf", ".obj", ".off", ".ply", ".stl"}));
 }
 
-}  // namespace
-}  // namespace normals::io
-
-namespace normals::io {
-namespace {
 
 // The first primitive's TEXCOORD_0 at each of its corners (float VEC2, through its indices).
 std::vector<std::array<float, 2>> corner_texcoords(const std::string& bytes, bool binary) {
@@ -269,11 +264,6 @@ TEST(GltfWriter, CornerNormalsSplitVerticesAndCarryEveryAttribute) {
   }
 }
 
-}  // namespace
-}  // namespace normals::io
-
-namespace normals::io {
-namespace {
 
 // Reoriented faces in glTF (--write-oriented): the primitives' index lists are rewritten from the mesh, strips
 // and fans included, and read back as the flipped faces.
@@ -294,11 +284,6 @@ TEST(GltfWriter, ReorientedFacesAreWrittenAsNewIndexLists) {
   EXPECT_NE(again.mesh.face_indices, original.mesh().face_indices);
 }
 
-}  // namespace
-}  // namespace normals::io
-
-namespace normals::io {
-namespace {
 
 // The JSON and the binary chunk of a .glb, checked as the container format says (a reader of our own,
 // beside tinygltf): magic, version, a JSON chunk, then a BIN chunk.
@@ -401,11 +386,6 @@ TEST(GltfWriter, ExporterFilesWrittenElsewhereAreSelfContainedWithNothingDead) {
   fs::remove_all(elsewhere);
 }
 
-}  // namespace
-}  // namespace normals::io
-
-namespace normals::io {
-namespace {
 
 // Each face as a comparable record: its material's name and, per corner, position and texture coordinate
 // (rounded to float, as both formats hold them here), starting from its smallest corner.
@@ -520,11 +500,6 @@ TEST(Conversions, EveryFormatWritesGltf) {
   fs::remove_all(folder);
 }
 
-}  // namespace
-}  // namespace normals::io
-
-namespace normals::io {
-namespace {
 
 // PLY -> OBJ: texture coordinates become vt (per corner, distinct values), and what OBJ cannot carry (the
 // colours) is named; OBJ -> PLY names the texture coordinates and materials it drops.
@@ -560,11 +535,6 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   fs::remove_all(folder);
 }
 
-}  // namespace
-}  // namespace normals::io
-
-namespace normals::io {
-namespace {
 
 // Found by the glTF fuzzer: a TEXCOORD_0 with a NaN became `vt nan` in the OBJ, which no reader takes.
 // Texture coordinates that are not all finite are not carried (and the warning says so).
@@ -613,11 +583,6 @@ TEST(Conversions, NonFiniteTextureCoordinatesAreNotCarried) {
   EXPECT_NE(not_carried[0].find("texture coordinates"), std::string::npos) << not_carried[0];
 }
 
-}  // namespace
-}  // namespace normals::io
-
-namespace normals::io {
-namespace {
 
 // Found by the OBJ fuzzer: an OBJ material name that is not UTF-8 made tinygltf's JSON writer throw. glTF
 // strings are UTF-8: the bytes that are not become U+FFFD.
@@ -631,11 +596,6 @@ TEST(Conversions, ObjMaterialNamesBecomeUtf8InGltf) {
   EXPECT_EQ(again.materials[0].name, "gr\xef\xbf\xbd y \xe2\x82\xac");  // the euro sign was UTF-8 already
 }
 
-}  // namespace
-}  // namespace normals::io
-
-namespace normals::io {
-namespace {
 
 // Found by the glTF fuzzer: two primitives drawing the same vertices and indices (read once, as one) but with
 // different other attributes were split apart at creases, so the output read back with its faces twice. Split
