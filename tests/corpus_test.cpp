@@ -185,7 +185,6 @@ TEST(Corpus, CoversEveryFormat) {
   EXPECT_EQ(extensions, (std::set<std::string>{".glb", ".gltf", ".obj", ".off", ".ply", ".stl"}));
 }
 
-
 // The first primitive's TEXCOORD_0 at each of its corners (float VEC2, through its indices).
 std::vector<std::array<float, 2>> corner_texcoords(const std::string& bytes, bool binary) {
   tinygltf::TinyGLTF loader;
@@ -264,7 +263,6 @@ TEST(GltfWriter, CornerNormalsSplitVerticesAndCarryEveryAttribute) {
   }
 }
 
-
 // Reoriented faces in glTF (--write-oriented): the primitives' index lists are rewritten from the mesh, strips
 // and fans included, and read back as the flipped faces.
 TEST(GltfWriter, ReorientedFacesAreWrittenAsNewIndexLists) {
@@ -283,7 +281,6 @@ TEST(GltfWriter, ReorientedFacesAreWrittenAsNewIndexLists) {
   const MeshFile original = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/io/gltf/quad.gltf");
   EXPECT_NE(again.mesh.face_indices, original.mesh().face_indices);
 }
-
 
 // The JSON and the binary chunk of a .glb, checked as the container format says (a reader of our own,
 // beside tinygltf): magic, version, a JSON chunk, then a BIN chunk.
@@ -385,7 +382,6 @@ TEST(GltfWriter, ExporterFilesWrittenElsewhereAreSelfContainedWithNothingDead) {
       }
   fs::remove_all(elsewhere);
 }
-
 
 // Each face as a comparable record: its material's name and, per corner, position and texture coordinate
 // (rounded to float, as both formats hold them here), starting from its smallest corner.
@@ -500,9 +496,9 @@ TEST(Conversions, EveryFormatWritesGltf) {
   fs::remove_all(folder);
 }
 
-
-// PLY -> OBJ: texture coordinates become vt (per corner, distinct values), and what OBJ cannot carry (the
-// colours) is named; OBJ -> PLY names the texture coordinates and materials it drops.
+// PLY -> OBJ: float positions printed as floats, texture coordinates become vt (per corner, distinct
+// values), and what OBJ cannot carry (the colours) is named; OBJ -> PLY names the texture coordinates and
+// materials it drops.
 TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   const fs::path folder = fs::temp_directory_path() / ("normals_ply_obj_" + std::to_string(::getpid()));
   fs::create_directories(folder);
@@ -510,7 +506,7 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
       "property float u\nproperty float v\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
       "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
-      "0 0 0 0 0 255 0 0\n1 0 0 1 0 0 255 0\n1 1 0 1 1 0 0 255\n0 1 0 0 1 9 9 9\n3 0 1 2\n3 0 2 3\n";
+      "0.2 0 0 0 0 255 0 0\n1 0 0 1 0 0 255 0\n1 1 0 1 1 0 0 255\n0 1 0 0 1 9 9 9\n3 0 1 2\n3 0 2 3\n";
   write_file_atomically((folder / "in.ply").string(), [&](std::string& out, const Drain&) { out += ply; });
   const MeshFile file = read_mesh_file((folder / "in.ply").string());
   std::vector<std::string> not_carried;
@@ -524,6 +520,7 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   EXPECT_EQ(obj.texcoord_count, 4u);
   const std::string text = read_file((folder / "out.obj").string());
   EXPECT_NE(text.find("vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"), std::string::npos) << text;
+  EXPECT_TRUE(text.starts_with("v 0.2 0 0\n")) << text;  // a float position printed as the float it is
   EXPECT_NE(text.find("f 1/1/1 2/2/2 3/3/3\nf 1/1/1 3/3/3 4/4/4\n"), std::string::npos) << text;
 
   const MeshFile cube = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/meshes/cube.obj");
@@ -534,7 +531,6 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   EXPECT_EQ(not_carried[0], "PLY cannot carry the OBJ's texture coordinates, materials");
   fs::remove_all(folder);
 }
-
 
 // Found by the glTF fuzzer: a TEXCOORD_0 with a NaN became `vt nan` in the OBJ, which no reader takes.
 // Texture coordinates that are not all finite are not carried (and the warning says so).
@@ -583,7 +579,6 @@ TEST(Conversions, NonFiniteTextureCoordinatesAreNotCarried) {
   EXPECT_NE(not_carried[0].find("texture coordinates"), std::string::npos) << not_carried[0];
 }
 
-
 // Found by the OBJ fuzzer: an OBJ material name that is not UTF-8 made tinygltf's JSON writer throw. glTF
 // strings are UTF-8: the bytes that are not become U+FFFD.
 TEST(Conversions, ObjMaterialNamesBecomeUtf8InGltf) {
@@ -595,7 +590,6 @@ TEST(Conversions, ObjMaterialNamesBecomeUtf8InGltf) {
   ASSERT_EQ(again.materials.size(), 1u);
   EXPECT_EQ(again.materials[0].name, "gr\xef\xbf\xbd y \xe2\x82\xac");  // the euro sign was UTF-8 already
 }
-
 
 // Found by the glTF fuzzer: two primitives drawing the same vertices and indices (read once, as one) but with
 // different other attributes were split apart at creases, so the output read back with its faces twice. Split

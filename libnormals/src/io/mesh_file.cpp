@@ -373,6 +373,11 @@ void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const W
     return write_obj(converted.document, converted.normals, out, drain);
   }
   ObjExtras extras;
+  // Positions that were floats (a PLY's float x y z, binary STL) are printed as floats: "0.2", not
+  // "0.20000000298023224", which reads back to the same float in half the bytes.
+  const auto is_float = [](double x) { return static_cast<double>(static_cast<float>(x)) == x; };
+  extras.float_positions = std::all_of(file.mesh().positions.begin(), file.mesh().positions.end(),
+                                       [&](const Vec3d& p) { return is_float(p.x) && is_float(p.y) && is_float(p.z); });
   if (const auto* ply = std::get_if<PlyDocument>(&file.document)) {
     // Texture coordinates as vt, one per distinct value.
     std::map<std::array<float, 2>, Index> seen;
