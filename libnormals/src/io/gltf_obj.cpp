@@ -1,9 +1,8 @@
 #include "gltf_obj.h"
 
-#include <map>
 #include <set>
-#include <tuple>
 
+#include "normals/io/sharp_edges.h"
 #include "normals/io/text_scanner.h"
 #include "normals/weld.h"
 #include "relative_reference.h"
@@ -75,15 +74,10 @@ GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals,
   ObjExtras extras;
   extras.float_positions = true;  // glTF positions are floats
   if (!gltf.materials.empty()) extras.material_library = library_name;
-  if (!gltf.texcoords.empty()) {
-    std::map<std::array<double, 2>, Index> seen;
-    for (const Index v : plain.face_indices) {
-      const std::array<double, 2> uv{gltf.texcoords[v][0], 1 - gltf.texcoords[v][1]};  // glTF's v runs downwards
-      const auto [it, added] = seen.try_emplace(uv, static_cast<Index>(extras.texcoords.size()));
-      if (added) extras.texcoords.push_back(uv);
-      extras.corner_texcoords.push_back(it->second);
-    }
-  }
+  if (!gltf.texcoords.empty())
+    for (const Index v : plain.face_indices)  // glTF's v runs downwards
+      extras.corner_texcoords.push_back(
+          {static_cast<float>(gltf.texcoords[v][0]), static_cast<float>(1 - gltf.texcoords[v][1])});
   const std::vector<std::string> objects = unique_names(gltf.mesh_names, "mesh");
   const std::vector<std::string> materials = material_names(gltf);
   for (const GltfPrimitive& p : gltf.primitives) {
@@ -98,13 +92,11 @@ GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals,
   GltfAsObj result;
   result.document = make_obj_document(mesh, extras);
   // Per corner, the distinct values only (none: written without normals).
-  std::map<std::tuple<double, double, double>, Index> seen;
-  for (std::size_t c = 0; c < plain.corner_count() && (normals.per_corner() || !normals.values.empty()); ++c) {
-    const Vec3d n = normals.values[normals.per_corner() ? normals.corner_values[c] : plain.face_indices[c]];
-    const auto [it, added] = seen.try_emplace({n.x, n.y, n.z}, static_cast<Index>(result.normals.values.size()));
-    if (added) result.normals.values.push_back(n);
-    result.normals.corner_values.push_back(it->second);
-  }
+  if (!normals.per_corner() && normals.values.empty()) return result;
+  std::vector<Vec3d> corner_normals(plain.corner_count());
+  for (std::size_t c = 0; c < corner_normals.size(); ++c)
+    corner_normals[c] = normals.values[normals.per_corner() ? normals.corner_values[c] : plain.face_indices[c]];
+  result.normals = deduplicate_corner_normals(corner_normals);
   return result;
 }
 

@@ -373,19 +373,13 @@ void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const W
     return write_obj(converted.document, converted.normals, out, drain);
   }
   ObjExtras extras;
-  // Positions that were floats (a PLY's float x y z, binary STL) are printed as floats: "0.2", not
-  // "0.20000000298023224", which reads back to the same float in half the bytes.
-  const auto is_float = [](double x) { return static_cast<double>(static_cast<float>(x)) == x; };
-  extras.float_positions = std::all_of(file.mesh().positions.begin(), file.mesh().positions.end(),
-                                       [&](const Vec3d& p) { return is_float(p.x) && is_float(p.y) && is_float(p.z); });
   if (const auto* ply = std::get_if<PlyDocument>(&file.document)) {
-    // Texture coordinates as vt, one per distinct value.
-    std::map<std::array<float, 2>, Index> seen;
-    for (const std::array<float, 2>& uv : ply_attributes(*ply).texcoords) {
-      const auto [it, added] = seen.try_emplace(uv, static_cast<Index>(extras.texcoords.size()));
-      if (added) extras.texcoords.push_back({uv[0], uv[1]});
-      extras.corner_texcoords.push_back(it->second);
-    }
+    // A PLY's float x y z are printed as the floats they are: "0.2", not "0.20000000298023224" (the same
+    // float, in half the bytes); double ones as doubles, which they may need.
+    const PlyElement* vertex = ply->find("vertex");
+    const PlyProperty* x = vertex ? vertex->find("x") : nullptr;
+    extras.float_positions = x && x->type == PlyType::float32;
+    extras.corner_texcoords = ply_attributes(*ply).texcoords;
     report_lacking(options, FileFormat::obj, file.format, ply_extras_lost(*ply, true));
   }
   return write_obj(make_obj_document(file.mesh(), extras), normals, out, drain);

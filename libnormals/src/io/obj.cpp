@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "normals/io/io_error.h"
@@ -246,12 +247,16 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
       append_statement(text, "v ", p);
     document.statements.push_back({ObjStatementKind::vertex, line++, begin, text.size()});
   }
-  for (const auto& [u, v] : extras.texcoords) {
+  std::map<std::array<float, 2>, Index> vt;  // each distinct value once
+  for (const std::array<float, 2>& uv : extras.corner_texcoords) {
+    const auto [it, added] = vt.try_emplace(uv, static_cast<Index>(vt.size()));
+    document.corner_texcoords.push_back(it->second);
+    if (!added) continue;
     const std::size_t begin = text.size();
     text += "vt ";
-    append_number(text, static_cast<float>(u));  // texture coordinates come from floats (glTF)
+    append_number(text, uv[0]);
     text += ' ';
-    append_number(text, static_cast<float>(v));
+    append_number(text, uv[1]);
     document.statements.push_back({ObjStatementKind::texcoord, line++, begin, text.size()});
   }
   std::string object, material;
@@ -268,8 +273,7 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
   }
   document.storage = FileContents::hold(std::move(text));
   document.text = document.storage->view();
-  document.texcoord_count = extras.texcoords.size();
-  document.corner_texcoords = extras.corner_texcoords;
+  document.texcoord_count = vt.size();
   if (document.corner_texcoords.empty()) document.corner_texcoords.assign(mesh.corner_count(), no_index);
   document.corner_normals.assign(mesh.corner_count(), no_index);
   document.face_smoothing_groups.assign(mesh.face_count(), 0);

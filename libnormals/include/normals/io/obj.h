@@ -52,16 +52,16 @@ ObjDocument read_obj(std::string text, const std::string& path, const Progress& 
 // What a document made from another format carries besides the mesh (a glTF's texture coordinates,
 // objects and materials).
 struct ObjExtras {
-  std::string material_library;                  // the mtllib name; empty: none
-  std::vector<std::array<double, 2>> texcoords;  // vt values, OBJ's convention (v upwards)
-  std::vector<Index> corner_texcoords;           // per corner: into texcoords, or no_index; empty: none
+  std::string material_library;                        // the mtllib name; empty: none
+  std::vector<std::array<float, 2>> corner_texcoords;  // empty, or per corner (OBJ's v upwards): the distinct
+                                                       // values are written as vt lines
   struct Group {
     Index first_face;      // from this face on
     std::string object;    // `o` when it changes (empty: none)
     std::string material;  // `usemtl` when it changes (empty: none)
   };
   std::vector<Group> groups;     // in face order
-  bool float_positions = false;  // the positions were floats (glTF): printed as the shortest float text
+  bool float_positions = false;  // the positions were floats (glTF, a float PLY): printed as the shortest float text
 };
 
 // A document holding a mesh (and what `extras` gives), for writing a mesh that came from another format.
