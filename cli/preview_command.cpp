@@ -58,9 +58,7 @@ Command add_preview_command(CLI::App& app) {
       ->check(CLI::Range(64, 4096));
   sub->add_option("--view", options->view, std::string("Where to look from: ") + shading::view_names)
       ->capture_default_str();
-  NormalsOptionSet set;
-  set.sharp_edge_file = true;
-  add_normals_options(*sub, options->normals, set);
+  add_normals_options(*sub, options->normals);
   sub->footer("--crease is the crease-aware panel's angle (default 30); the smooth panel has none.\nMethods:\n" +
               method_help());
   return [options] { return run_preview(*options); };

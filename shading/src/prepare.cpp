@@ -221,9 +221,6 @@ void add_status_marks(const PolygonMesh& mesh, const io::FileNormalsDetails& det
     if (s == NormalStatus::ok) continue;
     d.mark_points.push_back(to_float(mesh.positions[v]));
     d.mark_colors.push_back(status_color(s));
-    ++(s == NormalStatus::fallback    ? counts.fallback_vertices
-       : s == NormalStatus::undefined ? counts.undefined_vertices
-                                      : counts.isolated_vertices);
   }
   std::vector<Vec3d> face_normals(mesh.face_count());
   per_face_normals(view(mesh), std::span(face_normals));
@@ -273,6 +270,11 @@ PreparedObject prepare_object(const Scene& scene, const EffectPlan& plan, const 
                                       : object.transform.matrix();
   d.front = object.front;
   d.back = object.back;
+  for (const NormalStatus s : requested.details.vertex_status) {  // whenever the details were computed
+    counts.fallback_vertices += s == NormalStatus::fallback;
+    counts.undefined_vertices += s == NormalStatus::undefined;
+    counts.isolated_vertices += s == NormalStatus::isolated;
+  }
   // Marks first: where a degenerate face's outline lies on a listed edge, the first line drawn shows.
   if (scene.color == ColorMode::status) add_status_marks(mesh, requested.details, d, counts);
   if (scene.edges.any()) add_edge_lines(scene, mesh, requested.details, d, counts);

@@ -20,6 +20,7 @@ struct Panel {
   ColorMode color = ColorMode::lit;
   std::optional<double> crease;
   bool edges = false;
+  bool counted = false;  // the header's counts (edges, statuses) are this panel's
 };
 
 Scene preview_scene(std::shared_ptr<const io::MeshFile> file, const PreviewOptions& options) {
@@ -36,22 +37,6 @@ Scene preview_scene(std::shared_ptr<const io::MeshFile> file, const PreviewOptio
   scene.normals = options.request;
   scene.normals.keep_existing = false;
   return scene;
-}
-
-// The header's counts, from the crease-aware panel's normals and their details.
-void count_crease_aware(const io::MeshFile& file, const PreviewOptions& options, PreviewCounts& counts) {
-  io::NormalsRequest request = options.request;
-  request.crease_degrees = options.crease_degrees;
-  request.keep_existing = false;
-  request.details = true;
-  const io::FileNormals normals = io::compute_file_normals(file, request);
-  for (const ClassifiedEdge& e : normals.details.edges)
-    ++(e.kind == EdgeKind::boundary ? counts.boundary_edges : counts.sharp_edges);
-  for (const NormalStatus s : normals.details.vertex_status) {
-    counts.fallback_vertices += s == NormalStatus::fallback;
-    counts.undefined_vertices += s == NormalStatus::undefined;
-    counts.isolated_vertices += s == NormalStatus::isolated;
-  }
 }
 
 std::string header_line(const PreviewCounts& c) {
@@ -79,18 +64,17 @@ Preview make_preview(std::shared_ptr<const io::MeshFile> file, const PreviewOpti
   PreviewCounts& counts = preview.counts;
   counts.vertices = file->mesh().vertex_count();
   counts.faces = file->mesh().face_count();
-  count_crease_aware(*file, options, counts);
   Scene scene = preview_scene(std::move(file), options);
 
   const std::string method(to_string(options.request.method));
   char crease_label[64];
   std::snprintf(crease_label, sizeof crease_label, "CREASE %g DEG, %s", options.crease_degrees, method.c_str());
   const Panel panels[] = {
-      {"FLAT (FACE NORMALS)", ShadingMode::flat, ColorMode::lit, std::nullopt, false},
-      {"SMOOTH, " + method, ShadingMode::gouraud, ColorMode::lit, std::nullopt, false},
-      {crease_label, ShadingMode::gouraud, ColorMode::lit, options.crease_degrees, true},
+      {"FLAT (FACE NORMALS)", ShadingMode::flat, ColorMode::lit, std::nullopt, false, false},
+      {"SMOOTH, " + method, ShadingMode::gouraud, ColorMode::lit, std::nullopt, false, false},
+      {crease_label, ShadingMode::gouraud, ColorMode::lit, options.crease_degrees, true, true},
       {std::string("NORMALS AS COLOURS, ") + crease_label, ShadingMode::gouraud, ColorMode::normals,
-       options.crease_degrees, true},
+       options.crease_degrees, true, false},
   };
   const int size = options.panel_size;
   const int scale = std::max(1, size / 256);
@@ -107,7 +91,16 @@ Preview make_preview(std::shared_ptr<const io::MeshFile> file, const PreviewOpti
     scene.normals.crease_degrees = panel.crease;
     scene.edges = {.sharp = panel.edges, .boundary = panel.edges, .non_manifold = panel.edges};
     const EffectPlan plan = make_plan(scene);  // gouraud or flat, blinn: the fixed function draws it
-    Image image = renderer.render(scene, plan, prepare_objects(scene, plan), RenderPath::fixed_function);
+    NormalsComputed computed;
+    const auto objects = prepare_objects(scene, plan, &computed);
+    if (panel.counted) {
+      counts.sharp_edges = computed.sharp_lines + computed.non_manifold_lines;
+      counts.boundary_edges = computed.boundary_lines;
+      counts.fallback_vertices = computed.fallback_vertices;
+      counts.undefined_vertices = computed.undefined_vertices;
+      counts.isolated_vertices = computed.isolated_vertices;
+    }
+    Image image = renderer.render(scene, plan, objects, RenderPath::fixed_function);
     draw_text(image, panel.label, 4 * scale, 4 * scale, scale, text_colour);
     paste(preview.sheet, image, (i % 2) * size, header + (i / 2) * size);
   }

@@ -40,7 +40,8 @@ struct NormalsComputed {
   std::size_t face = 0, vertex = 0, corner = 0, exact = 0;  // computed, of each kind
   std::size_t file = 0;                                     // taken from the files' own (vertices or corners)
   std::size_t sharp_edges = 0;                              // found by the corner normals, every reason
-  // What the views show (status, error, edge lines), summed over the objects:
+  // What the views show (status, error, edge lines), summed over the objects; the vertex statuses whenever
+  // the view computed them (status colours or edge lines):
   std::size_t fallback_vertices = 0, undefined_vertices = 0, isolated_vertices = 0, degenerate_faces = 0;
   std::size_t sharp_lines = 0, boundary_lines = 0, non_manifold_lines = 0;  // edges drawn, by EdgeLines' kinds
   double largest_error_degrees = 0;                                         // the error view's largest angle
