@@ -658,47 +658,37 @@ tinygltf::Primitive& primitive_of(tinygltf::Model& model, const GltfPrimitive& p
   return model.meshes[static_cast<std::size_t>(p.mesh)].primitives[static_cast<std::size_t>(p.primitive)];
 }
 
-// The primitive written already that `p` repeats (the same vertices, faces and other attributes, as the
-// reader found them: read once), or null. Its outputs are shared, not written again: a small file of a
-// thousand primitives over one accessor would otherwise grow a thousandfold.
-const tinygltf::Primitive* done_before(const tinygltf::Model& model, const GltfDocument& document,
-                                       const GltfPrimitive& p) {
-  const tinygltf::Primitive& original =
-      document.model->model.meshes[static_cast<std::size_t>(p.mesh)].primitives[static_cast<std::size_t>(p.primitive)];
-  for (const GltfPrimitive& q : document.primitives) {
-    if (&q == &p) return nullptr;
-    if (q.first_vertex != p.first_vertex || q.first_face != p.first_face) continue;
-    const tinygltf::Primitive& other = document.model->model.meshes[static_cast<std::size_t>(q.mesh)]
-                                           .primitives[static_cast<std::size_t>(q.primitive)];
-    if (other.attributes == original.attributes && other.targets == original.targets)
-      return &model.meshes[static_cast<std::size_t>(q.mesh)].primitives[static_cast<std::size_t>(q.primitive)];
-  }
-  return nullptr;
+// Which of the plain mesh's vertices and faces a primitive draws: primitives the reader found repeating
+// another's (read once) have the same, and share what is written for them, not written again (a small file
+// of a thousand primitives over one accessor would otherwise grow a thousandfold).
+using DrawnRange = std::tuple<Index, Index, Index, Index>;
+DrawnRange drawn_range(const GltfPrimitive& p) {
+  return {p.first_vertex, p.vertex_count, p.first_face, p.face_count};
 }
 
-// Per-corner normals: each primitive keeps its vertices (in their order, with the normal of their first
-// corner's fan) and gains a copy for each further fan, attributes and morph targets copied.
-// What split primitives over the same vertices (those the reader found repeating another's) share, so that
-// they still repeat each other afterwards: the same copies, normals and index list.
+// What split primitives over the same vertices share, so that they still repeat each other afterwards: the
+// same copies, normals and index list.
 struct SplitShare {
-  std::map<std::pair<int, Index>, int> copies;  // (accessor, first vertex) -> its copy
+  std::map<std::pair<int, DrawnRange>, int> copies;  // (accessor, range) -> its copy
   struct Made {
     std::vector<Index> sources;  // per output vertex: the primitive's vertex it copies
     int normal, indices;         // accessors
   };
-  std::map<Index, Made> made;  // by first vertex
+  std::map<DrawnRange, Made> made;
 };
 
+// Per-corner normals: each primitive keeps its vertices (in their order, with the normal of their first
+// corner's fan) and gains a copy for each further fan, attributes and morph targets copied.
 void split_primitive(tinygltf::Model& model, const GltfDocument& document, const GltfPrimitive& p,
                      const VertexSplit& split, const NormalsAttribute& normals, std::vector<Index>& local,
                      SplitShare& share) {
   tinygltf::Primitive& primitive = primitive_of(model, p);
   const auto copy = [&](int& accessor, const std::vector<Index>& sources) {
-    const auto [it, added] = share.copies.try_emplace({accessor, p.first_vertex}, -1);
+    const auto [it, added] = share.copies.try_emplace({accessor, drawn_range(p)}, -1);
     if (added) it->second = copy_elements(model, accessor, sources);
     accessor = it->second;
   };
-  if (const auto made = share.made.find(p.first_vertex); made != share.made.end()) {
+  if (const auto made = share.made.find(drawn_range(p)); made != share.made.end()) {
     for (auto& [name, accessor] : primitive.attributes)
       if (name != "NORMAL") copy(accessor, made->second.sources);
     for (auto& target : primitive.targets)
@@ -743,19 +733,23 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   WrittenNormals none;  // split primitives' vertices differ: nothing to share
   primitive.attributes["NORMAL"] = normal_accessor(model, values, none);
   set_triangle_list(model, primitive, indices);
-  share.made[p.first_vertex] = {std::move(sources), primitive.attributes["NORMAL"], primitive.indices};
+  share.made[drawn_range(p)] = {std::move(sources), primitive.attributes["NORMAL"], primitive.indices};
 }
 
 // Per-vertex normals: each primitive's NORMAL a new accessor of its vertices' normals; its faces rewritten as a
 // triangle list when they were reoriented.
 void set_vertex_normals(tinygltf::Model& model, const GltfDocument& document, const NormalsAttribute& normals) {
   WrittenNormals written;
+  std::map<DrawnRange, const tinygltf::Primitive*> made;
   for (const GltfPrimitive& p : document.primitives) {
     tinygltf::Primitive& primitive = primitive_of(model, p);
-    if (const tinygltf::Primitive* same = done_before(model, document, p)) {
-      primitive.attributes["NORMAL"] = same->attributes.at("NORMAL");
-      primitive.indices = same->indices;
-      primitive.mode = same->mode;
+    const auto [same, first] = made.try_emplace(drawn_range(p), &primitive);
+    if (!first) {
+      primitive.attributes["NORMAL"] = same->second->attributes.at("NORMAL");
+      if (document.faces_rewritten) {
+        primitive.indices = same->second->indices;
+        primitive.mode = same->second->mode;
+      }
       continue;
     }
     std::vector<Vec3d> values(p.vertex_count);
