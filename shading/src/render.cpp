@@ -156,13 +156,15 @@ void begin_frame(const Scene& scene) {
 }
 
 // Draws from buffer objects: Mesa's fixed function scans client-side index arrays on every draw (3x slower).
+template <class Data>
+void upload(GLenum target, GLuint buffer, const Data& data) {
+  glBindBuffer(target, buffer);
+  glBufferData(target, static_cast<GLsizeiptr>(data.size() * sizeof(data[0])), data.data(), GL_STREAM_DRAW);
+}
+
 void draw_triangles(const DrawableObject& object) {
   GLuint buffers[3];
   glGenBuffers(3, buffers);
-  const auto upload = [](GLenum target, GLuint buffer, const auto& data) {
-    glBindBuffer(target, buffer);
-    glBufferData(target, static_cast<GLsizeiptr>(data.size() * sizeof(data[0])), data.data(), GL_STREAM_DRAW);
-  };
   upload(GL_ARRAY_BUFFER, buffers[0], object.positions);
   glEnableClientState(GL_VERTEX_ARRAY);
   glVertexPointer(3, GL_FLOAT, 0, nullptr);
@@ -195,14 +197,10 @@ void draw_unlit(GLenum mode, const std::vector<Vec3f>& points, const std::vector
   if (points.empty()) return;
   GLuint buffers[2];
   glGenBuffers(2, buffers);
-  glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(points.size() * sizeof(points[0])), points.data(),
-               GL_STREAM_DRAW);
+  upload(GL_ARRAY_BUFFER, buffers[0], points);
   glEnableClientState(GL_VERTEX_ARRAY);
   glVertexPointer(3, GL_FLOAT, 0, nullptr);
-  glBindBuffer(GL_ARRAY_BUFFER, buffers[1]);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(colors.size() * sizeof(colors[0])), colors.data(),
-               GL_STREAM_DRAW);
+  upload(GL_ARRAY_BUFFER, buffers[1], colors);
   glEnableClientState(GL_COLOR_ARRAY);
   glColorPointer(4, GL_FLOAT, 0, nullptr);
   glDrawArrays(mode, 0, static_cast<GLsizei>(points.size()));
@@ -212,7 +210,6 @@ void draw_unlit(GLenum mode, const std::vector<Vec3f>& points, const std::vector
   glDeleteBuffers(2, buffers);
 }
 
-// The surface pushed back in depth so that lines and marks on it win the depth test; it changes no colour.
 bool has_overlay(const DrawableObject& object) {
   return !object.line_points.empty() || !object.mark_points.empty();
 }
@@ -227,6 +224,7 @@ void draw_overlay(const DrawableObject& object, int image_height) {
   draw_unlit(GL_POINTS, object.mark_points, object.mark_colors);
 }
 
+// The surface pushed back in depth so that lines and marks on it win the depth test; it changes no colour.
 void draw_surface(const DrawableObject& object) {
   if (has_overlay(object)) {
     glEnable(GL_POLYGON_OFFSET_FILL);
