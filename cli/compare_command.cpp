@@ -25,16 +25,6 @@ bool usable(Vec3d n) {
   return is_finite(n) && n != Vec3d{};
 }
 
-// The normal of every corner (zero where there is none).
-std::vector<Vec3d> per_corner(const PolygonMesh& mesh, const io::NormalsAttribute& normals) {
-  std::vector<Vec3d> corners(mesh.corner_count());
-  for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
-    const Index i = normals.per_corner() ? normals.corner_values[c] : mesh.face_indices[c];
-    if (i < normals.values.size()) corners[c] = normals.values[i];
-  }
-  return corners;
-}
-
 void print(const std::string& what, std::span<const Vec3d> a, std::span<const Vec3d> b, const char* element) {
   std::vector<Vec3d> kept_a, kept_b;
   std::size_t left_out = 0, worst = 0;
@@ -79,7 +69,7 @@ int run_compare(const CompareOptions& options) {
     if (!own->per_corner() && !method.per_corner())
       print(what, own->values, method.values, "vertex");
     else
-      print(what, per_corner(mesh, *own), per_corner(mesh, method), "corner");
+      print(what, io::per_corner_values(mesh, *own), io::per_corner_values(mesh, method), "corner");
     return 0;
   }
 
@@ -98,7 +88,7 @@ int run_compare(const CompareOptions& options) {
       own->values.size() == other->values.size())
     print(what, own->values, other->values, "vertex");
   else
-    print(what, per_corner(mesh, *own), per_corner(mesh_b, *other), "corner");
+    print(what, io::per_corner_values(mesh, *own), io::per_corner_values(mesh_b, *other), "corner");
   return 0;
 }
 

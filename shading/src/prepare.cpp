@@ -35,14 +35,6 @@ Geometry load(const ObjectSource& source) {
   return {std::move(file), std::move(t)};
 }
 
-// One value per corner from a file's normals attribute (per vertex or per corner).
-std::vector<Vec3d> per_corner(const PolygonMesh& mesh, const io::NormalsAttribute& n) {
-  std::vector<Vec3d> corners(mesh.corner_count());
-  for (std::size_t c = 0; c < mesh.corner_count(); ++c)
-    corners[c] = n.values[n.per_corner() ? n.corner_values[c] : mesh.face_indices[c]];
-  return corners;
-}
-
 void count_request(const io::NormalsRequest& request, const PolygonMesh& mesh, const io::FileNormalsReport& r,
                    NormalsComputed& counts) {
   if (request.keep_existing)
@@ -70,7 +62,7 @@ std::vector<Vec3d> normals_per_corner(const EffectPlan& plan, const Geometry& g,
     counts.exact += mesh.corner_count();
     return g.exact->corner_normals;
   }
-  if (plan.normals != NormalSource::face) return per_corner(mesh, requested.normals);
+  if (plan.normals != NormalSource::face) return io::per_corner_values(mesh, requested.normals);
   std::vector<Vec3d> face_normals(mesh.face_count());
   per_face_normals(view(mesh), std::span(face_normals));
   counts.face += face_normals.size();
@@ -89,13 +81,13 @@ std::vector<float> corner_errors(const Scene& scene, const io::MeshFile& file, c
     io::NormalsRequest request = scene.normals;
     request.method = *scene.error_reference.method;
     request.keep_existing = false;
-    reference = per_corner(mesh, io::compute_file_normals(file, request).normals);
+    reference = io::per_corner_values(mesh, io::compute_file_normals(file, request).normals);
   } else {
     const std::optional<io::NormalsAttribute> own = io::file_normals(file);
     if (!own) throw std::invalid_argument(name + " has no normals of its own to compare with: name a method instead");
-    reference = per_corner(mesh, *own);
+    reference = io::per_corner_values(mesh, *own);
   }
-  const std::vector<Vec3d> normals = per_corner(mesh, computed.normals);
+  const std::vector<Vec3d> normals = io::per_corner_values(mesh, computed.normals);
   std::vector<float> error(mesh.corner_count());
   for (std::size_t c = 0; c < error.size(); ++c) {
     const bool measurable = normals[c] != Vec3d{} && reference[c] != Vec3d{};

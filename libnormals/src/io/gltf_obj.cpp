@@ -93,10 +93,7 @@ GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals,
   result.document = make_obj_document(mesh, extras);
   // Per corner, the distinct values only (none: written without normals).
   if (!normals.per_corner() && normals.values.empty()) return result;
-  std::vector<Vec3d> corner_normals(plain.corner_count());
-  for (std::size_t c = 0; c < corner_normals.size(); ++c)
-    corner_normals[c] = normals.values[normals.per_corner() ? normals.corner_values[c] : plain.face_indices[c]];
-  result.normals = deduplicate_corner_normals(corner_normals);
+  result.normals = deduplicate_corner_normals(per_corner_values(plain, normals));
   return result;
 }
 

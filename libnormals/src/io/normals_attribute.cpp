@@ -5,6 +5,15 @@
 
 namespace normals::io {
 
+std::vector<Vec3d> per_corner_values(const PolygonMesh& mesh, const NormalsAttribute& normals) {
+  std::vector<Vec3d> corners(mesh.corner_count());
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+    const Index i = normals.per_corner() ? normals.corner_values[c] : mesh.face_indices[c];
+    if (i < normals.values.size()) corners[c] = normals.values[i];
+  }
+  return corners;
+}
+
 VertexSplit split_vertices_by_corner_normals(const PolygonMesh& mesh, std::span<const Index> corner_values) {
   if (corner_values.size() != mesh.corner_count())
     throw std::invalid_argument("split_vertices_by_corner_normals: one normal index per corner expected");

@@ -15,6 +15,9 @@ struct NormalsAttribute {
   bool per_corner() const { return !corner_values.empty(); }
 };
 
+// The normal of every corner of `mesh` (zero where the attribute has none: an OBJ corner without `vn`).
+std::vector<Vec3d> per_corner_values(const PolygonMesh& mesh, const NormalsAttribute& normals);
+
 // How a format with one normal per vertex (PLY) carries per-corner normals: a vertex whose corners use k
 // distinct normals becomes k vertices. The first keeps the vertex's index (so references from other elements
 // stay valid); the others are appended after the original vertices, copies of it but for the normal.
