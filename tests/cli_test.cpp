@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -874,11 +875,21 @@ TEST_F(Cli, PreviewWritesOneLabelledSheetOfFourPanels) {
 
 TEST_F(Cli, ColourViewsAndEdgeLinesRefuseWhatTheyCannotShow) {
   const std::string cube = NORMALS_DATA_DIR "/meshes/cube.obj";
-  for (const char* view : {"status", "error --against uniform", "normals --edges all", "lit --edges sharp,boundary"})
-    EXPECT_EQ(run("render " + cube + " --size 64x64 --color " + std::string(view) + " -o " + file("v.png").string())
+  // Each view draws the cube: most of the frame covered, in more than one colour.
+  for (const char* view : {"status", "error --against uniform", "normals --edges all", "lit --edges sharp,boundary"}) {
+    ASSERT_EQ(run("render " + cube + " --size 64x64 --color " + std::string(view) + " -o " + file("v.png").string())
                   .exit_code,
               0)
         << view;
+    const shading::Image image = shading::read_png(file("v.png").string());
+    std::set<std::uint32_t> colours;
+    const Silhouette s = silhouette_of(image, [&](int x, int y) {
+      const std::uint8_t* p = image.pixel(x, y);
+      colours.insert(std::uint32_t{p[0]} << 16 | std::uint32_t{p[1]} << 8 | p[2]);
+    });
+    EXPECT_GT(s.covered, 64u * 64 / 3) << view;
+    EXPECT_GT(colours.size(), 2u) << view;
+  }
   const ProgramRun edges = run("render " + cube + " --edges creases -o " + file("v.png").string());
   EXPECT_EQ(edges.exit_code, 2);
   EXPECT_EQ(
