@@ -86,6 +86,8 @@ void vertex_normals(benchmark::State& state) {
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
   std::vector<Vec3<T>> normals(mesh.vertex_count());
   NormalsWorkspace workspace;
+  // Steady state, as for a caller recomputing every frame: the workspace's pages touched before timing.
+  per_vertex_normals(mesh_view, adjacency, {weighting, threads}, std::span(normals), {}, &workspace);
   for (auto _ : state) {
     per_vertex_normals(mesh_view, adjacency, {weighting, threads}, std::span(normals), {}, &workspace);
     benchmark::DoNotOptimize(normals.data());
@@ -112,9 +114,9 @@ void face_normals(benchmark::State& state) {
                                    mesh.face_count() * (sizeof(Vec3d) + sizeof(double))));
 }
 
-// Corner normals with a crease, angle weighting. The icosphere's neighbouring faces meet at a few degrees
-// (level 8: ~0.5), so 0.1 degrees splits every vertex and 30 none; the elephant has both kinds.
-// Args: mesh, crease in tenths of a degree, threads.
+// Corner normals with a crease, angle weighting, in the steady state (workspace warmed as above). The icosphere's
+// neighbouring faces meet at a few degrees (level 8: ~0.5), so 0.1 degrees splits every vertex and 30 none; the
+// elephant has both kinds. Args: mesh, crease in tenths of a degree, threads.
 void corner_normals(benchmark::State& state) {
   const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
   const double crease = static_cast<double>(state.range(1)) / 10;
@@ -122,6 +124,7 @@ void corner_normals(benchmark::State& state) {
   const VertexCorners adjacency = build_vertex_corners(view(mesh));
   std::vector<Vec3d> normals(mesh.corner_count());
   NormalsWorkspace workspace;
+  per_corner_normals(view(mesh), adjacency, {Weighting::angle, crease, threads}, {}, std::span(normals), &workspace);
   for (auto _ : state) {
     per_corner_normals(view(mesh), adjacency, {Weighting::angle, crease, threads}, {}, std::span(normals), &workspace);
     benchmark::DoNotOptimize(normals.data());

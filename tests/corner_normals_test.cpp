@@ -282,6 +282,59 @@ TEST(CornerNormals, OrderAndThreadsChangeNoDecision) {
   }
 }
 
+TEST(VertexCorners, ClosedRingMarksTheInteriorVerticesOfAManifold) {
+  // The cube's quads: every vertex closed. One quad split in two: every vertex on the boundary.
+  const PolygonMesh cube = testing::make_cube();
+  EXPECT_EQ(build_vertex_corners(view(cube)).closed_ring, std::vector<std::uint8_t>(8, 1));
+  const PolygonMesh sheet{{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {0, 3, 6}, {0, 1, 2, 0, 2, 3}};
+  EXPECT_EQ(build_vertex_corners(view(sheet)).closed_ring, std::vector<std::uint8_t>(4, 0));
+  // Two tetrahedra sharing vertex 0: two closed rings touching there, not one.
+  const PolygonMesh bowtie{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}},
+                           {0, 3, 6, 9, 12, 15, 18, 21, 24},
+                           {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 0, 5, 4, 0, 4, 6, 0, 6, 5, 4, 5, 6}};
+  EXPECT_EQ(build_vertex_corners(view(bowtie)).closed_ring, (std::vector<std::uint8_t>{0, 1, 1, 1, 1, 1, 1}));
+  // A tetrahedron with one face turned: its three vertices see inconsistent edges, the fourth does not.
+  const PolygonMesh turned{
+      {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {0, 3, 6, 9, 12}, {0, 1, 2, 0, 1, 3, 0, 3, 2, 1, 2, 3}};
+  EXPECT_EQ(build_vertex_corners(view(turned)).closed_ring, (std::vector<std::uint8_t>{0, 0, 0, 1}));
+}
+
+// Smooth closed rings are answered from the vertex sum, without looking at their edges: the same normals (bit
+// for bit), report, statuses and edges as the full analysis, which an adjacency without closed_ring gets.
+TEST(CornerNormals, TheSmoothRingShortcutChangesNothing) {
+  PolygonMesh bumpy = testing::make_icosphere(4);
+  for (std::size_t v = 0; v < bumpy.vertex_count(); v += 7) bumpy.positions[v] = 1.05 * bumpy.positions[v];
+  PolygonMesh with_sliver = testing::make_uv_sphere(12, 24, true);
+  with_sliver.positions[5] = with_sliver.positions[6];  // a zero-area triangle or two
+  for (const PolygonMesh* mesh : {&bumpy, &with_sliver}) {
+    const VertexCorners adjacency = build_vertex_corners(view(*mesh));
+    VertexCorners analysed = adjacency;
+    analysed.closed_ring.clear();
+    for (const Weighting w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max})
+      for (const double crease : {0.5, 3.0, 8.0, 30.0, 120.0, 180.0})
+        for (const int threads : {1, 2}) {
+          const std::size_t n = mesh->corner_count();
+          std::vector<Vec3d> fast(n), full(n);
+          std::vector<NormalStatus> fast_status(n), full_status(n);
+          std::vector<ClassifiedEdge> fast_edges, full_edges;
+          const CornerNormalsReport a = per_corner_normals(view(*mesh), adjacency, {w, crease, threads}, {},
+                                                           std::span(fast), nullptr, {fast_status, &fast_edges});
+          const CornerNormalsReport b = per_corner_normals(view(*mesh), analysed, {w, crease, threads}, {},
+                                                           std::span(full), nullptr, {full_status, &full_edges});
+          const std::string what = std::string(to_string(w)) + " crease " + std::to_string(crease);
+          EXPECT_EQ(std::memcmp(fast.data(), full.data(), n * sizeof(Vec3d)), 0) << what;
+          EXPECT_EQ(fast_status, full_status) << what;
+          EXPECT_EQ(fast_edges, full_edges) << what;
+          EXPECT_EQ(a.fans, b.fans) << what;
+          EXPECT_EQ(a.split_vertices, b.split_vertices) << what;
+          EXPECT_EQ(a.crease_edges, b.crease_edges) << what;
+          EXPECT_EQ(a.boundary_edges, b.boundary_edges) << what;
+          EXPECT_EQ(a.fallback_fans, b.fallback_fans) << what;
+          EXPECT_EQ(a.degenerate_faces, b.degenerate_faces) << what;
+        }
+  }
+}
+
 TEST(CornerNormals, PreconditionsAreChecked) {
   const PolygonMesh cube = testing::make_cube();
   const auto adjacency = build_vertex_corners(view(cube));

@@ -32,13 +32,74 @@ struct EdgeSide {
   bool outgoing;
 };
 
+// In a vertex sum's 1-norm slot (never negative): the vertex took CornerFans::smooth_ring, and the rest of
+// the slot is its normal.
+constexpr double smooth_ring_mark = -1;
+
+// Per corner, 1 when its face's normal is further than half the crease angle from the direction of its
+// vertex's sum (or either is not plainly usable): where no corner of a vertex is, no two of its faces can be a
+// crease apart. Half the crease less 1e-9 radians, so that the rounding of this test and of
+// classify_interior_edge together cannot let through a face pair that the latter calls a crease. Walks the
+// corners in order; the directions are the term vectors (any length), compared without a square root.
+template <class T>
+void mark_outside_cone(const MeshView<T>& mesh, const NormalsWorkspace& workspace, double crease_degrees, int threads,
+                       std::span<std::uint8_t> outside) {
+  const double half = crease_degrees * std::numbers::pi / 360 - 1e-9;
+  const double cos_half_squared = std::cos(half) * std::cos(half);
+  const std::span<const std::array<double, 4>> terms = workspace.face_terms;
+  const std::span<const std::array<double, 4>> sums = workspace.vertex_sums;
+  detail::parallel_for(mesh.face_count(), threads, detail::light_items_per_worker,
+                       [&](int, std::size_t begin, std::size_t end) {
+                         constexpr std::size_t ahead = 16;  // faces between asking for a vertex sum and using it
+                         for (std::size_t f = begin; f < end; ++f) {
+                           if (f + ahead < end)
+                             for (Index c = mesh.face_offsets[f + ahead]; c < mesh.face_offsets[f + ahead + 1]; ++c)
+                               __builtin_prefetch(&sums[mesh.face_indices[c]]);
+                           const std::array<double, 4>& d = terms[f];
+                           const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                           for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+                             const std::array<double, 4>& n = sums[mesh.face_indices[c]];
+                             const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+                             const double along = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+                             // d . n >= |d| |n| cos(half), with cos(half) >= 0: squared where d . n > 0; a
+                             // degenerate face (zero term) joins any fan; anything not finite is outside.
+                             // Branch-free (ints, not &&): the outcome is unpredictable only where it matters.
+                             const double bound = cos_half_squared * dd * nn;
+                             const double square = along * along;
+                             const int inside = int{dd == 0} | (int{along > 0} & int{square >= bound} &
+                                                                int{square < 0x1p+1000} & int{bound > 0x1p-1000});
+                             outside[c] = static_cast<std::uint8_t>(inside ^ 1);
+                           }
+                         }
+                       });
+}
+
+// The corners of the vertices smooth_ring answered get their vertex's normal, walking the corners in order
+// (the vertex pass would write them scattered over the corner array).
+template <class T>
+void write_smooth_rings(const MeshView<T>& mesh, std::span<const std::array<double, 4>> vertex_sums, int threads,
+                        std::span<Vec3<T>> corner_normals, std::span<NormalStatus> corner_status) {
+  detail::parallel_for(mesh.corner_count(), threads, detail::light_items_per_worker,
+                       [&](int, std::size_t begin, std::size_t end) {
+                         constexpr std::size_t ahead = 48;  // corners between asking for a sum and using it
+                         for (std::size_t c = begin; c < end; ++c) {
+                           if (c + ahead < end) __builtin_prefetch(&vertex_sums[mesh.face_indices[c + ahead]]);
+                           const std::array<double, 4>& s = vertex_sums[mesh.face_indices[c]];
+                           if (s[3] != smooth_ring_mark) continue;
+                           corner_normals[c] = detail::from_double<T>(Vec3d{s[0], s[1], s[2]});
+                           if (!corner_status.empty()) corner_status[c] = NormalStatus::ok;
+                         }
+                       });
+}
+
 // Gatherer: detail::TermGatherer or detail::FanGatherer (fan() and direction()).
 template <class T, class Gatherer>
 class CornerFans {
  public:
   CornerFans(const MeshView<T>& mesh, const VertexCorners& adjacency, const CornerNormalsOptions& options,
              const SharpEdgeMarks& marks, const std::vector<std::uint64_t>& marked, Gatherer gather,
-             std::span<NormalStatus> corner_status, std::vector<ClassifiedEdge>* edges)
+             std::span<NormalStatus> corner_status, std::vector<ClassifiedEdge>* edges,
+             std::span<const std::uint8_t> outside_cone)
       : mesh_(mesh),
         adjacency_(adjacency),
         marks_(marks),
@@ -49,11 +110,14 @@ class CornerFans {
         no_crease_(options.crease_degrees >= 180),
         gather_(std::move(gather)),
         corner_status_(corner_status),
-        edges_(edges) {}
+        edges_(edges),
+        outside_cone_(outside_cone) {}
 
   // Asks for the face data vertex(w) will read: the faces around a vertex lie anywhere in the face array, and
   // waiting for each in turn dominates this pass.
+  // A closed ring most likely takes smooth_ring, which reads no face.
   void prefetch(Index w) const {
+    if (!outside_cone_.empty() && adjacency_.closed_ring[w]) return;
     for (Index i = adjacency_.offsets[w]; i < adjacency_.offsets[w + 1]; ++i) {
       const Index face = adjacency_.faces[i];
       __builtin_prefetch(&mesh_.face_indices[mesh_.face_offsets[face]]);
@@ -63,12 +127,16 @@ class CornerFans {
 
   // `vertex_sums`: the accumulated sums of vertex normals' fast path (face_terms.h), or empty.
   void vertex(Index v, std::span<Vec3<T>> corner_normals, Counts& counts,
-              std::span<const std::array<double, 4>> vertex_sums) {
+              std::span<std::array<double, 4>> vertex_sums) {
     const Index begin = adjacency_.offsets[v];
     const Index end = adjacency_.offsets[v + 1];
     const Index k = end - begin;
     if (k == 0) {
       ++counts.isolated;
+      return;
+    }
+    if (smooth_ring(v, vertex_sums)) {
+      ++counts.fans;
       return;
     }
     if (k <= max_fast_corners && fast_vertex(v, corner_normals, counts, vertex_sums)) return;
@@ -109,6 +177,31 @@ class CornerFans {
     const Index local = corner - first;
     return {mesh_.face_indices[first + (local + 1 == size ? 0 : local + 1)],
             mesh_.face_indices[first + (local == 0 ? size - 1 : local - 1)]};
+  }
+
+  // The commonest vertex, answered from the vertex sum without looking at its edges: a closed ring
+  // (VertexCorners::closed_ring) none of whose corners is outside_cone (mark_outside_cone), so that no two of
+  // its faces can be a crease apart. Then its corners form one fan whose gather is the vertex sum,
+  // and only that fan is counted (its edges are all smooth): what fast_vertex would find, without reading the
+  // faces' corners. The sum is replaced by the normal, marked (smooth_ring_mark in [3]), for
+  // write_smooth_rings to copy to the corners in corner order. Returns false (having changed nothing) for any
+  // other vertex.
+  bool smooth_ring(Index v, std::span<std::array<double, 4>> vertex_sums) {
+    if (outside_cone_.empty() || !adjacency_.closed_ring[v]) return false;
+    const Index begin = adjacency_.offsets[v];
+    const Index end = adjacency_.offsets[v + 1];
+    // Scalar by scalar (a Vec3d built in memory and reloaded whole stalls): normalized_or_zero's bits, which
+    // inside plainly_nonzero's bounds divide by the plain length.
+    const double x = vertex_sums[v][0], y = vertex_sums[v][1], z = vertex_sums[v][2];
+    const double length_squared = x * x + y * y + z * z;
+    if (!detail::plainly_nonzero(length_squared, vertex_sums[v][3], end - begin)) return false;
+    const double length = std::sqrt(length_squared);
+    const double nx = x / length + 0.0, ny = y / length + 0.0, nz = z / length + 0.0;
+    if (!no_crease_)
+      for (Index i = begin; i < end; ++i)
+        if (outside_cone_[adjacency_.corners[i]]) return false;
+    vertex_sums[v] = {nx, ny, nz, smooth_ring_mark};
+    return true;
   }
 
   // The common vertex without sorting or allocating: every neighbour w is the next vertex of at most one corner
@@ -321,6 +414,7 @@ class CornerFans {
   std::vector<EdgeSide> sides_;  // scratch, reused across the vertices of one worker
   std::vector<Index> parent_;
   std::vector<Index> entries_;
+  std::span<const std::uint8_t> outside_cone_;  // per corner (mark_outside_cone), or empty: no smooth_ring
 };
 
 }  // namespace
@@ -355,13 +449,14 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
   CornerNormalsReport report;
   Counts counts[detail::max_workers] = {};
   std::vector<ClassifiedEdge> edges[detail::max_workers];  // each worker's, for details.edges
-  std::span<const std::array<double, 4>> sums;             // the fast path's vertex sums, when there is one
+  std::span<std::array<double, 4>> sums;                   // the fast path's vertex sums, when there is one
+  std::span<const std::uint8_t> outside_cone;              // mark_outside_cone's, when smooth_ring may be used
   const auto gather_fans = [&](const auto& make_gatherer) {
     detail::parallel_for(vertices, options.threads, 1 << 12, [&](int worker, std::size_t begin, std::size_t end) {
       CornerFans fans(mesh, adjacency, options, marks, marked, make_gatherer(), details.corner_status,
-                      details.edges ? &edges[worker] : nullptr);
+                      details.edges ? &edges[worker] : nullptr, outside_cone);
       Counts local;
-      constexpr std::size_t ahead = 8;  // vertices between asking for a vertex's faces and using them
+      constexpr std::size_t ahead = 16;  // vertices between asking for a vertex's faces and using them
       for (std::size_t v = begin; v < end; ++v) {
         if (v + ahead < end) fans.prefetch(static_cast<Index>(v + ahead));
         fans.vertex(static_cast<Index>(v), corner_normals, local, sums);
@@ -386,7 +481,19 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
     };
     detail::accumulate_vertex_terms(mesh, first_face, options.weighting, options.threads, scratch);
     sums = scratch.vertex_sums;
+    // smooth_ring: only without marks or smoothing groups (which can make a smooth-looking edge sharp), for a
+    // crease above zero, and with an adjacency that knows its closed rings.
+    if (marked.empty() && marks.face_smoothing_groups.empty() && options.crease_degrees > 1e-6 &&
+        !adjacency.closed_ring.empty()) {
+      scratch.corner_flags.resize(mesh.corner_count());
+      outside_cone = scratch.corner_flags;
+      if (options.crease_degrees < 180)
+        mark_outside_cone(mesh, scratch, options.crease_degrees, options.threads, scratch.corner_flags);
+      else
+        std::fill(scratch.corner_flags.begin(), scratch.corner_flags.end(), std::uint8_t{0});
+    }
     gather_fans([&] { return detail::TermGatherer<T>(mesh, adjacency, options.weighting, scratch); });
+    write_smooth_rings(mesh, sums, options.threads, corner_normals, details.corner_status);
   }
   for (const Counts& c : counts) {
     report.boundary_edges += c.by_kind[static_cast<int>(EdgeKind::boundary)];

@@ -21,7 +21,8 @@ std::size_t compute_face_normals(const MeshView<T>& mesh, std::span<Vec3<Out>> n
 // The adjacency must be this mesh's (else std::invalid_argument naming `caller`).
 inline void check_adjacency(std::size_t vertices, std::size_t corners, const VertexCorners& adjacency,
                             const char* caller) {
-  if (adjacency.vertex_count() != vertices || adjacency.corners.size() != corners || adjacency.faces.size() != corners)
+  if (adjacency.vertex_count() != vertices || adjacency.corners.size() != corners ||
+      adjacency.faces.size() != corners || (!adjacency.closed_ring.empty() && adjacency.closed_ring.size() != vertices))
     throw std::invalid_argument(std::string(caller) + ": adjacency was built for another mesh");
 }
 

@@ -1,6 +1,35 @@
 #include "normals/vertex_corners.h"
 
+#include <algorithm>
+
 namespace normals {
+namespace {
+
+// Above this many corners a vertex is left to the general analysis: the ring test is quadratic in them.
+constexpr Index max_ring_corners = 32;
+
+// Whether the corners of vertex v, with next[i] and prev[i] the vertices after and before corner i in its
+// face, form one closed ring (VertexCorners::closed_ring).
+bool is_closed_ring(Index v, std::span<const Index> next, std::span<const Index> prev) {
+  const std::size_t k = next.size();
+  if (k < 3 || k > max_ring_corners) return false;
+  Index successor[max_ring_corners];
+  for (std::size_t a = 0; a < k; ++a) {
+    if (next[a] == v || prev[a] == v || next[a] == prev[a]) return false;
+    std::size_t found = k;
+    for (std::size_t b = 0; b < k; ++b) {
+      if (b != a && (next[b] == next[a] || prev[b] == prev[a])) return false;
+      if (prev[b] == next[a]) found = b;
+    }
+    if (found == k) return false;  // a boundary edge
+    successor[a] = static_cast<Index>(found);
+  }
+  std::size_t ring = 1;
+  for (Index a = successor[0]; a != 0 && ring <= k; a = successor[a]) ++ring;
+  return ring == k;
+}
+
+}  // namespace
 
 VertexCorners build_vertex_corners(std::size_t vertex_count, std::span<const Index> face_offsets,
                                    std::span<const Index> face_indices) {
@@ -13,15 +42,29 @@ VertexCorners build_vertex_corners(std::size_t vertex_count, std::span<const Ind
 
   adjacency.corners.resize(face_indices.size());
   adjacency.faces.resize(face_indices.size());
+  // Each entry's neighbours in its face, read here where the faces are walked in order (the ring test per
+  // vertex would otherwise read them scattered over the face array).
+  std::vector<Index> next(face_indices.size()), prev(face_indices.size());
   std::vector<Index> cursor(adjacency.offsets.begin(), adjacency.offsets.end() - 1);
   const std::size_t faces = face_offsets.size() - 1;
   // Corners are visited in ascending order, so each vertex's entries come out ascending (a counting sort).
   for (std::size_t f = 0; f < faces; ++f) {
-    for (Index c = face_offsets[f]; c < face_offsets[f + 1]; ++c) {
+    const Index first = face_offsets[f];
+    const Index last = face_offsets[f + 1] - 1;
+    for (Index c = first; c <= last; ++c) {
       const Index slot = cursor[face_indices[c]]++;
       adjacency.corners[slot] = c;
       adjacency.faces[slot] = static_cast<Index>(f);
+      next[slot] = face_indices[c == last ? first : c + 1];
+      prev[slot] = face_indices[c == first ? last : c - 1];
     }
+  }
+  adjacency.closed_ring.resize(vertex_count);
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    const Index begin = adjacency.offsets[v];
+    const std::size_t k = adjacency.offsets[v + 1] - begin;
+    adjacency.closed_ring[v] =
+        is_closed_ring(static_cast<Index>(v), std::span(next).subspan(begin, k), std::span(prev).subspan(begin, k));
   }
   return adjacency;
 }

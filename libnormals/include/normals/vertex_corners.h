@@ -5,6 +5,7 @@
 // any thread count.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -19,6 +20,12 @@ struct VertexCorners {
   std::vector<Index> corners;
   // Face of each entry (parallel to corners).
   std::vector<Index> faces;
+  // Per vertex, 1 when its corners form one closed ring: each neighbour w is the next vertex of exactly one of
+  // its corners and the previous vertex of exactly one, those links run around all the corners in one cycle,
+  // and no face repeats the vertex (an interior vertex of a consistently oriented manifold); else 0. Where it
+  // is 1 only a crease can split the vertex's corners, which lets corner normals skip the ring analysis on
+  // smooth parts. Empty (e.g. an adjacency assembled by hand): every vertex is analysed.
+  std::vector<std::uint8_t> closed_ring;
 
   std::size_t vertex_count() const { return offsets.empty() ? 0 : offsets.size() - 1; }
 };

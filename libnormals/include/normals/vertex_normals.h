@@ -63,6 +63,7 @@ struct NormalsWorkspace {
   std::vector<double> corner_weights;
   std::vector<std::array<double, 4>> vertex_sums;
   std::vector<std::uint8_t> vertex_owners;
+  std::vector<std::uint8_t> corner_flags;  // corner normals: whose face leaves its vertex's smooth cone
 };
 
 // Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status
