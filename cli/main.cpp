@@ -1,4 +1,5 @@
 // The `normals` program: one binary, one subcommand per job.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -34,10 +35,23 @@ void restart_with_huge_pages(char** argv) {
     ::unsetenv("GLIBC_TUNABLES");
 }
 
+// Every large block from the heap, and freed memory kept for the next one: glibc maps each block above 32 MiB
+// afresh and unmaps it when freed, so that each step's arrays (the read buffer, the adjacency, the face
+// terms, ...) are new pages the kernel clears first, which on these machines costs ~1 ms per MiB (perf:
+// 40-45% of a crease-aware compute of a 1M-face PLY in clear_page_erms). Measured there: compute
+// 56-64 -> 32-35 ms for vertex normals, 174-300 -> 76-190 ms with --crease 30, the peak the same.
+void keep_freed_memory() {
+#ifdef M_MMAP_MAX
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);  // the largest value: never give the top of the heap back
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   restart_with_huge_pages(argv);
+  keep_freed_memory();
   normals::io::install_signal_cleanup();  // Ctrl-C during a write leaves no temporary file
   CLI::App app{"normals: accurate, robust and fast surface normals"};
   app.set_version_flag("--version", std::string("normals ") + NORMALS_VERSION);

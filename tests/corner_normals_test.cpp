@@ -335,6 +335,39 @@ TEST(CornerNormals, TheSmoothRingShortcutChangesNothing) {
   }
 }
 
+TEST(CornerNormals, IndexedOutputIsThePerCornerOneStoredOnce) {
+  PolygonMesh bumpy = testing::make_icosphere(3);
+  for (std::size_t v = 0; v < bumpy.vertex_count(); v += 5) bumpy.positions[v] = 1.1 * bumpy.positions[v];
+  PolygonMesh cube = testing::make_cube();
+  cube.positions.push_back({9, 9, 9});  // isolated: zero, its own index
+  for (const PolygonMesh* mesh : {&bumpy, &cube})
+    for (const double crease : {0.0, 10.0, 30.0, 180.0}) {
+      const VertexCorners adjacency = build_vertex_corners(view(*mesh));
+      std::vector<Vec3d> per_corner(mesh->corner_count());
+      const CornerNormalsReport expected =
+          per_corner_normals(view(*mesh), adjacency, {Weighting::angle, crease, 1}, {}, std::span(per_corner));
+      IndexedCornerNormals<double> one, two;
+      const CornerNormalsReport r1 = per_corner_normals(view(*mesh), adjacency, {Weighting::angle, crease, 1}, {}, one);
+      per_corner_normals(view(*mesh), adjacency, {Weighting::angle, crease, 2}, {}, two);
+      EXPECT_EQ(r1.fans, expected.fans);
+      const std::size_t used = mesh->vertex_count() - expected.isolated_vertices;
+      ASSERT_EQ(one.fan_normals.size(), mesh->vertex_count() + expected.fans - used) << crease;
+      ASSERT_EQ(one.corner_fan.size(), mesh->corner_count());
+      std::vector<bool> seen(mesh->vertex_count());
+      for (std::size_t c = 0; c < mesh->corner_count(); ++c) {
+        const Index v = mesh->face_indices[c];
+        ASSERT_LT(one.corner_fan[c], one.fan_normals.size());
+        EXPECT_EQ(std::memcmp(&one.fan_normals[one.corner_fan[c]], &per_corner[c], sizeof(Vec3d)), 0) << c;
+        if (!seen[v]) EXPECT_EQ(one.corner_fan[c], v) << "a vertex's first corner holds its first fan";
+        if (one.corner_fan[c] < mesh->vertex_count()) EXPECT_EQ(one.corner_fan[c], v);
+        seen[v] = true;
+      }
+      if (mesh == &cube) EXPECT_EQ(one.fan_normals.back() == Vec3d{}, crease > 90);  // isolated last when no split
+      EXPECT_EQ(one.corner_fan, two.corner_fan);
+      EXPECT_EQ(std::memcmp(one.fan_normals.data(), two.fan_normals.data(), one.fan_normals.size() * sizeof(Vec3d)), 0);
+    }
+}
+
 TEST(CornerNormals, PreconditionsAreChecked) {
   const PolygonMesh cube = testing::make_cube();
   const auto adjacency = build_vertex_corners(view(cube));

@@ -208,17 +208,25 @@ TEST(FileNormals, ClosedSurfacesAreNotWeldedAtPointsTheyShare) {
   EXPECT_FALSE(every_edge_paired(flipped));
 }
 
-TEST(FileNormals, PerVertexWherePossible) {
+TEST(FileNormals, CornerNormalsGroupedByVertex) {
   PolygonMesh mesh;
-  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {5, 5, 5}};  // vertex 4: no corner
   mesh.add_face({0, 1, 2});
   mesh.add_face({1, 3, 2});
-  io::NormalsAttribute corners{{{0, 0, 1}, {1, 0, 0}}, {0, 0, 0, 0, 0, 0}};
-  io::NormalsAttribute collapsed = io::per_vertex_where_possible(mesh, corners);
-  EXPECT_FALSE(collapsed.per_corner());
-  EXPECT_EQ(collapsed.values, (std::vector<Vec3d>{{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}}));
-  corners.corner_values[3] = 1;  // vertex 1's corners now disagree
-  EXPECT_TRUE(io::per_vertex_where_possible(mesh, corners).per_corner());
+  const Vec3d z{0, 0, 1}, x{1, 0, 0}, y{0, 1, 0};
+  // Three values, every vertex's corners on one of them: per vertex.
+  const io::NormalsAttribute same = io::group_by_vertex(mesh, {{x, z, y}, {1, 1, 1, 1, 1, 1}});
+  EXPECT_FALSE(same.per_corner());
+  EXPECT_EQ(same.values, (std::vector<Vec3d>{z, z, z, z, {}}));
+  // Vertex 1's second corner (corner 3) and vertex 2's (corner 5) use other values: one more each after the
+  // vertices, in corner order.
+  const io::NormalsAttribute split = io::group_by_vertex(mesh, {{z, x, y}, {0, 0, 1, 1, 0, 2}});
+  EXPECT_EQ(split.values, (std::vector<Vec3d>{z, z, x, z, {}, x, y}));
+  EXPECT_EQ(split.corner_values, (std::vector<Index>{0, 1, 2, 5, 3, 6}));
+  // By index, not by value: two equal values at one vertex stay two.
+  EXPECT_EQ(io::group_by_vertex(mesh, {{z, z}, {0, 0, 0, 1, 0, 0}}).values.size(), 6u);
+  EXPECT_THROW(io::group_by_vertex(mesh, {{z}, {0, 0, 0}}), std::invalid_argument);
+  EXPECT_THROW(io::group_by_vertex(mesh, {{z}, {0, 0, 0, 0, 0, 1}}), std::invalid_argument);
 }
 
 TEST(Methods, RegistryNamesEveryWeightingOnce) {

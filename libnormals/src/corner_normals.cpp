@@ -32,6 +32,36 @@ struct EdgeSide {
   bool outgoing;
 };
 
+// Where the fans' normals go: one per corner (corner_normals), or indexed (IndexedCornerNormals: the first
+// fan of vertex v at first_fan[v], the further fans in the worker's own list, to be placed after all
+// vertices in worker order, which is vertex order, so for any thread count the same).
+template <class T>
+struct FanSink {
+  std::span<Vec3<T>> corner_normals;   // per corner, or empty: indexed
+  std::span<Vec3<T>> first_fan;        // indexed: one per vertex
+  std::span<Index> corner_fan;         // indexed: one per corner
+  std::vector<Vec3<T>> further;        // indexed: this worker's further fans, in vertex order
+  std::vector<Index> further_corners;  // indexed: the corners holding an index into `further`
+
+  // The fan of `entries` (adjacency entries; `first`: the vertex's first fan) has `normal`.
+  template <class Entries>
+  void store(const VertexCorners& adjacency, Index v, bool first, Vec3<T> normal, const Entries& entries) {
+    if (!corner_normals.empty()) {
+      for (const Index e : entries) corner_normals[adjacency.corners[e]] = normal;
+    } else if (first) {
+      first_fan[v] = normal;
+      for (const Index e : entries) corner_fan[adjacency.corners[e]] = v;
+    } else {
+      const auto local = static_cast<Index>(further.size());
+      further.push_back(normal);
+      for (const Index e : entries) {
+        corner_fan[adjacency.corners[e]] = local;
+        further_corners.push_back(adjacency.corners[e]);
+      }
+    }
+  }
+};
+
 // In a vertex sum's 1-norm slot (never negative): the vertex took CornerFans::smooth_ring, and the rest of
 // the slot is its normal.
 constexpr double smooth_ring_mark = -1;
@@ -74,11 +104,13 @@ void mark_outside_cone(const MeshView<T>& mesh, const NormalsWorkspace& workspac
                        });
 }
 
-// The corners of the vertices smooth_ring answered get their vertex's normal, walking the corners in order
+// The corners of the vertices smooth_ring answered get their vertex's normal (or, indexed, its first fan),
+// walking the corners in order
 // (the vertex pass would write them scattered over the corner array).
 template <class T>
 void write_smooth_rings(const MeshView<T>& mesh, std::span<const std::array<double, 4>> vertex_sums, int threads,
-                        std::span<Vec3<T>> corner_normals, std::span<NormalStatus> corner_status) {
+                        std::span<Vec3<T>> corner_normals, std::span<Index> corner_fan,
+                        std::span<NormalStatus> corner_status) {
   detail::parallel_for(mesh.corner_count(), threads, detail::light_items_per_worker,
                        [&](int, std::size_t begin, std::size_t end) {
                          constexpr std::size_t ahead = 48;  // corners between asking for a sum and using it
@@ -86,7 +118,10 @@ void write_smooth_rings(const MeshView<T>& mesh, std::span<const std::array<doub
                            if (c + ahead < end) __builtin_prefetch(&vertex_sums[mesh.face_indices[c + ahead]]);
                            const std::array<double, 4>& s = vertex_sums[mesh.face_indices[c]];
                            if (s[3] != smooth_ring_mark) continue;
-                           corner_normals[c] = detail::from_double<T>(Vec3d{s[0], s[1], s[2]});
+                           if (corner_normals.empty())
+                             corner_fan[c] = mesh.face_indices[c];
+                           else
+                             corner_normals[c] = detail::from_double<T>(Vec3d{s[0], s[1], s[2]});
                            if (!corner_status.empty()) corner_status[c] = NormalStatus::ok;
                          }
                        });
@@ -99,7 +134,7 @@ class CornerFans {
   CornerFans(const MeshView<T>& mesh, const VertexCorners& adjacency, const CornerNormalsOptions& options,
              const SharpEdgeMarks& marks, const std::vector<std::uint64_t>& marked, Gatherer gather,
              std::span<NormalStatus> corner_status, std::vector<ClassifiedEdge>* edges,
-             std::span<const std::uint8_t> outside_cone)
+             std::span<const std::uint8_t> outside_cone, FanSink<T>& sink)
       : mesh_(mesh),
         adjacency_(adjacency),
         marks_(marks),
@@ -111,7 +146,8 @@ class CornerFans {
         gather_(std::move(gather)),
         corner_status_(corner_status),
         edges_(edges),
-        outside_cone_(outside_cone) {}
+        outside_cone_(outside_cone),
+        sink_(sink) {}
 
   // Asks for the face data vertex(w) will read: the faces around a vertex lie anywhere in the face array, and
   // waiting for each in turn dominates this pass.
@@ -126,8 +162,7 @@ class CornerFans {
   }
 
   // `vertex_sums`: the accumulated sums of vertex normals' fast path (face_terms.h), or empty.
-  void vertex(Index v, std::span<Vec3<T>> corner_normals, Counts& counts,
-              std::span<std::array<double, 4>> vertex_sums) {
+  void vertex(Index v, Counts& counts, std::span<std::array<double, 4>> vertex_sums) {
     const Index begin = adjacency_.offsets[v];
     const Index end = adjacency_.offsets[v + 1];
     const Index k = end - begin;
@@ -139,7 +174,7 @@ class CornerFans {
       ++counts.fans;
       return;
     }
-    if (k <= max_fast_corners && fast_vertex(v, corner_normals, counts, vertex_sums)) return;
+    if (k <= max_fast_corners && fast_vertex(v, counts, vertex_sums)) return;
     sides_.clear();
     for (Index slot = 0; slot < k; ++slot) {
       const auto [next, prev] = neighbours(begin + slot);
@@ -160,7 +195,7 @@ class CornerFans {
       i = j;
     }
     const std::size_t fans_here = write_fans(
-        begin, k, [&](Index slot) { return find_root(parent_, slot); }, corner_normals, counts);
+        v, begin, k, [&](Index slot) { return find_root(parent_, slot); }, counts);
     counts.fans += fans_here;
     counts.split_vertices += fans_here > 1;
   }
@@ -201,6 +236,7 @@ class CornerFans {
       for (Index i = begin; i < end; ++i)
         if (outside_cone_[adjacency_.corners[i]]) return false;
     vertex_sums[v] = {nx, ny, nz, smooth_ring_mark};
+    if (sink_.corner_normals.empty()) sink_.first_fan[v] = detail::from_double<T>(Vec3d{nx, ny, nz});
     return true;
   }
 
@@ -209,8 +245,7 @@ class CornerFans {
   // edge), and no face repeats v or folds back (next != prev). Fans are then the chains of corners linked
   // across smooth edges: the same edges, kinds, fans and entry orders as the general path below, so the same
   // bits. Returns false (having written and counted nothing) for any other vertex.
-  bool fast_vertex(Index v, std::span<Vec3<T>> corner_normals, Counts& counts,
-                   std::span<const std::array<double, 4>> vertex_sums) {
+  bool fast_vertex(Index v, Counts& counts, std::span<const std::array<double, 4>> vertex_sums) {
     const Index begin = adjacency_.offsets[v];
     const Index k = adjacency_.offsets[v + 1] - begin;
     Index next[max_fast_corners], prev[max_fast_corners], root[max_fast_corners];
@@ -290,7 +325,7 @@ class CornerFans {
       local.fallback += result.status == NormalStatus::fallback;
       local.undefined += result.status == NormalStatus::undefined;
       const Vec3<T> normal = detail::from_double<T>(result.normal);
-      for (Index i = begin; i < begin + k; ++i) corner_normals[adjacency_.corners[i]] = normal;
+      sink_.store(adjacency_, v, true, normal, detail::IndexRange{begin, begin + k});
       if (!corner_status_.empty())
         for (Index i = begin; i < begin + k; ++i) corner_status_[adjacency_.corners[i]] = result.status;
       add_counts(local, 1, counts);
@@ -298,7 +333,7 @@ class CornerFans {
     }
 
     const std::size_t fans_here = write_fans(
-        begin, k, [&](Index slot) { return root_of(root, slot); }, corner_normals, local);
+        v, begin, k, [&](Index slot) { return root_of(root, slot); }, local);
     add_counts(local, fans_here, counts);
     return true;
   }
@@ -306,8 +341,7 @@ class CornerFans {
   // Each fan (the slots with one root), in the order of its first corner: gathers its entries and writes its
   // normal to its corners. Returns the number of fans.
   template <class RootOf>
-  std::size_t write_fans(Index begin, Index k, const RootOf& root_of_slot, std::span<Vec3<T>> corner_normals,
-                         Counts& counts) {
+  std::size_t write_fans(Index v, Index begin, Index k, const RootOf& root_of_slot, Counts& counts) {
     std::size_t fans = 0;
     for (Index slot = 0; slot < k; ++slot) {
       if (root_of_slot(slot) != slot) continue;
@@ -317,8 +351,7 @@ class CornerFans {
       const detail::VertexResult result = gather_.fan(entries_);
       counts.fallback += result.status == NormalStatus::fallback;
       counts.undefined += result.status == NormalStatus::undefined;
-      for (const Index entry : entries_)
-        corner_normals[adjacency_.corners[entry]] = detail::from_double<T>(result.normal);
+      sink_.store(adjacency_, v, fans == 0, detail::from_double<T>(result.normal), entries_);
       if (!corner_status_.empty())
         for (const Index entry : entries_) corner_status_[adjacency_.corners[entry]] = result.status;
       ++fans;
@@ -415,18 +448,16 @@ class CornerFans {
   std::vector<Index> parent_;
   std::vector<Index> entries_;
   std::span<const std::uint8_t> outside_cone_;  // per corner (mark_outside_cone), or empty: no smooth_ring
+  FanSink<T>& sink_;
 };
 
-}  // namespace
-
+// Both outputs: per corner (corner_normals not empty) or indexed.
 template <class T>
-CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
-                                       const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
-                                       std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace,
-                                       const CornerNormalsDetails& details) {
+CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& adjacency,
+                                const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
+                                std::span<Vec3<T>> corner_normals, IndexedCornerNormals<T>* indexed,
+                                NormalsWorkspace* workspace, const CornerNormalsDetails& details) {
   const std::size_t vertices = mesh.vertex_count();
-  if (corner_normals.size() != mesh.corner_count())
-    throw std::invalid_argument("per_corner_normals: corner_normals.size() != corner count");
   if (!marks.face_smoothing_groups.empty() && marks.face_smoothing_groups.size() != mesh.face_count())
     throw std::invalid_argument("per_corner_normals: one smoothing group per face expected");
   if (!(options.crease_degrees >= 0 && options.crease_degrees <= 180))
@@ -451,15 +482,28 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
   std::vector<ClassifiedEdge> edges[detail::max_workers];  // each worker's, for details.edges
   std::span<std::array<double, 4>> sums;                   // the fast path's vertex sums, when there is one
   std::span<const std::uint8_t> outside_cone;              // mark_outside_cone's, when smooth_ring may be used
+  FanSink<T> sinks[detail::max_workers];
+  if (indexed) {
+    detail::check_adjacency(vertices, mesh.corner_count(), adjacency, "per_corner_normals");
+    indexed->fan_normals.assign(vertices, Vec3<T>{});  // an isolated vertex keeps zero
+    indexed->corner_fan.resize(mesh.corner_count());
+  }
+  for (FanSink<T>& sink : sinks) {
+    sink.corner_normals = corner_normals;
+    if (indexed) {
+      sink.first_fan = indexed->fan_normals;
+      sink.corner_fan = indexed->corner_fan;
+    }
+  }
   const auto gather_fans = [&](const auto& make_gatherer) {
     detail::parallel_for(vertices, options.threads, 1 << 12, [&](int worker, std::size_t begin, std::size_t end) {
       CornerFans fans(mesh, adjacency, options, marks, marked, make_gatherer(), details.corner_status,
-                      details.edges ? &edges[worker] : nullptr, outside_cone);
+                      details.edges ? &edges[worker] : nullptr, outside_cone, sinks[worker]);
       Counts local;
       constexpr std::size_t ahead = 16;  // vertices between asking for a vertex's faces and using them
       for (std::size_t v = begin; v < end; ++v) {
         if (v + ahead < end) fans.prefetch(static_cast<Index>(v + ahead));
-        fans.vertex(static_cast<Index>(v), corner_normals, local, sums);
+        fans.vertex(static_cast<Index>(v), local, sums);
       }
       counts[worker] = local;
     });
@@ -493,7 +537,15 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
         std::fill(scratch.corner_flags.begin(), scratch.corner_flags.end(), std::uint8_t{0});
     }
     gather_fans([&] { return detail::TermGatherer<T>(mesh, adjacency, options.weighting, scratch); });
-    write_smooth_rings(mesh, sums, options.threads, corner_normals, details.corner_status);
+    write_smooth_rings(mesh, sums, options.threads, corner_normals,
+                       indexed ? std::span(indexed->corner_fan) : std::span<Index>(), details.corner_status);
+  }
+  if (indexed) {  // the further fans after all vertices, in worker (so vertex) order
+    for (const FanSink<T>& sink : sinks) {
+      const auto base = static_cast<Index>(indexed->fan_normals.size());
+      indexed->fan_normals.insert(indexed->fan_normals.end(), sink.further.begin(), sink.further.end());
+      for (const Index c : sink.further_corners) indexed->corner_fan[c] += base;
+    }
   }
   for (const Counts& c : counts) {
     report.boundary_edges += c.by_kind[static_cast<int>(EdgeKind::boundary)];
@@ -519,12 +571,41 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
   return report;
 }
 
+}  // namespace
+
+template <class T>
+CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
+                                       const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
+                                       std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace,
+                                       const CornerNormalsDetails& details) {
+  if (corner_normals.size() != mesh.corner_count())
+    throw std::invalid_argument("per_corner_normals: corner_normals.size() != corner count");
+  return corner_fans<T>(mesh, adjacency, options, marks, corner_normals, nullptr, workspace, details);
+}
+
+template <class T>
+CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
+                                       const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
+                                       IndexedCornerNormals<T>& normals, NormalsWorkspace* workspace,
+                                       const CornerNormalsDetails& details) {
+  return corner_fans(mesh, adjacency, options, marks, std::span<Vec3<T>>(), &normals, workspace, details);
+}
+
 template CornerNormalsReport per_corner_normals(const MeshView<float>&, const VertexCorners&,
                                                 const CornerNormalsOptions&, const SharpEdgeMarks&,
                                                 std::span<Vec3<float>>, NormalsWorkspace*, const CornerNormalsDetails&);
 template CornerNormalsReport per_corner_normals(const MeshView<double>&, const VertexCorners&,
                                                 const CornerNormalsOptions&, const SharpEdgeMarks&,
                                                 std::span<Vec3<double>>, NormalsWorkspace*,
+                                                const CornerNormalsDetails&);
+
+template CornerNormalsReport per_corner_normals(const MeshView<float>&, const VertexCorners&,
+                                                const CornerNormalsOptions&, const SharpEdgeMarks&,
+                                                IndexedCornerNormals<float>&, NormalsWorkspace*,
+                                                const CornerNormalsDetails&);
+template CornerNormalsReport per_corner_normals(const MeshView<double>&, const VertexCorners&,
+                                                const CornerNormalsOptions&, const SharpEdgeMarks&,
+                                                IndexedCornerNormals<double>&, NormalsWorkspace*,
                                                 const CornerNormalsDetails&);
 
 }  // namespace normals

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <numeric>
 
@@ -115,6 +116,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     positions.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
   const MeshView<float> mesh_f{positions, mesh.face_offsets, mesh.face_indices};
   const VertexCorners adjacency = build_vertex_corners(view(mesh));
+  VertexCorners analysed = adjacency;  // without closed rings: every vertex through the full ring analysis
+  analysed.closed_ring.clear();
   const std::vector<bool> single_fan = single_fan_vertices(mesh);
   for (const Weighting w : all_weightings()) {
     std::vector<Vec3f> normals_f(mesh.vertex_count());
@@ -139,6 +142,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           fuzz::fail("listed edges not sorted, not smooth-free or not a < b");
       for (const NormalStatus status : corner_status)
         if (status == NormalStatus::isolated) fuzz::fail("a corner's status was not written");
+      // The smooth-ring shortcut and the indexed output change nothing, bit for bit.
+      std::vector<Vec3d> full(mesh.corner_count());
+      std::vector<NormalStatus> full_status(mesh.corner_count());
+      std::vector<ClassifiedEdge> full_edges;
+      const CornerNormalsReport full_report = per_corner_normals(view(mesh), analysed, {w, crease, 1}, {},
+                                                                 std::span(full), nullptr, {full_status, &full_edges});
+      if ((!full.empty() && std::memcmp(full.data(), corners.data(), full.size() * sizeof(Vec3d)) != 0) ||
+          full_status != corner_status || full_edges != edges || full_report.fans != report.fans ||
+          full_report.crease_edges != report.crease_edges)
+        fuzz::fail("the smooth-ring shortcut changed the corner normals");
+      IndexedCornerNormals<double> indexed;
+      per_corner_normals(view(mesh), adjacency, {w, crease, 1}, {}, indexed);
+      for (std::size_t c = 0; c < mesh.corner_count(); ++c)
+        if (indexed.corner_fan[c] >= indexed.fan_normals.size() ||
+            std::memcmp(&indexed.fan_normals[indexed.corner_fan[c]], &corners[c], sizeof(Vec3d)) != 0)
+          fuzz::fail("the indexed corner normals differ from the per-corner ones");
       if (crease != 180) continue;
       for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
         const Index v = mesh.face_indices[c];

@@ -82,4 +82,22 @@ CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorn
                                        std::span<Vec3<T>> corner_normals, NormalsWorkspace* workspace = nullptr,
                                        const CornerNormalsDetails& details = {});
 
+// Corner normals as files store them, each fan's normal once: fan_normals[v] for v < vertex_count() is the
+// normal of the fan holding v's first corner (zero for an isolated vertex), and the further fans of split
+// vertices follow, in vertex order and, within a vertex, in the order of their first corners; corner_fan[c]
+// indexes fan_normals. So fan_normals.size() == vertex_count() exactly when no vertex splits, and then
+// corner_fan[c] is the corner's vertex. The same normals, bit for bit, as the per-corner output.
+template <class T>
+struct IndexedCornerNormals {
+  std::vector<Vec3<T>> fan_normals;
+  std::vector<Index> corner_fan;
+};
+
+// The same, indexed: resizes `normals`. Preconditions as above but for the corner_normals span.
+template <class T>
+CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
+                                       const CornerNormalsOptions& options, const SharpEdgeMarks& marks,
+                                       IndexedCornerNormals<T>& normals, NormalsWorkspace* workspace = nullptr,
+                                       const CornerNormalsDetails& details = {});
+
 }  // namespace normals

@@ -108,37 +108,49 @@ NormalsAttribute vertex_normals_of(const PolygonMesh& file_mesh, const PolygonMe
     result.details.vertex_status = vertex_status_of(file_mesh, corner_status);
     // The edges as corner normals classify them (their normals unused: these are the vertex normals').
     const MeshView<double> mesh_view = view(mesh);
-    std::vector<Vec3d> unused(mesh.corner_count());
-    per_corner_normals(mesh_view, build_vertex_corners(mesh_view), {request.method, 180.0, request.threads}, {},
-                       std::span(unused), nullptr, {{}, &result.details.edges});
+    IndexedCornerNormals<double> unused;
+    per_corner_normals(mesh_view, build_vertex_corners(mesh_view), {request.method, 180.0, request.threads}, {}, unused,
+                       nullptr, {{}, &result.details.edges});
   }
   return normals;
 }
 
-// Step 4 with sharp edges: corner normals, back in the file's corner order.
+// The fans as the file's vertices hold them: already so (vertex v's first fan at v) without a weld; a welded
+// mesh's fans regrouped by file vertex. Per vertex when no vertex splits.
+NormalsAttribute file_attribute(const PolygonMesh& file_mesh, const std::vector<Index>& representative,
+                                IndexedCornerNormals<double>&& fans) {
+  const bool split = fans.fan_normals.size() != file_mesh.vertex_count();
+  NormalsAttribute normals{std::move(fans.fan_normals), std::move(fans.corner_fan)};
+  if (!representative.empty()) return group_by_vertex(file_mesh, normals);
+  if (!split) normals.corner_values = {};
+  return normals;
+}
+
+// Step 4 with sharp edges: corner normals, back in the file's corner order. OBJ carries normals per corner
+// anyway (one vn line per distinct normal); the formats with one normal per vertex get each vertex's fans,
+// per vertex where no vertex splits (so that a glTF keeps its primitives as they are).
 NormalsAttribute corner_normals_of(const PolygonMesh& file_mesh, const PolygonMesh& mesh, const Marks& marks,
                                    const NormalsRequest& request, const std::vector<std::uint8_t>& flipped,
-                                   bool keep_per_corner, FileNormals& result) {
+                                   const std::vector<Index>& representative, bool distinct_only, FileNormals& result) {
   FileNormalsReport& report = result.report;
   const MeshView<double> mesh_view = view(mesh);
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
-  std::vector<Vec3d> corner_normals(mesh.corner_count());
+  IndexedCornerNormals<double> fans;
   std::vector<NormalStatus> corner_status(request.details ? mesh.corner_count() : 0);
   report.crease_degrees = request.crease_degrees.value_or(180.0);
   report.corners = per_corner_normals(mesh_view, adjacency, {request.method, report.crease_degrees, request.threads},
-                                      {marks.face_smoothing_groups, marks.edges}, std::span(corner_normals), nullptr,
+                                      {marks.face_smoothing_groups, marks.edges}, fans, nullptr,
                                       {std::span(corner_status), request.details ? &result.details.edges : nullptr});
   report.corners.isolated_vertices -= report.welded_vertices;
   if (!flipped.empty()) {  // an involution
-    flip_corner_values(mesh.face_offsets, flipped, corner_normals);
+    flip_corner_values(mesh.face_offsets, flipped, fans.corner_fan);
     if (request.details) flip_corner_values(mesh.face_offsets, flipped, corner_status);
   }
   if (request.details) result.details.vertex_status = vertex_status_of(file_mesh, corner_status);
-  NormalsAttribute normals = deduplicate_corner_normals(corner_normals);
+  NormalsAttribute normals = file_attribute(file_mesh, representative, std::move(fans));
+  if (distinct_only) normals = deduplicate_normals(file_mesh, normals);
   report.distinct_normals = normals.values.size();
-  // OBJ carries normals per corner anyway (deduplicated vn lines); the formats with one normal per vertex are
-  // written per vertex where that loses nothing, so that a glTF keeps its primitives as they are.
-  return keep_per_corner ? normals : per_vertex_where_possible(file_mesh, std::move(normals));
+  return normals;
 }
 
 std::string line(const char* label, std::size_t value) {
@@ -180,9 +192,10 @@ FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& req
   }
 
   report.per_corner = request.crease_degrees || !marks.face_smoothing_groups.empty() || !marks.edges.empty();
-  NormalsAttribute computed = report.per_corner ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped,
-                                                                    file.format == FileFormat::obj, result)
-                                                : vertex_normals_of(file_mesh, *mesh, request, representative, result);
+  NormalsAttribute computed = report.per_corner
+                                  ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped, representative,
+                                                      file.format == FileFormat::obj, result)
+                                  : vertex_normals_of(file_mesh, *mesh, request, representative, result);
   if (request.keep_existing && !has_file_normals(file)) {
     // Nothing of the file's own to keep: every normal is computed.
     report.computed = report.per_corner ? file_mesh.corner_count() : file_mesh.vertex_count();
@@ -238,24 +251,6 @@ std::string report_lines(const FileNormalsReport& r, bool keep_existing) {
     text += "kept normals " + std::to_string(r.kept) + (r.kept_per_corner ? " corners" : " vertices") + ", computed " +
             std::to_string(r.computed) + "\n";
   return text;
-}
-
-NormalsAttribute per_vertex_where_possible(const PolygonMesh& mesh, NormalsAttribute normals) {
-  if (!normals.per_corner()) return normals;
-  std::vector<Index> first(mesh.vertex_count(), no_index);
-  for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
-    Index& seen = first[mesh.face_indices[c]];
-    const Index value = normals.corner_values[c];
-    if (seen == no_index)
-      seen = value;
-    else if (seen != value)
-      return normals;
-  }
-  NormalsAttribute per_vertex;
-  per_vertex.values.resize(mesh.vertex_count());  // a vertex no corner uses: zero, as isolated vertices get
-  for (std::size_t v = 0; v < first.size(); ++v)
-    if (first[v] != no_index) per_vertex.values[v] = normals.values[first[v]];
-  return per_vertex;
 }
 
 }  // namespace normals::io

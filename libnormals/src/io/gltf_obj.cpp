@@ -93,7 +93,7 @@ GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals,
   result.document = make_obj_document(mesh, extras);
   // Per corner, the distinct values only (none: written without normals).
   if (!normals.per_corner() && normals.values.empty()) return result;
-  result.normals = deduplicate_corner_normals(per_corner_values(plain, normals));
+  result.normals = deduplicate_normals(plain, normals);
   return result;
 }
 

@@ -14,6 +14,40 @@ std::vector<Vec3d> per_corner_values(const PolygonMesh& mesh, const NormalsAttri
   return corners;
 }
 
+NormalsAttribute group_by_vertex(const PolygonMesh& mesh, const NormalsAttribute& normals) {
+  if (normals.corner_values.size() != mesh.corner_count())
+    throw std::invalid_argument("group_by_vertex: one normal index per corner expected");
+  constexpr Index none = ~Index(0);
+  const std::size_t vertices = mesh.vertex_count();
+  NormalsAttribute result;
+  result.values.resize(vertices);
+  result.corner_values.resize(mesh.corner_count());
+  // Per output value, the input index it holds; the values of one vertex are chained through next_value, so a
+  // corner compares with as many as the vertex has distinct ones.
+  std::vector<Index> source(vertices, none), next_value(vertices, none);
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+    const Index from = normals.corner_values[c];
+    if (from >= normals.values.size()) throw std::invalid_argument("group_by_vertex: normal index out of range");
+    Index i = mesh.face_indices[c];
+    if (source[i] == none) {
+      source[i] = from;
+      result.values[i] = normals.values[from];
+    }
+    while (source[i] != from) {
+      if (next_value[i] == none) {
+        next_value[i] = static_cast<Index>(result.values.size());
+        result.values.push_back(normals.values[from]);
+        source.push_back(from);
+        next_value.push_back(none);
+      }
+      i = next_value[i];
+    }
+    result.corner_values[c] = i;
+  }
+  if (result.values.size() == vertices) result.corner_values = {};
+  return result;
+}
+
 VertexSplit split_vertices_by_corner_normals(const PolygonMesh& mesh, std::span<const Index> corner_values) {
   if (corner_values.size() != mesh.corner_count())
     throw std::invalid_argument("split_vertices_by_corner_normals: one normal index per corner expected");

@@ -113,24 +113,55 @@ std::vector<std::array<Index, 2>> read_sharp_edge_list(const std::string& path, 
   return edges;
 }
 
-NormalsAttribute deduplicate_corner_normals(std::span<const Vec3d> corner_normals) {
+namespace {
+
+// corners values, the one of corner c being value(source(c)) for a source index below `sources` (each hashed
+// the first time a corner names it).
+template <class Source, class Value>
+NormalsAttribute deduplicate(std::size_t corners, std::size_t sources, const Source& source, const Value& value) {
   struct BitsHash {
     std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
       return static_cast<std::size_t>((k[0] * 0x9E3779B97F4A7C15ull) ^ (k[1] * 0xC2B2AE3D27D4EB4Full) ^
                                       (k[2] * 0x165667B19E3779F9ull));
     }
   };
+  constexpr Index none = ~Index(0);
   NormalsAttribute result;
-  result.corner_values.reserve(corner_normals.size());
+  result.corner_values.resize(corners);
+  std::vector<Index> numbered(sources, none);
   std::unordered_map<std::array<std::uint64_t, 3>, Index, BitsHash> index;
-  for (const Vec3d& n : corner_normals) {
-    const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(n.x), std::bit_cast<std::uint64_t>(n.y),
-                                           std::bit_cast<std::uint64_t>(n.z)};
-    const auto [it, inserted] = index.try_emplace(key, static_cast<Index>(result.values.size()));
-    if (inserted) result.values.push_back(n);
-    result.corner_values.push_back(it->second);
+  for (std::size_t c = 0; c < corners; ++c) {
+    const std::size_t from = source(c);
+    if (numbered[from] == none) {
+      const Vec3d n = value(from);
+      const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(n.x), std::bit_cast<std::uint64_t>(n.y),
+                                             std::bit_cast<std::uint64_t>(n.z)};
+      const auto [it, inserted] = index.try_emplace(key, static_cast<Index>(result.values.size()));
+      if (inserted) result.values.push_back(n);
+      numbered[from] = it->second;
+    }
+    result.corner_values[c] = numbered[from];
   }
   return result;
+}
+
+}  // namespace
+
+NormalsAttribute deduplicate_normals(const PolygonMesh& mesh, const NormalsAttribute& normals) {
+  const std::size_t missing = normals.values.size();  // the source of every corner without a normal
+  return deduplicate(
+      mesh.corner_count(), missing + 1,
+      [&](std::size_t c) {
+        const Index i = normals.per_corner() ? normals.corner_values[c] : mesh.face_indices[c];
+        return i < missing ? std::size_t{i} : missing;
+      },
+      [&](std::size_t i) { return i < missing ? normals.values[i] : Vec3d{}; });
+}
+
+NormalsAttribute deduplicate_corner_normals(std::span<const Vec3d> corner_normals) {
+  return deduplicate(
+      corner_normals.size(), corner_normals.size(), [](std::size_t c) { return c; },
+      [&](std::size_t c) { return corner_normals[c]; });
 }
 
 }  // namespace normals::io

@@ -99,8 +99,4 @@ void apply_orientation(MeshFile& file, FileNormals& normals);
 // The report as `compute --stats` prints it, one "label value" a line.
 std::string report_lines(const FileNormalsReport& report, bool keep_existing);
 
-// A per-corner attribute written per vertex where every corner of each vertex has the same normal (else as
-// it is): a file whose splits already separate its fans keeps its vertices.
-NormalsAttribute per_vertex_where_possible(const PolygonMesh& mesh, NormalsAttribute normals);
-
 }  // namespace normals::io

@@ -18,6 +18,12 @@ struct NormalsAttribute {
 // The normal of every corner of `mesh` (zero where the attribute has none: an OBJ corner without `vn`).
 std::vector<Vec3d> per_corner_values(const PolygonMesh& mesh, const NormalsAttribute& normals);
 
+// A per-corner attribute regrouped by vertex, in one pass in corner order with no hash: values[v] is the value
+// of v's first corner (zero for a vertex no corner uses); a vertex whose corners use k distinct values (by
+// index) adds k - 1 values after vertex_count(), in the order their first corners come. corner_values is empty
+// (one normal per vertex) when no vertex adds any. Precondition: `normals` per corner of mesh, indices in range.
+NormalsAttribute group_by_vertex(const PolygonMesh& mesh, const NormalsAttribute& normals);
+
 // How a format with one normal per vertex (PLY) carries per-corner normals: a vertex whose corners use k
 // distinct normals becomes k vertices. The first keeps the vertex's index (so references from other elements
 // stay valid); the others are appended after the original vertices, copies of it but for the normal.

@@ -37,7 +37,12 @@ std::vector<std::array<Index, 2>> edges_where_normals_differ(std::span<const Ind
 // skipped. Throws IoError ("FILE:LINE: what") for anything else or an index >= vertex_count.
 std::vector<std::array<Index, 2>> read_sharp_edge_list(const std::string& path, std::size_t vertex_count);
 
-// Per-corner normals as a NormalsAttribute with each distinct normal (bit for bit) stored once.
+// Normals per corner with each distinct normal (bit for bit) stored once, numbered in the order of the first
+// corner using it (an OBJ's vn lines). `normals` is per vertex or per corner of mesh; a corner whose index is
+// out of range (an OBJ corner without vn) gets the zero normal. Each value is hashed once, not each corner.
+NormalsAttribute deduplicate_normals(const PolygonMesh& mesh, const NormalsAttribute& normals);
+
+// The same for one normal per corner.
 NormalsAttribute deduplicate_corner_normals(std::span<const Vec3d> corner_normals);
 
 }  // namespace normals::io
