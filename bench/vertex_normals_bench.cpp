@@ -19,6 +19,7 @@
 #include "normals/corner_normals.h"
 #include "normals/face_normals.h"
 #include "normals/io/mesh_file.h"
+#include "normals/methods.h"
 #include "normals/vertex_normals.h"
 #include "peers.h"
 #include "test_support.h"
@@ -192,12 +193,12 @@ void every_mesh_and_thread_count(benchmark::internal::Benchmark* b) {
   for (int m = 0; m < mesh_kinds; ++m)
     for (const int threads : {1, 2}) b->Args({m, threads});
 }
-// The quadric fit costs ~1 us per vertex: the big icospheres at one thread count only.
+// The fits cost ~1-3 us per vertex: the big icospheres at one thread count only.
 void every_mesh_weighting_and_thread_count(benchmark::internal::Benchmark* b) {
   for (int m = 0; m < mesh_kinds; ++m)
     for (const Weighting w : all_weightings())
       for (const int threads : {1, 2})
-        if (w != Weighting::quadric || m != 2 || threads == 2) b->Args({m, static_cast<int>(w), threads});
+        if (!is_fit(w) || m != 2 || threads == 2) b->Args({m, static_cast<int>(w), threads});
 }
 
 BENCHMARK(stream_copy)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();

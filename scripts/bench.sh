@@ -19,7 +19,7 @@ context = data["context"]
 print(f"{context.get('num_cpus')} CPUs at {context.get('mhz_per_cpu')} MHz, {context.get('host_name')}, "
       f"{context.get('date')}; times are Google Benchmark means in ms, ratios within this run\n")
 meshes = ["icosphere 41k", "icosphere 655k", "icosphere 2.6M", "shuffled icosphere 655k", "refined_elephant 44k"]
-weights = ["uniform", "area", "angle", "max", "quadric"]
+weights = ["uniform", "area", "angle", "max", "quadric", "jet"]
 for m, label in enumerate(meshes):
     om, cg = ms(f"peer/openmesh_update_normals/{m}"), ms(f"peer/cgal_compute_vertex_normals/{m}")
     bound = {t: ms(f"stream_copy/{m}/{t}") for t in (1, 2)}

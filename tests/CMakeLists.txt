@@ -14,6 +14,7 @@ add_executable(normals_tests
   determinism_test.cpp
   face_normals_test.cpp
   fast_path_test.cpp
+  fit_test.cpp
   implicit_test.cpp
   orientation_weld_test.cpp
   surfaces_test.cpp

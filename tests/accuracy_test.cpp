@@ -19,7 +19,7 @@ const std::vector<Row>& measured() {
     grid.surfaces = {"ellipsoid", "torus", "heightfield"};
     grid.tessellations = {Tessellation::uv, Tessellation::irregular};
     grid.resolutions = {32, 64, 128};
-    grid.methods = {"uniform", "area", "angle", "max", "quadric", "openmesh", "openmesh-area", "cgal"};
+    grid.methods = {"uniform", "area", "angle", "max", "quadric", "jet", "openmesh", "openmesh-area", "cgal"};
     grid.repetitions = 1;
     return accuracy::run(grid);
   }();
@@ -69,6 +69,36 @@ TEST(Accuracy, TheFitBeatsTheBestClassicWeightingOnIrregularMeshesAtEveryResolut
     for (const std::string method : {"uniform", "area", "angle", "max"})
       best_classic = std::min(best_classic, by_method.at(method));
     EXPECT_LT(by_method.at("quadric"), best_classic) << std::get<0>(key) << " N=" << std::get<1>(key);
+  }
+}
+
+TEST(Accuracy, TheJetIsThirdOrderOnIrregularMeshes) {
+  // Measured: 2.97 to 3.12.
+  for (const std::string surface : {"ellipsoid", "torus", "heightfield"}) {
+    const auto p = order_of(surface, Tessellation::irregular, "jet");
+    ASSERT_TRUE(p.has_value());
+    EXPECT_GE(*p, 2.7) << surface;
+  }
+}
+
+TEST(Accuracy, TheJetHalvesTheQuadricsErrorAtTheFinestAndMatchesTheBestClassicAtTheCoarsest) {
+  // Measured at N = 128: 0.05x (height field) to 0.27x (torus) the quadric's mean error; at N = 32 0.15x to
+  // 1.02x the best classic weighting's (the torus's coarse inner side, where the fit is often refused).
+  std::map<std::tuple<std::string, int>, std::map<std::string, double>> mean;
+  for (const Row& r : measured())
+    if (r.tessellation == Tessellation::irregular)
+      mean[{r.surface_name, r.resolution}][r.method] = r.vertex_errors.mean;
+  for (const auto& [key, by_method] : mean) {
+    const auto& [surface, n] = key;
+    if (n == 128) {
+      EXPECT_LT(by_method.at("jet"), 0.5 * by_method.at("quadric")) << surface;
+    }
+    double best_classic = 1e300;
+    for (const std::string method : {"uniform", "area", "angle", "max"})
+      best_classic = std::min(best_classic, by_method.at(method));
+    if (n == 32) {
+      EXPECT_LT(by_method.at("jet"), 1.05 * best_classic) << surface;
+    }
   }
 }
 

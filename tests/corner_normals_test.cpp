@@ -76,15 +76,17 @@ TEST(CornerNormals, Crease180IsTheVertexNormalBitForBit) {
 }
 
 TEST(CornerNormals, Crease180IsTheVertexNormalForTheFitAtLowValenceToo) {
-  // Valence 3 and 4 (random diagonals): the quadric fit widens a whole vertex to its two-ring; a fan holding
-  // all of the vertex's corners must do the same (found by fuzz_mesh_normals).
+  // Valence 3 and 4 (random diagonals): the quadric fit widens a whole vertex to its two-ring, the jet to its
+  // three-ring; a fan holding all of the vertex's corners must do the same (found by fuzz_mesh_normals).
   const PolygonMesh mesh = surfaces::tessellate(*surfaces::make_surface("torus"),
                                                 {.kind = surfaces::Tessellation::irregular, .resolution = 24})
                                .mesh;
-  const Corners r = corners(mesh, 180, {}, Weighting::quadric);
-  const std::vector<Vec3d> vertex = per_vertex_normals(mesh, {Weighting::quadric, 1});
-  for (std::size_t c = 0; c < mesh.corner_count(); ++c)
-    ASSERT_EQ(r.normals[c], vertex[mesh.face_indices[c]]) << "corner " << c;
+  for (const Weighting fit : {Weighting::quadric, Weighting::jet}) {
+    const Corners r = corners(mesh, 180, {}, fit);
+    const std::vector<Vec3d> vertex = per_vertex_normals(mesh, {fit, 1});
+    for (std::size_t c = 0; c < mesh.corner_count(); ++c)
+      ASSERT_EQ(r.normals[c], vertex[mesh.face_indices[c]]) << to_string(fit) << " corner " << c;
+  }
 }
 
 TEST(CornerNormals, FacesFoldedBackAreSmoothAt180AndSharpBelow) {
@@ -358,11 +360,17 @@ TEST(CornerNormals, IndexedOutputIsThePerCornerOneStoredOnce) {
         const Index v = mesh->face_indices[c];
         ASSERT_LT(one.corner_fan[c], one.fan_normals.size());
         EXPECT_EQ(std::memcmp(&one.fan_normals[one.corner_fan[c]], &per_corner[c], sizeof(Vec3d)), 0) << c;
-        if (!seen[v]) EXPECT_EQ(one.corner_fan[c], v) << "a vertex's first corner holds its first fan";
-        if (one.corner_fan[c] < mesh->vertex_count()) EXPECT_EQ(one.corner_fan[c], v);
+        if (!seen[v]) {
+          EXPECT_EQ(one.corner_fan[c], v) << "a vertex's first corner holds its first fan";
+        }
+        if (one.corner_fan[c] < mesh->vertex_count()) {
+          EXPECT_EQ(one.corner_fan[c], v);
+        }
         seen[v] = true;
       }
-      if (mesh == &cube) EXPECT_EQ(one.fan_normals.back() == Vec3d{}, crease > 90);  // isolated last when no split
+      if (mesh == &cube) {
+        EXPECT_EQ(one.fan_normals.back() == Vec3d{}, crease > 90);  // isolated last when no split
+      }
       EXPECT_EQ(one.corner_fan, two.corner_fan);
       EXPECT_EQ(std::memcmp(one.fan_normals.data(), two.fan_normals.data(), one.fan_normals.size() * sizeof(Vec3d)), 0);
     }

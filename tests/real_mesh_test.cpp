@@ -10,6 +10,7 @@
 #include "normals/corner_normals.h"
 #include "normals/face_normals.h"
 #include "normals/io/mesh_file.h"
+#include "normals/methods.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
 
@@ -75,8 +76,8 @@ TEST_P(RealMesh, ReorderingChangesOnlyRoundingAndNoDecision) {
 TEST_P(RealMesh, PowerOfTwoScaleAndQuarterTurnAreExact) {
   // Scaling by 2^k and rotating by 90 degrees about z are exact on the inputs, and every step of the
   // computation is covariant with them, so the normals must come out bit for bit as scaled or rotated.
-  // Except the quadric fit's under rotation: its canonical orders sort by coordinates, which a rotation
-  // permutes, so its sums round differently; the difference stays within the fit's conditioning (1e-10 rad).
+  // Except the fits' under rotation: their canonical orders sort by coordinates, which a rotation permutes,
+  // so their sums round differently; the difference stays within the fits' conditioning (1e-10 rad).
   const PolygonMesh mesh = load();
   PolygonMesh scaled = mesh, turned = mesh;
   for (Vec3d& p : scaled.positions) p = 0x1p-40 * p;
@@ -89,7 +90,7 @@ TEST_P(RealMesh, PowerOfTwoScaleAndQuarterTurnAreExact) {
       const Vec3d n = original.normals[v];
       ASSERT_EQ(small.normals[v], n) << to_string(w) << " vertex " << v;
       const Vec3d turned_n{-n.y, n.x, n.z};
-      if (w == Weighting::quadric && rotated.normals[v] != turned_n)
+      if (is_fit(w) && rotated.normals[v] != turned_n)
         ASSERT_LT(testing::angle_between(rotated.normals[v], turned_n), 1e-10) << "vertex " << v;
       else
         ASSERT_EQ(rotated.normals[v], turned_n) << to_string(w) << " vertex " << v;

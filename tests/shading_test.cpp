@@ -418,8 +418,9 @@ TEST(Shading, SceneFilesReportTheFieldThatIsWrong) {
             "s.json: not JSON: parse error at line 1, column 2: "
             "syntax error while parsing object key - unexpected end of input; expected string literal");
   EXPECT_EQ(error(std::string(5000, '[') + std::string(5000, ']')), "s.json: nested deeper than 200 levels");
-  EXPECT_EQ(error(R"({"shading": {"weighting": "cubic"}})"),
-            "s.json: shading.weighting: unknown method 'cubic' (known: uniform, area, angle, max, quadric), or exact");
+  EXPECT_EQ(
+      error(R"({"shading": {"weighting": "cubic"}})"),
+      "s.json: shading.weighting: unknown method 'cubic' (known: uniform, area, angle, max, quadric, jet), or exact");
   // Defaults follow GL: light 0 white, light 1 dark, global ambient 0.2.
   const Scene s = parse_scene(R"({"lights": [{}, {}]})", "s.json", ".");
   EXPECT_EQ(s.lights[0].diffuse, (Rgba{1, 1, 1, 1}));

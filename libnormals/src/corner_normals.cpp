@@ -11,6 +11,7 @@
 #include "face_pass.h"
 #include "face_terms.h"
 #include "fan_gatherer.h"
+#include "normals/methods.h"
 #include "parallel.h"
 #include "union_find.h"
 
@@ -508,7 +509,7 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
       counts[worker] = local;
     });
   };
-  if (options.weighting == Weighting::quadric) {
+  if (is_fit(options.weighting)) {
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_corner_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};

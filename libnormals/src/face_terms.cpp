@@ -310,9 +310,10 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
     case Weighting::area: return scatter_sums<T, Weighting::area>(mesh, first_face, threads, workspace, stored);
     case Weighting::angle: return scatter_sums<T, Weighting::angle>(mesh, first_face, threads, workspace, stored);
     case Weighting::max: return scatter_sums<T, Weighting::max>(mesh, first_face, threads, workspace, stored);
-    case Weighting::quadric: break;
+    case Weighting::quadric:
+    case Weighting::jet: break;
   }
-  throw std::logic_error("scatter_sums: the quadric fit has no per-corner terms");
+  throw std::logic_error("scatter_sums: a fit has no per-corner terms");
 }
 
 }  // namespace
@@ -337,9 +338,10 @@ FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting
     case Weighting::area: return face_terms<T, Weighting::area>(mesh, threads, workspace);
     case Weighting::angle: return face_terms<T, Weighting::angle>(mesh, threads, workspace);
     case Weighting::max: return face_terms<T, Weighting::max>(mesh, threads, workspace);
-    case Weighting::quadric: break;
+    case Weighting::quadric:
+    case Weighting::jet: break;
   }
-  throw std::logic_error("compute_face_terms: the quadric fit has no per-corner terms");
+  throw std::logic_error("compute_face_terms: a fit has no per-corner terms");
 }
 
 template FaceTermsSummary compute_face_terms(const MeshView<float>&, Weighting, int, NormalsWorkspace&);

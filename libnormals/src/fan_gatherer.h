@@ -10,6 +10,7 @@
 
 #include "geometry.h"
 #include "normals/face_normals.h"
+#include "normals/methods.h"
 #include "normals/vertex_normals.h"
 #include "quadric_fit.h"
 
@@ -91,7 +92,8 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
     case Weighting::uniform: return 1;
     case Weighting::area: return std::isfinite(face_area) ? face_area : 0;
     case Weighting::angle:
-    case Weighting::quadric:  // the fit starts from the Max-weighted normal
+    case Weighting::quadric:  // the fits start from the Max-weighted normal
+    case Weighting::jet:
     case Weighting::max: break;
   }
   const Index first = mesh.face_offsets[face];
@@ -125,7 +127,7 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
     cosine_part = dot(e1, e2) - dot(e1, face_normal) * dot(e2, face_normal);
   }
   double weight;
-  if (weighting != Weighting::max && weighting != Weighting::quadric) {
+  if (weighting == Weighting::uniform || weighting == Weighting::area || weighting == Weighting::angle) {
     weight = std::atan2(sine_part, cosine_part);
     if (weight < 0) weight += 2 * std::numbers::pi;
   } else {
@@ -208,7 +210,7 @@ template <class T, class Faces>
 class FanGatherer {
  public:
   FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, Faces faces)
-      : mesh_(mesh), adjacency_(adjacency), weighting_(weighting), faces_(faces) {}
+      : mesh_(mesh), adjacency_(adjacency), weighting_(weighting), fit_(is_fit(weighting)), faces_(faces) {}
 
   void prefetch(Index) const {}  // face data in face order or recomputed: nothing worth asking for
 
@@ -248,11 +250,10 @@ class FanGatherer {
     Verdict verdict = classify(weighted.sum, weighted.magnitude, k);
     // The fit amplifies the rounding of its starting normal by its condition number: start it from the
     // canonical sum, which is the same bits in any input order.
-    if (verdict == Verdict::undecided || weighting_ == Weighting::quadric)
-      verdict = decide_canonically(entries, weighting_, weighted);
+    if (verdict == Verdict::undecided || fit_) verdict = decide_canonically(entries, weighting_, weighted);
     if (verdict == Verdict::nonzero) {
       const Vec3d normal = normalized_or_zero(weighted.sum);
-      if (weighting_ == Weighting::quadric) return {refine_by_fit(entries, normal), NormalStatus::ok};
+      if (fit_) return {refine_by_fit(entries, normal), NormalStatus::ok};
       return {normal, NormalStatus::ok};
     }
     if (weighting_ == Weighting::uniform) return {{}, NormalStatus::undefined};
@@ -264,37 +265,66 @@ class FanGatherer {
   }
 
  private:
-  // The quadric fit over the other vertices of the entries' faces (the one-ring, or the fan's part of it),
-  // widened to the two-ring for a whole vertex with fewer than six neighbours. Keeps `normal` where the fit is
-  // ill-posed or the vertex is a sharp feature (quadric_fit.h).
+  // The fit over the other vertices of the entries' faces (the one-ring, or the fan's part of it). A whole
+  // vertex (a fan holding all its corners: crease 180 gives the vertex normal) widens it: the quadric to the
+  // two-ring below five neighbours, the jet to the two-ring, and on to the three-ring while that has fewer
+  // than the cubic's 12 points (a low valence, a boundary); a corner's fan keeps the quadric over its own
+  // faces. Keeps `normal` where the fit is ill-posed or the vertex is a sharp feature (quadric_fit.h).
   template <class Entries>
   Vec3d refine_by_fit(const Entries& entries, Vec3d normal) {
     ring_.clear();
+    // A new stamp marks the ring's vertices (in_ring_): constant-time membership where a search of the ring
+    // would be quadratic in its size.
+    if (in_ring_.empty() || ++ring_stamp_ == 0) {
+      in_ring_.assign(mesh_.vertex_count(), 0);
+      ring_stamp_ = 1;
+    }
     Index center = 0;
     for (const Index i : entries) {
       center = mesh_.face_indices[adjacency_.corners[i]];
       add_face_vertices(adjacency_.faces[i], center);
     }
-    // A fan holding all of the vertex's corners is the whole vertex (crease 180 gives the vertex normal).
     const bool whole = entries.size() == adjacency_.offsets[center + 1] - adjacency_.offsets[center];
-    if (whole && ring_.size() < 5) {
-      const std::size_t one_ring = ring_.size();
-      for (std::size_t k = 0; k < one_ring; ++k) {
-        const Index w = ring_[k];
-        for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e)
-          add_face_vertices(adjacency_.faces[e], center);
-      }
+    const Vec3d p = to_double(mesh_.positions[center]);
+    const std::size_t one_ring = ring_.size();
+    if (whole && weighting_ == Weighting::jet) {
+      widen_ring(center, 0);
+      if (ring_.size() < 12) widen_ring(center, one_ring);
+      // Refused (a point of the wider ring too steep: a coarse mesh's strong curvature, or a feature within
+      // the two-ring): the estimate stays. Measured: the quadric over the one-ring instead is worse than it on
+      // coarse irregular tori (1.66 against 1.41 degrees at 16 edges around).
+      const std::optional<Vec3d> fitted = jet_fit_normal(p, normal, ring_points(ring_.size()));
+      return fitted ? *fitted : normal;
     }
-    points_.clear();
-    for (const Index w : ring_) points_.push_back(to_double(mesh_.positions[w]));
-    const std::optional<Vec3d> fitted = quadric_fit_normal(to_double(mesh_.positions[center]), normal, points_);
+    if (whole && ring_.size() < 5) widen_ring(center, 0);
+    const std::optional<Vec3d> fitted = quadric_fit_normal(p, normal, ring_points(ring_.size()));
     return fitted ? *fitted : normal;
+  }
+
+  // The positions of the first `count` ring vertices, in points_ (which the fits reorder and overwrite).
+  std::span<Vec3d> ring_points(std::size_t count) {
+    points_.clear();
+    for (std::size_t k = 0; k < count; ++k) points_.push_back(to_double(mesh_.positions[ring_[k]]));
+    return points_;
+  }
+
+  // Adds the vertices of every face around the ring's vertices from `outer` on (the outermost ring): one ring more.
+  void widen_ring(Index center, std::size_t outer) {
+    const std::size_t inner = ring_.size();
+    for (std::size_t k = outer; k < inner; ++k) {
+      const Index w = ring_[k];
+      for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e)
+        add_face_vertices(adjacency_.faces[e], center);
+    }
   }
 
   void add_face_vertices(Index face, Index center) {
     for (Index c = mesh_.face_offsets[face]; c < mesh_.face_offsets[face + 1]; ++c) {
       const Index w = mesh_.face_indices[c];
-      if (w != center && std::find(ring_.begin(), ring_.end(), w) == ring_.end()) ring_.push_back(w);
+      if (w != center && in_ring_[w] != ring_stamp_) {
+        in_ring_[w] = ring_stamp_;
+        ring_.push_back(w);
+      }
     }
   }
 
@@ -328,9 +358,12 @@ class FanGatherer {
   const MeshView<T>& mesh_;
   const VertexCorners& adjacency_;
   Weighting weighting_;
+  bool fit_;  // quadric or jet: the weighted normal refined by refine_by_fit
   Faces faces_;
-  std::vector<Term> terms_;  // scratch of the canonical path, reused across the vertices of one worker
-  std::vector<Index> ring_;  // scratch of the fit: neighbour vertices
+  std::vector<Term> terms_;             // scratch of the canonical path, reused across the vertices of one worker
+  std::vector<Index> ring_;             // scratch of the fit: neighbour vertices
+  std::vector<std::uint32_t> in_ring_;  // per vertex: ring_stamp_ while it is in ring_
+  std::uint32_t ring_stamp_ = 0;
   std::vector<Vec3d> points_;
 };
 

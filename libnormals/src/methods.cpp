@@ -7,7 +7,7 @@ namespace normals {
 namespace {
 
 // A new method is one more entry here (and its implementation: see CONTRIBUTING.md).
-constexpr std::array<MethodInfo, 5> methods{{
+constexpr std::array<MethodInfo, 6> methods{{
     {Weighting::uniform, "uniform", "every incident face counts the same (OpenMesh's update_normals)",
      MethodKind::weight, ""},
     {Weighting::area, "area", "faces weighted by area: the sum of area vectors", MethodKind::weight, ""},
@@ -16,6 +16,10 @@ constexpr std::array<MethodInfo, 5> methods{{
     {Weighting::max, "max", "Nelson Max's weights, exact when the one-ring lies on a sphere", MethodKind::weight, ""},
     {Weighting::quadric, "quadric", "the max normal refined by a least-squares quadric fit: second order",
      MethodKind::fit, "one-ring (two-ring below 5 neighbours); no refinement beyond 30 degrees off the tangent plane"},
+    {Weighting::jet, "jet", "the max normal refined by a least-squares cubic (jet) fit over the two-ring: third order",
+     MethodKind::fit,
+     "two-ring, at least 12 points, else the quadric; a corner's fan: the quadric over its faces; no refinement "
+     "beyond 30 degrees off the tangent plane"},
 }};
 
 }  // namespace
@@ -28,6 +32,10 @@ const MethodInfo* find_method(std::string_view name) {
   for (const MethodInfo& m : methods)
     if (m.name == name) return &m;
   return nullptr;
+}
+
+bool is_fit(Weighting weighting) {
+  return method_info(weighting).kind == MethodKind::fit;
 }
 
 const MethodInfo& method_info(Weighting weighting) {

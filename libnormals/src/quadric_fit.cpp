@@ -41,55 +41,77 @@ bool solve_normal_equations(std::array<std::array<double, n>, n> m, std::array<d
   return true;
 }
 
+// The weighted least-squares fit of z by the n functions `row` gives at (x, y), weight 1 / |q|^2 (near points
+// matter most: the model is a Taylor expansion about p). The normal equations are summed a block of points at
+// a time, one dot product over the block per entry, which vectorizes.
 template <int n, class Row>
 bool fit(std::span<const Vec3d> local, Row row, std::array<double, n>& x) {
+  constexpr std::size_t block = 32;
   std::array<std::array<double, n>, n> m{};
   std::array<double, n> r{};
-  for (const Vec3d& q : local) {
-    const std::array<double, n> a = row(q.x, q.y);
-    const double w = 1 / (q.x * q.x + q.y * q.y + q.z * q.z);
+  double a[n][block], wa[n][block], z[block];
+  for (std::size_t begin = 0; begin < local.size(); begin += block) {
+    const std::size_t count = std::min(block, local.size() - begin);
+    for (std::size_t k = 0; k < count; ++k) {
+      const Vec3d& q = local[begin + k];
+      const std::array<double, n> values = row(q.x, q.y);
+      const double w = 1 / (q.x * q.x + q.y * q.y + q.z * q.z);
+      for (int i = 0; i < n; ++i) {
+        a[i][k] = values[i];
+        wa[i][k] = w * values[i];
+      }
+      z[k] = q.z;
+    }
     for (int i = 0; i < n; ++i) {
-      r[i] += w * a[i] * q.z;
-      for (int j = 0; j <= i; ++j) m[i][j] += w * a[i] * a[j];
+      double zi = 0;
+      for (std::size_t k = 0; k < count; ++k) zi += wa[i][k] * z[k];
+      r[i] += zi;
+      for (int j = 0; j <= i; ++j) {
+        double sum = 0;
+        for (std::size_t k = 0; k < count; ++k) sum += wa[i][k] * a[j][k];
+        m[i][j] += sum;
+      }
     }
   }
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) m[i][j] = m[j][i];
   // 1e-6: the normal equations square the condition number (here at most 1e6); beyond, the fit is too
-  // sensitive to where the points happen to lie to be worth more than the isotropic one.
+  // sensitive to where the points happen to lie to be worth more than a lower-order one.
   return solve_normal_equations<n>(m, r, x, 1e-6);
 }
 
-}  // namespace
-
-std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
-  if (neighbours.size() < 3) return std::nullopt;
+// The neighbours relative to p, scaled, in a canonical order and in the frame (t1, t2, n0) of the estimate:
+// false where the fit is ill-posed (fewer than 3 points, no extent, no tangent) or p is a sharp feature.
+bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> local, Vec3d& t1, Vec3d& t2) {
+  if (local.size() < 3) return false;
   double extent = 0;
-  for (const Vec3d& q : neighbours) extent = std::fmax(extent, max_abs_component(q - p));
-  if (!(extent > 0) || !std::isfinite(extent)) return std::nullopt;
+  for (const Vec3d& q : local) extent = std::fmax(extent, max_abs_component(q - p));
+  if (!(extent > 0) || !std::isfinite(extent)) return false;
   // Exact power-of-two scale to extent in [0.5, 1): conditions the columns x^2 against x alike at every size.
   const double scale = std::ldexp(1.0, -std::ilogb(extent) - 1);
-
-  const std::span<Vec3d> local = neighbours;
   for (Vec3d& q : local) q = scale * (q - p);
   // A canonical order (nearest first, ties by coordinates), so that the sums and the frame do not depend on the
   // order of faces or vertices in the input: the least-squares solve would amplify its rounding.
-  std::sort(local.begin(), local.end(), [](Vec3d a, Vec3d b) {
-    return std::tuple(dot(a, a), a.z, a.x, a.y) < std::tuple(dot(b, b), b.z, b.x, b.y);
+  std::sort(local.begin(), local.end(), [](const Vec3d& a, const Vec3d& b) {
+    const double da = a.x * a.x + a.y * a.y + a.z * a.z, db = b.x * b.x + b.y * b.y + b.z * b.z;
+    return da != db ? da < db : std::tie(a.z, a.x, a.y) < std::tie(b.z, b.x, b.y);
   });
   // Tangent t1 towards the nearest neighbour, so that the frame turns with the mesh.
-  const Vec3d t1 = normalized_or_zero(local[0] - dot(local[0], n0) * n0);
-  if (t1 == Vec3d{}) return std::nullopt;
-  const Vec3d t2 = cross(n0, t1);
+  t1 = normalized_or_zero(local[0] - dot(local[0], n0) * n0);
+  if (t1 == Vec3d{}) return false;
+  t2 = cross(n0, t1);
   for (Vec3d& d : local) {
     const double height = dot(d, n0);
-    if (2 * std::fabs(height) > length(d)) return std::nullopt;  // sin 30 degrees: a sharp feature
+    if (4 * height * height > dot(d, d)) return false;  // sin 30 degrees: a sharp feature
     d = {dot(d, t1), dot(d, t2), height};
   }
+  return true;
+}
 
-  double dx = 0, dy = 0;
+// The quadric's slopes (dx, dy) at p from points in the local frame: the full quadric from five points, else
+// the isotropic one; false when neither is determined.
+bool quadric_slopes(std::span<const Vec3d> local, double& dx, double& dy) {
   std::array<double, 5> full;
-  std::array<double, 3> isotropic;
   if (local.size() >= 5 && fit<5>(
                                local,
                                [](double x, double y) {
@@ -98,20 +120,56 @@ std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neig
                                full)) {
     dx = full[3];
     dy = full[4];
-  } else if (fit<3>(
-                 local,
-                 [](double x, double y) {
-                   return std::array{x * x + y * y, x, y};
-                 },
-                 isotropic)) {
+    return true;
+  }
+  std::array<double, 3> isotropic;
+  if (fit<3>(
+          local,
+          [](double x, double y) {
+            return std::array{x * x + y * y, x, y};
+          },
+          isotropic)) {
     dx = isotropic[1];
     dy = isotropic[2];
-  } else {
-    return std::nullopt;
+    return true;
   }
+  return false;
+}
+
+// The refined normal from the slopes, unless it turns more than 60 degrees from n0.
+std::optional<Vec3d> tilted(Vec3d n0, Vec3d t1, Vec3d t2, double dx, double dy) {
   const Vec3d n = normalized_or_zero(n0 - dx * t1 - dy * t2);
   if (!(dot(n, n0) > 0.5)) return std::nullopt;  // cos 60 degrees
   return n;
+}
+
+}  // namespace
+
+std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
+  Vec3d t1, t2;
+  double dx = 0, dy = 0;
+  if (!to_local_frame(p, n0, neighbours, t1, t2) || !quadric_slopes(neighbours, dx, dy)) return std::nullopt;
+  return tilted(n0, t1, t2, dx, dy);
+}
+
+std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
+  Vec3d t1, t2;
+  if (!to_local_frame(p, n0, neighbours, t1, t2)) return std::nullopt;
+  double dx = 0, dy = 0;
+  std::array<double, 9> cubic;
+  if (neighbours.size() >= 12 && fit<9>(
+                                     neighbours,
+                                     [](double x, double y) {
+                                       const double xx = x * x, yy = y * y;
+                                       return std::array{x, y, xx, x * y, yy, xx * x, xx * y, x * yy, yy * y};
+                                     },
+                                     cubic)) {
+    dx = cubic[0];
+    dy = cubic[1];
+  } else if (!quadric_slopes(neighbours, dx, dy)) {
+    return std::nullopt;
+  }
+  return tilted(n0, t1, t2, dx, dy);
 }
 
 }  // namespace normals::detail

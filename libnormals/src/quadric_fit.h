@@ -1,4 +1,4 @@
-// The quadric-fit refinement behind Weighting::quadric. Internal.
+// The fit refinements behind Weighting::quadric and Weighting::jet. Internal.
 #pragma once
 
 #include <optional>
@@ -20,5 +20,13 @@ namespace normals::detail {
 // fitted normal turns more than 60 degrees from n0. Scaled by a power of two internally, so results are exactly
 // scale-covariant. `neighbours` is scratch: the function reorders and overwrites it.
 std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours);
+
+// The third-order fit behind Weighting::jet: in the same frame, with the same weights and the same sharp-feature
+// and turn limits, the cubic height function
+//   z = d x + e y + a x^2 + b x y + c y^2 + f x^3 + g x^2 y + h x y^2 + i y^3,  normal = normalize(n0 - d t1 - e t2),
+// exact for a cubic in that frame, so O(h^3) where the quadric is O(h^2). Needs at least 12 neighbours (three
+// more than unknowns, so that the fit averages rather than interpolates) and a well-conditioned system;
+// otherwise it is the quadric fit over the same points.
+std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours);
 
 }  // namespace normals::detail

@@ -7,6 +7,7 @@
 #include "face_pass.h"
 #include "face_terms.h"
 #include "fan_gatherer.h"
+#include "normals/methods.h"
 #include "parallel.h"
 
 namespace normals {
@@ -131,7 +132,7 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
   NormalsWorkspace own_workspace;
   NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
   NormalsReport report;
-  if (options.weighting == Weighting::quadric) {
+  if (is_fit(options.weighting)) {
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_vertex_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
@@ -159,7 +160,7 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexNormalsOpt
                                  std::span<Vec3<T>> normals, std::span<NormalStatus> status,
                                  NormalsWorkspace* workspace) {
   check_structure(mesh, "per_vertex_normals");
-  if (options.weighting == Weighting::quadric)
+  if (is_fit(options.weighting))
     return per_vertex_normals(mesh, build_vertex_corners(mesh), options, normals, status, workspace);
   const std::size_t vertices = mesh.vertex_count();
   if (normals.size() != vertices) throw std::invalid_argument("per_vertex_normals: normals.size() != vertex count");

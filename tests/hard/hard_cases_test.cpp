@@ -7,6 +7,7 @@
 #include "fan_gatherer.h"  // detail::corner_weight: the corner angles and Max weights themselves
 #include "normals/face_normals.h"
 #include "normals/io/mesh_file.h"
+#include "normals/methods.h"
 #include "normals/vertex_normals.h"
 #include "reference.h"
 #include "test_support.h"
@@ -84,7 +85,7 @@ TEST_P(HardCase, VertexNormalsMatchTheReferenceOrFollowTheFallback) {
         EXPECT_EQ(n, Vec3d{});
         continue;
       }
-      if (w == Weighting::quadric) continue;  // no exact reference for a fit: finiteness and unit length only
+      if (is_fit(w)) continue;  // no exact reference for a fit: finiteness and unit length only
       const int slot = testing::weighting_slot(w);
       const double ratio = ref.vertex_sum_ratios[v][slot];
       if (ratio > 1e-6) {

@@ -29,6 +29,9 @@ struct MethodInfo {
 // Every registered method, in the order help lists them (cheapest classic weightings first).
 std::span<const MethodInfo> registered_methods();
 
+// Whether the method fits a surface to the neighbourhood (MethodKind::fit) rather than weighting corners.
+bool is_fit(Weighting weighting);
+
 // The method named `name`, or nullptr.
 const MethodInfo* find_method(std::string_view name);
 const MethodInfo& method_info(Weighting weighting);

@@ -19,6 +19,9 @@ enum class Weighting {
             // at a sharp feature, where a neighbour lies over 30 degrees off the tangent plane). O(h^2) on
             // irregular meshes where every weighting above is O(h): more accurate than all of them from
             // about 30 edges around a surface on; on coarser meshes Max is. About 20x the cost of angle (~1 us/vertex).
+  jet,      // Not a weight: the Max-weighted normal refined by a weighted least-squares cubic height function
+            // over the two-ring (quadric_fit.h), O(h^3) on irregular meshes; the quadric fit where the two-ring
+            // has too few points or the cubic is ill-conditioned, and for a corner's fan (its own faces only).
 };
 
 std::string_view to_string(Weighting weighting);

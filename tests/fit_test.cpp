@@ -1,0 +1,101 @@
+// The fits behind the quadric and jet methods: exactness on their model, their fallbacks, their invariance.
+#include "quadric_fit.h"
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "normals/surfaces/tessellate.h"
+#include "normals/vertex_normals.h"
+#include "test_support.h"
+
+namespace normals {
+namespace {
+
+// Irregular points around p on the graph of `height` over the plane through p normal to n (unit), with the
+// tangent basis u, v of that plane.
+template <class Height>
+std::vector<Vec3d> graph_points(Vec3d p, Vec3d n, Vec3d u, Vec3d v, int count, double radius, Height height) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<Vec3d> points;
+  while (static_cast<int>(points.size()) < count) {
+    const double x = radius * unit(random), y = radius * unit(random);
+    if (x * x + y * y > radius * radius || x * x + y * y < 0.01 * radius * radius) continue;
+    points.push_back(p + x * u + y * v + height(x, y) * n);
+  }
+  return points;
+}
+
+struct Frame {
+  Vec3d n, u, v;
+};
+Frame tilted_frame() {
+  const Vec3d n = normalized_or_zero(Vec3d{0.3, -0.2, 1});
+  const Vec3d u = normalized_or_zero(cross(n, Vec3d{0, 1, 0}));
+  return {n, u, cross(n, u)};
+}
+
+TEST(JetFit, ExactOnACubicHeightFunctionOverItsTangentPlane) {
+  // z = 0.05 x - 0.025 y + a quadratic and a cubic part over the plane of the estimate n: the jet recovers
+  // the slopes to rounding, so the normal n - 0.05 u + 0.025 v; the quadric cannot (its error is the cubic's).
+  const auto [n, u, v] = tilted_frame();
+  const Vec3d p{0.5, -1.25, 2};
+  const auto cubic = [](double x, double y) {
+    return 0.05 * x - 0.025 * y + 0.05 * x * x - 0.075 * x * y + 0.025 * y * y + 0.04 * x * x * x -
+           0.03 * x * x * y + 0.05 * x * y * y - 0.015 * y * y * y;
+  };
+  const Vec3d truth = normalized_or_zero(n - 0.05 * u + 0.025 * v);
+  for (const double radius : {0.3, 1e-3, 1e3}) {
+    std::vector<Vec3d> points = graph_points(p, n, u, v, 18, radius, [&](double x, double y) {
+      return radius * cubic(x / radius, y / radius);  // the same shape at every scale
+    });
+    std::vector<Vec3d> copy = points;
+    const std::optional<Vec3d> jet = detail::jet_fit_normal(p, n, points);
+    ASSERT_TRUE(jet.has_value()) << radius;
+    EXPECT_LT(testing::angle_between(*jet, truth), 1e-11) << radius;
+    const std::optional<Vec3d> quadric = detail::quadric_fit_normal(p, n, copy);
+    ASSERT_TRUE(quadric.has_value());
+    EXPECT_GT(testing::angle_between(*quadric, truth), 1e-4) << radius;
+  }
+}
+
+TEST(JetFit, FewPointsFallBackToTheQuadricAndASharpFeatureToNothing) {
+  const auto [n, u, v] = tilted_frame();
+  const Vec3d p{0, 0, 0};
+  const auto quadratic = [](double x, double y) { return 0.1 * x + 0.4 * x * x - 0.2 * x * y + 0.3 * y * y; };
+  std::vector<Vec3d> few = graph_points(p, n, u, v, 11, 0.2, quadratic);
+  std::vector<Vec3d> same = few;
+  const std::optional<Vec3d> jet = detail::jet_fit_normal(p, n, few);
+  const std::optional<Vec3d> quadric = detail::quadric_fit_normal(p, n, same);
+  ASSERT_TRUE(jet.has_value() && quadric.has_value());
+  EXPECT_EQ(*jet, *quadric);  // 11 points: below the jet's 12, the quadric fit bit for bit
+  EXPECT_LT(testing::angle_between(*jet, normalized_or_zero(n - 0.1 * u)), 1e-12);
+  std::vector<Vec3d> sharp = graph_points(p, n, u, v, 18, 0.2, quadratic);
+  sharp[5] = p + 0.1 * u + 0.1 * n;  // 45 degrees off the tangent plane: a crease, not a surface
+  EXPECT_FALSE(detail::jet_fit_normal(p, n, sharp).has_value());
+  std::vector<Vec3d> two{p + u, p + v};
+  EXPECT_FALSE(detail::jet_fit_normal(p, n, two).has_value());
+}
+
+TEST(JetFit, VertexNormalsAreTheSameForAnyThreadCountAndVertexOrder) {
+  const PolygonMesh mesh = surfaces::tessellate(*surfaces::make_surface("ellipsoid"),
+                                                {.kind = surfaces::Tessellation::irregular, .resolution = 48})
+                               .mesh;
+  const testing::VertexNormalsResult one = testing::compute_vertex_normals(mesh, Weighting::jet, 1);
+  const testing::VertexNormalsResult two = testing::compute_vertex_normals(mesh, Weighting::jet, 2);
+  ASSERT_EQ(one.normals.size(), mesh.vertex_count());
+  EXPECT_EQ(std::memcmp(one.normals.data(), two.normals.data(), one.normals.size() * sizeof(Vec3d)), 0);
+  // Reordered vertices and faces: the canonical orders leave only the rounding of the coordinates' roles.
+  const testing::Shuffled shuffled = testing::shuffle(mesh, 3);
+  const testing::VertexNormalsResult moved = testing::compute_vertex_normals(shuffled.mesh, Weighting::jet, 2);
+  const testing::ReorderDifference d = testing::compare_reordered(one, moved, shuffled.new_of_old);
+  EXPECT_EQ(d.status_mismatches, 0u);
+  EXPECT_LT(d.worst_angle, 1e-12);
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) ASSERT_NEAR(length(one.normals[v]), 1, 1e-15);
+}
+
+}  // namespace
+}  // namespace normals
