@@ -13,11 +13,12 @@
 
 namespace normals::accuracy {
 
-// A method by name: a weighting ("uniform", "area", "angle", "max", "quadric"), "exact" (the surface's own
+// A method by name: a registered method ("uniform", ..., "quadric", "jet"), "exact" (the surface's own
 // closest-point normal where it has one, else the tessellator's exact normal: the bar, error 0), a peer
-// ("openmesh", "openmesh-area", "cgal"), or an implicit gradient ("analytic", "dual", "forward", "central",
-// "central4", "tetrahedral", in double, or with "-float" in float) of the implicit shape of the same name and
-// parameters at the mesh's vertices (sphere, torus and cylinder have one; other surfaces skip these).
+// ("openmesh", "openmesh-area", "cgal", "cgal-jet2", "cgal-jet3", "cgal-jet4"), or an implicit gradient ("analytic",
+// "dual", "forward", "central", "central4", "tetrahedral", in double, or with "-float" in float) of the implicit shape
+// of the same name and parameters at the mesh's vertices (sphere, torus and cylinder have one; other surfaces skip
+// these).
 std::vector<std::string> default_methods();
 // Empty when the name is known; else what is wrong, naming the known ones.
 std::string check_method(const std::string& name);

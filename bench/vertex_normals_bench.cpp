@@ -12,6 +12,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <thread>
 
 #include <benchmark/benchmark.h>
@@ -154,11 +155,21 @@ void vertex_normals_with_adjacency(benchmark::State& state) {
 std::unique_ptr<peers::Peer> make_cgal_peer(const PolygonMesh& mesh) {
   return peers::make_peer(peers::PeerMethod::cgal, mesh);
 }
+// CGAL's jet fitting of degree 3 over the same rings as our jet (the accuracy harness compares their errors).
+std::unique_ptr<peers::Peer> make_cgal_jet3_peer(const PolygonMesh& mesh) {
+  return peers::make_peer(peers::PeerMethod::cgal_jet3, mesh);
+}
 
 // Args: mesh.
 void peer(benchmark::State& state, std::unique_ptr<peers::Peer> (*make)(const PolygonMesh&), const char* name) {
   const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
-  const std::unique_ptr<peers::Peer> p = make(mesh);
+  std::unique_ptr<peers::Peer> p;
+  try {
+    p = make(mesh);
+  } catch (const std::invalid_argument& e) {  // not built
+    state.SkipWithError(e.what());
+    return;
+  }
   for (auto _ : state) p->compute_vertex_normals();
   state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " " + name);
   set_counters(state, mesh, minimum_bytes<double>(mesh));
@@ -225,6 +236,12 @@ BENCHMARK_CAPTURE(peer, openmesh_update_normals, peers::make_openmesh_float_peer
     ->UseRealTime();
 BENCHMARK_CAPTURE(peer, cgal_compute_vertex_normals, make_cgal_peer, "CGAL compute_vertex_normals")
     ->Apply(every_mesh)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// ~30 us a vertex: the two small meshes only.
+BENCHMARK_CAPTURE(peer, cgal_jet3, make_cgal_jet3_peer, "CGAL Monge_via_jet_fitting degree 3")
+    ->Arg(0)
+    ->Arg(4)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

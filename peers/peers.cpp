@@ -9,6 +9,7 @@ namespace normals::peers {
 
 std::unique_ptr<Peer> make_openmesh_double_peer(const PolygonMesh& mesh, bool area);  // openmesh_peer.cpp
 std::unique_ptr<Peer> make_cgal_peer(const PolygonMesh& mesh);                        // cgal_peer.cpp
+std::unique_ptr<Peer> make_cgal_jet_peer(const PolygonMesh& mesh, int degree);        // cgal_jet_peer.cpp
 
 namespace {
 // Only the peers whose library was found when configuring (the other names still parse, to be refused by
@@ -22,9 +23,15 @@ std::vector<PeerMethod> built_methods() {
 #ifdef NORMALS_HAVE_CGAL
   built.push_back(PeerMethod::cgal);
 #endif
+#ifdef NORMALS_HAVE_CGAL_JET
+  built.push_back(PeerMethod::cgal_jet2);
+  built.push_back(PeerMethod::cgal_jet3);
+  built.push_back(PeerMethod::cgal_jet4);
+#endif
   return built;
 }
-constexpr std::array methods{PeerMethod::openmesh, PeerMethod::openmesh_area, PeerMethod::cgal};
+constexpr std::array methods{PeerMethod::openmesh,  PeerMethod::openmesh_area, PeerMethod::cgal,
+                             PeerMethod::cgal_jet2, PeerMethod::cgal_jet3,     PeerMethod::cgal_jet4};
 }  // namespace
 
 std::string_view to_string(PeerMethod method) {
@@ -32,6 +39,9 @@ std::string_view to_string(PeerMethod method) {
     case PeerMethod::openmesh: return "openmesh";
     case PeerMethod::openmesh_area: return "openmesh-area";
     case PeerMethod::cgal: return "cgal";
+    case PeerMethod::cgal_jet2: return "cgal-jet2";
+    case PeerMethod::cgal_jet3: return "cgal-jet3";
+    case PeerMethod::cgal_jet4: return "cgal-jet4";
   }
   return "unknown";
 }
@@ -64,6 +74,11 @@ std::unique_ptr<Peer> make_peer(PeerMethod method, const PolygonMesh& mesh) {
 #endif
 #ifdef NORMALS_HAVE_CGAL
     case PeerMethod::cgal: return make_cgal_peer(mesh);
+#endif
+#ifdef NORMALS_HAVE_CGAL_JET
+    case PeerMethod::cgal_jet2: return make_cgal_jet_peer(mesh, 2);
+    case PeerMethod::cgal_jet3: return make_cgal_jet_peer(mesh, 3);
+    case PeerMethod::cgal_jet4: return make_cgal_jet_peer(mesh, 4);
 #endif
     default: break;
   }

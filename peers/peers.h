@@ -25,9 +25,12 @@ enum class PeerMethod {
   openmesh,       // OpenMesh 9 update_normals(): sum of unit face normals (uniform)
   openmesh_area,  // OpenMesh 9 calc_vertex_normal_correct(): sum of edge cross products (area)
   cgal,           // CGAL 5.5 Polygon_mesh_processing::compute_vertex_normals (most visible normal)
+  cgal_jet2,      // CGAL 5.5 Monge_via_jet_fitting of degree 2, 3, 4 over the two-ring (or wider), as our jet
+  cgal_jet3,
+  cgal_jet4,
 };
 std::string_view to_string(PeerMethod method);
-std::optional<PeerMethod> parse_peer_method(std::string_view name);  // "openmesh", "openmesh-area", "cgal"
+std::optional<PeerMethod> parse_peer_method(std::string_view name);  // "openmesh", "openmesh-area", "cgal", "cgal-jet3"
 std::span<const PeerMethod> all_peer_methods();  // those built (their library found when configuring)
 bool peer_built(PeerMethod method);
 

@@ -47,6 +47,10 @@ for m, label in enumerate(meshes):
     angle = {t: ms(f"vertex_normals<double>/{m}/2/{t}") for t in (1, 2)}
     area = {t: ms(f"vertex_normals<double>/{m}/1/{t}") for t in (1, 2)}
     corners = {t: ms(f"corner_normals/{m}/300/{t}") for t in (1, 2)}
+    jet, cgal_jet = ms(f"vertex_normals<double>/{m}/5/1"), ms(f"peer/cgal_jet3/{m}")
+    if jet and cgal_jet:
+        print(f"\njet / angle vertex normals: {jet / angle[1]:.1f} (1 thread); CGAL jet fitting (degree 3, same "
+              f"rings) / jet: {cgal_jet / jet:.1f}")
     print(f"\nangle / area: {angle[1] / area[1]:.2f} (1 thread), {angle[2] / area[2]:.2f} (2); "
           f"corners (crease 30) / angle vertex normals: {corners[1] / angle[1]:.2f}, {corners[2] / angle[2]:.2f}; "
           f"2 threads / 1 thread, area: {area[1] / area[2]:.2f}x faster\n")

@@ -19,7 +19,8 @@ const std::vector<Row>& measured() {
     grid.surfaces = {"ellipsoid", "torus", "heightfield"};
     grid.tessellations = {Tessellation::uv, Tessellation::irregular};
     grid.resolutions = {32, 64, 128};
-    grid.methods = {"uniform", "area", "angle", "max", "quadric", "jet", "openmesh", "openmesh-area", "cgal"};
+    grid.methods = {"uniform", "area",     "angle",         "max",  "quadric",
+                    "jet",     "openmesh", "openmesh-area", "cgal", "cgal-jet3"};
     grid.repetitions = 1;
     return accuracy::run(grid);
   }();
@@ -98,6 +99,11 @@ TEST(Accuracy, TheJetHalvesTheQuadricsErrorAtTheFinestAndMatchesTheBestClassicAt
       best_classic = std::min(best_classic, by_method.at(method));
     if (n == 32) {
       EXPECT_LT(by_method.at("jet"), 1.05 * best_classic) << surface;
+    }
+    // CGAL's jet fitting of the same degree over the same rings (unweighted) is less accurate wherever the
+    // fit is not refused (measured 0.55-0.65x of its error at N = 64 and 128).
+    if (n >= 64) {
+      EXPECT_LT(by_method.at("jet"), by_method.at("cgal-jet3")) << surface << " N=" << n;
     }
   }
 }

@@ -1,6 +1,4 @@
 // The fits behind the quadric and jet methods: exactness on their model, their fallbacks, their invariance.
-#include "quadric_fit.h"
-
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -9,6 +7,7 @@
 
 #include "normals/surfaces/tessellate.h"
 #include "normals/vertex_normals.h"
+#include "quadric_fit.h"
 #include "test_support.h"
 
 namespace normals {
@@ -44,8 +43,8 @@ TEST(JetFit, ExactOnACubicHeightFunctionOverItsTangentPlane) {
   const auto [n, u, v] = tilted_frame();
   const Vec3d p{0.5, -1.25, 2};
   const auto cubic = [](double x, double y) {
-    return 0.05 * x - 0.025 * y + 0.05 * x * x - 0.075 * x * y + 0.025 * y * y + 0.04 * x * x * x -
-           0.03 * x * x * y + 0.05 * x * y * y - 0.015 * y * y * y;
+    return 0.05 * x - 0.025 * y + 0.05 * x * x - 0.075 * x * y + 0.025 * y * y + 0.04 * x * x * x - 0.03 * x * x * y +
+           0.05 * x * y * y - 0.015 * y * y * y;
   };
   const Vec3d truth = normalized_or_zero(n - 0.05 * u + 0.025 * v);
   for (const double radius : {0.3, 1e-3, 1e3}) {
