@@ -175,6 +175,29 @@ void peer(benchmark::State& state, std::unique_ptr<peers::Peer> (*make)(const Po
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
+// The reference for the policy's cost: area-weighted vertex normals as a plain indexed loop, no policy at all
+// (no degenerate-face test, no vanishing-sum test, no fallback, no NaN guard; triangles only), as one writes
+// it in a few lines. Args: mesh.
+void plain_area_loop(benchmark::State& state) {
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  std::vector<Vec3d> normals(mesh.vertex_count());
+  for (auto _ : state) {
+    std::fill(normals.begin(), normals.end(), Vec3d{});
+    const Index* f = mesh.face_indices.data();
+    for (std::size_t c = 0; c + 2 < mesh.face_indices.size(); c += 3) {
+      const Vec3d& a = mesh.positions[f[c]];
+      const Vec3d n = cross(mesh.positions[f[c + 1]] - a, mesh.positions[f[c + 2]] - a);
+      normals[f[c]] += n;
+      normals[f[c + 1]] += n;
+      normals[f[c + 2]] += n;
+    }
+    for (Vec3d& n : normals) n = (1 / length(n)) * n;
+    benchmark::DoNotOptimize(normals.data());
+  }
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " plain indexed area loop (reference)");
+  set_counters(state, mesh, minimum_bytes<double>(mesh));
+}
+
 // The bandwidth bound: copy as many bytes as the minimum vertex-normal pass moves (read half, write half).
 // Args: mesh, threads.
 void stream_copy(benchmark::State& state) {
@@ -213,6 +236,7 @@ void every_mesh_weighting_and_thread_count(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(stream_copy)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(plain_area_loop)->Apply(every_mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(face_normals)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(vertex_normals, double)
     ->Apply(every_mesh_weighting_and_thread_count)

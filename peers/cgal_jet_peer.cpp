@@ -3,11 +3,11 @@
 // points than the jet of degree d needs with three to spare; the normal is the Monge normal, turned to agree
 // with the one-ring's area-weighted normal (the fit's sign is arbitrary). Where no fit is possible (an isolated
 // vertex, too few points even at the fourth ring) the area-weighted normal stays.
-#include <CGAL/Monge_via_jet_fitting.h>
-#include <CGAL/Simple_cartesian.h>
-
 #include <algorithm>
 #include <vector>
+
+#include <CGAL/Monge_via_jet_fitting.h>
+#include <CGAL/Simple_cartesian.h>
 
 #include "normals/vertex_corners.h"
 #include "normals/vertex_normals.h"

@@ -47,6 +47,9 @@ for m, label in enumerate(meshes):
     angle = {t: ms(f"vertex_normals<double>/{m}/2/{t}") for t in (1, 2)}
     area = {t: ms(f"vertex_normals<double>/{m}/1/{t}") for t in (1, 2)}
     corners = {t: ms(f"corner_normals/{m}/300/{t}") for t in (1, 2)}
+    plain = ms(f"plain_area_loop/{m}")
+    if plain:
+        print(f"\narea (1 thread) / plain indexed area loop without the policy (reference): {area[1] / plain:.2f}")
     jet, cgal_jet = ms(f"vertex_normals<double>/{m}/5/1"), ms(f"peer/cgal_jet3/{m}")
     if jet and cgal_jet:
         print(f"\njet / angle vertex normals: {jet / angle[1]:.1f} (1 thread); CGAL jet fitting (degree 3, same "
