@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -98,24 +99,26 @@ LogicalLine next_logical_line(std::string_view text, std::size_t position, std::
   }
 }
 
-// "v x y z" or "vn x y z", shortest round-trip numbers, no line end.
-void append_statement(std::string& out, const char* keyword, Vec3d p) {
-  out += keyword;
-  append_number(out, p.x);
-  out += ' ';
-  append_number(out, p.y);
-  out += ' ';
-  append_number(out, p.z);
+// "v x y z" or "vn x y z", shortest round-trip numbers of type T (double, or float for values that were floats:
+// the shortest text that reads back to the same float), no line end; made in a buffer and appended once.
+template <class T>
+void append_coordinates(std::string& out, std::string_view keyword, Vec3d p) {
+  char buffer[8 + 3 * 32];  // a keyword and three shortest doubles (at most 24 characters each) with spaces
+  char* at = std::copy(keyword.begin(), keyword.end(), buffer);
+  char* const end = buffer + sizeof buffer;
+  for (int i = 0; i < 3; ++i) {
+    if (i > 0) *at++ = ' ';
+    at = std::to_chars(at, end, static_cast<T>(p[i])).ptr;
+  }
+  out.append(buffer, at);
 }
 
-// The same for values that were floats: the shortest text that reads back to the same float.
+void append_statement(std::string& out, const char* keyword, Vec3d p) {
+  append_coordinates<double>(out, keyword, p);
+}
+
 void append_float_statement(std::string& out, const char* keyword, Vec3d p) {
-  out += keyword;
-  append_number(out, static_cast<float>(p.x));
-  out += ' ';
-  append_number(out, static_cast<float>(p.y));
-  out += ' ';
-  append_number(out, static_cast<float>(p.z));
+  append_coordinates<float>(out, keyword, p);
 }
 
 }  // namespace
@@ -310,6 +313,39 @@ std::string rebased_mtllib(std::string_view statement, const std::string& from, 
 
 }  // namespace
 
+namespace {
+
+// One `f` line, corner by corner as v, v/vt, v//vn or v/vt/vn (1-based), made in a buffer of its own and
+// appended once: appending piece by piece (a capacity check and a call per number) was half the writer's time.
+void append_face(const PolygonMesh& mesh, std::span<const Index> corner_texcoords, const NormalsAttribute& normals,
+                 bool writes_normals, std::size_t face, std::string& out) {
+  constexpr std::size_t corner_chars = 3 * 11;  // three 1-based 32-bit indices with their separators
+  char buffer[16 * corner_chars + 2];
+  const Index first = mesh.face_offsets[face], last = mesh.face_offsets[face + 1];
+  char* at = buffer;
+  char* const end = buffer + sizeof buffer;
+  *at++ = 'f';
+  for (Index c = first; c < last; ++c) {
+    if (end - at < static_cast<std::ptrdiff_t>(corner_chars + 1)) {  // a polygon of many corners: in pieces
+      out.append(buffer, at);
+      at = buffer;
+    }
+    const auto number = [&](Index value) { at = std::to_chars(at, end, std::uint64_t{value} + 1).ptr; };
+    *at++ = ' ';
+    number(mesh.face_indices[c]);
+    const bool texcoord = corner_texcoords[c] != no_index;
+    if (texcoord || writes_normals) *at++ = '/';
+    if (texcoord) number(corner_texcoords[c]);
+    if (!writes_normals) continue;
+    *at++ = '/';
+    number(normals.per_corner() ? normals.corner_values[c] : mesh.face_indices[c]);
+  }
+  *at++ = '\n';
+  out.append(buffer, at);
+}
+
+}  // namespace
+
 void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out, const Drain& drain,
                const std::string& target_directory) {
   const auto& statements = document.statements;
@@ -335,19 +371,7 @@ void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std
     switch (it->kind) {
       case ObjStatementKind::normal: break;  // replaced by the new normals
       case ObjStatementKind::face: {
-        out += 'f';
-        for (Index c = mesh.face_offsets[face]; c < mesh.face_offsets[face + 1]; ++c) {
-          out += ' ';
-          append_number(out, static_cast<std::int64_t>(mesh.face_indices[c]) + 1);
-          const bool texcoord = document.corner_texcoords[c] != no_index;
-          if (texcoord || writes_normals) out += '/';
-          if (texcoord) append_number(out, static_cast<std::int64_t>(document.corner_texcoords[c]) + 1);
-          if (!writes_normals) continue;
-          out += '/';
-          const Index normal = normals.per_corner() ? normals.corner_values[c] : mesh.face_indices[c];
-          append_number(out, static_cast<std::int64_t>(normal) + 1);
-        }
-        out += '\n';
+        append_face(mesh, document.corner_texcoords, normals, writes_normals, face, out);
         ++face;
         break;
       }
