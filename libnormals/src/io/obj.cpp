@@ -121,6 +121,33 @@ void append_float_statement(std::string& out, const char* keyword, Vec3d p) {
   append_coordinates<float>(out, keyword, p);
 }
 
+// Room for what the text will add, counted in one quick pass over its line starts (v, vn, f at the start of a
+// line; three corners a face), so that the arrays do not grow by doubling: each doubling copies the array and
+// keeps both alive, which for a large file was the reader's peak and a tenth of its time. Only a reservation:
+// a file that continues lines or indents its statements just grows as before.
+void reserve_for(std::string_view text, ObjDocument& document, std::vector<std::uint32_t>& face_lines) {
+  std::size_t lines = 1, vertices = 0, normals = 0, faces = 0;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::string_view rest = text.substr(at);
+    vertices += rest.starts_with("v ");
+    normals += rest.starts_with("vn ");
+    faces += rest.starts_with("f ");
+    const std::size_t end = text.find('\n', at);
+    if (end == std::string_view::npos) break;
+    ++lines;
+    at = end + 1;
+  }
+  document.statements.reserve(lines);
+  document.mesh.positions.reserve(vertices);
+  document.normals.reserve(normals);
+  document.mesh.face_offsets.reserve(faces + 1);
+  document.mesh.face_indices.reserve(3 * faces);
+  document.corner_texcoords.reserve(3 * faces);
+  document.corner_normals.reserve(3 * faces);
+  document.face_smoothing_groups.reserve(faces);
+  face_lines.reserve(faces);
+}
+
 }  // namespace
 
 ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress) {
@@ -135,6 +162,7 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
   document.text = document.storage->view();
   const std::string_view all = document.text;
   std::vector<std::uint32_t> face_lines;  // to name the line of a face whose index turns out out of range
+  reserve_for(all, document, face_lines);
   std::uint32_t smoothing_group = 0;
   std::uint32_t line = 1;
   std::string joined;
