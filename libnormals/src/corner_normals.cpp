@@ -106,8 +106,7 @@ void mark_outside_cone(const MeshView<T>& mesh, const NormalsWorkspace& workspac
 }
 
 // The corners of the vertices smooth_ring answered get their vertex's normal (or, indexed, its first fan),
-// walking the corners in order
-// (the vertex pass would write them scattered over the corner array).
+// walking the corners in order (the vertex pass would write them scattered over the corner array).
 template <class T>
 void write_smooth_rings(const MeshView<T>& mesh, std::span<const std::array<double, 4>> vertex_sums, int threads,
                         std::span<Vec3<T>> corner_normals, std::span<Index> corner_fan,
@@ -226,6 +225,9 @@ class CornerFans {
     if (outside_cone_.empty() || !adjacency_.closed_ring[v]) return false;
     const Index begin = adjacency_.offsets[v];
     const Index end = adjacency_.offsets[v + 1];
+    if (!no_crease_)
+      for (Index i = begin; i < end; ++i)
+        if (outside_cone_[adjacency_.corners[i]]) return false;
     // Scalar by scalar (a Vec3d built in memory and reloaded whole stalls): normalized_or_zero's bits, which
     // inside plainly_nonzero's bounds divide by the plain length.
     const double x = vertex_sums[v][0], y = vertex_sums[v][1], z = vertex_sums[v][2];
@@ -233,9 +235,6 @@ class CornerFans {
     if (!detail::plainly_nonzero(length_squared, vertex_sums[v][3], end - begin)) return false;
     const double length = std::sqrt(length_squared);
     const double nx = x / length + 0.0, ny = y / length + 0.0, nz = z / length + 0.0;
-    if (!no_crease_)
-      for (Index i = begin; i < end; ++i)
-        if (outside_cone_[adjacency_.corners[i]]) return false;
     vertex_sums[v] = {nx, ny, nz, smooth_ring_mark};
     if (sink_.corner_normals.empty()) sink_.first_fan[v] = detail::from_double<T>(Vec3d{nx, ny, nz});
     return true;
@@ -484,8 +483,7 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
   std::span<std::array<double, 4>> sums;                   // the fast path's vertex sums, when there is one
   std::span<const std::uint8_t> outside_cone;              // mark_outside_cone's, when smooth_ring may be used
   FanSink<T> sinks[detail::max_workers];
-  if (indexed) {
-    detail::check_adjacency(vertices, mesh.corner_count(), adjacency, "per_corner_normals");
+  if (indexed) {  // after check_adjacency above, so that a wrong adjacency allocates nothing
     indexed->fan_normals.assign(vertices, Vec3<T>{});  // an isolated vertex keeps zero
     indexed->corner_fan.resize(mesh.corner_count());
   }
@@ -530,12 +528,11 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     // crease above zero, and with an adjacency that knows its closed rings.
     if (marked.empty() && marks.face_smoothing_groups.empty() && options.crease_degrees > 1e-6 &&
         !adjacency.closed_ring.empty()) {
+      // At 180 degrees no face pair is a crease: smooth_ring reads no flag, so none is computed.
       scratch.corner_flags.resize(mesh.corner_count());
       outside_cone = scratch.corner_flags;
       if (options.crease_degrees < 180)
         mark_outside_cone(mesh, scratch, options.crease_degrees, options.threads, scratch.corner_flags);
-      else
-        std::fill(scratch.corner_flags.begin(), scratch.corner_flags.end(), std::uint8_t{0});
     }
     gather_fans([&] { return detail::TermGatherer<T>(mesh, adjacency, options.weighting, scratch); });
     write_smooth_rings(mesh, sums, options.threads, corner_normals,

@@ -115,8 +115,8 @@ std::vector<std::array<Index, 2>> read_sharp_edge_list(const std::string& path, 
 
 namespace {
 
-// corners values, the one of corner c being value(source(c)) for a source index below `sources` (each hashed
-// the first time a corner names it).
+// Distinct normals for `corners` corners, corner c's being value(source(c)) with source(c) < `sources`: each
+// source is hashed the first time a corner names it, then looked up by index.
 template <class Source, class Value>
 NormalsAttribute deduplicate(std::size_t corners, std::size_t sources, const Source& source, const Value& value) {
   struct BitsHash {
