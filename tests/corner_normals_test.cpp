@@ -308,7 +308,12 @@ TEST(CornerNormals, TheSmoothRingShortcutChangesNothing) {
   for (std::size_t v = 0; v < bumpy.vertex_count(); v += 7) bumpy.positions[v] = 1.05 * bumpy.positions[v];
   PolygonMesh with_sliver = testing::make_uv_sphere(12, 24, true);
   with_sliver.positions[5] = with_sliver.positions[6];  // a zero-area triangle or two
-  for (const PolygonMesh* mesh : {&bumpy, &with_sliver}) {
+  // Two faces at vertex 0 whose area terms (~1e-400) square to zero but point 135 degrees from the third's:
+  // creases, not degenerate faces (found by the mesh fuzzer).
+  PolygonMesh tiny_faces{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1e-200, 1e-200, 1e-200}},
+                         {0, 3, 6, 9, 12},
+                         {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}};
+  for (const PolygonMesh* mesh : {&bumpy, &with_sliver, &tiny_faces}) {
     const VertexCorners adjacency = build_vertex_corners(view(*mesh));
     VertexCorners analysed = adjacency;
     analysed.closed_ring.clear();

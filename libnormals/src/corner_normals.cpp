@@ -88,17 +88,21 @@ void mark_outside_cone(const MeshView<T>& mesh, const NormalsWorkspace& workspac
                                __builtin_prefetch(&sums[mesh.face_indices[c]]);
                            const std::array<double, 4>& d = terms[f];
                            const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                           const int zero = int{d[0] == 0} & int{d[1] == 0} & int{d[2] == 0};
+                           const int finite = int{std::isfinite(d[3])};
                            for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
                              const std::array<double, 4>& n = sums[mesh.face_indices[c]];
                              const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
                              const double along = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
                              // d . n >= |d| |n| cos(half), with cos(half) >= 0: squared where d . n > 0; a
-                             // degenerate face (zero term) joins any fan; anything not finite is outside.
+                             // degenerate face (a term exactly zero, as classify_interior_edge sees it) joins
+                             // any fan; a term too small or too large to square safely (whose direction the
+                             // full analysis sees unscaled or recomputes) or anything not finite is outside.
                              // Branch-free (ints, not &&): the outcome is unpredictable only where it matters.
                              const double bound = cos_half_squared * dd * nn;
                              const double square = along * along;
-                             const int inside = int{dd == 0} | (int{along > 0} & int{square >= bound} &
-                                                                int{square < 0x1p+1000} & int{bound > 0x1p-1000});
+                             const int inside = zero | (int{along > 0} & int{square >= bound} &
+                                                        int{square < 0x1p+1000} & int{bound > 0x1p-1000} & finite);
                              outside[c] = static_cast<std::uint8_t>(inside ^ 1);
                            }
                          }
