@@ -9,6 +9,7 @@
 
 #include "normals/corner_normals.h"
 #include "normals/implicit/gradient.h"
+#include "normals/normal_errors.h"
 #include "normals/vertex_normals.h"
 #include "peers.h"
 
@@ -212,6 +213,14 @@ std::vector<Row> run(const Grid& grid, std::vector<std::string>* skipped) {
             peer->vertex_normals(normals);
           }
           row.vertex_errors = angular_errors(normals, reference);
+          if (const std::optional<Weighting> w = parse_weighting(method); w && grid.estimates) {
+            std::vector<float> estimated(mesh.vertex_count());
+            row.estimate_nanoseconds_per_vertex =
+                per_vertex * median_nanoseconds(1, [&] {
+                  per_vertex_normal_errors(mesh_view, adjacency, {.method = *w, .threads = 1}, std::span(estimated));
+                });
+            row.estimate = estimate_quality(normals, reference, estimated);
+          }
           rows.push_back(std::move(row));
         }
       }

@@ -31,6 +31,7 @@ struct Grid {
   int repetitions = 5;         // timed runs per method and mesh; the median is reported
   double crease_degrees = 30;  // corner normals at crease vertices (cylinder rims, cone apex) use this crease
   std::uint64_t seed = 1;      // irregular tessellations
+  bool estimates = true;       // also the per-vertex error estimate of each registered method (normal_errors.h)
 };
 Grid default_grid();  // every surface, tessellation and method, at resolutions 32, 64, 128
 
@@ -45,9 +46,11 @@ struct Row {
   AngularErrors vertex_errors;  // over vertices with an exact normal, not on a boundary
   std::size_t undefined = 0;    // vertices left out: no exact normal (crease, apex)
   std::size_t boundary = 0;     // vertices left out: on the mesh boundary (one-sided, O(h) for every method)
-  std::optional<AngularErrors> crease_corner_errors;  // per corner at undefined vertices, for our weightings
-  std::optional<double> nanoseconds_per_vertex;       // median, one thread; none for the untimed exact normals
-  std::optional<int> evaluations;                     // implicit gradients: f evaluations per normal
+  std::optional<AngularErrors> crease_corner_errors;      // per corner at undefined vertices, for our weightings
+  std::optional<double> nanoseconds_per_vertex;           // median, one thread; none for the untimed exact normals
+  std::optional<int> evaluations;                         // implicit gradients: f evaluations per normal
+  std::optional<EstimateQuality> estimate;                // Grid::estimates, registered methods: the estimate's quality
+  std::optional<double> estimate_nanoseconds_per_vertex;  // its cost, one run, one thread
 };
 
 // Runs the grid; skips (surface, ico) pairs the surface cannot map, noting them in `skipped`.

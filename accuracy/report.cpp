@@ -36,9 +36,9 @@ const Order* find_order(const std::vector<Order>& orders, const Row& row) {
 std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders) {
   std::string out;
   char line[512];
-  const char* header = "%-34s %-9s %4s %7s %-17s %9s %9s %9s %9s %9s %5s %8s %17s\n";
+  const char* header = "%-34s %-9s %4s %7s %-17s %9s %9s %9s %9s %9s %5s %8s %17s %7s %6s %8s %8s\n";
   std::snprintf(line, sizeof line, header, "surface", "mesh", "N", "verts", "method", "mean deg", "rms deg", "p95 deg",
-                "max deg", "ns/vert", "evals", "left out", "crease mean/max");
+                "max deg", "ns/vert", "evals", "left out", "crease mean/max", "est rho", "bound", "est/true", "est ns");
   out += line;
   std::string previous;
   for (const Row& r : rows) {
@@ -51,12 +51,15 @@ std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders
                                    ? number(r.crease_corner_errors->mean) + " / " + number(r.crease_corner_errors->max)
                                    : "-";
     const std::string evaluations = r.evaluations ? std::to_string(*r.evaluations) : "-";
-    std::snprintf(line, sizeof line, "%-34s %-9s %4d %7zu %-17s %9s %9s %9s %9s %9s %5s %8s %17s\n", r.surface.c_str(),
-                  std::string(surfaces::to_string(r.tessellation)).c_str(), r.resolution, r.vertices, r.method.c_str(),
-                  number(r.vertex_errors.mean).c_str(), number(r.vertex_errors.rms).c_str(),
+    std::snprintf(line, sizeof line, "%-34s %-9s %4d %7zu %-17s %9s %9s %9s %9s %9s %5s %8s %17s %7s %6s %8s %8s\n",
+                  r.surface.c_str(), std::string(surfaces::to_string(r.tessellation)).c_str(), r.resolution, r.vertices,
+                  r.method.c_str(), number(r.vertex_errors.mean).c_str(), number(r.vertex_errors.rms).c_str(),
                   number(r.vertex_errors.p95).c_str(), number(r.vertex_errors.max).c_str(),
                   optional_number(r.nanoseconds_per_vertex, "%.0f").c_str(), evaluations.c_str(), left_out.c_str(),
-                  crease.c_str());
+                  crease.c_str(), r.estimate ? number(r.estimate->rank_correlation, "%.2f").c_str() : "-",
+                  r.estimate ? (number(100 * r.estimate->bounded, "%.0f") + "%").c_str() : "-",
+                  r.estimate ? number(r.estimate->median_ratio).c_str() : "-",
+                  optional_number(r.estimate_nanoseconds_per_vertex, "%.0f").c_str());
     out += line;
   }
 
@@ -93,14 +96,17 @@ std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders
   }
   out +=
       "\nexact: every error below 1e-9 degrees (rounding); left out: vertices without an exact normal + "
-      "boundary vertices; crease: per-corner error at the left-out crease vertices\n";
+      "boundary vertices; crease: per-corner error at the left-out crease vertices; est: the per-vertex error "
+      "estimate (normal_errors.h): Spearman rank correlation with the true error, the share of vertices it bounds, "
+      "the median estimate / true error, its cost\n";
   return out;
 }
 
 std::string csv(const std::vector<Row>& rows, const std::vector<Order>& orders) {
   std::string out =
       "surface,tessellation,resolution,vertices,mean_edge,method,count,missing,mean_deg,rms_deg,p95_deg,max_deg,"
-      "ns_per_vertex,evaluations,undefined,boundary,crease_mean_deg,crease_max_deg,order\n";
+      "ns_per_vertex,evaluations,undefined,boundary,crease_mean_deg,crease_max_deg,order,estimate_rank_correlation,"
+      "estimate_bounded,estimate_median_ratio,estimate_ns_per_vertex\n";
   for (const Row& r : rows) {
     const Order* o = find_order(orders, r);
     out += "\"" + r.surface + "\"," + std::string(surfaces::to_string(r.tessellation)) + "," +
@@ -113,7 +119,11 @@ std::string csv(const std::vector<Row>& rows, const std::vector<Order>& orders) 
            std::to_string(r.boundary) + "," +
            (r.crease_corner_errors ? number(r.crease_corner_errors->mean, "%.6g") : "") + "," +
            (r.crease_corner_errors ? number(r.crease_corner_errors->max, "%.6g") : "") + "," +
-           (o && o->order ? number(*o->order, "%.3f") : "") + "\n";
+           (o && o->order ? number(*o->order, "%.3f") : "") + "," +
+           (r.estimate ? number(r.estimate->rank_correlation, "%.4f") : "") + "," +
+           (r.estimate ? number(r.estimate->bounded, "%.4f") : "") + "," +
+           (r.estimate ? number(r.estimate->median_ratio, "%.4g") : "") + "," +
+           (r.estimate_nanoseconds_per_vertex ? number(*r.estimate_nanoseconds_per_vertex, "%.1f") : "") + "\n";
   }
   return out;
 }
@@ -138,6 +148,11 @@ std::string json(const std::vector<Row>& rows, const std::vector<Order>& orders)
     row["ns_per_vertex"] = r.nanoseconds_per_vertex ? nlohmann::json(*r.nanoseconds_per_vertex) : nullptr;
     row["evaluations"] = r.evaluations ? nlohmann::json(*r.evaluations) : nullptr;
     row["crease_corner_errors"] = r.crease_corner_errors ? errors_json(*r.crease_corner_errors) : nullptr;
+    row["estimate"] = r.estimate ? nlohmann::json{{"rank_correlation", r.estimate->rank_correlation},
+                                                  {"bounded", r.estimate->bounded},
+                                                  {"median_ratio", r.estimate->median_ratio},
+                                                  {"ns_per_vertex", r.estimate_nanoseconds_per_vertex.value_or(0)}}
+                                 : nlohmann::json(nullptr);
     out["rows"].push_back(row);
   }
   for (const Order& o : orders)

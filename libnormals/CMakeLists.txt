@@ -15,6 +15,7 @@ add_library(normals_core
   src/vertex_corners.cpp
   src/vertex_normals.cpp
   src/methods.cpp
+  src/normal_errors.cpp
   src/weld.cpp
 )
 add_library(normals::core ALIAS normals_core)

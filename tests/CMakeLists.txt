@@ -15,6 +15,7 @@ add_executable(normals_tests
   face_normals_test.cpp
   fast_path_test.cpp
   fit_test.cpp
+  normal_errors_test.cpp
   implicit_test.cpp
   orientation_weld_test.cpp
   surfaces_test.cpp

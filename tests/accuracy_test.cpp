@@ -148,6 +148,29 @@ TEST(Accuracy, CreaseVerticesAreLeftOutAndMeasuredPerCorner) {
   EXPECT_EQ(rows[3].vertex_errors.max, 0);
 }
 
+// The per-vertex error estimate on irregular meshes fine enough for a model of the three-ring: it ranks the
+// vertices as their true errors do, bounds the truth almost everywhere, and is not far above it. Measured:
+// rank correlation 0.88-1.00, 96-100% bounded, median estimate / truth 2.0-2.6.
+TEST(Accuracy, TheErrorEstimateRanksAndBoundsTheTrueErrors) {
+  std::size_t checked = 0;
+  for (const Row& r : measured()) {
+    if (r.tessellation != Tessellation::irregular || r.resolution < 64 || r.surface_name == "heightfield") continue;
+    if (!parse_weighting(r.method)) {
+      EXPECT_FALSE(r.estimate.has_value()) << r.method;
+      continue;
+    }
+    ASSERT_TRUE(r.estimate.has_value()) << r.method;
+    const std::string what = r.surface_name + " " + std::to_string(r.resolution) + " " + r.method;
+    EXPECT_EQ(r.estimate->count, r.vertex_errors.count) << what;
+    EXPECT_GE(r.estimate->rank_correlation, 0.8) << what;
+    EXPECT_GE(r.estimate->bounded, 0.9) << what;
+    EXPECT_GE(r.estimate->median_ratio, 1.0) << what;
+    EXPECT_LE(r.estimate->median_ratio, 3.0) << what;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2u * 2u * 6u);  // two surfaces, two resolutions, every registered method
+}
+
 TEST(Accuracy, FormatsAndUnknownMethods) {
   accuracy::Grid grid;
   grid.surfaces = {"sphere"};
@@ -158,9 +181,11 @@ TEST(Accuracy, FormatsAndUnknownMethods) {
   const std::vector<Row> rows = accuracy::run(grid);
   const auto orders = accuracy::convergence_orders(rows);
   const std::string csv = accuracy::format_rows(rows, orders, accuracy::Format::csv);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "surface,tessellation,resolution,vertices,mean_edge,method,count,missing,mean_deg,rms_deg,p95_deg,max_deg,"
-            "ns_per_vertex,evaluations,undefined,boundary,crease_mean_deg,crease_max_deg,order");
+  EXPECT_EQ(
+      csv.substr(0, csv.find('\n')),
+      "surface,tessellation,resolution,vertices,mean_edge,method,count,missing,mean_deg,rms_deg,p95_deg,max_deg,"
+      "ns_per_vertex,evaluations,undefined,boundary,crease_mean_deg,crease_max_deg,order,estimate_rank_correlation,"
+      "estimate_bounded,estimate_median_ratio,estimate_ns_per_vertex");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
   EXPECT_NE(accuracy::format_rows(rows, orders, accuracy::Format::json).find("\"method\": \"max\""), std::string::npos);
   // Max is exact on the sphere: the order table says so instead of fitting a slope to rounding.

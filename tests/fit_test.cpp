@@ -61,6 +61,32 @@ TEST(JetFit, ExactOnACubicHeightFunctionOverItsTangentPlane) {
   }
 }
 
+TEST(QuarticModel, ReproducesAQuarticHeightFunctionAndItsNormal) {
+  // On the graph of a quartic over the plane of n: the model's normal is the graph's at p, and a point of the
+  // graph lifted onto the model stays where it is (to rounding); a point off it moves along n onto it.
+  const auto [n, u, v] = tilted_frame();
+  const Vec3d p{0.5, -1.25, 2};
+  const auto quartic = [](double x, double y) {
+    return 0.05 * x - 0.025 * y + 0.05 * x * x - 0.075 * x * y + 0.025 * y * y + 0.04 * x * x * x - 0.015 * y * y * y +
+           0.03 * x * x * x * x - 0.02 * x * x * y * y + 0.01 * x * y * y * y;
+  };
+  const Vec3d truth = normalized_or_zero(n - 0.05 * u + 0.025 * v);
+  for (const double radius : {0.3, 1e3}) {
+    const auto height = [&](double x, double y) { return radius * quartic(x / radius, y / radius); };
+    std::vector<Vec3d> points = graph_points(p, n, u, v, 30, radius, height);
+    const std::vector<Vec3d> copy = points;
+    const std::optional<detail::QuarticModel> model = detail::fit_quartic_model(p, n, points);
+    ASSERT_TRUE(model.has_value()) << radius;
+    EXPECT_LT(testing::angle_between(model->normal(), truth), 1e-10) << radius;
+    for (const Vec3d& q : copy) EXPECT_LT(length(model->lifted(q) - q), 1e-12 * radius) << radius;
+    const Vec3d off = copy[0] + 0.1 * radius * n;
+    EXPECT_LT(length(model->lifted(off) - copy[0]), 1e-12 * radius) << radius;
+  }
+  // Fewer than 16 points: no model.
+  std::vector<Vec3d> few = graph_points(p, n, u, v, 15, 0.3, quartic);
+  EXPECT_FALSE(detail::fit_quartic_model(p, n, few).has_value());
+}
+
 TEST(JetFit, FewPointsFallBackToTheQuadricAndASharpFeatureToNothing) {
   const auto [n, u, v] = tilted_frame();
   const Vec3d p{0, 0, 0};

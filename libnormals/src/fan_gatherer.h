@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geometry.h"
+#include "neighbour_rings.h"
 #include "normals/face_normals.h"
 #include "normals/methods.h"
 #include "normals/vertex_normals.h"
@@ -210,7 +211,12 @@ template <class T, class Faces>
 class FanGatherer {
  public:
   FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, Faces faces)
-      : mesh_(mesh), adjacency_(adjacency), weighting_(weighting), fit_(is_fit(weighting)), faces_(faces) {}
+      : mesh_(mesh),
+        adjacency_(adjacency),
+        weighting_(weighting),
+        fit_(is_fit(weighting)),
+        faces_(faces),
+        rings_(mesh, adjacency) {}
 
   void prefetch(Index) const {}  // face data in face order or recomputed: nothing worth asking for
 
@@ -272,60 +278,24 @@ class FanGatherer {
   // faces. Keeps `normal` where the fit is ill-posed or the vertex is a sharp feature (quadric_fit.h).
   template <class Entries>
   Vec3d refine_by_fit(const Entries& entries, Vec3d normal) {
-    ring_.clear();
-    // A new stamp marks the ring's vertices (in_ring_): constant-time membership where a search of the ring
-    // would be quadratic in its size.
-    if (in_ring_.empty() || ++ring_stamp_ == 0) {
-      in_ring_.assign(mesh_.vertex_count(), 0);
-      ring_stamp_ = 1;
-    }
-    Index center = 0;
-    for (const Index i : entries) {
-      center = mesh_.face_indices[adjacency_.corners[i]];
-      add_face_vertices(adjacency_.faces[i], center);
-    }
+    const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];  // entries are never empty here
+    rings_.start(center);
+    for (const Index i : entries) rings_.add_face(adjacency_.faces[i]);
     const bool whole = entries.size() == adjacency_.offsets[center + 1] - adjacency_.offsets[center];
     const Vec3d p = to_double(mesh_.positions[center]);
-    const std::size_t one_ring = ring_.size();
+    const std::size_t one_ring = rings_.size();
     if (whole && weighting_ == Weighting::jet) {
-      widen_ring(center, 0);
-      if (ring_.size() < 12) widen_ring(center, one_ring);
+      rings_.widen(0);
+      if (rings_.size() < 12) rings_.widen(one_ring);
       // Refused (a point of the wider ring too steep: a coarse mesh's strong curvature, or a feature within
       // the two-ring): the estimate stays. Measured: the quadric over the one-ring instead is worse than it on
       // coarse irregular tori (1.66 against 1.41 degrees at 16 edges around).
-      const std::optional<Vec3d> fitted = jet_fit_normal(p, normal, ring_points(ring_.size()));
+      const std::optional<Vec3d> fitted = jet_fit_normal(p, normal, rings_.points(rings_.size()));
       return fitted ? *fitted : normal;
     }
-    if (whole && ring_.size() < 5) widen_ring(center, 0);
-    const std::optional<Vec3d> fitted = quadric_fit_normal(p, normal, ring_points(ring_.size()));
+    if (whole && rings_.size() < 5) rings_.widen(0);
+    const std::optional<Vec3d> fitted = quadric_fit_normal(p, normal, rings_.points(rings_.size()));
     return fitted ? *fitted : normal;
-  }
-
-  // The positions of the first `count` ring vertices, in points_ (which the fits reorder and overwrite).
-  std::span<Vec3d> ring_points(std::size_t count) {
-    points_.clear();
-    for (std::size_t k = 0; k < count; ++k) points_.push_back(to_double(mesh_.positions[ring_[k]]));
-    return points_;
-  }
-
-  // Adds the vertices of every face around the ring's vertices from `outer` on (the outermost ring): one ring more.
-  void widen_ring(Index center, std::size_t outer) {
-    const std::size_t inner = ring_.size();
-    for (std::size_t k = outer; k < inner; ++k) {
-      const Index w = ring_[k];
-      for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e)
-        add_face_vertices(adjacency_.faces[e], center);
-    }
-  }
-
-  void add_face_vertices(Index face, Index center) {
-    for (Index c = mesh_.face_offsets[face]; c < mesh_.face_offsets[face + 1]; ++c) {
-      const Index w = mesh_.face_indices[c];
-      if (w != center && in_ring_[w] != ring_stamp_) {
-        in_ring_[w] = ring_stamp_;
-        ring_.push_back(w);
-      }
-    }
   }
 
   // Re-sums the terms sorted by value, so that sum and decision do not depend on the order of faces or
@@ -360,11 +330,8 @@ class FanGatherer {
   Weighting weighting_;
   bool fit_;  // quadric or jet: the weighted normal refined by refine_by_fit
   Faces faces_;
-  std::vector<Term> terms_;             // scratch of the canonical path, reused across the vertices of one worker
-  std::vector<Index> ring_;             // scratch of the fit: neighbour vertices
-  std::vector<std::uint32_t> in_ring_;  // per vertex: ring_stamp_ while it is in ring_
-  std::uint32_t ring_stamp_ = 0;
-  std::vector<Vec3d> points_;
+  std::vector<Term> terms_;  // scratch of the canonical path, reused across the vertices of one worker
+  NeighbourRings<T> rings_;  // scratch of the fit
 };
 
 }  // namespace normals::detail

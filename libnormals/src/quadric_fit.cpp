@@ -45,7 +45,7 @@ bool solve_normal_equations(std::array<std::array<double, n>, n> m, std::array<d
 // matter most: the model is a Taylor expansion about p). The normal equations are summed a block of points at
 // a time, one dot product over the block per entry, which vectorizes.
 template <int n, class Row>
-bool fit(std::span<const Vec3d> local, Row row, std::array<double, n>& x) {
+bool fit(std::span<const Vec3d> local, Row row, std::array<double, n>& x, double relative_pivot = 1e-6) {
   constexpr std::size_t block = 32;
   std::array<std::array<double, n>, n> m{};
   std::array<double, n> r{};
@@ -75,20 +75,21 @@ bool fit(std::span<const Vec3d> local, Row row, std::array<double, n>& x) {
   }
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) m[i][j] = m[j][i];
-  // 1e-6: the normal equations square the condition number (here at most 1e6); beyond, the fit is too
-  // sensitive to where the points happen to lie to be worth more than a lower-order one.
-  return solve_normal_equations<n>(m, r, x, 1e-6);
+  // 1e-6 by default: the normal equations square the condition number (here at most 1e6); beyond, the fit
+  // is too sensitive to where the points happen to lie to be worth more than a lower-order one.
+  return solve_normal_equations<n>(m, r, x, relative_pivot);
 }
 
-// The neighbours relative to p, scaled, in a canonical order and in the frame (t1, t2, n0) of the estimate:
-// false where the fit is ill-posed (fewer than 3 points, no extent, no tangent) or p is a sharp feature.
-bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> local, Vec3d& t1, Vec3d& t2) {
+// The neighbours relative to p, times `scale`, in a canonical order and in the frame (t1, t2, n0) of the
+// estimate: false where the fit is ill-posed (fewer than 3 points, no extent, no tangent) or p is a sharp
+// feature.
+bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> local, Vec3d& t1, Vec3d& t2, double& scale) {
   if (local.size() < 3) return false;
   double extent = 0;
   for (const Vec3d& q : local) extent = std::fmax(extent, max_abs_component(q - p));
   if (!(extent > 0) || !std::isfinite(extent)) return false;
   // Exact power-of-two scale to extent in [0.5, 1): conditions the columns x^2 against x alike at every size.
-  const double scale = std::ldexp(1.0, -std::ilogb(extent) - 1);
+  scale = std::ldexp(1.0, -std::ilogb(extent) - 1);
   for (Vec3d& q : local) q = scale * (q - p);
   // A canonical order (nearest first, ties by coordinates), so that the sums and the frame do not depend on the
   // order of faces or vertices in the input: the least-squares solve would amplify its rounding.
@@ -147,14 +148,15 @@ std::optional<Vec3d> tilted(Vec3d n0, Vec3d t1, Vec3d t2, double dx, double dy) 
 
 std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
   Vec3d t1, t2;
-  double dx = 0, dy = 0;
-  if (!to_local_frame(p, n0, neighbours, t1, t2) || !quadric_slopes(neighbours, dx, dy)) return std::nullopt;
+  double dx = 0, dy = 0, scale;
+  if (!to_local_frame(p, n0, neighbours, t1, t2, scale) || !quadric_slopes(neighbours, dx, dy)) return std::nullopt;
   return tilted(n0, t1, t2, dx, dy);
 }
 
 std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
   Vec3d t1, t2;
-  if (!to_local_frame(p, n0, neighbours, t1, t2)) return std::nullopt;
+  double scale;
+  if (!to_local_frame(p, n0, neighbours, t1, t2, scale)) return std::nullopt;
   double dx = 0, dy = 0;
   std::array<double, 9> cubic;
   if (neighbours.size() >= 12 && fit<9>(
@@ -170,6 +172,39 @@ std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbou
     return std::nullopt;
   }
   return tilted(n0, t1, t2, dx, dy);
+}
+
+// The quartic's monomials span x to x^4 over points at 0.1-1 (scaled): its normal equations' pivots fall to
+// ~1e-8 of the largest on well-spread rings (measured: 1e-6 refused a sixth of a uv ellipsoid's vertices), so
+// the threshold only refuses the undetermined.
+constexpr double quartic_relative_pivot = 1e-12;
+
+std::optional<QuarticModel> fit_quartic_model(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
+  QuarticModel model;
+  model.p = p;
+  model.n0 = n0;
+  if (neighbours.size() < 16 || !to_local_frame(p, n0, neighbours, model.t1, model.t2, model.scale) ||
+      !fit<14>(neighbours, quartic_terms, model.coefficients, quartic_relative_pivot))
+    return std::nullopt;
+  return model;
+}
+
+std::array<double, 14> quartic_terms(double x, double y) {
+  const double xx = x * x, yy = y * y, xy = x * y;
+  return {x, y, xx, xy, yy, xx * x, xx * y, x * yy, yy * y, xx * xx, xx * xy, xx * yy, xy * yy, yy * yy};
+}
+
+Vec3d QuarticModel::normal() const {
+  return normalized_or_zero(n0 - coefficients[0] * t1 - coefficients[1] * t2);
+}
+
+Vec3d QuarticModel::lifted(Vec3d q) const {
+  const Vec3d d = scale * (q - p);
+  const double x = dot(d, t1), y = dot(d, t2);
+  const std::array<double, 14> terms = quartic_terms(x, y);
+  double z = 0;
+  for (int i = 0; i < 14; ++i) z += coefficients[i] * terms[i];
+  return p + (1 / scale) * (x * t1 + y * t2 + z * n0);  // exact: scale is a power of two
 }
 
 }  // namespace normals::detail

@@ -1,6 +1,7 @@
 // The fit refinements behind Weighting::quadric and Weighting::jet. Internal.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <span>
 
@@ -28,5 +29,25 @@ std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neig
 // more than unknowns, so that the fit averages rather than interpolates) and a well-conditioned system;
 // otherwise it is the quadric fit over the same points.
 std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours);
+
+// The quartic height function about p behind the error estimates (normal_errors.h): in the frame (t1, t2, n0)
+// of the estimate n0, with the same weights, canonical order, scaling and sharp-feature rule as the fits above,
+//   z = sum of c_i m_i(x, y) over the 14 monomials m_i = x^a y^b, 1 <= a + b <= 4 (quartic_terms' order),
+// in coordinates scaled by `scale` (a power of two) about p.
+struct QuarticModel {
+  Vec3d p, n0, t1, t2;
+  double scale = 1;
+  std::array<double, 14> coefficients{};
+
+  Vec3d normal() const;         // the model's exact normal at p
+  Vec3d lifted(Vec3d q) const;  // q moved along n0 onto the model: the same tangent coordinates, the model's height
+};
+
+// x, y, x^2, x y, y^2, x^3, ..., y^4: the model's monomials.
+std::array<double, 14> quartic_terms(double x, double y);
+
+// Needs at least 16 neighbours (two more than unknowns) and a well-conditioned system; nullopt otherwise or at
+// a sharp feature. `neighbours` is scratch, as above.
+std::optional<QuarticModel> fit_quartic_model(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours);
 
 }  // namespace normals::detail

@@ -22,4 +22,17 @@ struct AngularErrors {
 // estimates.size() == references.size().
 AngularErrors angular_errors(std::span<const Vec3d> estimates, std::span<const Vec3d> references);
 
+// How well per-element error estimates (normal_errors.h) predict the true errors.
+struct EstimateQuality {
+  std::size_t count = 0;        // pairs measured: as angular_errors counts them
+  double rank_correlation = 0;  // Spearman's, in [-1, 1] (average ranks for ties; 0 when either side is constant)
+  double bounded = 0;           // fraction of the pairs whose true error is at most the estimate, in [0, 1]
+  double median_ratio = 0;      // median of estimate / true error, true errors below 1e-9 degrees counted as 1e-9
+};
+
+// Over the pairs angular_errors measures. Precondition (std::invalid_argument otherwise): the three spans have
+// the same size.
+EstimateQuality estimate_quality(std::span<const Vec3d> estimates, std::span<const Vec3d> references,
+                                 std::span<const float> estimated_degrees);
+
 }  // namespace normals

@@ -1,0 +1,169 @@
+#include "normals/normal_errors.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "fan_gatherer.h"
+#include "geometry.h"
+#include "neighbour_rings.h"
+#include "parallel.h"
+#include "quadric_fit.h"
+
+namespace normals {
+namespace {
+
+constexpr Index no_vertex = ~Index{0};
+constexpr double degrees_per_radian = 180 / std::numbers::pi;
+
+// The estimates of one worker's vertices, with its scratch (rings, the moved neighbourhood).
+template <class T>
+class ErrorEstimator {
+ public:
+  ErrorEstimator(const MeshView<T>& mesh, const VertexCorners& adjacency, const NormalErrorOptions& options)
+      : mesh_(mesh),
+        adjacency_(adjacency),
+        options_(options),
+        method_(mesh, adjacency, options.method, {&mesh}),
+        max_(mesh, adjacency, Weighting::max, {&mesh}),
+        rings_(mesh, adjacency),
+        local_of_(mesh.vertex_count(), no_vertex) {}
+
+  float estimate(Index v, NormalErrorReport& report) {
+    const Vec3d normal = method_.vertex(v).normal;
+    if (normal == Vec3d{}) {
+      ++report.undefined;
+      return 180;
+    }
+    const Vec3d frame = max_.vertex(v).normal;
+    if (const std::optional<double> modelled = frame == Vec3d{} ? std::nullopt : on_model(v, frame)) {
+      ++report.modelled;
+      return static_cast<float>(std::fmin(180.0, options_.safety * *modelled));
+    }
+    ++report.coned;
+    return static_cast<float>(cone(v, normal));
+  }
+
+ private:
+  // The method's error, in degrees, on the quartic model of the three-ring in the frame of n0; none where no
+  // model fits or the method gives no normal there.
+  std::optional<double> on_model(Index v, Vec3d n0) {
+    rings_.start(v);
+    for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) rings_.add_face(adjacency_.faces[e]);
+    const std::size_t one_ring = rings_.size();
+    rings_.widen(0);
+    const std::size_t two_ring = rings_.size();
+    rings_.widen(one_ring);
+    // The three-ring; on a mesh too coarse for its curvature (a point of it too steep), the two-ring alone.
+    const Vec3d p = detail::to_double(mesh_.positions[v]);
+    std::optional<detail::QuarticModel> model = detail::fit_quartic_model(p, n0, rings_.points(rings_.size()));
+    if (!model) model = detail::fit_quartic_model(p, n0, rings_.points(two_ring));
+    if (!model) return std::nullopt;
+    move_onto_model(v, two_ring, *model);
+    const MeshView<double> local = view(local_);
+    const VertexCorners local_adjacency = build_vertex_corners(local);
+    detail::FanGatherer<double, detail::RecomputedFaces<double>> method(local, local_adjacency, options_.method,
+                                                                        {&local});
+    const Vec3d moved = method.vertex(0).normal;
+    if (moved == Vec3d{}) return std::nullopt;
+    return detail::angle_between(moved, model->normal()) * degrees_per_radian;
+  }
+
+  // local_: the faces around v and around its first `inner` ring vertices (the two-ring: what the widest method,
+  // the jet on a sparse ring, reads), in face order, their vertices moved onto the model; v is vertex 0.
+  void move_onto_model(Index v, std::size_t inner, const detail::QuarticModel& model) {
+    faces_.clear();
+    for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) faces_.push_back(adjacency_.faces[e]);
+    for (std::size_t k = 0; k < inner; ++k) {
+      const Index w = rings_.vertices()[k];
+      for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e) faces_.push_back(adjacency_.faces[e]);
+    }
+    std::sort(faces_.begin(), faces_.end());
+    faces_.erase(std::unique(faces_.begin(), faces_.end()), faces_.end());
+    local_.positions.clear();
+    local_.face_offsets.assign(1, 0);
+    local_.face_indices.clear();
+    used_.clear();
+    local_index(v, model);
+    for (const Index f : faces_) {
+      for (Index c = mesh_.face_offsets[f]; c < mesh_.face_offsets[f + 1]; ++c)
+        local_.face_indices.push_back(local_index(mesh_.face_indices[c], model));
+      local_.face_offsets.push_back(static_cast<Index>(local_.face_indices.size()));
+    }
+    for (const Index w : used_) local_of_[w] = no_vertex;
+  }
+
+  Index local_index(Index w, const detail::QuarticModel& model) {
+    if (local_of_[w] == no_vertex) {
+      local_of_[w] = static_cast<Index>(local_.positions.size());
+      local_.positions.push_back(model.lifted(detail::to_double(mesh_.positions[w])));
+      used_.push_back(w);
+    }
+    return local_of_[w];
+  }
+
+  // The widest angle between `normal` and the normal of a face at v, in degrees; 180 when every face is
+  // degenerate.
+  double cone(Index v, Vec3d normal) const {
+    double widest = -1;
+    for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) {
+      const Index f = adjacency_.faces[e];
+      const Index first = mesh_.face_offsets[f];
+      const FaceNormal face =
+          face_normal(mesh_.positions, mesh_.face_indices.subspan(first, mesh_.face_offsets[f + 1] - first));
+      if (face.normal != Vec3d{}) widest = std::fmax(widest, detail::angle_between(normal, face.normal));
+    }
+    return widest < 0 ? 180 : widest * degrees_per_radian;
+  }
+
+  const MeshView<T>& mesh_;
+  const VertexCorners& adjacency_;
+  NormalErrorOptions options_;
+  detail::FanGatherer<T, detail::RecomputedFaces<T>> method_, max_;
+  detail::NeighbourRings<T> rings_;
+  std::vector<Index> local_of_;  // per mesh vertex: its index in local_, or no_vertex
+  std::vector<Index> used_;      // the mesh vertices local_ holds
+  std::vector<Index> faces_;
+  PolygonMesh local_;
+};
+
+// Vertices per worker below which another thread is not worth starting (an estimate takes ~10 us).
+constexpr std::size_t estimates_per_worker = 256;
+
+}  // namespace
+
+template <class T>
+NormalErrorReport per_vertex_normal_errors(const MeshView<T>& mesh, const VertexCorners& adjacency,
+                                           const NormalErrorOptions& options, std::span<float> degrees) {
+  check_structure(mesh, "per_vertex_normal_errors");
+  if (adjacency.offsets.size() != mesh.vertex_count() + 1 || adjacency.corners.size() != mesh.corner_count())
+    throw std::invalid_argument("per_vertex_normal_errors: adjacency does not match the mesh");
+  if (degrees.size() != mesh.vertex_count())
+    throw std::invalid_argument("per_vertex_normal_errors: degrees must have one entry per vertex");
+  if (!(options.safety > 0) || !std::isfinite(options.safety))
+    throw std::invalid_argument("per_vertex_normal_errors: safety must be positive and finite");
+  NormalErrorReport reports[detail::max_workers];
+  detail::parallel_for(mesh.vertex_count(), options.threads, estimates_per_worker,
+                       [&](int worker, std::size_t begin, std::size_t end) {
+                         ErrorEstimator<T> estimator(mesh, adjacency, options);
+                         for (std::size_t v = begin; v < end; ++v)
+                           degrees[v] = estimator.estimate(static_cast<Index>(v), reports[worker]);
+                       });
+  NormalErrorReport total;
+  for (const NormalErrorReport& r : reports) {
+    total.modelled += r.modelled;
+    total.coned += r.coned;
+    total.undefined += r.undefined;
+  }
+  return total;
+}
+
+template NormalErrorReport per_vertex_normal_errors(const MeshView<float>&, const VertexCorners&,
+                                                    const NormalErrorOptions&, std::span<float>);
+template NormalErrorReport per_vertex_normal_errors(const MeshView<double>&, const VertexCorners&,
+                                                    const NormalErrorOptions&, std::span<float>);
+
+}  // namespace normals
