@@ -1,4 +1,5 @@
 // `normals compute IN -o OUT`: read a mesh, compute its normals, write it back with them.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -27,6 +28,7 @@ struct ComputeOptions {
   bool quiet = false;
   bool keep_existing = false;
   bool write_oriented = false;
+  bool confidence = false;
 };
 
 constexpr std::size_t max_warnings_shown = 10;
@@ -59,6 +61,22 @@ void print_warnings(const io::MeshFile& file, const std::string& input) {
     std::fprintf(stderr, "warning: %s: %zu more warnings\n", input.c_str(), file.warnings.size() - max_warnings_shown);
 }
 
+// --stats with --confidence: how the estimated errors are distributed, and how they were estimated.
+std::string error_distribution(std::vector<float> errors, const NormalErrorReport& report) {
+  if (errors.empty()) return "estimated error: no vertices\n";
+  std::sort(errors.begin(), errors.end());
+  const auto at = [&](double q) {
+    return errors[static_cast<std::size_t>(q * static_cast<double>(errors.size() - 1))];
+  };
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "estimated error (degrees): median %.3g, p90 %.3g, p99 %.3g, max %.3g\n"
+                "  modelled %zu, cone of faces %zu, no normal %zu\n",
+                at(0.5), at(0.9), at(0.99), static_cast<double>(errors.back()), report.modelled, report.coned,
+                report.undefined);
+  return text;
+}
+
 int run_compute(const ComputeOptions& options) {
   if (options.in_place == !options.output.empty())
     throw CLI::ValidationError("compute", "give exactly one of -o OUT and --in-place");
@@ -70,6 +88,13 @@ int run_compute(const ComputeOptions& options) {
   const io::FileFormat format = output_format(options, output);
   if (options.write_oriented && !options.normals.orient)
     throw CLI::ValidationError("--write-oriented", "needs --orient");
+  if (options.confidence && format != io::FileFormat::ply && format != io::FileFormat::gltf &&
+      format != io::FileFormat::glb)
+    throw CLI::ValidationError("--confidence", std::string(io::to_string(format)) +
+                                                   " cannot carry a value per vertex beside the normal: write .ply "
+                                                   "(property normal_error) or .gltf/.glb (attribute _NORMAL_ERROR)");
+  if (options.confidence && options.keep_existing)
+    throw CLI::ValidationError("--confidence", "estimates computed normals: not with --keep-existing");
 
   auto start = std::chrono::steady_clock::now();
   io::MeshFile file = [&] {
@@ -83,6 +108,7 @@ int run_compute(const ComputeOptions& options) {
   start = std::chrono::steady_clock::now();
   io::NormalsRequest request = normals_request(options.normals, file.mesh().vertex_count());
   request.keep_existing = options.keep_existing;
+  request.estimate_errors = options.confidence;
   io::FileNormals computed = io::compute_file_normals(file, request);
   if (options.write_oriented) io::apply_orientation(file, computed);
   const double compute_ms = milliseconds_since(start);
@@ -93,6 +119,7 @@ int run_compute(const ComputeOptions& options) {
   if (options.ascii) write_options.ply_encoding = io::PlyEncoding::ascii;
   std::vector<std::string> not_carried;
   write_options.not_carried = &not_carried;
+  write_options.normal_errors = computed.vertex_errors;
   io::write_mesh_file(output, file, format, computed.normals, write_options);
   if (!options.quiet)
     for (const std::string& line : not_carried) std::fprintf(stderr, "warning: %s: %s\n", output.c_str(), line.c_str());
@@ -105,6 +132,7 @@ int run_compute(const ComputeOptions& options) {
     text += "vertices " + std::to_string(mesh.vertex_count()) + ", faces " + std::to_string(mesh.face_count()) +
             ", corners " + std::to_string(mesh.corner_count()) + "\n";
     text += io::report_lines(computed.report, options.keep_existing);
+    if (options.confidence) text += error_distribution(computed.vertex_errors, computed.report.errors);
     text += "warnings " + std::to_string(file.warnings.size()) + "\n";
     char times[128];
     std::snprintf(times, sizeof times, "time read %.1f ms, compute %.1f ms, write %.1f ms\n", read_ms, compute_ms,
@@ -133,6 +161,9 @@ Command add_compute_command(CLI::App& app) {
   command->add_flag("--keep-existing", options->keep_existing,
                     "Keep the file's own normals where it has them; compute only the missing ones");
   command->add_flag("--write-oriented", options->write_oriented, "With --orient: also write the faces reoriented");
+  command->add_flag("--confidence", options->confidence,
+                    "Also write each vertex's estimated normal error in degrees (PLY property normal_error, glTF "
+                    "attribute _NORMAL_ERROR; OBJ cannot carry it)");
   command->add_flag("-q,--quiet", options->quiet, "No warnings on stderr");
   command->footer(
       io::formats_help() + "\n\nMethods (--weighting):\n" + method_help() +

@@ -14,6 +14,7 @@
 
 #include "normals/io/mesh_file.h"
 #include "normals/methods.h"
+#include "normals/normal_errors.h"
 #include "normals/shading/image.h"
 #include "normals/shading/scene.h"
 #include "normals/surfaces/tessellate.h"
@@ -155,6 +156,69 @@ TEST_F(Cli, OutputThatCannotCarryNormals) {
   const ProgramRun unknown = run("compute " + in.string() + " -o " + file("out.xyz").string());
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_EQ(listing(), (std::vector<std::string>{"in.obj"}));
+}
+
+// --confidence: the library's estimate of each vertex, as PLY's normal_error and glTF's _NORMAL_ERROR; formats
+// without a place for it refuse before anything is written.
+TEST_F(Cli, ConfidenceWritesEachVertexsEstimatedError) {
+  const PolygonMesh sphere = testing::make_icosphere(2);
+  std::string obj;
+  for (const Vec3d& p : sphere.positions)
+    obj += "v " + std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
+  for (std::size_t f = 0; f < sphere.face_count(); ++f)
+    obj += "f " + std::to_string(sphere.face_indices[3 * f] + 1) + " " +
+           std::to_string(sphere.face_indices[3 * f + 1] + 1) + " " +
+           std::to_string(sphere.face_indices[3 * f + 2] + 1) + "\n";
+  const fs::path in = write("in.obj", obj);
+  const ProgramRun r = run("compute " + in.string() + " -o " + file("out.ply").string() + " --confidence --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("estimated error (degrees): median "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("  modelled 162, cone of faces 0, no normal 0\n"), std::string::npos) << r.err;
+  const io::MeshFile out = io::read_mesh_file(file("out.ply").string());
+  const io::PlyElement* vertex = std::get<io::PlyDocument>(out.document).find("vertex");
+  ASSERT_NE(vertex, nullptr);
+  const io::PlyProperty* written = vertex->find("normal_error");
+  ASSERT_NE(written, nullptr);
+  std::vector<float> expected(out.mesh().vertex_count());
+  per_vertex_normal_errors(view(out.mesh()), build_vertex_corners(view(out.mesh())), {}, std::span(expected));
+  ASSERT_EQ(written->values.size(), expected.size());
+  for (std::size_t v = 0; v < expected.size(); ++v) {
+    EXPECT_EQ(static_cast<float>(written->values[v]), expected[v]) << v;
+    EXPECT_GT(expected[v], 0) << v;
+  }
+  // Again over its own output: the property replaced, not repeated.
+  ASSERT_EQ(
+      run("compute " + file("out.ply").string() + " -o " + file("again.ply").string() + " --confidence").exit_code, 0);
+  const std::string again = slurp(file("again.ply"));
+  EXPECT_EQ(again.find("normal_error"), again.rfind("normal_error"));
+  // Split by a crease: every copy has its source vertex's estimate.
+  ASSERT_EQ(run("compute " + in.string() + " -o " + file("split.ply").string() + " --confidence --crease 5").exit_code,
+            0);
+  const io::MeshFile split = io::read_mesh_file(file("split.ply").string());
+  const io::PlyProperty* copies = std::get<io::PlyDocument>(split.document).find("vertex")->find("normal_error");
+  ASSERT_GT(split.mesh().vertex_count(), expected.size());
+  ASSERT_EQ(copies->values.size(), split.mesh().vertex_count());
+  for (std::size_t v = 0; v < split.mesh().vertex_count(); ++v) {
+    std::size_t source = 0;  // the copies come after the original vertices, at their positions
+    while (source + 1 < expected.size() && out.mesh().positions[source] != split.mesh().positions[v]) ++source;
+    EXPECT_EQ(static_cast<float>(copies->values[v]), expected[source]) << v;
+  }
+  fs::remove(file("split.ply"));
+  // glTF: a scalar float attribute per primitive, with and without splits.
+  for (const std::string crease : {"", " --crease 5"}) {
+    ASSERT_EQ(run("compute " + in.string() + " -o " + file("out.gltf").string() + " --confidence" + crease).exit_code,
+              0);
+    EXPECT_NE(slurp(file("out.gltf")).find("\"_NORMAL_ERROR\""), std::string::npos);
+  }
+  // OBJ cannot carry it; keeping the file's own normals leaves nothing to estimate.
+  const ProgramRun obj_out = run("compute " + in.string() + " -o " + file("out.obj").string() + " --confidence");
+  EXPECT_EQ(obj_out.exit_code, 2);
+  EXPECT_EQ(obj_out.err.substr(0, obj_out.err.find('\n')),
+            "error: --confidence: obj cannot carry a value per vertex beside the normal: write .ply (property "
+            "normal_error) or .gltf/.glb (attribute _NORMAL_ERROR)");
+  EXPECT_EQ(run("compute " + in.string() + " -o " + file("k.ply").string() + " --confidence --keep-existing").exit_code,
+            2);
+  EXPECT_EQ(listing(), (std::vector<std::string>{"again.ply", "in.obj", "out.gltf", "out.ply"}));
 }
 
 TEST_F(Cli, InPlaceRewritesAtomicallyAndNeverDamagesOnError) {

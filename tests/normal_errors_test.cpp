@@ -1,5 +1,7 @@
 // The per-vertex error estimate: against analytic truth on tiny meshes, its fallbacks and degenerate cases,
 // its determinism.
+#include "normals/normal_errors.h"
+
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -7,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include "normals/angular_error.h"
-#include "normals/normal_errors.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
 
@@ -44,9 +45,8 @@ PolygonMesh height_field(int k, double h, Height f) {
 std::vector<float> estimates(const PolygonMesh& mesh, Weighting method, int threads = 1,
                              NormalErrorReport* report = nullptr) {
   std::vector<float> degrees(mesh.vertex_count());
-  const NormalErrorReport r =
-      per_vertex_normal_errors(view(mesh), build_vertex_corners(view(mesh)), {.method = method, .threads = threads},
-                               std::span(degrees));
+  const NormalErrorReport r = per_vertex_normal_errors(view(mesh), build_vertex_corners(view(mesh)),
+                                                       {.method = method, .threads = threads}, std::span(degrees));
   if (report) *report = r;
   return degrees;
 }
@@ -58,7 +58,8 @@ TEST(NormalErrors, OnAQuarticHeightFieldTheEstimateIsTwiceTheTrueError) {
   const PolygonMesh mesh = height_field(4, 0.1, f);
   const Index centre = 2 * 4 * 5;
   const Vec3d truth = normalized_or_zero(Vec3d{0, 0, 1});  // f has no linear terms: level at the centre
-  for (const Weighting w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max, Weighting::quadric}) {
+  for (const Weighting w :
+       {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max, Weighting::quadric}) {
     const Vec3d normal = per_vertex_normals(mesh, {w, 1})[centre];
     const double error = angle_degrees(normal, truth);
     ASSERT_GT(error, 1e-3) << to_string(w);
@@ -100,10 +101,10 @@ TEST(NormalErrors, DegenerateInputIsFiniteByThePolicy) {
   // An isolated vertex and a knife edge (every face degenerate): no direction, 180. A sliver among good faces:
   // finite, within [0, 180].
   PolygonMesh mesh = testing::make_icosphere(2);
-  mesh.positions.push_back({5, 5, 5});                  // isolated
-  const Index a = mesh.add_face({0, 0, 1});              // repeats a vertex: degenerate
+  mesh.positions.push_back({5, 5, 5});       // isolated
+  const Index a = mesh.add_face({0, 0, 1});  // repeats a vertex: degenerate
   (void)a;
-  mesh.positions[7] = mesh.positions[8];                 // a zero-length edge or two
+  mesh.positions[7] = mesh.positions[8];  // a zero-length edge or two
   NormalErrorReport report;
   const std::vector<float> degrees = estimates(mesh, Weighting::jet, 1, &report);
   for (const float d : degrees) {

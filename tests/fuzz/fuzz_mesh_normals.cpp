@@ -1,7 +1,7 @@
 // libFuzzer target beyond the parsers: random small meshes (degenerate ones included) straight into every
 // method. Checks: all outputs finite and unit length or the documented zero, in double and float; corner
 // normals at crease 180 equal the vertex normals, bit for bit, at every vertex whose faces form one fan of a
-// manifold, consistently oriented mesh.
+// manifold, consistently oriented mesh; error estimates in [0, 180].
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include "fuzz_support.h"
 #include "normals/corner_normals.h"
 #include "normals/face_normals.h"
+#include "normals/normal_errors.h"
 
 namespace {
 
@@ -119,6 +120,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   VertexCorners analysed = adjacency;  // without closed rings: every vertex through the full ring analysis
   analysed.closed_ring.clear();
   const std::vector<bool> single_fan = single_fan_vertices(mesh);
+  // Error estimates: finite, in [0, 180], every vertex accounted for.
+  for (const Weighting w : {Weighting::angle, Weighting::jet}) {
+    std::vector<float> degrees(mesh.vertex_count());
+    const NormalErrorReport report =
+        per_vertex_normal_errors(view(mesh), adjacency, {.method = w, .threads = 1}, std::span(degrees));
+    for (const float d : degrees)
+      if (!(d >= 0 && d <= 180)) fuzz::fail("error estimate not in [0, 180]");
+    if (report.modelled + report.coned + report.undefined != mesh.vertex_count())
+      fuzz::fail("error estimates do not account for every vertex");
+  }
   for (const Weighting w : all_weightings()) {
     std::vector<Vec3f> normals_f(mesh.vertex_count());
     per_vertex_normals(mesh_f, adjacency, {w, 1}, std::span(normals_f));

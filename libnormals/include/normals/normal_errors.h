@@ -40,9 +40,9 @@ struct NormalErrorOptions {
 };
 
 struct NormalErrorReport {
-  std::size_t modelled = 0;  // vertices estimated on the quartic model
-  std::size_t coned = 0;     // vertices given the cone of their faces' normals (no model)
-  std::size_t undefined = 0; // vertices with a zero normal (180)
+  std::size_t modelled = 0;   // vertices estimated on the quartic model
+  std::size_t coned = 0;      // vertices given the cone of their faces' normals (no model)
+  std::size_t undefined = 0;  // vertices with a zero normal (180)
 };
 
 // Writes one estimate per vertex, in degrees, in [0, 180].

@@ -19,6 +19,20 @@ void check_request(const NormalsRequest& request, std::size_t vertex_count) {
     if (a >= vertex_count || b >= vertex_count)
       throw std::invalid_argument("sharp edge (" + std::to_string(a) + ", " + std::to_string(b) +
                                   "): vertex index out of range (" + std::to_string(vertex_count) + " vertices)");
+  if (request.estimate_errors && request.keep_existing)
+    throw std::invalid_argument("error estimates are of computed normals: not with keeping the file's own");
+}
+
+// Per file vertex, the error estimate of its (representative's) vertex normal on the computed mesh.
+std::vector<float> vertex_errors_of(const PolygonMesh& mesh, const NormalsRequest& request,
+                                    const std::vector<Index>& representative, NormalErrorReport& report) {
+  std::vector<float> errors(mesh.vertex_count());
+  report = per_vertex_normal_errors(view(mesh), build_vertex_corners(view(mesh)),
+                                    {.method = request.method, .threads = request.threads}, std::span(errors));
+  if (representative.empty()) return errors;
+  std::vector<float> file_errors(representative.size());
+  for (std::size_t v = 0; v < representative.size(); ++v) file_errors[v] = errors[representative[v]];
+  return file_errors;
 }
 
 // Step 1: each vertex's representative, or empty when no two vertices weld. A seam leaves open edges on both
@@ -196,6 +210,7 @@ FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& req
                                   ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped, representative,
                                                       file.format == FileFormat::obj, result)
                                   : vertex_normals_of(file_mesh, *mesh, request, representative, result);
+  if (request.estimate_errors) result.vertex_errors = vertex_errors_of(*mesh, request, representative, report.errors);
   if (request.keep_existing && !has_file_normals(file)) {
     // Nothing of the file's own to keep: every normal is computed.
     report.computed = report.per_corner ? file_mesh.corner_count() : file_mesh.vertex_count();

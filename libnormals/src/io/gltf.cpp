@@ -634,6 +634,16 @@ int normal_accessor(tinygltf::Model& model, const std::vector<Vec3d>& values, Wr
   return index;
 }
 
+// The custom attribute (an underscore: application-specific, glTF 2.0 section 3.7.2.1) of the estimated
+// error of each vertex's normal, in degrees.
+constexpr const char* normal_error_attribute = "_NORMAL_ERROR";
+
+template <std::size_t N>
+int float_accessor(tinygltf::Model& model, const std::vector<std::array<float, N>>& values, int type) {
+  return add_accessor(model, values.data(), values.size() * N * 4, TINYGLTF_TARGET_ARRAY_BUFFER,
+                      TINYGLTF_COMPONENT_TYPE_FLOAT, type, values.size());
+}
+
 // The primitive as an indexed triangle list of `indices` (32-bit, in a new accessor).
 void set_triangle_list(tinygltf::Model& model, tinygltf::Primitive& primitive,
                        const std::vector<std::uint32_t>& indices) {
@@ -671,8 +681,8 @@ DrawnRange drawn_range(const GltfPrimitive& p) {
 struct SplitShare {
   std::map<std::pair<int, DrawnRange>, int> copies;  // (accessor, range) -> its copy
   struct Made {
-    std::vector<Index> sources;  // per output vertex: the primitive's vertex it copies
-    int normal, indices;         // accessors
+    std::vector<Index> sources;   // per output vertex: the primitive's vertex it copies
+    int normal, indices, errors;  // accessors (errors: -1 for none)
   };
   std::map<DrawnRange, Made> made;
 };
@@ -680,8 +690,8 @@ struct SplitShare {
 // Per-corner normals: each primitive keeps its vertices (in their order, with the normal of their first
 // corner's fan) and gains a copy for each further fan, attributes and morph targets copied.
 void split_primitive(tinygltf::Model& model, const GltfDocument& document, const GltfPrimitive& p,
-                     const VertexSplit& split, const NormalsAttribute& normals, std::vector<Index>& local,
-                     SplitShare& share) {
+                     const VertexSplit& split, const NormalsAttribute& normals, std::span<const float> normal_errors,
+                     std::vector<Index>& local, SplitShare& share) {
   tinygltf::Primitive& primitive = primitive_of(model, p);
   const auto copy = [&](int& accessor, const std::vector<Index>& sources) {
     const auto [it, added] = share.copies.try_emplace({accessor, drawn_range(p)}, -1);
@@ -690,10 +700,11 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   };
   if (const auto made = share.made.find(drawn_range(p)); made != share.made.end()) {
     for (auto& [name, accessor] : primitive.attributes)
-      if (name != "NORMAL") copy(accessor, made->second.sources);
+      if (name != "NORMAL" && name != normal_error_attribute) copy(accessor, made->second.sources);
     for (auto& target : primitive.targets)
       for (auto& [name, accessor] : target) copy(accessor, made->second.sources);
     primitive.attributes["NORMAL"] = made->second.normal;
+    if (made->second.errors >= 0) primitive.attributes[normal_error_attribute] = made->second.errors;
     primitive.indices = made->second.indices;
     primitive.mode = TINYGLTF_MODE_TRIANGLES;
     return;
@@ -721,9 +732,15 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   for (Index c = first_corner; c < last_corner; ++c) local[split.corner_vertex[c]] = unset;
 
   for (auto& [name, accessor] : primitive.attributes)
-    if (name != "NORMAL") copy(accessor, sources);
+    if (name != "NORMAL" && name != normal_error_attribute) copy(accessor, sources);
   for (auto& target : primitive.targets)
     for (auto& [name, accessor] : target) copy(accessor, sources);
+  int errors = -1;
+  if (!normal_errors.empty()) {
+    std::vector<std::array<float, 1>> values(sources.size());
+    for (std::size_t i = 0; i < sources.size(); ++i) values[i] = {normal_errors[p.first_vertex + sources[i]]};
+    primitive.attributes[normal_error_attribute] = errors = float_accessor(model, values, TINYGLTF_TYPE_SCALAR);
+  }
   std::vector<Vec3d> values(outputs.size());
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const Index n = split.normal[outputs[i]];
@@ -733,12 +750,13 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   WrittenNormals none;  // split primitives' vertices differ: nothing to share
   primitive.attributes["NORMAL"] = normal_accessor(model, values, none);
   set_triangle_list(model, primitive, indices);
-  share.made[drawn_range(p)] = {std::move(sources), primitive.attributes["NORMAL"], primitive.indices};
+  share.made[drawn_range(p)] = {std::move(sources), primitive.attributes["NORMAL"], primitive.indices, errors};
 }
 
 // Per-vertex normals: each primitive's NORMAL a new accessor of its vertices' normals; its faces rewritten as a
 // triangle list when they were reoriented.
-void set_vertex_normals(tinygltf::Model& model, const GltfDocument& document, const NormalsAttribute& normals) {
+void set_vertex_normals(tinygltf::Model& model, const GltfDocument& document, const NormalsAttribute& normals,
+                        std::span<const float> normal_errors) {
   WrittenNormals written;
   std::map<DrawnRange, const tinygltf::Primitive*> made;
   for (const GltfPrimitive& p : document.primitives) {
@@ -746,6 +764,8 @@ void set_vertex_normals(tinygltf::Model& model, const GltfDocument& document, co
     const auto [same, first] = made.try_emplace(drawn_range(p), &primitive);
     if (!first) {
       primitive.attributes["NORMAL"] = same->second->attributes.at("NORMAL");
+      if (!normal_errors.empty())
+        primitive.attributes[normal_error_attribute] = same->second->attributes.at(normal_error_attribute);
       if (document.faces_rewritten) {
         primitive.indices = same->second->indices;
         primitive.mode = same->second->mode;
@@ -756,6 +776,11 @@ void set_vertex_normals(tinygltf::Model& model, const GltfDocument& document, co
     for (Index v = 0; v < p.vertex_count; ++v)
       values[v] = gltf_normal(normals.values[p.first_vertex + v], document, p.first_vertex + v);
     primitive.attributes["NORMAL"] = normal_accessor(model, values, written);
+    if (!normal_errors.empty()) {
+      std::vector<std::array<float, 1>> errors(p.vertex_count);
+      for (Index v = 0; v < p.vertex_count; ++v) errors[v] = {normal_errors[p.first_vertex + v]};
+      primitive.attributes[normal_error_attribute] = float_accessor(model, errors, TINYGLTF_TYPE_SCALAR);
+    }
     if (document.faces_rewritten) {
       const PolygonMesh& mesh = document.mesh;
       std::vector<std::uint32_t> indices;
@@ -979,15 +1004,17 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, c
                 std::string& out) {
   if (!normals.per_corner() && normals.values.size() != document.mesh.vertex_count())
     throw std::invalid_argument("write_gltf: one normal per vertex expected");
+  if (!options.normal_errors.empty() && options.normal_errors.size() != document.mesh.vertex_count())
+    throw std::invalid_argument("write_gltf: one normal error per vertex expected");
   tinygltf::Model model = document.model->model;  // a copy: the document stays as read
   if (normals.per_corner()) {
     const VertexSplit split = split_vertices_by_corner_normals(document.mesh, normals.corner_values);
     std::vector<Index> local(split.source_vertex.size(), ~Index(0));
     SplitShare share;
     for (const GltfPrimitive& p : document.primitives)
-      split_primitive(model, document, p, split, normals, local, share);
+      split_primitive(model, document, p, split, normals, options.normal_errors, local, share);
   } else {
-    set_vertex_normals(model, document, normals);
+    set_vertex_normals(model, document, normals, options.normal_errors);
   }
   remove_unreferenced(model);
   lay_out_buffers(model, options.binary);
@@ -1032,6 +1059,7 @@ std::string valid_utf8(const std::string& text) {
 // One primitive's vertices: a vertex per distinct (position, normal, texcoord, colour) of its corners.
 struct NewPrimitive {
   std::vector<Vec3d> positions, normals;
+  std::vector<std::array<float, 1>> errors;  // _NORMAL_ERROR, when asked for
   std::vector<std::array<float, 2>> texcoords;
   std::vector<std::array<float, 4>> colors;
   std::vector<std::uint32_t> indices;
@@ -1039,7 +1067,7 @@ struct NewPrimitive {
 };
 
 void add_corner(NewPrimitive& p, const PolygonMesh& mesh, const NormalsAttribute& normals,
-                const MeshAttributes& attributes, Index c) {
+                const MeshAttributes& attributes, std::span<const float> normal_errors, Index c) {
   const Index v = mesh.face_indices[c];
   const bool has_normals = normals.per_corner() || !normals.values.empty();
   const Index n = normals.per_corner() ? normals.corner_values[c] : v;
@@ -1052,16 +1080,11 @@ void add_corner(NewPrimitive& p, const PolygonMesh& mesh, const NormalsAttribute
       const Vec3d value = normals.values[n];
       p.normals.push_back(value == Vec3d{} ? Vec3d{0, 0, 1} : value);  // glTF requires unit normals
     }
+    if (!normal_errors.empty()) p.errors.push_back({normal_errors[v]});
     if (!attributes.texcoords.empty()) p.texcoords.push_back({uv[0], 1 - uv[1]});  // glTF's v runs downwards
     if (!attributes.colors.empty()) p.colors.push_back(colour);
   }
   p.indices.push_back(it->second);
-}
-
-template <std::size_t N>
-int float_accessor(tinygltf::Model& model, const std::vector<std::array<float, N>>& values, int type) {
-  return add_accessor(model, values.data(), values.size() * N * 4, TINYGLTF_TARGET_ARRAY_BUFFER,
-                      TINYGLTF_COMPONENT_TYPE_FLOAT, type, values.size());
 }
 
 int position_accessor(tinygltf::Model& model, const std::vector<Vec3d>& positions) {
@@ -1081,14 +1104,16 @@ int position_accessor(tinygltf::Model& model, const std::vector<Vec3d>& position
 }  // namespace
 
 void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, const MeshAttributes& attributes,
-                    bool binary, std::string& out) {
+                    bool binary, std::string& out, std::span<const float> normal_errors) {
+  if (!normal_errors.empty() && normal_errors.size() != mesh.vertex_count())
+    throw std::invalid_argument("write_new_gltf: one normal error per vertex expected");
   const std::size_t groups = std::max<std::size_t>(1, attributes.material_names.size());
   std::vector<NewPrimitive> primitives(groups);
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     NewPrimitive& p = primitives[attributes.face_materials.empty() ? 0 : attributes.face_materials[f]];
     const Index first = mesh.face_offsets[f];
     for (Index k = first + 1; k + 1 < mesh.face_offsets[f + 1]; ++k)
-      for (const Index c : {first, k, k + 1}) add_corner(p, mesh, normals, attributes, c);
+      for (const Index c : {first, k, k + 1}) add_corner(p, mesh, normals, attributes, normal_errors, c);
   }
   tinygltf::Model model;
   model.asset.version = "2.0";
@@ -1101,6 +1126,8 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
     primitive.attributes["POSITION"] = position_accessor(model, p.positions);
     WrittenNormals written;
     if (!p.normals.empty()) primitive.attributes["NORMAL"] = normal_accessor(model, p.normals, written);
+    if (!p.errors.empty())
+      primitive.attributes[normal_error_attribute] = float_accessor(model, p.errors, TINYGLTF_TYPE_SCALAR);
     if (!p.texcoords.empty())
       primitive.attributes["TEXCOORD_0"] = float_accessor(model, p.texcoords, TINYGLTF_TYPE_VEC2);
     if (!p.colors.empty()) primitive.attributes["COLOR_0"] = float_accessor(model, p.colors, TINYGLTF_TYPE_VEC4);

@@ -388,7 +388,7 @@ void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const W
 void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const WriteOptions& options, std::string& out,
                   const Drain& drain) {
   if (const auto* ply = std::get_if<PlyDocument>(&file.document))
-    return write_ply(*ply, normals, out, options.ply_encoding, drain);
+    return write_ply(*ply, normals, out, options.ply_encoding, drain, options.normal_errors);
   const MeshAttributes a = attributes_of(file);
   std::string lacking;
   const auto lack = [&](bool present, const char* what) {
@@ -401,23 +401,31 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
     lack(!gltf->materials.empty(), "materials");
   }
   report_lacking(options, FileFormat::ply, file.format, lacking);
-  return write_ply(make_ply_document(file.mesh()), normals, out, options.ply_encoding, drain);
+  return write_ply(make_ply_document(file.mesh()), normals, out, options.ply_encoding, drain, options.normal_errors);
 }
 
 }  // namespace
 
 void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
                 std::string& out, const Drain& drain) {
+  if (!options.normal_errors.empty() && format != FileFormat::ply && format != FileFormat::gltf &&
+      format != FileFormat::glb)
+    throw IoError("", 0, -1,
+                  std::string(to_string(format)) +
+                      " cannot carry a value per vertex beside the normal: write the error estimates to .ply "
+                      "(normal_error) or .gltf/.glb (_NORMAL_ERROR)");
   switch (format) {
     case FileFormat::obj: return write_as_obj(file, normals, options, out, drain);
     case FileFormat::ply: return write_as_ply(file, normals, options, out, drain);
     case FileFormat::gltf:
     case FileFormat::glb:
       if (const auto* gltf = std::get_if<GltfDocument>(&file.document))
-        return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory}, out);
+        return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory, options.normal_errors},
+                          out);
       if (const auto* ply = std::get_if<PlyDocument>(&file.document))
         report_lacking(options, format, file.format, ply_extras_lost(*ply, true));
-      return write_new_gltf(file.mesh(), normals, attributes_of(file), format == FileFormat::glb, out);
+      return write_new_gltf(file.mesh(), normals, attributes_of(file), format == FileFormat::glb, out,
+                            options.normal_errors);
     case FileFormat::off:
     case FileFormat::stl: break;
   }

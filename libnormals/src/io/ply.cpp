@@ -654,7 +654,8 @@ PlyDocument make_ply_document(const PolygonMesh& mesh) {
 }
 
 void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
-               std::optional<PlyEncoding> requested_encoding, const Drain& drain) {
+               std::optional<PlyEncoding> requested_encoding, const Drain& drain,
+               std::span<const float> normal_errors) {
   const PlyEncoding encoding = requested_encoding.value_or(document.encoding);
   const PlyElement* vertex = document.find("vertex");
   const PlyElement* face = document.find("face");
@@ -663,6 +664,8 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
   const bool writes_normals = normals.per_corner() || !normals.values.empty();
   if (writes_normals && !normals.per_corner() && normals.values.size() != vertex->count)
     throw std::invalid_argument("write_ply: one normal per vertex expected");
+  if (!normal_errors.empty() && normal_errors.size() != vertex->count)
+    throw std::invalid_argument("write_ply: one normal error per vertex expected");
   // Per-corner normals: vertices split where their corners disagree, face lists rewritten to the copies.
   const VertexSplit split =
       normals.per_corner() ? split_vertices_by_corner_normals(document.mesh, normals.corner_values) : VertexSplit{};
@@ -681,11 +684,17 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
     const PlyProperty* property;  // null for an added normal component
     std::string name;
     PlyType type;
-    int normal_component;  // -1: from the property
+    int normal_component;  // -1: from the property; 0-2: x, y, z of the normal; 3: normal_errors
   };
+  constexpr int error_column = 3;
   std::vector<Column> vertex_columns;
-  bool has_normals[3] = {};
+  bool has_normals[3] = {}, has_error = false;
   for (const PlyProperty& p : vertex->properties) {
+    if (!p.is_list && !normal_errors.empty() && p.name == "normal_error") {
+      vertex_columns.push_back({&p, p.name, PlyType::float32, error_column});
+      has_error = true;
+      continue;
+    }
     const int component = p.is_list || !writes_normals ? -1
                                                        : (p.name == "nx"   ? 0
                                                           : p.name == "ny" ? 1
@@ -699,6 +708,8 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
   for (int i = 0; i < 3; ++i)
     if (writes_normals && !has_normals[i])
       vertex_columns.push_back({nullptr, std::string("n") + "xyz"[i], normal_type, i});
+  if (!normal_errors.empty() && !has_error)
+    vertex_columns.push_back({nullptr, "normal_error", PlyType::float32, error_column});
 
   out += "ply\nformat ";
   out += encoding_name(encoding);
@@ -783,7 +794,9 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
     if (&element == vertex) {
       const Vec3d n = writes_normals ? normal_of_row(r) : Vec3d{};
       for (const Column& c : vertex_columns) {
-        if (c.normal_component >= 0)
+        if (c.normal_component == error_column)
+          write_value(c.type, normal_errors[source_row(r)], first);
+        else if (c.normal_component >= 0)
           write_value(c.type, n[c.normal_component], first);
         else
           write_property(*c.property, c.type, source_row(r), first);

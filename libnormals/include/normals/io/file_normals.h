@@ -24,6 +24,7 @@
 #include "normals/corner_normals.h"
 #include "normals/io/mesh_file.h"
 #include "normals/methods.h"
+#include "normals/normal_errors.h"
 #include "normals/orientation.h"
 
 namespace normals::io {
@@ -47,6 +48,7 @@ struct NormalsRequest {
   bool keep_existing = false;                     // keep the file's usable normals, compute only the missing ones
   int threads = 0;                                // worker threads; 0 = all; results are identical for any count
   bool details = false;                           // also return each vertex's status and the edges that are not smooth
+  bool estimate_errors = false;  // also each vertex's estimated normal error (normal_errors.h); not with keep_existing
 };
 
 // Normals more than this far apart across a welded split (or an edge, with SharpFromNormals::all) make the edge
@@ -68,6 +70,7 @@ struct FileNormalsReport {
   std::size_t distinct_normals = 0;    // per_corner: distinct corner normals written
   std::size_t kept = 0, computed = 0;  // keep_existing: corners (or vertices) of each kind
   bool kept_per_corner = false;        // keep_existing: whether those counts are of corners
+  NormalErrorReport errors;            // estimate_errors: how each vertex was estimated
 };
 
 // What the computation found, element by element (NormalsRequest::details), for views that show it.
@@ -86,6 +89,10 @@ struct FileNormals {
   std::vector<std::uint8_t> flipped;  // orient: per face, 1 where the computation reversed it
   FileNormalsReport report;
   FileNormalsDetails details;  // request.details only; empty otherwise
+  // request.estimate_errors only: per file vertex, the estimated angle in degrees between its vertex normal under
+  // the request's method and the surface's (a welded copy has its representative's). At a vertex split by sharp
+  // edges it is the vertex normal's: the cone of all its faces, more than each fan's own error.
+  std::vector<float> vertex_errors;
 };
 
 // The normals `file` gets under `request`. Throws std::invalid_argument for a request out of range (crease,

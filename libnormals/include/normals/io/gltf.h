@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -67,6 +68,7 @@ struct GltfWriteOptions {
   bool binary = false;           // .glb (every buffer in its BIN chunk), else .gltf (buffers embedded as data URIs)
   std::string target_directory;  // the output's folder, which relative image URIs are rewritten to resolve from;
                                  // the document's own directory when empty
+  std::span<const float> normal_errors;  // empty, or per document vertex: each primitive's _NORMAL_ERROR attribute
 };
 
 // Appends the model with `normals` as each primitive's NORMAL attribute: one self-contained file, a .glb with
@@ -92,7 +94,8 @@ struct MeshAttributes {
 // A new glTF model of `mesh`: one mesh of one triangle primitive per material (polygons fanned), a vertex per
 // distinct (position, normal, texcoord, colour) within it, 32-bit indices; POSITION with its bounds, NORMAL
 // (unit, zero ones as +z), TEXCOORD_0 (v flipped to glTF's), COLOR_0; materials by name only.
+// `normal_errors`: as GltfWriteOptions', per mesh vertex.
 void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, const MeshAttributes& attributes,
-                    bool binary, std::string& out);
+                    bool binary, std::string& out, std::span<const float> normal_errors = {});
 
 }  // namespace normals::io

@@ -83,6 +83,9 @@ struct WriteOptions {
   std::string material_library;
   // When not null, receives one line naming what the output format cannot carry of the input, if anything.
   std::vector<std::string>* not_carried = nullptr;
+  // Empty, or per file vertex the estimated error of its normal in degrees (FileNormals::vertex_errors), written
+  // as PLY's float vertex property normal_error or glTF's attribute _NORMAL_ERROR; other formats refuse it.
+  std::span<const float> normal_errors;
 };
 
 // Appends `file` in `format` with `normals` to out: faithfully when the format is the file's own, as a fresh

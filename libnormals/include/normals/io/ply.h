@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -75,8 +76,11 @@ PlyDocument make_ply_document(const PolygonMesh& mesh);
 // unless x is double), in `encoding` (default: the document's). Per-corner normals split vertices as
 // VertexSplit describes: every vertex property is copied to the copies and the face lists are rewritten.
 // Empty `normals` write the vertex element's properties as they are (a mesh without normals stays so).
+// `normal_errors`, when not empty (one per document vertex), becomes the float vertex property normal_error
+// (replacing the document's own, if any), a split vertex taking its source's.
 void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
-               std::optional<PlyEncoding> encoding = std::nullopt, const Drain& drain = {});
+               std::optional<PlyEncoding> encoding = std::nullopt, const Drain& drain = {},
+               std::span<const float> normal_errors = {});
 
 std::string_view to_string(PlyType type);
 
