@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -31,6 +32,51 @@ const Order* find_order(const std::vector<Order>& orders, const Row& row) {
   for (const Order& o : orders)
     if (o.surface_name == row.surface_name && o.tessellation == row.tessellation && o.method == row.method) return &o;
   return nullptr;
+}
+
+// Per mesh, auto's mean error against the best other registered method's; then each registered method's mean
+// error averaged over every mesh that has them all.
+std::string automatic_against_the_best(const std::vector<Row>& rows) {
+  const std::string automatic(to_string(Weighting::automatic));
+  std::map<std::tuple<std::string, int, int>, std::vector<const Row*>> meshes;
+  std::vector<std::tuple<std::string, int, int>> order;
+  for (const Row& r : rows) {
+    if (!parse_weighting(r.method)) continue;
+    const auto key = std::make_tuple(r.surface_name, static_cast<int>(r.tessellation), r.resolution);
+    if (meshes[key].empty()) order.push_back(key);
+    meshes[key].push_back(&r);
+  }
+  std::string out;
+  std::map<std::string, double> sums;
+  std::size_t counted = 0;
+  char line[256];
+  for (const auto& key : order) {
+    const std::vector<const Row*>& group = meshes[key];
+    const Row* own = nullptr;
+    const Row* best = nullptr;
+    for (const Row* r : group) {
+      if (r->method == automatic)
+        own = r;
+      else if (!best || r->vertex_errors.mean < best->vertex_errors.mean)
+        best = r;
+    }
+    if (!own || !best) continue;
+    if (out.empty()) out = "\nauto against the best other registered method (mean error)\n";
+    std::snprintf(line, sizeof line, "%-16s %-9s %4d  auto %9.3g  best %9.3g (%s)  ratio %.2f\n",
+                  std::get<0>(key).c_str(), std::string(surfaces::to_string(own->tessellation)).c_str(),
+                  own->resolution, own->vertex_errors.mean, best->vertex_errors.mean, best->method.c_str(),
+                  best->vertex_errors.mean > 0 ? own->vertex_errors.mean / best->vertex_errors.mean : 1.0);
+    out += line;
+    for (const Row* r : group) sums[r->method] += r->vertex_errors.mean;
+    ++counted;
+  }
+  if (counted == 0) return out;
+  out += "mean error averaged over these " + std::to_string(counted) + " meshes:";
+  for (const auto& [method, sum] : sums) {
+    std::snprintf(line, sizeof line, " %s %.3g", method.c_str(), sum / static_cast<double>(counted));
+    out += line;
+  }
+  return out + "\n";
 }
 
 std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders) {
@@ -94,6 +140,7 @@ std::string table(const std::vector<Row>& rows, const std::vector<Order>& orders
     }
     out += '\n';
   }
+  out += automatic_against_the_best(rows);
   out +=
       "\nexact: every error below 1e-9 degrees (rounding); left out: vertices without an exact normal + "
       "boundary vertices; crease: per-corner error at the left-out crease vertices; est: the per-vertex error "

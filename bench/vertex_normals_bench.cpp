@@ -21,6 +21,7 @@
 #include "normals/face_normals.h"
 #include "normals/io/mesh_file.h"
 #include "normals/methods.h"
+#include "normals/normal_errors.h"
 #include "normals/vertex_normals.h"
 #include "peers.h"
 #include "test_support.h"
@@ -227,12 +228,29 @@ void every_mesh_and_thread_count(benchmark::internal::Benchmark* b) {
   for (int m = 0; m < mesh_kinds; ++m)
     for (const int threads : {1, 2}) b->Args({m, threads});
 }
-// The fits cost ~1-3 us per vertex: the big icospheres at one thread count only.
+// The fits cost ~1-3 us per vertex: the big icospheres at one thread count only; auto (~40 us) the small meshes.
 void every_mesh_weighting_and_thread_count(benchmark::internal::Benchmark* b) {
   for (int m = 0; m < mesh_kinds; ++m)
     for (const Weighting w : all_weightings())
       for (const int threads : {1, 2})
-        if (!is_fit(w) || m != 2 || threads == 2) b->Args({m, static_cast<int>(w), threads});
+        if ((!is_fit(w) || m != 2 || threads == 2) && (w != Weighting::automatic || m == 0 || m == 4))
+          b->Args({m, static_cast<int>(w), threads});
+}
+
+// Args: mesh, weighting, threads.
+void normal_errors(benchmark::State& state) {
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  const auto weighting = static_cast<Weighting>(state.range(1));
+  const int threads = static_cast<int>(state.range(2));
+  const VertexCorners adjacency = build_vertex_corners(view(mesh));
+  std::vector<float> degrees(mesh.vertex_count());
+  for (auto _ : state) {
+    per_vertex_normal_errors(view(mesh), adjacency, {.method = weighting, .threads = threads}, std::span(degrees));
+    benchmark::DoNotOptimize(degrees.data());
+  }
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " error estimate of " +
+                 std::string(to_string(weighting)) + " t" + std::to_string(threads));
+  set_counters(state, mesh, 0);
 }
 
 BENCHMARK(stream_copy)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -244,6 +262,10 @@ BENCHMARK_TEMPLATE(vertex_normals, double)
     ->UseRealTime();
 BENCHMARK_TEMPLATE(vertex_normals, float)
     ->Apply(every_mesh_weighting_and_thread_count)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(normal_errors)
+    ->ArgsProduct({{0, 4}, {static_cast<int>(Weighting::angle), static_cast<int>(Weighting::jet)}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(corner_normals)

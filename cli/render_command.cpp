@@ -41,8 +41,10 @@ void set_color_view(const RenderOptions& options, shading::Scene& scene) {
     scene.color = shading::ColorMode::status;
   else if (options.color == "error")
     scene.color = shading::ColorMode::error;
+  else if (options.color == "confidence")
+    scene.color = shading::ColorMode::confidence;
   else if (options.color != "lit")
-    throw CLI::ValidationError("--color", "expected lit, normals, status or error");
+    throw CLI::ValidationError("--color", "expected lit, normals, status, error or confidence");
   // Unlit colours need no per-pixel lighting: interpolated per vertex they are the same picture.
   if (scene.color != shading::ColorMode::lit && scene.shading == shading::ShadingMode::phong)
     scene.shading = shading::ShadingMode::gouraud;
@@ -84,7 +86,7 @@ void annotate(const shading::Scene& scene, const shading::NormalsComputed& c, sh
   if (scene.edges.non_manifold)
     legend.push_back({shading::edge_color(EdgeKind::non_manifold), counted("non-manifold", c.non_manifold_lines)});
   shading::draw_legend(image, legend, text);
-  if (scene.color == shading::ColorMode::error) {
+  if (scene.color == shading::ColorMode::error || scene.color == shading::ColorMode::confidence) {
     char label[64];
     std::snprintf(label, sizeof label, "%.3g DEG", c.error_scale_degrees);
     shading::draw_colour_bar(image, label, text);
@@ -193,10 +195,12 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("-o,--output", options->output, "Output PNG")->required();
   sub->add_option("--size", options->size, "Image size WIDTHxHEIGHT (default: the scene's, 512x512)");
   sub->add_option("--path", options->path, "auto | fixed-function | shader")->capture_default_str();
-  sub->add_option("--color", options->color,
-                  "lit (the lighting) | normals (0.5 n + 0.5 of the world-space unit normal, unlit) | status (each "
-                  "vertex's: fallback, undefined, isolated; degenerate faces; with a legend) | error (the angle to "
-                  "--against, as a heat map with a colour bar in degrees)")
+  sub->add_option(
+         "--color", options->color,
+         "lit (the lighting) | normals (0.5 n + 0.5 of the world-space unit normal, unlit) | status (each "
+         "vertex's: fallback, undefined, isolated; degenerate faces; with a legend) | error (the angle to "
+         "--against, as a heat map with a colour bar in degrees) | confidence (each vertex's estimated error of the "
+         "computed normals, the same way)")
       ->capture_default_str();
   sub->add_option("--against", options->against,
                   "The error view's reference: a method (the same options otherwise), or 'file' (its own normals)")

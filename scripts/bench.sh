@@ -19,7 +19,7 @@ context = data["context"]
 print(f"{context.get('num_cpus')} CPUs at {context.get('mhz_per_cpu')} MHz, {context.get('host_name')}, "
       f"{context.get('date')}; times are Google Benchmark means in ms, ratios within this run\n")
 meshes = ["icosphere 41k", "icosphere 655k", "icosphere 2.6M", "shuffled icosphere 655k", "refined_elephant 44k"]
-weights = ["uniform", "area", "angle", "max", "quadric", "jet"]
+weights = ["uniform", "area", "angle", "max", "quadric", "jet", "auto"]
 for m, label in enumerate(meshes):
     om, cg = ms(f"peer/openmesh_update_normals/{m}"), ms(f"peer/cgal_compute_vertex_normals/{m}")
     bound = {t: ms(f"stream_copy/{m}/{t}") for t in (1, 2)}
@@ -54,6 +54,11 @@ for m, label in enumerate(meshes):
     if jet and cgal_jet:
         print(f"\njet / angle vertex normals: {jet / angle[1]:.1f} (1 thread); CGAL jet fitting (degree 3, same "
               f"rings) / jet: {cgal_jet / jet:.1f}")
+    estimate = {w: ms(f"normal_errors/{m}/{i}/1") for i, w in ((2, "angle"), (5, "jet"))}
+    automatic = ms(f"vertex_normals<double>/{m}/6/1")
+    if estimate["angle"] and jet:
+        print(f"\nerror estimate (1 thread): of angle / angle: {estimate['angle'] / angle[1]:.0f}, of jet / jet: "
+              f"{estimate['jet'] / jet:.1f}; auto / angle: {automatic / angle[1]:.0f}, auto / jet: {automatic / jet:.1f}")
     print(f"\nangle / area: {angle[1] / area[1]:.2f} (1 thread), {angle[2] / area[2]:.2f} (2); "
           f"corners (crease 30) / angle vertex normals: {corners[1] / angle[1]:.2f}, {corners[2] / angle[2]:.2f}; "
           f"2 threads / 1 thread, area: {area[1] / area[2]:.2f}x faster\n")

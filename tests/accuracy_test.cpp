@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "normals/methods.h"
+
 namespace normals {
 namespace {
 
@@ -19,8 +21,8 @@ const std::vector<Row>& measured() {
     grid.surfaces = {"ellipsoid", "torus", "heightfield"};
     grid.tessellations = {Tessellation::uv, Tessellation::irregular};
     grid.resolutions = {32, 64, 128};
-    grid.methods = {"uniform", "area",     "angle",         "max",  "quadric",
-                    "jet",     "openmesh", "openmesh-area", "cgal", "cgal-jet3"};
+    grid.methods = {"uniform", "area",     "angle",         "max",  "quadric",  "jet",
+                    "auto",    "openmesh", "openmesh-area", "cgal", "cgal-jet3"};
     grid.repetitions = 1;
     return accuracy::run(grid);
   }();
@@ -168,7 +170,7 @@ TEST(Accuracy, TheErrorEstimateRanksAndBoundsTheTrueErrors) {
     EXPECT_LE(r.estimate->median_ratio, 3.0) << what;
     ++checked;
   }
-  EXPECT_EQ(checked, 2u * 2u * 6u);  // two surfaces, two resolutions, every registered method
+  EXPECT_EQ(checked, 2u * 2u * registered_methods().size());  // two surfaces, two resolutions, every method
 }
 
 TEST(Accuracy, FormatsAndUnknownMethods) {

@@ -940,7 +940,8 @@ TEST_F(Cli, PreviewWritesOneLabelledSheetOfFourPanels) {
 TEST_F(Cli, ColourViewsAndEdgeLinesRefuseWhatTheyCannotShow) {
   const std::string cube = NORMALS_DATA_DIR "/meshes/cube.obj";
   // Each view draws the cube: most of the frame covered, in more than one colour.
-  for (const char* view : {"status", "error --against uniform", "normals --edges all", "lit --edges sharp,boundary"}) {
+  for (const char* view :
+       {"status", "error --against uniform", "confidence", "normals --edges all", "lit --edges sharp,boundary"}) {
     ASSERT_EQ(run("render " + cube + " --size 64x64 --color " + std::string(view) + " -o " + file("v.png").string())
                   .exit_code,
               0)

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -567,6 +568,26 @@ TEST(Views, ErrorAgainstAMethodOrTheFilesOwnNormals) {
   EXPECT_EQ(counts.error_scale_degrees, 90.0);
   scene.error_reference.method.reset();
   EXPECT_THROW(prepare_objects(scene, make_plan(scene), &counts), std::invalid_argument);
+}
+
+// The confidence view: each corner coloured by its vertex's estimated error (normal_errors.h), the largest
+// setting the scale; the estimate of the method the request names, not of the file's own normals.
+TEST(Views, ConfidenceShowsEachVertexsEstimatedError) {
+  Scene scene = view_scene("", ColorMode::confidence);
+  scene.objects[0].source.surface = "ellipsoid";
+  scene.objects[0].source.tessellation = "irregular";
+  scene.objects[0].source.resolution = 24;
+  NormalsComputed counts;
+  const auto angle = prepare_objects(scene, make_plan(scene), &counts);
+  const double angle_largest = counts.largest_error_degrees;
+  EXPECT_GT(angle_largest, 0.5);
+  EXPECT_EQ(counts.error_scale_degrees, angle_largest);
+  std::set<std::array<float, 4>> colours(angle[0].colors.begin(), angle[0].colors.end());
+  EXPECT_GT(colours.size(), 10u);
+  // The jet's estimates on the same mesh are several times smaller.
+  scene.normals.method = Weighting::jet;
+  prepare_objects(scene, make_plan(scene), &counts);
+  EXPECT_LT(counts.largest_error_degrees, 0.5 * angle_largest);
 }
 
 TEST(Demo, SilhouetteDeviationIsTheSagittaAndInteriorErrorFallsFromFlatToPhong) {

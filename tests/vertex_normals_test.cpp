@@ -254,7 +254,7 @@ TEST(VertexNormals, PreconditionsAreChecked) {
 TEST(Weighting, NamesRoundTrip) {
   for (const Weighting w : all_weightings()) EXPECT_EQ(parse_weighting(to_string(w)), w);
   EXPECT_FALSE(parse_weighting("Angle").has_value());
-  EXPECT_EQ(all_weightings().size(), 6u);
+  EXPECT_EQ(all_weightings().size(), 7u);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <tuple>
 #include <utility>
 
+#include "automatic_choices.h"
 #include "face_pass.h"
 #include "face_terms.h"
 #include "fan_gatherer.h"
@@ -515,8 +516,12 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_corner_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
-    gather_fans(
-        [&] { return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces); });
+    const std::vector<Weighting> choices = options.weighting == Weighting::automatic
+                                               ? detail::automatic_choices(mesh, adjacency, options.threads)
+                                               : std::vector<Weighting>();
+    gather_fans([&] {
+      return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces, choices);
+    });
   } else {
     check_structure(mesh, "per_corner_normals");
     report.degenerate_faces =

@@ -311,7 +311,8 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
     case Weighting::angle: return scatter_sums<T, Weighting::angle>(mesh, first_face, threads, workspace, stored);
     case Weighting::max: return scatter_sums<T, Weighting::max>(mesh, first_face, threads, workspace, stored);
     case Weighting::quadric:
-    case Weighting::jet: break;
+    case Weighting::jet:
+    case Weighting::automatic: break;
   }
   throw std::logic_error("scatter_sums: a fit has no per-corner terms");
 }
@@ -339,7 +340,8 @@ FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting
     case Weighting::angle: return face_terms<T, Weighting::angle>(mesh, threads, workspace);
     case Weighting::max: return face_terms<T, Weighting::max>(mesh, threads, workspace);
     case Weighting::quadric:
-    case Weighting::jet: break;
+    case Weighting::jet:
+    case Weighting::automatic: break;
   }
   throw std::logic_error("compute_face_terms: a fit has no per-corner terms");
 }

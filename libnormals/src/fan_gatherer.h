@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
+#include <stdexcept>
 #include <tuple>
 #include <vector>
 
@@ -95,6 +97,7 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
     case Weighting::angle:
     case Weighting::quadric:  // the fits start from the Max-weighted normal
     case Weighting::jet:
+    case Weighting::automatic:  // resolved per vertex before (FanGatherer's choices); Max as a fit's start
     case Weighting::max: break;
   }
   const Index first = mesh.face_offsets[face];
@@ -210,13 +213,19 @@ std::vector<std::pair<Index, FaceNormal>> large_face_normals(const MeshView<T>& 
 template <class T, class Faces>
 class FanGatherer {
  public:
-  FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, Faces faces)
+  // `choices`: for Weighting::automatic, each vertex's method (its fans use it); empty otherwise.
+  FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, Faces faces,
+              std::span<const Weighting> choices = {})
       : mesh_(mesh),
         adjacency_(adjacency),
         weighting_(weighting),
         fit_(is_fit(weighting)),
         faces_(faces),
-        rings_(mesh, adjacency) {}
+        choices_(choices),
+        rings_(mesh, adjacency) {
+    if ((weighting == Weighting::automatic) != !choices.empty())
+      throw std::logic_error("FanGatherer: the automatic method needs each vertex's choice, and only it");
+  }
 
   void prefetch(Index) const {}  // face data in face order or recomputed: nothing worth asking for
 
@@ -234,6 +243,16 @@ class FanGatherer {
   // The normal of a set of adjacency entries (a range of Index), in the order given.
   template <class Entries>
   VertexResult fan(const Entries& entries) {
+    if (!choices_.empty() && entries.size() > 0) {
+      const Weighting chosen = choices_[mesh_.face_indices[adjacency_.corners[*entries.begin()]]];
+      return fan(entries, chosen, is_fit(chosen));
+    }
+    return fan(entries, weighting_, fit_);
+  }
+
+ private:
+  template <class Entries>
+  VertexResult fan(const Entries& entries, Weighting weighting, bool fit) {
     const std::size_t k = entries.size();
     Accumulator weighted, uniform;
     std::size_t contributing = 0;
@@ -245,7 +264,7 @@ class FanGatherer {
       if (n == Vec3d{}) continue;  // degenerate face: contributes nothing
       ++contributing;
       only_normal = n;
-      const double w = corner_weight(mesh_, weighting_, face, adjacency_.corners[i], n, face_data.area);
+      const double w = corner_weight(mesh_, weighting, face, adjacency_.corners[i], n, face_data.area);
       weighted.add(w * n, w);
       uniform.add(n, 1);
     }
@@ -256,13 +275,13 @@ class FanGatherer {
     Verdict verdict = classify(weighted.sum, weighted.magnitude, k);
     // The fit amplifies the rounding of its starting normal by its condition number: start it from the
     // canonical sum, which is the same bits in any input order.
-    if (verdict == Verdict::undecided || fit_) verdict = decide_canonically(entries, weighting_, weighted);
+    if (verdict == Verdict::undecided || fit) verdict = decide_canonically(entries, weighting, weighted);
     if (verdict == Verdict::nonzero) {
       const Vec3d normal = normalized_or_zero(weighted.sum);
-      if (fit_) return {refine_by_fit(entries, normal), NormalStatus::ok};
+      if (fit) return {refine_by_fit(entries, normal, weighting), NormalStatus::ok};
       return {normal, NormalStatus::ok};
     }
-    if (weighting_ == Weighting::uniform) return {{}, NormalStatus::undefined};
+    if (weighting == Weighting::uniform) return {{}, NormalStatus::undefined};
 
     verdict = classify(uniform.sum, uniform.magnitude, k);
     if (verdict == Verdict::undecided) verdict = decide_canonically(entries, Weighting::uniform, uniform);
@@ -270,21 +289,20 @@ class FanGatherer {
     return {{}, NormalStatus::undefined};
   }
 
- private:
   // The fit over the other vertices of the entries' faces (the one-ring, or the fan's part of it). A whole
   // vertex (a fan holding all its corners: crease 180 gives the vertex normal) widens it: the quadric to the
   // two-ring below five neighbours, the jet to the two-ring, and on to the three-ring while that has fewer
   // than the cubic's 12 points (a low valence, a boundary); a corner's fan keeps the quadric over its own
   // faces. Keeps `normal` where the fit is ill-posed or the vertex is a sharp feature (quadric_fit.h).
   template <class Entries>
-  Vec3d refine_by_fit(const Entries& entries, Vec3d normal) {
+  Vec3d refine_by_fit(const Entries& entries, Vec3d normal, Weighting weighting) {
     const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];  // entries are never empty here
     rings_.start(center);
     for (const Index i : entries) rings_.add_face(adjacency_.faces[i]);
     const bool whole = entries.size() == adjacency_.offsets[center + 1] - adjacency_.offsets[center];
     const Vec3d p = to_double(mesh_.positions[center]);
     const std::size_t one_ring = rings_.size();
-    if (whole && weighting_ == Weighting::jet) {
+    if (whole && weighting == Weighting::jet) {
       rings_.widen(0);
       if (rings_.size() < 12) rings_.widen(one_ring);
       // Refused (a point of the wider ring too steep: a coarse mesh's strong curvature, or a feature within
@@ -328,10 +346,11 @@ class FanGatherer {
   const MeshView<T>& mesh_;
   const VertexCorners& adjacency_;
   Weighting weighting_;
-  bool fit_;  // quadric or jet: the weighted normal refined by refine_by_fit
+  bool fit_;  // a fit (methods.h): the weighted normal refined by refine_by_fit
   Faces faces_;
-  std::vector<Term> terms_;  // scratch of the canonical path, reused across the vertices of one worker
-  NeighbourRings<T> rings_;  // scratch of the fit
+  std::span<const Weighting> choices_;  // Weighting::automatic: per vertex
+  std::vector<Term> terms_;             // scratch of the canonical path, reused across the vertices of one worker
+  NeighbourRings<T> rings_;             // scratch of the fit
 };
 
 }  // namespace normals::detail

@@ -7,7 +7,7 @@ namespace normals {
 namespace {
 
 // A new method is one more entry here (and its implementation: see CONTRIBUTING.md).
-constexpr std::array<MethodInfo, 6> methods{{
+constexpr std::array<MethodInfo, 7> methods{{
     {Weighting::uniform, "uniform", "every incident face counts the same (OpenMesh's update_normals)",
      MethodKind::weight, ""},
     {Weighting::area, "area", "faces weighted by area: the sum of area vectors", MethodKind::weight, ""},
@@ -20,6 +20,10 @@ constexpr std::array<MethodInfo, 6> methods{{
      MethodKind::fit,
      "two-ring, at least 12 points, else the quadric; a corner's fan: the quadric over its faces; no refinement "
      "beyond 30 degrees off the tangent plane"},
+    {Weighting::automatic, "auto",
+     "per vertex, the method with the smallest estimated error (angle, max, quadric or jet): the most accurate",
+     MethodKind::fit,
+     "chosen on a quartic model of the three-ring (normal_errors.h); the jet where none fits; ~300x angle's cost"},
 }};
 
 }  // namespace

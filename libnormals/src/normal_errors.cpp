@@ -1,12 +1,14 @@
 #include "normals/normal_errors.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "automatic_choices.h"
 #include "fan_gatherer.h"
 #include "geometry.h"
 #include "neighbour_rings.h"
@@ -19,7 +21,19 @@ namespace {
 constexpr Index no_vertex = ~Index{0};
 constexpr double degrees_per_radian = 180 / std::numbers::pi;
 
-// The estimates of one worker's vertices, with its scratch (rings, the moved neighbourhood).
+// The candidates Weighting::automatic chooses from, in the order that wins a tie.
+constexpr std::array<Weighting, 4> automatic_candidates{Weighting::angle, Weighting::max, Weighting::quadric,
+                                                        Weighting::jet};
+
+// The method whose normals a vertex without a model gets under `method`: automatic takes the jet there, which
+// keeps the Max normal where its own ring is refused too (a feature, a coarse mesh) and refines it elsewhere
+// (next to a feature the three-ring crosses; measured: as accurate as Max there on average, and better by
+// up to 3% next to the cylinder's rims).
+Weighting without_model(Weighting method) {
+  return method == Weighting::automatic ? Weighting::jet : method;
+}
+
+// The estimates (or choices) of one worker's vertices, with its scratch (rings, the moved neighbourhood).
 template <class T>
 class ErrorEstimator {
  public:
@@ -27,11 +41,14 @@ class ErrorEstimator {
       : mesh_(mesh),
         adjacency_(adjacency),
         options_(options),
-        method_(mesh, adjacency, options.method, {&mesh}),
+        methods_(options.method == Weighting::automatic ? std::span<const Weighting>(automatic_candidates)
+                                                        : std::span<const Weighting>(&options_.method, 1)),
+        method_(mesh, adjacency, without_model(options.method), {&mesh}),
         max_(mesh, adjacency, Weighting::max, {&mesh}),
         rings_(mesh, adjacency),
         local_of_(mesh.vertex_count(), no_vertex) {}
 
+  // In degrees; for Weighting::automatic, the chosen candidate's.
   float estimate(Index v, NormalErrorReport& report) {
     const Vec3d normal = method_.vertex(v).normal;
     if (normal == Vec3d{}) {
@@ -39,18 +56,26 @@ class ErrorEstimator {
       return 180;
     }
     const Vec3d frame = max_.vertex(v).normal;
-    if (const std::optional<double> modelled = frame == Vec3d{} ? std::nullopt : on_model(v, frame)) {
+    if (frame != Vec3d{} && on_model(v, frame)) {
       ++report.modelled;
-      return static_cast<float>(std::fmin(180.0, options_.safety * *modelled));
+      return static_cast<float>(std::fmin(180.0, options_.safety * *std::min_element(errors_.begin(), errors_.end())));
     }
     ++report.coned;
     return static_cast<float>(cone(v, normal));
   }
 
+  // Weighting::automatic's method at v: the candidate with the smallest error on the model (the first of them
+  // on a tie), without_model's where there is none.
+  Weighting choice(Index v) {
+    const Vec3d frame = max_.vertex(v).normal;
+    if (frame == Vec3d{} || !on_model(v, frame)) return without_model(Weighting::automatic);
+    return methods_[static_cast<std::size_t>(std::min_element(errors_.begin(), errors_.end()) - errors_.begin())];
+  }
+
  private:
-  // The method's error, in degrees, on the quartic model of the three-ring in the frame of n0; none where no
-  // model fits or the method gives no normal there.
-  std::optional<double> on_model(Index v, Vec3d n0) {
+  // errors_: each method's error, in degrees, on the quartic model of the three-ring in the frame of n0 (180
+  // where it gives no normal there); false where no model fits.
+  bool on_model(Index v, Vec3d n0) {
     rings_.start(v);
     for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) rings_.add_face(adjacency_.faces[e]);
     const std::size_t one_ring = rings_.size();
@@ -61,15 +86,18 @@ class ErrorEstimator {
     const Vec3d p = detail::to_double(mesh_.positions[v]);
     std::optional<detail::QuarticModel> model = detail::fit_quartic_model(p, n0, rings_.points(rings_.size()));
     if (!model) model = detail::fit_quartic_model(p, n0, rings_.points(two_ring));
-    if (!model) return std::nullopt;
+    if (!model) return false;
     move_onto_model(v, two_ring, *model);
     const MeshView<double> local = view(local_);
     const VertexCorners local_adjacency = build_vertex_corners(local);
-    detail::FanGatherer<double, detail::RecomputedFaces<double>> method(local, local_adjacency, options_.method,
-                                                                        {&local});
-    const Vec3d moved = method.vertex(0).normal;
-    if (moved == Vec3d{}) return std::nullopt;
-    return detail::angle_between(moved, model->normal()) * degrees_per_radian;
+    const Vec3d truth = model->normal();
+    errors_.clear();
+    for (const Weighting method : methods_) {
+      detail::FanGatherer<double, detail::RecomputedFaces<double>> gather(local, local_adjacency, method, {&local});
+      const Vec3d moved = gather.vertex(0).normal;
+      errors_.push_back(moved == Vec3d{} ? 180 : detail::angle_between(moved, truth) * degrees_per_radian);
+    }
+    return true;
   }
 
   // local_: the faces around v and around its first `inner` ring vertices (the two-ring: what the widest method,
@@ -122,12 +150,14 @@ class ErrorEstimator {
   const MeshView<T>& mesh_;
   const VertexCorners& adjacency_;
   NormalErrorOptions options_;
+  std::span<const Weighting> methods_;  // estimated on the model: the method, or automatic's candidates
   detail::FanGatherer<T, detail::RecomputedFaces<T>> method_, max_;
   detail::NeighbourRings<T> rings_;
   std::vector<Index> local_of_;  // per mesh vertex: its index in local_, or no_vertex
   std::vector<Index> used_;      // the mesh vertices local_ holds
   std::vector<Index> faces_;
   PolygonMesh local_;
+  std::vector<double> errors_;  // per methods_ entry, from on_model
 };
 
 // Vertices per worker below which another thread is not worth starting (an estimate takes ~10 us).
@@ -160,6 +190,24 @@ NormalErrorReport per_vertex_normal_errors(const MeshView<T>& mesh, const Vertex
   }
   return total;
 }
+
+namespace detail {
+
+template <class T>
+std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads) {
+  std::vector<Weighting> choices(mesh.vertex_count(), Weighting::max);
+  const NormalErrorOptions options{.method = Weighting::automatic, .threads = threads};
+  parallel_for(mesh.vertex_count(), threads, estimates_per_worker, [&](int, std::size_t begin, std::size_t end) {
+    ErrorEstimator<T> estimator(mesh, adjacency, options);
+    for (std::size_t v = begin; v < end; ++v) choices[v] = estimator.choice(static_cast<Index>(v));
+  });
+  return choices;
+}
+
+template std::vector<Weighting> automatic_choices(const MeshView<float>&, const VertexCorners&, int);
+template std::vector<Weighting> automatic_choices(const MeshView<double>&, const VertexCorners&, int);
+
+}  // namespace detail
 
 template NormalErrorReport per_vertex_normal_errors(const MeshView<float>&, const VertexCorners&,
                                                     const NormalErrorOptions&, std::span<float>);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "automatic_choices.h"
 #include "face_pass.h"
 #include "face_terms.h"
 #include "fan_gatherer.h"
@@ -136,9 +137,14 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_vertex_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
+    const std::vector<Weighting> choices = options.weighting == Weighting::automatic
+                                               ? detail::automatic_choices(mesh, adjacency, options.threads)
+                                               : std::vector<Weighting>();
     gather_vertices(
         vertices, options.threads, normals, status, report,
-        [&] { return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces); },
+        [&] {
+          return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces, choices);
+        },
         [](std::size_t) { return true; });
   } else {
     check_structure(mesh, "per_vertex_normals");

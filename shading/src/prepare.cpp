@@ -49,7 +49,9 @@ void count_request(const io::NormalsRequest& request, const PolygonMesh& mesh, c
 io::NormalsRequest view_request(const Scene& scene) {
   io::NormalsRequest request = scene.normals;
   request.details = scene.color == ColorMode::status || scene.edges.any();
-  if (scene.color == ColorMode::error) request.keep_existing = false;  // the error of the computed normals
+  request.estimate_errors = scene.color == ColorMode::confidence;
+  // The error, or the estimate, of the computed normals.
+  if (scene.color == ColorMode::error || scene.color == ColorMode::confidence) request.keep_existing = false;
   return request;
 }
 
@@ -248,7 +250,8 @@ PreparedObject prepare_object(const Scene& scene, const EffectPlan& plan, const 
   const std::string& name = object.source.mesh_path;
   // The request's normals when the plan draws them or a view shows them: computed once for both.
   const bool face_or_exact = plan.normals == NormalSource::face || plan.normals == NormalSource::exact;
-  const bool view_needs = scene.color == ColorMode::status || scene.color == ColorMode::error || scene.edges.any();
+  const bool view_needs = scene.color == ColorMode::status || scene.color == ColorMode::error ||
+                          scene.color == ColorMode::confidence || scene.edges.any();
   io::FileNormals requested;
   if (!face_or_exact || view_needs) {
     const io::NormalsRequest request = view_request(scene);
@@ -272,6 +275,12 @@ PreparedObject prepare_object(const Scene& scene, const EffectPlan& plan, const 
   if (scene.edges.any()) add_edge_lines(scene, mesh, requested.details, d, counts);
   if (scene.color == ColorMode::error) {
     p.corner_error = corner_errors(scene, file, requested, name);
+    for (const float e : p.corner_error)
+      counts.largest_error_degrees = std::max<double>(counts.largest_error_degrees, e);
+  }
+  if (scene.color == ColorMode::confidence) {
+    for (std::size_t c = 0; c < mesh.corner_count(); ++c)
+      p.corner_error.push_back(requested.vertex_errors[mesh.face_indices[c]]);
     for (const float e : p.corner_error)
       counts.largest_error_degrees = std::max<double>(counts.largest_error_degrees, e);
   }

@@ -16,6 +16,9 @@
 // their cone, and at a crease the surface has no single normal); 180 where the normal is zero (undefined or
 // isolated: no direction at all). Never NaN or Inf.
 //
+// Weighting::automatic runs its four candidates on the model and keeps the smallest error: the estimate of the
+// method it chooses there (the jet's, by the cone, where no model fits).
+//
 // Determinism: each vertex is estimated on its own, in canonical orders, so results are bit-identical for any
 // thread count.
 //

@@ -22,6 +22,9 @@ enum class Weighting {
   jet,      // Not a weight: the Max-weighted normal refined by a weighted least-squares cubic height function
             // over the two-ring (quadric_fit.h), O(h^3) on irregular meshes; the quadric fit where the two-ring
             // has too few points or the cubic is ill-conditioned, and for a corner's fan (its own faces only).
+  automatic,  // Per vertex, whichever of angle, max, quadric and jet has the smallest estimated error there
+              // (normal_errors.h: each run on the vertex's neighbourhood moved onto a quartic model of its
+              // three-ring); the jet where no model fits. A corner's fan takes its vertex's choice.
 };
 
 std::string_view to_string(Weighting weighting);

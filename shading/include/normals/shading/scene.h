@@ -71,11 +71,13 @@ struct Material {
 enum class ShadingMode { flat, gouraud, phong };  // face normals; lit per vertex; normals interpolated, lit per pixel
 // What the colour of a surface shows, lit or (all but `lit`) unlit and drawn by the fixed function:
 enum class ColorMode {
-  lit,      // the lighting
-  normals,  // 0.5 n + 0.5, n the unit world-space normal (x red, y green, z blue: the usual normal-map colours)
-  status,   // each vertex's status (status_color), shaded by a headlight so the shape shows; degenerate faces
-            // and every vertex that is not ok marked with a point
-  error,    // the angle between the normals and the reference's, error_color from 0 to the error scale
+  lit,         // the lighting
+  normals,     // 0.5 n + 0.5, n the unit world-space normal (x red, y green, z blue: the usual normal-map colours)
+  status,      // each vertex's status (status_color), shaded by a headlight so the shape shows; degenerate faces
+               // and every vertex that is not ok marked with a point
+  error,       // the angle between the normals and the reference's, error_color from 0 to the error scale
+  confidence,  // each vertex's estimated error of the computed normals (normal_errors.h), error_color from 0
+               // to the error scale
 };
 // The marks of the status view.
 std::array<float, 4> status_color(NormalStatus status);

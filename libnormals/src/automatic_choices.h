@@ -1,0 +1,18 @@
+// Weighting::automatic's choice of method per vertex. Internal.
+#pragma once
+
+#include <vector>
+
+#include "normals/mesh.h"
+#include "normals/vertex_corners.h"
+#include "normals/weighting.h"
+
+namespace normals::detail {
+
+// Per vertex, whichever of angle, max, quadric and jet has the smallest error on the quartic model of its
+// three-ring (normal_errors.h; the first of them on a tie), the jet where no model fits. Bit-identical for any
+// thread count.
+template <class T>
+std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads);
+
+}  // namespace normals::detail
