@@ -68,7 +68,9 @@ gtest_discover_tests(normals_shading_tests DISCOVERY_TIMEOUT 60)
 add_executable(normals_accuracy_tests accuracy_test.cpp)
 target_link_libraries(normals_accuracy_tests PRIVATE normals_accuracy normals_test_support GTest::gtest_main
                                                      normals_warnings)
-gtest_discover_tests(normals_accuracy_tests DISCOVERY_TIMEOUT 60)
+# One process for all its tests: they share one run of the harness's grid (several seconds, minutes under the
+# sanitizers), which a process per test would repeat.
+add_test(NAME accuracy_harness COMMAND normals_accuracy_tests)
 
 add_executable(normals_polygonize_tests polygonize_test.cpp)
 target_link_libraries(normals_polygonize_tests PRIVATE normals_polygonize normals_test_support GTest::gtest_main

@@ -487,11 +487,11 @@ TEST_F(Cli, AccuracyPrintsEveryMethodBesideThePeers) {
       run("accuracy --surfaces sphere,torus --tessellations uv --resolutions 12,24 --repetitions 1 "
           "--format csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* method : {",uniform,", ",area,", ",angle,", ",max,", ",quadric,", ",jet,", ",exact,", ",openmesh,",
-                             ",openmesh-area,", ",cgal,", ",cgal-jet2,", ",cgal-jet3,", ",cgal-jet4,"})
+  for (const char* method : {",uniform,", ",area,", ",angle,", ",max,", ",quadric,", ",jet,", ",auto,", ",exact,",
+                             ",openmesh,", ",openmesh-area,", ",cgal,", ",cgal-jet2,", ",cgal-jet3,", ",cgal-jet4,"})
     EXPECT_NE(r.out.find(method), std::string::npos) << method;
-  // 13 mesh methods and 12 implicit gradients (sphere and torus have implicit counterparts).
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 2 * 2 * 25);
+  // 14 mesh methods and 12 implicit gradients (sphere and torus have implicit counterparts).
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 2 * 2 * 26);
   EXPECT_EQ(run("accuracy --methods best").exit_code, 2);
   EXPECT_EQ(run("accuracy --resolutions 2").exit_code, 2);
 }

@@ -230,7 +230,7 @@ TEST(FileNormals, CornerNormalsGroupedByVertex) {
 }
 
 TEST(Methods, RegistryNamesEveryWeightingOnce) {
-  EXPECT_EQ(method_names(), "uniform, area, angle, max, quadric, jet");
+  EXPECT_EQ(method_names(), "uniform, area, angle, max, quadric, jet, auto");
   for (const MethodInfo& m : registered_methods()) {
     EXPECT_EQ(find_method(m.name), &m);
     EXPECT_EQ(to_string(m.weighting), m.name);
@@ -239,7 +239,8 @@ TEST(Methods, RegistryNamesEveryWeightingOnce) {
   EXPECT_EQ(registered_methods().size(), all_weightings().size());
   EXPECT_EQ(find_method("cubic"), nullptr);
   EXPECT_THROW(parse_method("cubic"), std::invalid_argument);
-  EXPECT_EQ(unknown_method_message("cubic"), "unknown method 'cubic' (known: uniform, area, angle, max, quadric, jet)");
+  EXPECT_EQ(unknown_method_message("cubic"),
+            "unknown method 'cubic' (known: uniform, area, angle, max, quadric, jet, auto)");
 }
 
 }  // namespace

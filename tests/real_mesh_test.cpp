@@ -77,7 +77,8 @@ TEST_P(RealMesh, PowerOfTwoScaleAndQuarterTurnAreExact) {
   // Scaling by 2^k and rotating by 90 degrees about z are exact on the inputs, and every step of the
   // computation is covariant with them, so the normals must come out bit for bit as scaled or rotated.
   // Except the fits' under rotation: their canonical orders sort by coordinates, which a rotation permutes,
-  // so their sums round differently; the difference stays within the fits' conditioning (1e-10 rad).
+  // so their sums round differently; the difference stays within the fits' conditioning (1e-10 rad). auto's
+  // choices are near-tie proof (normal_errors.cpp), so it differs as its chosen fits do.
   const PolygonMesh mesh = load();
   PolygonMesh scaled = mesh, turned = mesh;
   for (Vec3d& p : scaled.positions) p = 0x1p-40 * p;

@@ -421,7 +421,8 @@ TEST(Shading, SceneFilesReportTheFieldThatIsWrong) {
   EXPECT_EQ(error(std::string(5000, '[') + std::string(5000, ']')), "s.json: nested deeper than 200 levels");
   EXPECT_EQ(
       error(R"({"shading": {"weighting": "cubic"}})"),
-      "s.json: shading.weighting: unknown method 'cubic' (known: uniform, area, angle, max, quadric, jet), or exact");
+      "s.json: shading.weighting: unknown method 'cubic' (known: uniform, area, angle, max, quadric, jet, auto), or "
+      "exact");
   // Defaults follow GL: light 0 white, light 1 dark, global ambient 0.2.
   const Scene s = parse_scene(R"({"lights": [{}, {}]})", "s.json", ".");
   EXPECT_EQ(s.lights[0].diffuse, (Rgba{1, 1, 1, 1}));
@@ -576,7 +577,7 @@ TEST(Views, ConfidenceShowsEachVertexsEstimatedError) {
   Scene scene = view_scene("", ColorMode::confidence);
   scene.objects[0].source.surface = "ellipsoid";
   scene.objects[0].source.tessellation = "irregular";
-  scene.objects[0].source.resolution = 24;
+  scene.objects[0].source.resolution = 64;  // fine enough for a model of every vertex's three-ring
   NormalsComputed counts;
   const auto angle = prepare_objects(scene, make_plan(scene), &counts);
   const double angle_largest = counts.largest_error_degrees;
@@ -584,7 +585,7 @@ TEST(Views, ConfidenceShowsEachVertexsEstimatedError) {
   EXPECT_EQ(counts.error_scale_degrees, angle_largest);
   std::set<std::array<float, 4>> colours(angle[0].colors.begin(), angle[0].colors.end());
   EXPECT_GT(colours.size(), 10u);
-  // The jet's estimates on the same mesh are several times smaller.
+  // The jet's estimates on the same mesh are smaller: its largest below half of angle's.
   scene.normals.method = Weighting::jet;
   prepare_objects(scene, make_plan(scene), &counts);
   EXPECT_LT(counts.largest_error_degrees, 0.5 * angle_largest);

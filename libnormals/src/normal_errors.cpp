@@ -65,11 +65,16 @@ class ErrorEstimator {
   }
 
   // Weighting::automatic's method at v: the candidate with the smallest error on the model (the first of them
-  // on a tie), without_model's where there is none.
+  // on a near tie), without_model's where there is none.
   Weighting choice(Index v) {
     const Vec3d frame = max_.vertex(v).normal;
     if (frame == Vec3d{} || !on_model(v, frame)) return without_model(Weighting::automatic);
-    return methods_[static_cast<std::size_t>(std::min_element(errors_.begin(), errors_.end()) - errors_.begin())];
+    // A later candidate wins only by a margin far above the errors' rounding (the fits amplify it by up to
+    // their conditioning, 1e6): otherwise reordering or turning the mesh could flip a near tie.
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < errors_.size(); ++i)
+      if (errors_[i] < errors_[best] * (1 - 1e-6) - 1e-9) best = i;
+    return methods_[best];
   }
 
  private:
