@@ -33,6 +33,14 @@ Weighting without_model(Weighting method) {
   return method == Weighting::automatic ? Weighting::jet : method;
 }
 
+// The rings around a vertex whose faces a method reads, beyond the vertex's own faces: a weighting none, the
+// quadric the one-ring's (its two-ring below five neighbours), the jet the two-ring's (its three-ring below 12
+// points), automatic its widest candidate's.
+int rings_read(Weighting method) {
+  if (method == Weighting::jet || method == Weighting::automatic) return 2;
+  return method == Weighting::quadric ? 1 : 0;
+}
+
 // The estimates (or choices) of one worker's vertices, with its scratch (rings, the moved neighbourhood).
 template <class T>
 class ErrorEstimator {
@@ -43,6 +51,7 @@ class ErrorEstimator {
         options_(options),
         methods_(options.method == Weighting::automatic ? std::span<const Weighting>(automatic_candidates)
                                                         : std::span<const Weighting>(&options_.method, 1)),
+        rings_read_(rings_read(options.method)),
         method_(mesh, adjacency, without_model(options.method), {&mesh}),
         max_(mesh, adjacency, Weighting::max, {&mesh}),
         rings_(mesh, adjacency),
@@ -92,7 +101,7 @@ class ErrorEstimator {
     std::optional<detail::QuarticModel> model = detail::fit_quartic_model(p, n0, rings_.points(rings_.size()));
     if (!model) model = detail::fit_quartic_model(p, n0, rings_.points(two_ring));
     if (!model) return false;
-    move_onto_model(v, two_ring, *model);
+    move_onto_model(v, std::array<std::size_t, 3>{0, one_ring, two_ring}[rings_read_], *model);
     const MeshView<double> local = view(local_);
     const VertexCorners local_adjacency = build_vertex_corners(local);
     const Vec3d truth = model->normal();
@@ -105,8 +114,8 @@ class ErrorEstimator {
     return true;
   }
 
-  // local_: the faces around v and around its first `inner` ring vertices (the two-ring: what the widest method,
-  // the jet on a sparse ring, reads), in face order, their vertices moved onto the model; v is vertex 0.
+  // local_: the faces around v and around its first `inner` ring vertices (what the methods read: see
+  // rings_read), in face order, their vertices moved onto the model; v is vertex 0.
   void move_onto_model(Index v, std::size_t inner, const detail::QuarticModel& model) {
     faces_.clear();
     for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) faces_.push_back(adjacency_.faces[e]);
@@ -156,6 +165,7 @@ class ErrorEstimator {
   const VertexCorners& adjacency_;
   NormalErrorOptions options_;
   std::span<const Weighting> methods_;  // estimated on the model: the method, or automatic's candidates
+  int rings_read_;                      // rings_read of the method
   detail::FanGatherer<T, detail::RecomputedFaces<T>> method_, max_;
   detail::NeighbourRings<T> rings_;
   std::vector<Index> local_of_;  // per mesh vertex: its index in local_, or no_vertex
