@@ -27,8 +27,8 @@ constexpr std::array<Weighting, 4> automatic_candidates{Weighting::angle, Weight
 
 // The method whose normals a vertex without a model gets under `method`: automatic takes the jet there, which
 // keeps the Max normal where its own ring is refused too (a feature, a coarse mesh) and refines it elsewhere
-// (next to a feature the three-ring crosses; measured: as accurate as Max there on average, and better by
-// up to 3% next to the cylinder's rims).
+// (next to a feature the three-ring crosses; measured: as accurate as Max there on average over the grid, and
+// 1-2% better on the irregular cylinder and cone).
 Weighting without_model(Weighting method) {
   return method == Weighting::automatic ? Weighting::jet : method;
 }
@@ -56,6 +56,8 @@ class ErrorEstimator {
         max_(mesh, adjacency, Weighting::max, {&mesh}),
         rings_(mesh, adjacency),
         local_of_(mesh.vertex_count(), no_vertex) {}
+  ErrorEstimator(const ErrorEstimator&) = delete;  // methods_ may point into options_
+  ErrorEstimator& operator=(const ErrorEstimator&) = delete;
 
   // In degrees; for Weighting::automatic, the chosen candidate's.
   float estimate(Index v, NormalErrorReport& report) {
