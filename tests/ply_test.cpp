@@ -122,6 +122,36 @@ TEST(PlyWriter, ExistingNormalsAreReplacedInPlace) {
   EXPECT_EQ(again.find("vertex")->properties.size(), 9u);
 }
 
+TEST(PlyWriter, NormalErrorsAreOneFloatPropertyReplacingAnyOfThatName) {
+  const PlyDocument original = read_ply(ascii_tetra, "in.ply");
+  const std::vector<float> errors{0.5f, 0.25f, 1.5f, 180.0f};
+  std::string bytes;
+  write_ply(original, four_normals(), bytes, std::nullopt, {}, errors);
+  EXPECT_NE(bytes.find("property float nz\nproperty float normal_error\nelement face 4\n"), std::string::npos);
+  const std::string body = bytes.substr(bytes.find("end_header\n") + 11);
+  EXPECT_EQ(body.substr(0, body.find("\n3 ")),
+            "0 0 0 255 0 0 0 0 -1 0.5\n1 0 0 0 255 0 0.6 0 0.8 0.25\n0 1 0 0 0 255 0 1 0 1.5\n"
+            "0 0 1.5 10 20 30 0.25 0.5 0.75 180");
+  // Its own output again, and a file with a list of that name: still one normal_error, a float.
+  std::string again;
+  write_ply(read_ply(bytes, "out.ply"), four_normals(), again, std::nullopt, {}, errors);
+  EXPECT_EQ(again, bytes);
+  std::string with_list = ascii_tetra;
+  with_list.replace(with_list.find("property uchar red"), 0, "property list uchar float normal_error\n");
+  for (const char* row : {"0 0 0 ", "1 0 0 ", "0 1 0 ", "0 0 1.5 "}) {
+    const std::size_t at = with_list.find(std::string("\n") + row, with_list.find("end_header")) + 1 + std::strlen(row);
+    with_list.insert(at, "2 7 7 ");
+  }
+  std::string replaced;
+  write_ply(read_ply(with_list, "in.ply"), four_normals(), replaced, std::nullopt, {}, errors);
+  EXPECT_EQ(replaced.find("normal_error"), replaced.rfind("normal_error"));
+  EXPECT_NE(replaced.find("property float normal_error\n"), std::string::npos);
+  EXPECT_EQ(read_ply(replaced, "out.ply").find("vertex")->find("normal_error")->values,
+            (std::vector<double>{0.5, 0.25, 1.5, 180}));
+  const std::vector<float> short_errors(3);
+  EXPECT_THROW(write_ply(original, four_normals(), bytes, std::nullopt, {}, short_errors), std::invalid_argument);
+}
+
 TEST(PlyWriter, MeshDocumentUsesFloatOnlyWhenExact) {
   PolygonMesh mesh;
   mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 0.5, 0}};

@@ -690,8 +690,8 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
   std::vector<Column> vertex_columns;
   bool has_normals[3] = {}, has_error = false;
   for (const PlyProperty& p : vertex->properties) {
-    if (!p.is_list && !normal_errors.empty() && p.name == "normal_error") {
-      vertex_columns.push_back({&p, p.name, PlyType::float32, error_column});
+    if (!normal_errors.empty() && p.name == "normal_error") {  // replaced (a list of that name too): one column
+      vertex_columns.push_back({nullptr, p.name, PlyType::float32, error_column});
       has_error = true;
       continue;
     }
