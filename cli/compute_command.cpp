@@ -88,8 +88,7 @@ int run_compute(const ComputeOptions& options) {
   const io::FileFormat format = output_format(options, output);
   if (options.write_oriented && !options.normals.orient)
     throw CLI::ValidationError("--write-oriented", "needs --orient");
-  if (options.confidence && format != io::FileFormat::ply && format != io::FileFormat::gltf &&
-      format != io::FileFormat::glb)
+  if (options.confidence && !io::can_write_normal_errors(format))
     throw CLI::ValidationError("--confidence", std::string(io::to_string(format)) +
                                                    " cannot carry a value per vertex beside the normal: write .ply "
                                                    "(property normal_error) or .gltf/.glb (attribute _NORMAL_ERROR)");

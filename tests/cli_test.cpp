@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include "normals/io/mesh_file.h"
@@ -204,12 +205,24 @@ TEST_F(Cli, ConfidenceWritesEachVertexsEstimatedError) {
     EXPECT_EQ(static_cast<float>(copies->values[v]), expected[source]) << v;
   }
   fs::remove(file("split.ply"));
-  // glTF: a scalar float attribute per primitive, with and without splits.
-  for (const std::string crease : {"", " --crease 5"}) {
+  // glTF: a scalar float attribute per primitive, with and without splits; a file's own, split without
+  // --confidence, is copied to the copies like any attribute (as many values as positions).
+  for (const std::string crease : {" --crease 5", ""}) {  // the last unsplit, for the split below
     ASSERT_EQ(run("compute " + in.string() + " -o " + file("out.gltf").string() + " --confidence" + crease).exit_code,
               0);
     EXPECT_NE(slurp(file("out.gltf")).find("\"_NORMAL_ERROR\""), std::string::npos);
   }
+  ASSERT_EQ(
+      run("compute " + file("out.gltf").string() + " -o " + file("split.gltf").string() + " --crease 1").exit_code, 0);
+  const nlohmann::json split_gltf = nlohmann::json::parse(slurp(file("split.gltf")));
+  for (const auto& primitive : split_gltf["meshes"][0]["primitives"]) {
+    const auto count = [&](const char* name) {
+      return split_gltf["accessors"][primitive["attributes"][name].get<std::size_t>()]["count"].get<std::size_t>();
+    };
+    EXPECT_GT(count("POSITION"), 162u);
+    EXPECT_EQ(count("_NORMAL_ERROR"), count("POSITION"));
+  }
+  fs::remove(file("split.gltf"));
   // OBJ cannot carry it; keeping the file's own normals leaves nothing to estimate.
   const ProgramRun obj_out = run("compute " + in.string() + " -o " + file("out.obj").string() + " --confidence");
   EXPECT_EQ(obj_out.exit_code, 2);

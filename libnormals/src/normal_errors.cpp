@@ -12,6 +12,7 @@
 #include "fan_gatherer.h"
 #include "geometry.h"
 #include "neighbour_rings.h"
+#include "normals/methods.h"
 #include "parallel.h"
 #include "quadric_fit.h"
 
@@ -61,18 +62,19 @@ class ErrorEstimator {
 
   // In degrees; for Weighting::automatic, the chosen candidate's.
   float estimate(Index v, NormalErrorReport& report) {
-    const Vec3d normal = method_.vertex(v).normal;
+    const Vec3d frame = max_.vertex(v).normal;
+    // A fit's normal is zero exactly where the Max normal it starts from is: no second run of the fit for that.
+    const Vec3d normal = is_fit(options_.method) ? frame : method_.vertex(v).normal;
     if (normal == Vec3d{}) {
       ++report.undefined;
       return 180;
     }
-    const Vec3d frame = max_.vertex(v).normal;
     if (frame != Vec3d{} && on_model(v, frame)) {
       ++report.modelled;
       return static_cast<float>(std::fmin(180.0, options_.safety * *std::min_element(errors_.begin(), errors_.end())));
     }
     ++report.coned;
-    return static_cast<float>(cone(v, normal));
+    return static_cast<float>(cone(v, is_fit(options_.method) ? method_.vertex(v).normal : normal));
   }
 
   // Weighting::automatic's method at v: the candidate with the smallest error on the model (the first of them

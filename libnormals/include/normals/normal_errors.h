@@ -10,8 +10,9 @@
 // is what it gets wrong on the real surface wherever the model resembles it (curvature, its variation, the
 // sampling are all the mesh's own), whatever the model's own error: both sides of the comparison use it.
 //
-// Where no model can be fitted (fewer than 20 vertices within three rings, an ill-conditioned fit, a neighbour
-// more than 30 degrees off the tangent plane: a sharp feature or a mesh too coarse for its curvature) the
+// Where no model can be fitted (the two-ring too, where the three-ring is too steep: fewer than 16 vertices, an
+// ill-conditioned fit, a neighbour more than 30 degrees off the tangent plane: a sharp feature or a mesh too
+// coarse for its curvature) the
 // estimate is the widest angle between the method's normal and an incident face's normal (the normal lies in
 // their cone, and at a crease the surface has no single normal); 180 where the normal is zero (undefined or
 // isolated: no direction at all). Never NaN or Inf.
@@ -22,7 +23,7 @@
 // Determinism: each vertex is estimated on its own, in canonical orders, so results are bit-identical for any
 // thread count.
 //
-// Cost: one quartic fit and one run of the method on a neighbourhood per vertex, about 5-15 us per vertex
+// Cost: one quartic fit and one run of the method on a neighbourhood per vertex, about 6-20 us per vertex
 // (README "Measured"): an estimate to run when the error matters, not on every frame.
 #pragma once
 

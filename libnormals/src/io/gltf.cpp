@@ -700,7 +700,8 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   };
   if (const auto made = share.made.find(drawn_range(p)); made != share.made.end()) {
     for (auto& [name, accessor] : primitive.attributes)
-      if (name != "NORMAL" && name != normal_error_attribute) copy(accessor, made->second.sources);
+      if (name != "NORMAL" && !(name == normal_error_attribute && !normal_errors.empty()))
+        copy(accessor, made->second.sources);
     for (auto& target : primitive.targets)
       for (auto& [name, accessor] : target) copy(accessor, made->second.sources);
     primitive.attributes["NORMAL"] = made->second.normal;
@@ -732,7 +733,8 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   for (Index c = first_corner; c < last_corner; ++c) local[split.corner_vertex[c]] = unset;
 
   for (auto& [name, accessor] : primitive.attributes)
-    if (name != "NORMAL" && name != normal_error_attribute) copy(accessor, sources);
+    if (name != "NORMAL" && !(name == normal_error_attribute && !normal_errors.empty()))  // a file's own: copied
+      copy(accessor, sources);
   for (auto& target : primitive.targets)
     for (auto& [name, accessor] : target) copy(accessor, sources);
   int errors = -1;

@@ -81,6 +81,10 @@ bool can_write_normals(FileFormat format) {
          format == FileFormat::glb;
 }
 
+bool can_write_normal_errors(FileFormat format) {
+  return format == FileFormat::ply || format == FileFormat::gltf || format == FileFormat::glb;
+}
+
 const PolygonMesh& MeshFile::mesh() const {
   if (const auto* obj = std::get_if<ObjDocument>(&document)) return obj->mesh;
   if (const auto* ply = std::get_if<PlyDocument>(&document)) return ply->mesh;
@@ -408,8 +412,7 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
 
 void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
                 std::string& out, const Drain& drain) {
-  if (!options.normal_errors.empty() && format != FileFormat::ply && format != FileFormat::gltf &&
-      format != FileFormat::glb)
+  if (!options.normal_errors.empty() && !can_write_normal_errors(format))
     throw IoError("", 0, -1,
                   std::string(to_string(format)) +
                       " cannot carry a value per vertex beside the normal: write the error estimates to .ply "

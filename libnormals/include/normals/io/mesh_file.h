@@ -25,6 +25,9 @@ std::optional<FileFormat> parse_file_format(std::string_view name);  // "obj", "
 std::optional<FileFormat> format_from_extension(std::string_view path);
 // Whether a format can be written with vertex normals (OBJ, PLY, glTF, GLB).
 bool can_write_normals(FileFormat format);
+// Whether the format has a place for a value per vertex beside the normal (WriteOptions::normal_errors): PLY
+// and glTF.
+bool can_write_normal_errors(FileFormat format);
 // Which formats are read and which written, in one sentence for help texts.
 std::string formats_help();
 
