@@ -1,5 +1,10 @@
 // Mesh file throughput (MB/s of file): our readers and writers beside OpenMesh's read_mesh/write_mesh on the
 // same files, a 655k-vertex icosphere as binary PLY (~25 MB) and ASCII OBJ, in one run.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -80,6 +85,34 @@ void copy_file_bytes(benchmark::State& state, const char* extension) {
   set_throughput(state, path);
 }
 
+// The bound for writing a file of this size: our output's bytes, made beforehand, copied piece by piece into
+// one buffer of the size our writers drain and written from it by plain write() calls to a new file, flushed to
+// the disk (fsync) and renamed into place, as every writer of ours finishes: a writer that cost nothing to
+// format. A writer's ratio to it is what its formatting costs beyond the system's share.
+void plain_write(benchmark::State& state, const char* extension) {
+  const std::string& path = sample_file(extension);
+  const io::MeshFile file = io::read_mesh_file(path);
+  const std::vector<Vec3d> normals(file.mesh().vertex_count(), Vec3d{0, 0, 1});
+  std::string bytes;
+  io::write_mesh(file, file.format, {normals, {}}, {}, bytes);
+  const std::string out = path + ".plain." + extension;
+  const std::string temporary = out + ".tmp";
+  std::vector<char> piece(io::drain_threshold);
+  for (auto _ : state) {
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    bool written = fd >= 0;
+    for (std::size_t at = 0; written && at < bytes.size(); at += piece.size()) {
+      const std::size_t size = std::min(bytes.size() - at, piece.size());
+      std::memcpy(piece.data(), bytes.data() + at, size);
+      written = ::write(fd, piece.data(), size) == static_cast<ssize_t>(size);
+    }
+    if (!written || ::fsync(fd) != 0 || ::close(fd) != 0 || std::rename(temporary.c_str(), out.c_str()) != 0)
+      state.SkipWithError("plain write failed");
+  }
+  set_throughput(state, out);
+  fs::remove(out);
+}
+
 void openmesh_read(benchmark::State& state, const char* extension) {
   const std::string& path = sample_file(extension);
   for (auto _ : state) benchmark::DoNotOptimize(openmesh_read_vertex_count(path));
@@ -100,8 +133,10 @@ BENCHMARK_CAPTURE(our_read, binary_ply, "ply")->Unit(benchmark::kMillisecond)->U
 BENCHMARK_CAPTURE(openmesh_read, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(our_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(plain_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(our_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(plain_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(our_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -90,6 +90,61 @@ TEST(PlyWriter, EveryEncodingRoundTripsEverything) {
   }
 }
 
+// The binary writer (column by column) and the ASCII one (row by row) are separate loops: a document with lists
+// in three elements, per-corner normals that split vertices and normal errors must read back the same from both.
+TEST(PlyWriter, BinaryAndAsciiWritersAgreeOnListsSplitsAndErrors) {
+  const std::string lists =
+      "ply\nformat ascii 1.0\n"
+      "element vertex 4\nproperty double x\nproperty double y\nproperty double z\n"
+      "property list uchar short tags\nproperty float normal_error\nproperty int8 label\n"
+      "element face 4\nproperty list uchar uint vertex_indices\nproperty list ushort float texcoord\n"
+      "element edge 1\nproperty uint16 vertex1\nproperty list uchar uchar marks\n"
+      "end_header\n"
+      "0 0 0 2 -5 7 0.5 -3\n1 0 0 0 0.25 4\n0 1 0 1 300 1 -128\n0 0 1.5 3 1 2 3 0 127\n"
+      "3 0 2 1 2 0.5 1\n3 0 1 3 0\n3 0 3 2 4 1 2 3 4\n3 1 2 3 1 9\n"
+      "65535 4 1 2 3 255\n";
+  const PlyDocument original = read_ply(lists, "in.ply");
+  // Every corner its own normal: each vertex is copied once per face it is in.
+  NormalsAttribute split;
+  for (std::size_t c = 0; c < original.mesh.face_indices.size(); ++c) {
+    const double k = static_cast<double>(c);
+    split.values.push_back(normalized_or_zero(Vec3d{1.0 + k, 2.0, -3.0 * k}));
+    split.corner_values.push_back(static_cast<Index>(c));
+  }
+  const std::vector<float> errors{0.5f, 1.25f, 3.0f, 0.125f};
+  std::string ascii;
+  write_ply(original, split, ascii, PlyEncoding::ascii, {}, errors);
+  const PlyDocument expected = read_ply(ascii, "ascii.ply");
+  ASSERT_EQ(expected.find("vertex")->count, 12u);
+  for (const PlyEncoding encoding : {PlyEncoding::binary_little_endian, PlyEncoding::binary_big_endian}) {
+    std::string binary;
+    write_ply(original, split, binary, encoding, {}, errors);
+    const PlyDocument again = read_ply(binary, "binary.ply");
+    EXPECT_EQ(again.mesh.positions, expected.mesh.positions);
+    EXPECT_EQ(again.mesh.face_offsets, expected.mesh.face_offsets);
+    EXPECT_EQ(again.mesh.face_indices, expected.mesh.face_indices);
+    EXPECT_EQ(again.normals, expected.normals);
+    ASSERT_EQ(again.elements.size(), expected.elements.size());
+    for (std::size_t e = 0; e < expected.elements.size(); ++e) {
+      ASSERT_EQ(again.elements[e].properties.size(), expected.elements[e].properties.size());
+      for (std::size_t i = 0; i < expected.elements[e].properties.size(); ++i) {
+        const PlyProperty& p = expected.elements[e].properties[i];
+        const PlyProperty& q = again.elements[e].properties[i];
+        EXPECT_EQ(q.name, p.name);
+        EXPECT_EQ(q.type, p.type) << p.name;
+        EXPECT_EQ(q.count_type, p.count_type) << p.name;
+        EXPECT_EQ(q.values, p.values) << p.name;
+        EXPECT_EQ(q.list_offsets, p.list_offsets) << p.name;
+      }
+    }
+  }
+  // The copies carry their source's tags, label and error: vertex 3's copies are the last three rows.
+  const PlyElement& vertex = *expected.find("vertex");
+  EXPECT_EQ(vertex.find("label")->values.back(), 127);
+  EXPECT_EQ(vertex.find("normal_error")->values.back(), 0.125);
+  EXPECT_EQ(vertex.find("tags")->values.back(), 3);
+}
+
 TEST(PlyWriter, AsciiOutputIsExactText) {
   const PlyDocument original = read_ply(ascii_tetra, "in.ply");
   std::string bytes;

@@ -211,8 +211,15 @@ std::string temporary_name(const std::filesystem::path& target) {
 void produce_into(int fd, const std::function<void(std::string& out, const Drain& drain)>& produce,
                   const std::function<void(const char*)>& fail) {
   std::string content;
+  off_t written = 0;
   produce(content, [&](std::string& out) {
     write_all(fd, out, fail);
+    // Starts the disk write of this piece now (it does not wait), so that the final fsync finds most of the
+    // file already written instead of writing it all while the caller waits.
+#ifdef SYNC_FILE_RANGE_WRITE
+    ::sync_file_range(fd, written, static_cast<off_t>(out.size()), SYNC_FILE_RANGE_WRITE);  // a FIFO: ESPIPE, no harm
+#endif
+    written += static_cast<off_t>(out.size());
     out.clear();
   });
   write_all(fd, content, fail);

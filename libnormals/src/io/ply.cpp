@@ -653,6 +653,283 @@ PlyDocument make_ply_document(const PolygonMesh& mesh) {
   return document;
 }
 
+namespace {
+
+// A column of the vertex element as written: one of the document's properties, or one the normals add.
+struct WrittenColumn {
+  const PlyProperty* property;  // null for an added normal component or the error
+  std::string name;
+  PlyType type;
+  int normal_component;  // -1: from the property; 0-2: x, y, z of the normal; 3: the normal error
+};
+constexpr int error_column = 3;
+
+// The document's vertex properties, with nx, ny, nz taken from the normals (added when missing) and a
+// normal_error column when errors are written.
+std::vector<WrittenColumn> vertex_columns_written(const PlyElement& vertex, bool writes_normals, bool writes_errors) {
+  const PlyProperty* x = vertex.find("x");
+  const PlyType normal_type = x && x->type == PlyType::float64 ? PlyType::float64 : PlyType::float32;
+  std::vector<WrittenColumn> columns;
+  bool has_normals[3] = {}, has_error = false;
+  for (const PlyProperty& p : vertex.properties) {
+    if (writes_errors && p.name == "normal_error") {  // replaced (a list of that name too): one column
+      columns.push_back({nullptr, p.name, PlyType::float32, error_column});
+      has_error = true;
+      continue;
+    }
+    const int component = p.is_list || !writes_normals ? -1
+                                                       : (p.name == "nx"   ? 0
+                                                          : p.name == "ny" ? 1
+                                                          : p.name == "nz" ? 2
+                                                                           : -1);
+    if (component >= 0) has_normals[component] = true;
+    columns.push_back({&p, p.name,
+                       component >= 0 && !info(p.type).integer ? p.type : (component >= 0 ? normal_type : p.type),
+                       component});
+  }
+  for (int i = 0; i < 3; ++i)
+    if (writes_normals && !has_normals[i]) columns.push_back({nullptr, std::string("n") + "xyz"[i], normal_type, i});
+  if (writes_errors && !has_error) columns.push_back({nullptr, "normal_error", PlyType::float32, error_column});
+  return columns;
+}
+
+// Where the rows written come from: the document's properties, the vertex split, the new normals and errors.
+struct PlyRows {
+  const PlyDocument& document;
+  const PlyElement& vertex;
+  const PlyProperty* face_indices;  // the face element's vertex lists, rewritten to the copies when split
+  const NormalsAttribute& normals;
+  const VertexSplit& split;
+  std::span<const float> normal_errors;
+  std::vector<WrittenColumn> vertex_columns;
+
+  std::size_t row_count(const PlyElement& element) const {
+    return &element == &vertex && normals.per_corner() ? split.source_vertex.size() : element.count;
+  }
+  std::vector<WrittenColumn> columns(const PlyElement& element) const {
+    if (&element == &vertex) return vertex_columns;
+    std::vector<WrittenColumn> own;
+    for (const PlyProperty& p : element.properties) own.push_back({&p, p.name, p.type, -1});
+    return own;
+  }
+  // The document's record that output row r of element copies (split vertices copy their source).
+  std::size_t source_row(const PlyElement& element, std::size_t r) const {
+    return &element == &vertex && normals.per_corner() ? split.source_vertex[r] : r;
+  }
+  Vec3d normal_of_row(std::size_t r) const {
+    if (!normals.per_corner()) return normals.values[r];
+    return split.normal[r] < normals.values.size() ? normals.values[split.normal[r]] : Vec3d{};
+  }
+  double scalar(const PlyProperty& p, std::size_t record) const {
+    const PolygonMesh& mesh = document.mesh;
+    switch (p.column) {
+      case PlyColumn::own: break;
+      case PlyColumn::x: return mesh.positions[record].x;
+      case PlyColumn::y: return mesh.positions[record].y;
+      case PlyColumn::z: return mesh.positions[record].z;
+      case PlyColumn::nx: return document.normals[record].x;
+      case PlyColumn::ny: return document.normals[record].y;
+      case PlyColumn::nz: return document.normals[record].z;
+      case PlyColumn::vertex_indices: break;
+    }
+    return p.values[record];
+  }
+  // A scalar column's value in output row r.
+  double value(const PlyElement& element, const WrittenColumn& c, std::size_t r) const {
+    if (c.normal_component == error_column) return normal_errors[source_row(element, r)];
+    if (c.normal_component >= 0) return normal_of_row(r)[c.normal_component];
+    return scalar(*c.property, source_row(element, r));
+  }
+  // A list column's items in output row r: [begin, end) of items().
+  std::pair<Index, Index> list_range(const PlyElement& element, const PlyProperty& p, std::size_t r) const {
+    const std::size_t record = source_row(element, r);
+    const std::vector<Index>& offsets =
+        p.column == PlyColumn::vertex_indices ? document.mesh.face_offsets : p.list_offsets;
+    return {offsets[record], offsets[record + 1]};
+  }
+  bool items_remapped(const PlyProperty& p) const { return &p == face_indices && normals.per_corner(); }
+  double item(const PlyProperty& p, Index i) const {
+    if (items_remapped(p)) return split.corner_vertex[i];
+    return p.column == PlyColumn::vertex_indices ? document.mesh.face_indices[i] : p.values[i];
+  }
+};
+
+constexpr std::size_t block_rows = 4096;
+
+void write_ascii_rows(const PlyRows& rows, std::string& out, const Drain& drain) {
+  for (const PlyElement& element : rows.document.elements) {
+    const std::vector<WrittenColumn> columns = rows.columns(element);
+    const std::size_t count = rows.row_count(element);
+    for (std::size_t r = 0; r < count; ++r) {
+      bool first = true;
+      const auto put = [&](PlyType type, double value) {
+        if (!first) out += ' ';
+        first = false;
+        append_text_value(out, type, value);
+      };
+      for (const WrittenColumn& c : columns) {
+        if (!c.property || !c.property->is_list) {
+          put(c.type, rows.value(element, c, r));
+          continue;
+        }
+        const auto [begin, end] = rows.list_range(element, *c.property, r);
+        put(c.property->count_type, end - begin);
+        for (Index i = begin; i < end; ++i) put(c.type, rows.item(*c.property, i));
+      }
+      out += '\n';
+      if (r % block_rows == block_rows - 1) maybe_drain(out, drain);
+    }
+    maybe_drain(out, drain);
+  }
+}
+
+template <class T>
+void store_scalar_column(std::span<char*> cursors, const double* values, bool swap) {
+  for (std::size_t i = 0; i < cursors.size(); ++i) cursors[i] = store(cursors[i], static_cast<T>(values[i]), swap);
+}
+
+void store_scalar_column(PlyType type, std::span<char*> cursors, const double* values, bool swap) {
+  switch (type) {
+    case PlyType::int8: return store_scalar_column<std::int8_t>(cursors, values, swap);
+    case PlyType::uint8: return store_scalar_column<std::uint8_t>(cursors, values, swap);
+    case PlyType::int16: return store_scalar_column<std::int16_t>(cursors, values, swap);
+    case PlyType::uint16: return store_scalar_column<std::uint16_t>(cursors, values, swap);
+    case PlyType::int32: return store_scalar_column<std::int32_t>(cursors, values, swap);
+    case PlyType::uint32: return store_scalar_column<std::uint32_t>(cursors, values, swap);
+    case PlyType::float32: return store_scalar_column<float>(cursors, values, swap);
+    case PlyType::float64: return store_scalar_column<double>(cursors, values, swap);
+  }
+}
+
+// A scalar column's values for output rows [begin, begin + values.size()), each source read by its own loop.
+void gather_scalar_column(const PlyRows& rows, const PlyElement& element, const WrittenColumn& c, std::size_t begin,
+                          std::span<double> values) {
+  const bool split = &element == &rows.vertex && rows.normals.per_corner();
+  const auto each = [&](auto value_of_record) {
+    for (std::size_t i = 0; i < values.size(); ++i)
+      values[i] = value_of_record(split ? rows.split.source_vertex[begin + i] : begin + i);
+  };
+  const PolygonMesh& mesh = rows.document.mesh;
+  if (c.normal_component == error_column) return each([&](std::size_t v) { return rows.normal_errors[v]; });
+  if (c.normal_component >= 0) {
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = rows.normal_of_row(begin + i)[c.normal_component];
+    return;
+  }
+  switch (c.property->column) {
+    case PlyColumn::x: return each([&](std::size_t v) { return mesh.positions[v].x; });
+    case PlyColumn::y: return each([&](std::size_t v) { return mesh.positions[v].y; });
+    case PlyColumn::z: return each([&](std::size_t v) { return mesh.positions[v].z; });
+    default: return each([&](std::size_t v) { return rows.scalar(*c.property, v); });
+  }
+}
+
+template <class T, class Item>
+void store_list_items(char*& cursor, const Item* items, Index begin, Index end, bool swap) {
+  for (Index i = begin; i < end; ++i) cursor = store(cursor, static_cast<T>(items[i]), swap);
+}
+
+template <class Item>
+void store_list_items(PlyType type, char*& cursor, const Item* items, Index begin, Index end, bool swap) {
+  switch (type) {
+    case PlyType::int8: return store_list_items<std::int8_t>(cursor, items, begin, end, swap);
+    case PlyType::uint8: return store_list_items<std::uint8_t>(cursor, items, begin, end, swap);
+    case PlyType::int16: return store_list_items<std::int16_t>(cursor, items, begin, end, swap);
+    case PlyType::uint16: return store_list_items<std::uint16_t>(cursor, items, begin, end, swap);
+    case PlyType::int32: return store_list_items<std::int32_t>(cursor, items, begin, end, swap);
+    case PlyType::uint32: return store_list_items<std::uint32_t>(cursor, items, begin, end, swap);
+    case PlyType::float32: return store_list_items<float>(cursor, items, begin, end, swap);
+    case PlyType::float64: return store_list_items<double>(cursor, items, begin, end, swap);
+  }
+}
+
+void store_list_column(const PlyRows& rows, const PlyElement& element, const WrittenColumn& c, std::size_t begin,
+                       std::span<char*> cursors, bool swap) {
+  const PlyProperty& p = *c.property;
+  const Index* indices = rows.items_remapped(p)                  ? rows.split.corner_vertex.data()
+                         : p.column == PlyColumn::vertex_indices ? rows.document.mesh.face_indices.data()
+                                                                 : nullptr;
+  for (std::size_t i = 0; i < cursors.size(); ++i) {
+    const auto [first, end] = rows.list_range(element, p, begin + i);
+    cursors[i] = store_value(cursors[i], p.count_type, end - first, swap);
+    if (indices)
+      store_list_items(c.type, cursors[i], indices, first, end, swap);
+    else
+      store_list_items(c.type, cursors[i], p.values.data(), first, end, swap);
+  }
+}
+
+std::size_t binary_row_bytes(const PlyRows& rows, const PlyElement& element, std::span<const WrittenColumn> columns,
+                             std::size_t r) {
+  std::size_t bytes = 0;
+  for (const WrittenColumn& c : columns) {
+    if (!c.property || !c.property->is_list) {
+      bytes += info(c.type).size;
+      continue;
+    }
+    const auto [begin, end] = rows.list_range(element, *c.property, r);
+    bytes += info(c.property->count_type).size + std::size_t(end - begin) * info(c.type).size;
+  }
+  return bytes;
+}
+
+// Binary rows a block at a time, column by column: each column's values gathered and converted by one loop for
+// its source and type (value by value through switches was most of the time spent writing); a cursor per row
+// places each column after the row's earlier ones, so lists, of any length, need no other layout.
+void write_binary_rows(const PlyRows& rows, bool swap, std::string& out, const Drain& drain) {
+  std::vector<char*> cursors(block_rows);
+  std::vector<double> values(block_rows);
+  for (const PlyElement& element : rows.document.elements) {
+    const std::vector<WrittenColumn> columns = rows.columns(element);
+    const std::size_t count = rows.row_count(element);
+    for (std::size_t begin = 0; begin < count; begin += block_rows) {
+      const std::size_t n = std::min(count - begin, block_rows);
+      std::size_t bytes = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        cursors[i] = reinterpret_cast<char*>(bytes);  // an offset until out has grown
+        bytes += binary_row_bytes(rows, element, columns, begin + i);
+      }
+      const std::size_t at = out.size();
+      out.resize(at + bytes);
+      for (std::size_t i = 0; i < n; ++i) cursors[i] = out.data() + at + reinterpret_cast<std::size_t>(cursors[i]);
+      const std::span<char*> block(cursors.data(), n);
+      for (const WrittenColumn& c : columns) {
+        if (c.property && c.property->is_list) {
+          store_list_column(rows, element, c, begin, block, swap);
+          continue;
+        }
+        gather_scalar_column(rows, element, c, begin, std::span(values.data(), n));
+        store_scalar_column(c.type, block, values.data(), swap);
+      }
+      maybe_drain(out, drain);
+    }
+  }
+}
+
+void write_header(const PlyRows& rows, PlyEncoding encoding, std::string& out) {
+  const PlyDocument& document = rows.document;
+  out += "ply\nformat ";
+  out += encoding_name(encoding);
+  out += " 1.0\n";
+  auto header_lines_before = [&](std::size_t element) {
+    for (const PlyHeaderLine& line : document.header_lines)
+      if (line.before_element == element) out += line.text + "\n";
+  };
+  for (std::size_t e = 0; e < document.elements.size(); ++e) {
+    header_lines_before(e);
+    const PlyElement& element = document.elements[e];
+    out += "element " + element.name + " " + std::to_string(rows.row_count(element)) + "\n";
+    for (const WrittenColumn& c : rows.columns(element)) {
+      out += "property ";
+      if (c.property && c.property->is_list) out += "list " + std::string(to_string(c.property->count_type)) + " ";
+      out += std::string(to_string(c.type)) + " " + c.name + "\n";
+    }
+  }
+  header_lines_before(document.elements.size());
+  out += "end_header\n";
+}
+
+}  // namespace
+
 void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std::string& out,
                std::optional<PlyEncoding> requested_encoding, const Drain& drain,
                std::span<const float> normal_errors) {
@@ -669,163 +946,18 @@ void write_ply(const PlyDocument& document, const NormalsAttribute& normals, std
   // Per-corner normals: vertices split where their corners disagree, face lists rewritten to the copies.
   const VertexSplit split =
       normals.per_corner() ? split_vertices_by_corner_normals(document.mesh, normals.corner_values) : VertexSplit{};
-  const std::size_t vertex_rows = normals.per_corner() ? split.source_vertex.size() : vertex->count;
-  const PlyProperty* face_indices = face ? face_index_property(*face) : nullptr;
-  const auto source_row = [&](std::size_t r) { return normals.per_corner() ? split.source_vertex[r] : r; };
-  const auto normal_of_row = [&](std::size_t r) -> Vec3d {
-    if (!normals.per_corner()) return normals.values[r];
-    return split.normal[r] < normals.values.size() ? normals.values[split.normal[r]] : Vec3d{};
-  };
-
-  // The vertex element's properties as written: the document's, with nx, ny, nz taken from `normals`.
-  const PlyProperty* x = vertex->find("x");
-  const PlyType normal_type = x && x->type == PlyType::float64 ? PlyType::float64 : PlyType::float32;
-  struct Column {
-    const PlyProperty* property;  // null for an added normal component
-    std::string name;
-    PlyType type;
-    int normal_component;  // -1: from the property; 0-2: x, y, z of the normal; 3: normal_errors
-  };
-  constexpr int error_column = 3;
-  std::vector<Column> vertex_columns;
-  bool has_normals[3] = {}, has_error = false;
-  for (const PlyProperty& p : vertex->properties) {
-    if (!normal_errors.empty() && p.name == "normal_error") {  // replaced (a list of that name too): one column
-      vertex_columns.push_back({nullptr, p.name, PlyType::float32, error_column});
-      has_error = true;
-      continue;
-    }
-    const int component = p.is_list || !writes_normals ? -1
-                                                       : (p.name == "nx"   ? 0
-                                                          : p.name == "ny" ? 1
-                                                          : p.name == "nz" ? 2
-                                                                           : -1);
-    if (component >= 0) has_normals[component] = true;
-    vertex_columns.push_back(
-        {&p, p.name, component >= 0 && !info(p.type).integer ? p.type : (component >= 0 ? normal_type : p.type),
-         component});
-  }
-  for (int i = 0; i < 3; ++i)
-    if (writes_normals && !has_normals[i])
-      vertex_columns.push_back({nullptr, std::string("n") + "xyz"[i], normal_type, i});
-  if (!normal_errors.empty() && !has_error)
-    vertex_columns.push_back({nullptr, "normal_error", PlyType::float32, error_column});
-
-  out += "ply\nformat ";
-  out += encoding_name(encoding);
-  out += " 1.0\n";
-  auto header_lines_before = [&](std::size_t element) {
-    for (const PlyHeaderLine& line : document.header_lines)
-      if (line.before_element == element) out += line.text + "\n";
-  };
-  for (std::size_t e = 0; e < document.elements.size(); ++e) {
-    header_lines_before(e);
-    const PlyElement& element = document.elements[e];
-    out += "element " + element.name + " " + std::to_string(&element == vertex ? vertex_rows : element.count) + "\n";
-    auto property_line = [&](const std::string& name, PlyType type, const PlyProperty* p) {
-      out += "property ";
-      if (p && p->is_list) out += "list " + std::string(to_string(p->count_type)) + " ";
-      out += std::string(to_string(type)) + " " + name + "\n";
-    };
-    if (&element == vertex)
-      for (const Column& c : vertex_columns) property_line(c.name, c.type, c.property);
-    else
-      for (const PlyProperty& p : element.properties) property_line(p.name, p.type, &p);
-  }
-  header_lines_before(document.elements.size());
-  out += "end_header\n";
-
-  const bool ascii = encoding == PlyEncoding::ascii;
-  const bool swap = (encoding == PlyEncoding::binary_little_endian) != host_is_little_endian();
-  // Binary values are stored straight into `out` at `cursor`, which a block of rows has made room for:
-  // appending value by value was most of the time spent writing.
-  char* cursor = nullptr;
-  auto write_value = [&](PlyType type, double value, bool first) {
-    if (ascii) {
-      if (!first) out += ' ';
-      append_text_value(out, type, value);
-    } else {
-      cursor = store_value(cursor, type, value, swap);
-    }
-  };
-  const PolygonMesh& mesh = document.mesh;
-  const auto scalar = [&](const PlyProperty& p, std::size_t r) -> double {
-    switch (p.column) {
-      case PlyColumn::own: break;
-      case PlyColumn::x: return mesh.positions[r].x;
-      case PlyColumn::y: return mesh.positions[r].y;
-      case PlyColumn::z: return mesh.positions[r].z;
-      case PlyColumn::nx: return document.normals[r].x;
-      case PlyColumn::ny: return document.normals[r].y;
-      case PlyColumn::nz: return document.normals[r].z;
-      case PlyColumn::vertex_indices: break;
-    }
-    return p.values[r];
-  };
-  auto write_property = [&](const PlyProperty& p, PlyType type, std::size_t r, bool first) {
-    if (!p.is_list) return write_value(type, scalar(p, r), first);
-    const bool in_mesh = p.column == PlyColumn::vertex_indices;
-    const Index begin = in_mesh ? mesh.face_offsets[r] : p.list_offsets[r];
-    const Index end = in_mesh ? mesh.face_offsets[r + 1] : p.list_offsets[r + 1];
-    write_value(p.count_type, end - begin, first);
-    const bool remap = &p == face_indices && normals.per_corner();
-    for (Index i = begin; i < end; ++i)
-      write_value(type, remap ? split.corner_vertex[i] : (in_mesh ? mesh.face_indices[i] : p.values[i]), false);
-  };
-  // A row's size in bytes (binary): its scalars' and its lists' counts and items.
-  auto property_bytes = [&](const PlyProperty& p, PlyType type, std::size_t r) -> std::size_t {
-    if (!p.is_list) return info(type).size;
-    const bool in_mesh = p.column == PlyColumn::vertex_indices;
-    const Index begin = in_mesh ? mesh.face_offsets[r] : p.list_offsets[r];
-    const Index end = in_mesh ? mesh.face_offsets[r + 1] : p.list_offsets[r + 1];
-    return info(p.count_type).size + std::size_t(end - begin) * info(type).size;
-  };
-  auto row_bytes = [&](const PlyElement& element, std::size_t r) {
-    std::size_t bytes = 0;
-    if (&element == vertex)
-      for (const Column& c : vertex_columns)
-        bytes += c.normal_component >= 0 ? info(c.type).size : property_bytes(*c.property, c.type, source_row(r));
-    else
-      for (const PlyProperty& p : element.properties) bytes += property_bytes(p, p.type, r);
-    return bytes;
-  };
-  auto write_row = [&](const PlyElement& element, std::size_t r) {
-    bool first = true;
-    if (&element == vertex) {
-      const Vec3d n = writes_normals ? normal_of_row(r) : Vec3d{};
-      for (const Column& c : vertex_columns) {
-        if (c.normal_component == error_column)
-          write_value(c.type, normal_errors[source_row(r)], first);
-        else if (c.normal_component >= 0)
-          write_value(c.type, n[c.normal_component], first);
-        else
-          write_property(*c.property, c.type, source_row(r), first);
-        first = false;
-      }
-    } else {
-      for (const PlyProperty& p : element.properties) {
-        write_property(p, p.type, r, first);
-        first = false;
-      }
-    }
-    if (ascii) out += '\n';
-  };
-  constexpr std::size_t block_rows = 4096;
-  for (const PlyElement& element : document.elements) {
-    const std::size_t rows = &element == vertex ? vertex_rows : element.count;
-    for (std::size_t block = 0; block < rows; block += block_rows) {
-      const std::size_t end = std::min(rows, block + block_rows);
-      if (!ascii) {
-        std::size_t bytes = 0;
-        for (std::size_t r = block; r < end; ++r) bytes += row_bytes(element, r);
-        const std::size_t at = out.size();
-        out.resize(at + bytes);
-        cursor = out.data() + at;
-      }
-      for (std::size_t r = block; r < end; ++r) write_row(element, r);
-      maybe_drain(out, drain);
-    }
-  }
+  const PlyRows rows{document,
+                     *vertex,
+                     face ? face_index_property(*face) : nullptr,
+                     normals,
+                     split,
+                     normal_errors,
+                     vertex_columns_written(*vertex, writes_normals, !normal_errors.empty())};
+  write_header(rows, encoding, out);
+  if (encoding == PlyEncoding::ascii)
+    write_ascii_rows(rows, out, drain);
+  else
+    write_binary_rows(rows, (encoding == PlyEncoding::binary_little_endian) != host_is_little_endian(), out, drain);
 }
 
 }  // namespace normals::io
