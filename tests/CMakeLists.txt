@@ -34,6 +34,7 @@ add_executable(normals_io_tests
   off_test.cpp
   ply_test.cpp
   stl_test.cpp
+  text_scanner_test.cpp
 )
 target_link_libraries(normals_io_tests PRIVATE normals_io normals_test_support tinygltf GTest::gtest_main normals_warnings)
 target_compile_definitions(normals_io_tests PRIVATE NORMALS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -121,31 +121,46 @@ void append_float_statement(std::string& out, const char* keyword, Vec3d p) {
   append_coordinates<float>(out, keyword, p);
 }
 
-// Room for what the text will add, counted in one quick pass over its line starts (v, vn, f at the start of a
-// line; three corners a face), so that the arrays do not grow by doubling: each doubling copies the array and
-// keeps both alive, which for a large file was the reader's peak and a tenth of its time. Only a reservation:
-// a file that continues lines or indents its statements just grows as before.
+// Room for what the text will add, estimated from 64 samples of 16 KiB spread over it (v, vn, f at the start of
+// a line; three corners a face) and 5% more, so that the arrays do not grow by doubling: each doubling copies the
+// array and keeps both alive, which for a large file was the reader's peak and a tenth of its time. Counting
+// every line was itself a tenth; room reserved and not used is never touched, so costs no memory. Only a
+// reservation: a file the samples misjudge just grows as before.
 void reserve_for(std::string_view text, ObjDocument& document, std::vector<std::uint32_t>& face_lines) {
-  std::size_t lines = 1, vertices = 0, normals = 0, faces = 0;
-  for (std::size_t at = 0; at < text.size();) {
-    const std::string_view rest = text.substr(at);
-    vertices += rest.starts_with("v ");
-    normals += rest.starts_with("vn ");
-    faces += rest.starts_with("f ");
-    const std::size_t end = text.find('\n', at);
-    if (end == std::string_view::npos) break;
-    ++lines;
-    at = end + 1;
+  constexpr std::size_t samples = 64, sample_bytes = 16 * 1024;
+  const std::size_t stride = std::max(sample_bytes, text.size() / samples);
+  std::size_t lines = 0, vertices = 0, normals = 0, faces = 0, sampled = 0;
+  for (std::size_t begin = 0; begin < text.size(); begin += stride) {
+    const std::size_t end = std::min(text.size(), begin + sample_bytes);
+    // The lines that start inside the sample: the first after the newline before it (the text's first at 0).
+    std::size_t at = begin == 0 ? 0 : text.find('\n', begin - 1);
+    if (at == std::string_view::npos) break;
+    if (begin > 0) ++at;
+    while (at < end) {
+      const std::string_view start = text.substr(at, 3);
+      ++lines;
+      vertices += start.starts_with("v ");
+      normals += start.starts_with("vn ");
+      faces += start.starts_with("f ");
+      const std::size_t newline = text.find('\n', at);
+      if (newline == std::string_view::npos) break;
+      at = newline + 1;
+    }
+    sampled += end - begin;
   }
-  document.statements.reserve(lines);
-  document.mesh.positions.reserve(vertices);
-  document.normals.reserve(normals);
-  document.mesh.face_offsets.reserve(faces + 1);
-  document.mesh.face_indices.reserve(3 * faces);
-  document.corner_texcoords.reserve(3 * faces);
-  document.corner_normals.reserve(3 * faces);
-  document.face_smoothing_groups.reserve(faces);
-  face_lines.reserve(faces);
+  const double scale = sampled == 0 ? 0.0 : 1.05 * static_cast<double>(text.size()) / static_cast<double>(sampled);
+  const auto estimate = [&](std::size_t count) {
+    return static_cast<std::size_t>(static_cast<double>(count) * scale) + 16;
+  };
+  document.statements.reserve(estimate(lines));
+  document.mesh.positions.reserve(estimate(vertices));
+  document.normals.reserve(estimate(normals));
+  document.mesh.face_offsets.reserve(estimate(faces) + 1);
+  document.mesh.face_indices.reserve(3 * estimate(faces));
+  document.corner_texcoords.reserve(3 * estimate(faces));
+  document.corner_normals.reserve(3 * estimate(faces));
+  document.face_smoothing_groups.reserve(estimate(faces));
+  face_lines.reserve(estimate(faces));
 }
 
 }  // namespace
@@ -167,11 +182,15 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
   std::uint32_t line = 1;
   std::string joined;
   std::vector<Index> face;
+  std::size_t next_hash = all.find('#');
   for (std::size_t position = 0; position < all.size();) {
     const LogicalLine logical = next_logical_line(all, position, joined);
     const ParseContext context{path, line};
     std::string_view content = logical.content;
-    if (const std::size_t hash = content.find('#'); hash != std::string_view::npos) content = content.substr(0, hash);
+    // The next '#' in the whole text, found again only once passed: one search per line was a tenth of reading.
+    if (next_hash < position) next_hash = all.find('#', position);
+    if (next_hash < logical.next)
+      if (const std::size_t hash = content.find('#'); hash != std::string_view::npos) content = content.substr(0, hash);
     TextScanner scanner(content);
     const std::string_view keyword = scanner.token();
     ObjStatementKind kind = ObjStatementKind::other;

@@ -334,48 +334,110 @@ inline void store_scalar(PlyProperty& p, std::size_t r, double value, PlyDocumen
   }
 }
 
-// The binary layouts nearly every file has, read without a per-value dispatch: an element of scalar
-// properties only (fixed-size records: the whole element's size is checked once), and a face element whose one
-// property is its vertex index list with an 8-bit count and 32-bit indices. Values go where read_element's
-// would, with the same checks and messages. Returns false, having read nothing, for any other element.
-bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions, bool face_list,
-                      double vertex_count) {
+template <class T, class Put>
+void load_column(const char* data, std::size_t stride, std::size_t count, bool swap, Put put) {
+  for (std::size_t r = 0; r < count; ++r) put(r, static_cast<double>(load<T>(data + r * stride, swap)));
+}
+
+// One property's values of `count` records `stride` bytes apart, each passed to put(record, value).
+template <class Put>
+void load_column(PlyType type, const char* data, std::size_t stride, std::size_t count, bool swap, Put put) {
+  switch (type) {
+    case PlyType::int8: return load_column<std::int8_t>(data, stride, count, swap, put);
+    case PlyType::uint8: return load_column<std::uint8_t>(data, stride, count, swap, put);
+    case PlyType::int16: return load_column<std::int16_t>(data, stride, count, swap, put);
+    case PlyType::uint16: return load_column<std::uint16_t>(data, stride, count, swap, put);
+    case PlyType::int32: return load_column<std::int32_t>(data, stride, count, swap, put);
+    case PlyType::uint32: return load_column<std::uint32_t>(data, stride, count, swap, put);
+    case PlyType::float32: return load_column<float>(data, stride, count, swap, put);
+    case PlyType::float64: return load_column<double>(data, stride, count, swap, put);
+  }
+}
+
+// An element of scalar properties only (fixed-size records: the whole element's size checked once), read
+// column by column, one loop per property's type and destination (value by value through switches was most
+// of the time spent reading).
+void read_binary_scalars(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions,
+                         std::size_t record_size) {
+  PolygonMesh& mesh = document.mesh;
+  const char* data = reader.here();
+  std::size_t offset = 0;
+  for (PlyProperty& p : element.properties) {
+    const char* column = data + offset;
+    offset += info(p.type).size;
+    double Vec3d::*const component = p.column == PlyColumn::x || p.column == PlyColumn::nx   ? &Vec3d::x
+                                     : p.column == PlyColumn::y || p.column == PlyColumn::ny ? &Vec3d::y
+                                                                                             : &Vec3d::z;
+    if (p.column == PlyColumn::own) {
+      p.values.resize(element.count);
+      load_column(p.type, column, record_size, element.count, reader.swaps(),
+                  [&](std::size_t r, double value) { p.values[r] = value; });
+    } else {
+      std::vector<Vec3d>& target = p.column == PlyColumn::x || p.column == PlyColumn::y || p.column == PlyColumn::z
+                                       ? mesh.positions
+                                       : document.normals;
+      load_column(p.type, column, record_size, element.count, reader.swaps(),
+                  [&](std::size_t r, double value) { target[r].*component = value; });
+    }
+  }
+  if (positions)
+    for (std::size_t r = 0; r < element.count; ++r)
+      if (!is_finite(mesh.positions[r]))
+        reader.fail({0, static_cast<std::int64_t>(reader.position() + r * record_size)},
+                    "vertex " + std::to_string(r) + ": coordinate is not finite");
+  reader.skip(element.count * record_size);
+}
+
+// A face element whose one property is its vertex index list, with an 8-bit count and 32-bit indices.
+void read_binary_faces(DataReader& reader, const PlyProperty& p, std::size_t count, PlyDocument& document) {
   PolygonMesh& mesh = document.mesh;
   const bool swap = reader.swaps();
+  const bool is_signed = p.type == PlyType::int32;
+  const std::uint64_t vertex_count = mesh.positions.size();
+  for (std::size_t r = 0; r < count; ++r) {
+    const Location record = reader.location();
+    const auto what = [&] {  // built only for an error
+      return "truncated binary data while reading face " + std::to_string(r) + " property '" + p.name + "'";
+    };
+    if (reader.remaining() < 1) reader.fail(record, what() + " (list length)");
+    const std::size_t items = static_cast<std::uint8_t>(*reader.here());
+    if (items < 3)
+      reader.fail(record, "face " + std::to_string(r) + " has " + std::to_string(items) +
+                              " vertices (a face needs at least 3)");
+    if (reader.remaining() < 1 + 4 * items) {
+      // Where the item-by-item reader stops: at the first index that is not all there.
+      const std::size_t complete = (reader.remaining() - 1) / 4;
+      reader.fail({0, record.byte + static_cast<std::int64_t>(1 + 4 * complete)}, what());
+    }
+    const char* data = reader.here() + 1;
+    const std::size_t first = mesh.face_indices.size();
+    if (first + items > std::numeric_limits<Index>::max()) reader.fail(record, "more than 2^32-1 corners");
+    mesh.face_indices.resize(first + items);
+    Index* face = mesh.face_indices.data() + first;
+    for (std::size_t i = 0; i < items; ++i) {
+      const std::int64_t index = is_signed ? std::int64_t{load<std::int32_t>(data + 4 * i, swap)}
+                                           : std::int64_t{load<std::uint32_t>(data + 4 * i, swap)};
+      if (index < 0 || static_cast<std::uint64_t>(index) >= vertex_count)
+        reader.fail(record, bad_vertex_index(r, static_cast<double>(index), mesh.positions.size()));
+      face[i] = static_cast<Index>(index);
+    }
+    reader.skip(1 + 4 * items);
+    mesh.face_offsets.push_back(static_cast<Index>(mesh.face_indices.size()));
+    if (repeats_a_vertex(std::span(face, items)))
+      document.warnings.push_back("face " + std::to_string(r) + " repeats a vertex (kept)");
+  }
+}
+
+// The binary layouts nearly every file has, read without a per-value dispatch: an element of scalar
+// properties only, and a face element whose one property is its vertex index list with an 8-bit count and
+// 32-bit indices. Values go where read_element's would, with the same checks and messages. Returns false,
+// having read nothing, for any other element.
+bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions, bool face_list) {
   if (face_list) {
     if (element.properties.size() != 1) return false;
     const PlyProperty& p = element.properties.front();
     if (p.count_type != PlyType::uint8 || (p.type != PlyType::int32 && p.type != PlyType::uint32)) return false;
-    const bool is_signed = p.type == PlyType::int32;
-    for (std::size_t r = 0; r < element.count; ++r) {
-      const Location record = reader.location();
-      const auto what = [&] {  // built only for an error
-        return "truncated binary data while reading face " + std::to_string(r) + " property '" + p.name + "'";
-      };
-      if (reader.remaining() < 1) reader.fail(record, what() + " (list length)");
-      const std::size_t items = static_cast<std::uint8_t>(*reader.here());
-      if (items < 3)
-        reader.fail(record, "face " + std::to_string(r) + " has " + std::to_string(items) +
-                                " vertices (a face needs at least 3)");
-      if (reader.remaining() < 1 + 4 * items) {
-        // Where the item-by-item reader stops: at the first index that is not all there.
-        const std::size_t complete = (reader.remaining() - 1) / 4;
-        reader.fail({0, record.byte + static_cast<std::int64_t>(1 + 4 * complete)}, what());
-      }
-      const char* data = reader.here() + 1;
-      for (std::size_t i = 0; i < items; ++i) {
-        const double index = is_signed ? static_cast<double>(load<std::int32_t>(data + 4 * i, swap))
-                                       : static_cast<double>(load<std::uint32_t>(data + 4 * i, swap));
-        if (!(index >= 0) || index >= vertex_count)
-          reader.fail(record, bad_vertex_index(r, index, mesh.positions.size()));
-        mesh.face_indices.push_back(static_cast<Index>(index));
-      }
-      reader.skip(1 + 4 * items);
-      if (mesh.face_indices.size() > std::numeric_limits<Index>::max()) reader.fail(record, "more than 2^32-1 corners");
-      mesh.face_offsets.push_back(static_cast<Index>(mesh.face_indices.size()));
-      if (repeats_a_vertex(std::span(mesh.face_indices).last(items)))
-        document.warnings.push_back("face " + std::to_string(r) + " repeats a vertex (kept)");
-    }
+    read_binary_faces(reader, p, element.count, document);
     return true;
   }
   std::size_t record_size = 0;
@@ -384,17 +446,7 @@ bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& docu
     record_size += info(p.type).size;
   }
   if (element.count > 0 && reader.remaining() / record_size < element.count) return false;  // the slow path says where
-  for (std::size_t r = 0; r < element.count; ++r) {
-    const char* data = reader.here();
-    for (PlyProperty& p : element.properties) {
-      const double value = load_value(p.type, data, swap);
-      data += info(p.type).size;
-      store_scalar(p, r, value, document);
-    }
-    if (positions && !is_finite(mesh.positions[r]))
-      reader.fail(reader.location(), "vertex " + std::to_string(r) + ": coordinate is not finite");
-    reader.skip(record_size);
-  }
+  read_binary_scalars(reader, element, document, positions, record_size);
   return true;
 }
 
@@ -467,7 +519,7 @@ void read_element(DataReader& reader, PlyElement& element, PlyDocument& document
   }
   const double vertex_count = static_cast<double>(mesh.positions.size());
 
-  if (!reader.ascii() && read_binary_fast(reader, element, document, positions, face_list, vertex_count)) return;
+  if (!reader.ascii() && read_binary_fast(reader, element, document, positions, face_list)) return;
   for (std::size_t r = 0; r < element.count; ++r) {
     if (progress && (r & 0xffff) == 0) progress(reader.position(), total);
     const Location record = reader.location();

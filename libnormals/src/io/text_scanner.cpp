@@ -4,10 +4,6 @@
 
 namespace normals::io {
 
-void TextScanner::skip_blanks() {
-  while (position_ < text_.size() && (text_[position_] == ' ' || text_[position_] == '\t')) ++position_;
-}
-
 bool TextScanner::at_line_end() {
   skip_blanks();
   return position_ >= text_.size() || text_[position_] == '\n' ||
@@ -43,8 +39,28 @@ bool TextScanner::read_number(Number& value) {
 bool TextScanner::read_double(double& value) {
   return read_number(value);
 }
+// By hand: std::from_chars for integers was a tenth of reading an OBJ. The same text is accepted: an optional
+// '+' (which from_chars rejects), then what from_chars takes (an optional '-', decimal digits, no overflow).
 bool TextScanner::read_int(std::int64_t& value) {
-  return read_number(value);
+  skip_blanks();
+  const char* at = text_.data() + position_;
+  const char* const end = text_.data() + text_.size();
+  if (at < end && *at == '+') ++at;
+  const bool negative = at < end && *at == '-';
+  if (negative) ++at;
+  const char* const digits = at;
+  while (at < end && *at == '0') ++at;  // leading zeros count for nothing
+  const char* const significant = at;
+  std::uint64_t magnitude = 0;  // 19 digits cannot overflow it; more are out of range
+  for (; at < end && static_cast<unsigned char>(*at - '0') < 10; ++at)
+    magnitude = magnitude * 10 + static_cast<std::uint64_t>(*at - '0');
+  if (at == digits) return false;
+  const std::uint64_t limit = negative ? std::uint64_t{1} << 63 : (std::uint64_t{1} << 63) - 1;
+  if (at - significant > 19 || magnitude > limit) return false;  // out of range, as from_chars says
+  if (at < end && !(*at == ' ' || *at == '\t' || *at == '\n' || *at == '\r' || *at == '/')) return false;
+  value = negative ? static_cast<std::int64_t>(0 - magnitude) : static_cast<std::int64_t>(magnitude);
+  position_ = static_cast<std::size_t>(at - text_.data());
+  return true;
 }
 
 std::string_view TextScanner::rest_of_line() {

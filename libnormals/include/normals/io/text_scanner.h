@@ -17,8 +17,10 @@ class TextScanner {
   void seek(std::size_t position) { position_ = position; }
   std::string_view text() const { return text_; }
 
-  // Skips spaces and tabs (not line ends).
-  void skip_blanks();
+  // Skips spaces and tabs (not line ends). Inline: it runs before every token and number.
+  void skip_blanks() {
+    while (position_ < text_.size() && (text_[position_] == ' ' || text_[position_] == '\t')) ++position_;
+  }
   // The next run of non-blank characters on this line, empty at a line end.
   std::string_view token();
   // Parses a number after skipping blanks; false (position unchanged) if the next token is not one.
