@@ -61,12 +61,15 @@ void our_read(benchmark::State& state, const char* extension) {
   set_throughput(state, path);
 }
 
+// state.range(0): WriteOptions::threads, 1 (all on the calling thread) or 2 (a second thread writes the pieces).
 void our_write(benchmark::State& state, const char* extension) {
   const std::string& path = sample_file(extension);
   const io::MeshFile file = io::read_mesh_file(path);
   const std::vector<Vec3d> normals(file.mesh().vertex_count(), Vec3d{0, 0, 1});
   const std::string out = path + ".out." + extension;
-  for (auto _ : state) io::write_mesh_file(out, file, file.format, {normals, {}});
+  io::WriteOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) io::write_mesh_file(out, file, file.format, {normals, {}}, options);
   set_throughput(state, out);
   fs::remove(out);
 }
@@ -134,10 +137,10 @@ BENCHMARK_CAPTURE(openmesh_read, binary_ply, "ply")->Unit(benchmark::kMillisecon
 BENCHMARK_CAPTURE(our_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(plain_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(our_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_write, binary_ply, "ply")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(plain_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(our_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_write, ascii_obj, "obj")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

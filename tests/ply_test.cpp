@@ -305,14 +305,26 @@ TEST(PlyWriter, PerCornerNormalsSplitOnlyWhereNeeded) {
 }  // namespace
 }  // namespace normals::io
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
+#include <sys/resource.h>
+
+#include "normals/io/file_io.h"
 #include "normals/io/mesh_file.h"
 
 namespace normals::io {
 namespace {
+
+std::string contents_of(const std::filesystem::path& path) {
+  std::ifstream stream(path, std::ios::binary);
+  std::ostringstream text;
+  text << stream.rdbuf();
+  return text.str();
+}
 
 // A file output is written in pieces as it grows (one or more drains for these sizes): the bytes must be those
 // of the whole output made in memory, for OBJ and for PLY in each encoding.
@@ -331,13 +343,47 @@ TEST(FileOutput, DrainedFileEqualsTheOutputMadeInMemory) {
     std::string in_memory;
     write_mesh(file, format, normals, options, in_memory);
     ASSERT_GT(in_memory.size(), drain_threshold);
-    write_mesh_file(path.string(), file, format, normals, options);
-    std::ifstream stream(path, std::ios::binary);
-    std::ostringstream written;
-    written << stream.rdbuf();
-    EXPECT_TRUE(written.str() == in_memory) << to_string(format);
+    for (const int threads : {1, 0}) {  // on the calling thread; pieces written by a second one
+      options.threads = threads;
+      write_mesh_file(path.string(), file, format, normals, options);
+      EXPECT_TRUE(contents_of(path) == in_memory) << to_string(format) << " threads " << threads;
+    }
   }
   std::filesystem::remove(path);
+}
+
+// A write that fails part way (here the file size limit, EFBIG, on the first or a later piece, on either
+// thread) is an IoError naming the output; the file it would replace keeps its content, no temporary stays.
+TEST(FileOutput, AFailedWriteLeavesTheTargetAsItWas) {
+  const PolygonMesh mesh = testing::make_icosphere(7);
+  const std::vector<Vec3d> values(mesh.vertex_count(), Vec3d{0, 0, 1});
+  const MeshFile file = make_mesh_file(mesh, FileFormat::obj);
+  const std::filesystem::path folder = std::filesystem::temp_directory_path() / "normals_failed_write_test";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  const std::string target = (folder / "out.obj").string();
+  write_file_atomically(target, [](std::string& out) { out = "old content\n"; });
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);  // the write fails instead of killing the process
+  for (const rlim_t limit : {rlim_t{100}, rlim_t{6} << 20}) {   // the first piece fails; the second
+    for (const int threads : {1, 0}) {
+      rlimit small = saved;
+      small.rlim_cur = limit;
+      ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+      WriteOptions options;
+      options.threads = threads;
+      const std::string message = testing::error_message([&] {
+        write_mesh_file(target, file, FileFormat::obj, {values, {}}, options);
+      });
+      ::setrlimit(RLIMIT_FSIZE, &saved);
+      EXPECT_EQ(message, target + ": cannot write: File too large") << limit << " threads " << threads;
+      EXPECT_EQ(contents_of(target), "old content\n");
+      EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder), std::filesystem::directory_iterator()), 1);
+    }
+  }
+  std::signal(SIGXFSZ, previous_handler);
+  std::filesystem::remove_all(folder);
 }
 
 }  // namespace
