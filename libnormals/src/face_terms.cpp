@@ -247,17 +247,23 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
   constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
   const std::size_t faces = mesh.face_count();
   const std::size_t vertices = mesh.vertex_count();
-  workspace.vertex_sums.assign(vertices, {});
   const int workers = resolve_thread_count(threads, faces, light_items_per_worker);
   std::vector<std::uint8_t>& owner = workspace.vertex_owners;
   owner.resize(workers > 1 ? vertices : 0);
-  if (workers > 1)
+  if (workers == 1) {
+    workspace.vertex_sums.assign(vertices, {});
+  } else {
+    workspace.vertex_sums.resize(vertices);
+    // The sums cleared by the same workers (a serial clear of 32 bytes per vertex was a tenth of the pass).
     parallel_for(vertices, workers, light_items_per_worker, [&](int, std::size_t begin, std::size_t end) {
+      std::fill(workspace.vertex_sums.begin() + static_cast<std::ptrdiff_t>(begin),
+                workspace.vertex_sums.begin() + static_cast<std::ptrdiff_t>(end), FaceTerm{});
       for (std::size_t v = begin; v < end; ++v) {
         const Index face = first_face(v);  // no face: an isolated vertex, worker 0's
         owner[v] = static_cast<std::uint8_t>(face >= faces ? 0 : std::size_t{face} * workers / faces);
       }
     });
+  }
   std::size_t degenerate[max_workers] = {};
   parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int worker, std::size_t, std::size_t) {
     const auto me = static_cast<std::uint8_t>(worker);
@@ -267,8 +273,10 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
     std::vector<double> sines(W == Weighting::angle && !stored ? block : 0);
     std::vector<double> weights;
     std::size_t local_degenerate = 0;
+    // A vertex's first face is its smallest, so no face before this worker's share has one of its vertices.
+    const std::size_t share_begin = faces * static_cast<std::size_t>(worker) / static_cast<std::size_t>(workers);
     const auto walk = [&](auto weighted_tag, auto size_tag) {
-      for (std::size_t begin = 0; begin < faces; begin += block) {
+      for (std::size_t begin = share_begin / block * block; begin < faces; begin += block) {
         const std::size_t end = std::min(faces, begin + block);
         const Index corner_begin = mesh.face_offsets[begin];
         const Index corner_end = mesh.face_offsets[end];
