@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "normals/corner_normals.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
 
@@ -12,8 +13,8 @@ namespace {
 
 // An irregular sphere (jittered icosphere) with hard cases mixed in: a degenerate face, a knife edge, a
 // vanishing area sum and an isolated vertex, so that every status occurs.
-PolygonMesh mixed_mesh() {
-  PolygonMesh mesh = testing::make_icosphere(5);
+PolygonMesh mixed_mesh(int level = 5) {
+  PolygonMesh mesh = testing::make_icosphere(level);
   std::mt19937_64 random(7);
   std::uniform_real_distribution<double> jitter(-0.2, 0.2);
   for (Vec3d& p : mesh.positions)
@@ -52,6 +53,32 @@ TEST(Determinism, BitIdenticalForAnyThreadCount) {
       EXPECT_EQ(std::memcmp(one.normals.data(), many.normals.data(), one.normals.size() * sizeof(Vec3d)), 0)
           << to_string(w) << " threads " << threads;
       EXPECT_EQ(one.status, many.status);
+    }
+  }
+}
+
+// Meshes below 2^16 faces a worker run on one thread; these have enough faces for up to five workers in the
+// fused face pass and scatter, where a worker owns the vertices whose first face is in its share: in file
+// order (shares mostly apart) and shuffled (every block walked by every worker), vertex and corner normals.
+TEST(Determinism, BitIdenticalForAnyThreadCountOnMeshesLargeEnoughToSplit) {
+  const PolygonMesh in_order = mixed_mesh(7);
+  ASSERT_GT(in_order.face_count(), 5u << 16);
+  const PolygonMesh shuffled = testing::shuffle(in_order, 11).mesh;
+  for (const PolygonMesh* mesh : {&in_order, &shuffled}) {
+    const VertexCorners adjacency = build_vertex_corners(view(*mesh));
+    for (const Weighting w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
+      std::vector<Vec3d> one(mesh->vertex_count()), many(mesh->vertex_count());
+      std::vector<Vec3d> corners_one(mesh->corner_count()), corners_many(mesh->corner_count());
+      per_vertex_normals(view(*mesh), adjacency, {w, 1}, std::span(one));
+      per_corner_normals(view(*mesh), adjacency, {w, 30, 1}, {}, std::span(corners_one));
+      for (const int threads : {2, 3, 8}) {
+        per_vertex_normals(view(*mesh), adjacency, {w, threads}, std::span(many));
+        per_corner_normals(view(*mesh), adjacency, {w, 30, threads}, {}, std::span(corners_many));
+        EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(Vec3d)), 0)
+            << to_string(w) << " threads " << threads;
+        EXPECT_EQ(std::memcmp(corners_one.data(), corners_many.data(), corners_one.size() * sizeof(Vec3d)), 0)
+            << to_string(w) << " corners, threads " << threads;
+      }
     }
   }
 }
