@@ -33,6 +33,7 @@ add_executable(normals_io_tests
   obj_test.cpp
   off_test.cpp
   ply_test.cpp
+  sharp_edges_test.cpp
   stl_test.cpp
   text_scanner_test.cpp
 )

@@ -1,9 +1,12 @@
 #include "normals/io/sharp_edges.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
-#include <unordered_map>
+#include <cstdint>
+#include <span>
+#include <vector>
 
 #include "normals/io/file_io.h"
 #include "normals/io/file_normals.h"
@@ -115,33 +118,80 @@ std::vector<std::array<Index, 2>> read_sharp_edge_list(const std::string& path, 
 
 namespace {
 
-// Distinct normals for `corners` corners, corner c's being value(source(c)) with source(c) < `sources`: each
-// source is hashed the first time a corner names it, then looked up by index.
+using NormalBits = std::array<std::uint64_t, 3>;
+
+NormalBits bits_of(const Vec3d& n) {
+  return {std::bit_cast<std::uint64_t>(n.x), std::bit_cast<std::uint64_t>(n.y), std::bit_cast<std::uint64_t>(n.z)};
+}
+
+std::uint64_t hash_of(const NormalBits& k) {
+  const std::uint64_t h =
+      (k[0] * 0x9E3779B97F4A7C15ull) ^ (k[1] * 0xC2B2AE3D27D4EB4Full) ^ (k[2] * 0x165667B19E3779F9ull);
+  return h ^ (h << 29);  // the low bits mixed into the high ones, which pick the bucket
+}
+
+// For values[i], i < n: the smallest j with the same bits (i itself when none is earlier). The values are
+// partitioned by the high bits of their hash into buckets of about 32 (one counting pass and one scatter, in
+// order), and each bucket is sorted by hash in cache; only equal hashes compare bits. A hash table over all
+// values instead costs a cache miss or two per value (a std::unordered_map here was a third of an OBJ run
+// with a crease, a flat open-addressing table still 165 ns a value).
+std::vector<Index> first_equal(std::span<const Vec3d> values) {
+  const std::size_t n = values.size();
+  const int bucket_bits = std::clamp(static_cast<int>(std::bit_width(n / 32)), 1, 24);
+  std::vector<std::uint64_t> hashes(n);
+  std::vector<Index> starts((std::size_t{1} << bucket_bits) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    hashes[i] = hash_of(bits_of(values[i]));
+    ++starts[(hashes[i] >> (64 - bucket_bits)) + 1];
+  }
+  for (std::size_t b = 1; b < starts.size(); ++b) starts[b] += starts[b - 1];
+  std::vector<Index> order(n);  // by bucket, ascending i within one
+  std::vector<Index> next(starts.begin(), starts.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order[next[hashes[i] >> (64 - bucket_bits)]++] = static_cast<Index>(i);
+  std::vector<Index> first(n);
+  for (std::size_t b = 0; b + 1 < starts.size(); ++b) {
+    const auto bucket = std::span(order).subspan(starts[b], starts[b + 1] - starts[b]);
+    std::sort(bucket.begin(), bucket.end(),
+              [&](Index x, Index y) { return hashes[x] != hashes[y] ? hashes[x] < hashes[y] : x < y; });
+    // Within a run of equal hashes, ascending i: each value's first equal is the first of its bits in the run.
+    for (std::size_t k = 0; k < bucket.size(); ++k) {
+      const Index i = bucket[k];
+      first[i] = i;
+      for (std::size_t j = k; j-- > 0 && hashes[bucket[j]] == hashes[i];)
+        if (bits_of(values[bucket[j]]) == bits_of(values[i])) first[i] = first[bucket[j]];
+    }
+  }
+  return first;
+}
+
+// Distinct normals for `corners` corners, corner c's being value(source(c)) with source(c) < `sources`: the
+// sources in the order corners first name them, their values, and each one's first equal (first_equal).
 template <class Source, class Value>
 NormalsAttribute deduplicate(std::size_t corners, std::size_t sources, const Source& source, const Value& value) {
-  struct BitsHash {
-    std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
-      return static_cast<std::size_t>((k[0] * 0x9E3779B97F4A7C15ull) ^ (k[1] * 0xC2B2AE3D27D4EB4Full) ^
-                                      (k[2] * 0x165667B19E3779F9ull));
-    }
-  };
   constexpr Index none = ~Index(0);
+  std::vector<Index> used(sources, none);  // per source: its place in the order of first use
+  std::vector<Vec3d> in_use_order;
   NormalsAttribute result;
   result.corner_values.resize(corners);
-  std::vector<Index> numbered(sources, none);
-  std::unordered_map<std::array<std::uint64_t, 3>, Index, BitsHash> index;
   for (std::size_t c = 0; c < corners; ++c) {
     const std::size_t from = source(c);
-    if (numbered[from] == none) {
-      const Vec3d n = value(from);
-      const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(n.x), std::bit_cast<std::uint64_t>(n.y),
-                                             std::bit_cast<std::uint64_t>(n.z)};
-      const auto [it, inserted] = index.try_emplace(key, static_cast<Index>(result.values.size()));
-      if (inserted) result.values.push_back(n);
-      numbered[from] = it->second;
+    if (used[from] == none) {
+      used[from] = static_cast<Index>(in_use_order.size());
+      in_use_order.push_back(value(from));
     }
-    result.corner_values[c] = numbered[from];
+    result.corner_values[c] = used[from];
   }
+  const std::vector<Index> first = first_equal(in_use_order);
+  std::vector<Index> number(in_use_order.size());  // per value in use order: its distinct number
+  for (std::size_t i = 0; i < in_use_order.size(); ++i) {
+    if (first[i] != i) {
+      number[i] = number[first[i]];
+      continue;
+    }
+    number[i] = static_cast<Index>(result.values.size());
+    result.values.push_back(in_use_order[i]);
+  }
+  for (Index& c : result.corner_values) c = number[c];
   return result;
 }
 
