@@ -46,6 +46,12 @@ const std::string& sample_file(const std::string& extension) {
   return paths.emplace(extension, path).first->second;
 }
 
+// Before a write benchmark: the dirty pages an earlier one left (OpenMesh does not fsync) written out now, so
+// that they are not flushed inside the next one's fsync.
+void flush_earlier_writes() {
+  ::sync();
+}
+
 void set_throughput(benchmark::State& state, const std::string& path) {
   state.counters["MB/s"] = benchmark::Counter(static_cast<double>(fs::file_size(path)) * 1e-6,
                                               benchmark::Counter::kIsIterationInvariantRate);
@@ -61,15 +67,13 @@ void our_read(benchmark::State& state, const char* extension) {
   set_throughput(state, path);
 }
 
-// state.range(0): WriteOptions::threads, 1 (all on the calling thread) or 2 (a second thread writes the pieces).
 void our_write(benchmark::State& state, const char* extension) {
   const std::string& path = sample_file(extension);
   const io::MeshFile file = io::read_mesh_file(path);
   const std::vector<Vec3d> normals(file.mesh().vertex_count(), Vec3d{0, 0, 1});
   const std::string out = path + ".out." + extension;
-  io::WriteOptions options;
-  options.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) io::write_mesh_file(out, file, file.format, {normals, {}}, options);
+  flush_earlier_writes();
+  for (auto _ : state) io::write_mesh_file(out, file, file.format, {normals, {}});
   set_throughput(state, out);
   fs::remove(out);
 }
@@ -89,9 +93,9 @@ void copy_file_bytes(benchmark::State& state, const char* extension) {
 }
 
 // The bound for writing a file of this size: our output's bytes, made beforehand, copied piece by piece into
-// one buffer of the size our writers drain and written from it by plain write() calls to a new file, flushed to
-// the disk (fsync) and renamed into place, as every writer of ours finishes: a writer that cost nothing to
-// format. A writer's ratio to it is what its formatting costs beyond the system's share.
+// one buffer of the size our writers drain and written from it by plain write() calls to a new file, each
+// piece's disk write started at once, flushed (fsync) and renamed into place, as every writer of ours does: a
+// writer that cost nothing to format. A writer's ratio to it is what its formatting costs beyond the system's share.
 void plain_write(benchmark::State& state, const char* extension) {
   const std::string& path = sample_file(extension);
   const io::MeshFile file = io::read_mesh_file(path);
@@ -101,6 +105,7 @@ void plain_write(benchmark::State& state, const char* extension) {
   const std::string out = path + ".plain." + extension;
   const std::string temporary = out + ".tmp";
   std::vector<char> piece(io::drain_threshold);
+  flush_earlier_writes();
   for (auto _ : state) {
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     bool written = fd >= 0;
@@ -108,6 +113,7 @@ void plain_write(benchmark::State& state, const char* extension) {
       const std::size_t size = std::min(bytes.size() - at, piece.size());
       std::memcpy(piece.data(), bytes.data() + at, size);
       written = ::write(fd, piece.data(), size) == static_cast<ssize_t>(size);
+      ::sync_file_range(fd, static_cast<off_t>(at), static_cast<off_t>(size), SYNC_FILE_RANGE_WRITE);
     }
     if (!written || ::fsync(fd) != 0 || ::close(fd) != 0 || std::rename(temporary.c_str(), out.c_str()) != 0)
       state.SkipWithError("plain write failed");
@@ -126,6 +132,7 @@ void openmesh_write(benchmark::State& state, const char* extension) {
   const std::string& path = sample_file(extension);
   const std::string out = path + ".openmesh." + extension;
   auto mesh = openmesh_load(path);
+  flush_earlier_writes();
   for (auto _ : state) openmesh_save(*mesh, out);
   set_throughput(state, out);
   fs::remove(out);
@@ -137,10 +144,10 @@ BENCHMARK_CAPTURE(openmesh_read, binary_ply, "ply")->Unit(benchmark::kMillisecon
 BENCHMARK_CAPTURE(our_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(plain_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(our_write, binary_ply, "ply")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(plain_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(our_write, ascii_obj, "obj")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_write, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

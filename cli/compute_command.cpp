@@ -119,7 +119,6 @@ int run_compute(const ComputeOptions& options) {
   std::vector<std::string> not_carried;
   write_options.not_carried = &not_carried;
   write_options.normal_errors = computed.vertex_errors;
-  write_options.threads = options.normals.threads;
   io::write_mesh_file(output, file, format, computed.normals, write_options);
   if (!options.quiet)
     for (const std::string& line : not_carried) std::fprintf(stderr, "warning: %s: %s\n", output.c_str(), line.c_str());

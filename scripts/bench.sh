@@ -63,14 +63,22 @@ for m, label in enumerate(meshes):
           f"corners (crease 30) / angle vertex normals: {corners[1] / angle[1]:.2f}, {corners[2] / angle[2]:.2f}; "
           f"2 threads / 1 thread, area: {area[1] / area[2]:.2f}x faster\n")
 print("### File I/O, icosphere 655k (binary PLY with float positions, ASCII OBJ)\n")
-print("| operation | ours ms | OpenMesh ms | speed-up | ours MB/s | x memcpy of the file |")
-print("|---|---|---|---|---|---|")
+print("Writes against a plain write of the same bytes (made beforehand, written in the same pieces, each "
+      "piece's disk write started at once, fsync'd and renamed, as ours are): the system's share, which no writer "
+      "can go below. OpenMesh does not fsync.\n")
+print("| operation | ours ms | OpenMesh ms | speed-up | ours MB/s | reference ms | x reference |")
+print("|---|---|---|---|---|---|---|")
 copy = ms("copy_file_bytes/binary_ply")
-for op in ("read", "write"):
-    for fmt in ("binary_ply", "ascii_obj"):
-        a, b = runs.get(f"our_{op}/{fmt}"), runs.get(f"openmesh_{op}/{fmt}")
-        if a and b:
-            bound = f"{a['real_time'] / copy:.0f}" if copy and fmt == "binary_ply" else ""
-            print(f"| {op} {fmt} | {a['real_time']:.1f} | {b['real_time']:.1f} | {b['real_time'] / a['real_time']:.1f}x "
-                  f"| {a['MB/s']:.0f} | {bound} |")
+for fmt in ("binary_ply", "ascii_obj"):
+    a, b = runs.get(f"our_read/{fmt}"), runs.get(f"openmesh_read/{fmt}")
+    if a and b:
+        reference = f"{copy:.2f} (memcpy) | {a['real_time'] / copy:.0f}" if copy and fmt == "binary_ply" else " | "
+        print(f"| read {fmt} | {a['real_time']:.1f} | {b['real_time']:.1f} | {b['real_time'] / a['real_time']:.1f}x "
+              f"| {a['MB/s']:.0f} | {reference} |")
+for fmt in ("binary_ply", "ascii_obj"):
+    a, b, plain = runs.get(f"our_write/{fmt}"), runs.get(f"openmesh_write/{fmt}"), runs.get(f"plain_write/{fmt}")
+    if a and b and plain:
+        print(f"| write {fmt} | {a['real_time']:.1f} | {b['real_time']:.1f} | {b['real_time'] / a['real_time']:.1f}x "
+              f"| {a['MB/s']:.0f} | {plain['real_time']:.1f} (plain write, {plain['MB/s']:.0f} MB/s) "
+              f"| {a['real_time'] / plain['real_time']:.2f} |")
 PY

@@ -343,17 +343,14 @@ TEST(FileOutput, DrainedFileEqualsTheOutputMadeInMemory) {
     std::string in_memory;
     write_mesh(file, format, normals, options, in_memory);
     ASSERT_GT(in_memory.size(), drain_threshold);
-    for (const int threads : {1, 0}) {  // on the calling thread; pieces written by a second one
-      options.threads = threads;
-      write_mesh_file(path.string(), file, format, normals, options);
-      EXPECT_TRUE(contents_of(path) == in_memory) << to_string(format) << " threads " << threads;
-    }
+    write_mesh_file(path.string(), file, format, normals, options);
+    EXPECT_TRUE(contents_of(path) == in_memory) << to_string(format);
   }
   std::filesystem::remove(path);
 }
 
-// A write that fails part way (here the file size limit, EFBIG, on the first or a later piece, on either
-// thread) is an IoError naming the output; the file it would replace keeps its content, no temporary stays.
+// A write that fails part way (here the file size limit, EFBIG, on the first or a later piece) is an IoError
+// naming the output; the file it would replace keeps its content, and no temporary file stays.
 TEST(FileOutput, AFailedWriteLeavesTheTargetAsItWas) {
   const PolygonMesh mesh = testing::make_icosphere(7);
   const std::vector<Vec3d> values(mesh.vertex_count(), Vec3d{0, 0, 1});
@@ -367,20 +364,16 @@ TEST(FileOutput, AFailedWriteLeavesTheTargetAsItWas) {
   ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
   const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);  // the write fails instead of killing the process
   for (const rlim_t limit : {rlim_t{100}, rlim_t{6} << 20}) {   // the first piece fails; the second
-    for (const int threads : {1, 0}) {
-      rlimit small = saved;
-      small.rlim_cur = limit;
-      ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
-      WriteOptions options;
-      options.threads = threads;
-      const std::string message = testing::error_message([&] {
-        write_mesh_file(target, file, FileFormat::obj, {values, {}}, options);
-      });
-      ::setrlimit(RLIMIT_FSIZE, &saved);
-      EXPECT_EQ(message, target + ": cannot write: File too large") << limit << " threads " << threads;
-      EXPECT_EQ(contents_of(target), "old content\n");
-      EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder), std::filesystem::directory_iterator()), 1);
-    }
+    rlimit small = saved;
+    small.rlim_cur = limit;
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    const std::string message = testing::error_message([&] {
+      write_mesh_file(target, file, FileFormat::obj, {values, {}});
+    });
+    ::setrlimit(RLIMIT_FSIZE, &saved);
+    EXPECT_EQ(message, target + ": cannot write: File too large") << limit;
+    EXPECT_EQ(contents_of(target), "old content\n");
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder), std::filesystem::directory_iterator()), 1);
   }
   std::signal(SIGXFSZ, previous_handler);
   std::filesystem::remove_all(folder);

@@ -7,16 +7,12 @@
 #include <atomic>
 #include <cerrno>
 #include <climits>
-#include <condition_variable>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <mutex>
-#include <optional>
-#include <thread>
 
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -191,74 +187,6 @@ int write_piece(int fd, std::string_view bytes, off_t offset) {
   return 0;
 }
 
-// Writes the drained pieces on a second thread while the producer makes the next, so that formatting and the
-// system's copy into the page cache overlap. One piece in flight: hand_over waits only when the producer has
-// made the next piece before the last is written, and gives back the written one's buffer (its capacity kept,
-// so no fresh pages). A failed write is reported by the next hand_over or finish.
-class PieceWriter {
- public:
-  explicit PieceWriter(int fd) : fd_(fd), thread_([this] { run(); }) {}
-  PieceWriter(const PieceWriter&) = delete;
-  PieceWriter& operator=(const PieceWriter&) = delete;
-  ~PieceWriter() {
-    {
-      const std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    changed_.notify_all();
-    thread_.join();
-  }
-
-  // Takes out (leaving it empty) once the last piece is written; 0, or the errno of a failed write.
-  int hand_over(std::string& out) {
-    std::unique_lock lock(mutex_);
-    changed_.wait(lock, [&] { return !full_; });
-    if (error_ != 0) return error_;
-    piece_.swap(out);
-    out.clear();
-    full_ = true;
-    lock.unlock();
-    changed_.notify_all();
-    return 0;
-  }
-  // Waits until every piece handed over is written; 0, or the errno of a failed write.
-  int finish() {
-    std::unique_lock lock(mutex_);
-    changed_.wait(lock, [&] { return !full_; });
-    return error_;
-  }
-
- private:
-  void run() {
-    std::unique_lock lock(mutex_);
-    while (true) {
-      changed_.wait(lock, [&] { return full_ || stop_; });
-      if (!full_) return;
-      lock.unlock();
-      const int error = error_ == 0 ? write_piece(fd_, piece_, written_) : error_;
-      written_ += static_cast<off_t>(piece_.size());
-      lock.lock();
-      error_ = error;
-      full_ = false;
-      changed_.notify_all();
-    }
-  }
-
-  const int fd_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::string piece_;  // the piece being written
-  bool full_ = false;  // piece_ is waiting for or being written
-  bool stop_ = false;
-  int error_ = 0;
-  off_t written_ = 0;  // bytes written before piece_
-  std::thread thread_;
-};
-
-}  // namespace
-
-namespace {
-
 // The temporary file being written, for the signal handler: unlink is async-signal-safe, so Ctrl-C or
 // SIGTERM mid-write leaves nothing behind (install_signal_cleanup).
 char pending_temporary[PATH_MAX + 1];
@@ -282,34 +210,24 @@ std::string temporary_name(const std::filesystem::path& target) {
   return (directory / hidden).string();
 }
 
-// Writes everything produce makes to fd as it drains, on a second thread when `threads` allows one (not 1) and
-// the machine has one; `fail` throws, errno set.
+// Writes everything produce makes to fd as it drains; `fail` throws, errno set. (A second thread writing each
+// piece while the next is made was measured and bought nothing: the disk, not the formatting, sets the pace
+// once each piece's disk write starts at once; see the bench's plain write.)
 void produce_into(int fd, const std::function<void(std::string& out, const Drain& drain)>& produce,
-                  const std::function<void(const char*)>& fail, int threads) {
+                  const std::function<void(const char*)>& fail) {
   const auto check = [&](int error) {
     if (error == 0) return;
     errno = error;
     fail("cannot write");
   };
   std::string content;
-  if (threads == 1 || std::thread::hardware_concurrency() < 2) {
-    off_t written = 0;
-    produce(content, [&](std::string& out) {
-      check(write_piece(fd, out, written));
-      written += static_cast<off_t>(out.size());
-      out.clear();
-    });
-    check(write_piece(fd, content, written));
-    return;
-  }
-  std::optional<PieceWriter> writer;  // started by the first piece: an output made whole needs none
+  off_t written = 0;
   produce(content, [&](std::string& out) {
-    if (!writer) writer.emplace(fd);
-    check(writer->hand_over(out));
+    check(write_piece(fd, out, written));
+    written += static_cast<off_t>(out.size());
+    out.clear();
   });
-  if (!writer) return check(write_piece(fd, content, 0));
-  check(writer->hand_over(content));
-  check(writer->finish());
+  check(write_piece(fd, content, written));
 }
 
 // Standard output, a terminal, a FIFO, /dev/null: written to as they are, as a shell redirection would.
@@ -322,7 +240,7 @@ void write_in_place(const std::string& path, const std::function<void(std::strin
     throw IoError(path, 0, -1, std::string(what) + ": " + std::strerror(saved));
   };
   try {
-    produce_into(fd, produce, fail, 1);  // as it goes: a reader at the other end of a FIFO waits
+    produce_into(fd, produce, fail);
   } catch (const IoError&) {
     throw;
   } catch (...) {
@@ -353,7 +271,7 @@ static std::filesystem::path replaced_target(const std::string& path) {
 }
 
 void write_file_atomically(const std::string& path,
-                           const std::function<void(std::string& out, const Drain& drain)>& produce, int threads) {
+                           const std::function<void(std::string& out, const Drain& drain)>& produce) {
   if (path == "-") {
     std::string content;
     const Drain to_stdout = [](std::string& out) {
@@ -409,7 +327,7 @@ void write_file_atomically(const std::string& path,
     throw IoError(path, 0, -1, std::string(what) + ": " + std::strerror(saved));
   };
   try {
-    produce_into(fd, produce, fail, threads);
+    produce_into(fd, produce, fail);
   } catch (const IoError&) {
     throw;  // fail cleaned up
   } catch (...) {

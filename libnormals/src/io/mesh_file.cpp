@@ -455,8 +455,7 @@ void write_mesh_file(const std::string& path, const MeshFile& file, FileFormat f
           (output.parent_path() / here.material_library).string(),
           [&](std::string& out, const Drain&) { out += detail::gltf_material_library(*gltf, here.target_directory); });
     write_file_atomically(
-        path, [&](std::string& out, const Drain& drain) { write_mesh(file, format, normals, here, out, drain); },
-        here.threads);
+        path, [&](std::string& out, const Drain& drain) { write_mesh(file, format, normals, here, out, drain); });
   } catch (const IoError& e) {
     if (!e.path().empty()) throw;
     throw IoError(path, 0, -1, e.description());  // a writer's error: it names the output

@@ -53,10 +53,9 @@ inline void maybe_drain(std::string& out, const Drain& drain) {
 // of path intact. Replacing an existing file keeps its permissions and owner; a symbolic link is written
 // through (its target replaced, the link kept); a read-only file, one with other hard links, a directory or a
 // block device or socket is refused (IoError); a character device or FIFO (/dev/null, a terminal) is written
-// to as it is. path "-" writes to standard output as it goes. threads: 1 writes on the calling thread; 0 (or more)
-// lets a second thread write each drained piece while produce makes the next, when the machine has two.
+// to as it is. path "-" writes to standard output as it goes.
 void write_file_atomically(const std::string& path,
-                           const std::function<void(std::string& out, const Drain& drain)>& produce, int threads = 0);
+                           const std::function<void(std::string& out, const Drain& drain)>& produce);
 // For content made whole: produce(out).
 void write_file_atomically(const std::string& path, const std::function<void(std::string& out)>& produce);
 

@@ -89,9 +89,6 @@ struct WriteOptions {
   // Empty, or per file vertex the estimated error of its normal in degrees (FileNormals::vertex_errors), written
   // as PLY's float vertex property normal_error or glTF's attribute _NORMAL_ERROR; other formats refuse it.
   std::span<const float> normal_errors;
-  // write_mesh_file: 1 writes on the calling thread; 0 lets a second thread write each piece of the output
-  // while the next is made (write_file_atomically). The bytes are the same either way.
-  int threads = 0;
 };
 
 // Appends `file` in `format` with `normals` to out: faithfully when the format is the file's own, as a fresh
