@@ -208,6 +208,18 @@ TEST(FileNormals, ClosedSurfacesAreNotWeldedAtPointsTheyShare) {
   EXPECT_FALSE(every_edge_paired(flipped));
 }
 
+// Large enough for several workers, whose shares hold the two sides of many edges: the same answer for any count.
+TEST(FileNormals, EdgePairingIsTheSameForAnyThreadCount) {
+  const PolygonMesh closed = testing::make_icosphere(7);
+  PolygonMesh open = closed;
+  open.face_offsets.pop_back();
+  open.face_indices.resize(open.face_indices.size() - 3);
+  for (const int threads : {1, 2, 8}) {
+    EXPECT_TRUE(every_edge_paired(closed, threads)) << threads;
+    EXPECT_FALSE(every_edge_paired(open, threads)) << threads;
+  }
+}
+
 TEST(FileNormals, CornerNormalsGroupedByVertex) {
   PolygonMesh mesh;
   mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {5, 5, 5}};  // vertex 4: no corner

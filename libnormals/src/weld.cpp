@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "parallel.h"
 #include "union_find.h"
 
 namespace normals {
@@ -115,24 +116,33 @@ std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
   return parent;
 }
 
-bool every_edge_paired(const PolygonMesh& mesh) {
+bool every_edge_paired(const PolygonMesh& mesh, int threads) {
   // The sum over directed edges of f(a, b) - f(b, a): each edge and its reverse cancel, so it is zero when
   // every edge is paired, and for any other mesh nonzero but with probability 2^-64 (f mixes its inputs).
+  // Sums modulo 2^64 in any grouping are the same, so the workers' partial sums add up to the one sum.
   const auto f = [](Index a, Index b) {
     std::uint64_t h = (std::uint64_t{a} << 32 | b) * 0x9E3779B97F4A7C15ull;
     h ^= h >> 31;
     h *= 0xBF58476D1CE4E5B9ull;
     return h ^ (h >> 29);
   };
-  std::uint64_t sum = 0;
-  for (std::size_t face = 0; face + 1 < mesh.face_offsets.size(); ++face) {
-    const Index first = mesh.face_offsets[face], last = mesh.face_offsets[face + 1];
-    for (Index c = first; c < last; ++c) {
-      const Index a = mesh.face_indices[c], b = mesh.face_indices[c + 1 == last ? first : c + 1];
-      sum += f(a, b) - f(b, a);
-    }
-  }
-  return sum == 0;
+  std::uint64_t sums[detail::max_workers] = {};
+  detail::parallel_for(mesh.face_count(), threads, detail::light_items_per_worker,
+                       [&](int worker, std::size_t begin, std::size_t end) {
+                         std::uint64_t sum = 0;
+                         for (std::size_t face = begin; face < end; ++face) {
+                           const Index first = mesh.face_offsets[face], last = mesh.face_offsets[face + 1];
+                           for (Index c = first; c < last; ++c) {
+                             const Index a = mesh.face_indices[c];
+                             const Index b = mesh.face_indices[c + 1 == last ? first : c + 1];
+                             sum += f(a, b) - f(b, a);
+                           }
+                         }
+                         sums[worker] = sum;
+                       });
+  std::uint64_t total = 0;
+  for (const std::uint64_t sum : sums) total += sum;
+  return total == 0;
 }
 
 PolygonMesh welded_connectivity(const PolygonMesh& mesh, const std::vector<Index>& representative) {

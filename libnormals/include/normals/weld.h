@@ -16,8 +16,8 @@ std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance = 0);
 
 // Whether every directed edge (a, b) of the faces has its reverse (b, a): a closed, consistently oriented
 // surface, with no open edge where a seam could be. One pass over the corners, by a checksum: a mesh with an
-// unpaired edge passes only with probability 2^-64.
-bool every_edge_paired(const PolygonMesh& mesh);
+// unpaired edge passes only with probability 2^-64. threads: workers (0: all); the answer is the same for any.
+bool every_edge_paired(const PolygonMesh& mesh, int threads = 0);
 
 // The same mesh with every corner moved to its vertex's representative; positions are unchanged, so the
 // vertices welded away stay as isolated vertices and every index keeps its meaning.

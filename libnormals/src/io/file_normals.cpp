@@ -38,8 +38,8 @@ std::vector<float> vertex_errors_of(const PolygonMesh& mesh, const NormalsReques
 // Step 1: each vertex's representative, or empty when no two vertices weld. A seam leaves open edges on both
 // sides, so a surface whose every edge is paired has none to weld (and two closed pieces that merely touch at
 // a point stay apart): it is computed as it is, at the cost of one pass over its corners.
-std::vector<Index> weld_representatives(const PolygonMesh& mesh, double relative_tolerance) {
-  if (every_edge_paired(mesh)) return {};
+std::vector<Index> weld_representatives(const PolygonMesh& mesh, double relative_tolerance, int threads) {
+  if (every_edge_paired(mesh, threads)) return {};
   double tolerance = 0;
   if (relative_tolerance > 0) {
     tolerance = relative_tolerance * bounding_box_diagonal(mesh);
@@ -185,7 +185,7 @@ FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& req
   const PolygonMesh* mesh = &file_mesh;
   std::vector<Index> representative;
   if (request.weld) {
-    representative = weld_representatives(file_mesh, *request.weld);
+    representative = weld_representatives(file_mesh, *request.weld, request.threads);
     for (std::size_t v = 0; v < representative.size(); ++v) report.welded_vertices += representative[v] != v;
     if (!representative.empty()) {
       prepared = welded_connectivity(file_mesh, representative);
