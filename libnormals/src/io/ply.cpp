@@ -69,6 +69,23 @@ bool host_is_little_endian() {
   return std::endian::native == std::endian::little;
 }
 
+// visit(T{}) with T the C++ type that stores `type`: the one switch over the types, for loops that convert a
+// whole column with the type known outside them.
+template <class Visit>
+decltype(auto) with_type(PlyType type, Visit&& visit) {
+  switch (type) {
+    case PlyType::int8: return visit(std::int8_t{});
+    case PlyType::uint8: return visit(std::uint8_t{});
+    case PlyType::int16: return visit(std::int16_t{});
+    case PlyType::uint16: return visit(std::uint16_t{});
+    case PlyType::int32: return visit(std::int32_t{});
+    case PlyType::uint32: return visit(std::uint32_t{});
+    case PlyType::float32: return visit(float{});
+    case PlyType::float64: break;
+  }
+  return visit(double{});
+}
+
 template <class T>
 T load(const char* data, bool swap) {
   T value;
@@ -83,17 +100,7 @@ T load(const char* data, bool swap) {
 }
 
 double load_value(PlyType type, const char* data, bool swap) {
-  switch (type) {
-    case PlyType::int8: return load<std::int8_t>(data, swap);
-    case PlyType::uint8: return load<std::uint8_t>(data, swap);
-    case PlyType::int16: return load<std::int16_t>(data, swap);
-    case PlyType::uint16: return load<std::uint16_t>(data, swap);
-    case PlyType::int32: return load<std::int32_t>(data, swap);
-    case PlyType::uint32: return load<std::uint32_t>(data, swap);
-    case PlyType::float32: return load<float>(data, swap);
-    case PlyType::float64: return load<double>(data, swap);
-  }
-  return 0;
+  return with_type(type, [&](auto t) { return static_cast<double>(load<decltype(t)>(data, swap)); });
 }
 
 template <class T>
@@ -105,17 +112,7 @@ char* store(char* at, T value, bool swap) {
 
 // Stores `value` as `type` at `at` (room for it already made); returns the byte after it.
 char* store_value(char* at, PlyType type, double value, bool swap) {
-  switch (type) {
-    case PlyType::int8: return store(at, static_cast<std::int8_t>(value), swap);
-    case PlyType::uint8: return store(at, static_cast<std::uint8_t>(value), swap);
-    case PlyType::int16: return store(at, static_cast<std::int16_t>(value), swap);
-    case PlyType::uint16: return store(at, static_cast<std::uint16_t>(value), swap);
-    case PlyType::int32: return store(at, static_cast<std::int32_t>(value), swap);
-    case PlyType::uint32: return store(at, static_cast<std::uint32_t>(value), swap);
-    case PlyType::float32: return store(at, static_cast<float>(value), swap);
-    case PlyType::float64: return store(at, value, swap);
-  }
-  return at;
+  return with_type(type, [&](auto t) { return store(at, static_cast<decltype(t)>(value), swap); });
 }
 
 void append_text_value(std::string& out, PlyType type, double value) {
@@ -342,16 +339,7 @@ void load_column(const char* data, std::size_t stride, std::size_t count, bool s
 // One property's values of `count` records `stride` bytes apart, each passed to put(record, value).
 template <class Put>
 void load_column(PlyType type, const char* data, std::size_t stride, std::size_t count, bool swap, Put put) {
-  switch (type) {
-    case PlyType::int8: return load_column<std::int8_t>(data, stride, count, swap, put);
-    case PlyType::uint8: return load_column<std::uint8_t>(data, stride, count, swap, put);
-    case PlyType::int16: return load_column<std::int16_t>(data, stride, count, swap, put);
-    case PlyType::uint16: return load_column<std::uint16_t>(data, stride, count, swap, put);
-    case PlyType::int32: return load_column<std::int32_t>(data, stride, count, swap, put);
-    case PlyType::uint32: return load_column<std::uint32_t>(data, stride, count, swap, put);
-    case PlyType::float32: return load_column<float>(data, stride, count, swap, put);
-    case PlyType::float64: return load_column<double>(data, stride, count, swap, put);
-  }
+  with_type(type, [&](auto t) { load_column<decltype(t)>(data, stride, count, swap, put); });
 }
 
 // An element of scalar properties only (fixed-size records: the whole element's size checked once), read
@@ -841,16 +829,7 @@ void store_scalar_column(std::span<char*> cursors, const double* values, bool sw
 }
 
 void store_scalar_column(PlyType type, std::span<char*> cursors, const double* values, bool swap) {
-  switch (type) {
-    case PlyType::int8: return store_scalar_column<std::int8_t>(cursors, values, swap);
-    case PlyType::uint8: return store_scalar_column<std::uint8_t>(cursors, values, swap);
-    case PlyType::int16: return store_scalar_column<std::int16_t>(cursors, values, swap);
-    case PlyType::uint16: return store_scalar_column<std::uint16_t>(cursors, values, swap);
-    case PlyType::int32: return store_scalar_column<std::int32_t>(cursors, values, swap);
-    case PlyType::uint32: return store_scalar_column<std::uint32_t>(cursors, values, swap);
-    case PlyType::float32: return store_scalar_column<float>(cursors, values, swap);
-    case PlyType::float64: return store_scalar_column<double>(cursors, values, swap);
-  }
+  with_type(type, [&](auto t) { store_scalar_column<decltype(t)>(cursors, values, swap); });
 }
 
 // A scalar column's values for output rows [begin, begin + values.size()), each source read by its own loop.
@@ -882,16 +861,7 @@ void store_list_items(char*& cursor, const Item* items, Index begin, Index end, 
 
 template <class Item>
 void store_list_items(PlyType type, char*& cursor, const Item* items, Index begin, Index end, bool swap) {
-  switch (type) {
-    case PlyType::int8: return store_list_items<std::int8_t>(cursor, items, begin, end, swap);
-    case PlyType::uint8: return store_list_items<std::uint8_t>(cursor, items, begin, end, swap);
-    case PlyType::int16: return store_list_items<std::int16_t>(cursor, items, begin, end, swap);
-    case PlyType::uint16: return store_list_items<std::uint16_t>(cursor, items, begin, end, swap);
-    case PlyType::int32: return store_list_items<std::int32_t>(cursor, items, begin, end, swap);
-    case PlyType::uint32: return store_list_items<std::uint32_t>(cursor, items, begin, end, swap);
-    case PlyType::float32: return store_list_items<float>(cursor, items, begin, end, swap);
-    case PlyType::float64: return store_list_items<double>(cursor, items, begin, end, swap);
-  }
+  with_type(type, [&](auto t) { store_list_items<decltype(t)>(cursor, items, begin, end, swap); });
 }
 
 void store_list_column(const PlyRows& rows, const PlyElement& element, const WrittenColumn& c, std::size_t begin,
