@@ -899,6 +899,7 @@ std::size_t binary_row_bytes(const PlyRows& rows, const PlyElement& element, std
 // places each column after the row's earlier ones, so lists, of any length, need no other layout.
 void write_binary_rows(const PlyRows& rows, bool swap, std::string& out, const Drain& drain) {
   std::vector<char*> cursors(block_rows);
+  std::vector<std::size_t> row_offsets(block_rows);  // in the block's bytes, until out has grown to hold them
   std::vector<double> values(block_rows);
   for (const PlyElement& element : rows.document.elements) {
     const std::vector<WrittenColumn> columns = rows.columns(element);
@@ -907,12 +908,12 @@ void write_binary_rows(const PlyRows& rows, bool swap, std::string& out, const D
       const std::size_t n = std::min(count - begin, block_rows);
       std::size_t bytes = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        cursors[i] = reinterpret_cast<char*>(bytes);  // an offset until out has grown
+        row_offsets[i] = bytes;
         bytes += binary_row_bytes(rows, element, columns, begin + i);
       }
       const std::size_t at = out.size();
       out.resize(at + bytes);
-      for (std::size_t i = 0; i < n; ++i) cursors[i] = out.data() + at + reinterpret_cast<std::size_t>(cursors[i]);
+      for (std::size_t i = 0; i < n; ++i) cursors[i] = out.data() + at + row_offsets[i];
       const std::span<char*> block(cursors.data(), n);
       for (const WrittenColumn& c : columns) {
         if (c.property && c.property->is_list) {
