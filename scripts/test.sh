@@ -12,8 +12,11 @@ step "set-up and build (Release)" bash scripts/setup.sh
 step "tests (Release)" ctest --test-dir build --output-on-failure -j"$jobs"
 step "build (ASan+UBSan)" env BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo \
   CMAKE_EXTRA_ARGS="-DNORMALS_SANITIZE=ON -DNORMALS_BUILD_BENCH=OFF" bash scripts/setup.sh
+# intercept_tls_get_addr=0: LeakSanitizer's own stop-the-world tracer crashed (signal 11, before any report) at
+# the exit of `render`, whose OSMesa is loaded by dlopen and keeps dynamic TLS; the tracer then reads no
+# dynamic TLS block (a pointer held only there would show as a leak, never hide one).
 step "tests (ASan+UBSan)" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp":print_suppressions=0 \
+  LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp":print_suppressions=0:intercept_tls_get_addr=0 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
 step "build and run without CGAL, OpenMesh" bash scripts/test_without_peers.sh
 step "fuzzing (${FUZZ_RUNS:-150000} inputs per reader)" env FUZZ_RUNS="${FUZZ_RUNS:-150000}" bash scripts/fuzz.sh
