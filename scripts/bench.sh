@@ -60,8 +60,13 @@ for m, label in enumerate(meshes):
         print(f"\nerror estimate (1 thread): of angle / angle: {estimate['angle'] / angle[1]:.0f}, of jet / jet: "
               f"{estimate['jet'] / jet:.1f}; auto / angle: {automatic / angle[1]:.0f}, auto / jet: {automatic / jet:.1f}")
     print(f"\nangle / area: {angle[1] / area[1]:.2f} (1 thread), {angle[2] / area[2]:.2f} (2); "
-          f"corners (crease 30) / angle vertex normals: {corners[1] / angle[1]:.2f}, {corners[2] / angle[2]:.2f}; "
-          f"2 threads / 1 thread, area: {area[1] / area[2]:.2f}x faster\n")
+          f"corners (crease 30) / angle vertex normals: {corners[1] / angle[1]:.2f}, {corners[2] / angle[2]:.2f}")
+    speedups = []
+    for name, key in [("face normals", f"face_normals/{m}/{{}}")] + [
+            (w, f"vertex_normals<double>/{m}/{i}/{{}}") for i, w in enumerate(weights)]:
+        one, two = ms(key.format(1)), ms(key.format(2))
+        if one and two: speedups.append(f"{name} {one / two:.2f}x")
+    print(f"\n2 threads / 1 thread (faster by): {', '.join(speedups)}\n")
 print("### File I/O, icosphere 655k (binary PLY with float positions, ASCII OBJ)\n")
 print("Writes against a plain write of the same bytes (made beforehand, written in the same pieces, each "
       "piece's disk write started at once, fsync'd and renamed, as ours are): the system's share, which no writer "
