@@ -132,6 +132,33 @@ TEST(FastPath, MixedFaceKindsInOneMesh) {
   }
 }
 
+// A sliver whose short side (2^-59.3) is lost when its far corner's edges are formed: their cross product is
+// subnormal and the corner's angle from it underflows to 0, while the face, judged by its two shortest edges,
+// has an area. The fast path (a corner fan of one face) and the careful path (a vertex of one face) both weigh
+// the corner from that area, so the corner is ok with its face's normal in both; it was a uniform fallback in
+// the careful path only (found by fuzz_mesh_normals).
+TEST(FastPath, ASliversFarCornerWeighsTheSameInBothPaths) {
+  PolygonMesh mesh;
+  mesh.positions = {{1, -26, 0x1p-1074}, {-0x1.ap-60, 0x1p-1074, 0x1p-1074}, {0, 0, 0}};
+  mesh.add_face({1, 2, 0});
+  const VertexCorners adjacency = build_vertex_corners(view(mesh));
+  std::vector<Vec3d> face(1);
+  per_face_normals(view(mesh), std::span(face));
+  for (const Weighting w : {Weighting::angle, Weighting::max}) {
+    std::vector<Vec3d> vertex(3), corner(3);
+    std::vector<NormalStatus> vertex_status(3), corner_status(3);
+    per_vertex_normals(view(mesh), adjacency, {w, 1}, std::span(vertex), std::span(vertex_status));
+    per_corner_normals(view(mesh), adjacency, {w, 180, 1}, {}, std::span(corner), nullptr, {corner_status, nullptr});
+    for (Index c = 0; c < 3; ++c) {
+      const Index v = mesh.face_indices[c];
+      EXPECT_EQ(vertex_status[v], NormalStatus::ok) << to_string(w) << " vertex " << v;
+      EXPECT_EQ(corner_status[c], NormalStatus::ok) << to_string(w) << " corner " << c;
+      EXPECT_EQ(vertex[v], face[0]) << to_string(w) << " vertex " << v;
+      EXPECT_EQ(corner[c], face[0]) << to_string(w) << " corner " << c;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace normals
 

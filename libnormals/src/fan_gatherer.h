@@ -120,11 +120,11 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
   // themselves, and |e1 x e2| avoids a sign error on slivers; for a polygon the sign tells a reflex corner.
   double sine_part, cosine_part;
   if (size == 3) {
-    sine_part = length(c);
-    // On a sliver the corner's own edges can be equal to rounding and their cross product cancel to zero,
-    // while the face (judged by its two shortest edges, as the fast path's weights are) has an area: the
-    // corner's angle is then tiny, not zero, so the two paths agree on whether it counts.
-    if (sine_part == 0 && face_area > 0 && std::isfinite(face_area)) sine_part = 2 * face_area * scale * scale;
+    // Twice the face's area (from its two shortest edges, as the fast path's sine is) where it is known: on a
+    // sliver the corner's own edges lose the short side to rounding, and their cross product shrinks to a
+    // subnormal or to zero while the face has an area; the angle is then tiny, not zero, in both paths.
+    // Scaled before doubling: twice a finite area may overflow.
+    sine_part = face_area > 0 && std::isfinite(face_area) ? 2 * (face_area * scale * scale) : length(c);
     cosine_part = dot(e1, e2);
   } else {
     sine_part = dot(c, face_normal);
