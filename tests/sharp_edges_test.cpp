@@ -55,5 +55,19 @@ TEST(DeduplicateNormals, ManyValuesAgreeWithANaiveSearch) {
   EXPECT_EQ(a.values, expected);
 }
 
+// A flat region: one normal at a million corners (one equal-hash run), with -0 copies and a second value among
+// them; each copy names the first of its bits.
+TEST(DeduplicateNormals, OneValueAtAMillionCorners) {
+  std::vector<Vec3d> corners(1000000, Vec3d{0, 0, 1});
+  for (std::size_t c = 3; c < corners.size(); c += 7) corners[c] = {-0.0, 0, 1};
+  corners[500000] = {1, 0, 0};
+  const NormalsAttribute a = deduplicate_corner_normals(corners);
+  EXPECT_EQ(a.values, (std::vector<Vec3d>{{0, 0, 1}, {-0.0, 0, 1}, {1, 0, 0}}));
+  for (std::size_t c = 0; c < corners.size(); ++c) {
+    const Index expected = c == 500000 ? 2 : (c % 7 == 3 ? 1 : 0);
+    ASSERT_EQ(a.corner_values[c], expected) << c;
+  }
+}
+
 }  // namespace
 }  // namespace normals::io

@@ -153,12 +153,17 @@ std::vector<Index> first_equal(std::span<const Vec3d> values) {
     const auto bucket = std::span(order).subspan(starts[b], starts[b + 1] - starts[b]);
     std::sort(bucket.begin(), bucket.end(),
               [&](Index x, Index y) { return hashes[x] != hashes[y] ? hashes[x] < hashes[y] : x < y; });
-    // Within a run of equal hashes, ascending i: each value's first equal is the first of its bits in the run.
+    // A run of equal hashes, in ascending i, holds one value's copies (or, by a 2^-64 chance, a few values'):
+    // each is compared with the run's distinct values so far, the first of each, so a million copies of one
+    // normal (a flat region) cost a million comparisons, not a million squared.
+    std::vector<Index> distinct;  // in the current run
     for (std::size_t k = 0; k < bucket.size(); ++k) {
       const Index i = bucket[k];
-      first[i] = i;
-      for (std::size_t j = k; j-- > 0 && hashes[bucket[j]] == hashes[i];)
-        if (bits_of(values[bucket[j]]) == bits_of(values[i])) first[i] = first[bucket[j]];
+      if (k == 0 || hashes[bucket[k - 1]] != hashes[i]) distinct.clear();
+      const auto same = std::find_if(distinct.begin(), distinct.end(),
+                                     [&](Index d) { return bits_of(values[d]) == bits_of(values[i]); });
+      first[i] = same == distinct.end() ? i : *same;
+      if (same == distinct.end()) distinct.push_back(i);
     }
   }
   return first;
