@@ -257,6 +257,7 @@ class FanGatherer {
     Accumulator weighted, uniform;
     std::size_t contributing = 0;
     Vec3d only_normal;
+    terms_.clear();  // kept for the canonical re-summation, which the fits always take
     for (const Index i : entries) {
       const Index face = adjacency_.faces[i];
       const FaceNormal face_data = faces_(face);
@@ -267,6 +268,7 @@ class FanGatherer {
       const double w = corner_weight(mesh_, weighting, face, adjacency_.corners[i], n, face_data.area);
       weighted.add(w * n, w);
       uniform.add(n, 1);
+      terms_.push_back({w * n, w});
     }
 
     // One face: its normal as it is (normalizing a unit vector again could move it by an ulp). A zero weight
@@ -275,7 +277,7 @@ class FanGatherer {
     Verdict verdict = classify(weighted.sum, weighted.magnitude, k);
     // The fit amplifies the rounding of its starting normal by its condition number: start it from the
     // canonical sum, which is the same bits in any input order.
-    if (verdict == Verdict::undecided || fit) verdict = decide_canonically(entries, weighting, weighted);
+    if (verdict == Verdict::undecided || fit) verdict = decide_canonically(weighted);
     if (verdict == Verdict::nonzero) {
       const Vec3d normal = normalized_or_zero(weighted.sum);
       if (fit) return {refine_by_fit(entries, normal, weighting), NormalStatus::ok};
@@ -284,7 +286,10 @@ class FanGatherer {
     if (weighting == Weighting::uniform) return {{}, NormalStatus::undefined};
 
     verdict = classify(uniform.sum, uniform.magnitude, k);
-    if (verdict == Verdict::undecided) verdict = decide_canonically(entries, Weighting::uniform, uniform);
+    if (verdict == Verdict::undecided) {
+      collect_terms(entries, Weighting::uniform);
+      verdict = decide_canonically(uniform);
+    }
     if (verdict == Verdict::nonzero) return {normalized_or_zero(uniform.sum), NormalStatus::fallback};
     return {{}, NormalStatus::undefined};
   }
@@ -316,10 +321,9 @@ class FanGatherer {
     return fitted ? *fitted : normal;
   }
 
-  // Re-sums the terms sorted by value, so that sum and decision do not depend on the order of faces or
-  // vertices in the input; replaces `accumulator` by the canonical sum.
+  // Fills terms_ with the entries' terms under `weighting` (degenerate faces contribute none).
   template <class Entries>
-  Verdict decide_canonically(const Entries& entries, Weighting weighting, Accumulator& accumulator) {
+  void collect_terms(const Entries& entries, Weighting weighting) {
     terms_.clear();
     for (const Index i : entries) {
       const Index face = adjacency_.faces[i];
@@ -329,6 +333,11 @@ class FanGatherer {
       const double w = corner_weight(mesh_, weighting, face, adjacency_.corners[i], n, face_data.area);
       terms_.push_back({w * n, w});
     }
+  }
+
+  // Re-sums terms_ sorted by value, so that sum and decision do not depend on the order of faces or vertices
+  // in the input; replaces `accumulator` by the canonical sum.
+  Verdict decide_canonically(Accumulator& accumulator) {
     std::sort(terms_.begin(), terms_.end(), [](const Term& a, const Term& b) {
       return std::tie(a.vector.x, a.vector.y, a.vector.z, a.weight) <
              std::tie(b.vector.x, b.vector.y, b.vector.z, b.weight);

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <tuple>
+#include <vector>
 
 namespace normals::detail {
 namespace {
@@ -41,43 +42,101 @@ bool solve_normal_equations(std::array<std::array<double, n>, n> m, std::array<d
   return true;
 }
 
-// The weighted least-squares fit of z by the n functions `row` gives at (x, y), weight 1 / |q|^2 (near points
-// matter most: the model is a Taylor expansion about p). The normal equations are summed a block of points at
-// a time, one dot product over the block per entry, which vectorizes.
-template <int n, class Row>
-bool fit(std::span<const Vec3d> local, Row row, std::array<double, n>& x, double relative_pivot = 1e-6) {
-  constexpr std::size_t block = 32;
-  std::array<std::array<double, n>, n> m{};
-  std::array<double, n> r{};
-  double a[n][block], wa[n][block], z[block];
-  for (std::size_t begin = 0; begin < local.size(); begin += block) {
-    const std::size_t count = std::min(block, local.size() - begin);
-    for (std::size_t k = 0; k < count; ++k) {
-      const Vec3d& q = local[begin + k];
-      const std::array<double, n> values = row(q.x, q.y);
-      const double w = 1 / (q.x * q.x + q.y * q.y + q.z * q.z);
-      for (int i = 0; i < n; ++i) {
-        a[i][k] = values[i];
-        wa[i][k] = w * values[i];
-      }
-      z[k] = q.z;
+// One function of a height model's basis: x^a y^b, plus x^a2 y^b2 where a2 >= 0 (the isotropic quadric's
+// x^2 + y^2).
+struct BasisFunction {
+  int a, b, a2 = -1, b2 = -1;
+};
+
+// The position of x^a y^b in the graded order 1; x, y; x^2, x y, y^2; x^3, ...
+constexpr int graded_index(int a, int b) {
+  return (a + b) * (a + b + 1) / 2 + b;
+}
+
+// The weighted moments of the points, weight w = 1 / |q|^2 (near points matter most: the model is a Taylor
+// expansion about p), in graded order: sum w x^a y^b for a + b <= 2 degree (the normal equations' entries)
+// and sum w z x^a y^b for a + b <= degree (their right-hand side).
+template <int degree>
+struct Moments {
+  std::array<double, graded_index(0, 2 * degree + 1)> weight{};
+  std::array<double, graded_index(0, degree + 1)> height{};
+};
+
+template <int degree>
+Moments<degree> moments_of(std::span<const Vec3d> local) {
+  constexpr int top = 2 * degree;
+  Moments<degree> sums;
+  for (const Vec3d& q : local) {
+    std::array<double, top + 1> wx, y;  // w x^a and y^b
+    wx[0] = 1 / (q.x * q.x + q.y * q.y + q.z * q.z);
+    y[0] = 1;
+#pragma GCC unroll 16
+    for (int k = 1; k <= top; ++k) {
+      wx[k] = wx[k - 1] * q.x;
+      y[k] = y[k - 1] * q.y;
     }
-    for (int i = 0; i < n; ++i) {
-      double zi = 0;
-      for (std::size_t k = 0; k < count; ++k) zi += wa[i][k] * z[k];
-      r[i] += zi;
-      for (int j = 0; j <= i; ++j) {
-        double sum = 0;
-        for (std::size_t k = 0; k < count; ++k) sum += wa[i][k] * a[j][k];
-        m[i][j] += sum;
+    // Unrolled whole, so that every index is a constant.
+#pragma GCC unroll 16
+    for (int d = 0; d <= top; ++d)
+#pragma GCC unroll 16
+      for (int b = 0; b <= d; ++b) {
+        const double term = wx[d - b] * y[b];
+        sums.weight[graded_index(d - b, b)] += term;
+        if (d <= degree) sums.height[graded_index(d - b, b)] += term * q.z;
       }
-    }
+  }
+  return sums;
+}
+
+// The weighted least-squares fit of z by the n basis functions (polynomials of `degree` at most). The normal
+// equations are assembled from the points' moments: each entry sum w f_i f_j is a moment (or a sum of a few),
+// so a point costs one product per moment (28 for the cubic) instead of one per entry and point, summed as
+// independent accumulators rather than one chain of dependent additions per entry (a third of the jet's time).
+template <int n, int degree>
+bool fit(std::span<const Vec3d> local, const std::array<BasisFunction, n>& basis, std::array<double, n>& x,
+         double relative_pivot = 1e-6) {
+  const Moments<degree> sums = moments_of<degree>(local);
+  const auto height = [&](const BasisFunction& f) {
+    return sums.height[graded_index(f.a, f.b)] + (f.a2 >= 0 ? sums.height[graded_index(f.a2, f.b2)] : 0.0);
+  };
+  const auto weight = [&](int a, int b, const BasisFunction& g) {
+    return sums.weight[graded_index(a + g.a, b + g.b)] +
+           (g.a2 >= 0 ? sums.weight[graded_index(a + g.a2, b + g.b2)] : 0.0);
+  };
+  std::array<std::array<double, n>, n> m;
+  std::array<double, n> r;
+  for (int i = 0; i < n; ++i) {
+    const BasisFunction& f = basis[i];
+    r[i] = height(f);
+    for (int j = 0; j <= i; ++j)
+      m[i][j] = weight(f.a, f.b, basis[j]) + (f.a2 >= 0 ? weight(f.a2, f.b2, basis[j]) : 0.0);
   }
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) m[i][j] = m[j][i];
   // 1e-6 by default: the normal equations square the condition number (here at most 1e6); beyond, the fit
   // is too sensitive to where the points happen to lie to be worth more than a lower-order one.
   return solve_normal_equations<n>(m, r, x, relative_pivot);
+}
+
+// A canonical order (nearest first, ties by coordinates), so that the sums and the frame do not depend on the
+// order of faces or vertices in the input: the least-squares solve would amplify its rounding. Each point's
+// squared length is computed once, not at every comparison.
+void sort_canonically(std::span<Vec3d> points) {
+  struct Keyed {
+    double squared_length, z, x, y;
+  };
+  constexpr std::size_t on_stack = 64;  // rings are smaller: a larger one allocates
+  std::array<Keyed, on_stack> small;
+  std::vector<Keyed> large(points.size() > on_stack ? points.size() : 0);
+  const std::span<Keyed> keyed = large.empty() ? std::span(small).first(points.size()) : std::span(large);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Vec3d& q = points[k];
+    keyed[k] = {q.x * q.x + q.y * q.y + q.z * q.z, q.z, q.x, q.y};
+  }
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
+    return std::tie(a.squared_length, a.z, a.x, a.y) < std::tie(b.squared_length, b.z, b.x, b.y);
+  });
+  for (std::size_t k = 0; k < points.size(); ++k) points[k] = {keyed[k].x, keyed[k].y, keyed[k].z};
 }
 
 // The neighbours relative to p, times `scale`, in a canonical order and in the frame (t1, t2, n0) of the
@@ -91,12 +150,7 @@ bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> local, Vec3d& t1, Vec3d&
   // Exact power-of-two scale to extent in [0.5, 1): conditions the columns x^2 against x alike at every size.
   scale = std::ldexp(1.0, -std::ilogb(extent) - 1);
   for (Vec3d& q : local) q = scale * (q - p);
-  // A canonical order (nearest first, ties by coordinates), so that the sums and the frame do not depend on the
-  // order of faces or vertices in the input: the least-squares solve would amplify its rounding.
-  std::sort(local.begin(), local.end(), [](const Vec3d& a, const Vec3d& b) {
-    const double da = a.x * a.x + a.y * a.y + a.z * a.z, db = b.x * b.x + b.y * b.y + b.z * b.z;
-    return da != db ? da < db : std::tie(a.z, a.x, a.y) < std::tie(b.z, b.x, b.y);
-  });
+  sort_canonically(local);
   // Tangent t1 towards the nearest neighbour, so that the frame turns with the mesh.
   t1 = normalized_or_zero(local[0] - dot(local[0], n0) * n0);
   if (t1 == Vec3d{}) return false;
@@ -113,23 +167,13 @@ bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> local, Vec3d& t1, Vec3d&
 // the isotropic one; false when neither is determined.
 bool quadric_slopes(std::span<const Vec3d> local, double& dx, double& dy) {
   std::array<double, 5> full;
-  if (local.size() >= 5 && fit<5>(
-                               local,
-                               [](double x, double y) {
-                                 return std::array{x * x, x * y, y * y, x, y};
-                               },
-                               full)) {
+  if (local.size() >= 5 && fit<5, 2>(local, {{{2, 0}, {1, 1}, {0, 2}, {1, 0}, {0, 1}}}, full)) {
     dx = full[3];
     dy = full[4];
     return true;
   }
   std::array<double, 3> isotropic;
-  if (fit<3>(
-          local,
-          [](double x, double y) {
-            return std::array{x * x + y * y, x, y};
-          },
-          isotropic)) {
+  if (fit<3, 2>(local, {{{2, 0, 0, 2}, {1, 0}, {0, 1}}}, isotropic)) {
     dx = isotropic[1];
     dy = isotropic[2];
     return true;
@@ -159,13 +203,9 @@ std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbou
   if (!to_local_frame(p, n0, neighbours, t1, t2, scale)) return std::nullopt;
   double dx = 0, dy = 0;
   std::array<double, 9> cubic;
-  if (neighbours.size() >= 12 && fit<9>(
-                                     neighbours,
-                                     [](double x, double y) {
-                                       const double xx = x * x, yy = y * y;
-                                       return std::array{x, y, xx, x * y, yy, xx * x, xx * y, x * yy, yy * y};
-                                     },
-                                     cubic)) {
+  constexpr std::array<BasisFunction, 9> cubic_basis{
+      {{1, 0}, {0, 1}, {2, 0}, {1, 1}, {0, 2}, {3, 0}, {2, 1}, {1, 2}, {0, 3}}};
+  if (neighbours.size() >= 12 && fit<9, 3>(neighbours, cubic_basis, cubic)) {
     dx = cubic[0];
     dy = cubic[1];
   } else if (!quadric_slopes(neighbours, dx, dy)) {
@@ -179,12 +219,16 @@ std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbou
 // the threshold only refuses the undetermined.
 constexpr double quartic_relative_pivot = 1e-12;
 
+// quartic_terms' monomials.
+constexpr std::array<BasisFunction, 14> quartic_basis{
+    {{1, 0}, {0, 1}, {2, 0}, {1, 1}, {0, 2}, {3, 0}, {2, 1}, {1, 2}, {0, 3}, {4, 0}, {3, 1}, {2, 2}, {1, 3}, {0, 4}}};
+
 std::optional<QuarticModel> fit_quartic_model(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
   QuarticModel model;
   model.p = p;
   model.n0 = n0;
   if (neighbours.size() < 16 || !to_local_frame(p, n0, neighbours, model.t1, model.t2, model.scale) ||
-      !fit<14>(neighbours, quartic_terms, model.coefficients, quartic_relative_pivot))
+      !fit<14, 4>(neighbours, quartic_basis, model.coefficients, quartic_relative_pivot))
     return std::nullopt;
   return model;
 }
