@@ -12,6 +12,7 @@
 #include "face_pass.h"
 #include "face_terms.h"
 #include "fan_gatherer.h"
+#include "huge_pages.h"
 #include "normals/methods.h"
 #include "parallel.h"
 #include "union_find.h"
@@ -489,8 +490,9 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
   std::span<const std::uint8_t> outside_cone;              // mark_outside_cone's, when smooth_ring may be used
   FanSink<T> sinks[detail::max_workers];
   if (indexed) {  // after check_adjacency above, so that a wrong adjacency allocates nothing
+    detail::reserve_huge(indexed->fan_normals, vertices);
     indexed->fan_normals.assign(vertices, Vec3<T>{});  // an isolated vertex keeps zero
-    indexed->corner_fan.resize(mesh.corner_count());
+    detail::resize_huge(indexed->corner_fan, mesh.corner_count());
   }
   for (FanSink<T>& sink : sinks) {
     sink.corner_normals = corner_normals;
@@ -538,7 +540,7 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     if (marked.empty() && marks.face_smoothing_groups.empty() && options.crease_degrees > 1e-6 &&
         !adjacency.closed_ring.empty()) {
       // At 180 degrees no face pair is a crease: smooth_ring reads no flag, so none is computed.
-      scratch.corner_flags.resize(mesh.corner_count());
+      detail::resize_huge(scratch.corner_flags, mesh.corner_count());
       outside_cone = scratch.corner_flags;
       if (options.crease_degrees < 180)
         mark_outside_cone(mesh, scratch, options.crease_degrees, options.threads, scratch.corner_flags);

@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "huge_pages.h"
 #include "normals/face_normals.h"
 #include "normals/vertex_corners.h"
 #include "normals/vertex_normals.h"
@@ -35,8 +36,8 @@ std::pair<NormalsWorkspace*, std::size_t> prepare_faces(const MeshView<T>& mesh,
                                                         const char* caller) {
   check_adjacency(mesh.vertex_count(), mesh.corner_count(), adjacency, caller);
   NormalsWorkspace& scratch = workspace ? *workspace : own;
-  scratch.face_vectors.resize(mesh.face_count());
-  scratch.face_scalars.resize(mesh.face_count());
+  resize_huge(scratch.face_vectors, mesh.face_count());
+  resize_huge(scratch.face_scalars, mesh.face_count());
   const std::size_t degenerate =
       compute_face_normals(mesh, std::span(scratch.face_vectors), std::span(scratch.face_scalars), threads);
   return {&scratch, degenerate};

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry.h"
+#include "huge_pages.h"
 #include "parallel.h"
 
 namespace normals::detail {
@@ -158,9 +159,10 @@ std::size_t face_terms_range(const MeshView<T>& mesh, std::size_t begin, std::si
 template <class T, Weighting W>
 FaceTermsSummary face_terms(const MeshView<T>& mesh, int threads, NormalsWorkspace& workspace) {
   const std::size_t faces = mesh.face_count();
-  workspace.face_terms.resize(faces);
-  if constexpr (W == Weighting::angle) workspace.face_scalars.resize(faces);
-  if constexpr (W == Weighting::angle || W == Weighting::max) workspace.corner_weights.resize(mesh.corner_count());
+  resize_huge(workspace.face_terms, faces);
+  if constexpr (W == Weighting::angle) resize_huge(workspace.face_scalars, faces);
+  if constexpr (W == Weighting::angle || W == Weighting::max)
+    resize_huge(workspace.corner_weights, mesh.corner_count());
   std::size_t degenerate[max_workers] = {};
   constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
   const TermsOut out{workspace.face_terms, workspace.face_scalars,
@@ -251,9 +253,10 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
   std::vector<std::uint8_t>& owner = workspace.vertex_owners;
   owner.resize(workers > 1 ? vertices : 0);
   if (workers == 1) {
+    reserve_huge(workspace.vertex_sums, vertices);
     workspace.vertex_sums.assign(vertices, {});
   } else {
-    workspace.vertex_sums.resize(vertices);
+    resize_huge(workspace.vertex_sums, vertices);
     // The sums cleared by the same workers (a serial clear of 32 bytes per vertex was a tenth of the pass).
     parallel_for(vertices, workers, light_items_per_worker, [&](int, std::size_t begin, std::size_t end) {
       std::fill(workspace.vertex_sums.begin() + static_cast<std::ptrdiff_t>(begin),

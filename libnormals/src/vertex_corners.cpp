@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "huge_pages.h"
+
 namespace normals {
 namespace {
 
@@ -36,15 +38,18 @@ VertexCorners build_vertex_corners(std::size_t vertex_count, std::span<const Ind
   check_structure(vertex_count, face_offsets, face_indices, "build_vertex_corners");
 
   VertexCorners adjacency;
+  detail::reserve_huge(adjacency.offsets, vertex_count + 1);
   adjacency.offsets.assign(vertex_count + 1, 0);
   for (const Index v : face_indices) ++adjacency.offsets[v + 1];
   for (std::size_t v = 0; v < vertex_count; ++v) adjacency.offsets[v + 1] += adjacency.offsets[v];
 
-  adjacency.corners.resize(face_indices.size());
-  adjacency.faces.resize(face_indices.size());
+  detail::resize_huge(adjacency.corners, face_indices.size());
+  detail::resize_huge(adjacency.faces, face_indices.size());
   // Each entry's neighbours in its face, read here where the faces are walked in order (the ring test per
   // vertex would otherwise read them scattered over the face array).
-  std::vector<Index> next(face_indices.size()), prev(face_indices.size());
+  std::vector<Index> next, prev;
+  detail::resize_huge(next, face_indices.size());
+  detail::resize_huge(prev, face_indices.size());
   std::vector<Index> cursor(adjacency.offsets.begin(), adjacency.offsets.end() - 1);
   const std::size_t faces = face_offsets.size() - 1;
   // Corners are visited in ascending order, so each vertex's entries come out ascending (a counting sort).
@@ -59,7 +64,7 @@ VertexCorners build_vertex_corners(std::size_t vertex_count, std::span<const Ind
       prev[slot] = face_indices[c == first ? last : c - 1];
     }
   }
-  adjacency.closed_ring.resize(vertex_count);
+  detail::resize_huge(adjacency.closed_ring, vertex_count);
   for (std::size_t v = 0; v < vertex_count; ++v) {
     const Index begin = adjacency.offsets[v];
     const std::size_t k = adjacency.offsets[v + 1] - begin;

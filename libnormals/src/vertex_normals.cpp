@@ -8,6 +8,7 @@
 #include "face_pass.h"
 #include "face_terms.h"
 #include "fan_gatherer.h"
+#include "huge_pages.h"
 #include "normals/methods.h"
 #include "parallel.h"
 
@@ -106,6 +107,8 @@ constexpr Index no_face = std::numeric_limits<Index>::max();
 template <class T>
 VertexIncidence incidence_of(const MeshView<T>& mesh) {
   VertexIncidence incidence;
+  detail::reserve_huge(incidence.offsets, mesh.vertex_count() + 1);
+  detail::reserve_huge(incidence.first_face, mesh.vertex_count());
   incidence.offsets.assign(mesh.vertex_count() + 1, 0);
   incidence.first_face.assign(mesh.vertex_count(), no_face);
   for (std::size_t f = 0; f < mesh.face_count(); ++f)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "huge_pages.h"
 #include "normals/io/sharp_edges.h"
 #include "normals/weld.h"
 
@@ -105,7 +106,7 @@ NormalsAttribute vertex_normals_of(const PolygonMesh& file_mesh, const PolygonMe
                                    const std::vector<Index>& representative, FileNormals& result) {
   FileNormalsReport& report = result.report;
   NormalsAttribute normals;
-  normals.values.resize(mesh.vertex_count());
+  normals::detail::resize_huge(normals.values, mesh.vertex_count());
   std::vector<NormalStatus> status(request.details ? mesh.vertex_count() : 0);
   // Without an adjacency of our own: the library builds only what it needs (less memory for a large file).
   report.vertices =

@@ -10,6 +10,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include "huge_pages.h"
 #include "normals/io/io_error.h"
 #include "normals/io/normals_attribute.h"
 #include "normals/io/text_scanner.h"
@@ -475,10 +476,10 @@ void read_element(DataReader& reader, PlyElement& element, PlyDocument& document
                      [&](const PlyProperty& q) { return q.column == PlyColumn::vertex_indices; }))
       p.column = PlyColumn::vertex_indices;
     if (p.column != PlyColumn::own) continue;
-    p.values.reserve(p.is_list ? element.count * 3 : element.count);
+    normals::detail::reserve_huge(p.values, p.is_list ? element.count * 3 : element.count);
     if (p.is_list) {
       p.list_offsets.assign(1, 0);
-      p.list_offsets.reserve(element.count + 1);
+      normals::detail::reserve_huge(p.list_offsets, element.count + 1);
     }
   }
   const auto has = [&](PlyColumn column) {
@@ -491,19 +492,19 @@ void read_element(DataReader& reader, PlyElement& element, PlyDocument& document
     for (PlyProperty& p : element.properties)
       if (p.column != PlyColumn::own && p.column != PlyColumn::nx && p.column != PlyColumn::ny &&
           p.column != PlyColumn::nz)
-        p.column = PlyColumn::own, p.values.reserve(element.count);
+        p.column = PlyColumn::own, normals::detail::reserve_huge(p.values, element.count);
   if (is_vertex && !normals)
     for (PlyProperty& p : element.properties)
       if (p.column == PlyColumn::nx || p.column == PlyColumn::ny || p.column == PlyColumn::nz)
-        p.column = PlyColumn::own, p.values.reserve(element.count);
-  if (positions) mesh.positions.resize(element.count);
-  if (normals) document.normals.resize(element.count);
+        p.column = PlyColumn::own, normals::detail::reserve_huge(p.values, element.count);
+  if (positions) normals::detail::resize_huge(mesh.positions, element.count);
+  if (normals) normals::detail::resize_huge(document.normals, element.count);
   const bool face_list = is_face && has(PlyColumn::vertex_indices);
   if (face_list) {
     mesh.face_offsets.assign(1, 0);
-    mesh.face_offsets.reserve(element.count + 1);
+    normals::detail::reserve_huge(mesh.face_offsets, element.count + 1);
     mesh.face_indices.clear();
-    mesh.face_indices.reserve(element.count * 3);
+    normals::detail::reserve_huge(mesh.face_indices, element.count * 3);
   }
   const double vertex_count = static_cast<double>(mesh.positions.size());
 
@@ -580,9 +581,9 @@ void import_face_lists(std::string_view bytes, std::size_t data_begin, std::size
     throw IoError(path, where.line, where.byte, what);
   };
   mesh.face_indices.clear();
-  mesh.face_indices.reserve(indices.values.size());
+  normals::detail::reserve_huge(mesh.face_indices, indices.values.size());
   mesh.face_offsets.assign(1, 0);
-  mesh.face_offsets.reserve(face.count + 1);
+  normals::detail::reserve_huge(mesh.face_offsets, face.count + 1);
   for (std::size_t f = 0; f < face.count; ++f) {
     const Index begin = indices.list_offsets[f];
     const Index end = indices.list_offsets[f + 1];

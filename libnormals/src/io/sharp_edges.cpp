@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "huge_pages.h"
 #include "normals/io/file_io.h"
 #include "normals/io/file_normals.h"
 #include "normals/io/io_error.h"
@@ -177,7 +178,7 @@ NormalsAttribute deduplicate(std::size_t corners, std::size_t sources, const Sou
   std::vector<Index> used(sources, none);  // per source: its place in the order of first use
   std::vector<Vec3d> in_use_order;
   NormalsAttribute result;
-  result.corner_values.resize(corners);
+  normals::detail::resize_huge(result.corner_values, corners);
   for (std::size_t c = 0; c < corners; ++c) {
     const std::size_t from = source(c);
     if (used[from] == none) {
