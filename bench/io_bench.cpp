@@ -58,10 +58,12 @@ void set_throughput(benchmark::State& state, const std::string& path) {
   state.counters["MB"] = static_cast<double>(fs::file_size(path)) * 1e-6;
 }
 
+// Args: threads (the OBJ reader parses parts of the text on each).
 void our_read(benchmark::State& state, const char* extension) {
   const std::string& path = sample_file(extension);
+  const int threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    const io::MeshFile file = io::read_mesh_file(path);
+    const io::MeshFile file = io::read_mesh_file(path, std::nullopt, {}, threads);
     benchmark::DoNotOptimize(file.mesh().positions.data());
   }
   set_throughput(state, path);
@@ -139,9 +141,9 @@ void openmesh_write(benchmark::State& state, const char* extension) {
 }
 
 BENCHMARK_CAPTURE(copy_file_bytes, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(our_read, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_read, binary_ply, "ply")->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_read, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(our_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_read, ascii_obj, "obj")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(plain_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(our_write, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();

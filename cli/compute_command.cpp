@@ -98,8 +98,9 @@ int run_compute(const ComputeOptions& options) {
   auto start = std::chrono::steady_clock::now();
   io::MeshFile file = [&] {
     ProgressBar bar("reading " + options.input, options.quiet);
-    return io::read_mesh_file(options.input, std::nullopt,
-                              [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+    return io::read_mesh_file(
+        options.input, std::nullopt, [&](std::size_t done, std::size_t total) { bar.update(done, total); },
+        options.normals.threads);
   }();
   const double read_ms = milliseconds_since(start);
   if (!options.quiet) print_warnings(file, options.input);

@@ -75,11 +75,16 @@ print("| operation | ours ms | OpenMesh ms | speed-up | ours MB/s | reference ms
 print("|---|---|---|---|---|---|---|")
 copy = ms("copy_file_bytes/binary_ply")
 for fmt in ("binary_ply", "ascii_obj"):
-    a, b = runs.get(f"our_read/{fmt}"), runs.get(f"openmesh_read/{fmt}")
+    a, b = runs.get(f"our_read/{fmt}/1"), runs.get(f"openmesh_read/{fmt}")
     if a and b:
         reference = f"{copy:.2f} (memcpy) | {a['real_time'] / copy:.0f}" if copy and fmt == "binary_ply" else " | "
         print(f"| read {fmt} | {a['real_time']:.1f} | {b['real_time']:.1f} | {b['real_time'] / a['real_time']:.1f}x "
               f"| {a['MB/s']:.0f} | {reference} |")
+    two = runs.get(f"our_read/{fmt}/2")
+    if a and b and two:
+        print(f"| read {fmt}, 2 threads | {two['real_time']:.1f} | {b['real_time']:.1f} "
+              f"| {b['real_time'] / two['real_time']:.1f}x | {two['MB/s']:.0f} | {a['real_time']:.1f} (1 thread) "
+              f"| {two['real_time'] / a['real_time']:.2f} |")
 for fmt in ("binary_ply", "ascii_obj"):
     a, b, plain = runs.get(f"our_write/{fmt}"), runs.get(f"openmesh_write/{fmt}"), runs.get(f"plain_write/{fmt}")
     if a and b and plain:

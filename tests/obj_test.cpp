@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -191,6 +192,85 @@ TEST(ObjReader, ReportsProgressMonotonicallyToTheEnd) {
   ASSERT_GE(calls.size(), 4u);  // every 65536 statements, and once at the end
   for (std::size_t i = 1; i < calls.size(); ++i) EXPECT_GE(calls[i].first, calls[i - 1].first);
   EXPECT_EQ(calls.back(), std::make_pair(text.size(), text.size()));
+}
+
+// About `bytes` of text with every statement kind: relative indices of all three attributes, smoothing groups,
+// comments, unknown statements, CRLF, faces repeating a vertex (by absolute and by relative indices) and
+// continuation lines all through, so that the cuts between parts meet each of them.
+std::string varied_obj_text(std::size_t bytes) {
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n";
+  for (int i = 0; text.size() < bytes; ++i) {
+    text += "v " + std::to_string(i) + " 0.5 \\\n -1.25\r\n";
+    text += "vt 0.5 0.25\nvn 0 1 0 # a normal\n";
+    if (i % 7 == 0) text += "s " + std::to_string(i % 5) + "\n";
+    if (i % 23 == 0) text += "s off\n";
+    text += "f -1/-1/-1 -2/-2/-2 \\\n -3/-1/-2\n";
+    text += "f 1//1 2//1 3//1\n";
+    if (i % 11 == 0) text += "frobnicate\n";
+    if (i % 13 == 0) text += "f 1 2 3 1\n";
+    if (i % 17 == 0) text += "f -1 -2 -1\n";
+  }
+  return text;
+}
+
+void expect_same_document(const ObjDocument& a, const ObjDocument& b) {
+  ASSERT_EQ(a.statements.size(), b.statements.size());
+  for (std::size_t k = 0; k < a.statements.size(); ++k) {
+    const ObjStatement &s = a.statements[k], &t = b.statements[k];
+    ASSERT_TRUE(s.kind == t.kind && s.line == t.line && s.begin == t.begin && s.end == t.end) << "statement " << k;
+  }
+  EXPECT_EQ(a.mesh.positions, b.mesh.positions);
+  EXPECT_EQ(a.mesh.face_offsets, b.mesh.face_offsets);
+  EXPECT_EQ(a.mesh.face_indices, b.mesh.face_indices);
+  EXPECT_EQ(a.normals, b.normals);
+  EXPECT_EQ(a.texcoord_count, b.texcoord_count);
+  EXPECT_EQ(a.corner_texcoords, b.corner_texcoords);
+  EXPECT_EQ(a.corner_normals, b.corner_normals);
+  EXPECT_EQ(a.face_smoothing_groups, b.face_smoothing_groups);
+  EXPECT_EQ(a.warnings, b.warnings);
+}
+
+// Parts of 4 MiB or more: 17 MiB splits into up to 4, each parsed on its own and joined. The document is the
+// one a single pass makes, field by field.
+TEST(ObjReader, ReadInPartsTheDocumentIsTheSameForAnyThreadCount) {
+  const std::string text = varied_obj_text(17u << 20);
+  const ObjDocument one = read_obj(text, "big.obj", {}, 1);
+  ASSERT_GT(one.warnings.size(), 1000u);
+  EXPECT_EQ(one.warnings[0], "15: unknown statement 'frobnicate' (kept)");
+  EXPECT_EQ(one.face_smoothing_groups[0], 0u);
+  for (const int threads : {2, 3, 4, 0}) {
+    SCOPED_TRACE(threads);
+    expect_same_document(one, read_obj(text, "big.obj", {}, threads));
+  }
+}
+
+// An error anywhere is the one a single pass reports: the first in the file, its line counted from the start,
+// whether it is a later part's parse error, a relative index pointing before the file, or a range error.
+TEST(ObjReader, ReadInPartsTheFirstErrorInTheFileIsReported) {
+  const std::string text = varied_obj_text(13u << 20);
+  const auto at = [&](double fraction) {
+    return text.find('\n', static_cast<std::size_t>(fraction * static_cast<double>(text.size()))) + 1;
+  };
+  const auto with = [&](std::vector<std::pair<double, std::string>> insertions) {
+    std::string t = text;
+    std::sort(insertions.begin(), insertions.end());
+    for (auto it = insertions.rbegin(); it != insertions.rend(); ++it) t.insert(at(it->first), it->second);
+    return t;
+  };
+  const std::vector<std::string> bad = {
+      with({{0.9, "v 0 0 zero\n"}}),
+      with({{0.5, "v 0 0 zero\n"}, {0.9, "f 1 2\n"}}),
+      with({{0.8, "f 1 2 -100000000\n"}}),
+      with({{0.7, "f 1 2 -100000000 x\n"}, {0.95, "v 0 0 zero\n"}}),
+      with({{0.6, "f 1/-100000000 2/1 3/1\n"}}),
+      with({{0.85, "f 1 2 900000000\n"}, {0.9, "f 1//900000000 2 3\n"}}),
+  };
+  for (const std::string& t : bad) {
+    const std::string expected = testing::error_message([&] { read_obj(t, "big.obj", {}, 1); });
+    ASSERT_FALSE(expected.empty());
+    for (const int threads : {2, 3})
+      EXPECT_EQ(testing::error_message([&] { read_obj(t, "big.obj", {}, threads); }), expected) << threads;
+  }
 }
 
 }  // namespace

@@ -92,7 +92,8 @@ const PolygonMesh& MeshFile::mesh() const {
   return std::get<PolygonMesh>(document);
 }
 
-MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format, const Progress& progress) {
+MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format, const Progress& progress,
+                        int threads) {
   std::shared_ptr<const FileContents> contents = FileContents::open(path);
   if (!format && path != "-") format = format_from_extension(path);
   // A UTF-8 byte-order mark (some Windows tools write one) is no statement: the text starts after it. A
@@ -111,7 +112,7 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
     file.document = std::move(document);
   };
   switch (*format) {
-    case FileFormat::obj: take(read_obj(contents, path, progress)); break;
+    case FileFormat::obj: take(read_obj(contents, path, progress, threads)); break;
     case FileFormat::ply: take(read_ply(bytes, path, progress)); break;
     case FileFormat::off: take(read_off(bytes, path, progress)); break;
     case FileFormat::stl: {

@@ -4,12 +4,18 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <exception>
 #include <filesystem>
+#include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 
+#include "huge_pages.h"
 #include "normals/io/io_error.h"
 #include "normals/io/text_scanner.h"
+#include "parallel.h"
 #include "relative_reference.h"
 
 namespace normals::io {
@@ -152,43 +158,112 @@ void reserve_for(std::string_view text, ObjDocument& document, std::vector<std::
   const auto estimate = [&](std::size_t count) {
     return static_cast<std::size_t>(static_cast<double>(count) * scale) + 16;
   };
-  document.statements.reserve(estimate(lines));
-  document.mesh.positions.reserve(estimate(vertices));
-  document.normals.reserve(estimate(normals));
-  document.mesh.face_offsets.reserve(estimate(faces) + 1);
-  document.mesh.face_indices.reserve(3 * estimate(faces));
-  document.corner_texcoords.reserve(3 * estimate(faces));
-  document.corner_normals.reserve(3 * estimate(faces));
-  document.face_smoothing_groups.reserve(estimate(faces));
-  face_lines.reserve(estimate(faces));
+  using normals::detail::reserve_huge;
+  reserve_huge(document.statements, estimate(lines));
+  reserve_huge(document.mesh.positions, estimate(vertices));
+  reserve_huge(document.normals, estimate(normals));
+  reserve_huge(document.mesh.face_offsets, estimate(faces) + 1);
+  reserve_huge(document.mesh.face_indices, 3 * estimate(faces));
+  reserve_huge(document.corner_texcoords, 3 * estimate(faces));
+  reserve_huge(document.corner_normals, 3 * estimate(faces));
+  reserve_huge(document.face_smoothing_groups, estimate(faces));
+  reserve_huge(face_lines, estimate(faces));
 }
 
-}  // namespace
+// A relative (negative) index in a part after the first: what it resolves against is known only once the
+// parts before it are counted.
+enum class Attribute : std::uint8_t { vertex, texcoord, normal };
+struct RelativeIndex {
+  std::size_t corner;   // in the part
+  std::int64_t index;   // as written
+  std::size_t defined;  // defined before it in the part
+  std::uint32_t line;   // in the part
+  Attribute attribute;
+};
 
-ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress) {
-  return read_obj(FileContents::hold(std::move(text)), path, progress);
+// One part of the text parsed on its own, into `out` (the document itself for the first part). Lines count from
+// the part's first (1); relative indices, the smoothing group the first faces inherit and the check for repeated
+// vertices in faces with relative indices wait for the parts before (`first` parts resolve everything at once).
+struct ObjPart {
+  std::size_t begin = 0, end = 0;  // [begin, end) of the text: whole logical lines
+  bool first = true;
+  ObjDocument* out = nullptr;
+  std::vector<std::uint32_t> face_lines;  // per face, in the part
+  std::vector<RelativeIndex> relative;
+  std::vector<std::pair<std::uint32_t, std::string>> warnings;  // line in the part, what
+  std::vector<std::size_t> faces_to_check;                      // faces with relative indices: repeats checked later
+  std::uint32_t lines = 0;                                      // physical lines in the part
+  std::size_t faces_before_smoothing = 0;                       // faces before the part's first `s`
+  std::optional<std::uint32_t> last_group;                      // the group after the part's last `s`
+  std::exception_ptr error;                                     // the part's first error (lines in the part)
+};
+
+const char* attribute_name(Attribute attribute) {
+  return attribute == Attribute::vertex ? "vertex" : attribute == Attribute::texcoord ? "texture coordinate" : "normal";
 }
 
-ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::string& path, const Progress& progress) {
-  ObjDocument document;
-  document.storage = std::move(contents);
-  const std::filesystem::path folder = std::filesystem::path(path == "-" ? "" : path).parent_path();
-  document.directory = (folder.empty() ? std::filesystem::path(".") : folder).string();
-  document.text = document.storage->view();
-  const std::string_view all = document.text;
-  std::vector<std::uint32_t> face_lines;  // to name the line of a face whose index turns out out of range
-  reserve_for(all, document, face_lines);
-  std::uint32_t smoothing_group = 0;
+// The index of one corner reference: resolved now where it can be, else recorded in part.relative and held as
+// no_index until then.
+Index corner_index(std::int64_t index, std::size_t defined, Attribute attribute, const ParseContext& context,
+                   ObjPart& part, std::size_t corner) {
+  if (index < 0 && !part.first) {
+    part.relative.push_back({corner, index, defined, context.line, attribute});
+    return no_index;
+  }
+  return resolve_index(index, defined, context, attribute_name(attribute));
+}
+
+void parse_face(TextScanner& scanner, const ParseContext& context, ObjPart& part, std::vector<Index>& face) {
+  ObjDocument& document = *part.out;
+  face.clear();
+  const std::size_t relative_before = part.relative.size();
+  while (!scanner.at_line_end()) {
+    std::int64_t v, vt = 0, vn = 0;
+    if (!scanner.read_int(v)) context.fail("face: non-numeric token '" + std::string(scanner.token()) + "'");
+    const std::string_view rest = scanner.text().substr(scanner.position());
+    if (!rest.empty() && rest[0] == '/') {
+      scanner.seek(scanner.position() + 1);
+      if (scanner.text().substr(scanner.position(), 1) != "/") {
+        if (!scanner.read_int(vt)) context.fail("face: malformed texture coordinate reference");
+      }
+      if (scanner.text().substr(scanner.position(), 1) == "/") {
+        scanner.seek(scanner.position() + 1);
+        if (!scanner.read_int(vn)) context.fail("face: malformed normal reference");
+      }
+    }
+    const std::size_t corner = document.corner_texcoords.size();
+    face.push_back(corner_index(v, document.mesh.positions.size(), Attribute::vertex, context, part, corner));
+    document.corner_texcoords.push_back(
+        vt ? corner_index(vt, document.texcoord_count, Attribute::texcoord, context, part, corner) : no_index);
+    document.corner_normals.push_back(
+        vn ? corner_index(vn, document.normals.size(), Attribute::normal, context, part, corner) : no_index);
+  }
+  if (face.size() < 3) context.fail("face with " + std::to_string(face.size()) + " vertices (a face needs at least 3)");
+  if (part.relative.size() != relative_before)
+    part.faces_to_check.push_back(document.mesh.face_count());
+  else if (repeats_a_vertex(face))
+    part.warnings.emplace_back(context.line, "face repeats a vertex (kept)");
+  document.mesh.add_face(face);
+  document.face_smoothing_groups.push_back(part.last_group.value_or(0));
+  if (!part.last_group) ++part.faces_before_smoothing;
+  part.face_lines.push_back(context.line);
+}
+
+// Parses the part's statements into part.out, stopping at the first error (rethrown unless the part records it).
+void parse_part(std::string_view all, const std::string& path, ObjPart& part, const Progress* progress) {
+  ObjDocument& document = *part.out;
+  if (part.first) part.last_group = 0;  // the file starts with smoothing off
+  const std::string_view text = all.substr(0, part.end);
   std::uint32_t line = 1;
   std::string joined;
   std::vector<Index> face;
-  std::size_t next_hash = all.find('#');
-  for (std::size_t position = 0; position < all.size();) {
-    const LogicalLine logical = next_logical_line(all, position, joined);
+  std::size_t next_hash = text.find('#', part.begin);
+  for (std::size_t position = part.begin; position < part.end;) {
+    const LogicalLine logical = next_logical_line(text, position, joined);
     const ParseContext context{path, line};
     std::string_view content = logical.content;
-    // The next '#' in the whole text, found again only once passed: one search per line was a tenth of reading.
-    if (next_hash < position) next_hash = all.find('#', position);
+    // The next '#' in the part, found again only once passed: one search per line was a tenth of reading.
+    if (next_hash < position) next_hash = text.find('#', position);
     if (next_hash < logical.next)
       if (const std::size_t hash = content.find('#'); hash != std::string_view::npos) content = content.substr(0, hash);
     TextScanner scanner(content);
@@ -209,56 +284,195 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
       ++document.texcoord_count;
     } else if (keyword == "f") {
       kind = ObjStatementKind::face;
-      face.clear();
-      while (!scanner.at_line_end()) {
-        std::int64_t v, vt = 0, vn = 0;
-        if (!scanner.read_int(v)) context.fail("face: non-numeric token '" + std::string(scanner.token()) + "'");
-        const std::string_view rest = scanner.text().substr(scanner.position());
-        if (!rest.empty() && rest[0] == '/') {
-          scanner.seek(scanner.position() + 1);
-          if (scanner.text().substr(scanner.position(), 1) != "/") {
-            if (!scanner.read_int(vt)) context.fail("face: malformed texture coordinate reference");
-          }
-          if (scanner.text().substr(scanner.position(), 1) == "/") {
-            scanner.seek(scanner.position() + 1);
-            if (!scanner.read_int(vn)) context.fail("face: malformed normal reference");
-          }
-        }
-        face.push_back(resolve_index(v, document.mesh.positions.size(), context, "vertex"));
-        document.corner_texcoords.push_back(
-            vt ? resolve_index(vt, document.texcoord_count, context, "texture coordinate") : no_index);
-        document.corner_normals.push_back(vn ? resolve_index(vn, document.normals.size(), context, "normal")
-                                             : no_index);
-      }
-      if (face.size() < 3)
-        context.fail("face with " + std::to_string(face.size()) + " vertices (a face needs at least 3)");
-      if (repeats_a_vertex(face)) document.warnings.push_back(std::to_string(line) + ": face repeats a vertex (kept)");
-      document.mesh.add_face(face);
-      document.face_smoothing_groups.push_back(smoothing_group);
-      face_lines.push_back(line);
+      parse_face(scanner, context, part, face);
     } else if (keyword == "s") {
       kind = ObjStatementKind::smoothing;
       const std::string_view value = scanner.token();
       std::int64_t group = 0;
       TextScanner number(value);
       if (value == "off") {
-        smoothing_group = 0;
+        part.last_group = 0;
       } else if (number.read_int(group) && group >= 0 && group <= UINT32_MAX) {
-        smoothing_group = static_cast<std::uint32_t>(group);
+        part.last_group = static_cast<std::uint32_t>(group);
       } else {
         context.fail("s: expected a smoothing group number or 'off', got '" + std::string(value) + "'");
       }
     } else if (!keyword.empty() && std::find(known_other_keywords.begin(), known_other_keywords.end(), keyword) ==
                                        known_other_keywords.end()) {
-      document.warnings.push_back(std::to_string(line) + ": unknown statement '" + std::string(keyword) + "' (kept)");
+      part.warnings.emplace_back(line, "unknown statement '" + std::string(keyword) + "' (kept)");
     }
     document.statements.push_back({kind, line, logical.raw_begin, logical.raw_end});
     line += logical.physical_lines;
     position = logical.next;
-    if (progress && (document.statements.size() & 0xffff) == 0) progress(position, all.size());
+    // A part after the first reports nothing; the first its share scaled to the whole text.
+    if (progress && *progress && (document.statements.size() & 0xffff) == 0)
+      (*progress)(
+          static_cast<std::size_t>(static_cast<double>(position - part.begin) /
+                                   static_cast<double>(part.end - part.begin) * static_cast<double>(all.size())),
+          all.size());
   }
+  part.lines = line - 1;
+}
 
+// Where to cut the text into `count` parts of about equal size: after a newline that ends a logical line (the
+// line before does not continue with a backslash). Fewer parts where the text is small or has few lines.
+std::vector<std::size_t> part_boundaries(std::string_view all, int count) {
+  std::vector<std::size_t> cuts{0};
+  for (int k = 1; k < count; ++k) {
+    std::size_t at = std::max(cuts.back(), all.size() / count * k);
+    while (true) {
+      const std::size_t newline = all.find('\n', at);
+      if (newline == std::string_view::npos || newline + 1 >= all.size()) {
+        at = all.size();
+        break;
+      }
+      std::size_t trimmed = newline;
+      while (trimmed > 0 && (all[trimmed - 1] == ' ' || all[trimmed - 1] == '\t' || all[trimmed - 1] == '\r'))
+        --trimmed;
+      if (trimmed == 0 || all[trimmed - 1] != '\\') {
+        at = newline + 1;
+        break;
+      }
+      at = newline + 1;  // a continued line: the cut moves past its continuation
+    }
+    if (at >= all.size()) break;
+    cuts.push_back(at);
+  }
+  cuts.push_back(all.size());
+  return cuts;
+}
+
+template <class V>
+void append(std::vector<V>& to, const std::vector<V>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+// Appends a later part (parsed into its own document) to the document, which holds every part before it:
+// lines, face offsets and relative indices shifted by what those define, the first faces' smoothing group
+// inherited. Throws the part's error, or one of its relative indices', whichever comes first in the file.
+void append_part(ObjDocument& document, std::vector<std::uint32_t>& face_lines,
+                 std::vector<std::pair<std::uint32_t, std::string>>& warnings, std::uint32_t lines_before,
+                 std::uint32_t& group, const ObjPart& part, const std::string& path, int threads) {
+  const ObjDocument& from = *part.out;
+  const std::size_t corners_before = document.mesh.corner_count(), faces_before = document.mesh.face_count();
+  const std::size_t vertices_before = document.mesh.positions.size(), normals_before = document.normals.size();
+  const std::size_t texcoords_before = document.texcoord_count;
+  // The first error in the file: a relative index that points before the file (every one recorded was read
+  // before the part's own error, if any), else the part's error, its line counted from the file's start.
+  std::vector<std::pair<std::size_t, Index>> resolved;  // corner, index
+  resolved.reserve(part.relative.size());
+  for (const RelativeIndex& r : part.relative) {
+    const std::size_t base = r.attribute == Attribute::vertex     ? vertices_before
+                             : r.attribute == Attribute::texcoord ? texcoords_before
+                                                                  : normals_before;
+    const ParseContext context{path, lines_before + r.line};
+    resolved.emplace_back(r.corner, resolve_index(r.index, base + r.defined, context, attribute_name(r.attribute)));
+  }
+  if (part.error) try {
+      std::rethrow_exception(part.error);
+    } catch (const IoError& e) {
+      throw IoError(path, lines_before + e.line(), -1, e.description());
+    }  // anything else (memory) leaves as it is
+
+  if (corners_before + from.mesh.corner_count() > std::numeric_limits<Index>::max())
+    throw std::length_error("PolygonMesh::add_face: more than 2^32-1 corners");  // what one pass would throw
+  // The copies in two groups of about equal bytes, on two workers where there are.
+  const auto statements = [&] {
+    for (const ObjStatement& s : from.statements)
+      document.statements.push_back({s.kind, lines_before + s.line, s.begin, s.end});
+  };
+  const auto the_rest = [&] {
+    append(document.mesh.positions, from.mesh.positions);
+    append(document.normals, from.normals);
+    for (std::size_t f = 1; f < from.mesh.face_offsets.size(); ++f)
+      document.mesh.face_offsets.push_back(static_cast<Index>(corners_before + from.mesh.face_offsets[f]));
+    append(document.mesh.face_indices, from.mesh.face_indices);
+    append(document.corner_texcoords, from.corner_texcoords);
+    append(document.corner_normals, from.corner_normals);
+    for (std::size_t k = 0; k < part.relative.size(); ++k) {
+      const std::size_t corner = corners_before + resolved[k].first;
+      const Index index = resolved[k].second;
+      switch (part.relative[k].attribute) {
+        case Attribute::vertex: document.mesh.face_indices[corner] = index; break;
+        case Attribute::texcoord: document.corner_texcoords[corner] = index; break;
+        case Attribute::normal: document.corner_normals[corner] = index; break;
+      }
+    }
+    append(document.face_smoothing_groups, from.face_smoothing_groups);
+    std::fill_n(document.face_smoothing_groups.begin() + faces_before, part.faces_before_smoothing, group);
+    for (const std::uint32_t line : part.face_lines) face_lines.push_back(lines_before + line);
+  };
+  normals::detail::parallel_for(2, threads, 1, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t task = begin; task < end; ++task) task == 0 ? statements() : the_rest();
+  });
+  document.texcoord_count += from.texcoord_count;
+  if (part.last_group) group = *part.last_group;
+  for (const auto& [line, what] : part.warnings) warnings.emplace_back(lines_before + line, what);
+  for (const std::size_t f : part.faces_to_check) {
+    const Index first = document.mesh.face_offsets[faces_before + f];
+    const Index last = document.mesh.face_offsets[faces_before + f + 1];
+    if (repeats_a_vertex(std::span(document.mesh.face_indices).subspan(first, last - first)))
+      warnings.emplace_back(lines_before + part.face_lines[f], "face repeats a vertex (kept)");
+  }
+}
+
+// Bytes of text per part below which another thread costs more than it saves.
+constexpr std::size_t bytes_per_part = std::size_t{4} << 20;
+
+}  // namespace
+
+ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress, int threads) {
+  return read_obj(FileContents::hold(std::move(text)), path, progress, threads);
+}
+
+ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::string& path, const Progress& progress,
+                     int threads) {
+  ObjDocument document;
+  document.storage = std::move(contents);
+  const std::filesystem::path folder = std::filesystem::path(path == "-" ? "" : path).parent_path();
+  document.directory = (folder.empty() ? std::filesystem::path(".") : folder).string();
+  document.text = document.storage->view();
+  const std::string_view all = document.text;
+
+  const std::vector<std::size_t> cuts =
+      part_boundaries(all, normals::detail::resolve_thread_count(threads, all.size(), bytes_per_part));
+  std::vector<ObjPart> parts(cuts.size() - 1);
+  std::vector<ObjDocument> later(parts.size() - 1);  // what the parts after the first are parsed into
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    parts[k].begin = cuts[k];
+    parts[k].end = cuts[k + 1];
+    parts[k].first = k == 0;
+    parts[k].out = k == 0 ? &document : &later[k - 1];
+  }
+  reserve_for(all, document, parts[0].face_lines);
+  for (std::size_t k = 1; k < parts.size(); ++k)
+    reserve_for(all.substr(cuts[k], cuts[k + 1] - cuts[k]), later[k - 1], parts[k].face_lines);
+  if (parts.size() == 1) {
+    parse_part(all, path, parts[0], &progress);
+  } else {
+    normals::detail::parallel_for(parts.size(), static_cast<int>(parts.size()), 1,
+                                  [&](int, std::size_t begin, std::size_t end) {
+                                    for (std::size_t k = begin; k < end; ++k) try {
+                                        parse_part(all, path, parts[k], k == 0 ? &progress : nullptr);
+                                      } catch (...) {
+                                        parts[k].error = std::current_exception();
+                                      }
+                                  });
+    if (parts[0].error) std::rethrow_exception(parts[0].error);
+  }
+  std::vector<std::uint32_t> face_lines = std::move(parts[0].face_lines);
+  std::vector<std::pair<std::uint32_t, std::string>> warnings = std::move(parts[0].warnings);
+  std::uint32_t lines = parts[0].lines;
+  std::uint32_t group = *parts[0].last_group;
+  for (std::size_t k = 1; k < parts.size(); ++k) {
+    append_part(document, face_lines, warnings, lines, group, parts[k], path, static_cast<int>(parts.size()));
+    lines += parts[k].lines;
+    later[k - 1] = {};  // its memory, before the next part's copy
+  }
+  std::stable_sort(warnings.begin(), warnings.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [line, what] : warnings) document.warnings.push_back(std::to_string(line) + ": " + what);
   if (progress) progress(all.size(), all.size());
+
   // Forward references are legal in practice, so ranges are checked once everything is defined.
   const auto& mesh = document.mesh;
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {

@@ -44,10 +44,12 @@ struct ObjDocument {
   std::string directory;                             // where its mtllib names are relative to ("." for standard input)
 };
 
-// Parses OBJ text; path names the file in errors (IoError with the line).
+// Parses OBJ text; path names the file in errors (IoError with the line: the first error in the file).
+// threads: workers (0: all cores), each parsing a part of a large text (4 MiB or more a part); the document is
+// the same for any count.
 ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::string& path,
-                     const Progress& progress = {});
-ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress = {});
+                     const Progress& progress = {}, int threads = 1);
+ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress = {}, int threads = 1);
 
 // What a document made from another format carries besides the mesh (a glTF's texture coordinates,
 // objects and materials).
