@@ -132,7 +132,7 @@ void append_float_statement(std::string& out, const char* keyword, Vec3d p) {
 // array and keeps both alive, which for a large file was the reader's peak and a tenth of its time. Counting
 // every line was itself a tenth; room reserved and not used is never touched, so costs no memory. Only a
 // reservation: a file the samples misjudge just grows as before.
-void reserve_for(std::string_view text, ObjDocument& document, std::vector<std::uint32_t>& face_lines) {
+void reserve_for(std::string_view text, ObjDocument& document) {
   constexpr std::size_t samples = 64, sample_bytes = 16 * 1024;
   const std::size_t stride = std::max(sample_bytes, text.size() / samples);
   std::size_t lines = 0, vertices = 0, normals = 0, faces = 0, sampled = 0;
@@ -167,7 +167,6 @@ void reserve_for(std::string_view text, ObjDocument& document, std::vector<std::
   reserve_huge(document.corner_texcoords, 3 * estimate(faces));
   reserve_huge(document.corner_normals, 3 * estimate(faces));
   reserve_huge(document.face_smoothing_groups, estimate(faces));
-  reserve_huge(face_lines, estimate(faces));
 }
 
 // A relative (negative) index in a part after the first: what it resolves against is known only once the
@@ -188,14 +187,13 @@ struct ObjPart {
   std::size_t begin = 0, end = 0;  // [begin, end) of the text: whole logical lines
   bool first = true;
   ObjDocument* out = nullptr;
-  std::vector<std::uint32_t> face_lines;  // per face, in the part
   std::vector<RelativeIndex> relative;
-  std::vector<std::pair<std::uint32_t, std::string>> warnings;  // line in the part, what
-  std::vector<std::size_t> faces_to_check;                      // faces with relative indices: repeats checked later
-  std::uint32_t lines = 0;                                      // physical lines in the part
-  std::size_t faces_before_smoothing = 0;                       // faces before the part's first `s`
-  std::optional<std::uint32_t> last_group;                      // the group after the part's last `s`
-  std::exception_ptr error;                                     // the part's first error (lines in the part)
+  std::vector<std::pair<std::uint32_t, std::string>> warnings;        // line in the part, what
+  std::vector<std::pair<std::size_t, std::uint32_t>> faces_to_check;  // face, line: relative indices, checked later
+  std::uint32_t lines = 0;                                            // physical lines in the part
+  std::size_t faces_before_smoothing = 0;                             // faces before the part's first `s`
+  std::optional<std::uint32_t> last_group;                            // the group after the part's last `s`
+  std::exception_ptr error;                                           // the part's first error (lines in the part)
 };
 
 const char* attribute_name(Attribute attribute) {
@@ -240,13 +238,12 @@ void parse_face(TextScanner& scanner, const ParseContext& context, ObjPart& part
   }
   if (face.size() < 3) context.fail("face with " + std::to_string(face.size()) + " vertices (a face needs at least 3)");
   if (part.relative.size() != relative_before)
-    part.faces_to_check.push_back(document.mesh.face_count());
+    part.faces_to_check.emplace_back(document.mesh.face_count(), context.line);
   else if (repeats_a_vertex(face))
     part.warnings.emplace_back(context.line, "face repeats a vertex (kept)");
   document.mesh.add_face(face);
   document.face_smoothing_groups.push_back(part.last_group.value_or(0));
   if (!part.last_group) ++part.faces_before_smoothing;
-  part.face_lines.push_back(context.line);
 }
 
 // Parses the part's statements into part.out, stopping at the first error (rethrown unless the part records it).
@@ -350,9 +347,9 @@ void append(std::vector<V>& to, const std::vector<V>& from) {
 // Appends a later part (parsed into its own document) to the document, which holds every part before it:
 // lines, face offsets and relative indices shifted by what those define, the first faces' smoothing group
 // inherited. Throws the part's error, or one of its relative indices', whichever comes first in the file.
-void append_part(ObjDocument& document, std::vector<std::uint32_t>& face_lines,
-                 std::vector<std::pair<std::uint32_t, std::string>>& warnings, std::uint32_t lines_before,
-                 std::uint32_t& group, const ObjPart& part, const std::string& path, int threads) {
+void append_part(ObjDocument& document, std::vector<std::pair<std::uint32_t, std::string>>& warnings,
+                 std::uint32_t lines_before, std::uint32_t& group, const ObjPart& part, const std::string& path,
+                 int threads) {
   const ObjDocument& from = *part.out;
   const std::size_t corners_before = document.mesh.corner_count(), faces_before = document.mesh.face_count();
   const std::size_t vertices_before = document.mesh.positions.size(), normals_before = document.normals.size();
@@ -400,7 +397,6 @@ void append_part(ObjDocument& document, std::vector<std::uint32_t>& face_lines,
     }
     append(document.face_smoothing_groups, from.face_smoothing_groups);
     std::fill_n(document.face_smoothing_groups.begin() + faces_before, part.faces_before_smoothing, group);
-    for (const std::uint32_t line : part.face_lines) face_lines.push_back(lines_before + line);
   };
   normals::detail::parallel_for(2, threads, 1, [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t task = begin; task < end; ++task) task == 0 ? statements() : the_rest();
@@ -408,11 +404,11 @@ void append_part(ObjDocument& document, std::vector<std::uint32_t>& face_lines,
   document.texcoord_count += from.texcoord_count;
   if (part.last_group) group = *part.last_group;
   for (const auto& [line, what] : part.warnings) warnings.emplace_back(lines_before + line, what);
-  for (const std::size_t f : part.faces_to_check) {
+  for (const auto& [f, line] : part.faces_to_check) {
     const Index first = document.mesh.face_offsets[faces_before + f];
     const Index last = document.mesh.face_offsets[faces_before + f + 1];
     if (repeats_a_vertex(std::span(document.mesh.face_indices).subspan(first, last - first)))
-      warnings.emplace_back(lines_before + part.face_lines[f], "face repeats a vertex (kept)");
+      warnings.emplace_back(lines_before + line, "face repeats a vertex (kept)");
   }
 }
 
@@ -444,9 +440,8 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
     parts[k].first = k == 0;
     parts[k].out = k == 0 ? &document : &later[k - 1];
   }
-  reserve_for(all, document, parts[0].face_lines);
-  for (std::size_t k = 1; k < parts.size(); ++k)
-    reserve_for(all.substr(cuts[k], cuts[k + 1] - cuts[k]), later[k - 1], parts[k].face_lines);
+  reserve_for(all, document);
+  for (std::size_t k = 1; k < parts.size(); ++k) reserve_for(all.substr(cuts[k], cuts[k + 1] - cuts[k]), later[k - 1]);
   if (parts.size() == 1) {
     parse_part(all, path, parts[0], &progress);
   } else {
@@ -460,12 +455,11 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
                                   });
     if (parts[0].error) std::rethrow_exception(parts[0].error);
   }
-  std::vector<std::uint32_t> face_lines = std::move(parts[0].face_lines);
   std::vector<std::pair<std::uint32_t, std::string>> warnings = std::move(parts[0].warnings);
   std::uint32_t lines = parts[0].lines;
   std::uint32_t group = *parts[0].last_group;
   for (std::size_t k = 1; k < parts.size(); ++k) {
-    append_part(document, face_lines, warnings, lines, group, parts[k], path, static_cast<int>(parts.size()));
+    append_part(document, warnings, lines, group, parts[k], path, static_cast<int>(parts.size()));
     lines += parts[k].lines;
     later[k - 1] = {};  // its memory, before the next part's copy
   }
@@ -473,11 +467,14 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
   for (const auto& [line, what] : warnings) document.warnings.push_back(std::to_string(line) + ": " + what);
   if (progress) progress(all.size(), all.size());
 
-  // Forward references are legal in practice, so ranges are checked once everything is defined.
+  // Forward references are legal in practice, so ranges are checked once everything is defined, face by face
+  // along the face statements, which give each its line.
   const auto& mesh = document.mesh;
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+  std::size_t f = 0;
+  for (const ObjStatement& statement : document.statements) {
+    if (statement.kind != ObjStatementKind::face) continue;
+    const ParseContext context{path, statement.line};
     for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
-      const ParseContext context{path, face_lines[f]};
       if (mesh.face_indices[c] >= mesh.positions.size())
         context.fail("face: vertex index " + std::to_string(mesh.face_indices[c] + 1) + " out of range (" +
                      std::to_string(mesh.positions.size()) + " vertices)");
@@ -488,6 +485,7 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
         context.fail("face: normal index " + std::to_string(document.corner_normals[c] + 1) + " out of range (" +
                      std::to_string(document.normals.size()) + " defined)");
     }
+    ++f;
   }
   return document;
 }
