@@ -17,6 +17,8 @@ bool solve_normal_equations(std::array<std::array<double, n>, n> m, std::array<d
   double largest = 0;
   for (int i = 0; i < n; ++i) largest = std::fmax(largest, m[i][i]);
   if (!(largest > 0)) return false;
+    // Unrolled whole (n is at most 14): the triangular loops' bounds become constants.
+#pragma GCC unroll 16
   for (int j = 0; j < n; ++j) {
     double pivot = m[j][j];
     for (int k = 0; k < j; ++k) pivot -= m[j][k] * m[j][k];
@@ -145,7 +147,10 @@ void sort_canonically(std::span<Vec3d> points) {
 bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> local, Vec3d& t1, Vec3d& t2, double& scale) {
   if (local.size() < 3) return false;
   double extent = 0;
-  for (const Vec3d& q : local) extent = std::fmax(extent, max_abs_component(q - p));
+  for (const Vec3d& q : local) {
+    const double e = max_abs_component(q - p);
+    extent = e > extent ? e : extent;  // std::fmax's answer (a NaN never wins), without its library call
+  }
   if (!(extent > 0) || !std::isfinite(extent)) return false;
   // Exact power-of-two scale to extent in [0.5, 1): conditions the columns x^2 against x alike at every size.
   scale = std::ldexp(1.0, -std::ilogb(extent) - 1);
