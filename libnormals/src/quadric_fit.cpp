@@ -17,8 +17,7 @@ bool solve_normal_equations(std::array<std::array<double, n>, n> m, std::array<d
   double largest = 0;
   for (int i = 0; i < n; ++i) largest = std::fmax(largest, m[i][i]);
   if (!(largest > 0)) return false;
-    // Unrolled whole (n is at most 14): the triangular loops' bounds become constants.
-#pragma GCC unroll 16
+#pragma GCC unroll 16  // whole (n is at most 14), so that the triangular loops' bounds are constants
   for (int j = 0; j < n; ++j) {
     double pivot = m[j][j];
     for (int k = 0; k < j; ++k) pivot -= m[j][k] * m[j][k];
@@ -55,6 +54,17 @@ constexpr int graded_index(int a, int b) {
   return (a + b) * (a + b + 1) / 2 + b;
 }
 
+// The first `count` monomials of degree 1 on, in graded order: the jet's basis (9) and the quartic's (14, the
+// order of quartic_terms).
+template <int count>
+constexpr std::array<BasisFunction, count> graded_monomials() {
+  std::array<BasisFunction, count> basis{};
+  int k = 0;
+  for (int d = 1; k < count; ++d)
+    for (int b = 0; b <= d && k < count; ++b) basis[k++] = {d - b, b};
+  return basis;
+}
+
 // The weighted moments of the points, weight w = 1 / |q|^2 (near points matter most: the model is a Taylor
 // expansion about p), in graded order: sum w x^a y^b for a + b <= 2 degree (the normal equations' entries)
 // and sum w z x^a y^b for a + b <= degree (their right-hand side).
@@ -77,8 +87,7 @@ Moments<degree> moments_of(std::span<const Vec3d> local) {
       wx[k] = wx[k - 1] * q.x;
       y[k] = y[k - 1] * q.y;
     }
-    // Unrolled whole, so that every index is a constant.
-#pragma GCC unroll 16
+#pragma GCC unroll 16  // whole, with the loop below, so that every index is a constant
     for (int d = 0; d <= top; ++d)
 #pragma GCC unroll 16
       for (int b = 0; b <= d; ++b) {
@@ -208,9 +217,7 @@ std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbou
   if (!to_local_frame(p, n0, neighbours, t1, t2, scale)) return std::nullopt;
   double dx = 0, dy = 0;
   std::array<double, 9> cubic;
-  constexpr std::array<BasisFunction, 9> cubic_basis{
-      {{1, 0}, {0, 1}, {2, 0}, {1, 1}, {0, 2}, {3, 0}, {2, 1}, {1, 2}, {0, 3}}};
-  if (neighbours.size() >= 12 && fit<9, 3>(neighbours, cubic_basis, cubic)) {
+  if (neighbours.size() >= 12 && fit<9, 3>(neighbours, graded_monomials<9>(), cubic)) {
     dx = cubic[0];
     dy = cubic[1];
   } else if (!quadric_slopes(neighbours, dx, dy)) {
@@ -224,16 +231,12 @@ std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbou
 // the threshold only refuses the undetermined.
 constexpr double quartic_relative_pivot = 1e-12;
 
-// quartic_terms' monomials.
-constexpr std::array<BasisFunction, 14> quartic_basis{
-    {{1, 0}, {0, 1}, {2, 0}, {1, 1}, {0, 2}, {3, 0}, {2, 1}, {1, 2}, {0, 3}, {4, 0}, {3, 1}, {2, 2}, {1, 3}, {0, 4}}};
-
 std::optional<QuarticModel> fit_quartic_model(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
   QuarticModel model;
   model.p = p;
   model.n0 = n0;
   if (neighbours.size() < 16 || !to_local_frame(p, n0, neighbours, model.t1, model.t2, model.scale) ||
-      !fit<14, 4>(neighbours, quartic_basis, model.coefficients, quartic_relative_pivot))
+      !fit<14, 4>(neighbours, graded_monomials<14>(), model.coefficients, quartic_relative_pivot))
     return std::nullopt;
   return model;
 }
