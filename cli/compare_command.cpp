@@ -52,7 +52,7 @@ void print(const std::string& what, std::span<const Vec3d> a, std::span<const Ve
 int run_compare(const CompareOptions& options) {
   if (options.second.empty() == !options.with_method)
     throw CLI::ValidationError("compare", "give either a second file B or --method M");
-  const io::MeshFile a = io::read_mesh_file(options.first);
+  const io::MeshFile a = io::read_mesh_file(options.first, std::nullopt, {}, options.normals.threads);
   const std::optional<io::NormalsAttribute> own = io::file_normals(a);
   const PolygonMesh& mesh = a.mesh();
 
@@ -73,7 +73,7 @@ int run_compare(const CompareOptions& options) {
     return 0;
   }
 
-  const io::MeshFile b = io::read_mesh_file(options.second);
+  const io::MeshFile b = io::read_mesh_file(options.second, std::nullopt, {}, options.normals.threads);
   const std::optional<io::NormalsAttribute> other = io::file_normals(b);
   if (!own) throw std::invalid_argument(options.first + ": has no normals");
   if (!other) throw std::invalid_argument(options.second + ": has no normals");

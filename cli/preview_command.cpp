@@ -22,7 +22,8 @@ struct PreviewCommandOptions {
 };
 
 int run_preview(const PreviewCommandOptions& options) {
-  auto file = std::make_shared<const io::MeshFile>(io::read_mesh_file(options.input));
+  auto file = std::make_shared<const io::MeshFile>(
+      io::read_mesh_file(options.input, std::nullopt, {}, options.normals.threads));
   shading::PreviewOptions preview;
   preview.panel_size = options.size;
   NormalsOptions chosen = options.normals;

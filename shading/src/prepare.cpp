@@ -23,10 +23,12 @@ struct Geometry {
   std::optional<surfaces::TessellatedSurface> exact;  // analytic surfaces only
 };
 
-Geometry load(const ObjectSource& source) {
+// threads: the render's request's, for the readers that parse in parts.
+Geometry load(const ObjectSource& source, int threads) {
   if (source.mesh) return {source.mesh, std::nullopt};
   if (!source.mesh_path.empty())
-    return {std::make_shared<const io::MeshFile>(io::read_mesh_file(source.mesh_path)), std::nullopt};
+    return {std::make_shared<const io::MeshFile>(io::read_mesh_file(source.mesh_path, std::nullopt, {}, threads)),
+            std::nullopt};
   const auto surface = surfaces::make_surface(source.surface, source.parameters);
   const auto kind = surfaces::parse_tessellation(source.tessellation);
   if (!kind) throw std::invalid_argument("unknown tessellation '" + source.tessellation + "'");
@@ -244,7 +246,7 @@ struct PreparedObject {
 
 PreparedObject prepare_object(const Scene& scene, const EffectPlan& plan, const SceneObject& object,
                               NormalsComputed& counts) {
-  PreparedObject p{load(object.source), {}, {}, {}, {}};
+  PreparedObject p{load(object.source, scene.normals.threads), {}, {}, {}, {}};
   const io::MeshFile& file = *p.geometry.file;
   const PolygonMesh& mesh = file.mesh();
   const std::string& name = object.source.mesh_path;
