@@ -83,25 +83,33 @@ namespace {
 
 // Faces [begin, end), all triangles, in a loop without branches so that it vectorizes: triangle_normal's
 // bits where cross_of_edges needs no rescaling (judged_unscaled); the other faces get a NaN normal, to be
-// redone carefully by the caller. Returns the number of degenerate faces among the judged ones.
-// Not inlined: inlined into a worker lambda, GCC 12 stops vectorizing the loop.
+// redone carefully by the caller. Returns the degenerate faces among the judged ones and the marked ones.
+// Not inlined, and over plain pointers: inlined into a worker lambda, or reading positions through the
+// mesh's span of Vec3<double>, GCC 12 leaves the loop scalar. area is null without areas.
 template <class T, class Out, bool WithAreas>
-[[gnu::noinline]] std::size_t triangle_normals(const MeshView<T>& mesh, std::size_t begin, std::size_t end,
-                                               std::span<Vec3<Out>> normals, std::span<Out> areas) {
-  const Index* __restrict corner = mesh.face_indices.data() + mesh.face_offsets[begin];
-  const T* __restrict coordinates = flat_coordinates(mesh.positions);
-  Vec3<Out>* __restrict normal = normals.data() + begin;
-  Out* __restrict area = areas.empty() ? nullptr : areas.data() + begin;  // no arithmetic on null data
+[[gnu::noinline]] RunCounts triangle_normals_loop(const T* __restrict coordinates, const Index* __restrict corner,
+                                                  std::size_t count, Vec3<Out>* __restrict normal,
+                                                  Out* __restrict area) {
   std::size_t degenerate = 0;
-  for (std::size_t k = 0; k < end - begin; ++k) {
+  std::size_t marked = 0;
+  for (std::size_t k = 0; k < count; ++k) {
     const RunTriangle r = run_triangle(coordinates, corner + 3 * k);
     degenerate += r.zero;
+    marked += !(r.zero | r.live);
     const Vec3d unit = divided_by_length(r.t.cross, r.magnitude);
     constexpr double not_a_number = std::numeric_limits<double>::quiet_NaN();
     normal[k] = from_double<Out>(select(r.live, unit, select(r.zero, Vec3d{}, Vec3d{not_a_number, 0, 0})));
     if constexpr (WithAreas) area[k] = static_cast<Out>(r.live ? 0.5 * r.magnitude : 0.0);
   }
-  return degenerate;
+  return {degenerate, marked};
+}
+
+template <class T, class Out, bool WithAreas>
+RunCounts triangle_normals(const MeshView<T>& mesh, std::size_t begin, std::size_t end, std::span<Vec3<Out>> normals,
+                           std::span<Out> areas) {
+  return triangle_normals_loop<T, Out, WithAreas>(flat_coordinates(mesh.positions),
+                                                  mesh.face_indices.data() + mesh.face_offsets[begin], end - begin,
+                                                  normals.data() + begin, WithAreas ? areas.data() + begin : nullptr);
 }
 
 }  // namespace

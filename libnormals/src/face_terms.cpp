@@ -64,22 +64,18 @@ bool careful_face_terms(const MeshView<T>& mesh, Weighting weighting, Index face
 // triangle_cross where no rescaling is needed, written with selects. A face it cannot judge that way (edges
 // needing rescaling, subnormal or non-finite squares) gets a NaN term, to be redone carefully by the caller.
 // For angle weights it leaves cosines in the corner weights and |cross| in `sines` (0 and 1 for degenerate
-// faces, -1 for the marked ones). Returns the number of degenerate faces among the others.
-// Not inlined: inlined into a worker lambda, GCC 12 stops vectorizing the loop.
+// faces, -1 for the marked ones). Returns the degenerate faces among the others and the marked ones.
+// Not inlined, and over plain pointers: inlined into a worker lambda, or reading positions through the
+// mesh's span of Vec3<double>, GCC 12 leaves the loop scalar (for double positions it finds no vector type
+// for the gathered loads). weight and sine are null for the weightings that do not use them.
 template <class T, Weighting W>
-[[gnu::noinline]] std::size_t triangle_terms(const MeshView<T>& mesh, std::size_t begin, std::size_t end,
-                                             const TermsOut& out) {
+[[gnu::noinline]] RunCounts triangle_terms_loop(const T* __restrict coordinates, const Index* __restrict corner,
+                                                std::size_t count, FaceTerm* __restrict term, double* __restrict weight,
+                                                double* __restrict sine) {
   // __restrict: the outputs never overlap the inputs (the caller's mesh, our workspace); without the promise
   // the vectorized loop is versioned behind an overlap test.
-  const Index first = mesh.face_offsets[begin];
-  const Index* __restrict corner = mesh.face_indices.data() + first;
-  const T* __restrict coordinates = flat_coordinates(mesh.positions);
-  FaceTerm* __restrict term = out.terms.data() + (begin - out.face_base);
-  // Empty for the weightings that do not use them: no arithmetic on their null data.
-  double* __restrict weight = out.weights.empty() ? nullptr : out.weights.data() + (first - out.corner_base);
-  double* __restrict sine = out.sines.empty() ? nullptr : out.sines.data() + (begin - out.face_base);
   std::size_t degenerate = 0;
-  const std::size_t count = end - begin;
+  std::size_t marked = 0;
   for (std::size_t k = 0; k < count; ++k) {
     const RunTriangle r = run_triangle(coordinates, corner + 3 * k);
     const TriangleCross& t = r.t;
@@ -93,6 +89,7 @@ template <class T, Weighting W>
     const bool zero = r.zero;
     const bool live = r.live;
     degenerate += zero;
+    marked += !(zero | live);
     Vec3d v;
     if constexpr (W == Weighting::area) {
       v = 0.5 * c;
@@ -119,7 +116,16 @@ template <class T, Weighting W>
     term[k] = {live ? v.x : (zero ? 0.0 : not_a_number), live ? v.y : 0.0, live ? v.z : 0.0,
                live ? norm : (zero ? 0.0 : not_a_number)};
   }
-  return degenerate;
+  return {degenerate, marked};
+}
+
+template <class T, Weighting W>
+RunCounts triangle_terms(const MeshView<T>& mesh, std::size_t begin, std::size_t end, const TermsOut& out) {
+  const Index first = mesh.face_offsets[begin];
+  return triangle_terms_loop<T, W>(flat_coordinates(mesh.positions), mesh.face_indices.data() + first, end - begin,
+                                   out.terms.data() + (begin - out.face_base),
+                                   out.weights.empty() ? nullptr : out.weights.data() + (first - out.corner_base),
+                                   out.sines.empty() ? nullptr : out.sines.data() + (begin - out.face_base));
 }
 
 // Turns the (sine, cosine) pairs triangle_terms left into corner angles, where the sine is not negative
@@ -147,10 +153,10 @@ std::size_t face_terms_range(const MeshView<T>& mesh, std::size_t begin, std::si
     return careful_face_terms(mesh, W, static_cast<Index>(f), out.term(f), out.weights_from(mesh.face_offsets[f]));
   };
   const auto fast = [&](std::size_t run_begin, std::size_t run_end) {
-    const std::size_t degenerate = triangle_terms<T, W>(mesh, run_begin, run_end, out);
+    const RunCounts counts = triangle_terms<T, W>(mesh, run_begin, run_end, out);
     // The faces triangle_terms marks keep their weights (sine -1), so the careful redo may follow.
     if constexpr (W == Weighting::angle) corner_angles(run_begin, run_end, mesh.face_offsets, out);
-    return degenerate;
+    return counts;
   };
   return walk_triangle_runs(
       mesh.face_offsets, begin, end, fast, [&](std::size_t f) { return std::isnan(out.term(f)[0]); }, careful);

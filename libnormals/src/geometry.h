@@ -188,9 +188,17 @@ inline RunTriangle run_triangle(const T* __restrict coordinates, const Index* __
   return r;
 }
 
+// What a fast loop over a run of triangles found: degenerate faces among those it judged, and faces it left
+// marked for the careful way.
+struct RunCounts {
+  std::size_t degenerate = 0;
+  std::size_t marked = 0;
+};
+
 // Walks faces [begin, end) as the fast loops do: each run of triangles through fast(run_begin, run_end),
-// which returns its degenerate faces and marks the faces it could not judge (marked(f)), redone by careful(f)
-// (which returns 1 for a degenerate face), as is every polygon. Returns the number of degenerate faces.
+// which returns its RunCounts and marks the faces it could not judge (marked(f)), redone by careful(f)
+// (which returns 1 for a degenerate face), as is every polygon. The marks are looked for only in runs with
+// some. Returns the number of degenerate faces.
 template <class Fast, class Marked, class Careful>
 std::size_t walk_triangle_runs(std::span<const Index> face_offsets, std::size_t begin, std::size_t end,
                                const Fast& fast, const Marked& marked, const Careful& careful) {
@@ -201,8 +209,9 @@ std::size_t walk_triangle_runs(std::span<const Index> face_offsets, std::size_t 
       degenerate += careful(f++);
       continue;
     }
-    degenerate += fast(f, run_end);
-    for (std::size_t g = f; g < run_end; ++g)
+    const RunCounts counts = fast(f, run_end);
+    degenerate += counts.degenerate;
+    for (std::size_t g = f; g < run_end && counts.marked > 0; ++g)
       if (marked(g)) degenerate += careful(g);
     f = run_end;
   }
