@@ -178,24 +178,41 @@ void peer(benchmark::State& state, std::unique_ptr<peers::Peer> (*make)(const Po
 
 // The reference for the policy's cost: area-weighted vertex normals as a plain indexed loop, no policy at all
 // (no degenerate-face test, no vanishing-sum test, no fallback, no NaN guard; triangles only), as one writes
-// it in a few lines. Args: mesh.
+// it in a few lines. With `vanishing_lane`, the one part of the policy that sets a floor on memory traffic:
+// each sum carries the 1-norms of its terms beside it (32 bytes a vertex, not 24) and is kept only when
+// plainly nonzero against them. Args: mesh.
+template <bool vanishing_lane>
 void plain_area_loop(benchmark::State& state) {
   const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  using Sum = std::array<double, vanishing_lane ? 4 : 3>;
+  std::vector<Sum> sums(mesh.vertex_count());
   std::vector<Vec3d> normals(mesh.vertex_count());
   for (auto _ : state) {
-    std::fill(normals.begin(), normals.end(), Vec3d{});
+    std::fill(sums.begin(), sums.end(), Sum{});
     const Index* f = mesh.face_indices.data();
     for (std::size_t c = 0; c + 2 < mesh.face_indices.size(); c += 3) {
       const Vec3d& a = mesh.positions[f[c]];
       const Vec3d n = cross(mesh.positions[f[c + 1]] - a, mesh.positions[f[c + 2]] - a);
-      normals[f[c]] += n;
-      normals[f[c + 1]] += n;
-      normals[f[c + 2]] += n;
+      for (std::size_t k = 0; k < 3; ++k) {
+        Sum& sum = sums[f[c + k]];
+        sum[0] += n.x;
+        sum[1] += n.y;
+        sum[2] += n.z;
+        if constexpr (vanishing_lane) sum[3] += std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
+      }
     }
-    for (Vec3d& n : normals) n = (1 / length(n)) * n;
+    for (std::size_t v = 0; v < normals.size(); ++v) {
+      const Sum& s = sums[v];
+      const double squared = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+      double length = std::sqrt(squared);
+      if constexpr (vanishing_lane) length = squared > 0x1p-80 * s[3] * s[3] ? length : 1.0;
+      normals[v] = (1 / length) * Vec3d{s[0], s[1], s[2]};
+    }
     benchmark::DoNotOptimize(normals.data());
   }
-  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " plain indexed area loop (reference)");
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) +
+                 (vanishing_lane ? " plain indexed area loop with the 1-norm lane (reference)"
+                                 : " plain indexed area loop (reference)"));
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
@@ -254,7 +271,8 @@ void normal_errors(benchmark::State& state) {
 }
 
 BENCHMARK(stream_copy)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(plain_area_loop)->Apply(every_mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(plain_area_loop, false)->Apply(every_mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(plain_area_loop, true)->Apply(every_mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(face_normals)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(vertex_normals, double)
     ->Apply(every_mesh_weighting_and_thread_count)
