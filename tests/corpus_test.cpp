@@ -47,24 +47,26 @@ NormalsAttribute numbered_normals(std::size_t vertices) {
   return normals;
 }
 
+// Each statement on its own (runs expanded): kind and raw text, normals left out.
+std::vector<std::pair<ObjStatementKind, std::string_view>> single_statements(const ObjDocument& document) {
+  std::vector<std::pair<ObjStatementKind, std::string_view>> singles;
+  for (const ObjStatement& s : document.statements)
+    if (s.kind != ObjStatementKind::normal)
+      for_each_statement(document, s, [&](const ObjLine& line) { singles.emplace_back(s.kind, line.raw); });
+  return singles;
+}
+
 void expect_same_statements(const ObjDocument& before, const ObjDocument& after) {
-  std::vector<const ObjStatement*> kept;
-  for (const ObjStatement& s : before.statements)
-    if (s.kind != ObjStatementKind::normal) kept.push_back(&s);
-  std::size_t i = 0;
-  for (const ObjStatement& s : after.statements) {
-    if (s.kind == ObjStatementKind::normal) continue;
-    ASSERT_LT(i, kept.size());
-    EXPECT_EQ(s.kind, kept[i]->kind);
+  const auto kept = single_statements(before);
+  const auto written = single_statements(after);
+  ASSERT_EQ(written.size(), kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    EXPECT_EQ(written[i].first, kept[i].first);
     // Everything but faces (rewritten with normal references) is kept verbatim.
-    if (s.kind != ObjStatementKind::face) {
-      const std::string_view a(before.text.data() + kept[i]->begin, kept[i]->end - kept[i]->begin);
-      const std::string_view b(after.text.data() + s.begin, s.end - s.begin);
-      EXPECT_EQ(a, b);
+    if (kept[i].first != ObjStatementKind::face) {
+      EXPECT_EQ(written[i].second, kept[i].second);
     }
-    ++i;
   }
-  EXPECT_EQ(i, kept.size());
 }
 
 void expect_same_elements(const PlyDocument& before, const PlyDocument& after) {

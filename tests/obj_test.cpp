@@ -102,6 +102,50 @@ TEST(ObjReader, BadInputNamesFileLineAndProblem) {
   EXPECT_EQ(error_of("s maybe\n"), "in.obj:1: s: expected a smoothing group number or 'off', got 'maybe'");
 }
 
+// Consecutive v, vt, vn and f statements are one entry each (a run); others, and a blank line, break a run.
+TEST(ObjReader, ConsecutiveStatementsOfAKindAreOneRun) {
+  const std::string text = "v 0 0 0\nv 1 0 \\\n 0\nv 0 1 0\nvt 0.5 \\\n 0.25\nvn 0 0 1\nf 1 2 3\nf 3 2 1\n\nf 1 3 2\n";
+  const ObjDocument d = read_obj(text, "in.obj");
+  ASSERT_EQ(d.statements.size(), 6u);
+  const auto expect = [&](std::size_t k, ObjStatementKind kind, std::uint32_t line, std::uint32_t count,
+                          std::string_view raw) {
+    const ObjStatement& s = d.statements[k];
+    EXPECT_EQ(s.kind, kind) << k;
+    EXPECT_EQ(s.line, line) << k;
+    EXPECT_EQ(s.count, count) << k;
+    EXPECT_EQ(d.text.substr(s.begin, s.end - s.begin), raw) << k;
+  };
+  expect(0, ObjStatementKind::vertex, 1, 3, "v 0 0 0\nv 1 0 \\\n 0\nv 0 1 0");
+  expect(1, ObjStatementKind::texcoord, 5, 1, "vt 0.5 \\\n 0.25");
+  expect(2, ObjStatementKind::normal, 7, 1, "vn 0 0 1");
+  expect(3, ObjStatementKind::face, 8, 2, "f 1 2 3\nf 3 2 1");
+  expect(4, ObjStatementKind::other, 10, 1, "");
+  expect(5, ObjStatementKind::face, 11, 1, "f 1 3 2");
+  std::vector<std::tuple<std::string, std::string, std::uint32_t>> lines;
+  for_each_statement(d, d.statements[0], [&](const ObjLine& line) {
+    lines.emplace_back(std::string(line.raw), std::string(line.content), line.line);
+  });
+  EXPECT_EQ(lines, (std::vector<std::tuple<std::string, std::string, std::uint32_t>>{
+                       {"v 0 0 0", "v 0 0 0", 1}, {"v 1 0 \\\n 0", "v 1 0   0", 2}, {"v 0 1 0", "v 0 1 0", 4}}));
+}
+
+// A range error in the middle of a run of faces names that face's own line.
+TEST(ObjReader, RangeErrorInARunOfFacesNamesItsLine) {
+  EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 \\\n 2 3\nf 3 2 1\nf 1 2 7\nf 1 2 3\n"),
+            "in.obj:8: face: vertex index 7 out of range (3 vertices)");
+}
+
+// Runs are written back statement by statement: continuations kept, CRLF line ends made LF.
+TEST(ObjWriter, RunsAreWrittenLineByLineWithCrlfMadeLf) {
+  const ObjDocument lf = read_obj("v 0 0 0\nv 1 0 \\\n 0\nv 0 1 0\nvt 1 1\nf 1 2 3", "in.obj");
+  const ObjDocument crlf = read_obj("v 0 0 0\r\nv 1 0 \\\r\n 0\r\nv 0 1 0  \r\nvt 1 1\r\nf 1 2 3\r\n", "in.obj");
+  std::string a, b;
+  write_obj(lf, {}, a);
+  write_obj(crlf, {}, b);
+  EXPECT_EQ(a, "v 0 0 0\nv 1 0 \\\n 0\nv 0 1 0\nvt 1 1\nf 1 2 3\n");
+  EXPECT_EQ(b, "v 0 0 0\nv 1 0 \\\r\n 0\nv 0 1 0  \nvt 1 1\nf 1 2 3\n");
+}
+
 TEST(ObjWriter, RoundTripKeepsStatementsAndAddsNormals) {
   const std::string input =
       "# header comment\nmtllib a.mtl\no thing\nv 0.1 0 0\nv 1 0 0\nv 0 1 0.30000000000000004\nv 1 1 0\nvt 0 0\nvt 1 "
@@ -217,7 +261,8 @@ void expect_same_document(const ObjDocument& a, const ObjDocument& b) {
   ASSERT_EQ(a.statements.size(), b.statements.size());
   for (std::size_t k = 0; k < a.statements.size(); ++k) {
     const ObjStatement &s = a.statements[k], &t = b.statements[k];
-    ASSERT_TRUE(s.kind == t.kind && s.line == t.line && s.begin == t.begin && s.end == t.end) << "statement " << k;
+    ASSERT_TRUE(s.kind == t.kind && s.line == t.line && s.count == t.count && s.begin == t.begin && s.end == t.end)
+        << "statement " << k;
   }
   EXPECT_EQ(a.mesh.positions, b.mesh.positions);
   EXPECT_EQ(a.mesh.face_offsets, b.mesh.face_offsets);

@@ -265,11 +265,13 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
   for (const ObjStatement& s : obj.statements) {
     const std::string_view text = obj.text.substr(s.begin, s.end - s.begin);
     if (s.kind == ObjStatementKind::texcoord) {
-      TextScanner scan(text.substr(2));
-      double u = 0, v = 0;
-      scan.read_double(u);
-      scan.read_double(v);
-      vt.push_back({static_cast<float>(u), static_cast<float>(v)});
+      for_each_statement(obj, s, [&](const ObjLine& line) {
+        TextScanner scan(line.content.substr(2));
+        double u = 0, v = 0;
+        scan.read_double(u);
+        scan.read_double(v);
+        vt.push_back({static_cast<float>(u), static_cast<float>(v)});
+      });
     } else if (s.kind == ObjStatementKind::other && text.starts_with("usemtl ")) {
       std::string name(text.substr(7));
       while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.pop_back();
@@ -279,7 +281,7 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
       current = it->second;
       any_material = true;
     } else if (s.kind == ObjStatementKind::face) {
-      a.face_materials.push_back(current);
+      a.face_materials.insert(a.face_materials.end(), s.count, current);
     }
   }
   if (any_material) {

@@ -105,6 +105,25 @@ LogicalLine next_logical_line(std::string_view text, std::size_t position, std::
   }
 }
 
+// Whether statements of this kind are kept as runs (ObjStatement): those a large file holds millions of.
+bool kept_as_runs(ObjStatementKind kind) {
+  return kind == ObjStatementKind::vertex || kind == ObjStatementKind::texcoord || kind == ObjStatementKind::normal ||
+         kind == ObjStatementKind::face;
+}
+
+// Appends a statement of `count` logical lines at [begin, end) (the next after the last one), extending the last
+// run where it is of the same kind.
+void add_statement(std::vector<ObjStatement>& statements, ObjStatementKind kind, std::uint32_t line, std::size_t begin,
+                   std::size_t end, std::uint32_t count = 1) {
+  if (!statements.empty() && statements.back().kind == kind && kept_as_runs(kind) &&
+      statements.back().count <= std::numeric_limits<std::uint32_t>::max() - count) {
+    statements.back().end = end;
+    statements.back().count += count;
+    return;
+  }
+  statements.push_back({kind, line, count, begin, end});
+}
+
 // "v x y z" or "vn x y z", shortest round-trip numbers of type T (double, or float for values that were floats:
 // the shortest text that reads back to the same float), no line end; made in a buffer and appended once.
 template <class T>
@@ -159,7 +178,6 @@ void reserve_for(std::string_view text, ObjDocument& document) {
     return static_cast<std::size_t>(static_cast<double>(count) * scale) + 16;
   };
   using normals::detail::reserve_huge;
-  reserve_huge(document.statements, estimate(lines));
   reserve_huge(document.mesh.positions, estimate(vertices));
   reserve_huge(document.normals, estimate(normals));
   reserve_huge(document.mesh.face_offsets, estimate(faces) + 1);
@@ -254,6 +272,7 @@ void parse_part(std::string_view all, const std::string& path, ObjPart& part, co
   std::uint32_t line = 1;
   std::string joined;
   std::vector<Index> face;
+  std::size_t statements = 0;
   std::size_t next_hash = text.find('#', part.begin);
   for (std::size_t position = part.begin; position < part.end;) {
     const LogicalLine logical = next_logical_line(text, position, joined);
@@ -298,11 +317,11 @@ void parse_part(std::string_view all, const std::string& path, ObjPart& part, co
                                        known_other_keywords.end()) {
       part.warnings.emplace_back(line, "unknown statement '" + std::string(keyword) + "' (kept)");
     }
-    document.statements.push_back({kind, line, logical.raw_begin, logical.raw_end});
+    add_statement(document.statements, kind, line, logical.raw_begin, logical.raw_end);
     line += logical.physical_lines;
     position = logical.next;
     // A part after the first reports nothing; the first its share scaled to the whole text.
-    if (progress && *progress && (document.statements.size() & 0xffff) == 0)
+    if (progress && *progress && (++statements & 0xffff) == 0)
       (*progress)(
           static_cast<std::size_t>(static_cast<double>(position - part.begin) /
                                    static_cast<double>(part.end - part.begin) * static_cast<double>(all.size())),
@@ -376,7 +395,7 @@ void append_part(ObjDocument& document, std::vector<std::pair<std::uint32_t, std
   // The copies in two groups of about equal bytes, on two workers where there are.
   const auto statements = [&] {
     for (const ObjStatement& s : from.statements)
-      document.statements.push_back({s.kind, lines_before + s.line, s.begin, s.end});
+      add_statement(document.statements, s.kind, lines_before + s.line, s.begin, s.end, s.count);
   };
   const auto the_rest = [&] {
     append(document.mesh.positions, from.mesh.positions);
@@ -409,6 +428,47 @@ void append_part(ObjDocument& document, std::vector<std::pair<std::uint32_t, std
     const Index last = document.mesh.face_offsets[faces_before + f + 1];
     if (repeats_a_vertex(std::span(document.mesh.face_indices).subspan(first, last - first)))
       warnings.emplace_back(lines_before + line, "face repeats a vertex (kept)");
+  }
+}
+
+// The first physical line of statement k (from 0) of a run.
+std::uint32_t line_in_run(std::string_view text, const ObjStatement& run, std::uint32_t k) {
+  std::uint32_t line = run.line;
+  std::string joined;
+  for (std::size_t position = run.begin; k > 0; --k) {
+    const LogicalLine logical = next_logical_line(text, position, joined);
+    line += logical.physical_lines;
+    position = logical.next;
+  }
+  return line;
+}
+
+// What is wrong with a corner's references once everything is defined, or empty.
+std::string corner_range_error(const ObjDocument& document, Index c) {
+  const PolygonMesh& mesh = document.mesh;
+  if (mesh.face_indices[c] >= mesh.positions.size())
+    return "face: vertex index " + std::to_string(mesh.face_indices[c] + 1) + " out of range (" +
+           std::to_string(mesh.positions.size()) + " vertices)";
+  if (document.corner_texcoords[c] != no_index && document.corner_texcoords[c] >= document.texcoord_count)
+    return "face: texture coordinate index " + std::to_string(document.corner_texcoords[c] + 1) + " out of range (" +
+           std::to_string(document.texcoord_count) + " defined)";
+  if (document.corner_normals[c] != no_index && document.corner_normals[c] >= document.normals.size())
+    return "face: normal index " + std::to_string(document.corner_normals[c] + 1) + " out of range (" +
+           std::to_string(document.normals.size()) + " defined)";
+  return {};
+}
+
+// Forward references are legal in practice, so ranges are checked once everything is defined, face by face
+// along the face runs; the line of an offending face is found by walking its run.
+void check_ranges(const ObjDocument& document, const std::string& path) {
+  const PolygonMesh& mesh = document.mesh;
+  std::size_t f = 0;
+  for (const ObjStatement& run : document.statements) {
+    if (run.kind != ObjStatementKind::face) continue;
+    for (std::uint32_t k = 0; k < run.count; ++k, ++f)
+      for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
+        if (std::string error = corner_range_error(document, c); !error.empty())
+          ParseContext{path, line_in_run(document.text, run, k)}.fail(error);
   }
 }
 
@@ -467,26 +527,7 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
   for (const auto& [line, what] : warnings) document.warnings.push_back(std::to_string(line) + ": " + what);
   if (progress) progress(all.size(), all.size());
 
-  // Forward references are legal in practice, so ranges are checked once everything is defined, face by face
-  // along the face statements, which give each its line.
-  const auto& mesh = document.mesh;
-  std::size_t f = 0;
-  for (const ObjStatement& statement : document.statements) {
-    if (statement.kind != ObjStatementKind::face) continue;
-    const ParseContext context{path, statement.line};
-    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
-      if (mesh.face_indices[c] >= mesh.positions.size())
-        context.fail("face: vertex index " + std::to_string(mesh.face_indices[c] + 1) + " out of range (" +
-                     std::to_string(mesh.positions.size()) + " vertices)");
-      if (document.corner_texcoords[c] != no_index && document.corner_texcoords[c] >= document.texcoord_count)
-        context.fail("face: texture coordinate index " + std::to_string(document.corner_texcoords[c] + 1) +
-                     " out of range (" + std::to_string(document.texcoord_count) + " defined)");
-      if (document.corner_normals[c] != no_index && document.corner_normals[c] >= document.normals.size())
-        context.fail("face: normal index " + std::to_string(document.corner_normals[c] + 1) + " out of range (" +
-                     std::to_string(document.normals.size()) + " defined)");
-    }
-    ++f;
-  }
+  check_ranges(document, path);
   return document;
 }
 
@@ -498,7 +539,8 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
   const auto statement = [&](ObjStatementKind kind, const std::string& words) {
     const std::size_t begin = text.size();
     text += words;
-    document.statements.push_back({kind, line++, begin, text.size()});
+    add_statement(document.statements, kind, line++, begin, text.size());
+    text += '\n';
   };
   if (!extras.material_library.empty()) statement(ObjStatementKind::other, "mtllib " + extras.material_library);
   for (const Vec3d& p : mesh.positions) {
@@ -507,7 +549,8 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
       append_float_statement(text, "v ", p);
     else
       append_statement(text, "v ", p);
-    document.statements.push_back({ObjStatementKind::vertex, line++, begin, text.size()});
+    add_statement(document.statements, ObjStatementKind::vertex, line++, begin, text.size());
+    text += '\n';
   }
   std::map<std::array<float, 2>, Index> vt;  // each distinct value once
   for (const std::array<float, 2>& uv : extras.corner_texcoords) {
@@ -519,7 +562,8 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
     append_number(text, uv[0]);
     text += ' ';
     append_number(text, uv[1]);
-    document.statements.push_back({ObjStatementKind::texcoord, line++, begin, text.size()});
+    add_statement(document.statements, ObjStatementKind::texcoord, line++, begin, text.size());
+    text += '\n';
   }
   std::string object, material;
   auto group = extras.groups.begin();
@@ -531,7 +575,8 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
       object = group->object;
       material = group->material;
     }
-    document.statements.push_back({ObjStatementKind::face, line++, text.size(), text.size()});
+    add_statement(document.statements, ObjStatementKind::face, line++, text.size(), text.size());
+    text += '\n';
   }
   document.storage = FileContents::hold(std::move(text));
   document.text = document.storage->view();
@@ -603,7 +648,41 @@ void append_face(const PolygonMesh& mesh, std::span<const Index> corner_texcoord
   out.append(buffer, at);
 }
 
+// A run of statements kept verbatim, each followed by '\n'. Where the run has no carriage return, its text is
+// exactly that already (a run is consecutive logical lines, each raw text ending where its '\n' starts), so it is
+// copied in pieces of a MiB; otherwise statement by statement, as its line ends are normalized.
+void append_run(const ObjDocument& document, const ObjStatement& run, std::string& out, const Drain& drain) {
+  const std::string_view text = document.text.substr(run.begin, run.end - run.begin);
+  if (text.find('\r') != std::string_view::npos) {
+    for_each_statement(document, run, [&](const ObjLine& line) {
+      out.append(line.raw);
+      out += '\n';
+      maybe_drain(out, drain);
+    });
+    return;
+  }
+  constexpr std::size_t piece = std::size_t{1} << 20;
+  for (std::size_t at = 0; at < text.size(); at += piece) {
+    out.append(text.substr(at, piece));
+    maybe_drain(out, drain);
+  }
+  out += '\n';
+}
+
 }  // namespace
+
+void for_each_statement(const ObjDocument& document, const ObjStatement& run,
+                        const std::function<void(const ObjLine&)>& visit) {
+  std::string joined;
+  std::uint32_t line = run.line;
+  std::size_t position = run.begin;
+  for (std::uint32_t k = 0; k < run.count; ++k) {
+    const LogicalLine logical = next_logical_line(document.text, position, joined);
+    visit({document.text.substr(logical.raw_begin, logical.raw_end - logical.raw_begin), logical.content, line});
+    line += logical.physical_lines;
+    position = logical.next;
+  }
+}
 
 void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std::string& out, const Drain& drain,
                const std::string& target_directory) {
@@ -630,10 +709,14 @@ void write_obj(const ObjDocument& document, const NormalsAttribute& normals, std
     switch (it->kind) {
       case ObjStatementKind::normal: break;  // replaced by the new normals
       case ObjStatementKind::face: {
-        append_face(mesh, document.corner_texcoords, normals, writes_normals, face, out);
-        ++face;
+        for (std::uint32_t k = 0; k < it->count; ++k, ++face) {
+          append_face(mesh, document.corner_texcoords, normals, writes_normals, face, out);
+          maybe_drain(out, drain);
+        }
         break;
       }
+      case ObjStatementKind::vertex:
+      case ObjStatementKind::texcoord: append_run(document, *it, out, drain); break;
       default: {
         const std::string_view text = document.text.substr(it->begin, it->end - it->begin);
         if (!target_directory.empty() && is_mtllib(text))

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,11 +22,22 @@ namespace normals::io {
 
 enum class ObjStatementKind : std::uint8_t { vertex, texcoord, normal, face, smoothing, other };
 
+// One statement, or a run of consecutive statements of one kind (v, vt, vn and f are kept as runs: a large file
+// holds millions of them, and one entry each was a third of the document's memory).
 struct ObjStatement {
   ObjStatementKind kind;
-  std::uint32_t line;  // 1-based line of its first physical line
-  std::size_t begin;   // raw text [begin, end) in ObjDocument::text, continuations included, line end excluded
-  std::size_t end;
+  std::uint32_t line;       // 1-based line of its (first statement's) first physical line
+  std::uint32_t count = 1;  // statements in the run: each a logical line, one right after the other
+  std::size_t begin;        // raw text [begin, end) in ObjDocument::text: of the whole run, continuations included,
+  std::size_t end;          // the last line end excluded
+};
+
+// One statement of a run: its raw text (continuations included, line end excluded), its logical content
+// (continuations joined) and its first physical line.
+struct ObjLine {
+  std::string_view raw;
+  std::string_view content;
+  std::uint32_t line;
 };
 
 constexpr Index no_index = ~Index(0);
@@ -33,7 +45,7 @@ constexpr Index no_index = ~Index(0);
 struct ObjDocument {
   std::shared_ptr<const FileContents> storage;       // keeps `text` alive: a mapping of the file, or owned bytes
   std::string_view text;                             // the file as read; statements point into it
-  std::vector<ObjStatement> statements;              // in file order
+  std::vector<ObjStatement> statements;              // in file order, runs of v, vt, vn and f
   PolygonMesh mesh;                                  // v and f
   std::vector<Vec3d> normals;                        // vn, in order
   std::size_t texcoord_count = 0;                    // vt statements
@@ -43,6 +55,10 @@ struct ObjDocument {
   std::vector<std::string> warnings;                 // "LINE: what" for recoverable oddities (faces repeating a vertex)
   std::string directory;                             // where its mtllib names are relative to ("." for standard input)
 };
+
+// Calls visit for each statement of `run` (a statement of `document`), in order.
+void for_each_statement(const ObjDocument& document, const ObjStatement& run,
+                        const std::function<void(const ObjLine&)>& visit);
 
 // Parses OBJ text; path names the file in errors (IoError with the line: the first error in the file).
 // threads: workers (0: all cores), each parsing a part of a large text (4 MiB or more a part); the document is
