@@ -358,9 +358,12 @@ std::vector<std::size_t> part_boundaries(std::string_view all, int count) {
   return cuts;
 }
 
+// Moves from's values to the end of `to` and frees from's memory at once, so that a part's arrays are not all
+// held beside their copies until the whole part is appended.
 template <class V>
-void append(std::vector<V>& to, const std::vector<V>& from) {
+void append(std::vector<V>& to, std::vector<V>& from) {
   to.insert(to.end(), from.begin(), from.end());
+  std::vector<V>().swap(from);
 }
 
 // Appends a later part (parsed into its own document) to the document, which holds every part before it:
@@ -369,7 +372,7 @@ void append(std::vector<V>& to, const std::vector<V>& from) {
 void append_part(ObjDocument& document, std::vector<std::pair<std::uint32_t, std::string>>& warnings,
                  std::uint32_t lines_before, std::uint32_t& group, const ObjPart& part, const std::string& path,
                  int threads) {
-  const ObjDocument& from = *part.out;
+  ObjDocument& from = *part.out;
   const std::size_t corners_before = document.mesh.corner_count(), faces_before = document.mesh.face_count();
   const std::size_t vertices_before = document.mesh.positions.size(), normals_before = document.normals.size();
   const std::size_t texcoords_before = document.texcoord_count;
@@ -392,16 +395,20 @@ void append_part(ObjDocument& document, std::vector<std::pair<std::uint32_t, std
 
   if (corners_before + from.mesh.corner_count() > std::numeric_limits<Index>::max())
     throw std::length_error("PolygonMesh::add_face: more than 2^32-1 corners");  // what one pass would throw
-  // The copies in two groups of about equal bytes, on two workers where there are.
-  const auto statements = [&] {
+  // The copies in two groups of about equal bytes, on two workers where there are: per vertex and per face,
+  // and per corner.
+  const auto statements_vertices_and_faces = [&] {
     for (const ObjStatement& s : from.statements)
       add_statement(document.statements, s.kind, lines_before + s.line, s.begin, s.end, s.count);
-  };
-  const auto the_rest = [&] {
     append(document.mesh.positions, from.mesh.positions);
     append(document.normals, from.normals);
     for (std::size_t f = 1; f < from.mesh.face_offsets.size(); ++f)
       document.mesh.face_offsets.push_back(static_cast<Index>(corners_before + from.mesh.face_offsets[f]));
+    std::vector<Index>().swap(from.mesh.face_offsets);
+    append(document.face_smoothing_groups, from.face_smoothing_groups);
+    std::fill_n(document.face_smoothing_groups.begin() + faces_before, part.faces_before_smoothing, group);
+  };
+  const auto corners = [&] {
     append(document.mesh.face_indices, from.mesh.face_indices);
     append(document.corner_texcoords, from.corner_texcoords);
     append(document.corner_normals, from.corner_normals);
@@ -414,11 +421,9 @@ void append_part(ObjDocument& document, std::vector<std::pair<std::uint32_t, std
         case Attribute::normal: document.corner_normals[corner] = index; break;
       }
     }
-    append(document.face_smoothing_groups, from.face_smoothing_groups);
-    std::fill_n(document.face_smoothing_groups.begin() + faces_before, part.faces_before_smoothing, group);
   };
   normals::detail::parallel_for(2, threads, 1, [&](int, std::size_t begin, std::size_t end) {
-    for (std::size_t task = begin; task < end; ++task) task == 0 ? statements() : the_rest();
+    for (std::size_t task = begin; task < end; ++task) task == 0 ? statements_vertices_and_faces() : corners();
   });
   document.texcoord_count += from.texcoord_count;
   if (part.last_group) group = *part.last_group;
