@@ -137,19 +137,20 @@ void corner_normals(benchmark::State& state) {
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
-// Args: mesh, weighting.
+// Args: mesh, weighting, threads (for the adjacency and the normals).
 void vertex_normals_with_adjacency(benchmark::State& state) {
   const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
   const auto weighting = static_cast<Weighting>(state.range(1));
+  const int threads = static_cast<int>(state.range(2));
   std::vector<Vec3d> normals(mesh.vertex_count());
   NormalsWorkspace workspace;
   for (auto _ : state) {
-    const VertexCorners adjacency = build_vertex_corners(view(mesh));
-    per_vertex_normals(view(mesh), adjacency, {weighting, 1}, std::span(normals), {}, &workspace);
+    const VertexCorners adjacency = build_vertex_corners(view(mesh), threads);
+    per_vertex_normals(view(mesh), adjacency, {weighting, threads}, std::span(normals), {}, &workspace);
     benchmark::DoNotOptimize(normals.data());
   }
   state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + " " + std::string(to_string(weighting)) +
-                 " double t1, adjacency rebuilt");
+                 " double t" + std::to_string(threads) + ", adjacency rebuilt");
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
@@ -291,7 +292,7 @@ BENCHMARK(corner_normals)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(vertex_normals_with_adjacency)
-    ->ArgsProduct({{1, 2}, {static_cast<int>(Weighting::area)}})
+    ->ArgsProduct({{1, 2}, {static_cast<int>(Weighting::area)}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(peer, openmesh_update_normals, peers::make_openmesh_float_peer, "OpenMesh update_normals")

@@ -43,7 +43,7 @@ for m, label in enumerate(meshes):
     for crease in (1, 300):
         for t in (1, 2):
             row(f"corner_normals/{m}/{crease}/{t}", f"corners angle, crease {crease / 10:g} deg", t)
-    row(f"vertex_normals_with_adjacency/{m}/1", "vertex area, adjacency rebuilt", 1)
+    for t in (1, 2): row(f"vertex_normals_with_adjacency/{m}/1/{t}", "vertex area, adjacency rebuilt", t)
     angle = {t: ms(f"vertex_normals<double>/{m}/2/{t}") for t in (1, 2)}
     area = {t: ms(f"vertex_normals<double>/{m}/1/{t}") for t in (1, 2)}
     corners = {t: ms(f"corner_normals/{m}/300/{t}") for t in (1, 2)}

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -5,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "normals/corner_normals.h"
+#include "normals/vertex_corners.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
 
@@ -79,6 +81,25 @@ TEST(Determinism, BitIdenticalForAnyThreadCountOnMeshesLargeEnoughToSplit) {
         EXPECT_EQ(std::memcmp(corners_one.data(), corners_many.data(), corners_one.size() * sizeof(Vec3d)), 0)
             << to_string(w) << " corners, threads " << threads;
       }
+    }
+  }
+}
+
+// The adjacency built on several workers (each a share of the faces) is the one-thread adjacency, entry for
+// entry, on a mesh with polygons, hard cases and an isolated vertex, in file order and shuffled.
+TEST(Determinism, AdjacencyIsTheSameForAnyThreadCount) {
+  const PolygonMesh in_order = mixed_mesh(7);
+  const PolygonMesh shuffled = testing::shuffle(in_order, 11).mesh;
+  for (const PolygonMesh* mesh : {&in_order, &shuffled}) {
+    const VertexCorners one = build_vertex_corners(view(*mesh));
+    ASSERT_GT(std::count(one.closed_ring.begin(), one.closed_ring.end(), 1), 1000);
+    ASSERT_GT(std::count(one.closed_ring.begin(), one.closed_ring.end(), 0), 3);
+    for (const int threads : {2, 3, 8, 0}) {
+      const VertexCorners many = build_vertex_corners(view(*mesh), threads);
+      EXPECT_EQ(many.offsets, one.offsets) << threads;
+      EXPECT_EQ(many.corners, one.corners) << threads;
+      EXPECT_EQ(many.faces, one.faces) << threads;
+      EXPECT_EQ(many.closed_ring, one.closed_ring) << threads;
     }
   }
 }

@@ -1,8 +1,10 @@
 #include "normals/vertex_corners.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "huge_pages.h"
+#include "parallel.h"
 
 namespace normals {
 namespace {
@@ -31,46 +33,97 @@ bool is_closed_ring(Index v, std::span<const Index> next, std::span<const Index>
   return ring == k;
 }
 
+// The faces [share(w), share(w + 1)) are worker w's: its entries of a vertex follow those of the workers
+// before, so each vertex's entries come out ascending (a counting sort), as on one thread.
+struct FaceShares {
+  std::size_t faces;
+  int workers;
+  std::size_t operator()(int w) const {
+    return faces * static_cast<std::size_t>(w) / static_cast<std::size_t>(workers);
+  }
+};
+
+// Fills the offsets and returns each worker's first slot per vertex.
+std::vector<std::vector<Index>> count_entries(std::span<const Index> face_offsets, std::span<const Index> face_indices,
+                                              const FaceShares& share, std::vector<Index>& offsets) {
+  const std::size_t vertex_count = offsets.size() - 1;
+  std::vector<std::vector<Index>> cursors(static_cast<std::size_t>(share.workers));
+  detail::parallel_for(cursors.size(), share.workers, 1, [&](int w, std::size_t, std::size_t) {
+    std::vector<Index>& count = cursors[static_cast<std::size_t>(w)];
+    detail::reserve_huge(count, vertex_count);
+    count.assign(vertex_count, 0);
+    const Index end = face_offsets[share(w + 1)];
+    for (Index c = face_offsets[share(w)]; c < end; ++c) ++count[face_indices[c]];
+  });
+  offsets[0] = 0;
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    Index at = offsets[v];
+    for (std::vector<Index>& cursor : cursors) at += std::exchange(cursor[v], at);  // count -> first slot
+    offsets[v + 1] = at;
+  }
+  return cursors;
+}
+
+// Each entry's corner and face, and its neighbours in the face (next, prev), read here where the faces are
+// walked in order (the ring test per vertex would otherwise read them scattered over the face array).
+void fill_entries(std::span<const Index> face_offsets, std::span<const Index> face_indices, const FaceShares& share,
+                  std::vector<std::vector<Index>>& cursors, VertexCorners& adjacency, std::span<Index> next,
+                  std::span<Index> prev) {
+  detail::parallel_for(cursors.size(), share.workers, 1, [&](int w, std::size_t, std::size_t) {
+    // Plain pointers, so that the stores are not taken to change the vectors they come from.
+    Index* cursor = cursors[static_cast<std::size_t>(w)].data();
+    Index* corners = adjacency.corners.data();
+    Index* faces = adjacency.faces.data();
+    const std::size_t end = share(w + 1);
+    for (std::size_t f = share(w); f < end; ++f) {
+      const Index first = face_offsets[f];
+      const Index last = face_offsets[f + 1] - 1;
+      for (Index c = first; c <= last; ++c) {
+        const Index slot = cursor[face_indices[c]]++;
+        corners[slot] = c;
+        faces[slot] = static_cast<Index>(f);
+        next[slot] = face_indices[c == last ? first : c + 1];
+        prev[slot] = face_indices[c == first ? last : c - 1];
+      }
+    }
+  });
+}
+
+void mark_closed_rings(std::span<const Index> next, std::span<const Index> prev, int workers,
+                       VertexCorners& adjacency) {
+  const std::size_t vertex_count = adjacency.vertex_count();
+  detail::resize_huge(adjacency.closed_ring, vertex_count);
+  const Index* offsets = adjacency.offsets.data();
+  std::uint8_t* closed_ring = adjacency.closed_ring.data();  // a plain pointer: a uint8_t store may alias anything
+  detail::parallel_for(vertex_count, workers, detail::light_items_per_worker,
+                       [&](int, std::size_t begin_vertex, std::size_t end_vertex) {
+                         for (std::size_t v = begin_vertex; v < end_vertex; ++v) {
+                           const Index begin = offsets[v];
+                           const std::size_t k = offsets[v + 1] - begin;
+                           closed_ring[v] =
+                               is_closed_ring(static_cast<Index>(v), next.subspan(begin, k), prev.subspan(begin, k));
+                         }
+                       });
+}
+
 }  // namespace
 
 VertexCorners build_vertex_corners(std::size_t vertex_count, std::span<const Index> face_offsets,
-                                   std::span<const Index> face_indices) {
+                                   std::span<const Index> face_indices, int threads) {
   check_structure(vertex_count, face_offsets, face_indices, "build_vertex_corners");
-
+  const FaceShares share{face_offsets.size() - 1,
+                         detail::resolve_thread_count(threads, face_indices.size(), detail::light_items_per_worker)};
   VertexCorners adjacency;
-  detail::reserve_huge(adjacency.offsets, vertex_count + 1);
-  adjacency.offsets.assign(vertex_count + 1, 0);
-  for (const Index v : face_indices) ++adjacency.offsets[v + 1];
-  for (std::size_t v = 0; v < vertex_count; ++v) adjacency.offsets[v + 1] += adjacency.offsets[v];
-
+  detail::resize_huge(adjacency.offsets, vertex_count + 1);
+  std::vector<std::vector<Index>> cursors = count_entries(face_offsets, face_indices, share, adjacency.offsets);
   detail::resize_huge(adjacency.corners, face_indices.size());
   detail::resize_huge(adjacency.faces, face_indices.size());
-  // Each entry's neighbours in its face, read here where the faces are walked in order (the ring test per
-  // vertex would otherwise read them scattered over the face array).
   std::vector<Index> next, prev;
   detail::resize_huge(next, face_indices.size());
   detail::resize_huge(prev, face_indices.size());
-  std::vector<Index> cursor(adjacency.offsets.begin(), adjacency.offsets.end() - 1);
-  const std::size_t faces = face_offsets.size() - 1;
-  // Corners are visited in ascending order, so each vertex's entries come out ascending (a counting sort).
-  for (std::size_t f = 0; f < faces; ++f) {
-    const Index first = face_offsets[f];
-    const Index last = face_offsets[f + 1] - 1;
-    for (Index c = first; c <= last; ++c) {
-      const Index slot = cursor[face_indices[c]]++;
-      adjacency.corners[slot] = c;
-      adjacency.faces[slot] = static_cast<Index>(f);
-      next[slot] = face_indices[c == last ? first : c + 1];
-      prev[slot] = face_indices[c == first ? last : c - 1];
-    }
-  }
-  detail::resize_huge(adjacency.closed_ring, vertex_count);
-  for (std::size_t v = 0; v < vertex_count; ++v) {
-    const Index begin = adjacency.offsets[v];
-    const std::size_t k = adjacency.offsets[v + 1] - begin;
-    adjacency.closed_ring[v] =
-        is_closed_ring(static_cast<Index>(v), std::span(next).subspan(begin, k), std::span(prev).subspan(begin, k));
-  }
+  fill_entries(face_offsets, face_indices, share, cursors, adjacency, next, prev);
+  cursors = {};
+  mark_closed_rings(next, prev, share.workers, adjacency);
   return adjacency;
 }
 

@@ -170,7 +170,7 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexNormalsOpt
                                  NormalsWorkspace* workspace) {
   check_structure(mesh, "per_vertex_normals");
   if (is_fit(options.weighting))
-    return per_vertex_normals(mesh, build_vertex_corners(mesh), options, normals, status, workspace);
+    return per_vertex_normals(mesh, build_vertex_corners(mesh, options.threads), options, normals, status, workspace);
   const std::size_t vertices = mesh.vertex_count();
   if (normals.size() != vertices) throw std::invalid_argument("per_vertex_normals: normals.size() != vertex count");
   if (!status.empty() && status.size() != vertices)
@@ -185,7 +185,8 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexNormalsOpt
           .degenerate_faces;
   VertexCorners adjacency;  // built only if some vertex needs the careful gather
   finish_accumulated(
-      mesh, incidence.offsets, [&]() -> const VertexCorners& { return adjacency = build_vertex_corners(mesh); },
+      mesh, incidence.offsets,
+      [&]() -> const VertexCorners& { return adjacency = build_vertex_corners(mesh, options.threads); },
       options.weighting, options.threads, scratch, normals, status, report);
   return report;
 }

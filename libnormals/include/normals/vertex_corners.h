@@ -30,14 +30,15 @@ struct VertexCorners {
   std::size_t vertex_count() const { return offsets.empty() ? 0 : offsets.size() - 1; }
 };
 
-// Builds the adjacency of a mesh with vertex_count vertices. Preconditions: those of check_structure
-// (throws std::invalid_argument otherwise).
+// Builds the adjacency of a mesh with vertex_count vertices, on up to `threads` workers (0: all cores; the
+// result is the same for any count). Preconditions: those of check_structure (throws std::invalid_argument
+// otherwise).
 VertexCorners build_vertex_corners(std::size_t vertex_count, std::span<const Index> face_offsets,
-                                   std::span<const Index> face_indices);
+                                   std::span<const Index> face_indices, int threads = 1);
 
 template <class T>
-VertexCorners build_vertex_corners(const MeshView<T>& mesh) {
-  return build_vertex_corners(mesh.vertex_count(), mesh.face_offsets, mesh.face_indices);
+VertexCorners build_vertex_corners(const MeshView<T>& mesh, int threads = 1) {
+  return build_vertex_corners(mesh.vertex_count(), mesh.face_offsets, mesh.face_indices, threads);
 }
 
 }  // namespace normals

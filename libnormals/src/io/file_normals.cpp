@@ -28,7 +28,7 @@ void check_request(const NormalsRequest& request, std::size_t vertex_count) {
 std::vector<float> vertex_errors_of(const PolygonMesh& mesh, const NormalsRequest& request,
                                     const std::vector<Index>& representative, NormalErrorReport& report) {
   std::vector<float> errors(mesh.vertex_count());
-  report = per_vertex_normal_errors(view(mesh), build_vertex_corners(view(mesh)),
+  report = per_vertex_normal_errors(view(mesh), build_vertex_corners(view(mesh), request.threads),
                                     {.method = request.method, .threads = request.threads}, std::span(errors));
   if (representative.empty()) return errors;
   std::vector<float> file_errors(representative.size());
@@ -124,8 +124,8 @@ NormalsAttribute vertex_normals_of(const PolygonMesh& file_mesh, const PolygonMe
     // The edges as corner normals classify them (their normals unused: these are the vertex normals').
     const MeshView<double> mesh_view = view(mesh);
     IndexedCornerNormals<double> unused;
-    per_corner_normals(mesh_view, build_vertex_corners(mesh_view), {request.method, 180.0, request.threads}, {}, unused,
-                       nullptr, {{}, &result.details.edges});
+    per_corner_normals(mesh_view, build_vertex_corners(mesh_view, request.threads),
+                       {request.method, 180.0, request.threads}, {}, unused, nullptr, {{}, &result.details.edges});
   }
   return normals;
 }
@@ -149,7 +149,7 @@ NormalsAttribute corner_normals_of(const PolygonMesh& file_mesh, const PolygonMe
                                    const std::vector<Index>& representative, bool distinct_only, FileNormals& result) {
   FileNormalsReport& report = result.report;
   const MeshView<double> mesh_view = view(mesh);
-  const VertexCorners adjacency = build_vertex_corners(mesh_view);
+  const VertexCorners adjacency = build_vertex_corners(mesh_view, request.threads);
   IndexedCornerNormals<double> fans;
   std::vector<NormalStatus> corner_status(request.details ? mesh.corner_count() : 0);
   report.crease_degrees = request.crease_degrees.value_or(180.0);
