@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -89,6 +90,39 @@ TEST(HostileInput, AMappedFileThatShrinksIsAnErrorNotASignal) {
   for (const char c : contents->view()) sum += static_cast<unsigned char>(c);  // SIGBUS before the guard
   EXPECT_LT(sum, std::size_t{'x'} << 20);                                      // the vanished pages read as zeros
   EXPECT_TRUE(contents->changed());
+  fs::remove_all(path.parent_path());
+}
+
+// The resident file-backed memory of this process, from /proc/self/status (kB).
+std::size_t resident_file_kb() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("RssFile:", 0) == 0) return std::stoul(line.substr(8));
+  return 0;
+}
+
+// Releasing a mapped file's pages lets go of them (the process's resident memory drops) and changes no byte;
+// mapping ahead changes none either; a range outside the mapping, or owned bytes, are left alone.
+TEST(HostileInput, AReleasedMappingReadsTheSameBytes) {
+  const fs::path path = scratch("released.bin");
+  std::string bytes(64u << 20, '\0');
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<char>('a' + i % 23);
+  std::ofstream(path, std::ios::binary) << bytes;
+  const auto contents = io::FileContents::open(path.string());
+  const std::string_view view = contents->view();
+  ASSERT_EQ(view, bytes);
+  const std::size_t before = resident_file_kb();
+  contents->release(view.substr(12345, view.size() - 20000));  // unaligned: the whole pages inside
+  EXPECT_LT(resident_file_kb() + 40000, before);               // 64 MiB mapped, most of it let go
+  EXPECT_EQ(view, bytes);                                      // read again: the same bytes
+  contents->release(view);
+  contents->map_ahead(view.substr(1000, 5u << 20));
+  EXPECT_EQ(view, bytes);
+  contents->release(bytes);  // not inside the mapping: ignored
+  const auto held = io::FileContents::hold("abc");
+  held->release(held->view());
+  held->map_ahead(held->view());
+  EXPECT_EQ(held->view(), "abc");
   fs::remove_all(path.parent_path());
 }
 

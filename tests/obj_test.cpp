@@ -289,6 +289,28 @@ TEST(ObjReader, ReadInPartsTheDocumentIsTheSameForAnyThreadCount) {
   }
 }
 
+// Read from a mapped file (whose pages the reader releases behind it, and the writer maps again to copy the
+// runs), the document and its rewrite are those of the same text held in memory, on one thread and on several.
+TEST(ObjReader, AMappedFileReadsAndWritesBackAsTheTextDoes) {
+  const std::string text = varied_obj_text(11u << 20);
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "normals_mapped_obj_test.obj";
+  std::ofstream(path, std::ios::binary) << text;
+  const ObjDocument held = read_obj(text, "big.obj", {}, 1);
+  std::string expected;
+  write_obj(held, {}, expected);
+  for (const int threads : {1, 2, 3}) {
+    SCOPED_TRACE(threads);
+    const ObjDocument mapped = read_obj(FileContents::open(path.string()), "big.obj", {}, threads);
+    EXPECT_EQ(mapped.mesh.positions, held.mesh.positions);
+    EXPECT_EQ(mapped.mesh.face_indices, held.mesh.face_indices);
+    EXPECT_EQ(mapped.statements.size(), held.statements.size());
+    std::string written;
+    write_obj(mapped, {}, written);
+    EXPECT_TRUE(written == expected);
+  }
+  std::filesystem::remove(path);
+}
+
 // An error anywhere is the one a single pass reports: the first in the file, its line counted from the start,
 // whether it is a later part's parse error, a relative index pointing before the file, or a range error.
 TEST(ObjReader, ReadInPartsTheFirstErrorInTheFileIsReported) {

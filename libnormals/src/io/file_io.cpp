@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <climits>
@@ -122,6 +123,32 @@ int guard_mapping(const char* begin, std::size_t size) {
 
 bool FileContents::changed() const {
   return guard_ >= 0 && guarded[guard_].changed.load();
+}
+
+namespace {
+
+// The whole pages inside `bytes`, where they lie in [data, data + size), advised `advice`.
+void advise_pages(const char* data, std::size_t size, std::string_view bytes, int advice) {
+  if (bytes.data() < data || bytes.data() + bytes.size() > data + size) return;
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto at = reinterpret_cast<std::uintptr_t>(bytes.data());
+  const std::uintptr_t first = (at + page - 1) & ~(page - 1);
+  const std::uintptr_t last = (at + bytes.size()) & ~(page - 1);
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, advice);
+}
+
+}  // namespace
+
+void FileContents::map_ahead(std::string_view bytes) const {
+#if defined(MADV_POPULATE_READ)
+  if (mapping_) advise_pages(data_, size_, bytes, MADV_POPULATE_READ);  // refused before Linux 5.14: no harm
+#else
+  if (mapping_) advise_pages(data_, size_, bytes, MADV_WILLNEED);
+#endif
+}
+
+void FileContents::release(std::string_view bytes) const {
+  if (mapping_) advise_pages(data_, size_, bytes, MADV_DONTNEED);
 }
 
 std::shared_ptr<const FileContents> FileContents::hold(std::string bytes) {

@@ -264,8 +264,14 @@ void parse_face(TextScanner& scanner, const ParseContext& context, ObjPart& part
   if (!part.last_group) ++part.faces_before_smoothing;
 }
 
+// Bytes of a mapped file read between releases of the pages behind the reader.
+constexpr std::size_t release_stride = std::size_t{4} << 20;
+
 // Parses the part's statements into part.out, stopping at the first error (rethrown unless the part records it).
-void parse_part(std::string_view all, const std::string& path, ObjPart& part, const Progress* progress) {
+// The pages of `file` the part has read are released as it goes: the document's runs point into the text, but a
+// large file read once need not stay resident (the writer maps what it copies again).
+void parse_part(std::string_view all, const FileContents& file, const std::string& path, ObjPart& part,
+                const Progress* progress) {
   ObjDocument& document = *part.out;
   if (part.first) part.last_group = 0;  // the file starts with smoothing off
   const std::string_view text = all.substr(0, part.end);
@@ -273,8 +279,13 @@ void parse_part(std::string_view all, const std::string& path, ObjPart& part, co
   std::string joined;
   std::vector<Index> face;
   std::size_t statements = 0;
+  std::size_t released = part.begin;
   std::size_t next_hash = text.find('#', part.begin);
   for (std::size_t position = part.begin; position < part.end;) {
+    if (position - released >= release_stride) {
+      file.release(text.substr(released, position - released));
+      released = position;
+    }
     const LogicalLine logical = next_logical_line(text, position, joined);
     const ParseContext context{path, line};
     std::string_view content = logical.content;
@@ -328,6 +339,7 @@ void parse_part(std::string_view all, const std::string& path, ObjPart& part, co
           all.size());
   }
   part.lines = line - 1;
+  file.release(text.substr(released, part.end - released));
 }
 
 // Where to cut the text into `count` parts of about equal size: after a newline that ends a logical line (the
@@ -508,16 +520,16 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
   reserve_for(all, document);
   for (std::size_t k = 1; k < parts.size(); ++k) reserve_for(all.substr(cuts[k], cuts[k + 1] - cuts[k]), later[k - 1]);
   if (parts.size() == 1) {
-    parse_part(all, path, parts[0], &progress);
+    parse_part(all, *document.storage, path, parts[0], &progress);
   } else {
-    normals::detail::parallel_for(parts.size(), static_cast<int>(parts.size()), 1,
-                                  [&](int, std::size_t begin, std::size_t end) {
-                                    for (std::size_t k = begin; k < end; ++k) try {
-                                        parse_part(all, path, parts[k], k == 0 ? &progress : nullptr);
-                                      } catch (...) {
-                                        parts[k].error = std::current_exception();
-                                      }
-                                  });
+    normals::detail::parallel_for(
+        parts.size(), static_cast<int>(parts.size()), 1, [&](int, std::size_t begin, std::size_t end) {
+          for (std::size_t k = begin; k < end; ++k) try {
+              parse_part(all, *document.storage, path, parts[k], k == 0 ? &progress : nullptr);
+            } catch (...) {
+              parts[k].error = std::current_exception();
+            }
+        });
     if (parts[0].error) std::rethrow_exception(parts[0].error);
   }
   std::vector<std::pair<std::uint32_t, std::string>> warnings = std::move(parts[0].warnings);
@@ -668,7 +680,12 @@ void append_run(const ObjDocument& document, const ObjStatement& run, std::strin
   }
   constexpr std::size_t piece = std::size_t{1} << 20;
   for (std::size_t at = 0; at < text.size(); at += piece) {
-    out.append(text.substr(at, piece));
+    // Mapped again in one call (the reader released it), and released once copied.
+    const std::size_t size = std::min(piece, text.size() - at);
+    const std::string_view bytes = text.substr(at, size);
+    if (document.storage) document.storage->map_ahead(bytes);
+    out.append(bytes);
+    if (document.storage) document.storage->release(bytes);
     maybe_drain(out, drain);
   }
   out += '\n';

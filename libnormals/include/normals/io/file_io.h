@@ -24,6 +24,12 @@ class FileContents {
   // Whether the mapped file shrank while it was being read (its vanished pages read as zeros): the reader
   // must then refuse what it read.
   bool changed() const;
+  // For a mapped file (nothing for owned bytes or bytes outside view()), on the whole pages inside `bytes`:
+  // map_ahead maps them at once before they are read (one call, not a fault per 4 KiB page); release lets go
+  // of pages already read, so that a large file read once is not all resident to the end. The bytes stay
+  // what they were: the page cache keeps the file, and reading a released page maps it again.
+  void map_ahead(std::string_view bytes) const;
+  void release(std::string_view bytes) const;
 
   ~FileContents();
   FileContents(const FileContents&) = delete;
