@@ -311,6 +311,33 @@ TEST(ObjReader, AMappedFileReadsAndWritesBackAsTheTextDoes) {
   std::filesystem::remove(path);
 }
 
+// Texture references are stored only once some face has one: none at all, an empty array; from a later face on,
+// the corners before it hold no_index. Read in parts, the same whichever part holds the first reference.
+TEST(ObjReader, TextureReferencesAreStoredOnlyWhenAFaceHasOne) {
+  const std::string plain = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 3 2 1\n";
+  EXPECT_TRUE(read_obj(plain, "in.obj").corner_texcoords.empty());
+  const ObjDocument later = read_obj(plain + "vt 0 0\nf 1/1 2 3/1\n", "in.obj");
+  EXPECT_EQ(later.corner_texcoords,
+            (std::vector<Index>{no_index, no_index, no_index, no_index, no_index, no_index, 0, no_index, 0}));
+  std::string out;
+  write_obj(later, {}, out);
+  EXPECT_EQ(out, plain + "vt 0 0\nf 1/1 2 3/1\n");
+  std::string big = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n";
+  while (big.size() < (9u << 20)) big += "f 1 2 3\n";
+  const std::string first_half_plain = big + "f 1/1 2/1 3/1\nf 1 2 3\n";
+  const std::string second_half_plain = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n" + big.substr(31);
+  for (const std::string* text : {&first_half_plain, &second_half_plain}) {
+    const ObjDocument one = read_obj(*text, "big.obj", {}, 1);
+    ASSERT_EQ(one.corner_texcoords.size(), one.mesh.corner_count());
+    for (const int threads : {2, 3}) {
+      const ObjDocument parts = read_obj(*text, "big.obj", {}, threads);
+      EXPECT_EQ(parts.corner_texcoords, one.corner_texcoords) << threads;
+      EXPECT_EQ(parts.mesh.face_indices, one.mesh.face_indices) << threads;
+    }
+  }
+  EXPECT_TRUE(read_obj(big, "big.obj", {}, 2).corner_texcoords.empty());
+}
+
 // An error anywhere is the one a single pass reports: the first in the file, its line counted from the start,
 // whether it is a later part's parse error, a relative index pointing before the file, or a range error.
 TEST(ObjReader, ReadInPartsTheFirstErrorInTheFileIsReported) {

@@ -232,7 +232,7 @@ KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& 
 
 void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
   if (auto* obj = std::get_if<ObjDocument>(&file.document)) {
-    flip_corner_values(obj->mesh.face_offsets, flipped, obj->corner_texcoords);
+    if (!obj->corner_texcoords.empty()) flip_corner_values(obj->mesh.face_offsets, flipped, obj->corner_texcoords);
     flip_corner_values(obj->mesh.face_offsets, flipped, obj->corner_normals);
     flip_corner_values(obj->mesh.face_offsets, flipped, obj->mesh.face_indices);
   } else if (auto* ply = std::get_if<PlyDocument>(&file.document)) {
@@ -293,7 +293,7 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
   const bool all_have_texcoords = std::all_of(obj.corner_texcoords.begin(), obj.corner_texcoords.end(), [&](Index t) {
     return t < vt.size() && std::isfinite(vt[t][0]) && std::isfinite(vt[t][1]);
   });
-  if (!vt.empty() && all_have_texcoords)
+  if (!vt.empty() && !obj.corner_texcoords.empty() && all_have_texcoords)
     for (const Index t : obj.corner_texcoords) a.texcoords.push_back(vt[t]);
   return a;
 }

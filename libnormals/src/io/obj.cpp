@@ -247,10 +247,13 @@ void parse_face(TextScanner& scanner, const ParseContext& context, ObjPart& part
         if (!scanner.read_int(vn)) context.fail("face: malformed normal reference");
       }
     }
-    const std::size_t corner = document.corner_texcoords.size();
+    const std::size_t corner = document.corner_normals.size();
     face.push_back(corner_index(v, document.mesh.positions.size(), Attribute::vertex, context, part, corner));
-    document.corner_texcoords.push_back(
-        vt ? corner_index(vt, document.texcoord_count, Attribute::texcoord, context, part, corner) : no_index);
+    if (vt || !document.corner_texcoords.empty()) {
+      document.corner_texcoords.resize(corner, no_index);  // at the first reference: the corners before it
+      document.corner_texcoords.push_back(
+          vt ? corner_index(vt, document.texcoord_count, Attribute::texcoord, context, part, corner) : no_index);
+    }
     document.corner_normals.push_back(
         vn ? corner_index(vn, document.normals.size(), Attribute::normal, context, part, corner) : no_index);
   }
@@ -422,7 +425,11 @@ void append_part(ObjDocument& document, std::vector<std::pair<std::uint32_t, std
   };
   const auto corners = [&] {
     append(document.mesh.face_indices, from.mesh.face_indices);
-    append(document.corner_texcoords, from.corner_texcoords);
+    if (!document.corner_texcoords.empty() || !from.corner_texcoords.empty()) {
+      document.corner_texcoords.resize(corners_before, no_index);
+      from.corner_texcoords.resize(from.corner_normals.size(), no_index);
+      append(document.corner_texcoords, from.corner_texcoords);
+    }
     append(document.corner_normals, from.corner_normals);
     for (std::size_t k = 0; k < part.relative.size(); ++k) {
       const std::size_t corner = corners_before + resolved[k].first;
@@ -466,7 +473,8 @@ std::string corner_range_error(const ObjDocument& document, Index c) {
   if (mesh.face_indices[c] >= mesh.positions.size())
     return "face: vertex index " + std::to_string(mesh.face_indices[c] + 1) + " out of range (" +
            std::to_string(mesh.positions.size()) + " vertices)";
-  if (document.corner_texcoords[c] != no_index && document.corner_texcoords[c] >= document.texcoord_count)
+  if (!document.corner_texcoords.empty() && document.corner_texcoords[c] != no_index &&
+      document.corner_texcoords[c] >= document.texcoord_count)
     return "face: texture coordinate index " + std::to_string(document.corner_texcoords[c] + 1) + " out of range (" +
            std::to_string(document.texcoord_count) + " defined)";
   if (document.corner_normals[c] != no_index && document.corner_normals[c] >= document.normals.size())
@@ -598,7 +606,6 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
   document.storage = FileContents::hold(std::move(text));
   document.text = document.storage->view();
   document.texcoord_count = vt.size();
-  if (document.corner_texcoords.empty()) document.corner_texcoords.assign(mesh.corner_count(), no_index);
   document.corner_normals.assign(mesh.corner_count(), no_index);
   document.face_smoothing_groups.assign(mesh.face_count(), 0);
   return document;
@@ -654,7 +661,7 @@ void append_face(const PolygonMesh& mesh, std::span<const Index> corner_texcoord
     const auto number = [&](Index value) { at = std::to_chars(at, end, std::uint64_t{value} + 1).ptr; };
     *at++ = ' ';
     number(mesh.face_indices[c]);
-    const bool texcoord = corner_texcoords[c] != no_index;
+    const bool texcoord = !corner_texcoords.empty() && corner_texcoords[c] != no_index;
     if (texcoord || writes_normals) *at++ = '/';
     if (texcoord) number(corner_texcoords[c]);
     if (!writes_normals) continue;

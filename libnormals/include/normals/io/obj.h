@@ -49,7 +49,8 @@ struct ObjDocument {
   PolygonMesh mesh;                                  // v and f
   std::vector<Vec3d> normals;                        // vn, in order
   std::size_t texcoord_count = 0;                    // vt statements
-  std::vector<Index> corner_texcoords;               // per corner: 0-based vt index or no_index
+  std::vector<Index> corner_texcoords;               // per corner: 0-based vt index or no_index; empty when no
+                                                     // face refers to a texture coordinate
   std::vector<Index> corner_normals;                 // per corner: 0-based vn index or no_index
   std::vector<std::uint32_t> face_smoothing_groups;  // per face: the group of the last `s` before it; 0 = off
   std::vector<std::string> warnings;                 // "LINE: what" for recoverable oddities (faces repeating a vertex)
