@@ -456,19 +456,17 @@ void append_part(ObjDocument& document, std::vector<std::pair<std::uint32_t, std
 }
 
 // The first physical line of statement k (from 0) of a run.
-std::uint32_t line_in_run(std::string_view text, const ObjStatement& run, std::uint32_t k) {
-  std::uint32_t line = run.line;
-  std::string joined;
-  for (std::size_t position = run.begin; k > 0; --k) {
-    const LogicalLine logical = next_logical_line(text, position, joined);
-    line += logical.physical_lines;
-    position = logical.next;
-  }
+std::uint32_t line_in_run(const ObjDocument& document, const ObjStatement& run, std::uint32_t k) {
+  std::uint32_t line = run.line, seen = 0;
+  for_each_statement(document, run, [&](const ObjLine& statement) {
+    if (seen++ == k) line = statement.line;
+  });
   return line;
 }
 
-// What is wrong with a corner's references once everything is defined, or empty.
-std::string corner_range_error(const ObjDocument& document, Index c) {
+// What is wrong with a corner's references once everything is defined, if anything (no string is made for a
+// corner in range: this runs for every corner).
+std::optional<std::string> corner_range_error(const ObjDocument& document, Index c) {
   const PolygonMesh& mesh = document.mesh;
   if (mesh.face_indices[c] >= mesh.positions.size())
     return "face: vertex index " + std::to_string(mesh.face_indices[c] + 1) + " out of range (" +
@@ -480,7 +478,7 @@ std::string corner_range_error(const ObjDocument& document, Index c) {
   if (document.corner_normals[c] != no_index && document.corner_normals[c] >= document.normals.size())
     return "face: normal index " + std::to_string(document.corner_normals[c] + 1) + " out of range (" +
            std::to_string(document.normals.size()) + " defined)";
-  return {};
+  return std::nullopt;
 }
 
 // Forward references are legal in practice, so ranges are checked once everything is defined, face by face
@@ -492,8 +490,8 @@ void check_ranges(const ObjDocument& document, const std::string& path) {
     if (run.kind != ObjStatementKind::face) continue;
     for (std::uint32_t k = 0; k < run.count; ++k, ++f)
       for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
-        if (std::string error = corner_range_error(document, c); !error.empty())
-          ParseContext{path, line_in_run(document.text, run, k)}.fail(error);
+        if (const std::optional<std::string> error = corner_range_error(document, c))
+          ParseContext{path, line_in_run(document, run, k)}.fail(*error);
   }
 }
 
