@@ -82,6 +82,17 @@ TEST(Orientation, FlipKeepsTheFirstCornerAndIsAnInvolution) {
   for (Index k = 0; k < 5; ++k) EXPECT_EQ(flipped.face_indices[flipped_corner(k, 5)], mesh.face_indices[k]);
 }
 
+// Per-corner values follow their corners; an attribute the mesh lacks (an empty array) stays empty.
+TEST(Orientation, CornerValuesFollowTheFlipAndAnEmptyArrayStaysEmpty) {
+  const std::vector<Index> offsets{0, 3, 7};
+  std::vector<int> values{10, 11, 12, 20, 21, 22, 23};
+  flip_corner_values(offsets, {0, 1}, values);
+  EXPECT_EQ(values, (std::vector<int>{10, 11, 12, 20, 23, 22, 21}));
+  std::vector<int> none;
+  flip_corner_values(offsets, {1, 1}, none);
+  EXPECT_TRUE(none.empty());
+}
+
 TEST(Weld, ExactAndWithinToleranceTransitively) {
   PolygonMesh mesh;
   const double nan = std::numeric_limits<double>::quiet_NaN();

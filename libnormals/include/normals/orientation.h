@@ -32,10 +32,12 @@ inline Index flipped_corner(Index local, Index size) {
   return local == 0 ? 0 : size - local;
 }
 
-// Reorders a per-corner array (laid out like face_indices) as with_faces_flipped reorders the corners.
+// Reorders a per-corner array (laid out like face_indices) as with_faces_flipped reorders the corners; an
+// empty array (an attribute the mesh does not have) stays empty.
 template <class Value>
 void flip_corner_values(std::span<const Index> face_offsets, const std::vector<std::uint8_t>& flipped,
                         std::vector<Value>& values) {
+  if (values.empty()) return;
   for (std::size_t f = 0; f + 1 < face_offsets.size(); ++f) {
     if (!flipped[f]) continue;
     const Index first = face_offsets[f], size = face_offsets[f + 1] - first;

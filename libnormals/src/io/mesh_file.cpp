@@ -232,7 +232,7 @@ KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& 
 
 void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
   if (auto* obj = std::get_if<ObjDocument>(&file.document)) {
-    if (!obj->corner_texcoords.empty()) flip_corner_values(obj->mesh.face_offsets, flipped, obj->corner_texcoords);
+    flip_corner_values(obj->mesh.face_offsets, flipped, obj->corner_texcoords);
     flip_corner_values(obj->mesh.face_offsets, flipped, obj->corner_normals);
     flip_corner_values(obj->mesh.face_offsets, flipped, obj->mesh.face_indices);
   } else if (auto* ply = std::get_if<PlyDocument>(&file.document)) {
