@@ -58,7 +58,7 @@ void set_throughput(benchmark::State& state, const std::string& path) {
   state.counters["MB"] = static_cast<double>(fs::file_size(path)) * 1e-6;
 }
 
-// Args: threads (the OBJ reader parses parts of the text on each).
+// Args: threads (the OBJ reader parses parts of the text on each, the binary PLY reader parts of its records).
 void our_read(benchmark::State& state, const char* extension) {
   const std::string& path = sample_file(extension);
   const int threads = static_cast<int>(state.range(0));
@@ -141,7 +141,7 @@ void openmesh_write(benchmark::State& state, const char* extension) {
 }
 
 BENCHMARK_CAPTURE(copy_file_bytes, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(our_read, binary_ply, "ply")->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(our_read, binary_ply, "ply")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_read, binary_ply, "ply")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(our_read, ascii_obj, "obj")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(openmesh_read, ascii_obj, "obj")->Unit(benchmark::kMillisecond)->UseRealTime();

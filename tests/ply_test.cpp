@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -237,6 +238,89 @@ TEST(PlyReader, Binary) {
   const PlyDocument d = read_ply(binary_triangle(false, 0.25f), "in.ply");
   EXPECT_EQ(d.mesh.positions[2], (Vec3d{0, 1, 0.25}));
   EXPECT_EQ(d.mesh.face_indices, (std::vector<Index>{0, 1, 2}));
+}
+
+// A binary PLY large enough for the reader's parts (163842 vertices, 327680 faces): x y z, an own uchar
+// property between them and the normals, and the faces; `edit` may change a face's record (its items) first.
+std::string large_binary_ply(const std::function<void(std::size_t face, std::vector<int>& items)>& edit = {}) {
+  const PolygonMesh mesh = testing::make_icosphere(7);
+  std::string bytes = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(mesh.vertex_count()) +
+                      "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+                      "property float nx\nproperty float ny\nproperty float nz\nelement face " +
+                      std::to_string(mesh.face_count()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  const auto put = [&](auto value) { bytes.append(reinterpret_cast<const char*>(&value), sizeof value); };
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const Vec3d& p = mesh.positions[v];
+    for (const double c : {p.x, p.y, p.z}) put(static_cast<float>(c));
+    put(static_cast<std::uint8_t>(v % 251));
+    for (const double c : {p.z, p.x, p.y}) put(static_cast<float>(c));
+  }
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    std::vector<int> items(mesh.face_indices.begin() + 3 * f, mesh.face_indices.begin() + 3 * f + 3);
+    if (edit) edit(f, items);
+    put(static_cast<std::uint8_t>(items.size()));
+    for (const int i : items) put(i);
+  }
+  return bytes;
+}
+
+void expect_same_document(const PlyDocument& a, const PlyDocument& b) {
+  EXPECT_EQ(a.mesh.positions, b.mesh.positions);
+  EXPECT_EQ(a.mesh.face_offsets, b.mesh.face_offsets);
+  EXPECT_EQ(a.mesh.face_indices, b.mesh.face_indices);
+  EXPECT_EQ(a.normals, b.normals);
+  EXPECT_EQ(a.warnings, b.warnings);
+  EXPECT_EQ(a.find("vertex")->find("red")->values, b.find("vertex")->find("red")->values);
+}
+
+// The parts' triangle layout holds only while every record before a part's is a triangle; each case puts
+// what breaks it (a quad, an index out of range, a repeated vertex) into the last part.
+TEST(PlyReader, BinaryRecordsReadInPartsAreTheDocumentOfOnePass) {
+  const std::string plain = large_binary_ply();
+  const PlyDocument one = read_ply(plain, "in.ply", {}, 1);
+  EXPECT_EQ(one.mesh.face_indices.size(), 3 * 327680u);
+  EXPECT_EQ(one.mesh.face_offsets[327680], 3 * 327680u);
+  EXPECT_EQ(one.find("vertex")->find("red")->values[163841], 163841 % 251);
+  EXPECT_EQ(one.normals[163841].x, one.mesh.positions[163841].z);
+  for (const int threads : {2, 3, 8}) expect_same_document(one, read_ply(plain, "in.ply", {}, threads));
+
+  constexpr std::size_t late = 300000;
+  const std::string quad = large_binary_ply([](std::size_t f, std::vector<int>& items) {
+    if (f == late) items.push_back(0);
+  });
+  const PlyDocument with_quad = read_ply(quad, "in.ply", {}, 3);
+  EXPECT_EQ(with_quad.mesh.face_offsets[late + 1] - with_quad.mesh.face_offsets[late], 4u);
+  EXPECT_EQ(with_quad.mesh.face_indices.size(), 3 * 327680u + 1);
+  expect_same_document(read_ply(quad, "in.ply", {}, 1), with_quad);
+
+  const std::string repeated = large_binary_ply([](std::size_t f, std::vector<int>& items) {
+    if (f == late) items[2] = items[0];
+  });
+  const PlyDocument with_repeat = read_ply(repeated, "in.ply", {}, 3);
+  EXPECT_EQ(with_repeat.warnings, (std::vector<std::string>{"face 300000 repeats a vertex (kept)"}));
+  expect_same_document(read_ply(repeated, "in.ply", {}, 1), with_repeat);
+
+  const std::string out_of_range = large_binary_ply([](std::size_t f, std::vector<int>& items) {
+    if (f == late) items[1] = -1;
+    if (f == late + 1) items[0] = 163842;
+  });
+  const std::string message = testing::error_message([&] { read_ply(out_of_range, "in.ply", {}, 3); });
+  EXPECT_NE(message.find(": face 300000: vertex index -1 out of range (163842 vertices)"), std::string::npos);
+  EXPECT_EQ(testing::error_message([&] { read_ply(out_of_range, "in.ply", {}, 1); }), message);
+}
+
+// Each part stops at its first coordinate that is not finite; the error is the earliest of all parts'.
+TEST(PlyReader, TheFirstNonFiniteCoordinateIsTheErrorWhicheverPartFindsIt) {
+  std::string bytes = large_binary_ply();
+  const std::size_t data = bytes.find("end_header\n") + 11;
+  constexpr std::size_t record = 3 * 4 + 1 + 3 * 4;
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  std::memcpy(&bytes[data + 160000 * record + 4], &nan, 4);  // y of vertex 160000: the last part
+  std::memcpy(&bytes[data + 50000 * record + 8], &inf, 4);   // z of vertex 50000: the first of two parts
+  const std::string expected =
+      "in.ply: byte " + std::to_string(data + 50000 * record) + ": vertex 50000: coordinate is not finite";
+  for (const int threads : {1, 2, 3})
+    EXPECT_EQ(testing::error_message([&] { read_ply(bytes, "in.ply", {}, threads); }), expected);
 }
 
 TEST(PlyReader, BadInputNamesFileWhereAndWhat) {

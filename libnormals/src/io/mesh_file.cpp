@@ -113,7 +113,7 @@ MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> forma
   };
   switch (*format) {
     case FileFormat::obj: take(read_obj(contents, path, progress, threads)); break;
-    case FileFormat::ply: take(read_ply(bytes, path, progress)); break;
+    case FileFormat::ply: take(read_ply(bytes, path, progress, threads)); break;
     case FileFormat::off: take(read_off(bytes, path, progress)); break;
     case FileFormat::stl: {
       StlMesh stl = read_stl(bytes, path, progress);

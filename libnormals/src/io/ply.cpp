@@ -14,6 +14,7 @@
 #include "normals/io/io_error.h"
 #include "normals/io/normals_attribute.h"
 #include "normals/io/text_scanner.h"
+#include "parallel.h"
 
 namespace normals::io {
 namespace {
@@ -343,37 +344,61 @@ void load_column(PlyType type, const char* data, std::size_t stride, std::size_t
   with_type(type, [&](auto t) { load_column<decltype(t)>(data, stride, count, swap, put); });
 }
 
-// An element of scalar properties only (fixed-size records: the whole element's size checked once), read
-// column by column, one loop per property's type and destination (value by value through switches was most
-// of the time spent reading).
-void read_binary_scalars(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions,
-                         std::size_t record_size) {
-  PolygonMesh& mesh = document.mesh;
-  const char* data = reader.here();
-  std::size_t offset = 0;
-  for (PlyProperty& p : element.properties) {
-    const char* column = data + offset;
-    offset += info(p.type).size;
-    double Vec3d::*const component = p.column == PlyColumn::x || p.column == PlyColumn::nx   ? &Vec3d::x
-                                     : p.column == PlyColumn::y || p.column == PlyColumn::ny ? &Vec3d::y
-                                                                                             : &Vec3d::z;
-    if (p.column == PlyColumn::own) {
-      p.values.resize(element.count);
-      load_column(p.type, column, record_size, element.count, reader.swaps(),
-                  [&](std::size_t r, double value) { p.values[r] = value; });
-    } else {
-      std::vector<Vec3d>& target = p.column == PlyColumn::x || p.column == PlyColumn::y || p.column == PlyColumn::z
-                                       ? mesh.positions
-                                       : document.normals;
-      load_column(p.type, column, record_size, element.count, reader.swaps(),
+// Records [begin, end) of an element of scalar properties only, read column by column, one loop per
+// property's type and destination (value by value through switches was most of the time spent reading), a
+// block of records at a time so that each column's pass finds the block's bytes in cache.
+void load_scalar_records(const char* data, PlyElement& element, PlyDocument& document, std::size_t record_size,
+                         bool swap, std::size_t begin, std::size_t end) {
+  constexpr std::size_t block = 1024;
+  for (std::size_t first = begin; first < end; first += block) {
+    const std::size_t n = std::min(block, end - first);
+    std::size_t offset = 0;
+    for (PlyProperty& p : element.properties) {
+      const char* column = data + offset + first * record_size;
+      offset += info(p.type).size;
+      double Vec3d::*const component = p.column == PlyColumn::x || p.column == PlyColumn::nx   ? &Vec3d::x
+                                       : p.column == PlyColumn::y || p.column == PlyColumn::ny ? &Vec3d::y
+                                                                                               : &Vec3d::z;
+      if (p.column == PlyColumn::own) {
+        double* values = p.values.data() + first;
+        load_column(p.type, column, record_size, n, swap, [&](std::size_t r, double value) { values[r] = value; });
+        continue;
+      }
+      Vec3d* target = (p.column == PlyColumn::x || p.column == PlyColumn::y || p.column == PlyColumn::z
+                           ? document.mesh.positions.data()
+                           : document.normals.data()) +
+                      first;
+      load_column(p.type, column, record_size, n, swap,
                   [&](std::size_t r, double value) { target[r].*component = value; });
     }
   }
-  if (positions)
-    for (std::size_t r = 0; r < element.count; ++r)
-      if (!is_finite(mesh.positions[r]))
-        reader.fail({0, static_cast<std::int64_t>(reader.position() + r * record_size)},
-                    "vertex " + std::to_string(r) + ": coordinate is not finite");
+}
+
+// An element of scalar properties only (fixed-size records: the whole element's size checked once), its
+// records in parts on up to `threads` workers; the first vertex with a coordinate that is not finite is the
+// error, whichever part finds it.
+void read_binary_scalars(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions,
+                         std::size_t record_size, int threads) {
+  const std::span<const Vec3d> loaded = document.mesh.positions;
+  for (PlyProperty& p : element.properties)
+    if (p.column == PlyColumn::own) normals::detail::resize_huge(p.values, element.count);
+  std::array<std::size_t, normals::detail::max_workers> first_not_finite;
+  first_not_finite.fill(element.count);
+  normals::detail::parallel_for(element.count, threads, normals::detail::light_items_per_worker,
+                                [&](int worker, std::size_t begin, std::size_t end) {
+                                  load_scalar_records(reader.here(), element, document, record_size, reader.swaps(),
+                                                      begin, end);
+                                  if (!positions) return;
+                                  for (std::size_t r = begin; r < end; ++r)
+                                    if (!is_finite(loaded[r])) {
+                                      first_not_finite[worker] = r;
+                                      break;
+                                    }
+                                });
+  const std::size_t r = *std::min_element(first_not_finite.begin(), first_not_finite.end());
+  if (r < element.count)
+    reader.fail({0, static_cast<std::int64_t>(reader.position() + r * record_size)},
+                "vertex " + std::to_string(r) + ": coordinate is not finite");
   reader.skip(element.count * record_size);
 }
 
@@ -417,16 +442,75 @@ void read_binary_faces(DataReader& reader, const PlyProperty& p, std::size_t cou
   }
 }
 
+// A triangle's record under read_binary_faces' layout: the count byte 3 and three 32-bit indices.
+constexpr std::size_t triangle_record = 1 + 3 * 4;
+
+// Faces [begin, end) at triangle_record strides from data into the mesh's arrays; false at the first record
+// that is not a triangle whose indices are in range and distinct (read_binary_faces then reads them all one by
+// one, which says what is wrong or warns). Branch-free over a record, so that no index's value is guessed.
+template <class I>
+bool load_triangles(const char* data, std::size_t begin, std::size_t end, bool swap, std::uint64_t vertex_count,
+                    PolygonMesh& mesh) {
+  Index* indices = mesh.face_indices.data();
+  Index* offsets = mesh.face_offsets.data();
+  for (std::size_t r = begin; r < end; ++r) {
+    const char* record = data + r * triangle_record;
+    // A negative int32 reads as an unsigned index beyond any vertex count.
+    const auto a = static_cast<std::uint32_t>(load<I>(record + 1, swap));
+    const auto b = static_cast<std::uint32_t>(load<I>(record + 5, swap));
+    const auto c = static_cast<std::uint32_t>(load<I>(record + 9, swap));
+    const bool fits = (static_cast<std::uint8_t>(record[0]) == 3) & (a < vertex_count) & (b < vertex_count) &
+                      (c < vertex_count) & (a != b) & (b != c) & (a != c);
+    if (!fits) return false;
+    indices[3 * r] = a;
+    indices[3 * r + 1] = b;
+    indices[3 * r + 2] = c;
+    offsets[r + 1] = static_cast<Index>(3 * (r + 1));
+  }
+  return true;
+}
+
+// The face element as nothing but plain triangles (nearly every file), in parts on up to `threads` workers:
+// each part's records are where they are when every record before them is a triangle, which each part checks
+// of its own. False, with the arrays left empty, where some record is not (read_binary_faces reads them then).
+bool read_binary_triangles(DataReader& reader, const PlyProperty& p, std::size_t count, PlyDocument& document,
+                           int threads) {
+  PolygonMesh& mesh = document.mesh;
+  if (reader.remaining() / triangle_record < count || 3 * std::uint64_t{count} > std::numeric_limits<Index>::max())
+    return false;
+  normals::detail::resize_huge(mesh.face_indices, 3 * count);
+  normals::detail::resize_huge(mesh.face_offsets, count + 1);
+  std::array<bool, normals::detail::max_workers> loaded;
+  loaded.fill(true);
+  const std::uint64_t vertex_count = mesh.positions.size();
+  normals::detail::parallel_for(
+      count, threads, normals::detail::light_items_per_worker, [&](int worker, std::size_t begin, std::size_t end) {
+        loaded[worker] =
+            p.type == PlyType::int32
+                ? load_triangles<std::int32_t>(reader.here(), begin, end, reader.swaps(), vertex_count, mesh)
+                : load_triangles<std::uint32_t>(reader.here(), begin, end, reader.swaps(), vertex_count, mesh);
+      });
+  if (std::find(loaded.begin(), loaded.end(), false) != loaded.end()) {
+    mesh.face_indices.clear();
+    mesh.face_offsets.assign(1, 0);
+    return false;
+  }
+  reader.skip(count * triangle_record);
+  return true;
+}
+
 // The binary layouts nearly every file has, read without a per-value dispatch: an element of scalar
 // properties only, and a face element whose one property is its vertex index list with an 8-bit count and
 // 32-bit indices. Values go where read_element's would, with the same checks and messages. Returns false,
 // having read nothing, for any other element.
-bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions, bool face_list) {
+bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& document, bool positions, bool face_list,
+                      int threads) {
   if (face_list) {
     if (element.properties.size() != 1) return false;
     const PlyProperty& p = element.properties.front();
     if (p.count_type != PlyType::uint8 || (p.type != PlyType::int32 && p.type != PlyType::uint32)) return false;
-    read_binary_faces(reader, p, element.count, document);
+    if (!read_binary_triangles(reader, p, element.count, document, threads))
+      read_binary_faces(reader, p, element.count, document);
     return true;
   }
   std::size_t record_size = 0;
@@ -435,7 +519,7 @@ bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& docu
     record_size += info(p.type).size;
   }
   if (element.count > 0 && reader.remaining() / record_size < element.count) return false;  // the slow path says where
-  read_binary_scalars(reader, element, document, positions, record_size);
+  read_binary_scalars(reader, element, document, positions, record_size, threads);
   return true;
 }
 
@@ -445,7 +529,7 @@ bool read_binary_fast(DataReader& reader, PlyElement& element, PlyDocument& docu
 // count) once the vertex element has been read; a face element before the vertex element keeps its own
 // values, to be checked when the vertices are known.
 void read_element(DataReader& reader, PlyElement& element, PlyDocument& document, bool vertices_known,
-                  const Progress& progress, std::size_t total) {
+                  const Progress& progress, std::size_t total, int threads) {
   // Reject counts the remaining bytes cannot hold before allocating anything for them.
   std::size_t min_record = 0;
   for (const PlyProperty& p : element.properties)
@@ -508,7 +592,7 @@ void read_element(DataReader& reader, PlyElement& element, PlyDocument& document
   }
   const double vertex_count = static_cast<double>(mesh.positions.size());
 
-  if (!reader.ascii() && read_binary_fast(reader, element, document, positions, face_list)) return;
+  if (!reader.ascii() && read_binary_fast(reader, element, document, positions, face_list, threads)) return;
   for (std::size_t r = 0; r < element.count; ++r) {
     if (progress && (r & 0xffff) == 0) progress(reader.position(), total);
     const Location record = reader.location();
@@ -634,13 +718,13 @@ std::string_view to_string(PlyType type) {
   return info(type).names[0];
 }
 
-PlyDocument read_ply(std::string_view bytes, const std::string& path, const Progress& progress) {
+PlyDocument read_ply(std::string_view bytes, const std::string& path, const Progress& progress, int threads) {
   Header header = parse_header(bytes, path);
   PlyDocument& document = header.document;
   DataReader reader(bytes, header.data_begin, header.data_line, document.encoding, path);
   bool vertices_known = false;
   for (PlyElement& element : document.elements) {
-    read_element(reader, element, document, vertices_known, progress, bytes.size());
+    read_element(reader, element, document, vertices_known, progress, bytes.size(), threads);
     vertices_known = vertices_known || element.name == "vertex";
   }
 

@@ -47,7 +47,8 @@ MeshFile make_mesh_file(const PolygonMesh& mesh, FileFormat format);
 
 // Reads path ("-" is standard input) in `format`, or by extension, or (for "-" or an unknown extension) by
 // the content's first bytes. Throws IoError: unreadable, malformed (with line or byte), or without faces.
-// threads: workers for the formats that parse in parts (OBJ); 0 = all cores; the file is the same for any count.
+// threads: workers for the formats that parse in parts (OBJ, binary PLY); 0 = all cores; the file is the same for any
+// count.
 MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format = std::nullopt,
                         const Progress& progress = {}, int threads = 1);
 

@@ -66,8 +66,9 @@ struct PlyDocument {
 };
 
 // Parses a PLY file's bytes; path names the file in errors (IoError with the line, or the byte offset of
-// binary data).
-PlyDocument read_ply(std::string_view bytes, const std::string& path, const Progress& progress = {});
+// binary data). Binary vertex records and triangle faces are read in parts on up to `threads` workers (0: all
+// hardware threads); the document is the same for any count.
+PlyDocument read_ply(std::string_view bytes, const std::string& path, const Progress& progress = {}, int threads = 1);
 
 // A document holding just a mesh (float positions where every coordinate is a float exactly, else double).
 PlyDocument make_ply_document(const PolygonMesh& mesh);
