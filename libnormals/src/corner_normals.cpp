@@ -78,24 +78,31 @@ template <class T>
 void mark_outside_cone(const MeshView<T>& mesh, const NormalsWorkspace& workspace, double crease_degrees, int threads,
                        std::span<std::uint8_t> outside) {
   const double half = crease_degrees * std::numbers::pi / 360 - 1e-9;
-  const double cos_half_squared = std::cos(half) * std::cos(half);
-  const std::span<const std::array<double, 4>> terms = workspace.face_terms;
-  const std::span<const std::array<double, 4>> sums = workspace.vertex_sums;
   detail::parallel_for(mesh.face_count(), threads, detail::light_items_per_worker,
                        [&](int, std::size_t begin, std::size_t end) {
+                         // Plain pointers and the bound in locals: `outside` is bytes, which may alias
+                         // anything, so through the spans (or the closure) every store would reload the face's
+                         // term, the offsets, the arrays' addresses and the bound.
+                         const Index* offsets = mesh.face_offsets.data();
+                         const Index* indices = mesh.face_indices.data();
+                         const std::array<double, 4>* terms = workspace.face_terms.data();
+                         const std::array<double, 4>* sums = workspace.vertex_sums.data();
+                         std::uint8_t* marks = outside.data();
+                         const double cos_half_squared = std::cos(half) * std::cos(half);
                          constexpr std::size_t ahead = 16;  // faces between asking for a vertex sum and using it
                          for (std::size_t f = begin; f < end; ++f) {
                            if (f + ahead < end)
-                             for (Index c = mesh.face_offsets[f + ahead]; c < mesh.face_offsets[f + ahead + 1]; ++c)
-                               __builtin_prefetch(&sums[mesh.face_indices[c]]);
-                           const std::array<double, 4>& d = terms[f];
-                           const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                           const int zero = int{d[0] == 0} & int{d[1] == 0} & int{d[2] == 0};
-                           const int finite = int{std::isfinite(d[3])};
-                           for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
-                             const std::array<double, 4>& n = sums[mesh.face_indices[c]];
+                             for (Index c = offsets[f + ahead]; c < offsets[f + ahead + 1]; ++c)
+                               __builtin_prefetch(&sums[indices[c]]);
+                           const double dx = terms[f][0], dy = terms[f][1], dz = terms[f][2];
+                           const double dd = dx * dx + dy * dy + dz * dz;
+                           const int zero = int{dx == 0} & int{dy == 0} & int{dz == 0};
+                           const int finite = int{std::isfinite(terms[f][3])};
+                           const Index first = offsets[f], last = offsets[f + 1];
+                           for (Index c = first; c < last; ++c) {
+                             const std::array<double, 4>& n = sums[indices[c]];
                              const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-                             const double along = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+                             const double along = dx * n[0] + dy * n[1] + dz * n[2];
                              // d . n >= |d| |n| cos(half), with cos(half) >= 0: squared where d . n > 0; a
                              // degenerate face (a term exactly zero, as classify_interior_edge sees it) joins
                              // any fan; a term too small or too large to square safely (whose direction the
@@ -105,7 +112,7 @@ void mark_outside_cone(const MeshView<T>& mesh, const NormalsWorkspace& workspac
                              const double square = along * along;
                              const int inside = zero | (int{along > 0} & int{square >= bound} &
                                                         int{square < 0x1p+1000} & int{bound > 0x1p-1000} & finite);
-                             outside[c] = static_cast<std::uint8_t>(inside ^ 1);
+                             marks[c] = static_cast<std::uint8_t>(inside ^ 1);
                            }
                          }
                        });
