@@ -1,4 +1,5 @@
 // The fits behind the quadric and jet methods: exactness on their model, their fallbacks, their invariance.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -103,6 +104,31 @@ TEST(JetFit, FewPointsFallBackToTheQuadricAndASharpFeatureToNothing) {
   EXPECT_FALSE(detail::jet_fit_normal(p, n, sharp).has_value());
   std::vector<Vec3d> two{p + u, p + v};
   EXPECT_FALSE(detail::jet_fit_normal(p, n, two).has_value());
+}
+
+// Points at equal distances from p (a grid in the plane z = 0 with a height that depends on the distance
+// alone): the canonical order puts tied points by their coordinates, so the frame (towards the nearest point)
+// and the sums are the same bits in any input order.
+TEST(JetFit, PointsAtEqualDistancesGiveTheSameBitsInAnyOrder) {
+  const Vec3d p{0, 0, 0}, n{0, 0, 1};
+  std::vector<Vec3d> points;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
+      if (i != 0 || j != 0) points.push_back({0.25 * i, 0.25 * j, 0.01 * (i * i + j * j) + 0.001 * i * j * j});
+  std::vector<Vec3d> first = points, second = points;  // the fits overwrite their points
+  const std::optional<Vec3d> expected = detail::jet_fit_normal(p, n, first);
+  const std::optional<Vec3d> expected_quadric = detail::quadric_fit_normal(p, n, second);
+  ASSERT_TRUE(expected.has_value() && expected_quadric.has_value());
+  std::mt19937 random(11);
+  for (int shuffle = 0; shuffle < 20; ++shuffle) {
+    std::shuffle(points.begin(), points.end(), random);
+    std::vector<Vec3d> copy = points, again = points;
+    const std::optional<Vec3d> jet = detail::jet_fit_normal(p, n, copy);
+    const std::optional<Vec3d> quadric = detail::quadric_fit_normal(p, n, again);
+    ASSERT_TRUE(jet.has_value() && quadric.has_value());
+    EXPECT_EQ(std::memcmp(&*jet, &*expected, sizeof(Vec3d)), 0) << shuffle;
+    EXPECT_EQ(std::memcmp(&*quadric, &*expected_quadric, sizeof(Vec3d)), 0) << shuffle;
+  }
 }
 
 TEST(JetFit, VertexNormalsAreTheSameForAnyThreadCountAndVertexOrder) {

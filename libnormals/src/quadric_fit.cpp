@@ -10,35 +10,36 @@ namespace normals::detail {
 namespace {
 
 // Solves the symmetric positive definite system m x = r (n unknowns) by Cholesky; false when a pivot falls
-// below `relative` of the largest diagonal entry (the points do not determine the model).
+// below `relative` of the largest diagonal entry (the points do not determine the model). Each column is scaled
+// by the reciprocal of its pivot's root, computed once: a division per entry was the solve's critical path.
 template <int n>
 bool solve_normal_equations(std::array<std::array<double, n>, n> m, std::array<double, n> r, std::array<double, n>& x,
                             double relative) {
   double largest = 0;
   for (int i = 0; i < n; ++i) largest = std::fmax(largest, m[i][i]);
   if (!(largest > 0)) return false;
+  std::array<double, n> inverse_root;
 #pragma GCC unroll 16  // whole (n is at most 14), so that the triangular loops' bounds are constants
   for (int j = 0; j < n; ++j) {
     double pivot = m[j][j];
     for (int k = 0; k < j; ++k) pivot -= m[j][k] * m[j][k];
     if (!(pivot > relative * largest)) return false;
-    const double root = std::sqrt(pivot);
-    m[j][j] = root;
+    inverse_root[j] = 1 / std::sqrt(pivot);
     for (int i = j + 1; i < n; ++i) {
       double value = m[i][j];
       for (int k = 0; k < j; ++k) value -= m[i][k] * m[j][k];
-      m[i][j] = value / root;
+      m[i][j] = value * inverse_root[j];
     }
   }
   for (int i = 0; i < n; ++i) {  // forward: L y = r
     double value = r[i];
     for (int k = 0; k < i; ++k) value -= m[i][k] * x[k];
-    x[i] = value / m[i][i];
+    x[i] = value * inverse_root[i];
   }
   for (int i = n - 1; i >= 0; --i) {  // backward: L^T x = y
     double value = x[i];
     for (int k = i + 1; k < n; ++k) value -= m[k][i] * x[k];
-    x[i] = value / m[i][i];
+    x[i] = value * inverse_root[i];
   }
   return true;
 }
@@ -130,24 +131,41 @@ bool fit(std::span<const Vec3d> local, const std::array<BasisFunction, n>& basis
 }
 
 // A canonical order (nearest first, ties by coordinates), so that the sums and the frame do not depend on the
-// order of faces or vertices in the input: the least-squares solve would amplify its rounding. Each point's
-// squared length is computed once, not at every comparison.
+// order of faces or vertices in the input: the least-squares solve would amplify its rounding. Each point goes
+// straight to its rank among the squared lengths, counted branch-free (which of two lengths is smaller is as
+// unpredictable as the mesh, and a comparison sort's branches on it were a tenth of the jet's time); only
+// where two lengths tie do the coordinates decide, by a sort.
 void sort_canonically(std::span<Vec3d> points) {
-  struct Keyed {
-    double squared_length, z, x, y;
-  };
   constexpr std::size_t on_stack = 64;  // rings are smaller: a larger one allocates
-  std::array<Keyed, on_stack> small;
-  std::vector<Keyed> large(points.size() > on_stack ? points.size() : 0);
-  const std::span<Keyed> keyed = large.empty() ? std::span(small).first(points.size()) : std::span(large);
-  for (std::size_t k = 0; k < points.size(); ++k) {
+  const std::size_t n = points.size();
+  std::array<double, on_stack> small_lengths;
+  std::array<Vec3d, on_stack> small_copy;
+  std::vector<double> large_lengths(n > on_stack ? n : 0);
+  std::vector<Vec3d> large_copy(n > on_stack ? n : 0);
+  const std::span<double> lengths = n > on_stack ? std::span(large_lengths) : std::span(small_lengths).first(n);
+  const std::span<Vec3d> copy = n > on_stack ? std::span(large_copy) : std::span(small_copy).first(n);
+  for (std::size_t k = 0; k < n; ++k) {
     const Vec3d& q = points[k];
-    keyed[k] = {q.x * q.x + q.y * q.y + q.z * q.z, q.z, q.x, q.y};
+    lengths[k] = q.x * q.x + q.y * q.y + q.z * q.z;
+    copy[k] = q;
   }
-  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
-    return std::tie(a.squared_length, a.z, a.x, a.y) < std::tie(b.squared_length, b.z, b.x, b.y);
+  std::size_t ties = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double length = lengths[i];
+    std::size_t rank = 0, equal = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      rank += lengths[j] < length;
+      equal += lengths[j] == length;
+    }
+    ties += equal - 1;                     // itself
+    points[rank + (equal - 1)] = copy[i];  // unique when equal == 1; overwritten below otherwise
+  }
+  if (ties == 0) return;
+  std::copy(copy.begin(), copy.end(), points.begin());
+  std::sort(points.begin(), points.end(), [](const Vec3d& a, const Vec3d& b) {
+    const double la = a.x * a.x + a.y * a.y + a.z * a.z, lb = b.x * b.x + b.y * b.y + b.z * b.z;
+    return std::tie(la, a.z, a.x, a.y) < std::tie(lb, b.z, b.x, b.y);
   });
-  for (std::size_t k = 0; k < points.size(); ++k) points[k] = {keyed[k].x, keyed[k].y, keyed[k].z};
 }
 
 // The neighbours relative to p, times `scale`, in a canonical order and in the frame (t1, t2, n0) of the
