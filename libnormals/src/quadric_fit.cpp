@@ -9,12 +9,13 @@
 namespace normals::detail {
 namespace {
 
-// Solves the symmetric positive definite system m x = r (n unknowns) by Cholesky; false when a pivot falls
-// below `relative` of the largest diagonal entry (the points do not determine the model). Each column is scaled
-// by the reciprocal of its pivot's root, computed once: a division per entry was the solve's critical path.
+// Solves the symmetric positive definite system m x = r (n unknowns) by Cholesky, from m's lower triangle
+// (which it overwrites with the factor; the upper is never read); false when a pivot falls below `relative` of
+// the largest diagonal entry (the points do not determine the model). Each column is scaled by the reciprocal
+// of its pivot's root, computed once: a division per entry was the solve's critical path.
 template <int n>
-bool solve_normal_equations(std::array<std::array<double, n>, n> m, std::array<double, n> r, std::array<double, n>& x,
-                            double relative) {
+bool solve_normal_equations(std::array<std::array<double, n>, n>& m, const std::array<double, n>& r,
+                            std::array<double, n>& x, double relative) {
   double largest = 0;
   for (int i = 0; i < n; ++i) largest = std::fmax(largest, m[i][i]);
   if (!(largest > 0)) return false;
@@ -100,31 +101,53 @@ Moments<degree> moments_of(std::span<const Vec3d> local) {
   return sums;
 }
 
+// The entries of the normal equations as moments: entry (i, j) is sum w f_i f_j, the moment of the product
+// of two basis functions (or the sum of up to four, for the isotropic quadric's x^2 + y^2), and the right-hand
+// side i is sum w z f_i. Computed at compile time, so that assembling the equations is loads and additions.
+template <int n>
+struct MomentIndices {
+  std::array<std::array<std::array<int, 4>, n>, n> entry{};  // moment indices, -1 where unused
+  std::array<std::array<int, 2>, n> height{};
+};
+
+template <int n>
+constexpr MomentIndices<n> moment_indices(const std::array<BasisFunction, n>& basis) {
+  MomentIndices<n> indices;
+  for (int i = 0; i < n; ++i) {
+    const BasisFunction& f = basis[i];
+    indices.height[i] = {graded_index(f.a, f.b), f.a2 >= 0 ? graded_index(f.a2, f.b2) : -1};
+    for (int j = 0; j < n; ++j) {
+      const BasisFunction& g = basis[j];
+      const bool fi = f.a2 >= 0, gj = g.a2 >= 0;
+      indices.entry[i][j] = {graded_index(f.a + g.a, f.b + g.b), gj ? graded_index(f.a + g.a2, f.b + g.b2) : -1,
+                             fi ? graded_index(f.a2 + g.a, f.b2 + g.b) : -1,
+                             fi && gj ? graded_index(f.a2 + g.a2, f.b2 + g.b2) : -1};
+    }
+  }
+  return indices;
+}
+
 // The weighted least-squares fit of z by the n basis functions (polynomials of `degree` at most). The normal
 // equations are assembled from the points' moments: each entry sum w f_i f_j is a moment (or a sum of a few),
 // so a point costs one product per moment (28 for the cubic) instead of one per entry and point, summed as
 // independent accumulators rather than one chain of dependent additions per entry (a third of the jet's time).
-template <int n, int degree>
-bool fit(std::span<const Vec3d> local, const std::array<BasisFunction, n>& basis, std::array<double, n>& x,
-         double relative_pivot = 1e-6) {
+template <int n, int degree, std::array<BasisFunction, n> basis>
+bool fit(std::span<const Vec3d> local, std::array<double, n>& x, double relative_pivot = 1e-6) {
+  static constexpr MomentIndices<n> indices = moment_indices<n>(basis);
   const Moments<degree> sums = moments_of<degree>(local);
-  const auto height = [&](const BasisFunction& f) {
-    return sums.height[graded_index(f.a, f.b)] + (f.a2 >= 0 ? sums.height[graded_index(f.a2, f.b2)] : 0.0);
-  };
-  const auto weight = [&](int a, int b, const BasisFunction& g) {
-    return sums.weight[graded_index(a + g.a, b + g.b)] +
-           (g.a2 >= 0 ? sums.weight[graded_index(a + g.a2, b + g.b2)] : 0.0);
-  };
   std::array<std::array<double, n>, n> m;
   std::array<double, n> r;
+#pragma GCC unroll 16  // whole, with the loops below, so that every index is a constant
   for (int i = 0; i < n; ++i) {
-    const BasisFunction& f = basis[i];
-    r[i] = height(f);
-    for (int j = 0; j <= i; ++j)
-      m[i][j] = weight(f.a, f.b, basis[j]) + (f.a2 >= 0 ? weight(f.a2, f.b2, basis[j]) : 0.0);
+    r[i] = sums.height[indices.height[i][0]];
+    if (indices.height[i][1] >= 0) r[i] += sums.height[indices.height[i][1]];
+#pragma GCC unroll 16
+    for (int j = 0; j <= i; ++j) {  // the lower triangle: all the solve reads
+      const std::array<int, 4>& e = indices.entry[i][j];
+      const auto moment = [&](int k) { return e[k] >= 0 ? sums.weight[e[k]] : 0.0; };
+      m[i][j] = (moment(0) + moment(1)) + (moment(2) + moment(3));
+    }
   }
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) m[i][j] = m[j][i];
   // 1e-6 by default: the normal equations square the condition number (here at most 1e6); beyond, the fit
   // is too sensitive to where the points happen to lie to be worth more than a lower-order one.
   return solve_normal_equations<n>(m, r, x, relative_pivot);
@@ -195,17 +218,21 @@ bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> local, Vec3d& t1, Vec3d&
   return true;
 }
 
+// The quadric's bases: the full one, and the isotropic z = a (x^2 + y^2) + d x + e y.
+constexpr std::array<BasisFunction, 5> full_quadric{{{2, 0}, {1, 1}, {0, 2}, {1, 0}, {0, 1}}};
+constexpr std::array<BasisFunction, 3> isotropic_quadric{{{2, 0, 0, 2}, {1, 0}, {0, 1}}};
+
 // The quadric's slopes (dx, dy) at p from points in the local frame: the full quadric from five points, else
 // the isotropic one; false when neither is determined.
 bool quadric_slopes(std::span<const Vec3d> local, double& dx, double& dy) {
   std::array<double, 5> full;
-  if (local.size() >= 5 && fit<5, 2>(local, {{{2, 0}, {1, 1}, {0, 2}, {1, 0}, {0, 1}}}, full)) {
+  if (local.size() >= 5 && fit<5, 2, full_quadric>(local, full)) {
     dx = full[3];
     dy = full[4];
     return true;
   }
   std::array<double, 3> isotropic;
-  if (fit<3, 2>(local, {{{2, 0, 0, 2}, {1, 0}, {0, 1}}}, isotropic)) {
+  if (fit<3, 2, isotropic_quadric>(local, isotropic)) {
     dx = isotropic[1];
     dy = isotropic[2];
     return true;
@@ -235,7 +262,7 @@ std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbou
   if (!to_local_frame(p, n0, neighbours, t1, t2, scale)) return std::nullopt;
   double dx = 0, dy = 0;
   std::array<double, 9> cubic;
-  if (neighbours.size() >= 12 && fit<9, 3>(neighbours, graded_monomials<9>(), cubic)) {
+  if (neighbours.size() >= 12 && fit<9, 3, graded_monomials<9>()>(neighbours, cubic)) {
     dx = cubic[0];
     dy = cubic[1];
   } else if (!quadric_slopes(neighbours, dx, dy)) {
@@ -254,7 +281,7 @@ std::optional<QuarticModel> fit_quartic_model(Vec3d p, Vec3d n0, std::span<Vec3d
   model.p = p;
   model.n0 = n0;
   if (neighbours.size() < 16 || !to_local_frame(p, n0, neighbours, model.t1, model.t2, model.scale) ||
-      !fit<14, 4>(neighbours, graded_monomials<14>(), model.coefficients, quartic_relative_pivot))
+      !fit<14, 4, graded_monomials<14>()>(neighbours, model.coefficients, quartic_relative_pivot))
     return std::nullopt;
   return model;
 }
