@@ -15,6 +15,7 @@
 #include "normals/methods.h"
 #include "parallel.h"
 #include "quadric_fit.h"
+#include "vertex_entries.h"
 
 namespace normals {
 namespace {
@@ -107,7 +108,8 @@ class ErrorEstimator {
     if (!model) return false;
     move_onto_model(v, std::array<std::size_t, 3>{0, one_ring, two_ring}[rings_read_], *model);
     const MeshView<double> local = view(local_);
-    const VertexCorners local_adjacency = build_vertex_corners(local);
+    const VertexCorners local_adjacency =
+        detail::build_vertex_entries(local.vertex_count(), local.face_offsets, local.face_indices);
     const Vec3d truth = model->normal();
     errors_.clear();
     for (const Weighting method : methods_) {

@@ -5,6 +5,7 @@
 
 #include "huge_pages.h"
 #include "parallel.h"
+#include "vertex_entries.h"
 
 namespace normals {
 namespace {
@@ -106,10 +107,9 @@ void mark_closed_rings(std::span<const Index> next, std::span<const Index> prev,
                        });
 }
 
-}  // namespace
-
-VertexCorners build_vertex_corners(std::size_t vertex_count, std::span<const Index> face_offsets,
-                                   std::span<const Index> face_indices, int threads) {
+// The adjacency, with its closed rings marked when `closed_rings` (else closed_ring stays empty).
+VertexCorners build(std::size_t vertex_count, std::span<const Index> face_offsets, std::span<const Index> face_indices,
+                    int threads, bool closed_rings) {
   check_structure(vertex_count, face_offsets, face_indices, "build_vertex_corners");
   const FaceShares share{face_offsets.size() - 1,
                          detail::resolve_thread_count(threads, face_indices.size(), detail::light_items_per_worker)};
@@ -123,8 +123,24 @@ VertexCorners build_vertex_corners(std::size_t vertex_count, std::span<const Ind
   detail::resize_huge(prev, face_indices.size());
   fill_entries(face_offsets, face_indices, share, cursors, adjacency, next, prev);
   cursors = {};
-  mark_closed_rings(next, prev, share.workers, adjacency);
+  if (closed_rings) mark_closed_rings(next, prev, share.workers, adjacency);
   return adjacency;
 }
+
+}  // namespace
+
+VertexCorners build_vertex_corners(std::size_t vertex_count, std::span<const Index> face_offsets,
+                                   std::span<const Index> face_indices, int threads) {
+  return build(vertex_count, face_offsets, face_indices, threads, true);
+}
+
+namespace detail {
+
+VertexCorners build_vertex_entries(std::size_t vertex_count, std::span<const Index> face_offsets,
+                                   std::span<const Index> face_indices) {
+  return build(vertex_count, face_offsets, face_indices, 1, false);
+}
+
+}  // namespace detail
 
 }  // namespace normals
