@@ -30,7 +30,10 @@ import os, statistics, subprocess, sys, time
 files, runs, elephant = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 
 def measure(command):
-    """Wall seconds and peak RSS (MiB) of one run of command, its output discarded."""
+    """Wall seconds and peak RSS (MiB) of one run of command, its output discarded. The dirty pages earlier
+    runs left are written out first, so that a run's own fsync (ours does one; the peers do not) does not wait
+    for another's output."""
+    os.sync()
     start = time.perf_counter()
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(process.pid, 0)

@@ -220,6 +220,29 @@ TEST(FileNormals, EdgePairingIsTheSameForAnyThreadCount) {
   }
 }
 
+// Triangles are summed in runs, other faces corner by corner: a closed square pyramid with its quad base
+// between the triangles, then open (a triangle gone), then the quad reversed.
+TEST(FileNormals, EdgePairingOverTriangleRunsAndPolygons) {
+  PolygonMesh pyramid;
+  pyramid.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 1}};
+  pyramid.add_face({0, 1, 4});
+  pyramid.add_face({1, 2, 4});
+  pyramid.add_face({0, 3, 2, 1});
+  pyramid.add_face({2, 3, 4});
+  pyramid.add_face({3, 0, 4});
+  EXPECT_TRUE(every_edge_paired(pyramid));
+  PolygonMesh open;
+  open.positions = pyramid.positions;
+  open.add_face({0, 1, 4});
+  open.add_face({0, 3, 2, 1});
+  open.add_face({2, 3, 4});
+  open.add_face({3, 0, 4});
+  EXPECT_FALSE(every_edge_paired(open));
+  PolygonMesh reversed = pyramid;
+  std::swap(reversed.face_indices[7], reversed.face_indices[9]);  // the quad 0 1 2 3: its edges one way round
+  EXPECT_FALSE(every_edge_paired(reversed));
+}
+
 TEST(FileNormals, CornerNormalsGroupedByVertex) {
   PolygonMesh mesh;
   mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {5, 5, 5}};  // vertex 4: no corner

@@ -116,30 +116,60 @@ std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
   return parent;
 }
 
+namespace {
+
+// A directed edge's hash: f(a, b) - f(b, a) over a mesh's edges sums to zero when each has its reverse.
+inline std::uint64_t edge_hash(Index a, Index b) {
+  std::uint64_t h = (std::uint64_t{a} << 32 | b) * 0x9E3779B97F4A7C15ull;
+  h ^= h >> 31;
+  h *= 0xBF58476D1CE4E5B9ull;
+  return h ^ (h >> 29);
+}
+
+// The sum over `count` triangles' directed edges, in a loop without branches so that it vectorizes (the
+// faces' variable-length loop did not: a third of the welding check's time on a large mesh).
+[[gnu::noinline]] std::uint64_t triangle_edge_sum(const Index* __restrict corners, std::size_t count) {
+  std::uint64_t sum = 0;
+  for (std::size_t t = 0; t < count; ++t) {
+    const Index a = corners[3 * t], b = corners[3 * t + 1], c = corners[3 * t + 2];
+    sum += edge_hash(a, b) - edge_hash(b, a) + edge_hash(b, c) - edge_hash(c, b) + edge_hash(c, a) - edge_hash(a, c);
+  }
+  return sum;
+}
+
+// Faces [begin, end): runs of triangles by the loop above, other faces corner by corner.
+std::uint64_t edge_sum(const PolygonMesh& mesh, std::size_t begin, std::size_t end) {
+  const Index* offsets = mesh.face_offsets.data();
+  std::uint64_t sum = 0;
+  for (std::size_t face = begin; face < end;) {
+    std::size_t run = face;
+    while (run < end && offsets[run + 1] - offsets[run] == 3) ++run;
+    if (run > face) {
+      sum += triangle_edge_sum(mesh.face_indices.data() + offsets[face], run - face);
+      face = run;
+      continue;
+    }
+    const Index first = offsets[face], last = offsets[face + 1];
+    for (Index c = first; c < last; ++c) {
+      const Index a = mesh.face_indices[c];
+      const Index b = mesh.face_indices[c + 1 == last ? first : c + 1];
+      sum += edge_hash(a, b) - edge_hash(b, a);
+    }
+    ++face;
+  }
+  return sum;
+}
+
+}  // namespace
+
 bool every_edge_paired(const PolygonMesh& mesh, int threads) {
   // The sum over directed edges of f(a, b) - f(b, a): each edge and its reverse cancel, so it is zero when
   // every edge is paired, and for any other mesh nonzero but with probability 2^-64 (f mixes its inputs).
   // Sums modulo 2^64 in any grouping are the same, so the workers' partial sums add up to the one sum.
-  const auto f = [](Index a, Index b) {
-    std::uint64_t h = (std::uint64_t{a} << 32 | b) * 0x9E3779B97F4A7C15ull;
-    h ^= h >> 31;
-    h *= 0xBF58476D1CE4E5B9ull;
-    return h ^ (h >> 29);
-  };
   std::uint64_t sums[detail::max_workers] = {};
-  detail::parallel_for(mesh.face_count(), threads, detail::light_items_per_worker,
-                       [&](int worker, std::size_t begin, std::size_t end) {
-                         std::uint64_t sum = 0;
-                         for (std::size_t face = begin; face < end; ++face) {
-                           const Index first = mesh.face_offsets[face], last = mesh.face_offsets[face + 1];
-                           for (Index c = first; c < last; ++c) {
-                             const Index a = mesh.face_indices[c];
-                             const Index b = mesh.face_indices[c + 1 == last ? first : c + 1];
-                             sum += f(a, b) - f(b, a);
-                           }
-                         }
-                         sums[worker] = sum;
-                       });
+  detail::parallel_for(
+      mesh.face_count(), threads, detail::light_items_per_worker,
+      [&](int worker, std::size_t begin, std::size_t end) { sums[worker] = edge_sum(mesh, begin, end); });
   std::uint64_t total = 0;
   for (const std::uint64_t sum : sums) total += sum;
   return total == 0;
