@@ -22,6 +22,7 @@
 namespace normals::cli {
 namespace {
 
+#ifdef NORMALS_HAVE_POLYGONIZE
 // Mesh_3 has no budget of its own, and some legal shapes (a tiny facet size on a large shape) take hours:
 // the process's CPU time is limited around it, and running out ends the program with a message.
 void on_time_limit(int) {
@@ -47,6 +48,7 @@ rlimit limit_cpu_time(double seconds) {
   ::setrlimit(RLIMIT_CPU, &limit);
   return previous;
 }
+#endif
 
 PolygonMesh polygonized(const implicit::ImplicitShape& shape, double facet_size, double time_limit) {
 #ifdef NORMALS_HAVE_POLYGONIZE

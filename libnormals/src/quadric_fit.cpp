@@ -10,9 +10,10 @@ namespace normals::detail {
 namespace {
 
 // Solves the symmetric positive definite system m x = r (n unknowns) by Cholesky, from m's lower triangle
-// (which it overwrites with the factor; the upper is never read); false when a pivot falls below `relative` of
-// the largest diagonal entry (the points do not determine the model). Each column is scaled by the reciprocal
-// of its pivot's root, computed once: a division per entry was the solve's critical path.
+// (its entries below the diagonal become the factor's, whose diagonal is kept as reciprocals apart; the upper
+// triangle is never read); false when a pivot falls below `relative` of the largest diagonal entry (the points
+// do not determine the model). Each column is scaled by the reciprocal of its pivot's root, computed once: a
+// division per entry was the solve's critical path.
 template <int n>
 bool solve_normal_equations(std::array<std::array<double, n>, n>& m, const std::array<double, n>& r,
                             std::array<double, n>& x, double relative) {
