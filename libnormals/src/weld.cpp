@@ -118,7 +118,8 @@ std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
 
 namespace {
 
-// A directed edge's hash: f(a, b) - f(b, a) over a mesh's edges sums to zero when each has its reverse.
+// A directed edge's hash: edge_hash(a, b) - edge_hash(b, a) over a mesh's edges sums to zero when each edge
+// has its reverse.
 inline std::uint64_t edge_hash(Index a, Index b) {
   std::uint64_t h = (std::uint64_t{a} << 32 | b) * 0x9E3779B97F4A7C15ull;
   h ^= h >> 31;
@@ -127,7 +128,7 @@ inline std::uint64_t edge_hash(Index a, Index b) {
 }
 
 // The sum over `count` triangles' directed edges, in a loop without branches so that it vectorizes (the
-// faces' variable-length loop did not: a third of the welding check's time on a large mesh).
+// faces' variable-length loop stayed scalar, and the check was a third of compute on a large mesh).
 [[gnu::noinline]] std::uint64_t triangle_edge_sum(const Index* __restrict corners, std::size_t count) {
   std::uint64_t sum = 0;
   for (std::size_t t = 0; t < count; ++t) {
@@ -163,8 +164,9 @@ std::uint64_t edge_sum(const PolygonMesh& mesh, std::size_t begin, std::size_t e
 }  // namespace
 
 bool every_edge_paired(const PolygonMesh& mesh, int threads) {
-  // The sum over directed edges of f(a, b) - f(b, a): each edge and its reverse cancel, so it is zero when
-  // every edge is paired, and for any other mesh nonzero but with probability 2^-64 (f mixes its inputs).
+  // The sum over directed edges of edge_hash(a, b) - edge_hash(b, a): each edge and its reverse cancel, so it
+  // is zero when every edge is paired, and for any other mesh nonzero but with probability 2^-64 (the hash
+  // mixes its inputs).
   // Sums modulo 2^64 in any grouping are the same, so the workers' partial sums add up to the one sum.
   std::uint64_t sums[detail::max_workers] = {};
   detail::parallel_for(
