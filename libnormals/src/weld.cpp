@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "geometry.h"
 #include "parallel.h"
 #include "union_find.h"
 
@@ -143,8 +144,7 @@ std::uint64_t edge_sum(const PolygonMesh& mesh, std::size_t begin, std::size_t e
   const Index* offsets = mesh.face_offsets.data();
   std::uint64_t sum = 0;
   for (std::size_t face = begin; face < end;) {
-    std::size_t run = face;
-    while (run < end && offsets[run + 1] - offsets[run] == 3) ++run;
+    const std::size_t run = detail::triangle_run_end(mesh.face_offsets, face, end);
     if (run > face) {
       sum += triangle_edge_sum(mesh.face_indices.data() + offsets[face], run - face);
       face = run;
