@@ -287,18 +287,18 @@ TEST(CornerNormals, OrderAndThreadsChangeNoDecision) {
 TEST(VertexCorners, ClosedRingMarksTheInteriorVerticesOfAManifold) {
   // The cube's quads: every vertex closed. One quad split in two: every vertex on the boundary.
   const PolygonMesh cube = testing::make_cube();
-  EXPECT_EQ(build_vertex_corners(view(cube)).closed_ring, std::vector<std::uint8_t>(8, 1));
+  EXPECT_EQ(build_vertex_corners(view(cube)).closed_ring, UninitializedVector<std::uint8_t>(8, 1));
   const PolygonMesh sheet{{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {0, 3, 6}, {0, 1, 2, 0, 2, 3}};
-  EXPECT_EQ(build_vertex_corners(view(sheet)).closed_ring, std::vector<std::uint8_t>(4, 0));
+  EXPECT_EQ(build_vertex_corners(view(sheet)).closed_ring, UninitializedVector<std::uint8_t>(4, 0));
   // Two tetrahedra sharing vertex 0: two closed rings touching there, not one.
   const PolygonMesh bowtie{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}},
                            {0, 3, 6, 9, 12, 15, 18, 21, 24},
                            {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 0, 5, 4, 0, 4, 6, 0, 6, 5, 4, 5, 6}};
-  EXPECT_EQ(build_vertex_corners(view(bowtie)).closed_ring, (std::vector<std::uint8_t>{0, 1, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(build_vertex_corners(view(bowtie)).closed_ring, (UninitializedVector<std::uint8_t>{0, 1, 1, 1, 1, 1, 1}));
   // A tetrahedron with one face turned: its three vertices see inconsistent edges, the fourth does not.
   const PolygonMesh turned{
       {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {0, 3, 6, 9, 12}, {0, 1, 2, 0, 1, 3, 0, 3, 2, 1, 2, 3}};
-  EXPECT_EQ(build_vertex_corners(view(turned)).closed_ring, (std::vector<std::uint8_t>{0, 0, 0, 1}));
+  EXPECT_EQ(build_vertex_corners(view(turned)).closed_ring, (UninitializedVector<std::uint8_t>{0, 0, 0, 1}));
 }
 
 // Smooth closed rings are answered from the vertex sum, without looking at their edges: the same normals (bit

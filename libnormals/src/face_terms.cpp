@@ -256,7 +256,7 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
   const std::size_t faces = mesh.face_count();
   const std::size_t vertices = mesh.vertex_count();
   const int workers = resolve_thread_count(threads, faces, light_items_per_worker);
-  std::vector<std::uint8_t>& owner = workspace.vertex_owners;
+  UninitializedVector<std::uint8_t>& owner = workspace.vertex_owners;
   owner.resize(workers > 1 ? vertices : 0);
   if (workers == 1) {
     reserve_huge(workspace.vertex_sums, vertices);

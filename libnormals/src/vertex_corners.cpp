@@ -46,7 +46,7 @@ struct FaceShares {
 
 // Fills the offsets and returns each worker's first slot per vertex.
 std::vector<std::vector<Index>> count_entries(std::span<const Index> face_offsets, std::span<const Index> face_indices,
-                                              const FaceShares& share, std::vector<Index>& offsets) {
+                                              const FaceShares& share, std::span<Index> offsets) {
   const std::size_t vertex_count = offsets.size() - 1;
   std::vector<std::vector<Index>> cursors(static_cast<std::size_t>(share.workers));
   detail::parallel_for(cursors.size(), share.workers, 1, [&](int w, std::size_t, std::size_t) {
@@ -118,7 +118,7 @@ VertexCorners build(std::size_t vertex_count, std::span<const Index> face_offset
   std::vector<std::vector<Index>> cursors = count_entries(face_offsets, face_indices, share, adjacency.offsets);
   detail::resize_huge(adjacency.corners, face_indices.size());
   detail::resize_huge(adjacency.faces, face_indices.size());
-  std::vector<Index> next, prev;
+  UninitializedVector<Index> next, prev;
   detail::resize_huge(next, face_indices.size());
   detail::resize_huge(prev, face_indices.size());
   fill_entries(face_offsets, face_indices, share, cursors, adjacency, next, prev);

@@ -10,22 +10,23 @@
 #include <vector>
 
 #include "normals/mesh.h"
+#include "normals/uninitialized_vector.h"
 
 namespace normals {
 
 struct VertexCorners {
   // Entries of vertex v are [offsets[v], offsets[v+1]); V+1 offsets.
-  std::vector<Index> offsets;
+  UninitializedVector<Index> offsets;
   // Corner index of each entry, ascending within a vertex.
-  std::vector<Index> corners;
+  UninitializedVector<Index> corners;
   // Face of each entry (parallel to corners).
-  std::vector<Index> faces;
+  UninitializedVector<Index> faces;
   // Per vertex, 1 when its corners form one closed ring: each neighbour w is the next vertex of exactly one of
   // its corners and the previous vertex of exactly one, those links run around all the corners in one cycle,
   // and no face repeats the vertex (an interior vertex of a consistently oriented manifold); else 0. Where it
   // is 1 only a crease can split the vertex's corners, which lets corner normals skip the ring analysis on
   // smooth parts. Empty (e.g. an adjacency assembled by hand): every vertex is analysed.
-  std::vector<std::uint8_t> closed_ring;
+  UninitializedVector<std::uint8_t> closed_ring;
 
   std::size_t vertex_count() const { return offsets.empty() ? 0 : offsets.size() - 1; }
 };

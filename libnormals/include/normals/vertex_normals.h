@@ -24,13 +24,11 @@
 
 #include <array>
 #include <cstdint>
-#include <memory>
-#include <new>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "normals/mesh.h"
+#include "normals/uninitialized_vector.h"
 #include "normals/vertex_corners.h"
 #include "normals/weighting.h"
 
@@ -59,38 +57,15 @@ struct NormalsReport {
 // Scratch memory the caller may keep between calls to avoid reallocating (and re-faulting, which costs about
 // 10 us per 4 KiB page on some machines) the per-face and per-corner buffers of the face pass. It holds no
 // results that outlive a call; its contents are unspecified.
-// An allocator whose resize leaves new elements of a trivial type uninitialized, so that the workers filling an
-// array touch its fresh pages first, each its own share, instead of one thread clearing all of it first (on a
-// large mesh, clearing fresh pages is a large part of the run).
-template <class T>
-struct UninitializedAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitializedAllocator<U>;
-  };
-  UninitializedAllocator() = default;
-  template <class U>
-  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* at) noexcept {
-    ::new (static_cast<void*>(at)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* at, Args&&... args) {
-    ::new (static_cast<void*>(at)) U(std::forward<Args>(args)...);
-  }
-};
-template <class T>
-using UninitializedVector = std::vector<T, UninitializedAllocator<T>>;
-
 struct NormalsWorkspace {
   std::vector<Vec3d> face_vectors;
   UninitializedVector<double> face_scalars;                // written whole by the face pass
   UninitializedVector<std::array<double, 4>> face_terms;   // written whole by the face pass
   UninitializedVector<double> corner_weights;              // written whole by the face pass
   UninitializedVector<std::array<double, 4>> vertex_sums;  // cleared by the workers that sum into it
-  std::vector<std::uint8_t> vertex_owners;
-  std::vector<std::uint8_t> corner_flags;  // corner normals: whose face leaves its vertex's smooth cone
+  UninitializedVector<std::uint8_t> vertex_owners;        // written whole where it is read
+  UninitializedVector<std::uint8_t> corner_flags;  // corner normals: whose face leaves its vertex's smooth cone
+                                                   // (written whole where it is read)
 };
 
 // Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status
