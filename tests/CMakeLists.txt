@@ -18,6 +18,7 @@ add_executable(normals_tests
   normal_errors_test.cpp
   implicit_test.cpp
   orientation_weld_test.cpp
+  parallel_test.cpp
   surfaces_test.cpp
   vertex_normals_test.cpp
 )

@@ -1,11 +1,126 @@
 #include "parallel.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
 namespace normals::detail {
+namespace {
+
+// Threads started once and kept for the process: starting one per call took ~50-100 us, which a small mesh's
+// whole pass does not repay. Waking a sleeping one costs about as much on the hypervisors measured, so after
+// a job each pool thread, and the caller waiting for them, spins a little (spin_budget) before sleeping: the
+// loops of one computation follow one another closely. One caller at a time: a call while the pool is busy
+// (from another thread, or nested inside a job) gets threads of its own, as before the pool.
+class WorkerPool {
+ public:
+  static WorkerPool& instance() {
+    static WorkerPool pool;
+    return pool;
+  }
+
+  ~WorkerPool() {
+    if (::getpid() != process_) {  // a forked child: it has none of the threads, only their handles
+      for (std::thread& t : threads_) t.detach();
+      return;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+
+  // Runs job(w) for every w in [0, workers), w = 0 on the calling thread; false (nothing run) when busy.
+  // job must not throw.
+  bool run(int workers, const std::function<void(int)>& job) {
+    if (::getpid() != process_) return false;  // forked: the pool's threads stayed in the parent
+    bool idle = false;
+    if (!busy_.compare_exchange_strong(idle, true)) return false;
+    struct Release {
+      std::atomic<bool>& busy;
+      ~Release() { busy = false; }
+    } release{busy_};
+    {
+      std::lock_guard lock(mutex_);
+      while (static_cast<int>(threads_.size()) < workers - 1) {
+        const int index = static_cast<int>(threads_.size()) + 1;
+        threads_.emplace_back([this, index] { serve(index); });
+      }
+      job_ = &job;
+      wanted_ = workers;
+      remaining_ = workers - 1;
+      ++generation_;
+    }
+    wake_.notify_all();
+    job(0);
+    spin_until([&] { return remaining_ == 0; });
+    std::unique_lock lock(mutex_);
+    done_.wait(lock, [&] { return remaining_ == 0; });
+    return true;
+  }
+
+ private:
+  static constexpr std::chrono::microseconds spin_budget{100};
+
+  template <class Ready>
+  static void spin_until(const Ready& ready) {
+    const auto until = std::chrono::steady_clock::now() + spin_budget;
+    for (int i = 1; !ready(); ++i) {
+      __builtin_ia32_pause();
+      if (i % 64 == 0 && std::chrono::steady_clock::now() > until) return;
+    }
+  }
+
+  void serve(int index) {
+    unsigned seen = 0;
+    for (;;) {
+      spin_until([&] { return generation_ != seen || stopping_; });
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return generation_ != seen || stopping_; });
+      if (stopping_) return;
+      seen = generation_;
+      if (index >= wanted_) continue;
+      const std::function<void(int)>* job = job_;
+      lock.unlock();
+      (*job)(index);
+      if (remaining_.fetch_sub(1) == 1) {
+        std::lock_guard done_lock(mutex_);
+        done_.notify_one();
+      }
+    }
+  }
+
+  // Written under mutex_; the atomics are also read while spinning.
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::vector<std::thread> threads_;  // pool thread i - 1 runs worker i
+  const std::function<void(int)>* job_ = nullptr;
+  int wanted_ = 0;                       // workers of the current job
+  std::atomic<int> remaining_{0};        // its pool workers not yet done
+  std::atomic<unsigned> generation_{0};  // one more per job
+  std::atomic<bool> stopping_{false};
+  std::atomic<bool> busy_{false};
+  const pid_t process_ = ::getpid();
+};
+
+// Threads of this call's own, for a call made while the pool is busy.
+void run_on_own_threads(int workers, const std::function<void(int)>& job) {
+  std::vector<std::thread> threads;
+  for (int w = 1; w < workers; ++w) threads.emplace_back([&job, w] { job(w); });
+  job(0);
+  for (std::thread& t : threads) t.join();
+}
+
+}  // namespace
 
 int resolve_thread_count(int requested, std::size_t count, std::size_t min_chunk) {
   int threads = requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -21,26 +136,17 @@ void parallel_for(std::size_t count, int threads, std::size_t min_chunk,
     if (count > 0) body(0, 0, count);
     return;
   }
-  std::vector<std::thread> pool;
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
   const std::size_t chunk = (count + static_cast<std::size_t>(workers) - 1) / static_cast<std::size_t>(workers);
-  for (int w = 1; w < workers; ++w) {
+  const std::function<void(int)> job = [&](int w) {
     const std::size_t begin = std::min(count, chunk * static_cast<std::size_t>(w));
-    const std::size_t end = std::min(count, begin + chunk);
-    pool.emplace_back([&, w, begin, end] {
-      try {
-        body(w, begin, end);
-      } catch (...) {
-        errors[static_cast<std::size_t>(w)] = std::current_exception();
-      }
-    });
-  }
-  try {
-    body(0, 0, std::min(count, chunk));
-  } catch (...) {
-    errors[0] = std::current_exception();
-  }
-  for (auto& t : pool) t.join();
+    try {
+      body(w, begin, std::min(count, begin + chunk));
+    } catch (...) {
+      errors[static_cast<std::size_t>(w)] = std::current_exception();
+    }
+  };
+  if (!WorkerPool::instance().run(workers, job)) run_on_own_threads(workers, job);
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
 }

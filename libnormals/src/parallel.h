@@ -13,12 +13,14 @@ int resolve_thread_count(int requested, std::size_t count, std::size_t min_chunk
 
 constexpr int max_workers = 64;
 
-// Items per worker below which another thread costs more than it saves for the light per-item work of the
-// fast paths (starting one takes ~50-100 us on the machines measured; a face or vertex takes ~10-40 ns).
-constexpr std::size_t light_items_per_worker = std::size_t{1} << 16;
+// Items per worker below which another worker costs more than it saves for the light per-item work of the
+// fast paths: a face or vertex takes ~10-40 ns, and handing a range to a pool thread ~5-100 us (more when it
+// has gone to sleep; starting a thread, before the pool, took ~50-100 us and needed 1 << 16).
+constexpr std::size_t light_items_per_worker = std::size_t{1} << 13;
 
 // Calls body(worker, begin, end) on contiguous ranges covering [0, count), on up to `threads` workers
-// (at most max_workers); worker is in [0, workers) and names each range once.
+// (at most max_workers); worker is in [0, workers) and names each range once. Worker 0 is the calling thread,
+// the others a pool's that lasts for the process; body may itself call parallel_for.
 void parallel_for(std::size_t count, int threads, std::size_t min_chunk,
                   const std::function<void(int, std::size_t, std::size_t)>& body);
 

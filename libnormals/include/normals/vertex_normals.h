@@ -63,9 +63,9 @@ struct NormalsWorkspace {
   UninitializedVector<std::array<double, 4>> face_terms;   // written whole by the face pass
   UninitializedVector<double> corner_weights;              // written whole by the face pass
   UninitializedVector<std::array<double, 4>> vertex_sums;  // cleared by the workers that sum into it
-  UninitializedVector<std::uint8_t> vertex_owners;        // written whole where it is read
-  UninitializedVector<std::uint8_t> corner_flags;  // corner normals: whose face leaves its vertex's smooth cone
-                                                   // (written whole where it is read)
+  UninitializedVector<std::uint8_t> vertex_owners;         // written whole where it is read
+  UninitializedVector<std::uint8_t> corner_flags;          // corner normals: whose face leaves its vertex's smooth cone
+                                                           // (written whole where it is read)
 };
 
 // Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status
