@@ -1,6 +1,6 @@
 // The loop every parallel pass goes through: each index once, on the workers asked for, from any caller.
-#include "parallel.h"
-
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <numeric>
@@ -8,8 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <sys/wait.h>
+#include "parallel.h"
 
 namespace normals::detail {
 namespace {

@@ -533,14 +533,14 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     });
   } else {
     check_structure(mesh, "per_corner_normals");
+    report.degenerate_faces =
+        detail::compute_face_terms(mesh, options.weighting, options.threads, scratch).degenerate_faces;
     // A vertex's first face is its first adjacency entry's: entries are in face order.
     const auto first_face = [&](std::size_t v) {
       return adjacency.offsets[v] == adjacency.offsets[v + 1] ? static_cast<Index>(mesh.face_count())
                                                               : adjacency.faces[adjacency.offsets[v]];
     };
-    report.degenerate_faces =
-        detail::sum_vertex_terms_keeping_face_terms(mesh, first_face, options.weighting, options.threads, scratch)
-            .degenerate_faces;
+    detail::accumulate_vertex_terms(mesh, first_face, options.weighting, options.threads, scratch);
     sums = scratch.vertex_sums;
     // smooth_ring: only without marks or smoothing groups (which can make a smooth-looking edge sharp), for a
     // crease above zero, and with an adjacency that knows its closed rings.

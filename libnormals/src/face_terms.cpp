@@ -162,6 +162,25 @@ std::size_t face_terms_range(const MeshView<T>& mesh, std::size_t begin, std::si
       mesh.face_offsets, begin, end, fast, [&](std::size_t f) { return std::isnan(out.term(f)[0]); }, careful);
 }
 
+template <class T, Weighting W>
+FaceTermsSummary face_terms(const MeshView<T>& mesh, int threads, NormalsWorkspace& workspace) {
+  const std::size_t faces = mesh.face_count();
+  resize_huge(workspace.face_terms, faces);
+  if constexpr (W == Weighting::angle) resize_huge(workspace.face_scalars, faces);
+  if constexpr (W == Weighting::angle || W == Weighting::max)
+    resize_huge(workspace.corner_weights, mesh.corner_count());
+  std::size_t degenerate[max_workers] = {};
+  constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
+  const TermsOut out{workspace.face_terms, workspace.face_scalars,
+                     weighted ? std::span<double>(workspace.corner_weights) : std::span<double>()};
+  parallel_for(faces, threads, 1 << 14, [&](int worker, std::size_t begin, std::size_t end) {
+    degenerate[worker] = face_terms_range<T, W>(mesh, begin, end, out);
+  });
+  FaceTermsSummary summary;
+  for (const std::size_t d : degenerate) summary.degenerate_faces += d;
+  return summary;
+}
+
 // Four doubles as one value (a GCC/clang vector extension), so that a term is added to a sum by one vector
 // instruction where the machine has one: consecutive faces share vertices, so the additions to one sum form a
 // chain through memory, and four scalar chains are four times as long. The results are those of the scalar
@@ -223,15 +242,15 @@ void with_scatter_flags(const MeshView<T>& mesh, Weighting weighting, const Run&
 }
 
 // The one scatter: every vertex's terms summed in the order of its corners, by walking blocks of faces in
-// order, each block's terms and weights computed into buffers by face_terms_range (so that no per-corner array
-// is stored, and the bits are those of any other range of faces). With keep_terms each worker also copies the
-// terms of the faces of its share into workspace.face_terms, walking every block of its share for that.
-// Vertex v belongs to the worker whose share of the face array holds v's first face, so that on a mesh whose
-// faces are in any spatial order the workers mostly walk their own shares; a block touching two workers'
-// vertices is walked by both. Degenerate faces are counted by the owner of their first corner's vertex.
+// order. The terms are the stored ones (`stored`: compute_face_terms's, for corner normals) or, so that no
+// per-face array is stored (vertex normals), computed block by block into buffers with the same code
+// (face_terms_range), so the same bits. Vertex v belongs to the worker whose share of the face array holds v's
+// first face, so that on a mesh whose faces are in any spatial order the workers mostly walk their own shares;
+// a block touching two workers' vertices is walked by both. Computing, degenerate faces are counted by the
+// owner of their first corner's vertex.
 template <class T, Weighting W>
 FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_face, int threads,
-                              NormalsWorkspace& workspace, bool keep_terms) {
+                              NormalsWorkspace& workspace, bool stored) {
   constexpr std::size_t block = 512;
   constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
   const std::size_t faces = mesh.face_count();
@@ -257,39 +276,41 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
       }
     });
   }
-  if (keep_terms) resize_huge(workspace.face_terms, faces);
   std::size_t degenerate[max_workers] = {};
   parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int worker, std::size_t, std::size_t) {
     const auto me = static_cast<std::uint8_t>(worker);
     const auto owns = [&](Index v) { return workers == 1 || owner[v] == me; };
     const Index* indices = mesh.face_indices.data();
-    std::vector<FaceTerm> terms(block);
-    std::vector<double> sines(W == Weighting::angle ? block : 0);
+    std::vector<FaceTerm> terms(stored ? 0 : block);
+    std::vector<double> sines(W == Weighting::angle && !stored ? block : 0);
     std::vector<double> weights;
     std::size_t local_degenerate = 0;
     // A vertex's first face is its smallest, so no face before this worker's share has one of its vertices.
     const std::size_t share_begin = faces * static_cast<std::size_t>(worker) / static_cast<std::size_t>(workers);
-    const std::size_t share_end = faces * static_cast<std::size_t>(worker + 1) / static_cast<std::size_t>(workers);
     const auto walk = [&](auto weighted_tag, auto size_tag) {
       for (std::size_t begin = share_begin / block * block; begin < faces; begin += block) {
         const std::size_t end = std::min(faces, begin + block);
         const Index corner_begin = mesh.face_offsets[begin];
         const Index corner_end = mesh.face_offsets[end];
-        const bool keeps = keep_terms && begin < share_end;  // faces of its share to copy out
-        bool touches = workers == 1 || keeps;
+        bool touches = workers == 1;
         for (Index c = corner_begin; c < corner_end && !touches; ++c) touches = owns(indices[c]);
         if (!touches) continue;
-        if (weighted) weights.resize(corner_end - corner_begin);
-        face_terms_range<T, W>(mesh, begin, end, TermsOut{terms, sines, weights, begin, corner_begin});
-        if (keeps)
-          std::copy(terms.begin() + static_cast<std::ptrdiff_t>(std::max(begin, share_begin) - begin),
-                    terms.begin() + static_cast<std::ptrdiff_t>(std::min(end, share_end) - begin),
-                    workspace.face_terms.begin() + static_cast<std::ptrdiff_t>(std::max(begin, share_begin)));
+        // The block's terms and weights, and the corner its weights start at.
+        const FaceTerm* block_terms = workspace.face_terms.data() + begin;
+        const double* block_weights = workspace.corner_weights.data();
+        Index weight_base = 0;
+        if (!stored) {
+          if (weighted) weights.resize(corner_end - corner_begin);
+          face_terms_range<T, W>(mesh, begin, end, TermsOut{terms, sines, weights, begin, corner_begin});
+          block_terms = terms.data();
+          block_weights = weights.data();
+          weight_base = corner_begin;
+        }
         for (std::size_t f = begin; f < end; ++f) {
-          const FaceTerm& term = terms[f - begin];
-          local_degenerate += term[3] == 0 && owns(indices[mesh.face_offsets[f]]);
+          const FaceTerm& term = block_terms[f - begin];
+          if (!stored) local_degenerate += term[3] == 0 && owns(indices[mesh.face_offsets[f]]);
           scatter_face<decltype(weighted_tag)::value, decltype(size_tag)::value>(
-              f, term, weights.data(), corner_begin, mesh.face_offsets, indices, owns, workspace.vertex_sums.data());
+              f, term, block_weights, weight_base, mesh.face_offsets, indices, owns, workspace.vertex_sums.data());
         }
       }
     };
@@ -303,13 +324,12 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
 
 template <class T>
 FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting, int threads,
-                              NormalsWorkspace& workspace, bool keep_terms) {
+                              NormalsWorkspace& workspace, bool stored) {
   switch (weighting) {
-    case Weighting::uniform:
-      return scatter_sums<T, Weighting::uniform>(mesh, first_face, threads, workspace, keep_terms);
-    case Weighting::area: return scatter_sums<T, Weighting::area>(mesh, first_face, threads, workspace, keep_terms);
-    case Weighting::angle: return scatter_sums<T, Weighting::angle>(mesh, first_face, threads, workspace, keep_terms);
-    case Weighting::max: return scatter_sums<T, Weighting::max>(mesh, first_face, threads, workspace, keep_terms);
+    case Weighting::uniform: return scatter_sums<T, Weighting::uniform>(mesh, first_face, threads, workspace, stored);
+    case Weighting::area: return scatter_sums<T, Weighting::area>(mesh, first_face, threads, workspace, stored);
+    case Weighting::angle: return scatter_sums<T, Weighting::angle>(mesh, first_face, threads, workspace, stored);
+    case Weighting::max: return scatter_sums<T, Weighting::max>(mesh, first_face, threads, workspace, stored);
     case Weighting::quadric:
     case Weighting::jet:
     case Weighting::automatic: break;
@@ -317,18 +337,13 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
   throw std::logic_error("scatter_sums: a fit has no per-corner terms");
 }
 
-// One face's corner weights, by the face pass itself: a single face's bits are those it has in any range.
-template <class T, Weighting W>
-void face_corner_weights(const MeshView<T>& mesh, Index face, std::vector<double>& weights) {
-  const Index first = mesh.face_offsets[face];
-  weights.resize(mesh.face_offsets[face + 1] - first);
-  FaceTerm term;
-  double sine;
-  face_terms_range<T, W>(mesh, face, face + 1,
-                         TermsOut{std::span(&term, 1), std::span(&sine, 1), weights, face, first});
-}
-
 }  // namespace
+
+template <class T>
+void accumulate_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting, int threads,
+                             NormalsWorkspace& workspace) {
+  scatter_sums(mesh, first_face, weighting, threads, workspace, true);
+}
 
 template <class T>
 FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting,
@@ -337,29 +352,26 @@ FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& firs
 }
 
 template <class T>
-FaceTermsSummary sum_vertex_terms_keeping_face_terms(const MeshView<T>& mesh, const FirstFace& first_face,
-                                                     Weighting weighting, int threads, NormalsWorkspace& workspace) {
-  return scatter_sums(mesh, first_face, weighting, threads, workspace, true);
-}
-
-template <class T>
-void face_corner_weights(const MeshView<T>& mesh, Weighting weighting, Index face, std::vector<double>& weights) {
+FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting, int threads,
+                                    NormalsWorkspace& workspace) {
   switch (weighting) {
-    case Weighting::angle: return face_corner_weights<T, Weighting::angle>(mesh, face, weights);
-    case Weighting::max: return face_corner_weights<T, Weighting::max>(mesh, face, weights);
-    default: throw std::logic_error("face_corner_weights: only angle and max weights have corner weights");
+    case Weighting::uniform: return face_terms<T, Weighting::uniform>(mesh, threads, workspace);
+    case Weighting::area: return face_terms<T, Weighting::area>(mesh, threads, workspace);
+    case Weighting::angle: return face_terms<T, Weighting::angle>(mesh, threads, workspace);
+    case Weighting::max: return face_terms<T, Weighting::max>(mesh, threads, workspace);
+    case Weighting::quadric:
+    case Weighting::jet:
+    case Weighting::automatic: break;
   }
+  throw std::logic_error("compute_face_terms: a fit has no per-corner terms");
 }
 
+template FaceTermsSummary compute_face_terms(const MeshView<float>&, Weighting, int, NormalsWorkspace&);
+template FaceTermsSummary compute_face_terms(const MeshView<double>&, Weighting, int, NormalsWorkspace&);
+template void accumulate_vertex_terms(const MeshView<float>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
+template void accumulate_vertex_terms(const MeshView<double>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
 template FaceTermsSummary sum_vertex_terms(const MeshView<float>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
 template FaceTermsSummary sum_vertex_terms(const MeshView<double>&, const FirstFace&, Weighting, int,
                                            NormalsWorkspace&);
-
-template FaceTermsSummary sum_vertex_terms_keeping_face_terms(const MeshView<float>&, const FirstFace&, Weighting, int,
-                                                              NormalsWorkspace&);
-template FaceTermsSummary sum_vertex_terms_keeping_face_terms(const MeshView<double>&, const FirstFace&, Weighting, int,
-                                                              NormalsWorkspace&);
-template void face_corner_weights(const MeshView<float>&, Weighting, Index, std::vector<double>&);
-template void face_corner_weights(const MeshView<double>&, Weighting, Index, std::vector<double>&);
 
 }  // namespace normals::detail

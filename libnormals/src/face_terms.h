@@ -23,7 +23,6 @@
 #include <functional>
 #include <limits>
 #include <span>
-#include <vector>
 
 #include "fan_gatherer.h"
 #include "normals/vertex_normals.h"
@@ -38,30 +37,30 @@ struct FaceTermsSummary {
   std::size_t degenerate_faces = 0;
 };
 
+// Fills workspace.face_terms (one per face) and, for angle and max, workspace.corner_weights (one per
+// corner). Preconditions: check_structure(mesh), weighting is not quadric.
+template <class T>
+FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting, int threads,
+                                    NormalsWorkspace& workspace);
+
 // first_face(v): the smallest face with a corner at v (anything >= the face count for none), which decides
 // the worker that owns v.
 using FirstFace = std::function<Index(std::size_t v)>;
 
-// Sums every vertex's terms in the order of its corners (the adjacency's order, so the sums are the
-// gather's, bit for bit) into workspace.vertex_sums, walking the faces in order: faces near in the file share
-// vertices, while the faces around one vertex are scattered over the face array. The face pass and the
-// scatter are fused over blocks of faces, so that no per-corner array is stored. The order of additions is the
-// same for any thread count. Returns the degenerate faces. Preconditions: check_structure(mesh), weighting is
-// not a fit.
+// Sums every vertex's stored terms (compute_face_terms's) in the order of its corners (the adjacency's order,
+// so the sums are the gather's, bit for bit) into workspace.vertex_sums, walking the faces in order: faces near
+// in the file share vertices, while the faces around one vertex are scattered over the face array. The order of
+// additions is the same for any thread count.
+template <class T>
+void accumulate_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting, int threads,
+                             NormalsWorkspace& workspace);
+
+// The same sums, bit for bit, without storing any per-face array: the face pass and the same scatter fused
+// over blocks of faces (what vertex normals need; corner normals keep the terms for their fans). Returns what
+// compute_face_terms would.
 template <class T>
 FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting,
                                   int threads, NormalsWorkspace& workspace);
-
-// The same, also leaving each face's term in workspace.face_terms (what corner normals read for the crease
-// test and their fans).
-template <class T>
-FaceTermsSummary sum_vertex_terms_keeping_face_terms(const MeshView<T>& mesh, const FirstFace& first_face,
-                                                     Weighting weighting, int threads, NormalsWorkspace& workspace);
-
-// Face `face`'s corner weights (angle or max weighting), one per corner from its first, as the sums above
-// weight them, bit for bit: computed again where a fan needs them, rather than stored for every corner.
-template <class T>
-void face_corner_weights(const MeshView<T>& mesh, Weighting weighting, Index face, std::vector<double>& weights);
 
 // Whether a vertex's or fan's sum of terms (with the sum of their 1-norms in sum[3]) over `entries` corners is
 // plainly nonzero, so that its direction is the normal (see the top of this file). A single corner always
@@ -70,35 +69,29 @@ inline bool plainly_nonzero(const FaceTerm& sum, std::size_t entries) {
   return plainly_nonzero(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2], sum[3], entries) != 0;
 }
 
-// Fans from the kept face terms (sum_vertex_terms_keeping_face_terms), their corner weights computed again
-// face by face.
 template <class T>
 class TermGatherer {
  public:
   TermGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting,
                const NormalsWorkspace& workspace)
-      : mesh_(mesh),
-        adjacency_(adjacency),
-        weighting_(weighting),
+      : adjacency_(adjacency),
         terms_(workspace.face_terms),
-        weighted_(weighting == Weighting::angle || weighting == Weighting::max),
+        weights_(weighting == Weighting::angle || weighting == Weighting::max
+                     ? std::span<const double>(workspace.corner_weights)
+                     : std::span<const double>()),
         unit_terms_(weighting == Weighting::uniform || weighting == Weighting::angle),
         careful_(mesh, adjacency, weighting, RecomputedFaces<T>{&mesh}) {}
 
   template <class Entries>
   VertexResult fan(const Entries& entries) {
     if (entries.size() == 1) return single(*entries.begin());
-    // The additions of sum_vertex_terms, in the same order, so a whole vertex's fan is its normal.
+    // The additions of accumulate_vertex_terms, in the same order, so a whole vertex's fan is its normal.
     FaceTerm sum{};
     for (const Index i : entries) {
       const FaceTerm& term = terms_[adjacency_.faces[i]];
       if (term[3] == 0) continue;  // degenerate face: contributes nothing
-      if (!weighted_) {
-        for (int k = 0; k < 4; ++k) sum[k] += term[k];
-        continue;
-      }
-      const double w = weight(i);
-      for (int k = 0; k < 4; ++k) sum[k] += w * term[k];
+      const double w = weights_.empty() ? 1.0 : weights_[adjacency_.corners[i]];
+      for (int k = 0; k < 4; ++k) sum[k] += weights_.empty() ? term[k] : w * term[k];
     }
     if (plainly_nonzero(sum, entries.size()))
       return {normalized_or_zero(Vec3d{sum[0], sum[1], sum[2]}), NormalStatus::ok};
@@ -106,11 +99,12 @@ class TermGatherer {
   }
 
   // A fan of one corner (a crease corner, the tip of a boundary): its face's normal as it is, the careful
-  // path's answer for a face with a positive weight.
+  // path's answer for a face with a positive weight, without recomputing the corner weight.
   VertexResult single(Index entry) {
     const Index face = adjacency_.faces[entry];
     const FaceTerm& term = terms_[face];
-    if (!(term[3] > 0 && term[3] < std::numeric_limits<double>::infinity() && (!weighted_ || weight(entry) > 0)))
+    const double weight = weights_.empty() ? 1.0 : weights_[adjacency_.corners[entry]];
+    if (!(term[3] > 0 && term[3] < std::numeric_limits<double>::infinity() && weight > 0))
       return careful_.fan(IndexRange{entry, entry + 1});
     // Uniform and angle terms are the unit normal itself; area and Max terms are multiples of it.
     if (unit_terms_) return {{term[0], term[1], term[2]}, NormalStatus::ok};
@@ -126,26 +120,11 @@ class TermGatherer {
   }
 
  private:
-  // The weight of an adjacency entry's corner; its face's weights are computed once for consecutive entries of
-  // the same face.
-  double weight(Index entry) {
-    const Index face = adjacency_.faces[entry];
-    if (face != weights_face_) {
-      face_corner_weights(mesh_, weighting_, face, face_weights_);
-      weights_face_ = face;
-    }
-    return face_weights_[adjacency_.corners[entry] - mesh_.face_offsets[face]];
-  }
-
-  const MeshView<T>& mesh_;
   const VertexCorners& adjacency_;
-  Weighting weighting_;
   std::span<const FaceTerm> terms_;
-  bool weighted_;
+  std::span<const double> weights_;
   bool unit_terms_;
   FanGatherer<T, RecomputedFaces<T>> careful_;
-  std::vector<double> face_weights_;  // face weights_face_'s, from its first corner
-  Index weights_face_ = std::numeric_limits<Index>::max();
 };
 
 }  // namespace normals::detail

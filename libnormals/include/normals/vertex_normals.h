@@ -61,6 +61,7 @@ struct NormalsWorkspace {
   std::vector<Vec3d> face_vectors;
   UninitializedVector<double> face_scalars;                // written whole by the face pass
   UninitializedVector<std::array<double, 4>> face_terms;   // written whole by the face pass
+  UninitializedVector<double> corner_weights;              // written whole by the face pass
   UninitializedVector<std::array<double, 4>> vertex_sums;  // cleared by the workers that sum into it
   UninitializedVector<std::uint8_t> vertex_owners;         // written whole where it is read
   UninitializedVector<std::uint8_t> corner_flags;          // corner normals: whose face leaves its vertex's smooth cone
