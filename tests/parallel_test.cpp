@@ -1,6 +1,6 @@
 // The loop every parallel pass goes through: each index once, on the workers asked for, from any caller.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
+#include "parallel.h"
+
 #include <unistd.h>
 
 #include <numeric>
@@ -8,7 +8,8 @@
 #include <thread>
 #include <vector>
 
-#include "parallel.h"
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 
 namespace normals::detail {
 namespace {

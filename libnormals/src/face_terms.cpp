@@ -255,10 +255,7 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
   constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
   const std::size_t faces = mesh.face_count();
   const std::size_t vertices = mesh.vertex_count();
-  // More faces per worker than a plain loop needs: blocks at a share's edge are walked by both workers and
-  // each worker scans the blocks past its share for vertices of its own (measured: two workers on an
-  // 88k-face mesh took 1.2-1.5x the time of one).
-  const int workers = resolve_thread_count(threads, faces, std::size_t{1} << 16);
+  const int workers = resolve_thread_count(threads, faces, scatter_items_per_worker);
   UninitializedVector<std::uint8_t>& owner = workspace.vertex_owners;
   owner.resize(workers > 1 ? vertices : 0);
   if (workers == 1) {

@@ -43,6 +43,11 @@ template <class T>
 FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting, int threads,
                                     NormalsWorkspace& workspace);
 
+// Faces per worker from which the scatter below splits, more than a plain loop needs: blocks at a share's edge
+// are walked by both workers and each worker scans the blocks past its share for vertices of its own
+// (measured: two workers on an 88k-face mesh took 1.2-1.5x the time of one).
+constexpr std::size_t scatter_items_per_worker = std::size_t{1} << 16;
+
 // first_face(v): the smallest face with a corner at v (anything >= the face count for none), which decides
 // the worker that owns v.
 using FirstFace = std::function<Index(std::size_t v)>;
