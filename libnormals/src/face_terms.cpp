@@ -241,6 +241,31 @@ void with_scatter_flags(const MeshView<T>& mesh, Weighting weighting, const Run&
     triangles ? run(no{}, three{}) : run(no{}, any{});
 }
 
+// Whether splitting the scatter between `workers` pays. A worker walks every block holding one of its
+// vertices; on a mesh whose faces are in no spatial order a vertex's first face (the smallest of its faces)
+// lies nearly always in the first share, so the first worker walks (and, computing, computes) nearly every
+// block and two workers were 10-15% slower than one on a shuffled 655k mesh. Judged on the first 32 faces of
+// up to 64 blocks spread over the face array (on such a mesh each look-up of a vertex's first face is a cache
+// miss): it pays unless some worker would walk more than three quarters of them.
+template <class T>
+bool split_scatter_pays(const MeshView<T>& mesh, const FirstFace& first_face, int workers, std::size_t block) {
+  const std::size_t faces = mesh.face_count();
+  const std::size_t blocks = (faces + block - 1) / block;
+  const std::size_t samples = std::min<std::size_t>(64, blocks);
+  std::size_t walked[max_workers] = {};
+  for (std::size_t k = 0; k < samples; ++k) {
+    const std::size_t begin = blocks * k / samples * block;
+    const std::size_t end = std::min(faces, begin + 32);
+    std::uint64_t owners = 0;  // a bit per worker met (workers <= 64)
+    for (Index c = mesh.face_offsets[begin]; c < mesh.face_offsets[end]; ++c) {
+      const Index face = first_face(mesh.face_indices[c]);
+      owners |= std::uint64_t{1} << (std::size_t{face} * static_cast<std::size_t>(workers) / faces);
+    }
+    for (int w = 0; w < workers; ++w) walked[w] += (owners >> w) & 1;
+  }
+  return 4 * *std::max_element(walked, walked + workers) <= 3 * samples;
+}
+
 // The one scatter: every vertex's terms summed in the order of its corners, by walking blocks of faces in
 // order. The terms are the stored ones (`stored`: compute_face_terms's, for corner normals) or, so that no
 // per-face array is stored (vertex normals), computed block by block into buffers with the same code
@@ -255,7 +280,8 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
   constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
   const std::size_t faces = mesh.face_count();
   const std::size_t vertices = mesh.vertex_count();
-  const int workers = resolve_thread_count(threads, faces, scatter_items_per_worker);
+  int workers = resolve_thread_count(threads, faces, scatter_items_per_worker);
+  if (workers > 1 && !split_scatter_pays(mesh, first_face, workers, block)) workers = 1;
   UninitializedVector<std::uint8_t>& owner = workspace.vertex_owners;
   owner.resize(workers > 1 ? vertices : 0);
   if (workers == 1) {
