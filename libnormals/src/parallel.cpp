@@ -17,8 +17,9 @@ namespace {
 // Threads started once and kept for the process: starting one per call took ~50-100 us, which a small mesh's
 // whole pass does not repay. Waking a sleeping one costs about as much on the hypervisors measured, so after
 // a job each pool thread, and the caller waiting for them, spins a little (spin_budget) before sleeping: the
-// loops of one computation follow one another closely. One caller at a time: a call while the pool is busy
-// (from another thread, or nested inside a job) gets threads of its own, as before the pool.
+// loops of one computation follow one another closely. Only as many threads spin as the machine has (with more
+// workers than that, a spinning one would take the time of the one doing the work). One caller at a time: a call while
+// the pool is busy (from another thread, or nested inside a job) gets threads of its own, as before the pool.
 class WorkerPool {
  public:
   static WorkerPool& instance() {
@@ -62,7 +63,7 @@ class WorkerPool {
     }
     wake_.notify_all();
     job(0);
-    spin_until([&] { return remaining_ == 0; });
+    if (workers <= hardware_threads_) spin_until([&] { return remaining_ == 0; });
     std::unique_lock lock(mutex_);
     done_.wait(lock, [&] { return remaining_ == 0; });
     return true;
@@ -83,7 +84,7 @@ class WorkerPool {
   void serve(int index) {
     unsigned seen = 0;
     for (;;) {
-      spin_until([&] { return generation_ != seen || stopping_; });
+      if (index < hardware_threads_) spin_until([&] { return generation_ != seen || stopping_; });
       std::unique_lock lock(mutex_);
       wake_.wait(lock, [&] { return generation_ != seen || stopping_; });
       if (stopping_) return;
@@ -110,6 +111,7 @@ class WorkerPool {
   std::atomic<bool> stopping_{false};
   std::atomic<bool> busy_{false};
   const pid_t process_ = ::getpid();
+  const int hardware_threads_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
 
 // Threads of this call's own, for a call made while the pool is busy.
