@@ -3,45 +3,46 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <tuple>
 #include <vector>
 
 namespace normals::detail {
 namespace {
 
-// Solves the symmetric positive definite system m x = r (n unknowns) by Cholesky, from m's lower triangle
-// (its entries below the diagonal become the factor's, whose diagonal is kept as reciprocals apart; the upper
-// triangle is never read); false when a pivot falls below `relative` of the largest diagonal entry (the points
-// do not determine the model). Each column is scaled by the reciprocal of its pivot's root, computed once: a
-// division per entry was the solve's critical path.
-template <int n>
-bool solve_normal_equations(std::array<std::array<double, n>, n>& m, const std::array<double, n>& r,
+// Solves the symmetric positive definite system m x = r (n unknowns) for its last `solved` unknowns (the fits
+// need only their slopes, which their bases put last; the quartic model needs all) by an L D L^T factorization
+// of m's lower triangle (the upper triangle is never read); false when a pivot falls below `relative` of the
+// largest diagonal entry (the points do not determine the model). r is the factorization's row n, so that the
+// forward substitution runs beside it. Each pivot's chain from the one before is a reciprocal, a product and a
+// difference: a Cholesky factor's square root and scaled entries on that chain were a fifth of the jet's time.
+template <int n, int solved>
+bool solve_normal_equations(const std::array<std::array<double, n>, n>& m, const std::array<double, n>& r,
                             std::array<double, n>& x, double relative) {
   double largest = 0;
   for (int i = 0; i < n; ++i) largest = std::fmax(largest, m[i][i]);
   if (!(largest > 0)) return false;
-  std::array<double, n> inverse_root;
+  std::array<std::array<double, n>, n + 1> product;  // L[i][j] d[j]; row n: z, where L z = r
+  std::array<std::array<double, n>, n + 1> factor;   // L[i][j]; row n: D^-1 z
+  std::array<double, n> inverse;                     // 1 / d[j]
 #pragma GCC unroll 16  // whole (n is at most 14), so that the triangular loops' bounds are constants
   for (int j = 0; j < n; ++j) {
     double pivot = m[j][j];
-    for (int k = 0; k < j; ++k) pivot -= m[j][k] * m[j][k];
+    for (int k = 0; k < j; ++k) pivot -= (product[j][k] * product[j][k]) * inverse[k];
     if (!(pivot > relative * largest)) return false;
-    inverse_root[j] = 1 / std::sqrt(pivot);
-    for (int i = j + 1; i < n; ++i) {
-      double value = m[i][j];
-      for (int k = 0; k < j; ++k) value -= m[i][k] * m[j][k];
-      m[i][j] = value * inverse_root[j];
+    inverse[j] = 1 / pivot;
+    for (int i = j + 1; i <= n; ++i) {
+      double value = i < n ? m[i][j] : r[j];
+      for (int k = 0; k < j; ++k) value -= product[i][k] * factor[j][k];
+      product[i][j] = value;
+      factor[i][j] = value * inverse[j];
     }
   }
-  for (int i = 0; i < n; ++i) {  // forward: L y = r
-    double value = r[i];
-    for (int k = 0; k < i; ++k) value -= m[i][k] * x[k];
-    x[i] = value * inverse_root[i];
-  }
-  for (int i = n - 1; i >= 0; --i) {  // backward: L^T x = y
-    double value = x[i];
-    for (int k = i + 1; k < n; ++k) value -= m[k][i] * x[k];
-    x[i] = value * inverse_root[i];
+  for (int i = n - 1; i >= n - solved; --i) {  // backward: L^T x = D^-1 z
+    double value = factor[n][i];
+    for (int k = i + 1; k < n; ++k) value -= factor[k][i] * x[k];
+    x[i] = value;
   }
   return true;
 }
@@ -57,14 +58,23 @@ constexpr int graded_index(int a, int b) {
   return (a + b) * (a + b + 1) / 2 + b;
 }
 
-// The first `count` monomials of degree 1 on, in graded order: the jet's basis (9) and the quartic's (14, the
-// order of quartic_terms).
+// The first `count` monomials of degree 1 on, in graded order: the quartic's basis (14, the order of
+// quartic_terms).
 template <int count>
 constexpr std::array<BasisFunction, count> graded_monomials() {
   std::array<BasisFunction, count> basis{};
   int k = 0;
   for (int d = 1; k < count; ++d)
     for (int b = 0; b <= d && k < count; ++b) basis[k++] = {d - b, b};
+  return basis;
+}
+
+// The jet's basis: the monomials of degree 2 and 3, then the slopes x and y, last so that the solve stops
+// at them.
+constexpr std::array<BasisFunction, 9> cubic_basis() {
+  const std::array<BasisFunction, 9> graded = graded_monomials<9>();
+  std::array<BasisFunction, 9> basis{};
+  for (int k = 0; k < 9; ++k) basis[k] = graded[(k + 2) % 9];
   return basis;
 }
 
@@ -77,28 +87,84 @@ struct Moments {
   std::array<double, graded_index(0, degree + 1)> height{};
 };
 
+// Four points at a time, one per lane of a vector type (plain IEEE arithmetic per lane whatever the machine's
+// vector width, so the sums are the same bits everywhere): the moments were a seventh of the jet's time on one
+// lane, and the compiler does not vectorize them by itself.
+using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
+constexpr std::size_t lane_count = 4;
+
+Lanes load_lanes(const double* values) {
+  Lanes lanes;
+  std::memcpy(&lanes, values, sizeof(lanes));
+  return lanes;
+}
+
+// The neighbours in the local frame (tangent coordinates x, y and height z) in canonical order, one array per
+// coordinate, so that the moments load whole lanes; padded to whole lanes by points (1, 0, 0) of weight 0.
+// Storage on the stack for rings of up to 64 points; a larger one allocates. Not copyable: the arrays point
+// into it.
+class LocalPoints {
+ public:
+  explicit LocalPoints(std::size_t count) : count_(count), padded_((count + lane_count - 1) / lane_count * lane_count) {
+    double* base = small_.data();
+    if (arrays * padded_ > small_.size()) {
+      large_.resize(arrays * padded_);
+      base = large_.data();
+    }
+    for (int a = 0; a < arrays; ++a) array_[a] = base + a * padded_;
+    for (std::size_t k = 0; k < padded_; ++k) {
+      const bool inside = k < count;
+      if (!inside) x()[k] = 1, y()[k] = 0, z()[k] = 0;
+      present()[k] = inside ? 1.0 : 0.0;
+    }
+  }
+  LocalPoints(const LocalPoints&) = delete;
+  LocalPoints& operator=(const LocalPoints&) = delete;
+
+  std::size_t size() const { return count_; }
+  std::size_t padded_size() const { return padded_; }
+  double* x() const { return array_[0]; }
+  double* y() const { return array_[1]; }
+  double* z() const { return array_[2]; }
+  double* present() const { return array_[3]; }  // 1 for a point, 0 for padding
+
+ private:
+  static constexpr int arrays = 4;
+  std::size_t count_, padded_;
+  std::array<double, arrays * 64> small_;  // left uninitialized: every entry used is written
+  std::vector<double> large_;
+  std::array<double*, arrays> array_;
+};
+
 template <int degree>
-Moments<degree> moments_of(std::span<const Vec3d> local) {
+Moments<degree> moments_of(const LocalPoints& local) {
   constexpr int top = 2 * degree;
   Moments<degree> sums;
-  for (const Vec3d& q : local) {
-    std::array<double, top + 1> wx, y;  // w x^a and y^b
-    wx[0] = 1 / (q.x * q.x + q.y * q.y + q.z * q.z);
-    y[0] = 1;
+  std::array<Lanes, graded_index(0, top + 1)> weight{};  // lane l sums the points l, l + 4, l + 8, ...
+  std::array<Lanes, graded_index(0, degree + 1)> height{};
+  for (std::size_t first = 0; first < local.padded_size(); first += lane_count) {
+    const Lanes x = load_lanes(local.x() + first), y = load_lanes(local.y() + first);
+    const Lanes z = load_lanes(local.z() + first);
+    std::array<Lanes, top + 1> wx, yb;  // w x^a and y^b
+    wx[0] = load_lanes(local.present() + first) / (x * x + y * y + z * z);
+    yb[0] = Lanes{} + 1;
 #pragma GCC unroll 16
     for (int k = 1; k <= top; ++k) {
-      wx[k] = wx[k - 1] * q.x;
-      y[k] = y[k - 1] * q.y;
+      wx[k] = wx[k - 1] * x;
+      yb[k] = yb[k - 1] * y;
     }
 #pragma GCC unroll 16  // whole, with the loop below, so that every index is a constant
     for (int d = 0; d <= top; ++d)
 #pragma GCC unroll 16
       for (int b = 0; b <= d; ++b) {
-        const double term = wx[d - b] * y[b];
-        sums.weight[graded_index(d - b, b)] += term;
-        if (d <= degree) sums.height[graded_index(d - b, b)] += term * q.z;
+        const Lanes term = wx[d - b] * yb[b];
+        weight[graded_index(d - b, b)] += term;
+        if (d <= degree) height[graded_index(d - b, b)] += term * z;
       }
   }
+  const auto total = [](Lanes v) { return (v[0] + v[1]) + (v[2] + v[3]); };
+  for (std::size_t i = 0; i < weight.size(); ++i) sums.weight[i] = total(weight[i]);
+  for (std::size_t i = 0; i < height.size(); ++i) sums.height[i] = total(height[i]);
   return sums;
 }
 
@@ -128,12 +194,13 @@ constexpr MomentIndices<n> moment_indices(const std::array<BasisFunction, n>& ba
   return indices;
 }
 
-// The weighted least-squares fit of z by the n basis functions (polynomials of `degree` at most). The normal
+// The weighted least-squares fit of z by the n basis functions (polynomials of `degree` at most), its last
+// `solved` coefficients (the others of x are left as they were). The normal
 // equations are assembled from the points' moments: each entry sum w f_i f_j is a moment (or a sum of a few),
 // so a point costs one product per moment (28 for the cubic) instead of one per entry and point, summed as
 // independent accumulators rather than one chain of dependent additions per entry (a third of the jet's time).
-template <int n, int degree, std::array<BasisFunction, n> basis>
-bool fit(std::span<const Vec3d> local, std::array<double, n>& x, double relative_pivot = 1e-6) {
+template <int n, int degree, std::array<BasisFunction, n> basis, int solved = 2>
+bool fit(const LocalPoints& local, std::array<double, n>& x, double relative_pivot = 1e-6) {
   static constexpr MomentIndices<n> indices = moment_indices<n>(basis);
   const Moments<degree> sums = moments_of<degree>(local);
   std::array<std::array<double, n>, n> m;
@@ -151,28 +218,17 @@ bool fit(std::span<const Vec3d> local, std::array<double, n>& x, double relative
   }
   // 1e-6 by default: the normal equations square the condition number (here at most 1e6); beyond, the fit
   // is too sensitive to where the points happen to lie to be worth more than a lower-order one.
-  return solve_normal_equations<n>(m, r, x, relative_pivot);
+  return solve_normal_equations<n, solved>(m, r, x, relative_pivot);
 }
 
-// A canonical order (nearest first, ties by coordinates), so that the sums and the frame do not depend on the
-// order of faces or vertices in the input: the least-squares solve would amplify its rounding. Each point goes
-// straight to its rank among the squared lengths, counted branch-free (which of two lengths is smaller is as
-// unpredictable as the mesh, and a comparison sort's branches on it were a tenth of the jet's time); only
-// where two lengths tie do the coordinates decide, by a sort.
-void sort_canonically(std::span<Vec3d> points) {
-  constexpr std::size_t on_stack = 64;  // rings are smaller: a larger one allocates
-  const std::size_t n = points.size();
-  std::array<double, on_stack> small_lengths;
-  std::array<Vec3d, on_stack> small_copy;
-  std::vector<double> large_lengths(n > on_stack ? n : 0);
-  std::vector<Vec3d> large_copy(n > on_stack ? n : 0);
-  const std::span<double> lengths = n > on_stack ? std::span(large_lengths) : std::span(small_lengths).first(n);
-  const std::span<Vec3d> copy = n > on_stack ? std::span(large_copy) : std::span(small_copy).first(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3d& q = points[k];
-    lengths[k] = q.x * q.x + q.y * q.y + q.z * q.z;
-    copy[k] = q;
-  }
+// A canonical order of the scaled points d (nearest first, ties by coordinates), so that the sums and the
+// frame do not depend on the order of faces or vertices in the input: the least-squares solve would amplify
+// its rounding. Each point goes straight to its rank among the squared lengths, counted branch-free (which of
+// two lengths is smaller is as unpredictable as the mesh, and a comparison sort's branches on it were a tenth
+// of the jet's time); only where two lengths tie do the coordinates decide, by a sort. `lengths` holds each
+// point's squared length; `order` receives the indices of the points in canonical order.
+void canonical_order(std::span<const Vec3d> d, std::span<const double> lengths, std::span<std::uint32_t> order) {
+  const std::size_t n = d.size();
   std::size_t ties = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double length = lengths[i];
@@ -181,40 +237,60 @@ void sort_canonically(std::span<Vec3d> points) {
       rank += lengths[j] < length;
       equal += lengths[j] == length;
     }
-    ties += equal - 1;                     // itself
-    points[rank + (equal - 1)] = copy[i];  // unique when equal == 1; overwritten below otherwise
+    ties += equal - 1;                                          // itself
+    order[rank + (equal - 1)] = static_cast<std::uint32_t>(i);  // unique when equal == 1; sorted below otherwise
   }
   if (ties == 0) return;
-  std::copy(copy.begin(), copy.end(), points.begin());
-  std::sort(points.begin(), points.end(), [](const Vec3d& a, const Vec3d& b) {
-    const double la = a.x * a.x + a.y * a.y + a.z * a.z, lb = b.x * b.x + b.y * b.y + b.z * b.z;
-    return std::tie(la, a.z, a.x, a.y) < std::tie(lb, b.z, b.x, b.y);
+  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return std::tie(lengths[a], d[a].z, d[a].x, d[a].y) < std::tie(lengths[b], d[b].z, d[b].x, d[b].y);
   });
 }
 
 // The neighbours relative to p, times `scale`, in a canonical order and in the frame (t1, t2, n0) of the
-// estimate: false where the fit is ill-posed (fewer than 3 points, no extent, no tangent) or p is a sharp
-// feature.
-bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> local, Vec3d& t1, Vec3d& t2, double& scale) {
-  if (local.size() < 3) return false;
+// estimate, into `local` (as many points as neighbours): false where the fit is ill-posed (fewer than 3
+// points, no extent, no tangent) or p is a sharp feature. `neighbours` is scratch: overwritten.
+bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours, LocalPoints& local, Vec3d& t1, Vec3d& t2,
+                    double& scale) {
+  const std::size_t n = neighbours.size();
+  if (n < 3) return false;
   double extent = 0;
-  for (const Vec3d& q : local) {
+  for (const Vec3d& q : neighbours) {
     const double e = max_abs_component(q - p);
     extent = e > extent ? e : extent;  // std::fmax's answer (a NaN never wins), without its library call
   }
   if (!(extent > 0) || !std::isfinite(extent)) return false;
   // Exact power-of-two scale to extent in [0.5, 1): conditions the columns x^2 against x alike at every size.
   scale = std::ldexp(1.0, -std::ilogb(extent) - 1);
-  for (Vec3d& q : local) q = scale * (q - p);
-  sort_canonically(local);
+  constexpr std::size_t on_stack = 64;  // rings are smaller: a larger one allocates
+  double small_lengths[on_stack];
+  std::uint32_t small_order[on_stack];
+  std::vector<double> large_lengths(n > on_stack ? n : 0);
+  std::vector<std::uint32_t> large_order(n > on_stack ? n : 0);
+  const std::span<double> lengths = n > on_stack ? std::span(large_lengths) : std::span(small_lengths).first(n);
+  const std::span<std::uint32_t> order = n > on_stack ? std::span(large_order) : std::span(small_order).first(n);
+  for (Vec3d& q : neighbours) {
+    // Component by component: a Vec3d assembled on the stack was read back as one vector, a stalled load
+    // per point.
+    const double x = scale * (q.x - p.x), y = scale * (q.y - p.y), z = scale * (q.z - p.z);
+    q.x = x;
+    q.y = y;
+    q.z = z;
+    lengths[&q - neighbours.data()] = x * x + y * y + z * z;
+  }
+  canonical_order(neighbours, lengths, order);
   // Tangent t1 towards the nearest neighbour, so that the frame turns with the mesh.
-  t1 = normalized_or_zero(local[0] - dot(local[0], n0) * n0);
+  const Vec3d nearest = neighbours[order[0]];
+  t1 = normalized_or_zero(nearest - dot(nearest, n0) * n0);
   if (t1 == Vec3d{}) return false;
   t2 = cross(n0, t1);
-  for (Vec3d& d : local) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3d d = neighbours[order[k]];
     const double height = dot(d, n0);
     if (4 * height * height > dot(d, d)) return false;  // sin 30 degrees: a sharp feature
-    d = {dot(d, t1), dot(d, t2), height};
+    local.x()[k] = dot(d, t1);
+    local.y()[k] = dot(d, t2);
+    local.z()[k] = height;
   }
   return true;
 }
@@ -225,7 +301,7 @@ constexpr std::array<BasisFunction, 3> isotropic_quadric{{{2, 0, 0, 2}, {1, 0}, 
 
 // The quadric's slopes (dx, dy) at p from points in the local frame: the full quadric from five points, else
 // the isotropic one; false when neither is determined.
-bool quadric_slopes(std::span<const Vec3d> local, double& dx, double& dy) {
+bool quadric_slopes(const LocalPoints& local, double& dx, double& dy) {
   std::array<double, 5> full;
   if (local.size() >= 5 && fit<5, 2, full_quadric>(local, full)) {
     dx = full[3];
@@ -253,20 +329,22 @@ std::optional<Vec3d> tilted(Vec3d n0, Vec3d t1, Vec3d t2, double dx, double dy) 
 std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
   Vec3d t1, t2;
   double dx = 0, dy = 0, scale;
-  if (!to_local_frame(p, n0, neighbours, t1, t2, scale) || !quadric_slopes(neighbours, dx, dy)) return std::nullopt;
+  LocalPoints local(neighbours.size());
+  if (!to_local_frame(p, n0, neighbours, local, t1, t2, scale) || !quadric_slopes(local, dx, dy)) return std::nullopt;
   return tilted(n0, t1, t2, dx, dy);
 }
 
 std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
   Vec3d t1, t2;
   double scale;
-  if (!to_local_frame(p, n0, neighbours, t1, t2, scale)) return std::nullopt;
+  LocalPoints local(neighbours.size());
+  if (!to_local_frame(p, n0, neighbours, local, t1, t2, scale)) return std::nullopt;
   double dx = 0, dy = 0;
   std::array<double, 9> cubic;
-  if (neighbours.size() >= 12 && fit<9, 3, graded_monomials<9>()>(neighbours, cubic)) {
-    dx = cubic[0];
-    dy = cubic[1];
-  } else if (!quadric_slopes(neighbours, dx, dy)) {
+  if (local.size() >= 12 && fit<9, 3, cubic_basis()>(local, cubic)) {
+    dx = cubic[7];
+    dy = cubic[8];
+  } else if (!quadric_slopes(local, dx, dy)) {
     return std::nullopt;
   }
   return tilted(n0, t1, t2, dx, dy);
@@ -281,8 +359,10 @@ std::optional<QuarticModel> fit_quartic_model(Vec3d p, Vec3d n0, std::span<Vec3d
   QuarticModel model;
   model.p = p;
   model.n0 = n0;
-  if (neighbours.size() < 16 || !to_local_frame(p, n0, neighbours, model.t1, model.t2, model.scale) ||
-      !fit<14, 4, graded_monomials<14>()>(neighbours, model.coefficients, quartic_relative_pivot))
+  if (neighbours.size() < 16) return std::nullopt;
+  LocalPoints local(neighbours.size());
+  if (!to_local_frame(p, n0, neighbours, local, model.t1, model.t2, model.scale) ||
+      !fit<14, 4, graded_monomials<14>(), 14>(local, model.coefficients, quartic_relative_pivot))
     return std::nullopt;
   return model;
 }

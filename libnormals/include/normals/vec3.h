@@ -46,7 +46,8 @@ constexpr T max_abs_component(Vec3<T> a) {
   const T ax = std::fabs(a.x);
   const T ay = std::fabs(a.y);
   const T az = std::fabs(a.z);
-  return ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az);
+  const T axy = ax > ay ? ax : ay;  // the nested choice, written so that it compiles to max instructions
+  return axy > az ? axy : az;       // rather than to a branch on which component is largest
 }
 
 // Squared lengths of vectors whose largest component lies in [safe_low, safe_high] neither overflow nor
