@@ -1,6 +1,7 @@
 #include "normals/corner_normals.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -65,79 +66,90 @@ struct FanSink {
   }
 };
 
-// In a vertex sum's 1-norm slot (never negative): the vertex took CornerFans::smooth_ring, and the rest of
-// the slot is its normal.
-constexpr double smooth_ring_mark = -1;
+// In a vertex sum's 1-norm slot (never negative): the sum was plainly nonzero, and the rest of the slot is
+// its direction (normalize_vertex_sums).
+constexpr double unit_sum_mark = -1;
 
-// Per corner, 1 when its face's normal is further than half the crease angle from the direction of its
-// vertex's sum (or either is not plainly usable): where no corner of a vertex is, no two of its faces can be a
-// crease apart. Half the crease less 1e-9 radians, so that the rounding of this test and of
-// classify_interior_edge together cannot let through a face pair that the latter calls a crease. Walks the
-// corners in order; the directions are the term vectors (any length), compared without a square root.
-template <class T>
-void mark_outside_cone(const MeshView<T>& mesh, const NormalsWorkspace& workspace, double crease_degrees, int threads,
-                       std::span<std::uint8_t> outside) {
-  const double half = crease_degrees * std::numbers::pi / 360 - 1e-9;
-  detail::parallel_for(mesh.face_count(), threads, detail::light_items_per_worker,
+// Each plainly nonzero vertex sum replaced by its direction, marked (unit_sum_mark): normalized_or_zero's bits,
+// which inside plainly_nonzero's bounds divide by the plain length (scalar by scalar: a Vec3d built in memory
+// and reloaded whole stalls). The other sums stay as they are, for the full gather. Clears each vertex's
+// cone flag.
+void normalize_vertex_sums(std::span<const Index> offsets, std::span<std::array<double, 4>> sums,
+                           std::span<std::uint8_t> outside, int threads) {
+  detail::parallel_for(sums.size(), threads, detail::scatter_items_per_worker,
                        [&](int, std::size_t begin, std::size_t end) {
-                         // Plain pointers and the bound in locals: `outside` is bytes, which may alias
-                         // anything, so through the spans (or the closure) every store would reload the face's
-                         // term, the offsets, the arrays' addresses and the bound.
-                         const Index* offsets = mesh.face_offsets.data();
-                         const Index* indices = mesh.face_indices.data();
-                         const std::array<double, 4>* terms = workspace.face_terms.data();
-                         const std::array<double, 4>* sums = workspace.vertex_sums.data();
-                         std::uint8_t* marks = outside.data();
-                         const double cos_half_squared = std::cos(half) * std::cos(half);
-                         constexpr std::size_t ahead = 16;  // faces between asking for a vertex sum and using it
-                         for (std::size_t f = begin; f < end; ++f) {
-                           if (f + ahead < end)
-                             for (Index c = offsets[f + ahead]; c < offsets[f + ahead + 1]; ++c)
-                               __builtin_prefetch(&sums[indices[c]]);
-                           const double dx = terms[f][0], dy = terms[f][1], dz = terms[f][2];
-                           const double dd = dx * dx + dy * dy + dz * dz;
-                           const int zero = int{dx == 0} & int{dy == 0} & int{dz == 0};
-                           const int finite = int{std::isfinite(terms[f][3])};
-                           const Index first = offsets[f], last = offsets[f + 1];
-                           for (Index c = first; c < last; ++c) {
-                             const std::array<double, 4>& n = sums[indices[c]];
-                             const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-                             const double along = dx * n[0] + dy * n[1] + dz * n[2];
-                             // d . n >= |d| |n| cos(half), with cos(half) >= 0: squared where d . n > 0; a
-                             // degenerate face (a term exactly zero, as classify_interior_edge sees it) joins
-                             // any fan; a term too small or too large to square safely (whose direction the
-                             // full analysis sees unscaled or recomputes) or anything not finite is outside.
-                             // Branch-free (ints, not &&): the outcome is unpredictable only where it matters.
-                             const double bound = cos_half_squared * dd * nn;
-                             const double square = along * along;
-                             const int inside = zero | (int{along > 0} & int{square >= bound} &
-                                                        int{square < 0x1p+1000} & int{bound > 0x1p-1000} & finite);
-                             marks[c] = static_cast<std::uint8_t>(inside ^ 1);
+                         for (std::size_t v = begin; v < end; ++v) {
+                           std::array<double, 4>& s = sums[v];
+                           const double x = s[0], y = s[1], z = s[2];
+                           const double length_squared = x * x + y * y + z * z;
+                           if (detail::plainly_nonzero(length_squared, s[3], offsets[v + 1] - offsets[v])) {
+                             const double length = std::sqrt(length_squared);
+                             s = {x / length + 0.0, y / length + 0.0, z / length + 0.0, unit_sum_mark};
                            }
+                           outside[v] = 0;
                          }
                        });
 }
 
-// The corners of the vertices smooth_ring answered get their vertex's normal (or, indexed, its first fan),
-// walking the corners in order (the vertex pass would write them scattered over the corner array).
+// Where the vertex pass's smooth_ring will answer most corners: each corner whose vertex sum is a direction
+// gets it (or, indexed, its vertex's first fan), walking the corners in order, before the vertex pass
+// overwrites the corners of the vertices that do not take smooth_ring. With `crease_degrees` below 180, also
+// marks each such vertex with a face further than half the crease angle from its sum's direction (or whose
+// term is not plainly usable): where none is, no two of its faces can be a crease apart. Half the crease less
+// 1e-9 radians, so that the rounding of this test and of classify_interior_edge together cannot let through a
+// face pair that the latter calls a crease; the faces' directions are their term vectors (any length),
+// compared without a square root.
 template <class T>
-void write_smooth_rings(const MeshView<T>& mesh, std::span<const std::array<double, 4>> vertex_sums, int threads,
-                        std::span<Vec3<T>> corner_normals, std::span<Index> corner_fan,
-                        std::span<NormalStatus> corner_status) {
-  detail::parallel_for(mesh.corner_count(), threads, detail::light_items_per_worker,
-                       [&](int, std::size_t begin, std::size_t end) {
-                         constexpr std::size_t ahead = 48;  // corners between asking for a sum and using it
-                         for (std::size_t c = begin; c < end; ++c) {
-                           if (c + ahead < end) __builtin_prefetch(&vertex_sums[mesh.face_indices[c + ahead]]);
-                           const std::array<double, 4>& s = vertex_sums[mesh.face_indices[c]];
-                           if (s[3] != smooth_ring_mark) continue;
-                           if (corner_normals.empty())
-                             corner_fan[c] = mesh.face_indices[c];
-                           else
-                             corner_normals[c] = detail::from_double<T>(Vec3d{s[0], s[1], s[2]});
-                           if (!corner_status.empty()) corner_status[c] = NormalStatus::ok;
-                         }
-                       });
+void mark_cones_and_write_smooth(const MeshView<T>& mesh, const NormalsWorkspace& workspace, double crease_degrees,
+                                 int threads, std::span<std::uint8_t> outside, std::span<Vec3<T>> corner_normals,
+                                 std::span<Index> corner_fan, std::span<NormalStatus> corner_status) {
+  const double half = crease_degrees * std::numbers::pi / 360 - 1e-9;
+  const bool test = crease_degrees < 180;
+  detail::parallel_for(
+      mesh.face_count(), threads, detail::light_items_per_worker, [&](int, std::size_t begin, std::size_t end) {
+        // Plain pointers and the bound in locals: the byte arrays may alias anything, so through the spans (or the
+        // closure) every store would reload the face's term, the offsets, the arrays' addresses and the bound.
+        const Index* offsets = mesh.face_offsets.data();
+        const Index* indices = mesh.face_indices.data();
+        const std::array<double, 4>* terms = workspace.face_terms.data();
+        const std::array<double, 4>* sums = workspace.vertex_sums.data();
+        std::uint8_t* marks = outside.data();
+        Vec3<T>* normals = corner_normals.data();
+        Index* fans = corner_fan.data();
+        NormalStatus* status = corner_status.data();
+        const double cos_half_squared = std::cos(half) * std::cos(half);
+        constexpr std::size_t ahead = 16;  // faces between asking for a vertex sum and using it
+        for (std::size_t f = begin; f < end; ++f) {
+          if (f + ahead < end)
+            for (Index c = offsets[f + ahead]; c < offsets[f + ahead + 1]; ++c) __builtin_prefetch(&sums[indices[c]]);
+          const double dx = terms[f][0], dy = terms[f][1], dz = terms[f][2];
+          // d . n >= |d| cos(half) for the unit n of a marked sum, with cos(half) >= 0: squared where d . n > 0
+          // (|n|^2 is 1 to within 2 ulps: far inside the 1e-9 radians above). A degenerate face (a term exactly
+          // zero, as classify_interior_edge sees it) joins any fan; a term too small or too large to square safely
+          // (whose direction the full analysis sees unscaled or recomputes) or not finite is outside.
+          const double bound = cos_half_squared * (dx * dx + dy * dy + dz * dz);
+          const int zero = int{dx == 0} & int{dy == 0} & int{dz == 0};
+          const int usable = int{std::isfinite(terms[f][3])} & int{bound > 0x1p-1000} & int{bound < 0x1p+1000};
+          const Index first = offsets[f], last = offsets[f + 1];
+          for (Index c = first; c < last; ++c) {
+            const Index v = indices[c];
+            const std::array<double, 4>& n = sums[v];
+            if (n[3] != unit_sum_mark) continue;  // no smooth_ring: neither marked nor written
+            if (test) {
+              const double along = dx * n[0] + dy * n[1] + dz * n[2];
+              // Branch-free (ints, not &&) up to the mark, which is rare where it matters.
+              const int inside = zero | (usable & int{along > 0} & int{along * along >= bound});
+              // Relaxed: workers on faces around one vertex may all mark it, always with 1.
+              if (!inside) std::atomic_ref<std::uint8_t>(marks[v]).store(1, std::memory_order_relaxed);
+            }
+            if (normals)
+              normals[c] = detail::from_double<T>(Vec3d{n[0], n[1], n[2]});
+            else
+              fans[c] = v;
+            if (status) status[c] = NormalStatus::ok;
+          }
+        }
+      });
 }
 
 // Gatherer: detail::TermGatherer or detail::FanGatherer (fan() and direction()).
@@ -175,7 +187,7 @@ class CornerFans {
   }
 
   // `vertex_sums`: the accumulated sums of vertex normals' fast path (face_terms.h), or empty.
-  void vertex(Index v, Counts& counts, std::span<std::array<double, 4>> vertex_sums) {
+  void vertex(Index v, Counts& counts, std::span<const std::array<double, 4>> vertex_sums) {
     const Index begin = adjacency_.offsets[v];
     const Index end = adjacency_.offsets[v + 1];
     const Index k = end - begin;
@@ -228,28 +240,17 @@ class CornerFans {
   }
 
   // The commonest vertex, answered from the vertex sum without looking at its edges: a closed ring
-  // (VertexCorners::closed_ring) none of whose corners is outside_cone (mark_outside_cone), so that no two of
-  // its faces can be a crease apart. Then its corners form one fan whose gather is the vertex sum,
-  // and only that fan is counted (its edges are all smooth): what fast_vertex would find, without reading the
-  // faces' corners. The sum is replaced by the normal, marked (smooth_ring_mark in [3]), for
-  // write_smooth_rings to copy to the corners in corner order. Returns false (having changed nothing) for any
-  // other vertex.
-  bool smooth_ring(Index v, std::span<std::array<double, 4>> vertex_sums) {
+  // (VertexCorners::closed_ring) with a plainly nonzero sum and no face outside its cone
+  // (mark_cones_and_write_smooth), so that no two of its faces can be a crease apart. Then its corners form one
+  // fan whose gather is the vertex sum, and only that fan is counted (its edges are all smooth): what
+  // fast_vertex would find, without reading the faces' corners. Its corners already hold the normal
+  // (mark_cones_and_write_smooth); indexed, its first fan is set here. Returns false (having changed nothing)
+  // for any other vertex.
+  bool smooth_ring(Index v, std::span<const std::array<double, 4>> vertex_sums) {
     if (outside_cone_.empty() || !adjacency_.closed_ring[v]) return false;
-    const Index begin = adjacency_.offsets[v];
-    const Index end = adjacency_.offsets[v + 1];
-    if (!no_crease_)
-      for (Index i = begin; i < end; ++i)
-        if (outside_cone_[adjacency_.corners[i]]) return false;
-    // Scalar by scalar (a Vec3d built in memory and reloaded whole stalls): normalized_or_zero's bits, which
-    // inside plainly_nonzero's bounds divide by the plain length.
-    const double x = vertex_sums[v][0], y = vertex_sums[v][1], z = vertex_sums[v][2];
-    const double length_squared = x * x + y * y + z * z;
-    if (!detail::plainly_nonzero(length_squared, vertex_sums[v][3], end - begin)) return false;
-    const double length = std::sqrt(length_squared);
-    const double nx = x / length + 0.0, ny = y / length + 0.0, nz = z / length + 0.0;
-    vertex_sums[v] = {nx, ny, nz, smooth_ring_mark};
-    if (sink_.corner_normals.empty()) sink_.first_fan[v] = detail::from_double<T>(Vec3d{nx, ny, nz});
+    const std::array<double, 4>& s = vertex_sums[v];
+    if (s[3] != unit_sum_mark || outside_cone_[v]) return false;
+    if (sink_.corner_normals.empty()) sink_.first_fan[v] = detail::from_double<T>(Vec3d{s[0], s[1], s[2]});
     return true;
   }
 
@@ -329,9 +330,9 @@ class CornerFans {
       for (Index a = successor[0]; a != 0 && ring <= k; a = successor[a]) ++ring;
     if (closed && all_smooth && ring == k) {
       detail::VertexResult result;
-      if (!vertex_sums.empty() && detail::plainly_nonzero(vertex_sums[v], k)) {
+      if (!vertex_sums.empty() && vertex_sums[v][3] == unit_sum_mark) {
         const std::array<double, 4>& sum = vertex_sums[v];
-        result.normal = normalized_or_zero(Vec3d{sum[0], sum[1], sum[2]});
+        result.normal = {sum[0], sum[1], sum[2]};
       } else {
         result = gather_.fan(detail::IndexRange{begin, begin + k});
       }
@@ -460,7 +461,7 @@ class CornerFans {
   std::vector<EdgeSide> sides_;  // scratch, reused across the vertices of one worker
   std::vector<Index> parent_;
   std::vector<Index> entries_;
-  std::span<const std::uint8_t> outside_cone_;  // per corner (mark_outside_cone), or empty: no smooth_ring
+  std::span<const std::uint8_t> outside_cone_;  // per vertex (mark_cones_and_write_smooth), or empty: no smooth_ring
   FanSink<T>& sink_;
 };
 
@@ -494,7 +495,7 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
   Counts counts[detail::max_workers] = {};
   std::vector<ClassifiedEdge> edges[detail::max_workers];  // each worker's, for details.edges
   std::span<std::array<double, 4>> sums;                   // the fast path's vertex sums, when there is one
-  std::span<const std::uint8_t> outside_cone;              // mark_outside_cone's, when smooth_ring may be used
+  std::span<const std::uint8_t> outside_cone;  // mark_cones_and_write_smooth's, when smooth_ring may be used
   FanSink<T> sinks[detail::max_workers];
   if (indexed) {  // after check_adjacency above, so that a wrong adjacency allocates nothing
     detail::reserve_huge(indexed->fan_normals, vertices);
@@ -542,19 +543,18 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     };
     detail::accumulate_vertex_terms(mesh, first_face, options.weighting, options.threads, scratch);
     sums = scratch.vertex_sums;
+    detail::resize_huge(scratch.vertex_flags, vertices);
+    normalize_vertex_sums(adjacency.offsets, sums, scratch.vertex_flags, options.threads);
     // smooth_ring: only without marks or smoothing groups (which can make a smooth-looking edge sharp), for a
     // crease above zero, and with an adjacency that knows its closed rings.
     if (marked.empty() && marks.face_smoothing_groups.empty() && options.crease_degrees > 1e-6 &&
         !adjacency.closed_ring.empty()) {
-      // At 180 degrees no face pair is a crease: smooth_ring reads no flag, so none is computed.
-      detail::resize_huge(scratch.corner_flags, mesh.corner_count());
-      outside_cone = scratch.corner_flags;
-      if (options.crease_degrees < 180)
-        mark_outside_cone(mesh, scratch, options.crease_degrees, options.threads, scratch.corner_flags);
+      outside_cone = scratch.vertex_flags;
+      mark_cones_and_write_smooth(mesh, scratch, options.crease_degrees, options.threads, scratch.vertex_flags,
+                                  corner_normals, indexed ? std::span(indexed->corner_fan) : std::span<Index>(),
+                                  details.corner_status);
     }
     gather_fans([&] { return detail::TermGatherer<T>(mesh, adjacency, options.weighting, scratch); });
-    write_smooth_rings(mesh, sums, options.threads, corner_normals,
-                       indexed ? std::span(indexed->corner_fan) : std::span<Index>(), details.corner_status);
   }
   if (indexed) {  // the further fans after all vertices, in worker (so vertex) order
     for (const FanSink<T>& sink : sinks) {

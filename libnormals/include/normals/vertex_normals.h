@@ -64,8 +64,8 @@ struct NormalsWorkspace {
   UninitializedVector<double> corner_weights;              // written whole by the face pass
   UninitializedVector<std::array<double, 4>> vertex_sums;  // cleared by the workers that sum into it
   UninitializedVector<std::uint8_t> vertex_owners;         // written whole where it is read
-  UninitializedVector<std::uint8_t> corner_flags;          // corner normals: whose face leaves its vertex's smooth cone
-                                                           // (written whole where it is read)
+  UninitializedVector<std::uint8_t> vertex_flags;          // corner normals: whose faces leave the vertex's smooth cone
+                                                           // (cleared by the pass that marks it)
 };
 
 // Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status
