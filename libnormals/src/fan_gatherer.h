@@ -213,16 +213,17 @@ std::vector<std::pair<Index, FaceNormal>> large_face_normals(const MeshView<T>& 
 template <class T, class Faces>
 class FanGatherer {
  public:
-  // `choices`: for Weighting::automatic, each vertex's method (its fans use it); empty otherwise.
+  // `choices`: for Weighting::automatic, each vertex's method (its fans use it); empty otherwise. `one_rings`:
+  // for the fits' wider rings (neighbour_rings.h), or null.
   FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, Faces faces,
-              std::span<const Weighting> choices = {})
+              std::span<const Weighting> choices = {}, const OneRings* one_rings = nullptr)
       : mesh_(mesh),
         adjacency_(adjacency),
         weighting_(weighting),
         fit_(is_fit(weighting)),
         faces_(faces),
         choices_(choices),
-        rings_(mesh, adjacency) {
+        rings_(mesh, adjacency, one_rings) {
     if ((weighting == Weighting::automatic) != !choices.empty())
       throw std::logic_error("FanGatherer: the automatic method needs each vertex's choice, and only it");
   }

@@ -1,6 +1,7 @@
 // The vertices around a centre vertex, ring by ring, for the fits and the error estimates. Internal.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -8,15 +9,34 @@
 #include "geometry.h"
 #include "normals/mesh.h"
 #include "normals/vertex_corners.h"
+#include "parallel.h"
 
 namespace normals::detail {
+
+// Each vertex's one-ring (the other vertices of its faces, each once) as one list, for a mesh of triangles:
+// vertex v's is vertices[offsets[v], offsets[v] + counts[v]). Widening a ring from these reads one short list per
+// vertex, where walking the adjacency reads each entry's face, the face's offsets and its corners, one after
+// another. Empty for a mesh with polygons (the rings walk the adjacency).
+struct OneRings {
+  std::vector<Index> offsets;  // room for at most twice the vertex's corners (a closed ring: as many)
+  std::vector<Index> counts;
+  std::vector<Index> vertices;
+};
+
+template <class T>
+class NeighbourRings;
+
+template <class T>
+OneRings one_rings(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads);
 
 // Reused across the vertices one worker visits: membership is a stamp per mesh vertex (constant time, where a
 // search of the ring would be quadratic in its size), renewed by start() without clearing.
 template <class T>
 class NeighbourRings {
  public:
-  NeighbourRings(const MeshView<T>& mesh, const VertexCorners& adjacency) : mesh_(mesh), adjacency_(adjacency) {}
+  // `one_rings`: one_rings(mesh, adjacency), or null (or empty) to walk the adjacency.
+  NeighbourRings(const MeshView<T>& mesh, const VertexCorners& adjacency, const OneRings* one_rings = nullptr)
+      : mesh_(mesh), adjacency_(adjacency), one_rings_(one_rings && !one_rings->counts.empty() ? one_rings : nullptr) {}
 
   // Empties the rings around `center` (which is never added).
   void start(Index center) {
@@ -40,6 +60,11 @@ class NeighbourRings {
     const std::size_t inner = count_;
     for (std::size_t k = outer; k < inner; ++k) {
       const Index w = vertices_[k];
+      if (one_rings_) {
+        const Index* ring = one_rings_->vertices.data() + one_rings_->offsets[w];
+        for (Index j = 0, n = one_rings_->counts[w]; j < n; ++j) add(ring[j]);
+        continue;
+      }
       const bool closed = !adjacency_.closed_ring.empty() && adjacency_.closed_ring[w];
       for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e) {
         const Index face = adjacency_.faces[e];
@@ -78,11 +103,40 @@ class NeighbourRings {
 
   const MeshView<T>& mesh_;
   const VertexCorners& adjacency_;
+  const OneRings* one_rings_;
   std::vector<Index> vertices_;  // the rings' vertices in its first count_ entries
   std::size_t count_ = 0;
   std::vector<std::uint32_t> stamp_of_;  // per mesh vertex: stamp_ while it is in vertices_
   std::uint32_t stamp_ = 0;
   std::vector<Vec3d> points_;
 };
+
+template <class T>
+OneRings one_rings(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads) {
+  OneRings rings;
+  const std::size_t vertices = mesh.vertex_count();
+  // Offsets are monotone and every face has at least three corners: 3 per face exactly when all are triangles.
+  if (mesh.face_indices.size() != 3 * mesh.face_count() || vertices == 0) return rings;
+  rings.offsets.resize(vertices + 1);
+  rings.offsets[0] = 0;
+  for (std::size_t v = 0; v < vertices; ++v) {
+    const Index corners = adjacency.offsets[v + 1] - adjacency.offsets[v];
+    const bool closed = !adjacency.closed_ring.empty() && adjacency.closed_ring[v];
+    rings.offsets[v + 1] = rings.offsets[v] + (closed ? corners : 2 * corners);
+  }
+  rings.counts.resize(vertices);
+  rings.vertices.resize(rings.offsets[vertices]);
+  parallel_for(vertices, threads, 1 << 13, [&](int, std::size_t begin, std::size_t end) {
+    NeighbourRings<T> ring(mesh, adjacency);
+    for (std::size_t v = begin; v < end; ++v) {
+      ring.start(static_cast<Index>(v));
+      for (Index e = adjacency.offsets[v]; e < adjacency.offsets[v + 1]; ++e) ring.add_face(adjacency.faces[e]);
+      const std::span<const Index> found = ring.vertices();
+      std::copy(found.begin(), found.end(), rings.vertices.begin() + rings.offsets[v]);
+      rings.counts[v] = static_cast<Index>(found.size());
+    }
+  });
+  return rings;
+}
 
 }  // namespace normals::detail

@@ -145,10 +145,15 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
     const std::vector<Weighting> choices = options.weighting == Weighting::automatic
                                                ? detail::automatic_choices(mesh, adjacency, options.threads)
                                                : std::vector<Weighting>();
+    // The jet's two-ring (and auto's, which may take it) from each vertex's one-ring list.
+    const detail::OneRings one_rings = options.weighting == Weighting::jet || options.weighting == Weighting::automatic
+                                           ? detail::one_rings(mesh, adjacency, options.threads)
+                                           : detail::OneRings();
     gather_vertices(
         vertices, options.threads, normals, status, report,
         [&] {
-          return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces, choices);
+          return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces, choices,
+                                                                  &one_rings);
         },
         [](std::size_t) { return true; });
   } else {
