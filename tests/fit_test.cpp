@@ -131,6 +131,20 @@ TEST(JetFit, PointsAtEqualDistancesGiveTheSameBitsInAnyOrder) {
   }
 }
 
+// A face of two corners beside a quad: three corners per face on average, but not a mesh of triangles, for
+// which alone the jet widens its rings from one-ring lists (found by the mesh fuzzer: a list overran).
+TEST(JetFit, FacesOfTwoAndFourCornersAreNotTakenForTriangles) {
+  PolygonMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  mesh.add_face({0, 2});
+  mesh.add_face({0, 1, 2, 3});
+  for (const Weighting weighting : {Weighting::jet, Weighting::automatic}) {
+    const testing::VertexNormalsResult result = testing::compute_vertex_normals(mesh, weighting, 1);
+    ASSERT_EQ(result.normals.size(), 4u);
+    for (const Vec3d& n : result.normals) EXPECT_EQ(n, (Vec3d{0, 0, 1})) << to_string(weighting);
+  }
+}
+
 TEST(JetFit, VertexNormalsAreTheSameForAnyThreadCountAndVertexOrder) {
   const PolygonMesh mesh = surfaces::tessellate(*surfaces::make_surface("ellipsoid"),
                                                 {.kind = surfaces::Tessellation::irregular, .resolution = 48})

@@ -18,7 +18,7 @@ namespace normals::detail {
 // vertex, where walking the adjacency reads each entry's face, the face's offsets and its corners, one after
 // another. Empty for a mesh with polygons (the rings walk the adjacency).
 struct OneRings {
-  std::vector<Index> offsets;  // room for at most twice the vertex's corners (a closed ring: as many)
+  std::vector<std::size_t> offsets;  // room for twice the vertex's corners (a closed ring: as many)
   std::vector<Index> counts;
   std::vector<Index> vertices;
 };
@@ -115,12 +115,14 @@ template <class T>
 OneRings one_rings(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads) {
   OneRings rings;
   const std::size_t vertices = mesh.vertex_count();
-  // Offsets are monotone and every face has at least three corners: 3 per face exactly when all are triangles.
-  if (mesh.face_indices.size() != 3 * mesh.face_count() || vertices == 0) return rings;
+  if (vertices == 0) return rings;
+  // Only for triangles, whose one-ring bounds below hold (an input may have faces of any size, two included).
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    if (mesh.face_offsets[f + 1] - mesh.face_offsets[f] != 3) return rings;
   rings.offsets.resize(vertices + 1);
   rings.offsets[0] = 0;
   for (std::size_t v = 0; v < vertices; ++v) {
-    const Index corners = adjacency.offsets[v + 1] - adjacency.offsets[v];
+    const std::size_t corners = adjacency.offsets[v + 1] - adjacency.offsets[v];
     const bool closed = !adjacency.closed_ring.empty() && adjacency.closed_ring[v];
     rings.offsets[v + 1] = rings.offsets[v] + (closed ? corners : 2 * corners);
   }
