@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -47,7 +48,9 @@ int rings_read(Weighting method) {
 template <class T>
 class ErrorEstimator {
  public:
-  ErrorEstimator(const MeshView<T>& mesh, const VertexCorners& adjacency, const NormalErrorOptions& options)
+  // `one_rings`: detail::one_rings(mesh, adjacency), for the three-ring (empty: the adjacency is walked).
+  ErrorEstimator(const MeshView<T>& mesh, const VertexCorners& adjacency, const NormalErrorOptions& options,
+                 const detail::OneRings& one_rings)
       : mesh_(mesh),
         adjacency_(adjacency),
         options_(options),
@@ -56,7 +59,7 @@ class ErrorEstimator {
         rings_read_(rings_read(options.method)),
         method_(mesh, adjacency, without_model(options.method), {&mesh}),
         max_(mesh, adjacency, Weighting::max, {&mesh}),
-        rings_(mesh, adjacency),
+        rings_(mesh, adjacency, &one_rings),
         local_of_(mesh.vertex_count(), no_vertex) {}
   ErrorEstimator(const ErrorEstimator&) = delete;  // methods_ may point into options_
   ErrorEstimator& operator=(const ErrorEstimator&) = delete;
@@ -123,14 +126,24 @@ class ErrorEstimator {
   // local_: the faces around v and around its first `inner` ring vertices (what the methods read: see
   // rings_read), in face order, their vertices moved onto the model; v is vertex 0.
   void move_onto_model(Index v, std::size_t inner, const detail::QuarticModel& model) {
+    // Each face once (a stamp per mesh face: a face is around up to three of these vertices, and sorting the
+    // repeats was a tenth of an estimate), then in face order.
     faces_.clear();
-    for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) faces_.push_back(adjacency_.faces[e]);
-    for (std::size_t k = 0; k < inner; ++k) {
-      const Index w = rings_.vertices()[k];
-      for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e) faces_.push_back(adjacency_.faces[e]);
+    if (face_stamp_.empty() || ++stamp_ == 0) {
+      face_stamp_.assign(mesh_.face_count(), 0);
+      stamp_ = 1;
     }
+    const auto add_faces_of = [&](Index w) {
+      for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e) {
+        const Index f = adjacency_.faces[e];
+        if (face_stamp_[f] == stamp_) continue;
+        face_stamp_[f] = stamp_;
+        faces_.push_back(f);
+      }
+    };
+    add_faces_of(v);
+    for (std::size_t k = 0; k < inner; ++k) add_faces_of(rings_.vertices()[k]);
     std::sort(faces_.begin(), faces_.end());
-    faces_.erase(std::unique(faces_.begin(), faces_.end()), faces_.end());
     local_.positions.clear();
     local_.face_offsets.assign(1, 0);
     local_.face_indices.clear();
@@ -177,6 +190,8 @@ class ErrorEstimator {
   std::vector<Index> local_of_;  // per mesh vertex: its index in local_, or no_vertex
   std::vector<Index> used_;      // the mesh vertices local_ holds
   std::vector<Index> faces_;
+  std::vector<std::uint32_t> face_stamp_;  // per mesh face: stamp_ while it is in faces_
+  std::uint32_t stamp_ = 0;
   PolygonMesh local_;
   std::vector<double> errors_;  // per methods_ entry, from on_model
 };
@@ -197,9 +212,10 @@ NormalErrorReport per_vertex_normal_errors(const MeshView<T>& mesh, const Vertex
   if (!(options.safety > 0) || !std::isfinite(options.safety))
     throw std::invalid_argument("per_vertex_normal_errors: safety must be positive and finite");
   NormalErrorReport reports[detail::max_workers];
+  const detail::OneRings one_rings = detail::one_rings(mesh, adjacency, options.threads);
   detail::parallel_for(mesh.vertex_count(), options.threads, estimates_per_worker,
                        [&](int worker, std::size_t begin, std::size_t end) {
-                         ErrorEstimator<T> estimator(mesh, adjacency, options);
+                         ErrorEstimator<T> estimator(mesh, adjacency, options, one_rings);
                          for (std::size_t v = begin; v < end; ++v)
                            degrees[v] = estimator.estimate(static_cast<Index>(v), reports[worker]);
                        });
@@ -218,8 +234,9 @@ template <class T>
 std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads) {
   std::vector<Weighting> choices(mesh.vertex_count(), Weighting::max);
   const NormalErrorOptions options{.method = Weighting::automatic, .threads = threads};
+  const OneRings rings = one_rings(mesh, adjacency, threads);
   parallel_for(mesh.vertex_count(), threads, estimates_per_worker, [&](int, std::size_t begin, std::size_t end) {
-    ErrorEstimator<T> estimator(mesh, adjacency, options);
+    ErrorEstimator<T> estimator(mesh, adjacency, options, rings);
     for (std::size_t v = begin; v < end; ++v) choices[v] = estimator.choice(static_cast<Index>(v));
   });
   return choices;
