@@ -23,12 +23,6 @@ struct OneRings {
   std::vector<Index> vertices;
 };
 
-template <class T>
-class NeighbourRings;
-
-template <class T>
-OneRings one_rings(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads);
-
 // Reused across the vertices one worker visits: membership is a stamp per mesh vertex (constant time, where a
 // search of the ring would be quadratic in its size), renewed by start() without clearing.
 template <class T>

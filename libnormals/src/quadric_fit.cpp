@@ -269,14 +269,15 @@ bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours, LocalPoints&
   std::vector<std::uint32_t> large_order(n > on_stack ? n : 0);
   const std::span<double> lengths = n > on_stack ? std::span(large_lengths) : std::span(small_lengths).first(n);
   const std::span<std::uint32_t> order = n > on_stack ? std::span(large_order) : std::span(small_order).first(n);
-  for (Vec3d& q : neighbours) {
+  for (std::size_t k = 0; k < n; ++k) {
     // Component by component: a Vec3d assembled on the stack was read back as one vector, a stalled load
     // per point.
+    Vec3d& q = neighbours[k];
     const double x = scale * (q.x - p.x), y = scale * (q.y - p.y), z = scale * (q.z - p.z);
     q.x = x;
     q.y = y;
     q.z = z;
-    lengths[&q - neighbours.data()] = x * x + y * y + z * z;
+    lengths[k] = x * x + y * y + z * z;
   }
   canonical_order(neighbours, lengths, order);
   // Tangent t1 towards the nearest neighbour, so that the frame turns with the mesh.

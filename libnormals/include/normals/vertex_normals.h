@@ -65,7 +65,7 @@ struct NormalsWorkspace {
   UninitializedVector<std::array<double, 4>> vertex_sums;  // cleared by the workers that sum into it
   UninitializedVector<std::uint8_t> vertex_owners;         // written whole where it is read
   UninitializedVector<std::uint8_t> vertex_flags;          // corner normals: whose faces leave the vertex's smooth cone
-                                                           // (cleared by the pass that marks it)
+                                                           // (cleared before the pass that marks it)
 };
 
 // Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status
