@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "neighbour_rings.h"
 #include "normals/mesh.h"
 #include "normals/vertex_corners.h"
 #include "normals/weighting.h"
@@ -11,8 +12,9 @@ namespace normals::detail {
 
 // Per vertex, whichever of angle, max, quadric and jet has the smallest error on the quartic model of its
 // three-ring (normal_errors.h; the first of them on a tie), the jet where no model fits. Bit-identical for any
-// thread count.
+// thread count. `one_rings`: one_rings(mesh, adjacency), which the caller's fits use too.
 template <class T>
-std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads);
+std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency,
+                                         const OneRings& one_rings, int threads);
 
 }  // namespace normals::detail

@@ -9,6 +9,7 @@
 #include "geometry.h"
 #include "normals/mesh.h"
 #include "normals/vertex_corners.h"
+#include "normals/weighting.h"
 #include "parallel.h"
 
 namespace normals::detail {
@@ -133,6 +134,14 @@ OneRings one_rings(const MeshView<T>& mesh, const VertexCorners& adjacency, int 
     }
   });
   return rings;
+}
+
+// The lists for a method that widens rings beyond the one-ring as a rule (the jet, and auto, whose choices and
+// jets do); empty for the others, which widen only around a vertex of fewer than five neighbours.
+template <class T>
+OneRings one_rings_for(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, int threads) {
+  if (weighting != Weighting::jet && weighting != Weighting::automatic) return {};
+  return one_rings(mesh, adjacency, threads);
 }
 
 }  // namespace normals::detail

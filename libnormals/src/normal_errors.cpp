@@ -231,10 +231,10 @@ NormalErrorReport per_vertex_normal_errors(const MeshView<T>& mesh, const Vertex
 namespace detail {
 
 template <class T>
-std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads) {
+std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency, const OneRings& rings,
+                                         int threads) {
   std::vector<Weighting> choices(mesh.vertex_count(), Weighting::max);
   const NormalErrorOptions options{.method = Weighting::automatic, .threads = threads};
-  const OneRings rings = one_rings(mesh, adjacency, threads);
   parallel_for(mesh.vertex_count(), threads, estimates_per_worker, [&](int, std::size_t begin, std::size_t end) {
     ErrorEstimator<T> estimator(mesh, adjacency, options, rings);
     for (std::size_t v = begin; v < end; ++v) choices[v] = estimator.choice(static_cast<Index>(v));
@@ -242,8 +242,8 @@ std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCo
   return choices;
 }
 
-template std::vector<Weighting> automatic_choices(const MeshView<float>&, const VertexCorners&, int);
-template std::vector<Weighting> automatic_choices(const MeshView<double>&, const VertexCorners&, int);
+template std::vector<Weighting> automatic_choices(const MeshView<float>&, const VertexCorners&, const OneRings&, int);
+template std::vector<Weighting> automatic_choices(const MeshView<double>&, const VertexCorners&, const OneRings&, int);
 
 }  // namespace detail
 

@@ -142,13 +142,10 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_vertex_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
+    const detail::OneRings one_rings = detail::one_rings_for(mesh, adjacency, options.weighting, options.threads);
     const std::vector<Weighting> choices = options.weighting == Weighting::automatic
-                                               ? detail::automatic_choices(mesh, adjacency, options.threads)
+                                               ? detail::automatic_choices(mesh, adjacency, one_rings, options.threads)
                                                : std::vector<Weighting>();
-    // The jet's two-ring (and auto's, which may take it) from each vertex's one-ring list.
-    const detail::OneRings one_rings = options.weighting == Weighting::jet || options.weighting == Weighting::automatic
-                                           ? detail::one_rings(mesh, adjacency, options.threads)
-                                           : detail::OneRings();
     gather_vertices(
         vertices, options.threads, normals, status, report,
         [&] {
