@@ -166,15 +166,23 @@ template <class T, Weighting W>
 FaceTermsSummary face_terms(const MeshView<T>& mesh, int threads, NormalsWorkspace& workspace) {
   const std::size_t faces = mesh.face_count();
   resize_huge(workspace.face_terms, faces);
-  if constexpr (W == Weighting::angle) resize_huge(workspace.face_scalars, faces);
-  if constexpr (W == Weighting::angle || W == Weighting::max)
-    resize_huge(workspace.corner_weights, mesh.corner_count());
-  std::size_t degenerate[max_workers] = {};
   constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
-  const TermsOut out{workspace.face_terms, workspace.face_scalars,
-                     weighted ? std::span<double>(workspace.corner_weights) : std::span<double>()};
+  if constexpr (weighted) resize_huge(workspace.corner_weights, mesh.corner_count());
+  std::size_t degenerate[max_workers] = {};
   parallel_for(faces, threads, 1 << 14, [&](int worker, std::size_t begin, std::size_t end) {
-    degenerate[worker] = face_terms_range<T, W>(mesh, begin, end, out);
+    // Angle's sines live only from the face loop to the corner angles of the same faces: a block's worth in
+    // cache, not a per-face array (8 bytes a face of fresh memory, written and read once).
+    constexpr std::size_t block = 4096;
+    std::array<double, W == Weighting::angle ? block : 0> sines;
+    for (std::size_t b = begin; b < end; b += block) {
+      const std::size_t e = std::min(end, b + block);
+      const Index corner_begin = mesh.face_offsets[b];
+      const TermsOut out{std::span(workspace.face_terms).subspan(b, e - b),
+                         std::span<double>(sines.data(), W == Weighting::angle ? e - b : 0),
+                         weighted ? std::span(workspace.corner_weights).subspan(corner_begin) : std::span<double>(), b,
+                         corner_begin};
+      degenerate[worker] += face_terms_range<T, W>(mesh, b, e, out);
+    }
   });
   FaceTermsSummary summary;
   for (const std::size_t d : degenerate) summary.degenerate_faces += d;
