@@ -14,24 +14,25 @@ namespace {
 constexpr Index max_ring_corners = 32;
 
 // Whether the corners of vertex v, with next[i] and prev[i] the vertices after and before corner i in its
-// face, form one closed ring (VertexCorners::closed_ring).
+// face, form one closed ring (VertexCorners::closed_ring). Walked from corner 0 to the corner whose previous
+// vertex is the current one's next: one cycle through all k corners. That alone makes the next vertices
+// distinct (two equal ones would lead to one corner twice) and so the previous ones too (they are the next
+// ones, permuted): the definition's other conditions, in about k^2 / 2 comparisons instead of 3 k^2.
 bool is_closed_ring(Index v, std::span<const Index> next, std::span<const Index> prev) {
   const std::size_t k = next.size();
   if (k < 3 || k > max_ring_corners) return false;
-  Index successor[max_ring_corners];
-  for (std::size_t a = 0; a < k; ++a) {
+  for (std::size_t a = 0; a < k; ++a)
     if (next[a] == v || prev[a] == v || next[a] == prev[a]) return false;
-    std::size_t found = k;
-    for (std::size_t b = 0; b < k; ++b) {
-      if (b != a && (next[b] == next[a] || prev[b] == prev[a])) return false;
-      if (prev[b] == next[a]) found = b;
-    }
-    if (found == k) return false;  // a boundary edge
-    successor[a] = static_cast<Index>(found);
+  std::uint32_t visited = 1;  // a bit per corner (k <= 32)
+  std::size_t a = 0;
+  for (std::size_t step = 1; step < k; ++step) {
+    std::size_t b = 0;
+    while (b < k && prev[b] != next[a]) ++b;
+    if (b == k || (visited >> b & 1)) return false;  // a boundary edge, or a cycle short of all corners
+    visited |= std::uint32_t{1} << b;
+    a = b;
   }
-  std::size_t ring = 1;
-  for (Index a = successor[0]; a != 0 && ring <= k; a = successor[a]) ++ring;
-  return ring == k;
+  return prev[0] == next[a];  // and back to corner 0
 }
 
 // The faces [share(w), share(w + 1)) are worker w's: its entries of a vertex follow those of the workers
