@@ -11,6 +11,7 @@
 #include "normals/vertex_corners.h"
 #include "normals/weighting.h"
 #include "parallel.h"
+#include "stamped_set.h"
 
 namespace normals::detail {
 
@@ -24,8 +25,8 @@ struct OneRings {
   std::vector<Index> vertices;
 };
 
-// Reused across the vertices one worker visits: membership is a stamp per mesh vertex (constant time, where a
-// search of the ring would be quadratic in its size), renewed by start() without clearing.
+// Reused across the vertices one worker visits: membership is a StampedSet of mesh vertices (constant time, where
+// a search of the ring would be quadratic in its size), emptied by start() without clearing.
 template <class T>
 class NeighbourRings {
  public:
@@ -36,11 +37,8 @@ class NeighbourRings {
   // Empties the rings around `center` (which is never added).
   void start(Index center) {
     count_ = 0;
-    if (stamp_of_.empty() || ++stamp_ == 0) {
-      stamp_of_.assign(mesh_.vertex_count(), 0);
-      stamp_ = 1;
-    }
-    stamp_of_[center] = stamp_;  // as if present: never added
+    present_.clear(mesh_.vertex_count());
+    present_.insert(center);  // as if present: never added
   }
 
   // Adds the face's vertices not yet present.
@@ -90,8 +88,7 @@ class NeighbourRings {
   // time).
   void add(Index w) {
     if (count_ == vertices_.size()) vertices_.resize(2 * count_ + 64);
-    const bool fresh = stamp_of_[w] != stamp_;
-    stamp_of_[w] = stamp_;
+    const bool fresh = present_.insert(w);
     vertices_[count_] = w;
     count_ += fresh;
   }
@@ -101,8 +98,7 @@ class NeighbourRings {
   const OneRings* one_rings_;
   std::vector<Index> vertices_;  // the rings' vertices in its first count_ entries
   std::size_t count_ = 0;
-  std::vector<std::uint32_t> stamp_of_;  // per mesh vertex: stamp_ while it is in vertices_
-  std::uint32_t stamp_ = 0;
+  StampedSet present_;  // the mesh vertices in vertices_ (and the center)
   std::vector<Vec3d> points_;
 };
 

@@ -16,6 +16,7 @@
 #include "normals/methods.h"
 #include "parallel.h"
 #include "quadric_fit.h"
+#include "stamped_set.h"
 #include "vertex_entries.h"
 
 namespace normals {
@@ -126,20 +127,13 @@ class ErrorEstimator {
   // local_: the faces around v and around its first `inner` ring vertices (what the methods read: see
   // rings_read), in face order, their vertices moved onto the model; v is vertex 0.
   void move_onto_model(Index v, std::size_t inner, const detail::QuarticModel& model) {
-    // Each face once (a stamp per mesh face: a face is around up to three of these vertices, and sorting the
+    // Each face once (a set of mesh faces: a face is around up to three of these vertices, and sorting the
     // repeats was a tenth of an estimate), then in face order.
     faces_.clear();
-    if (face_stamp_.empty() || ++stamp_ == 0) {
-      face_stamp_.assign(mesh_.face_count(), 0);
-      stamp_ = 1;
-    }
+    faces_seen_.clear(mesh_.face_count());
     const auto add_faces_of = [&](Index w) {
-      for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e) {
-        const Index f = adjacency_.faces[e];
-        if (face_stamp_[f] == stamp_) continue;
-        face_stamp_[f] = stamp_;
-        faces_.push_back(f);
-      }
+      for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e)
+        if (faces_seen_.insert(adjacency_.faces[e])) faces_.push_back(adjacency_.faces[e]);
     };
     add_faces_of(v);
     for (std::size_t k = 0; k < inner; ++k) add_faces_of(rings_.vertices()[k]);
@@ -190,8 +184,7 @@ class ErrorEstimator {
   std::vector<Index> local_of_;  // per mesh vertex: its index in local_, or no_vertex
   std::vector<Index> used_;      // the mesh vertices local_ holds
   std::vector<Index> faces_;
-  std::vector<std::uint32_t> face_stamp_;  // per mesh face: stamp_ while it is in faces_
-  std::uint32_t stamp_ = 0;
+  detail::StampedSet faces_seen_;  // the mesh faces in faces_
   PolygonMesh local_;
   std::vector<double> errors_;  // per methods_ entry, from on_model
 };
