@@ -670,12 +670,29 @@ void append_face(const PolygonMesh& mesh, std::span<const Index> corner_texcoord
   out.append(buffer, at);
 }
 
+// The pieces of the mapped text that the writer reads at once: mapped again in one call (the reader released
+// them), and released once read, so that a large run is never resident whole.
+constexpr std::size_t text_piece = std::size_t{1} << 20;
+
+// Whether `text` (of the document's) holds a carriage return, read piece by piece: a search of a whole run at
+// once maps all of it (measured: 90 MB more resident while writing a 2.6M-vertex OBJ).
+bool has_carriage_return(const ObjDocument& document, std::string_view text) {
+  for (std::size_t at = 0; at < text.size(); at += text_piece) {
+    const std::string_view bytes = text.substr(at, std::min(text_piece, text.size() - at));
+    if (document.storage) document.storage->map_ahead(bytes);
+    const bool found = bytes.find('\r') != std::string_view::npos;
+    if (document.storage) document.storage->release(bytes);
+    if (found) return true;
+  }
+  return false;
+}
+
 // A run of statements kept verbatim, each followed by '\n'. Where the run has no carriage return, its text is
 // exactly that already (a run is consecutive logical lines, each raw text ending where its '\n' starts), so it is
-// copied in pieces of a MiB; otherwise statement by statement, as its line ends are normalized.
+// copied piece by piece; otherwise statement by statement, as its line ends are normalized.
 void append_run(const ObjDocument& document, const ObjStatement& run, std::string& out, const Drain& drain) {
   const std::string_view text = document.text.substr(run.begin, run.end - run.begin);
-  if (text.find('\r') != std::string_view::npos) {
+  if (has_carriage_return(document, text)) {
     for_each_statement(document, run, [&](const ObjLine& line) {
       out.append(line.raw);
       out += '\n';
@@ -683,11 +700,8 @@ void append_run(const ObjDocument& document, const ObjStatement& run, std::strin
     });
     return;
   }
-  constexpr std::size_t piece = std::size_t{1} << 20;
-  for (std::size_t at = 0; at < text.size(); at += piece) {
-    // Mapped again in one call (the reader released it), and released once copied.
-    const std::size_t size = std::min(piece, text.size() - at);
-    const std::string_view bytes = text.substr(at, size);
+  for (std::size_t at = 0; at < text.size(); at += text_piece) {
+    const std::string_view bytes = text.substr(at, std::min(text_piece, text.size() - at));
     if (document.storage) document.storage->map_ahead(bytes);
     out.append(bytes);
     if (document.storage) document.storage->release(bytes);
