@@ -159,7 +159,7 @@ std::shared_ptr<const FileContents> FileContents::hold(std::string bytes) {
   return contents;
 }
 
-std::shared_ptr<const FileContents> FileContents::open(const std::string& path) {
+std::shared_ptr<const FileContents> FileContents::open(const std::string& path, bool populate) {
   if (path == "-") return hold(read_file(path));
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw IoError(path, 0, -1, std::string("cannot open: ") + std::strerror(errno));
@@ -170,7 +170,7 @@ std::shared_ptr<const FileContents> FileContents::open(const std::string& path) 
   }
   const auto size = static_cast<std::size_t>(info.st_size);
   // MAP_POPULATE faults the whole file in with one call: page faults are the expensive part here.
-  void* mapping = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  void* mapping = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | (populate ? MAP_POPULATE : 0), fd, 0);
   ::close(fd);
   if (mapping == MAP_FAILED) return hold(read_file(path));
   const int guard = guard_mapping(static_cast<const char*>(mapping), size);

@@ -94,8 +94,10 @@ const PolygonMesh& MeshFile::mesh() const {
 
 MeshFile read_mesh_file(const std::string& path, std::optional<FileFormat> format, const Progress& progress,
                         int threads) {
-  std::shared_ptr<const FileContents> contents = FileContents::open(path);
   if (!format && path != "-") format = format_from_extension(path);
+  // The OBJ reader maps its text ahead and releases it as it parses: a file known to be OBJ is not mapped whole
+  // first (that made the file's size the reader's peak).
+  std::shared_ptr<const FileContents> contents = FileContents::open(path, format != FileFormat::obj);
   // A UTF-8 byte-order mark (some Windows tools write one) is no statement: the text starts after it. A
   // binary STL's 80-byte header may begin with anything, so there only before "solid".
   const std::string_view head = contents->view();

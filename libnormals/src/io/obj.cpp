@@ -267,12 +267,13 @@ void parse_face(TextScanner& scanner, const ParseContext& context, ObjPart& part
   if (!part.last_group) ++part.faces_before_smoothing;
 }
 
-// Bytes of a mapped file read between releases of the pages behind the reader.
+// Bytes of a mapped file mapped ahead in one call, and read before their pages are released.
 constexpr std::size_t release_stride = std::size_t{4} << 20;
 
 // Parses the part's statements into part.out, stopping at the first error (rethrown unless the part records it).
-// The pages of `file` the part has read are released as it goes: the document's runs point into the text, but a
-// large file read once need not stay resident (the writer maps what it copies again).
+// The pages of `file` the part reads are mapped a stride ahead and released once read: the document's runs
+// point into the text, but a large file read once need not be resident whole (the writer maps what it copies
+// again).
 void parse_part(std::string_view all, const FileContents& file, const std::string& path, ObjPart& part,
                 const Progress* progress) {
   ObjDocument& document = *part.out;
@@ -283,17 +284,26 @@ void parse_part(std::string_view all, const FileContents& file, const std::strin
   std::vector<Index> face;
   std::size_t statements = 0;
   std::size_t released = part.begin;
-  std::size_t next_hash = text.find('#', part.begin);
+  // No '#' in [position, next_hash): searched a stride at a time (a search to the part's end would map all of
+  // a file without comments).
+  const auto hash_from = [&](std::size_t from) {
+    const std::size_t limit = std::min(part.end, from + release_stride);
+    const std::size_t hash = text.substr(0, limit).find('#', from);
+    return hash == std::string_view::npos ? limit : hash;
+  };
+  std::size_t next_hash = hash_from(part.begin);
+  file.map_ahead(text.substr(part.begin, std::min(release_stride, part.end - part.begin)));
   for (std::size_t position = part.begin; position < part.end;) {
     if (position - released >= release_stride) {
       file.release(text.substr(released, position - released));
       released = position;
+      file.map_ahead(text.substr(position, std::min(release_stride, part.end - position)));
     }
     const LogicalLine logical = next_logical_line(text, position, joined);
     const ParseContext context{path, line};
     std::string_view content = logical.content;
     // The next '#' in the part, found again only once passed: one search per line was a tenth of reading.
-    if (next_hash < position) next_hash = text.find('#', position);
+    if (next_hash < position) next_hash = hash_from(position);
     if (next_hash < logical.next)
       if (const std::size_t hash = content.find('#'); hash != std::string_view::npos) content = content.substr(0, hash);
     TextScanner scanner(content);

@@ -17,7 +17,10 @@ std::string read_file(const std::string& path);
 // the reader with SIGBUS: the missing pages read as zeros and changed() says so.
 class FileContents {
  public:
-  static std::shared_ptr<const FileContents> open(const std::string& path);  // throws IoError
+  // `populate`: every page of a mapped file mapped at once (MAP_POPULATE: one call, not a fault per 4 KiB page);
+  // false for a reader that maps ahead and releases as it goes (map_ahead, release), so that the file is never
+  // resident whole. Throws IoError.
+  static std::shared_ptr<const FileContents> open(const std::string& path, bool populate = true);
   static std::shared_ptr<const FileContents> hold(std::string bytes);
 
   std::string_view view() const { return {data_, size_}; }
