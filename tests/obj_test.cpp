@@ -289,6 +289,26 @@ TEST(ObjReader, ReadInPartsTheDocumentIsTheSameForAnyThreadCount) {
   }
 }
 
+// An exporter's layout: all vertex data, then all faces (with relative indices, groups and smoothing). Read in
+// two parts the cut falls where the faces start, and the parts are joined by taking the second part's face
+// arrays as they are: the document is still the one a single pass makes.
+TEST(ObjReader, ReadInTwoPartsAnExportersLayoutIsTheSameDocument) {
+  std::string text = "# exported\nmtllib a.mtl\no thing\n";
+  const int n = 150000;
+  for (int i = 0; i < n; ++i) text += "v " + std::to_string(i) + " 0.25 -1.5\nvt 0.5 0.125\n";
+  for (int i = 0; i < n; ++i) text += "vn 0 0.6 0.8\n";
+  text += "usemtl skin\ns 1\n";
+  for (int i = 2; text.size() < (14u << 20); i = i % (n - 2) + 1) {
+    text += "f " + std::to_string(i) + "/" + std::to_string(i) + "/1 " + std::to_string(i + 1) + "/1/2 -1/-1/-1\n";
+    if (i % 1000 == 0) text += "g part\ns off\n";
+  }
+  const ObjDocument one = read_obj(text, "big.obj", {}, 1);
+  ASSERT_GT(one.mesh.face_count(), 100000u);
+  ASSERT_EQ(one.mesh.positions.size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(one.mesh.face_indices[2], static_cast<Index>(n - 1));  // -1: the last vertex
+  expect_same_document(one, read_obj(text, "big.obj", {}, 2));
+}
+
 // Read from a mapped file (whose pages the reader releases behind it, and the writer maps again to copy the
 // runs), the document and its rewrite are those of the same text held in memory, on one thread and on several.
 TEST(ObjReader, AMappedFileReadsAndWritesBackAsTheTextDoes) {

@@ -355,12 +355,56 @@ void parse_part(std::string_view all, const FileContents& file, const std::strin
   file.release(text.substr(released, part.end - released));
 }
 
+enum class LineKind : std::uint8_t { vertex_data, face, other };
+
+// The kind of the physical line that holds `position`, by its first word (a guess for a continued line's tail,
+// which only choosing a cut asks for).
+LineKind line_kind(std::string_view all, std::size_t position) {
+  const std::size_t newline = position == 0 ? std::string_view::npos : all.rfind('\n', position - 1);
+  const std::string_view start = all.substr(newline == std::string_view::npos ? 0 : newline + 1, 3);
+  const auto word = [&](std::string_view keyword) {
+    return start.starts_with(keyword) && start.size() > keyword.size() &&
+           (start[keyword.size()] == ' ' || start[keyword.size()] == '\t');
+  };
+  if (word("f")) return LineKind::face;
+  return word("v") || word("vt") || word("vn") ? LineKind::vertex_data : LineKind::other;
+}
+
+// For two parts: the start of the line where the text turns from vertex data (v, vt, vn) to faces, where it does
+// in the middle third, found by bisection on the kinds of single lines; npos otherwise. Exporters write all
+// their vertex data before their faces, and cut there the first part holds no faces and the second no vertex
+// data, so that joining them moves arrays instead of copying them (append below): the copy and the second
+// part's arrays beside the document were the OBJ reader's peak.
+std::size_t vertex_data_to_faces(std::string_view all) {
+  std::size_t low = all.size() / 3, high = 2 * all.size() / 3;
+  if (line_kind(all, low) != LineKind::vertex_data || line_kind(all, high) != LineKind::face)
+    return std::string_view::npos;
+  while (high - low > 4096) {
+    const std::size_t middle = low + (high - low) / 2;
+    const LineKind kind = line_kind(all, middle);
+    if (kind == LineKind::other) return std::string_view::npos;  // no plain layout to rely on
+    (kind == LineKind::vertex_data ? low : high) = middle;
+  }
+  // The first face line from low's line on: at the latest high's own.
+  const std::size_t newline = all.rfind('\n', low);
+  for (std::size_t at = newline == std::string_view::npos ? 0 : newline + 1; at <= high;) {
+    if (line_kind(all, at) == LineKind::face) return at;
+    const std::size_t next = all.find('\n', at);
+    if (next == std::string_view::npos) break;
+    at = next + 1;
+  }
+  return std::string_view::npos;
+}
+
 // Where to cut the text into `count` parts of about equal size: after a newline that ends a logical line (the
-// line before does not continue with a backslash). Fewer parts where the text is small or has few lines.
+// line before does not continue with a backslash); for two parts where vertex data turns to faces, if it does
+// near the middle. Fewer parts where the text is small or has few lines.
 std::vector<std::size_t> part_boundaries(std::string_view all, int count) {
   std::vector<std::size_t> cuts{0};
+  const std::size_t turn = count == 2 ? vertex_data_to_faces(all) : std::string_view::npos;
   for (int k = 1; k < count; ++k) {
-    std::size_t at = std::max(cuts.back(), all.size() / count * k);
+    // At the turn: the newline just before it is where the search for a cut starts.
+    std::size_t at = turn != std::string_view::npos ? turn - 1 : std::max(cuts.back(), all.size() / count * k);
     while (true) {
       const std::size_t newline = all.find('\n', at);
       if (newline == std::string_view::npos || newline + 1 >= all.size()) {
@@ -384,10 +428,14 @@ std::vector<std::size_t> part_boundaries(std::string_view all, int count) {
 }
 
 // Moves from's values to the end of `to` and frees from's memory at once, so that a part's arrays are not all
-// held beside their copies until the whole part is appended.
+// held beside their copies until the whole part is appended; where `to` is empty (the parts before held none
+// of these), takes from's array itself.
 template <class V>
 void append(std::vector<V>& to, std::vector<V>& from) {
-  to.insert(to.end(), from.begin(), from.end());
+  if (to.empty())
+    to.swap(from);
+  else
+    to.insert(to.end(), from.begin(), from.end());
   std::vector<V>().swap(from);
 }
 
@@ -427,8 +475,11 @@ void append_part(ObjDocument& document, std::vector<std::pair<std::uint32_t, std
       add_statement(document.statements, s.kind, lines_before + s.line, s.begin, s.end, s.count);
     append(document.mesh.positions, from.mesh.positions);
     append(document.normals, from.normals);
-    for (std::size_t f = 1; f < from.mesh.face_offsets.size(); ++f)
-      document.mesh.face_offsets.push_back(static_cast<Index>(corners_before + from.mesh.face_offsets[f]));
+    if (faces_before == 0 && !from.mesh.face_offsets.empty())  // both start at corner 0
+      document.mesh.face_offsets.swap(from.mesh.face_offsets);
+    else
+      for (std::size_t f = 1; f < from.mesh.face_offsets.size(); ++f)
+        document.mesh.face_offsets.push_back(static_cast<Index>(corners_before + from.mesh.face_offsets[f]));
     std::vector<Index>().swap(from.mesh.face_offsets);
     append(document.face_smoothing_groups, from.face_smoothing_groups);
     std::fill_n(document.face_smoothing_groups.begin() + faces_before, part.faces_before_smoothing, group);
