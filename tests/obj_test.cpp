@@ -296,11 +296,11 @@ TEST(ObjReader, ReadInTwoPartsAnExportersLayoutIsTheSameDocument) {
   std::string text = "# exported\nmtllib a.mtl\no thing\n";
   const int n = 150000;
   for (int i = 0; i < n; ++i) text += "v " + std::to_string(i) + " 0.25 -1.5\nvt 0.5 0.125\n";
-  for (int i = 0; i < n; ++i) text += "vn 0 0.6 0.8\n";
+  for (int i = 0; i < n; ++i) text += i % 7 == 0 ? "# normals\nvn 0 0.6 0.8\n" : "vn 0 0.6 0.8\n";
   text += "usemtl skin\ns 1\n";
   for (int i = 2; text.size() < (14u << 20); i = i % (n - 2) + 1) {
     text += "f " + std::to_string(i) + "/" + std::to_string(i) + "/1 " + std::to_string(i + 1) + "/1/2 -1/-1/-1\n";
-    if (i % 1000 == 0) text += "g part\ns off\n";
+    if (i % 5 == 0) text += "g part\ns off\n";  // often enough that the search for the cut meets them
   }
   const ObjDocument one = read_obj(text, "big.obj", {}, 1);
   ASSERT_GT(one.mesh.face_count(), 100000u);

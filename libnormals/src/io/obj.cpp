@@ -380,10 +380,17 @@ std::size_t vertex_data_to_faces(std::string_view all) {
   if (line_kind(all, low) != LineKind::vertex_data || line_kind(all, high) != LineKind::face)
     return std::string_view::npos;
   while (high - low > 4096) {
-    const std::size_t middle = low + (high - low) / 2;
-    const LineKind kind = line_kind(all, middle);
+    std::size_t probe = low + (high - low) / 2;
+    LineKind kind = line_kind(all, probe);
+    // A comment, a group or a material says nothing of the layout: the next lines, up to 16, before high.
+    for (int k = 0; kind == LineKind::other && k < 16; ++k) {
+      const std::size_t newline = all.find('\n', probe);
+      if (newline == std::string_view::npos || newline + 1 >= high) break;
+      probe = newline + 1;
+      kind = line_kind(all, probe);
+    }
     if (kind == LineKind::other) return std::string_view::npos;  // no plain layout to rely on
-    (kind == LineKind::vertex_data ? low : high) = middle;
+    (kind == LineKind::vertex_data ? low : high) = probe;
   }
   // The first face line from low's line on: at the latest high's own.
   const std::size_t newline = all.rfind('\n', low);
