@@ -105,6 +105,19 @@ LogicalLine next_logical_line(std::string_view text, std::size_t position, std::
   }
 }
 
+// The kind of a statement by its keyword: by length and letters, as this runs once per line.
+inline ObjStatementKind statement_kind(std::string_view keyword) {
+  if (keyword.size() == 1) {
+    if (keyword[0] == 'v') return ObjStatementKind::vertex;
+    if (keyword[0] == 'f') return ObjStatementKind::face;
+    if (keyword[0] == 's') return ObjStatementKind::smoothing;
+  } else if (keyword.size() == 2 && keyword[0] == 'v') {
+    if (keyword[1] == 'n') return ObjStatementKind::normal;
+    if (keyword[1] == 't') return ObjStatementKind::texcoord;
+  }
+  return ObjStatementKind::other;
+}
+
 // Whether statements of this kind are kept as runs (ObjStatement): those a large file holds millions of.
 bool kept_as_runs(ObjStatementKind kind) {
   return kind == ObjStatementKind::vertex || kind == ObjStatementKind::texcoord || kind == ObjStatementKind::normal ||
@@ -308,25 +321,20 @@ void parse_part(std::string_view all, const FileContents& file, const std::strin
       if (const std::size_t hash = content.find('#'); hash != std::string_view::npos) content = content.substr(0, hash);
     TextScanner scanner(content);
     const std::string_view keyword = scanner.token();
-    ObjStatementKind kind = ObjStatementKind::other;
+    const ObjStatementKind kind = statement_kind(keyword);
 
-    if (keyword == "v") {
-      kind = ObjStatementKind::vertex;
+    if (kind == ObjStatementKind::vertex) {
       const auto p = read_coordinates<3>(scanner, context, keyword, 3);
       document.mesh.positions.push_back({p[0], p[1], p[2]});
-    } else if (keyword == "vn") {
-      kind = ObjStatementKind::normal;
+    } else if (kind == ObjStatementKind::normal) {
       const auto n = read_coordinates<3>(scanner, context, keyword, 3);
       document.normals.push_back({n[0], n[1], n[2]});
-    } else if (keyword == "vt") {
-      kind = ObjStatementKind::texcoord;
+    } else if (kind == ObjStatementKind::texcoord) {
       read_coordinates<3>(scanner, context, keyword, 1);
       ++document.texcoord_count;
-    } else if (keyword == "f") {
-      kind = ObjStatementKind::face;
+    } else if (kind == ObjStatementKind::face) {
       parse_face(scanner, context, part, face);
-    } else if (keyword == "s") {
-      kind = ObjStatementKind::smoothing;
+    } else if (kind == ObjStatementKind::smoothing) {
       const std::string_view value = scanner.token();
       std::int64_t group = 0;
       TextScanner number(value);
@@ -357,17 +365,21 @@ void parse_part(std::string_view all, const FileContents& file, const std::strin
 
 enum class LineKind : std::uint8_t { vertex_data, face, other };
 
-// The kind of the physical line that holds `position`, by its first word (a guess for a continued line's tail,
+// The kind of the physical line that holds `position`, by its keyword (a guess for a continued line's tail,
 // which only choosing a cut asks for).
 LineKind line_kind(std::string_view all, std::size_t position) {
   const std::size_t newline = position == 0 ? std::string_view::npos : all.rfind('\n', position - 1);
-  const std::string_view start = all.substr(newline == std::string_view::npos ? 0 : newline + 1, 3);
-  const auto word = [&](std::string_view keyword) {
-    return start.starts_with(keyword) && start.size() > keyword.size() &&
-           (start[keyword.size()] == ' ' || start[keyword.size()] == '\t');
-  };
-  if (word("f")) return LineKind::face;
-  return word("v") || word("vt") || word("vn") ? LineKind::vertex_data : LineKind::other;
+  const std::string_view start = all.substr(newline == std::string_view::npos ? 0 : newline + 1, 16);
+  TextScanner scanner(start.substr(0, start.find('\n')));
+  switch (statement_kind(scanner.token())) {
+    case ObjStatementKind::vertex:
+    case ObjStatementKind::normal:
+    case ObjStatementKind::texcoord: return LineKind::vertex_data;
+    case ObjStatementKind::face: return LineKind::face;
+    case ObjStatementKind::smoothing:
+    case ObjStatementKind::other: break;
+  }
+  return LineKind::other;
 }
 
 // For two parts: the start of the line where the text turns from vertex data (v, vt, vn) to faces, where it does
