@@ -17,4 +17,18 @@ template <class T>
 std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency,
                                          const OneRings& one_rings, int threads);
 
+// What a fit method reads beyond each vertex's faces, built once per call for vertex and corner normals alike:
+// the one-ring lists (one_rings_for) and, for Weighting::automatic, each vertex's method (empty otherwise).
+struct FitInputs {
+  OneRings one_rings;
+  std::vector<Weighting> choices;
+};
+
+template <class T>
+FitInputs fit_inputs(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, int threads) {
+  FitInputs inputs{one_rings_for(mesh, adjacency, weighting, threads), {}};
+  if (weighting == Weighting::automatic) inputs.choices = automatic_choices(mesh, adjacency, inputs.one_rings, threads);
+  return inputs;
+}
+
 }  // namespace normals::detail

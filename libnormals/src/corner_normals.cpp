@@ -526,13 +526,10 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_corner_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
-    const detail::OneRings one_rings = detail::one_rings_for(mesh, adjacency, options.weighting, options.threads);
-    const std::vector<Weighting> choices = options.weighting == Weighting::automatic
-                                               ? detail::automatic_choices(mesh, adjacency, one_rings, options.threads)
-                                               : std::vector<Weighting>();
+    const detail::FitInputs fit = detail::fit_inputs(mesh, adjacency, options.weighting, options.threads);
     gather_fans([&] {
-      return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces, choices,
-                                                              &one_rings);
+      return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces, fit.choices,
+                                                              &fit.one_rings);
     });
   } else {
     check_structure(mesh, "per_corner_normals");

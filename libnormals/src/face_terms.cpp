@@ -226,14 +226,6 @@ inline void scatter_face(std::size_t f, const FaceTerm& face_term, const double*
   }
 }
 
-// Whether a mesh is all triangles (then its corners of face f are 3f..3f+2).
-template <class T>
-bool all_triangles(const MeshView<T>& mesh) {
-  return mesh.corner_count() == 3 * mesh.face_count() &&
-         std::adjacent_find(mesh.face_offsets.begin(), mesh.face_offsets.end(),
-                            [](Index a, Index b) { return b - a != 3; }) == mesh.face_offsets.end();
-}
-
 // Calls run(weighted, size) with the compile-time flags of scatter_face for this mesh and weighting.
 template <class T, class Run>
 void with_scatter_flags(const MeshView<T>& mesh, Weighting weighting, const Run& run) {

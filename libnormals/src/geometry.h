@@ -61,6 +61,14 @@ const T* flat_coordinates(std::span<const Vec3<T>> positions) {
   return &positions.data()->x;
 }
 
+// Whether every face is a triangle (then the corners of face f are 3f..3f+2).
+template <class T>
+bool all_triangles(const MeshView<T>& mesh) {
+  return mesh.corner_count() == 3 * mesh.face_count() &&
+         std::adjacent_find(mesh.face_offsets.begin(), mesh.face_offsets.end(),
+                            [](Index a, Index b) { return b - a != 3; }) == mesh.face_offsets.end();
+}
+
 // The end of the run of triangles starting at face f (f itself when it is no triangle), at most `end`: the
 // stretch the fast loops take in one go.
 inline std::size_t triangle_run_end(std::span<const Index> face_offsets, std::size_t f, std::size_t end) {

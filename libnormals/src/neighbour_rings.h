@@ -108,8 +108,7 @@ OneRings one_rings(const MeshView<T>& mesh, const VertexCorners& adjacency, int 
   const std::size_t vertices = mesh.vertex_count();
   if (vertices == 0) return rings;
   // Only for triangles, whose one-ring bounds below hold (an input may have faces of any size, two included).
-  for (std::size_t f = 0; f < mesh.face_count(); ++f)
-    if (mesh.face_offsets[f + 1] - mesh.face_offsets[f] != 3) return rings;
+  if (!all_triangles(mesh)) return rings;
   rings.offsets.resize(vertices + 1);
   rings.offsets[0] = 0;
   for (std::size_t v = 0; v < vertices; ++v) {

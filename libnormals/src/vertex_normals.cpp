@@ -142,15 +142,12 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_vertex_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
-    const detail::OneRings one_rings = detail::one_rings_for(mesh, adjacency, options.weighting, options.threads);
-    const std::vector<Weighting> choices = options.weighting == Weighting::automatic
-                                               ? detail::automatic_choices(mesh, adjacency, one_rings, options.threads)
-                                               : std::vector<Weighting>();
+    const detail::FitInputs fit = detail::fit_inputs(mesh, adjacency, options.weighting, options.threads);
     gather_vertices(
         vertices, options.threads, normals, status, report,
         [&] {
-          return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces, choices,
-                                                                  &one_rings);
+          return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces,
+                                                                  fit.choices, &fit.one_rings);
         },
         [](std::size_t) { return true; });
   } else {
