@@ -526,10 +526,10 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_corner_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
-    const detail::FitInputs fit = detail::fit_inputs(mesh, adjacency, options.weighting, options.threads);
+    const detail::FitInputs fit = detail::fit_inputs(mesh, adjacency, options.weighting, options.threads, scratch);
     gather_fans([&] {
       return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces, fit.choices,
-                                                              &fit.one_rings);
+                                                              &fit.one_rings, &fit.starts);
     });
   } else {
     check_structure(mesh, "per_corner_normals");

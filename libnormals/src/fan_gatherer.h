@@ -10,6 +10,7 @@
 #include <tuple>
 #include <vector>
 
+#include "fit_starts.h"
 #include "geometry.h"
 #include "neighbour_rings.h"
 #include "normals/face_normals.h"
@@ -214,15 +215,18 @@ template <class T, class Faces>
 class FanGatherer {
  public:
   // `choices`: for Weighting::automatic, each vertex's method (its fans use it); empty otherwise. `one_rings`:
-  // for the fits' wider rings (neighbour_rings.h), or null.
+  // for the fits' wider rings (neighbour_rings.h), or null. `starts`: what the jet refines at a whole vertex
+  // (fit_starts.h), or null (or empty) for the canonical sum of its terms.
   FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, Faces faces,
-              std::span<const Weighting> choices = {}, const OneRings* one_rings = nullptr)
+              std::span<const Weighting> choices = {}, const OneRings* one_rings = nullptr,
+              const FitStarts* starts = nullptr)
       : mesh_(mesh),
         adjacency_(adjacency),
         weighting_(weighting),
         fit_(is_fit(weighting)),
         faces_(faces),
         choices_(choices),
+        starts_(starts && !starts->normals.empty() ? starts : nullptr),
         rings_(mesh, adjacency, one_rings) {
     if ((weighting == Weighting::automatic) != !choices.empty())
       throw std::logic_error("FanGatherer: the automatic method needs each vertex's choice, and only it");
@@ -254,6 +258,7 @@ class FanGatherer {
  private:
   template <class Entries>
   VertexResult fan(const Entries& entries, Weighting weighting, bool fit) {
+    if (weighting == Weighting::jet && starts_ && is_whole(entries)) return from_start(entries);
     const std::size_t k = entries.size();
     Accumulator weighted, uniform;
     std::size_t contributing = 0;
@@ -293,6 +298,32 @@ class FanGatherer {
     }
     if (verdict == Verdict::nonzero) return {normalized_or_zero(uniform.sum), NormalStatus::fallback};
     return {{}, NormalStatus::undefined};
+  }
+
+  // Whether the entries (never empty) are all of their vertex's.
+  template <class Entries>
+  bool is_whole(const Entries& entries) const {
+    const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];
+    return entries.size() == adjacency_.offsets[center + 1] - adjacency_.offsets[center];
+  }
+
+  // A whole vertex's fit from its start, with fan()'s outcomes: a start the policy gave no normal or only the
+  // uniform fallback stays as it is, and one contributing face gives its normal as it is.
+  template <class Entries>
+  VertexResult from_start(const Entries& entries) {
+    const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];
+    const NormalStatus status = starts_->status[center];
+    if (status != NormalStatus::ok) return {starts_->normals[center], status};
+    std::size_t contributing = 0;
+    Vec3d only_normal;
+    for (const Index i : entries) {
+      const Vec3d n = faces_(adjacency_.faces[i]).normal;
+      if (n == Vec3d{}) continue;
+      ++contributing;
+      only_normal = n;
+    }
+    if (contributing == 1) return {only_normal, NormalStatus::ok};
+    return {refine_by_fit(entries, starts_->normals[center], Weighting::jet), NormalStatus::ok};
   }
 
   // The fit over the other vertices of the entries' faces (the one-ring, or the fan's part of it). A whole
@@ -359,6 +390,7 @@ class FanGatherer {
   bool fit_;  // a fit (methods.h): the weighted normal refined by refine_by_fit
   Faces faces_;
   std::span<const Weighting> choices_;  // Weighting::automatic: per vertex
+  const FitStarts* starts_;             // or null
   std::vector<Term> terms_;             // scratch of the canonical path, reused across the vertices of one worker
   NeighbourRings<T> rings_;             // scratch of the fit
 };

@@ -8,6 +8,7 @@
 #include "face_pass.h"
 #include "face_terms.h"
 #include "fan_gatherer.h"
+#include "fit_starts.h"
 #include "huge_pages.h"
 #include "normals/methods.h"
 #include "parallel.h"
@@ -35,8 +36,8 @@ void add_counts(std::span<const StatusCounts> counts, NormalsReport& report) {
 
 // Gathers every vertex `wanted` selects with a gatherer made per worker (it holds per-worker scratch): the
 // quadric path (all vertices) and the fast path's careful ones.
-template <class T, class MakeGatherer, class Wanted>
-void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<T>> normals, std::span<NormalStatus> status,
+template <class Out, class MakeGatherer, class Wanted>
+void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<Out>> normals, std::span<NormalStatus> status,
                      NormalsReport& report, const MakeGatherer& make_gatherer, const Wanted& wanted) {
   StatusCounts counts[detail::max_workers] = {};
   detail::parallel_for(vertices, threads, 1 << 13, [&](int worker, std::size_t begin, std::size_t end) {
@@ -45,7 +46,7 @@ void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<T>> norma
     for (std::size_t v = begin; v < end; ++v) {
       if (!wanted(v)) continue;
       const detail::VertexResult result = gather.vertex(v);
-      normals[v] = detail::from_double<T>(result.normal);
+      normals[v] = detail::from_double<Out>(result.normal);
       if (!status.empty()) status[v] = result.status;
       local.add(result.status);
     }
@@ -57,9 +58,9 @@ void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<T>> norma
 // The fast path's vertices, from the accumulated sums: where a sum is plainly nonzero its direction, else the
 // careful gather. The first two loops are branch-free so that they vectorize; the rest handles the others,
 // with the full adjacency asked of `adjacency` only if there are any.
-template <class T, class Adjacency>
+template <class T, class Out, class Adjacency>
 void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets, const Adjacency& adjacency,
-                        Weighting weighting, int threads, NormalsWorkspace& scratch, std::span<Vec3<T>> normals,
+                        Weighting weighting, int threads, NormalsWorkspace& scratch, std::span<Vec3<Out>> normals,
                         std::span<NormalStatus> status, NormalsReport& report) {
   std::array<double, 4>* sums = scratch.vertex_sums.data();
   std::size_t careful_vertices[detail::max_workers] = {};
@@ -79,7 +80,7 @@ void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets,
         for (std::size_t v = begin; v < end; ++v) {
           const std::array<double, 4>& s = sums[v];
           const double length = s[3] > 0 ? s[3] : 1.0;
-          normals[v] = detail::from_double<T>(divided_by_length(Vec3d{s[0], s[1], s[2]}, length));
+          normals[v] = detail::from_double<Out>(divided_by_length(Vec3d{s[0], s[1], s[2]}, length));
           careful += s[3] == 0;
           if (!status.empty()) status[v] = NormalStatus::ok;
         }
@@ -123,7 +124,34 @@ VertexIncidence incidence_of(const MeshView<T>& mesh) {
   return incidence;
 }
 
+// A vertex's first face by its adjacency (entries are in face order), no_face for none.
+auto first_face_by(const VertexCorners& adjacency) {
+  return [&adjacency](std::size_t v) {
+    const Index first = adjacency.offsets[v];
+    return first == adjacency.offsets[v + 1] ? no_face : adjacency.faces[first];
+  };
+}
+
 }  // namespace
+
+namespace detail {
+
+template <class T>
+FitStarts max_fit_starts(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads,
+                         NormalsWorkspace& scratch) {
+  FitStarts starts{std::vector<Vec3d>(mesh.vertex_count()), std::vector<NormalStatus>(mesh.vertex_count())};
+  sum_vertex_terms(mesh, first_face_by(adjacency), Weighting::max, threads, scratch);
+  NormalsReport counted_by_the_fit;  // the fits report their own statuses
+  finish_accumulated(
+      mesh, adjacency.offsets, [&]() -> const VertexCorners& { return adjacency; }, Weighting::max, threads, scratch,
+      std::span(starts.normals), std::span(starts.status), counted_by_the_fit);
+  return starts;
+}
+
+template FitStarts max_fit_starts(const MeshView<float>&, const VertexCorners&, int, NormalsWorkspace&);
+template FitStarts max_fit_starts(const MeshView<double>&, const VertexCorners&, int, NormalsWorkspace&);
+
+}  // namespace detail
 
 template <class T>
 NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
@@ -142,22 +170,19 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_vertex_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
-    const detail::FitInputs fit = detail::fit_inputs(mesh, adjacency, options.weighting, options.threads);
+    const detail::FitInputs fit = detail::fit_inputs(mesh, adjacency, options.weighting, options.threads, scratch);
     gather_vertices(
         vertices, options.threads, normals, status, report,
         [&] {
           return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces,
-                                                                  fit.choices, &fit.one_rings);
+                                                                  fit.choices, &fit.one_rings, &fit.starts);
         },
         [](std::size_t) { return true; });
   } else {
     check_structure(mesh, "per_vertex_normals");
-    const auto first_face = [&](std::size_t v) {
-      const Index first = adjacency.offsets[v];
-      return first == adjacency.offsets[v + 1] ? no_face : adjacency.faces[first];
-    };
     report.degenerate_faces =
-        detail::sum_vertex_terms(mesh, first_face, options.weighting, options.threads, scratch).degenerate_faces;
+        detail::sum_vertex_terms(mesh, first_face_by(adjacency), options.weighting, options.threads, scratch)
+            .degenerate_faces;
     finish_accumulated(
         mesh, adjacency.offsets, [&]() -> const VertexCorners& { return adjacency; }, options.weighting,
         options.threads, scratch, normals, status, report);
