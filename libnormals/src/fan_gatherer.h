@@ -335,8 +335,12 @@ class FanGatherer {
   Vec3d refine_by_fit(const Entries& entries, Vec3d normal, Weighting weighting) {
     const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];  // entries are never empty here
     rings_.start(center);
-    for (const Index i : entries) rings_.add_face(adjacency_.faces[i]);
     const bool whole = entries.size() == adjacency_.offsets[center + 1] - adjacency_.offsets[center];
+    if (whole) {
+      rings_.add_one_ring(center);
+    } else {
+      for (const Index i : entries) rings_.add_face(adjacency_.faces[i]);
+    }
     const Vec3d p = to_double(mesh_.positions[center]);
     const std::size_t one_ring = rings_.size();
     if (whole && weighting == Weighting::jet) {

@@ -25,6 +25,13 @@ struct OneRings {
   std::vector<Index> vertices;
 };
 
+// The vertex after `corner` in `face`, a triangle.
+template <class T>
+Index next_in_triangle(const MeshView<T>& mesh, Index face, Index corner) {
+  const Index first = mesh.face_offsets[face];
+  return mesh.face_indices[corner + 1 == first + 3 ? first : corner + 1];
+}
+
 // Reused across the vertices one worker visits: membership is a StampedSet of mesh vertices (constant time, where
 // a search of the ring would be quadratic in its size), emptied by start() without clearing.
 template <class T>
@@ -46,30 +53,30 @@ class NeighbourRings {
     for (Index c = mesh_.face_offsets[face]; c < mesh_.face_offsets[face + 1]; ++c) add(mesh_.face_indices[c]);
   }
 
-  // Adds the vertices of every face around the vertices from `outer` on (the outermost ring): one ring more.
-  // Around a closed ring of triangles those are the next vertices of its corners (each neighbour is the next
-  // of one corner and the previous of another): a third of the vertices to test, the same set.
-  void widen(std::size_t outer) {
-    const std::size_t inner = count_;
-    for (std::size_t k = outer; k < inner; ++k) {
-      const Index w = vertices_[k];
-      if (one_rings_) {
-        const Index* ring = one_rings_->vertices.data() + one_rings_->offsets[w];
-        for (Index j = 0, n = one_rings_->counts[w]; j < n; ++j) add(ring[j]);
+  // Adds the vertices of every face around v (its one-ring) not yet present: its list where there are lists.
+  // Around a closed ring of triangles those are the next vertices of its corners (each neighbour is the next of
+  // one corner and the previous of another): a third of the vertices to test, the same set.
+  void add_one_ring(Index v) {
+    if (one_rings_) {
+      const Index* ring = one_rings_->vertices.data() + one_rings_->offsets[v];
+      for (Index j = 0, n = one_rings_->counts[v]; j < n; ++j) add(ring[j]);
+      return;
+    }
+    const bool closed = !adjacency_.closed_ring.empty() && adjacency_.closed_ring[v];
+    for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) {
+      const Index face = adjacency_.faces[e];
+      if (!closed || mesh_.face_offsets[face + 1] - mesh_.face_offsets[face] != 3) {
+        add_face(face);
         continue;
       }
-      const bool closed = !adjacency_.closed_ring.empty() && adjacency_.closed_ring[w];
-      for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e) {
-        const Index face = adjacency_.faces[e];
-        const Index first = mesh_.face_offsets[face], end = mesh_.face_offsets[face + 1];
-        if (!closed || end - first != 3) {
-          add_face(face);
-          continue;
-        }
-        const Index corner = adjacency_.corners[e];
-        add(mesh_.face_indices[corner + 1 == end ? first : corner + 1]);
-      }
+      add(next_in_triangle(mesh_, face, adjacency_.corners[e]));
     }
+  }
+
+  // Adds the one-rings of the vertices from `outer` on (the outermost ring): one ring more.
+  void widen(std::size_t outer) {
+    const std::size_t inner = count_;
+    for (std::size_t k = outer; k < inner; ++k) add_one_ring(vertices_[k]);
   }
 
   std::size_t size() const { return count_; }
@@ -121,8 +128,16 @@ OneRings one_rings(const MeshView<T>& mesh, const VertexCorners& adjacency, int 
   parallel_for(vertices, threads, 1 << 13, [&](int, std::size_t begin, std::size_t end) {
     NeighbourRings<T> ring(mesh, adjacency);
     for (std::size_t v = begin; v < end; ++v) {
+      const Index first = adjacency.offsets[v], last = adjacency.offsets[v + 1];
+      if (!adjacency.closed_ring.empty() && adjacency.closed_ring[v]) {  // its corners' next vertices, all distinct
+        Index* out = rings.vertices.data() + rings.offsets[v];
+        for (Index e = first; e < last; ++e)
+          out[e - first] = next_in_triangle(mesh, adjacency.faces[e], adjacency.corners[e]);
+        rings.counts[v] = last - first;
+        continue;
+      }
       ring.start(static_cast<Index>(v));
-      for (Index e = adjacency.offsets[v]; e < adjacency.offsets[v + 1]; ++e) ring.add_face(adjacency.faces[e]);
+      for (Index e = first; e < last; ++e) ring.add_face(adjacency.faces[e]);
       const std::span<const Index> found = ring.vertices();
       std::copy(found.begin(), found.end(), rings.vertices.begin() + rings.offsets[v]);
       rings.counts[v] = static_cast<Index>(found.size());
