@@ -19,8 +19,8 @@ std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCo
                                          const OneRings& one_rings, int threads);
 
 // What a fit method reads beyond each vertex's faces, built once per call for vertex and corner normals alike:
-// the one-ring lists (one_rings_for), each vertex's start for the jet (max_fit_starts; empty for the quadric) and,
-// for Weighting::automatic, each vertex's method (empty otherwise). Preconditions: max_fit_starts's.
+// the one-ring lists (one_rings_for), each vertex's start (max_fit_starts) and, for Weighting::automatic, each
+// vertex's method (empty otherwise). Preconditions: max_fit_starts's.
 struct FitInputs {
   OneRings one_rings;
   FitStarts starts;
@@ -30,10 +30,8 @@ struct FitInputs {
 template <class T>
 FitInputs fit_inputs(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, int threads,
                      NormalsWorkspace& scratch) {
-  const bool jets = weighting == Weighting::jet || weighting == Weighting::automatic;
-  FitInputs inputs{one_rings_for(mesh, adjacency, weighting, threads),
-                   jets ? max_fit_starts(mesh, adjacency, threads, scratch) : FitStarts{},
-                   {}};
+  FitInputs inputs{
+      one_rings_for(mesh, adjacency, weighting, threads), max_fit_starts(mesh, adjacency, threads, scratch), {}};
   if (weighting == Weighting::automatic) inputs.choices = automatic_choices(mesh, adjacency, inputs.one_rings, threads);
   return inputs;
 }

@@ -215,8 +215,8 @@ template <class T, class Faces>
 class FanGatherer {
  public:
   // `choices`: for Weighting::automatic, each vertex's method (its fans use it); empty otherwise. `one_rings`:
-  // for the fits' wider rings (neighbour_rings.h), or null. `starts`: what the jet refines at a whole vertex
-  // (fit_starts.h), or null (or empty) for the canonical sum of its terms.
+  // for the fits' wider rings (neighbour_rings.h), or null. `starts`: what a fit refines at a whole vertex
+  // (fit_starts.h), or null (or empty) to sum it here.
   FanGatherer(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, Faces faces,
               std::span<const Weighting> choices = {}, const OneRings* one_rings = nullptr,
               const FitStarts* starts = nullptr)
@@ -255,15 +255,36 @@ class FanGatherer {
     return fan(entries, weighting_, fit_);
   }
 
+  // What a fit refines at vertex v: its Max normal summed canonically, with the policy's status.
+  VertexResult fit_start(std::size_t v) {
+    const Index begin = adjacency_.offsets[v];
+    const Index end = adjacency_.offsets[v + 1];
+    if (begin == end) return {{}, NormalStatus::isolated};
+    bool refinable;
+    return weighted_normal(IndexRange{begin, end}, Weighting::max, true, refinable);
+  }
+
  private:
   template <class Entries>
   VertexResult fan(const Entries& entries, Weighting weighting, bool fit) {
-    if (weighting == Weighting::jet && starts_ && is_whole(entries)) return from_start(entries);
+    if (fit && starts_ && is_whole(entries)) return from_start(entries, weighting);
+    bool refinable;
+    const VertexResult result = weighted_normal(entries, weighting, fit, refinable);
+    if (fit && refinable) return {refine_by_fit(entries, result.normal, weighting), NormalStatus::ok};
+    return result;
+  }
+
+  // The weighted sum's normal under the policy of vertex_normals.h, the sum taken in canonical order when
+  // `canonical`: a fit's start, whose rounding the fit amplifies by its conditioning, must be the same bits in
+  // any input order. `refinable`: whether a fit refines it (a nonzero sum of two or more faces).
+  template <class Entries>
+  VertexResult weighted_normal(const Entries& entries, Weighting weighting, bool canonical, bool& refinable) {
+    refinable = false;
     const std::size_t k = entries.size();
     Accumulator weighted, uniform;
     std::size_t contributing = 0;
     Vec3d only_normal;
-    terms_.clear();  // kept for the canonical re-summation, which the fits always take
+    terms_.clear();  // kept for the canonical re-summation
     for (const Index i : entries) {
       const Index face = adjacency_.faces[i];
       const FaceNormal face_data = faces_(face);
@@ -281,13 +302,10 @@ class FanGatherer {
     // (a Max corner with a zero-length edge) still takes the uniform fallback below.
     if (contributing == 1 && weighted.magnitude > 0) return {only_normal, NormalStatus::ok};
     Verdict verdict = classify(weighted.sum, weighted.magnitude, k);
-    // The fit amplifies the rounding of its starting normal by its condition number: start it from the
-    // canonical sum, which is the same bits in any input order.
-    if (verdict == Verdict::undecided || fit) verdict = decide_canonically(weighted);
+    if (verdict == Verdict::undecided || canonical) verdict = decide_canonically(weighted);
     if (verdict == Verdict::nonzero) {
-      const Vec3d normal = normalized_or_zero(weighted.sum);
-      if (fit) return {refine_by_fit(entries, normal, weighting), NormalStatus::ok};
-      return {normal, NormalStatus::ok};
+      refinable = true;
+      return {normalized_or_zero(weighted.sum), NormalStatus::ok};
     }
     if (weighting == Weighting::uniform) return {{}, NormalStatus::undefined};
 
@@ -310,7 +328,7 @@ class FanGatherer {
   // A whole vertex's fit from its start, with fan()'s outcomes: a start the policy gave no normal or only the
   // uniform fallback stays as it is, and one contributing face gives its normal as it is.
   template <class Entries>
-  VertexResult from_start(const Entries& entries) {
+  VertexResult from_start(const Entries& entries, Weighting weighting) {
     const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];
     const NormalStatus status = starts_->status[center];
     if (status != NormalStatus::ok) return {starts_->normals[center], status};
@@ -323,7 +341,7 @@ class FanGatherer {
       only_normal = n;
     }
     if (contributing == 1) return {only_normal, NormalStatus::ok};
-    return {refine_by_fit(entries, starts_->normals[center], Weighting::jet), NormalStatus::ok};
+    return {refine_by_fit(entries, starts_->normals[center], weighting), NormalStatus::ok};
   }
 
   // The fit over the other vertices of the entries' faces (the one-ring, or the fan's part of it). A whole
