@@ -4,6 +4,7 @@ add_library(normals_core
   src/corner_normals.cpp
   src/face_normals.cpp
   src/face_terms.cpp
+  src/fit_starts.cpp
   src/huge_pages.cpp
   src/implicit/gradient.cpp
   src/implicit/implicit_shape.cpp

@@ -1,6 +1,5 @@
 #include "normals/vertex_normals.h"
 
-#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -9,7 +8,6 @@
 #include "face_pass.h"
 #include "face_terms.h"
 #include "fan_gatherer.h"
-#include "fit_starts.h"
 #include "huge_pages.h"
 #include "normals/methods.h"
 #include "parallel.h"
@@ -37,8 +35,8 @@ void add_counts(std::span<const StatusCounts> counts, NormalsReport& report) {
 
 // Gathers every vertex `wanted` selects with a gatherer made per worker (it holds per-worker scratch): the
 // quadric path (all vertices) and the fast path's careful ones.
-template <class Out, class MakeGatherer, class Wanted>
-void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<Out>> normals, std::span<NormalStatus> status,
+template <class T, class MakeGatherer, class Wanted>
+void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<T>> normals, std::span<NormalStatus> status,
                      NormalsReport& report, const MakeGatherer& make_gatherer, const Wanted& wanted) {
   StatusCounts counts[detail::max_workers] = {};
   detail::parallel_for(vertices, threads, 1 << 13, [&](int worker, std::size_t begin, std::size_t end) {
@@ -47,7 +45,7 @@ void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<Out>> nor
     for (std::size_t v = begin; v < end; ++v) {
       if (!wanted(v)) continue;
       const detail::VertexResult result = gather.vertex(v);
-      normals[v] = detail::from_double<Out>(result.normal);
+      normals[v] = detail::from_double<T>(result.normal);
       if (!status.empty()) status[v] = result.status;
       local.add(result.status);
     }
@@ -59,9 +57,9 @@ void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<Out>> nor
 // The fast path's vertices, from the accumulated sums: where a sum is plainly nonzero its direction, else the
 // careful gather. The first two loops are branch-free so that they vectorize; the rest handles the others,
 // with the full adjacency asked of `adjacency` only if there are any.
-template <class T, class Out, class Adjacency>
+template <class T, class Adjacency>
 void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets, const Adjacency& adjacency,
-                        Weighting weighting, int threads, NormalsWorkspace& scratch, std::span<Vec3<Out>> normals,
+                        Weighting weighting, int threads, NormalsWorkspace& scratch, std::span<Vec3<T>> normals,
                         std::span<NormalStatus> status, NormalsReport& report) {
   std::array<double, 4>* sums = scratch.vertex_sums.data();
   std::size_t careful_vertices[detail::max_workers] = {};
@@ -81,7 +79,7 @@ void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets,
         for (std::size_t v = begin; v < end; ++v) {
           const std::array<double, 4>& s = sums[v];
           const double length = s[3] > 0 ? s[3] : 1.0;
-          normals[v] = detail::from_double<Out>(divided_by_length(Vec3d{s[0], s[1], s[2]}, length));
+          normals[v] = detail::from_double<T>(divided_by_length(Vec3d{s[0], s[1], s[2]}, length));
           careful += s[3] == 0;
           if (!status.empty()) status[v] = NormalStatus::ok;
         }
@@ -125,71 +123,7 @@ VertexIncidence incidence_of(const MeshView<T>& mesh) {
   return incidence;
 }
 
-// A vertex's first face by its adjacency (entries are in face order), no_face for none.
-auto first_face_by(const VertexCorners& adjacency) {
-  return [&adjacency](std::size_t v) {
-    const Index first = adjacency.offsets[v];
-    return first == adjacency.offsets[v + 1] ? no_face : adjacency.faces[first];
-  };
-}
-
 }  // namespace
-
-namespace detail {
-
-namespace {
-
-// The sum of vertex v's stored Max terms (compute_face_terms's) in order of value, so that it does not depend on
-// the order of faces or vertices in the input, and its direction: false (the careful path decides) unless every
-// term is finite and the sum plainly nonzero. `terms`: scratch.
-bool sorted_max_normal(const VertexCorners& adjacency, const NormalsWorkspace& scratch, std::size_t v,
-                       std::vector<FaceTerm>& terms, Vec3d& normal) {
-  terms.clear();
-  for (Index e = adjacency.offsets[v]; e < adjacency.offsets[v + 1]; ++e) {
-    const FaceTerm& face = scratch.face_terms[adjacency.faces[e]];
-    const double w = scratch.corner_weights[adjacency.corners[e]];
-    const FaceTerm term{w * face[0], w * face[1], w * face[2], w * face[3]};
-    if (!(term[3] <= std::numeric_limits<double>::max())) return false;  // NaN or Inf: no order of those
-    if (term[3] > 0) terms.push_back(term);                              // else a degenerate face's
-  }
-  std::sort(terms.begin(), terms.end());
-  FaceTerm sum{};
-  for (const FaceTerm& t : terms)
-    for (int k = 0; k < 4; ++k) sum[k] += t[k];
-  if (!plainly_nonzero(sum, adjacency.offsets[v + 1] - adjacency.offsets[v])) return false;
-  normal = normalized_or_zero(Vec3d{sum[0], sum[1], sum[2]});
-  return true;
-}
-
-}  // namespace
-
-template <class T>
-FitStarts max_fit_starts(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads,
-                         NormalsWorkspace& scratch) {
-  const std::size_t vertices = mesh.vertex_count();
-  FitStarts starts{std::vector<Vec3d>(vertices), std::vector<NormalStatus>(vertices)};
-  compute_face_terms(mesh, Weighting::max, threads, scratch);
-  const auto large = large_face_normals(mesh);
-  parallel_for(vertices, threads, 1 << 13, [&](int, std::size_t begin, std::size_t end) {
-    FanGatherer<T, RecomputedFaces<T>> careful(mesh, adjacency, Weighting::max, {&mesh, &large});
-    std::vector<FaceTerm> terms;
-    for (std::size_t v = begin; v < end; ++v) {
-      if (sorted_max_normal(adjacency, scratch, v, terms, starts.normals[v])) {
-        starts.status[v] = NormalStatus::ok;
-        continue;
-      }
-      const VertexResult r = careful.fit_start(v);
-      starts.normals[v] = r.normal;
-      starts.status[v] = r.status;
-    }
-  });
-  return starts;
-}
-
-template FitStarts max_fit_starts(const MeshView<float>&, const VertexCorners&, int, NormalsWorkspace&);
-template FitStarts max_fit_starts(const MeshView<double>&, const VertexCorners&, int, NormalsWorkspace&);
-
-}  // namespace detail
 
 template <class T>
 NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
@@ -218,9 +152,12 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
         [](std::size_t) { return true; });
   } else {
     check_structure(mesh, "per_vertex_normals");
+    const auto first_face = [&](std::size_t v) {
+      const Index first = adjacency.offsets[v];
+      return first == adjacency.offsets[v + 1] ? no_face : adjacency.faces[first];
+    };
     report.degenerate_faces =
-        detail::sum_vertex_terms(mesh, first_face_by(adjacency), options.weighting, options.threads, scratch)
-            .degenerate_faces;
+        detail::sum_vertex_terms(mesh, first_face, options.weighting, options.threads, scratch).degenerate_faces;
     finish_accumulated(
         mesh, adjacency.offsets, [&]() -> const VertexCorners& { return adjacency; }, options.weighting,
         options.threads, scratch, normals, status, report);
