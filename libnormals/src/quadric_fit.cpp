@@ -21,7 +21,7 @@ template <int n, int solved>
 bool solve_normal_equations(const std::array<std::array<double, n>, n>& m, const std::array<double, n>& r,
                             std::array<double, n>& x, double relative) {
   double largest = 0;
-  for (int i = 0; i < n; ++i) largest = std::fmax(largest, m[i][i]);
+  for (int i = 0; i < n; ++i) largest = m[i][i] > largest ? m[i][i] : largest;  // std::fmax, inline
   if (!(largest > 0)) return false;
   std::array<std::array<double, n>, n + 1> product;  // L[i][j] d[j]; row n: z, where L z = r
   std::array<std::array<double, n>, n + 1> factor;   // L[i][j]; row n: D^-1 z
@@ -136,10 +136,12 @@ class LocalPoints {
   std::array<double*, arrays> array_;
 };
 
-template <int degree>
-Moments<degree> moments_of(const LocalPoints& local) {
+// The moments whose y power b lies in [b_first, b_last], into `sums`; the others are left as they are. Only the
+// moments the fits read (every basis function has degree 1 or more): weights of degree 2 on, heights of degree
+// 1 on.
+template <int degree, int b_first, int b_last>
+void add_moments(const LocalPoints& local, Moments<degree>& sums) {
   constexpr int top = 2 * degree;
-  Moments<degree> sums;
   std::array<Lanes, graded_index(0, top + 1)> weight{};  // lane l sums the points l, l + 4, l + 8, ...
   std::array<Lanes, graded_index(0, degree + 1)> height{};
   for (std::size_t first = 0; first < local.padded_size(); first += lane_count) {
@@ -154,17 +156,41 @@ Moments<degree> moments_of(const LocalPoints& local) {
       yb[k] = yb[k - 1] * y;
     }
 #pragma GCC unroll 16  // whole, with the loop below, so that every index is a constant
-    for (int d = 0; d <= top; ++d)
+    for (int d = 1; d <= top; ++d)
 #pragma GCC unroll 16
-      for (int b = 0; b <= d; ++b) {
+      for (int b = b_first; b <= (d < b_last ? d : b_last); ++b) {
         const Lanes term = wx[d - b] * yb[b];
-        weight[graded_index(d - b, b)] += term;
+        if (d >= 2) weight[graded_index(d - b, b)] += term;
         if (d <= degree) height[graded_index(d - b, b)] += term * z;
       }
   }
   const auto total = [](Lanes v) { return (v[0] + v[1]) + (v[2] + v[3]); };
-  for (std::size_t i = 0; i < weight.size(); ++i) sums.weight[i] = total(weight[i]);
-  for (std::size_t i = 0; i < height.size(); ++i) sums.height[i] = total(height[i]);
+#pragma GCC unroll 16
+  for (int d = 1; d <= top; ++d)
+#pragma GCC unroll 16
+    for (int b = b_first; b <= (d < b_last ? d : b_last); ++b) {
+      if (d >= 2) sums.weight[graded_index(d - b, b)] = total(weight[graded_index(d - b, b)]);
+      if (d <= degree) sums.height[graded_index(d - b, b)] = total(height[graded_index(d - b, b)]);
+    }
+}
+
+// In passes over the points by ranges of the y power, each with at most 18 sums: the cubic's 34 (the quartic's
+// 56) in one pass did not fit the 32 vector registers, and the spilled sums made the pass 1.15x slower than two
+// (41k-vertex jet, micro-benchmark).
+template <int degree>
+Moments<degree> moments_of(const LocalPoints& local) {
+  Moments<degree> sums;
+  if constexpr (degree == 3) {
+    add_moments<degree, 0, 1>(local, sums);
+    add_moments<degree, 2, 6>(local, sums);
+  } else if constexpr (degree == 4) {
+    add_moments<degree, 0, 0>(local, sums);
+    add_moments<degree, 1, 1>(local, sums);
+    add_moments<degree, 2, 3>(local, sums);
+    add_moments<degree, 4, 8>(local, sums);
+  } else {
+    add_moments<degree, 0, 2 * degree>(local, sums);
+  }
   return sums;
 }
 
