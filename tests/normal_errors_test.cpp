@@ -5,10 +5,13 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <set>
 
 #include <gtest/gtest.h>
 
 #include "normals/angular_error.h"
+#include "normals/corner_normals.h"
+#include "normals/surfaces/tessellate.h"
 #include "normals/vertex_normals.h"
 #include "test_support.h"
 
@@ -147,6 +150,44 @@ TEST(NormalErrors, PreconditionsAreChecked) {
   EXPECT_THROW(per_vertex_normal_errors(view(cube), adjacency, {.safety = 0}, std::span(output)),
                std::invalid_argument);
   EXPECT_THROW(per_vertex_normal_errors(view(cube), VertexCorners{}, {}, std::span(output)), std::invalid_argument);
+}
+
+TEST(NormalErrors, AutomaticsChoicesFromTheEstimateGiveItsNormalsBitForBit) {
+  const PolygonMesh torus = surfaces::tessellate(*surfaces::make_surface("torus"),
+                                                 {.kind = surfaces::Tessellation::irregular, .resolution = 32})
+                                .mesh;
+  const MeshView<double> mesh = view(torus);
+  const VertexCorners adjacency = build_vertex_corners(mesh);
+  std::vector<float> degrees(torus.vertex_count());
+  std::vector<Weighting> choices(torus.vertex_count());
+  per_vertex_normal_errors(mesh, adjacency, {.method = Weighting::automatic, .threads = 2}, std::span(degrees),
+                           std::span(choices));
+  EXPECT_EQ(degrees, estimates(torus, Weighting::automatic, 1));  // the same estimates as without the choices
+  EXPECT_GE(std::set<Weighting>(choices.begin(), choices.end()).size(), 2u);  // several candidates win somewhere
+
+  std::vector<Vec3d> chosen_here(torus.vertex_count()), given(torus.vertex_count());
+  per_vertex_normals(mesh, adjacency, {Weighting::automatic, 2}, std::span(chosen_here));
+  per_vertex_normals(mesh, adjacency, {Weighting::automatic, 2, choices}, std::span(given));
+  EXPECT_EQ(chosen_here, given);
+  std::vector<Vec3d> corners_here(torus.corner_count()), corners_given(torus.corner_count());
+  per_corner_normals(mesh, adjacency, {Weighting::automatic, 30, 2}, {}, std::span(corners_here));
+  per_corner_normals(mesh, adjacency, {Weighting::automatic, 30, 2, choices}, {}, std::span(corners_given));
+  EXPECT_EQ(corners_here, corners_given);
+
+  // Choices of the wrong size, for another weighting, or naming automatic itself are refused.
+  const std::vector<Weighting> few(3, Weighting::jet);
+  EXPECT_THROW(per_vertex_normals(mesh, adjacency, {Weighting::automatic, 1, few}, std::span(given)),
+               std::invalid_argument);
+  EXPECT_THROW(per_vertex_normals(mesh, {Weighting::jet, 1, choices}, std::span(given)), std::invalid_argument);
+  EXPECT_THROW(per_vertex_normals(mesh, {Weighting::angle, 1, choices}, std::span(given)), std::invalid_argument);
+  std::vector<Weighting> circular = choices;
+  circular[7] = Weighting::automatic;
+  EXPECT_THROW(
+      per_corner_normals(mesh, adjacency, {Weighting::automatic, 30, 1, circular}, {}, std::span(corners_given)),
+      std::invalid_argument);
+  EXPECT_THROW(
+      per_vertex_normal_errors(mesh, adjacency, {.method = Weighting::jet}, std::span(degrees), std::span(choices)),
+      std::invalid_argument);
 }
 
 }  // namespace

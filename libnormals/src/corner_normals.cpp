@@ -489,6 +489,7 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
   std::sort(marked.begin(), marked.end());
 
   detail::check_adjacency(vertices, mesh.corner_count(), adjacency, "per_corner_normals");
+  detail::check_given_choices(options.automatic_choices, options.weighting, vertices, "per_corner_normals");
   NormalsWorkspace own_workspace;
   NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
   CornerNormalsReport report;
@@ -526,7 +527,8 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_corner_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
-    const detail::FitInputs fit = detail::fit_inputs(mesh, adjacency, options.weighting, options.threads, scratch);
+    const detail::FitInputs fit =
+        detail::fit_inputs(mesh, adjacency, options.weighting, options.threads, scratch, options.automatic_choices);
     gather_fans([&] {
       return detail::FanGatherer<T, detail::PrecomputedFaces>(mesh, adjacency, options.weighting, faces, fit.choices,
                                                               &fit.one_rings, &fit.starts);

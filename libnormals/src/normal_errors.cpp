@@ -65,17 +65,19 @@ class ErrorEstimator {
   ErrorEstimator(const ErrorEstimator&) = delete;  // methods_ may point into options_
   ErrorEstimator& operator=(const ErrorEstimator&) = delete;
 
-  // In degrees; for Weighting::automatic, the chosen candidate's.
-  float estimate(Index v, NormalErrorReport& report) {
+  // In degrees; for Weighting::automatic, the chosen candidate's, which `chosen` (unless null) receives: choice's.
+  float estimate(Index v, NormalErrorReport& report, Weighting* chosen = nullptr) {
     const Vec3d frame = max_.vertex(v).normal;
     // A fit's normal is zero exactly where the Max normal it starts from is: no second run of the fit for that.
     const Vec3d normal = is_fit(options_.method) ? frame : method_.vertex(v).normal;
+    if (chosen) *chosen = without_model(options_.method);
     if (normal == Vec3d{}) {
       ++report.undefined;
       return 180;
     }
     if (frame != Vec3d{} && on_model(v, frame)) {
       ++report.modelled;
+      if (chosen) *chosen = best_on_model();
       return static_cast<float>(std::fmin(180.0, options_.safety * *std::min_element(errors_.begin(), errors_.end())));
     }
     ++report.coned;
@@ -87,15 +89,20 @@ class ErrorEstimator {
   Weighting choice(Index v) {
     const Vec3d frame = max_.vertex(v).normal;
     if (frame == Vec3d{} || !on_model(v, frame)) return without_model(Weighting::automatic);
-    // A later candidate wins only by a margin far above the errors' rounding (the fits amplify it by up to
-    // their conditioning, 1e6): otherwise reordering or turning the mesh could flip a near tie.
+    return best_on_model();
+  }
+
+ private:
+  // The candidate with the smallest error on the model on_model last fitted. A later candidate wins only by a
+  // margin far above the errors' rounding (the fits amplify it by up to their conditioning, 1e6): otherwise
+  // reordering or turning the mesh could flip a near tie.
+  Weighting best_on_model() const {
     std::size_t best = 0;
     for (std::size_t i = 1; i < errors_.size(); ++i)
       if (errors_[i] < errors_[best] * (1 - 1e-6) - 1e-9) best = i;
     return methods_[best];
   }
 
- private:
   // errors_: each method's error, in degrees, on the quartic model of the three-ring in the frame of n0 (180
   // where it gives no normal there); false where no model fits.
   bool on_model(Index v, Vec3d n0) {
@@ -196,7 +203,8 @@ constexpr std::size_t estimates_per_worker = 256;
 
 template <class T>
 NormalErrorReport per_vertex_normal_errors(const MeshView<T>& mesh, const VertexCorners& adjacency,
-                                           const NormalErrorOptions& options, std::span<float> degrees) {
+                                           const NormalErrorOptions& options, std::span<float> degrees,
+                                           std::span<Weighting> choices) {
   check_structure(mesh, "per_vertex_normal_errors");
   if (adjacency.offsets.size() != mesh.vertex_count() + 1 || adjacency.corners.size() != mesh.corner_count())
     throw std::invalid_argument("per_vertex_normal_errors: adjacency does not match the mesh");
@@ -204,14 +212,17 @@ NormalErrorReport per_vertex_normal_errors(const MeshView<T>& mesh, const Vertex
     throw std::invalid_argument("per_vertex_normal_errors: degrees must have one entry per vertex");
   if (!(options.safety > 0) || !std::isfinite(options.safety))
     throw std::invalid_argument("per_vertex_normal_errors: safety must be positive and finite");
+  if (!choices.empty() && (options.method != Weighting::automatic || choices.size() != mesh.vertex_count()))
+    throw std::invalid_argument("per_vertex_normal_errors: choices are automatic's, one per vertex");
   NormalErrorReport reports[detail::max_workers];
   const detail::OneRings one_rings = detail::one_rings(mesh, adjacency, options.threads);
-  detail::parallel_for(mesh.vertex_count(), options.threads, estimates_per_worker,
-                       [&](int worker, std::size_t begin, std::size_t end) {
-                         ErrorEstimator<T> estimator(mesh, adjacency, options, one_rings);
-                         for (std::size_t v = begin; v < end; ++v)
-                           degrees[v] = estimator.estimate(static_cast<Index>(v), reports[worker]);
-                       });
+  detail::parallel_for(
+      mesh.vertex_count(), options.threads, estimates_per_worker, [&](int worker, std::size_t begin, std::size_t end) {
+        ErrorEstimator<T> estimator(mesh, adjacency, options, one_rings);
+        for (std::size_t v = begin; v < end; ++v)
+          degrees[v] =
+              estimator.estimate(static_cast<Index>(v), reports[worker], choices.empty() ? nullptr : &choices[v]);
+      });
   NormalErrorReport total;
   for (const NormalErrorReport& r : reports) {
     total.modelled += r.modelled;
@@ -241,8 +252,8 @@ template std::vector<Weighting> automatic_choices(const MeshView<double>&, const
 }  // namespace detail
 
 template NormalErrorReport per_vertex_normal_errors(const MeshView<float>&, const VertexCorners&,
-                                                    const NormalErrorOptions&, std::span<float>);
+                                                    const NormalErrorOptions&, std::span<float>, std::span<Weighting>);
 template NormalErrorReport per_vertex_normal_errors(const MeshView<double>&, const VertexCorners&,
-                                                    const NormalErrorOptions&, std::span<float>);
+                                                    const NormalErrorOptions&, std::span<float>, std::span<Weighting>);
 
 }  // namespace normals

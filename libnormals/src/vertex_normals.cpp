@@ -135,6 +135,7 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
     throw std::invalid_argument("per_vertex_normals: status.size() != vertex count");
 
   detail::check_adjacency(vertices, mesh.corner_count(), adjacency, "per_vertex_normals");
+  detail::check_given_choices(options.automatic_choices, options.weighting, vertices, "per_vertex_normals");
   NormalsWorkspace own_workspace;
   NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
   NormalsReport report;
@@ -142,7 +143,8 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
     report.degenerate_faces =
         detail::prepare_faces(mesh, adjacency, options.threads, &scratch, own_workspace, "per_vertex_normals").second;
     const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
-    const detail::FitInputs fit = detail::fit_inputs(mesh, adjacency, options.weighting, options.threads, scratch);
+    const detail::FitInputs fit =
+        detail::fit_inputs(mesh, adjacency, options.weighting, options.threads, scratch, options.automatic_choices);
     gather_vertices(
         vertices, options.threads, normals, status, report,
         [&] {
@@ -176,6 +178,7 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexNormalsOpt
   if (normals.size() != vertices) throw std::invalid_argument("per_vertex_normals: normals.size() != vertex count");
   if (!status.empty() && status.size() != vertices)
     throw std::invalid_argument("per_vertex_normals: status.size() != vertex count");
+  detail::check_given_choices(options.automatic_choices, options.weighting, vertices, "per_vertex_normals");
   NormalsWorkspace own_workspace;
   NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
   NormalsReport report;

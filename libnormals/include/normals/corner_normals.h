@@ -36,9 +36,10 @@ struct SharpEdgeMarks {
 };
 
 struct CornerNormalsOptions {
-  Weighting weighting = Weighting::angle;  // as for vertex normals
-  double crease_degrees = 180;             // dihedral angle above which an edge is sharp, in [0, 180]
-  int threads = 0;                         // worker threads; 0 = all hardware threads
+  Weighting weighting = Weighting::angle;             // as for vertex normals
+  double crease_degrees = 180;                        // dihedral angle above which an edge is sharp, in [0, 180]
+  int threads = 0;                                    // worker threads; 0 = all hardware threads
+  std::span<const Weighting> automatic_choices = {};  // as for vertex normals
 };
 
 // Why an edge is or is not sharp: the first reason that applies, in the order of the list above.

@@ -49,11 +49,15 @@ struct NormalErrorReport {
   std::size_t undefined = 0;  // vertices with a zero normal (180)
 };
 
-// Writes one estimate per vertex, in degrees, in [0, 180].
+// Writes one estimate per vertex, in degrees, in [0, 180]; for Weighting::automatic, each vertex's chosen method
+// to `choices` unless it is empty: pass them as the normals' options.automatic_choices (vertex_normals.h) and
+// the normals come out bit for bit as without, at the cost of one model fit per vertex instead of two.
 // Preconditions (std::invalid_argument otherwise): check_structure(mesh); adjacency built from this
-// connectivity; degrees.size() == vertex_count(); safety > 0 and finite.
+// connectivity; degrees.size() == vertex_count(); safety > 0 and finite; choices empty, or method automatic and
+// choices.size() == vertex_count().
 template <class T>
 NormalErrorReport per_vertex_normal_errors(const MeshView<T>& mesh, const VertexCorners& adjacency,
-                                           const NormalErrorOptions& options, std::span<float> degrees);
+                                           const NormalErrorOptions& options, std::span<float> degrees,
+                                           std::span<Weighting> choices = {});
 
 }  // namespace normals

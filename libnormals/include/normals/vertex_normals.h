@@ -37,6 +37,9 @@ namespace normals {
 struct VertexNormalsOptions {
   Weighting weighting = Weighting::angle;  // angle: the best classic weighting on irregular meshes
   int threads = 0;                         // worker threads; 0 = all hardware threads
+  // Weighting::automatic only: each vertex's method as per_vertex_normal_errors chose it (normal_errors.h), so
+  // that normals and their estimates share one model fit per vertex; empty (the default): chosen here.
+  std::span<const Weighting> automatic_choices = {};
 };
 
 enum class NormalStatus : std::uint8_t {

@@ -24,12 +24,16 @@ void check_request(const NormalsRequest& request, std::size_t vertex_count) {
     throw std::invalid_argument("error estimates are of computed normals: not with keeping the file's own");
 }
 
-// Per file vertex, the error estimate of its (representative's) vertex normal on the computed mesh.
+// Per file vertex, the error estimate of its (representative's) vertex normal on the computed mesh; for the
+// automatic method, each vertex's choice into `choices`, for the normals (one model fit per vertex for both).
 std::vector<float> vertex_errors_of(const PolygonMesh& mesh, const NormalsRequest& request,
-                                    const std::vector<Index>& representative, NormalErrorReport& report) {
+                                    const std::vector<Index>& representative, NormalErrorReport& report,
+                                    std::vector<Weighting>& choices) {
   std::vector<float> errors(mesh.vertex_count());
+  if (request.method == Weighting::automatic) choices.resize(mesh.vertex_count());
   report = per_vertex_normal_errors(view(mesh), build_vertex_corners(view(mesh), request.threads),
-                                    {.method = request.method, .threads = request.threads}, std::span(errors));
+                                    {.method = request.method, .threads = request.threads}, std::span(errors),
+                                    std::span(choices));
   if (representative.empty()) return errors;
   std::vector<float> file_errors(representative.size());
   for (std::size_t v = 0; v < representative.size(); ++v) file_errors[v] = errors[representative[v]];
@@ -103,14 +107,15 @@ std::vector<NormalStatus> vertex_status_of(const PolygonMesh& file_mesh, std::sp
 
 // Step 4 without sharp edges: one normal per vertex, every welded copy taking its representative's.
 NormalsAttribute vertex_normals_of(const PolygonMesh& file_mesh, const PolygonMesh& mesh, const NormalsRequest& request,
-                                   const std::vector<Index>& representative, FileNormals& result) {
+                                   const std::vector<Index>& representative, std::span<const Weighting> choices,
+                                   FileNormals& result) {
   FileNormalsReport& report = result.report;
   NormalsAttribute normals;
   normals::detail::resize_huge(normals.values, mesh.vertex_count());
   std::vector<NormalStatus> status(request.details ? mesh.vertex_count() : 0);
   // Without an adjacency of our own: the library builds only what it needs (less memory for a large file).
-  report.vertices =
-      per_vertex_normals(view(mesh), {request.method, request.threads}, std::span(normals.values), std::span(status));
+  report.vertices = per_vertex_normals(view(mesh), {request.method, request.threads, choices},
+                                       std::span(normals.values), std::span(status));
   report.vertices.isolated_vertices -= report.welded_vertices;  // welded away, not isolated in the file
   for (std::size_t v = 0; v < representative.size(); ++v) normals.values[v] = normals.values[representative[v]];
   if (request.details) {
@@ -125,7 +130,8 @@ NormalsAttribute vertex_normals_of(const PolygonMesh& file_mesh, const PolygonMe
     const MeshView<double> mesh_view = view(mesh);
     IndexedCornerNormals<double> unused;
     per_corner_normals(mesh_view, build_vertex_corners(mesh_view, request.threads),
-                       {request.method, 180.0, request.threads}, {}, unused, nullptr, {{}, &result.details.edges});
+                       {request.method, 180.0, request.threads, choices}, {}, unused, nullptr,
+                       {{}, &result.details.edges});
   }
   return normals;
 }
@@ -146,16 +152,18 @@ NormalsAttribute file_attribute(const PolygonMesh& file_mesh, const std::vector<
 // per vertex where no vertex splits (so that a glTF keeps its primitives as they are).
 NormalsAttribute corner_normals_of(const PolygonMesh& file_mesh, const PolygonMesh& mesh, const Marks& marks,
                                    const NormalsRequest& request, const std::vector<std::uint8_t>& flipped,
-                                   const std::vector<Index>& representative, bool distinct_only, FileNormals& result) {
+                                   const std::vector<Index>& representative, std::span<const Weighting> choices,
+                                   bool distinct_only, FileNormals& result) {
   FileNormalsReport& report = result.report;
   const MeshView<double> mesh_view = view(mesh);
   const VertexCorners adjacency = build_vertex_corners(mesh_view, request.threads);
   IndexedCornerNormals<double> fans;
   std::vector<NormalStatus> corner_status(request.details ? mesh.corner_count() : 0);
   report.crease_degrees = request.crease_degrees.value_or(180.0);
-  report.corners = per_corner_normals(mesh_view, adjacency, {request.method, report.crease_degrees, request.threads},
-                                      {marks.face_smoothing_groups, marks.edges}, fans, nullptr,
-                                      {std::span(corner_status), request.details ? &result.details.edges : nullptr});
+  report.corners =
+      per_corner_normals(mesh_view, adjacency, {request.method, report.crease_degrees, request.threads, choices},
+                         {marks.face_smoothing_groups, marks.edges}, fans, nullptr,
+                         {std::span(corner_status), request.details ? &result.details.edges : nullptr});
   report.corners.isolated_vertices -= report.welded_vertices;
   if (!flipped.empty()) {  // an involution
     flip_corner_values(mesh.face_offsets, flipped, fans.corner_fan);
@@ -207,11 +215,14 @@ FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& req
   }
 
   report.per_corner = request.crease_degrees || !marks.face_smoothing_groups.empty() || !marks.edges.empty();
+  // The estimates first: for the automatic method they come with its choices, which the normals then take.
+  std::vector<Weighting> choices;
+  if (request.estimate_errors)
+    result.vertex_errors = vertex_errors_of(*mesh, request, representative, report.errors, choices);
   NormalsAttribute computed = report.per_corner
                                   ? corner_normals_of(file_mesh, *mesh, marks, request, result.flipped, representative,
-                                                      file.format == FileFormat::obj, result)
-                                  : vertex_normals_of(file_mesh, *mesh, request, representative, result);
-  if (request.estimate_errors) result.vertex_errors = vertex_errors_of(*mesh, request, representative, report.errors);
+                                                      choices, file.format == FileFormat::obj, result)
+                                  : vertex_normals_of(file_mesh, *mesh, request, representative, choices, result);
   if (request.keep_existing && !has_file_normals(file)) {
     // Nothing of the file's own to keep: every normal is computed.
     report.computed = report.per_corner ? file_mesh.corner_count() : file_mesh.vertex_count();
