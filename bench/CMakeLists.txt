@@ -11,7 +11,8 @@ add_executable(normals_bench
   vertex_normals_bench.cpp
 )
 target_link_libraries(normals_bench PRIVATE normals_core normals_io normals_peers normals_shading normals_test_support benchmark::benchmark)
-target_include_directories(normals_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# libnormals/src: the jet's parts, timed apart as references (neighbour_rings.h, quadric_fit.h).
+target_include_directories(normals_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/libnormals/src)
 # The largest real mesh of the CGAL data, extracted by the tests' normals_cgal_meshes target.
 target_compile_definitions(normals_bench PRIVATE NORMALS_CGAL_MESH_DIR="${PROJECT_BINARY_DIR}/cgal-data/data/meshes")
 add_dependencies(normals_bench normals_cgal_meshes)

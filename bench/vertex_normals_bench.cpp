@@ -17,6 +17,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "neighbour_rings.h"
 #include "normals/corner_normals.h"
 #include "normals/face_normals.h"
 #include "normals/io/mesh_file.h"
@@ -24,6 +25,7 @@
 #include "normals/normal_errors.h"
 #include "normals/vertex_normals.h"
 #include "peers.h"
+#include "quadric_fit.h"
 #include "test_support.h"
 
 namespace normals::bench {
@@ -217,6 +219,67 @@ void plain_area_loop(benchmark::State& state) {
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
+// The parts of the jet, one thread (references, not the method): its neighbourhoods as the jet gathers them (the
+// two-ring, wider below 12 points) and each vertex's Max start, both made beforehand; then `part` 0 times the
+// fit alone over them (frame, canonical order, moments, solve: jet_fit_normal), 1 the gather alone (the rings
+// and their positions). What the jet spends beyond the two is its start and its bookkeeping. Args: mesh, part.
+struct JetNeighbourhoods {
+  std::vector<std::size_t> offsets{0};
+  std::vector<Vec3d> points;
+  std::vector<Vec3d> starts;
+};
+
+JetNeighbourhoods jet_neighbourhoods(const PolygonMesh& mesh, const VertexCorners& adjacency,
+                                     const detail::OneRings& one_rings) {
+  JetNeighbourhoods n;
+  n.starts.resize(mesh.vertex_count());
+  per_vertex_normals(view(mesh), adjacency, {Weighting::max, 1}, std::span(n.starts));
+  const MeshView<double> mesh_view = view(mesh);
+  detail::NeighbourRings<double> rings(mesh_view, adjacency, &one_rings);
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    rings.start(static_cast<Index>(v));
+    rings.add_one_ring(static_cast<Index>(v));
+    const std::size_t one_ring = rings.size();
+    rings.widen(0);
+    if (rings.size() < 12) rings.widen(one_ring);
+    const std::span<Vec3d> points = rings.points(rings.size());
+    n.points.insert(n.points.end(), points.begin(), points.end());
+    n.offsets.push_back(n.points.size());
+  }
+  return n;
+}
+
+void jet_parts(benchmark::State& state) {
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  const bool fit_alone = state.range(1) == 0;
+  const MeshView<double> mesh_view = view(mesh);
+  const VertexCorners adjacency = build_vertex_corners(mesh_view);
+  const detail::OneRings one_rings = detail::one_rings(mesh_view, adjacency, 1);
+  const JetNeighbourhoods n = jet_neighbourhoods(mesh, adjacency, one_rings);
+  std::vector<Vec3d> scratch, normals(mesh.vertex_count());
+  detail::NeighbourRings<double> rings(mesh_view, adjacency, &one_rings);
+  for (auto _ : state) {
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      if (fit_alone) {
+        scratch.assign(n.points.begin() + n.offsets[v], n.points.begin() + n.offsets[v + 1]);
+        normals[v] = detail::jet_fit_normal(mesh.positions[v], n.starts[v], scratch).value_or(n.starts[v]);
+        continue;
+      }
+      rings.start(static_cast<Index>(v));
+      rings.add_one_ring(static_cast<Index>(v));
+      const std::size_t one_ring = rings.size();
+      rings.widen(0);
+      if (rings.size() < 12) rings.widen(one_ring);
+      normals[v] = rings.points(rings.size())[0];
+    }
+    benchmark::DoNotOptimize(normals.data());
+  }
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) +
+                 (fit_alone ? " the jet's fit alone, neighbourhoods made beforehand (reference)"
+                            : " the jet's two-ring gather alone (reference)"));
+  set_counters(state, mesh, 0);
+}
+
 // The bandwidth bound: copy as many bytes as the minimum vertex-normal pass moves (read half, write half).
 // Args: mesh, threads.
 void stream_copy(benchmark::State& state) {
@@ -287,6 +350,7 @@ BENCHMARK(normal_errors)
     ->ArgsProduct({{0, 4}, {static_cast<int>(Weighting::angle), static_cast<int>(Weighting::jet)}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(jet_parts)->ArgsProduct({{0, 4}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(corner_normals)
     ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 300}, {1, 2}})
     ->Unit(benchmark::kMillisecond)

@@ -251,20 +251,34 @@ bool fit(const LocalPoints& local, std::array<double, n>& x, double relative_piv
 // frame do not depend on the order of faces or vertices in the input: the least-squares solve would amplify
 // its rounding. Each point goes straight to its rank among the squared lengths, counted branch-free (which of
 // two lengths is smaller is as unpredictable as the mesh, and a comparison sort's branches on it were a tenth
-// of the jet's time); only where two lengths tie do the coordinates decide, by a sort. `lengths` holds each
-// point's squared length; `order` receives the indices of the points in canonical order.
+// of the jet's time), eight points at a time against each length in turn, so that the counts stay in vector
+// registers (a count per point, summed over a loop of all the others, took 1.35x as long: 75 against 55 ns for
+// 19 points); only where two lengths tie do the coordinates decide, by a sort. `lengths` holds each point's
+// squared length; `order` receives the indices of the points in canonical order.
 void canonical_order(std::span<const Vec3d> d, std::span<const double> lengths, std::span<std::uint32_t> order) {
-  const std::size_t n = d.size();
+  using Wide = double __attribute__((vector_size(8 * sizeof(double))));
+  using WideCount = std::int64_t __attribute__((vector_size(8 * sizeof(std::int64_t))));
+  constexpr std::size_t width = 8, on_stack = 64;
+  const std::size_t n = d.size(), padded = (n + width - 1) / width * width;
+  double small[on_stack];
+  std::vector<double> large(padded > on_stack ? padded : 0);
+  double* padded_lengths = padded > on_stack ? large.data() : small;
+  for (std::size_t i = 0; i < padded; ++i) padded_lengths[i] = i < n ? lengths[i] : 0.0;
   std::size_t ties = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double length = lengths[i];
-    std::size_t rank = 0, equal = 0;
+  for (std::size_t first = 0; first < n; first += width) {
+    Wide mine;
+    std::memcpy(&mine, padded_lengths + first, sizeof mine);
+    WideCount below{}, same{};
     for (std::size_t j = 0; j < n; ++j) {
-      rank += lengths[j] < length;
-      equal += lengths[j] == length;
+      const Wide other = Wide{} + lengths[j];
+      below -= other < mine;  // a comparison gives -1 in each lane where it holds
+      same -= other == mine;
     }
-    ties += equal - 1;                                          // itself
-    order[rank + (equal - 1)] = static_cast<std::uint32_t>(i);  // unique when equal == 1; sorted below otherwise
+    for (std::size_t lane = 0; lane < width && first + lane < n; ++lane) {
+      const auto rank = static_cast<std::size_t>(below[lane]), equal = static_cast<std::size_t>(same[lane]);
+      ties += equal - 1;                                                     // itself
+      order[rank + (equal - 1)] = static_cast<std::uint32_t>(first + lane);  // unique when equal == 1
+    }
   }
   if (ties == 0) return;
   for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
