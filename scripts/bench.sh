@@ -56,6 +56,11 @@ for m, label in enumerate(meshes):
     if jet and cgal_jet:
         print(f"\njet / angle vertex normals: {jet / angle[1]:.1f} (1 thread); CGAL jet fitting (degree 3, same "
               f"rings) / jet: {cgal_jet / jet:.1f}")
+    fit_alone, gather_alone = ms(f"jet_parts/{m}/0"), ms(f"jet_parts/{m}/1")
+    if jet and fit_alone and gather_alone:
+        print(f"\nthe jet's parts (references) / angle: its fit alone over neighbourhoods made beforehand "
+              f"{fit_alone / angle[1]:.1f}, its two-ring gather alone {gather_alone / angle[1]:.1f}, the rest (the "
+              f"start, the bookkeeping) {(jet - fit_alone - gather_alone) / angle[1]:.1f}")
     estimate = {w: ms(f"normal_errors/{m}/{i}/1") for i, w in ((2, "angle"), (5, "jet"))}
     automatic = ms(f"vertex_normals<double>/{m}/6/1")
     if estimate["angle"] and jet:
