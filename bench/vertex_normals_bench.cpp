@@ -237,11 +237,7 @@ JetNeighbourhoods jet_neighbourhoods(const PolygonMesh& mesh, const VertexCorner
   const MeshView<double> mesh_view = view(mesh);
   detail::NeighbourRings<double> rings(mesh_view, adjacency, &one_rings);
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    rings.start(static_cast<Index>(v));
-    rings.add_one_ring(static_cast<Index>(v));
-    const std::size_t one_ring = rings.size();
-    rings.widen(0);
-    if (rings.size() < 12) rings.widen(one_ring);
+    rings.start_jet_rings(static_cast<Index>(v));
     const std::span<Vec3d> points = rings.points(rings.size());
     n.points.insert(n.points.end(), points.begin(), points.end());
     n.offsets.push_back(n.points.size());
@@ -265,11 +261,7 @@ void jet_parts(benchmark::State& state) {
         normals[v] = detail::jet_fit_normal(mesh.positions[v], n.starts[v], scratch).value_or(n.starts[v]);
         continue;
       }
-      rings.start(static_cast<Index>(v));
-      rings.add_one_ring(static_cast<Index>(v));
-      const std::size_t one_ring = rings.size();
-      rings.widen(0);
-      if (rings.size() < 12) rings.widen(one_ring);
+      rings.start_jet_rings(static_cast<Index>(v));
       normals[v] = rings.points(rings.size())[0];
     }
     benchmark::DoNotOptimize(normals.data());

@@ -352,23 +352,21 @@ class FanGatherer {
   template <class Entries>
   Vec3d refine_by_fit(const Entries& entries, Vec3d normal, Weighting weighting) {
     const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];  // entries are never empty here
-    rings_.start(center);
     const bool whole = entries.size() == adjacency_.offsets[center + 1] - adjacency_.offsets[center];
-    if (whole) {
-      rings_.add_one_ring(center);
-    } else {
-      for (const Index i : entries) rings_.add_face(adjacency_.faces[i]);
-    }
     const Vec3d p = to_double(mesh_.positions[center]);
-    const std::size_t one_ring = rings_.size();
     if (whole && weighting == Weighting::jet) {
-      rings_.widen(0);
-      if (rings_.size() < 12) rings_.widen(one_ring);
+      rings_.start_jet_rings(center);
       // Refused (a point of the wider ring too steep: a coarse mesh's strong curvature, or a feature within
       // the two-ring): the estimate stays. Measured: the quadric over the one-ring instead is worse than it on
       // coarse irregular tori (1.66 against 1.41 degrees at 16 edges around).
       const std::optional<Vec3d> fitted = jet_fit_normal(p, normal, rings_.points(rings_.size()));
       return fitted ? *fitted : normal;
+    }
+    rings_.start(center);
+    if (whole) {
+      rings_.add_one_ring(center);
+    } else {
+      for (const Index i : entries) rings_.add_face(adjacency_.faces[i]);
     }
     if (whole && rings_.size() < 5) rings_.widen(0);
     const std::optional<Vec3d> fitted = quadric_fit_normal(p, normal, rings_.points(rings_.size()));

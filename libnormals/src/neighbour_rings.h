@@ -73,6 +73,16 @@ class NeighbourRings {
     }
   }
 
+  // The jet's neighbourhood of `center`, a whole vertex: its two-ring, and its three-ring where the two-ring has
+  // fewer than the cubic's 12 points (a low valence, a boundary).
+  void start_jet_rings(Index center) {
+    start(center);
+    add_one_ring(center);
+    const std::size_t one_ring = count_;
+    widen(0);
+    if (count_ < 12) widen(one_ring);
+  }
+
   // Adds the one-rings of the vertices from `outer` on (the outermost ring): one ring more.
   void widen(std::size_t outer) {
     const std::size_t inner = count_;
