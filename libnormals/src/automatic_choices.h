@@ -40,8 +40,7 @@ inline void check_given_choices(std::span<const Weighting> given, Weighting weig
 struct FitInputs {
   OneRings one_rings;
   FitStarts starts;
-  std::vector<Weighting> chosen_here;  // automatic_choices', unless the caller gave them
-  std::span<const Weighting> choices;  // chosen_here or the caller's
+  std::vector<Weighting> choices;  // automatic_choices', or a copy of the caller's (a byte per vertex)
 };
 
 // `given`: the caller's choices for Weighting::automatic (options.automatic_choices, which the caller checked by
@@ -49,12 +48,11 @@ struct FitInputs {
 template <class T>
 FitInputs fit_inputs(const MeshView<T>& mesh, const VertexCorners& adjacency, Weighting weighting, int threads,
                      NormalsWorkspace& scratch, std::span<const Weighting> given) {
-  FitInputs inputs{
-      one_rings_for(mesh, adjacency, weighting, threads), max_fit_starts(mesh, adjacency, threads, scratch), {}, given};
-  if (weighting == Weighting::automatic && given.empty()) {
-    inputs.chosen_here = automatic_choices(mesh, adjacency, inputs.one_rings, threads);
-    inputs.choices = inputs.chosen_here;
-  }
+  FitInputs inputs{one_rings_for(mesh, adjacency, weighting, threads),
+                   max_fit_starts(mesh, adjacency, threads, scratch),
+                   std::vector<Weighting>(given.begin(), given.end())};
+  if (weighting == Weighting::automatic && given.empty())
+    inputs.choices = automatic_choices(mesh, adjacency, inputs.one_rings, threads);
   return inputs;
 }
 

@@ -76,7 +76,8 @@ struct CornerNormalsReport {
 // Writes corner_count() corner normals. Preconditions (std::invalid_argument otherwise): check_structure(mesh);
 // adjacency built from this connectivity; corner_normals.size() == corner_count(); smoothing groups empty or
 // one per face; marked edges' indices below vertex_count(); crease in [0, 180]; details.corner_status empty or
-// of corner_count(). The details, like the normals, are the same for any thread count.
+// of corner_count(); options.automatic_choices as for vertex normals. The details, like the normals, are the
+// same for any thread count.
 template <class T>
 CornerNormalsReport per_corner_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
                                        const CornerNormalsOptions& options, const SharpEdgeMarks& marks,

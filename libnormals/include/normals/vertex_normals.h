@@ -74,7 +74,8 @@ struct NormalsWorkspace {
 // Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status
 // per vertex. Computation is in double whatever T is.
 // Preconditions (std::invalid_argument otherwise): check_structure(mesh); adjacency built from this
-// connectivity; normals.size() == vertex_count(); status empty or of that size.
+// connectivity; normals.size() == vertex_count(); status empty or of that size; options.automatic_choices
+// empty, or vertex_count() of angle, max, quadric and jet with Weighting::automatic.
 template <class T>
 NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& adjacency,
                                  const VertexNormalsOptions& options, std::span<Vec3<T>> normals,
