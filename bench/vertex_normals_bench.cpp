@@ -262,7 +262,8 @@ void jet_parts(benchmark::State& state) {
         continue;
       }
       rings.start_jet_rings(static_cast<Index>(v));
-      normals[v] = rings.points(rings.size())[0];
+      const std::span<const Vec3d> points = rings.points(rings.size());
+      normals[v] = points.empty() ? Vec3d{} : points[0];  // an isolated vertex has none
     }
     benchmark::DoNotOptimize(normals.data());
   }
