@@ -143,6 +143,24 @@ double corner_weight(const MeshView<T>& mesh, Weighting weighting, Index face, I
   return std::isfinite(weight) ? weight : 0;
 }
 
+// One face's term of a weighted sum: weight times its unit normal, and the weight.
+struct WeightedTerm {
+  Vec3d vector;
+  double weight;
+};
+
+// Re-sums `terms` sorted by value, so that sum and decision do not depend on the order of faces or vertices in
+// the input; replaces `accumulator` by the canonical sum. `terms` is reordered.
+inline Verdict sum_canonically(std::vector<WeightedTerm>& terms, Accumulator& accumulator) {
+  std::sort(terms.begin(), terms.end(), [](const WeightedTerm& a, const WeightedTerm& b) {
+    return std::tie(a.vector.x, a.vector.y, a.vector.z, a.weight) <
+           std::tie(b.vector.x, b.vector.y, b.vector.z, b.weight);
+  });
+  accumulator = {};
+  for (const WeightedTerm& t : terms) accumulator.add(t.vector, t.weight);
+  return length(accumulator.sum) > vanishing_fraction * accumulator.magnitude ? Verdict::nonzero : Verdict::zero;
+}
+
 struct VertexResult {
   Vec3d normal;
   NormalStatus status = NormalStatus::ok;
@@ -387,22 +405,7 @@ class FanGatherer {
     }
   }
 
-  // Re-sums terms_ sorted by value, so that sum and decision do not depend on the order of faces or vertices
-  // in the input; replaces `accumulator` by the canonical sum.
-  Verdict decide_canonically(Accumulator& accumulator) {
-    std::sort(terms_.begin(), terms_.end(), [](const Term& a, const Term& b) {
-      return std::tie(a.vector.x, a.vector.y, a.vector.z, a.weight) <
-             std::tie(b.vector.x, b.vector.y, b.vector.z, b.weight);
-    });
-    accumulator = {};
-    for (const Term& t : terms_) accumulator.add(t.vector, t.weight);
-    return length(accumulator.sum) > vanishing_fraction * accumulator.magnitude ? Verdict::nonzero : Verdict::zero;
-  }
-
-  struct Term {
-    Vec3d vector;
-    double weight;
-  };
+  Verdict decide_canonically(Accumulator& accumulator) { return sum_canonically(terms_, accumulator); }
 
   const MeshView<T>& mesh_;
   const VertexCorners& adjacency_;
@@ -411,7 +414,7 @@ class FanGatherer {
   Faces faces_;
   std::span<const Weighting> choices_;  // Weighting::automatic: per vertex
   const FitStarts* starts_;             // or null
-  std::vector<Term> terms_;             // scratch of the canonical path, reused across the vertices of one worker
+  std::vector<WeightedTerm> terms_;     // scratch of the canonical path, reused across the vertices of one worker
   NeighbourRings<T> rings_;             // scratch of the fit
 };
 
