@@ -273,12 +273,13 @@ class FanGatherer {
     return fan(entries, weighting_, fit_);
   }
 
-  // What a fit refines at vertex v: its Max normal summed canonically, with the policy's status.
-  VertexResult fit_start(std::size_t v) {
+  // What a fit refines at vertex v: its Max normal summed canonically, with the policy's status; `refinable`:
+  // whether a fit refines it (weighted_normal's).
+  VertexResult fit_start(std::size_t v, bool& refinable) {
+    refinable = false;
     const Index begin = adjacency_.offsets[v];
     const Index end = adjacency_.offsets[v + 1];
     if (begin == end) return {{}, NormalStatus::isolated};
-    bool refinable;
     return weighted_normal(IndexRange{begin, end}, Weighting::max, true, refinable);
   }
 
@@ -343,22 +344,12 @@ class FanGatherer {
     return entries.size() == adjacency_.offsets[center + 1] - adjacency_.offsets[center];
   }
 
-  // A whole vertex's fit from its start, with fan()'s outcomes: a start the policy gave no normal or only the
-  // uniform fallback stays as it is, and one contributing face gives its normal as it is.
+  // A whole vertex's fit from its start, with fan()'s outcomes: a start that is not refinable (no normal, the
+  // uniform fallback, one face's normal) stands as it is.
   template <class Entries>
   VertexResult from_start(const Entries& entries, Weighting weighting) {
     const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];
-    const NormalStatus status = starts_->status[center];
-    if (status != NormalStatus::ok) return {starts_->normals[center], status};
-    std::size_t contributing = 0;
-    Vec3d only_normal;
-    for (const Index i : entries) {
-      const Vec3d n = faces_(adjacency_.faces[i]).normal;
-      if (n == Vec3d{}) continue;
-      ++contributing;
-      only_normal = n;
-    }
-    if (contributing == 1) return {only_normal, NormalStatus::ok};
+    if (!starts_->refinable[center]) return {starts_->normals[center], starts_->status[center]};
     return {refine_by_fit(entries, starts_->normals[center], weighting), NormalStatus::ok};
   }
 
@@ -370,7 +361,7 @@ class FanGatherer {
   template <class Entries>
   Vec3d refine_by_fit(const Entries& entries, Vec3d normal, Weighting weighting) {
     const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];  // entries are never empty here
-    const bool whole = entries.size() == adjacency_.offsets[center + 1] - adjacency_.offsets[center];
+    const bool whole = is_whole(entries);
     const Vec3d p = to_double(mesh_.positions[center]);
     if (whole && weighting == Weighting::jet) {
       rings_.start_jet_rings(center);

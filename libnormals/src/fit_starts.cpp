@@ -12,7 +12,8 @@ namespace {
 // corner's squared edge lengths, times its unit normal) without corner_weight's power-of-two rescaling, which
 // changes no bit while every quantity stays a normal double, summed in the canonical order (sum_canonically),
 // so the same bits in any input order; false (the careful path decides) where an edge or the weight might
-// leave the normal range, at a polygon, and where the sum is not nonzero. `terms`: scratch.
+// leave the normal range, at a polygon, for fewer than two faces (one face's normal stands as it is) and where
+// the sum is not nonzero. `terms`: scratch.
 template <class T>
 bool canonical_max_normal(const MeshView<T>& mesh, const VertexCorners& adjacency, const PrecomputedFaces& faces,
                           std::size_t v, std::vector<WeightedTerm>& terms, Vec3d& normal) {
@@ -35,7 +36,7 @@ bool canonical_max_normal(const MeshView<T>& mesh, const VertexCorners& adjacenc
     terms.push_back({weight * f.normal, weight});
   }
   Accumulator sum;
-  if (sum_canonically(terms, sum) != Verdict::nonzero) return false;
+  if (terms.size() < 2 || sum_canonically(terms, sum) != Verdict::nonzero) return false;
   normal = normalized_or_zero(sum.sum);
   return true;
 }
@@ -46,7 +47,8 @@ template <class T>
 FitStarts max_fit_starts(const MeshView<T>& mesh, const VertexCorners& adjacency, int threads,
                          const NormalsWorkspace& scratch) {
   const std::size_t vertices = mesh.vertex_count();
-  FitStarts starts{std::vector<Vec3d>(vertices), std::vector<NormalStatus>(vertices)};
+  FitStarts starts{std::vector<Vec3d>(vertices), std::vector<NormalStatus>(vertices),
+                   std::vector<std::uint8_t>(vertices)};
   const PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
   parallel_for(vertices, threads, 1 << 13, [&](int, std::size_t begin, std::size_t end) {
     FanGatherer<T, PrecomputedFaces> careful(mesh, adjacency, Weighting::max, faces);
@@ -54,11 +56,14 @@ FitStarts max_fit_starts(const MeshView<T>& mesh, const VertexCorners& adjacency
     for (std::size_t v = begin; v < end; ++v) {
       if (canonical_max_normal(mesh, adjacency, faces, v, terms, starts.normals[v])) {
         starts.status[v] = NormalStatus::ok;
+        starts.refinable[v] = 1;
         continue;
       }
-      const VertexResult r = careful.fit_start(v);
+      bool refinable;
+      const VertexResult r = careful.fit_start(v, refinable);
       starts.normals[v] = r.normal;
       starts.status[v] = r.status;
+      starts.refinable[v] = refinable;
     }
   });
   return starts;

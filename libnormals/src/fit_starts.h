@@ -1,6 +1,7 @@
 // The first estimate the fits refine. Internal.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "normals/mesh.h"
@@ -19,6 +20,7 @@ namespace normals::detail {
 struct FitStarts {
   std::vector<Vec3d> normals;  // unit, or zero (vertex_normals.h's policy)
   std::vector<NormalStatus> status;
+  std::vector<std::uint8_t> refinable;  // 1: a fit refines it (a nonzero sum of two or more faces); 0: it stands
 };
 
 // Preconditions: check_structure(mesh); adjacency built from this connectivity; scratch.face_vectors and
