@@ -79,9 +79,18 @@ TEST(QuarticModel, ReproducesAQuarticHeightFunctionAndItsNormal) {
     const std::optional<detail::QuarticModel> model = detail::fit_quartic_model(p, n, points);
     ASSERT_TRUE(model.has_value()) << radius;
     EXPECT_LT(testing::angle_between(model->normal(), truth), 1e-10) << radius;
-    for (const Vec3d& q : copy) EXPECT_LT(length(model->lifted(q) - q), 1e-12 * radius) << radius;
-    const Vec3d off = copy[0] + 0.1 * radius * n;
-    EXPECT_LT(length(model->lifted(off) - copy[0]), 1e-12 * radius) << radius;
+    // The points lie on the model: lifting leaves them (to rounding); a point off it comes down onto it.
+    std::vector<Vec3d> moved = copy;
+    moved.push_back(copy[0] + 0.1 * radius * n);
+    model->lift(moved);
+    for (std::size_t k = 0; k < copy.size(); ++k) EXPECT_LT(length(moved[k] - copy[k]), 1e-12 * radius) << radius;
+    EXPECT_LT(length(moved.back() - copy[0]), 1e-12 * radius) << radius;
+    // Each point's bits are its own, whatever its place among the others (lanes of eight).
+    for (std::size_t k = 0; k < moved.size(); ++k) {
+      Vec3d alone = k + 1 < moved.size() ? copy[k] : copy[0] + 0.1 * radius * n;
+      model->lift(std::span(&alone, 1));
+      EXPECT_EQ(alone, moved[k]) << radius << " " << k;
+    }
   }
   // Fewer than 16 points: no model.
   std::vector<Vec3d> few = graph_points(p, n, u, v, 15, 0.3, quartic);

@@ -16,13 +16,10 @@
 #include "normals/methods.h"
 #include "parallel.h"
 #include "quadric_fit.h"
-#include "stamped_set.h"
-#include "vertex_entries.h"
 
 namespace normals {
 namespace {
 
-constexpr Index no_vertex = ~Index{0};
 constexpr double degrees_per_radian = 180 / std::numbers::pi;
 
 // The candidates Weighting::automatic chooses from, in the order that wins a tie.
@@ -61,8 +58,14 @@ class ErrorEstimator {
         method_(mesh, adjacency, without_model(options.method), {&mesh}),
         max_(mesh, adjacency, Weighting::max, {&mesh}),
         rings_(mesh, adjacency, &one_rings),
-        local_of_(mesh.vertex_count(), no_vertex) {}
-  ErrorEstimator(const ErrorEstimator&) = delete;  // methods_ may point into options_
+        lifted_(mesh.vertex_count()),
+        lifted_mesh_{lifted_, mesh.face_offsets, mesh.face_indices} {
+    on_model_.reserve(methods_.size());  // no reallocation: each gatherer points at lifted_mesh_
+    for (const Weighting method : methods_)
+      on_model_.emplace_back(lifted_mesh_, adjacency, method, detail::RecomputedFaces<double>{&lifted_mesh_},
+                             std::span<const Weighting>{}, &one_rings);
+  }
+  ErrorEstimator(const ErrorEstimator&) = delete;  // methods_ may point into options_, gatherers at lifted_mesh_
   ErrorEstimator& operator=(const ErrorEstimator&) = delete;
 
   // In degrees; for Weighting::automatic, the chosen candidate's, which `chosen` (unless null) receives: choice's.
@@ -117,54 +120,30 @@ class ErrorEstimator {
     std::optional<detail::QuarticModel> model = detail::fit_quartic_model(p, n0, rings_.points(rings_.size()));
     if (!model) model = detail::fit_quartic_model(p, n0, rings_.points(two_ring));
     if (!model) return false;
-    move_onto_model(v, std::array<std::size_t, 3>{0, one_ring, two_ring}[rings_read_], *model);
-    const MeshView<double> local = view(local_);
-    const VertexCorners local_adjacency =
-        detail::build_vertex_entries(local.vertex_count(), local.face_offsets, local.face_indices);
+    lift(v, rings_.vertices().first(std::array<std::size_t, 3>{one_ring, two_ring, rings_.size()}[rings_read_]),
+         *model);
     const Vec3d truth = model->normal();
     errors_.clear();
-    for (const Weighting method : methods_) {
-      detail::FanGatherer<double, detail::RecomputedFaces<double>> gather(local, local_adjacency, method, {&local});
-      const Vec3d moved = gather.vertex(0).normal;
+    for (auto& gather : on_model_) {
+      const Vec3d moved = gather.vertex(v).normal;
       errors_.push_back(moved == Vec3d{} ? 180 : detail::angle_between(moved, truth) * degrees_per_radian);
     }
     return true;
   }
 
-  // local_: the faces around v and around its first `inner` ring vertices (what the methods read: see
-  // rings_read), in face order, their vertices moved onto the model; v is vertex 0.
-  void move_onto_model(Index v, std::size_t inner, const detail::QuarticModel& model) {
-    // Each face once (a set of mesh faces: a face is around up to three of these vertices, and sorting the
-    // repeats was a tenth of an estimate), then in face order.
-    faces_.clear();
-    faces_seen_.clear(mesh_.face_count());
-    const auto add_faces_of = [&](Index w) {
-      for (Index e = adjacency_.offsets[w]; e < adjacency_.offsets[w + 1]; ++e)
-        if (faces_seen_.insert(adjacency_.faces[e])) faces_.push_back(adjacency_.faces[e]);
-    };
-    add_faces_of(v);
-    for (std::size_t k = 0; k < inner; ++k) add_faces_of(rings_.vertices()[k]);
-    std::sort(faces_.begin(), faces_.end());
-    local_.positions.clear();
-    local_.face_offsets.assign(1, 0);
-    local_.face_indices.clear();
-    used_.clear();
-    local_index(v, model);
-    for (const Index f : faces_) {
-      for (Index c = mesh_.face_offsets[f]; c < mesh_.face_offsets[f + 1]; ++c)
-        local_.face_indices.push_back(local_index(mesh_.face_indices[c], model));
-      local_.face_offsets.push_back(static_cast<Index>(local_.face_indices.size()));
-    }
-    for (const Index w : used_) local_of_[w] = no_vertex;
-  }
-
-  Index local_index(Index w, const detail::QuarticModel& model) {
-    if (local_of_[w] == no_vertex) {
-      local_of_[w] = static_cast<Index>(local_.positions.size());
-      local_.positions.push_back(model.lifted(detail::to_double(mesh_.positions[w])));
-      used_.push_back(w);
-    }
-    return local_of_[w];
+  // Moves v and `neighbours` onto the model in lifted_: what the methods read at v, the vertices of the faces
+  // around v and around its first rings_read_ rings (rings_read). The methods then run on the mesh's own
+  // connectivity over lifted_, whose other entries they never read: the same faces in the same order, so the
+  // same bits as on a copy of the neighbourhood, without building one and its adjacency (those were half of an
+  // estimate).
+  void lift(Index v, std::span<const Index> neighbours, const detail::QuarticModel& model) {
+    moving_.resize(neighbours.size() + 1);
+    moving_[0] = detail::to_double(mesh_.positions[v]);
+    for (std::size_t k = 0; k < neighbours.size(); ++k)
+      moving_[k + 1] = detail::to_double(mesh_.positions[neighbours[k]]);
+    model.lift(moving_);
+    lifted_[v] = moving_[0];
+    for (std::size_t k = 0; k < neighbours.size(); ++k) lifted_[neighbours[k]] = moving_[k + 1];
   }
 
   // The widest angle between `normal` and the normal of a face at v, in degrees; 180 when every face is
@@ -188,11 +167,10 @@ class ErrorEstimator {
   int rings_read_;                      // rings_read of the method
   detail::FanGatherer<T, detail::RecomputedFaces<T>> method_, max_;
   detail::NeighbourRings<T> rings_;
-  std::vector<Index> local_of_;  // per mesh vertex: its index in local_, or no_vertex
-  std::vector<Index> used_;      // the mesh vertices local_ holds
-  std::vector<Index> faces_;
-  detail::StampedSet faces_seen_;  // the mesh faces in faces_
-  PolygonMesh local_;
+  std::vector<Vec3d> lifted_;     // per mesh vertex; only the neighbourhood lift() last moved is meaningful
+  MeshView<double> lifted_mesh_;  // lifted_ with the mesh's faces
+  std::vector<Vec3d> moving_;     // lift()'s scratch
+  std::vector<detail::FanGatherer<double, detail::RecomputedFaces<double>>> on_model_;  // per methods_ entry
   std::vector<double> errors_;  // per methods_ entry, from on_model
 };
 

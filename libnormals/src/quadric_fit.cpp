@@ -417,13 +417,33 @@ Vec3d QuarticModel::normal() const {
   return normalized_or_zero(n0 - coefficients[0] * t1 - coefficients[1] * t2);
 }
 
-Vec3d QuarticModel::lifted(Vec3d q) const {
-  const Vec3d d = scale * (q - p);
-  const double x = dot(d, t1), y = dot(d, t2);
-  const std::array<double, 14> terms = quartic_terms(x, y);
-  double z = 0;
-  for (int i = 0; i < 14; ++i) z += coefficients[i] * terms[i];
-  return p + (1 / scale) * (x * t1 + y * t2 + z * n0);  // exact: scale is a power of two
+// Eight points at a time, one per vector lane, each by the same operations in the same order as alone (each
+// lane's arithmetic is its own), so a point's bits do not depend on the points beside it: the 14-term sum is a
+// chain of dependent additions that one point at a time left waiting (a quarter of an estimate).
+void QuarticModel::lift(std::span<Vec3d> points) const {
+  using Wide = double __attribute__((vector_size(8 * sizeof(double))));
+  constexpr std::size_t width = 8;
+  const double inverse = 1 / scale;  // exact: scale is a power of two
+  for (std::size_t first = 0; first < points.size(); first += width) {
+    const std::size_t count = std::min(width, points.size() - first);
+    Wide qx{}, qy{}, qz{};
+    for (std::size_t lane = 0; lane < count; ++lane) {
+      qx[lane] = points[first + lane].x;
+      qy[lane] = points[first + lane].y;
+      qz[lane] = points[first + lane].z;
+    }
+    const Wide dx = scale * (qx - p.x), dy = scale * (qy - p.y), dz = scale * (qz - p.z);
+    const Wide x = dx * t1.x + dy * t1.y + dz * t1.z, y = dx * t2.x + dy * t2.y + dz * t2.z;  // dot's order
+    const Wide xx = x * x, yy = y * y, xy = x * y;
+    const Wide terms[14] = {x,      y,      xx,      xy,      yy,      xx * x,  xx * y,
+                            x * yy, yy * y, xx * xx, xx * xy, xx * yy, xy * yy, yy * yy};  // quartic_terms'
+    Wide z{};
+    for (int i = 0; i < 14; ++i) z += coefficients[i] * terms[i];
+    const Wide mx = p.x + inverse * (x * t1.x + y * t2.x + z * n0.x);
+    const Wide my = p.y + inverse * (x * t1.y + y * t2.y + z * n0.y);
+    const Wide mz = p.z + inverse * (x * t1.z + y * t2.z + z * n0.z);
+    for (std::size_t lane = 0; lane < count; ++lane) points[first + lane] = {mx[lane], my[lane], mz[lane]};
+  }
 }
 
 }  // namespace normals::detail

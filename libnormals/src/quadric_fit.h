@@ -39,8 +39,10 @@ struct QuarticModel {
   double scale = 1;
   std::array<double, 14> coefficients{};
 
-  Vec3d normal() const;         // the model's exact normal at p
-  Vec3d lifted(Vec3d q) const;  // q moved along n0 onto the model: the same tangent coordinates, the model's height
+  Vec3d normal() const;  // the model's exact normal at p
+  // Each point moved along n0 onto the model: the same tangent coordinates, the model's height; a point's bits
+  // do not depend on the others.
+  void lift(std::span<Vec3d> points) const;
 };
 
 // x, y, x^2, x y, y^2, x^3, ..., y^4: the model's monomials.
