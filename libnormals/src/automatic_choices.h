@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fan_gatherer.h"
 #include "fit_starts.h"
 #include "neighbour_rings.h"
 #include "normals/mesh.h"
@@ -16,10 +17,11 @@ namespace normals::detail {
 
 // Per vertex, whichever of angle, max, quadric and jet has the smallest error on the quartic model of its
 // three-ring (normal_errors.h; the first of them on a tie), the jet where no model fits. Bit-identical for any
-// thread count. `one_rings`: one_rings(mesh, adjacency), which the caller's fits use too.
+// thread count. `one_rings`: one_rings(mesh, adjacency), which the caller's fits use too; `faces`: the face
+// pass's normals and areas (prepare_faces, face_pass.h).
 template <class T>
 std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency,
-                                         const OneRings& one_rings, int threads);
+                                         const OneRings& one_rings, const PrecomputedFaces& faces, int threads);
 
 // The preconditions of options.automatic_choices (vertex_normals.h), std::invalid_argument naming `caller`.
 inline void check_given_choices(std::span<const Weighting> given, Weighting weighting, std::size_t vertices,
@@ -52,7 +54,8 @@ FitInputs fit_inputs(const MeshView<T>& mesh, const VertexCorners& adjacency, We
                    max_fit_starts(mesh, adjacency, threads, scratch),
                    std::vector<Weighting>(given.begin(), given.end())};
   if (weighting == Weighting::automatic && given.empty())
-    inputs.choices = automatic_choices(mesh, adjacency, inputs.one_rings, threads);
+    inputs.choices =
+        automatic_choices(mesh, adjacency, inputs.one_rings, {scratch.face_vectors, scratch.face_scalars}, threads);
   return inputs;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "automatic_choices.h"
+#include "face_pass.h"
 #include "fan_gatherer.h"
 #include "geometry.h"
 #include "neighbour_rings.h"
@@ -46,17 +47,19 @@ int rings_read(Weighting method) {
 template <class T>
 class ErrorEstimator {
  public:
-  // `one_rings`: detail::one_rings(mesh, adjacency), for the three-ring (empty: the adjacency is walked).
+  // `one_rings`: detail::one_rings(mesh, adjacency), for the three-ring (empty: the adjacency is walked);
+  // `faces`: the face pass's normals and areas (detail::prepare_faces), the same bits as face_normal's.
   ErrorEstimator(const MeshView<T>& mesh, const VertexCorners& adjacency, const NormalErrorOptions& options,
-                 const detail::OneRings& one_rings)
+                 const detail::OneRings& one_rings, const detail::PrecomputedFaces& faces)
       : mesh_(mesh),
         adjacency_(adjacency),
         options_(options),
         methods_(options.method == Weighting::automatic ? std::span<const Weighting>(automatic_candidates)
                                                         : std::span<const Weighting>(&options_.method, 1)),
         rings_read_(rings_read(options.method)),
-        method_(mesh, adjacency, without_model(options.method), {&mesh}),
-        max_(mesh, adjacency, Weighting::max, {&mesh}),
+        faces_(faces),
+        method_(mesh, adjacency, without_model(options.method), faces),
+        max_(mesh, adjacency, Weighting::max, faces),
         rings_(mesh, adjacency, &one_rings),
         lifted_(mesh.vertex_count()),
         lifted_mesh_{lifted_, mesh.face_offsets, mesh.face_indices} {
@@ -151,11 +154,8 @@ class ErrorEstimator {
   double cone(Index v, Vec3d normal) const {
     double widest = -1;
     for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) {
-      const Index f = adjacency_.faces[e];
-      const Index first = mesh_.face_offsets[f];
-      const FaceNormal face =
-          face_normal(mesh_.positions, mesh_.face_indices.subspan(first, mesh_.face_offsets[f + 1] - first));
-      if (face.normal != Vec3d{}) widest = std::fmax(widest, detail::angle_between(normal, face.normal));
+      const Vec3d face = faces_(adjacency_.faces[e]).normal;
+      if (face != Vec3d{}) widest = std::fmax(widest, detail::angle_between(normal, face));
     }
     return widest < 0 ? 180 : widest * degrees_per_radian;
   }
@@ -165,7 +165,8 @@ class ErrorEstimator {
   NormalErrorOptions options_;
   std::span<const Weighting> methods_;  // estimated on the model: the method, or automatic's candidates
   int rings_read_;                      // rings_read of the method
-  detail::FanGatherer<T, detail::RecomputedFaces<T>> method_, max_;
+  detail::PrecomputedFaces faces_;
+  detail::FanGatherer<T, detail::PrecomputedFaces> method_, max_;
   detail::NeighbourRings<T> rings_;
   std::vector<Vec3d> lifted_;     // per mesh vertex; only the neighbourhood lift() last moved is meaningful
   MeshView<double> lifted_mesh_;  // lifted_ with the mesh's faces
@@ -194,9 +195,12 @@ NormalErrorReport per_vertex_normal_errors(const MeshView<T>& mesh, const Vertex
     throw std::invalid_argument("per_vertex_normal_errors: choices are automatic's, one per vertex");
   NormalErrorReport reports[detail::max_workers];
   const detail::OneRings one_rings = detail::one_rings(mesh, adjacency, options.threads);
+  NormalsWorkspace scratch;
+  detail::prepare_faces(mesh, adjacency, options.threads, nullptr, scratch, "per_vertex_normal_errors");
+  const detail::PrecomputedFaces faces{scratch.face_vectors, scratch.face_scalars};
   detail::parallel_for(
       mesh.vertex_count(), options.threads, estimates_per_worker, [&](int worker, std::size_t begin, std::size_t end) {
-        ErrorEstimator<T> estimator(mesh, adjacency, options, one_rings);
+        ErrorEstimator<T> estimator(mesh, adjacency, options, one_rings, faces);
         for (std::size_t v = begin; v < end; ++v)
           degrees[v] =
               estimator.estimate(static_cast<Index>(v), reports[worker], choices.empty() ? nullptr : &choices[v]);
@@ -214,18 +218,20 @@ namespace detail {
 
 template <class T>
 std::vector<Weighting> automatic_choices(const MeshView<T>& mesh, const VertexCorners& adjacency, const OneRings& rings,
-                                         int threads) {
+                                         const PrecomputedFaces& faces, int threads) {
   std::vector<Weighting> choices(mesh.vertex_count(), Weighting::max);
   const NormalErrorOptions options{.method = Weighting::automatic, .threads = threads};
   parallel_for(mesh.vertex_count(), threads, estimates_per_worker, [&](int, std::size_t begin, std::size_t end) {
-    ErrorEstimator<T> estimator(mesh, adjacency, options, rings);
+    ErrorEstimator<T> estimator(mesh, adjacency, options, rings, faces);
     for (std::size_t v = begin; v < end; ++v) choices[v] = estimator.choice(static_cast<Index>(v));
   });
   return choices;
 }
 
-template std::vector<Weighting> automatic_choices(const MeshView<float>&, const VertexCorners&, const OneRings&, int);
-template std::vector<Weighting> automatic_choices(const MeshView<double>&, const VertexCorners&, const OneRings&, int);
+template std::vector<Weighting> automatic_choices(const MeshView<float>&, const VertexCorners&, const OneRings&,
+                                                  const PrecomputedFaces&, int);
+template std::vector<Weighting> automatic_choices(const MeshView<double>&, const VertexCorners&, const OneRings&,
+                                                  const PrecomputedFaces&, int);
 
 }  // namespace detail
 
