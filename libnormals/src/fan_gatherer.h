@@ -190,6 +190,21 @@ struct PrecomputedFaces {
   FaceNormal operator()(Index face) const { return {normals[face], areas[face]}; }
 };
 
+// Faces with their normals, sorted by face: the entry of `face`, or null.
+using FaceNormalList = std::vector<std::pair<Index, FaceNormal>>;
+inline const FaceNormal* find_face(const FaceNormalList& list, Index face) {
+  const auto it = std::lower_bound(list.begin(), list.end(), face,
+                                   [](const std::pair<Index, FaceNormal>& e, Index f) { return e.first < f; });
+  return it != list.end() && it->first == face ? &it->second : nullptr;
+}
+
+// ... or from such a list, which holds every face asked for (the error estimates' faces around one vertex,
+// computed once for all the methods they run there) ...
+struct ListedFaces {
+  const FaceNormalList* list;
+  FaceNormal operator()(Index face) const { return *find_face(*list, face); }
+};
+
 // ... or computed again where needed (the fallback of the fast gather, face_terms.h, which has no unit
 // normals of its own): the same function, so the same bits.
 // Faces of this many corners or more are worth remembering: a triangle is cheaper to recompute than to look up.
@@ -200,24 +215,21 @@ struct RecomputedFaces {
   const MeshView<T>* mesh;
   // The normals of the faces of large_face_corners or more corners, computed once (large_face_normals),
   // sorted by face: recomputing a k-gon's normal at each of its k vertices would cost O(k^2).
-  const std::vector<std::pair<Index, FaceNormal>>* large = nullptr;
+  const FaceNormalList* large = nullptr;
 
   FaceNormal operator()(Index face) const {
     const Index first = mesh->face_offsets[face];
     const Index size = mesh->face_offsets[face + 1] - first;
-    if (large && size >= large_face_corners) {
-      const auto it = std::lower_bound(large->begin(), large->end(), face,
-                                       [](const std::pair<Index, FaceNormal>& e, Index f) { return e.first < f; });
-      if (it != large->end() && it->first == face) return it->second;
-    }
+    if (large && size >= large_face_corners)
+      if (const FaceNormal* listed = find_face(*large, face)) return *listed;
     return face_normal(mesh->positions, mesh->face_indices.subspan(first, size));
   }
 };
 
 // The faces RecomputedFaces looks up rather than recomputes, with their normals, in face order.
 template <class T>
-std::vector<std::pair<Index, FaceNormal>> large_face_normals(const MeshView<T>& mesh) {
-  std::vector<std::pair<Index, FaceNormal>> large;
+FaceNormalList large_face_normals(const MeshView<T>& mesh) {
+  FaceNormalList large;
   for (std::size_t f = 0; f + 1 < mesh.face_offsets.size(); ++f) {
     const Index first = mesh.face_offsets[f], size = mesh.face_offsets[f + 1] - first;
     if (size >= large_face_corners)

@@ -65,7 +65,7 @@ class ErrorEstimator {
         lifted_mesh_{lifted_, mesh.face_offsets, mesh.face_indices} {
     on_model_.reserve(methods_.size());  // no reallocation: each gatherer points at lifted_mesh_
     for (const Weighting method : methods_)
-      on_model_.emplace_back(lifted_mesh_, adjacency, method, detail::RecomputedFaces<double>{&lifted_mesh_},
+      on_model_.emplace_back(lifted_mesh_, adjacency, method, detail::ListedFaces{&lifted_faces_},
                              std::span<const Weighting>{}, &one_rings);
   }
   ErrorEstimator(const ErrorEstimator&) = delete;  // methods_ may point into options_, gatherers at lifted_mesh_
@@ -147,6 +147,16 @@ class ErrorEstimator {
     model.lift(moving_);
     lifted_[v] = moving_[0];
     for (std::size_t k = 0; k < neighbours.size(); ++k) lifted_[neighbours[k]] = moving_[k + 1];
+    // The methods read only the faces around v (their rings are of points): each computed once for all of
+    // them (automatic runs four; recomputing was a sixth of its time).
+    lifted_faces_.clear();
+    for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) {
+      const Index f = adjacency_.faces[e], first = mesh_.face_offsets[f];
+      lifted_faces_.emplace_back(
+          f, face_normal(lifted_mesh_.positions, mesh_.face_indices.subspan(first, mesh_.face_offsets[f + 1] - first)));
+    }
+    std::sort(lifted_faces_.begin(), lifted_faces_.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });  // a repeat is the same normal
   }
 
   // The widest angle between `normal` and the normal of a face at v, in degrees; 180 when every face is
@@ -168,11 +178,12 @@ class ErrorEstimator {
   detail::PrecomputedFaces faces_;
   detail::FanGatherer<T, detail::PrecomputedFaces> method_, max_;
   detail::NeighbourRings<T> rings_;
-  std::vector<Vec3d> lifted_;     // per mesh vertex; only the neighbourhood lift() last moved is meaningful
-  MeshView<double> lifted_mesh_;  // lifted_ with the mesh's faces
-  std::vector<Vec3d> moving_;     // lift()'s scratch
-  std::vector<detail::FanGatherer<double, detail::RecomputedFaces<double>>> on_model_;  // per methods_ entry
-  std::vector<double> errors_;  // per methods_ entry, from on_model
+  std::vector<Vec3d> lifted_;            // per mesh vertex; only the neighbourhood lift() last moved is meaningful
+  MeshView<double> lifted_mesh_;         // lifted_ with the mesh's faces
+  std::vector<Vec3d> moving_;            // lift()'s scratch
+  detail::FaceNormalList lifted_faces_;  // the faces around the vertex lift() last moved, over lifted_
+  std::vector<detail::FanGatherer<double, detail::ListedFaces>> on_model_;  // per methods_ entry
+  std::vector<double> errors_;                                              // per methods_ entry, from on_model
 };
 
 // Vertices per worker below which another thread is not worth starting (an estimate takes ~10 us).
