@@ -219,25 +219,24 @@ void plain_area_loop(benchmark::State& state) {
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
-// The parts of the jet, one thread (references, not the method): its neighbourhoods as the jet gathers them (the
-// two-ring, wider below 12 points) and each vertex's Max start, both made beforehand; then `part` 0 times the
-// fit alone over them (frame, canonical order, moments, solve: jet_fit_normal), 1 the gather alone (the rings
-// and their positions). What the jet spends beyond the two is its start and its bookkeeping. Args: mesh, part.
-struct JetNeighbourhoods {
+// Each vertex's neighbourhood as `gather` leaves it in the rings (its points, in one array) and its Max normal,
+// made beforehand for the references below.
+struct Neighbourhoods {
   std::vector<std::size_t> offsets{0};
   std::vector<Vec3d> points;
   std::vector<Vec3d> starts;
 };
 
-JetNeighbourhoods jet_neighbourhoods(const PolygonMesh& mesh, const VertexCorners& adjacency,
-                                     const detail::OneRings& one_rings) {
-  JetNeighbourhoods n;
+template <class Gather>
+Neighbourhoods neighbourhoods(const PolygonMesh& mesh, const VertexCorners& adjacency,
+                              const detail::OneRings& one_rings, Gather gather) {
+  Neighbourhoods n;
   n.starts.resize(mesh.vertex_count());
   per_vertex_normals(view(mesh), adjacency, {Weighting::max, 1}, std::span(n.starts));
   const MeshView<double> mesh_view = view(mesh);
   detail::NeighbourRings<double> rings(mesh_view, adjacency, &one_rings);
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    rings.start_jet_rings(static_cast<Index>(v));
+    gather(rings, static_cast<Index>(v));
     const std::span<Vec3d> points = rings.points(rings.size());
     n.points.insert(n.points.end(), points.begin(), points.end());
     n.offsets.push_back(n.points.size());
@@ -245,31 +244,55 @@ JetNeighbourhoods jet_neighbourhoods(const PolygonMesh& mesh, const VertexCorner
   return n;
 }
 
-void jet_parts(benchmark::State& state) {
+// The error estimate's three-ring (normal_errors.h's model), as the estimate gathers it.
+void start_model_rings(detail::NeighbourRings<double>& rings, Index v) {
+  rings.start(v);
+  rings.add_one_ring(v);
+  const std::size_t one_ring = rings.size();
+  rings.widen(0);
+  rings.widen(one_ring);
+}
+
+// The parts of the jet and of its error estimate, one thread (references, not the methods), over neighbourhoods
+// and Max starts made beforehand: `part` 0 times the jet's fit alone over its neighbourhoods (the two-ring, wider
+// below 12 points; frame, canonical order, moments, solve: jet_fit_normal), 1 the jet's gather alone (the rings
+// and their positions), 2 the estimate's quartic model fit alone over the three-rings (fit_quartic_model), which
+// an estimate of any method pays before it runs the method on the model. What the jet spends beyond parts 0 and 1
+// is its start and its bookkeeping. Args: mesh, part.
+void fit_parts(benchmark::State& state) {
   const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
-  const bool fit_alone = state.range(1) == 0;
+  const int part = static_cast<int>(state.range(1));
   const MeshView<double> mesh_view = view(mesh);
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
   const detail::OneRings one_rings = detail::one_rings(mesh_view, adjacency, 1);
-  const JetNeighbourhoods n = jet_neighbourhoods(mesh, adjacency, one_rings);
+  const Neighbourhoods n =
+      part == 2 ? neighbourhoods(mesh, adjacency, one_rings, start_model_rings)
+                : neighbourhoods(mesh, adjacency, one_rings, [](auto& rings, Index v) { rings.start_jet_rings(v); });
   std::vector<Vec3d> scratch, normals(mesh.vertex_count());
   detail::NeighbourRings<double> rings(mesh_view, adjacency, &one_rings);
   for (auto _ : state) {
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-      if (fit_alone) {
-        scratch.assign(n.points.begin() + n.offsets[v], n.points.begin() + n.offsets[v + 1]);
-        normals[v] = detail::jet_fit_normal(mesh.positions[v], n.starts[v], scratch).value_or(n.starts[v]);
+      if (part == 1) {
+        rings.start_jet_rings(static_cast<Index>(v));
+        const std::span<const Vec3d> points = rings.points(rings.size());
+        normals[v] = points.empty() ? Vec3d{} : points[0];  // an isolated vertex has none
         continue;
       }
-      rings.start_jet_rings(static_cast<Index>(v));
-      const std::span<const Vec3d> points = rings.points(rings.size());
-      normals[v] = points.empty() ? Vec3d{} : points[0];  // an isolated vertex has none
+      scratch.assign(n.points.begin() + n.offsets[v], n.points.begin() + n.offsets[v + 1]);
+      if (part == 0) {
+        normals[v] = detail::jet_fit_normal(mesh.positions[v], n.starts[v], scratch).value_or(n.starts[v]);
+      } else {
+        const std::optional<detail::QuarticModel> model =
+            detail::fit_quartic_model(mesh.positions[v], n.starts[v], scratch);
+        normals[v] = model ? model->normal() : n.starts[v];
+      }
     }
     benchmark::DoNotOptimize(normals.data());
   }
-  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) +
-                 (fit_alone ? " the jet's fit alone, neighbourhoods made beforehand (reference)"
-                            : " the jet's two-ring gather alone (reference)"));
+  constexpr const char* labels[] = {" the jet's fit alone, neighbourhoods made beforehand (reference)",
+                                    " the jet's two-ring gather alone (reference)",
+                                    " the error estimate's model fit alone, three-rings made beforehand (reference)"};
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + labels[part]);
   set_counters(state, mesh, 0);
 }
 
@@ -343,7 +366,7 @@ BENCHMARK(normal_errors)
     ->ArgsProduct({{0, 4}, {static_cast<int>(Weighting::angle), static_cast<int>(Weighting::jet)}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(jet_parts)->ArgsProduct({{0, 4}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(fit_parts)->ArgsProduct({{0, 4}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(corner_normals)
     ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 300}, {1, 2}})
     ->Unit(benchmark::kMillisecond)

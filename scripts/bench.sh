@@ -56,16 +56,19 @@ for m, label in enumerate(meshes):
     if jet and cgal_jet:
         print(f"\njet / angle vertex normals: {jet / angle[1]:.1f} (1 thread); CGAL jet fitting (degree 3, same "
               f"rings) / jet: {cgal_jet / jet:.1f}")
-    fit_alone, gather_alone = ms(f"jet_parts/{m}/0"), ms(f"jet_parts/{m}/1")
+    fit_alone, gather_alone = ms(f"fit_parts/{m}/0"), ms(f"fit_parts/{m}/1")
     if jet and fit_alone and gather_alone:
         print(f"\nthe jet's parts (references) / angle: its fit alone over neighbourhoods made beforehand "
               f"{fit_alone / angle[1]:.1f}, its two-ring gather alone {gather_alone / angle[1]:.1f}, the rest (the "
               f"start, the bookkeeping) {(jet - fit_alone - gather_alone) / angle[1]:.1f}")
     estimate = {w: ms(f"normal_errors/{m}/{i}/1") for i, w in ((2, "angle"), (5, "jet"))}
     automatic = ms(f"vertex_normals<double>/{m}/6/1")
-    if estimate["angle"] and jet:
+    model_alone = ms(f"fit_parts/{m}/2")
+    if estimate["angle"] and jet and model_alone:
         print(f"\nerror estimate (1 thread): of angle / angle: {estimate['angle'] / angle[1]:.0f}, of jet / jet: "
-              f"{estimate['jet'] / jet:.1f}; auto / angle: {automatic / angle[1]:.0f}, auto / jet: {automatic / jet:.1f}")
+              f"{estimate['jet'] / jet:.1f}; auto / angle: {automatic / angle[1]:.0f}, auto / jet: {automatic / jet:.1f}; "
+              f"the estimate's model fit alone (reference) / jet: {model_alone / jet:.2f}, / angle: "
+              f"{model_alone / angle[1]:.0f}")
     print(f"\nangle / area: {angle[1] / area[1]:.2f} (1 thread), {angle[2] / area[2]:.2f} (2); "
           f"corners (crease 30) / angle vertex normals: {corners[1] / angle[1]:.2f}, {corners[2] / angle[2]:.2f}")
     speedups = []
