@@ -248,6 +248,9 @@ void produce_into(int fd, const std::function<void(std::string& out, const Drain
     fail("cannot write");
   };
   std::string content;
+  // Room for a drain's worth and the record that crosses it, at once: grown by doubling, each piece up to the
+  // threshold was copied again (a tenth of a binary PLY write's time).
+  content.reserve(2 * drain_threshold);
   off_t written = 0;
   produce(content, [&](std::string& out) {
     check(write_piece(fd, out, written));

@@ -917,26 +917,40 @@ void store_scalar_column(PlyType type, std::span<char*> cursors, const double* v
   with_type(type, [&](auto t) { store_scalar_column<decltype(t)>(cursors, values, swap); });
 }
 
-// A scalar column's values for output rows [begin, begin + values.size()), each source read by its own loop.
-void gather_scalar_column(const PlyRows& rows, const PlyElement& element, const WrittenColumn& c, std::size_t begin,
-                          std::span<double> values) {
-  const bool split = &element == &rows.vertex && rows.normals.per_corner();
-  const auto each = [&](auto value_of_record) {
-    for (std::size_t i = 0; i < values.size(); ++i)
-      values[i] = value_of_record(split ? rows.split.source_vertex[begin + i] : begin + i);
-  };
+// Calls visit(value_of) with value_of(i), the scalar column's value in output row begin + i, one function for
+// each source (so that the loops visit makes are free of the choice of source).
+template <class Visit>
+void with_scalar_source(const PlyRows& rows, const PlyElement& element, const WrittenColumn& c, std::size_t begin,
+                        const Visit& visit) {
   const PolygonMesh& mesh = rows.document.mesh;
-  if (c.normal_component == error_column) return each([&](std::size_t v) { return rows.normal_errors[v]; });
+  const auto from_records = [&](auto value_of_record) {
+    if (&element == &rows.vertex && rows.normals.per_corner()) {
+      const Index* source = rows.split.source_vertex.data() + begin;
+      visit([&](std::size_t i) { return value_of_record(source[i]); });
+    } else {
+      visit([&](std::size_t i) { return value_of_record(begin + i); });
+    }
+  };
+  if (c.normal_component == error_column) return from_records([&](std::size_t v) { return rows.normal_errors[v]; });
   if (c.normal_component >= 0) {
-    for (std::size_t i = 0; i < values.size(); ++i) values[i] = rows.normal_of_row(begin + i)[c.normal_component];
-    return;
+    const int k = c.normal_component;
+    if (!rows.normals.per_corner()) return visit([&](std::size_t i) { return rows.normals.values[begin + i][k]; });
+    return visit([&](std::size_t i) { return rows.normal_of_row(begin + i)[k]; });
   }
   switch (c.property->column) {
-    case PlyColumn::x: return each([&](std::size_t v) { return mesh.positions[v].x; });
-    case PlyColumn::y: return each([&](std::size_t v) { return mesh.positions[v].y; });
-    case PlyColumn::z: return each([&](std::size_t v) { return mesh.positions[v].z; });
-    default: return each([&](std::size_t v) { return rows.scalar(*c.property, v); });
+    case PlyColumn::x: return from_records([&](std::size_t v) { return mesh.positions[v].x; });
+    case PlyColumn::y: return from_records([&](std::size_t v) { return mesh.positions[v].y; });
+    case PlyColumn::z: return from_records([&](std::size_t v) { return mesh.positions[v].z; });
+    default: return from_records([&](std::size_t v) { return rows.scalar(*c.property, v); });
   }
+}
+
+// A scalar column's values for output rows [begin, begin + values.size()).
+void gather_scalar_column(const PlyRows& rows, const PlyElement& element, const WrittenColumn& c, std::size_t begin,
+                          std::span<double> values) {
+  with_scalar_source(rows, element, c, begin, [&](const auto& value_of) {
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = value_of(i);
+  });
 }
 
 template <class T, class Item>
@@ -979,9 +993,116 @@ std::size_t binary_row_bytes(const PlyRows& rows, const PlyElement& element, std
   return bytes;
 }
 
+// The size of every row of a block when they are all one size (scalars only, or lists all of one length in the
+// block, one after another in their items: a mesh of triangles), else 0.
+std::size_t fixed_row_bytes(const PlyRows& rows, const PlyElement& element, std::span<const WrittenColumn> columns,
+                            std::size_t begin, std::size_t n) {
+  const std::size_t bytes = binary_row_bytes(rows, element, columns, begin);
+  for (const WrittenColumn& c : columns) {
+    if (!c.property || !c.property->is_list) continue;
+    const auto [first, end] = rows.list_range(element, *c.property, begin);
+    const std::size_t length = end - first;
+    for (std::size_t i = 1; i < n; ++i) {
+      const auto [row_first, row_end] = rows.list_range(element, *c.property, begin + i);
+      if (row_end - row_first != length || row_first != first + i * length) return 0;
+    }
+  }
+  return bytes;
+}
+
+// value_of(i) as T at at + i * stride for i < n; the byte order decided once, outside the loop.
+template <class T, class Value>
+void store_strided(char* at, std::size_t stride, std::size_t n, bool swap, const Value& value_of) {
+  if (swap) {
+    for (std::size_t i = 0; i < n; ++i) store(at + i * stride, static_cast<T>(value_of(i)), true);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) store(at + i * stride, static_cast<T>(value_of(i)), false);
+  }
+}
+
+// Lists of `length` items (3 or 4: triangles, quads) at `at` and each stride after, count and items of integer
+// types made in registers and stored as one piece per row, where a pass per item stored four times per row.
+template <class Count, class Item, Index length, bool swap>
+void store_short_lists(char* at, std::size_t stride, std::size_t n, const Index* items) {
+  for (std::size_t i = 0; i < n; ++i) {
+    char row[sizeof(Count) + length * sizeof(Item)];
+    char* cursor = store(row, static_cast<Count>(length), swap);
+    for (Index j = 0; j < length; ++j) cursor = store(cursor, static_cast<Item>(items[i * length + j]), swap);
+    std::memcpy(at + i * stride, row, sizeof row);
+  }
+}
+
+template <class Count, class Item, Index length>
+void store_short_lists(char* at, std::size_t stride, std::size_t n, const Index* items, bool swap) {
+  if (swap)
+    store_short_lists<Count, Item, length, true>(at, stride, n, items);
+  else
+    store_short_lists<Count, Item, length, false>(at, stride, n, items);
+}
+
+void store_short_lists(char* at, std::size_t stride, std::size_t n, PlyType count_type, PlyType item_type,
+                       const Index* items, Index length, bool swap) {
+  with_type(count_type, [&](auto c) {
+    with_type(item_type, [&](auto t) {
+      using Count = decltype(c);
+      using Item = decltype(t);
+      if constexpr (std::is_integral_v<Count> && std::is_integral_v<Item>) {
+        if (length == 3) store_short_lists<Count, Item, 3>(at, stride, n, items, swap);
+        if (length == 4) store_short_lists<Count, Item, 4>(at, stride, n, items, swap);
+      }
+    });
+  });
+}
+
+// A block of rows of one size `stride` at `base`: each column at its offset in every row, by one loop for its
+// source and type, with no per-row cursor (the cursors' loads and stores were most of a triangle mesh's write).
+void store_fixed_rows(const PlyRows& rows, const PlyElement& element, std::span<const WrittenColumn> columns,
+                      std::size_t begin, std::size_t n, char* base, std::size_t stride, bool swap) {
+  std::size_t offset = 0;
+  for (const WrittenColumn& c : columns) {
+    if (!c.property || !c.property->is_list) {
+      with_type(c.type, [&](auto t) {
+        with_scalar_source(rows, element, c, begin, [&](const auto& value_of) {
+          store_strided<decltype(t)>(base + offset, stride, n, swap, value_of);
+        });
+      });
+      offset += info(c.type).size;
+      continue;
+    }
+    const PlyProperty& p = *c.property;
+    const auto [first, end] = rows.list_range(element, p, begin);  // the rows' lists follow one another
+    const Index length = end - first;
+    const Index* indices = rows.items_remapped(p)                  ? rows.split.corner_vertex.data()
+                           : p.column == PlyColumn::vertex_indices ? rows.document.mesh.face_indices.data()
+                                                                   : nullptr;
+    char* at = base + offset;
+    offset += info(p.count_type).size + std::size_t(length) * info(c.type).size;
+    if (indices && (length == 3 || length == 4) && info(c.type).integer && info(p.count_type).integer) {
+      store_short_lists(at, stride, n, p.count_type, c.type, indices + first, length, swap);
+      continue;
+    }
+    with_type(p.count_type,
+              [&](auto t) { store_strided<decltype(t)>(at, stride, n, swap, [&](std::size_t) { return length; }); });
+    at += info(p.count_type).size;
+    with_type(c.type, [&](auto t) {
+      using T = decltype(t);
+      for (Index j = 0; j < length; ++j) {
+        const std::size_t item = first + j;
+        if (indices)
+          store_strided<T>(at + j * sizeof(T), stride, n, swap,
+                           [&](std::size_t i) { return indices[item + i * length]; });
+        else
+          store_strided<T>(at + j * sizeof(T), stride, n, swap,
+                           [&](std::size_t i) { return p.values[item + i * length]; });
+      }
+    });
+  }
+}
+
 // Binary rows a block at a time, column by column: each column's values gathered and converted by one loop for
-// its source and type (value by value through switches was most of the time spent writing); a cursor per row
-// places each column after the row's earlier ones, so lists, of any length, need no other layout.
+// its source and type (value by value through switches was most of the time spent writing). Rows of one size
+// are placed by their stride; otherwise a cursor per row places each column after the row's earlier ones, so
+// lists, of any length, need no other layout.
 void write_binary_rows(const PlyRows& rows, bool swap, std::string& out, const Drain& drain) {
   std::vector<char*> cursors(block_rows);
   std::vector<std::size_t> row_offsets(block_rows);  // in the block's bytes, until out has grown to hold them
@@ -991,12 +1112,18 @@ void write_binary_rows(const PlyRows& rows, bool swap, std::string& out, const D
     const std::size_t count = rows.row_count(element);
     for (std::size_t begin = 0; begin < count; begin += block_rows) {
       const std::size_t n = std::min(count - begin, block_rows);
+      const std::size_t at = out.size();
+      if (const std::size_t stride = fixed_row_bytes(rows, element, columns, begin, n)) {
+        out.resize(at + n * stride);
+        store_fixed_rows(rows, element, columns, begin, n, out.data() + at, stride, swap);
+        maybe_drain(out, drain);
+        continue;
+      }
       std::size_t bytes = 0;
       for (std::size_t i = 0; i < n; ++i) {
         row_offsets[i] = bytes;
         bytes += binary_row_bytes(rows, element, columns, begin + i);
       }
-      const std::size_t at = out.size();
       out.resize(at + bytes);
       for (std::size_t i = 0; i < n; ++i) cursors[i] = out.data() + at + row_offsets[i];
       const std::span<char*> block(cursors.data(), n);
