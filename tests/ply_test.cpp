@@ -146,6 +146,46 @@ TEST(PlyWriter, BinaryAndAsciiWritersAgreeOnListsSplitsAndErrors) {
   EXPECT_EQ(vertex.find("tags")->values.back(), 3);
 }
 
+// The binary writer places a block of rows of one size by stride (triangles, quads: short integer lists made in
+// registers; a float list item by item) and any other block by a cursor per row: blocks of triangles, of quads and
+// of both, past the writer's block of 4096 rows, with a face property and a list of floats, read back as the
+// ASCII writer's rows.
+TEST(PlyWriter, BinaryRowsOfOneSizeAndOfManyAgreeWithAscii) {
+  constexpr int triangles = 5000, quads = 4200, mixed = 300, vertices = 64;
+  std::ostringstream text;
+  text << "ply\nformat ascii 1.0\nelement vertex " << vertices
+       << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << triangles + quads + mixed
+       << "\nproperty list uchar int vertex_indices\nproperty ushort material\nproperty list uchar float weights\n"
+          "end_header\n";
+  for (int v = 0; v < vertices; ++v) text << v % 8 << " " << v / 8 << " " << v % 3 << "\n";
+  const auto face = [&](int f, int corners) {
+    text << corners;
+    for (int k = 0; k < corners; ++k) text << " " << (f * 7 + k * 13) % vertices;
+    text << " " << f % 65536 << " 3 " << 0.25 * f << " -1.5 " << f % 5 << "\n";
+  };
+  for (int f = 0; f < triangles; ++f) face(f, 3);
+  for (int f = 0; f < quads; ++f) face(triangles + f, 4);
+  for (int f = 0; f < mixed; ++f) face(triangles + quads + f, 3 + f % 3);
+  const PlyDocument original = read_ply(text.str(), "in.ply");
+  std::string ascii;
+  write_ply(original, {}, ascii, PlyEncoding::ascii);
+  const PlyDocument expected = read_ply(ascii, "ascii.ply");
+  for (const PlyEncoding encoding : {PlyEncoding::binary_little_endian, PlyEncoding::binary_big_endian}) {
+    std::string binary;
+    write_ply(original, {}, binary, encoding);
+    const PlyDocument again = read_ply(binary, "binary.ply");
+    EXPECT_EQ(again.mesh.positions, expected.mesh.positions);
+    EXPECT_EQ(again.mesh.face_offsets, expected.mesh.face_offsets);
+    EXPECT_EQ(again.mesh.face_indices, expected.mesh.face_indices);
+    const PlyElement& faces = *again.find("face");
+    EXPECT_EQ(faces.find("material")->values, expected.find("face")->find("material")->values);
+    EXPECT_EQ(faces.find("weights")->values, expected.find("face")->find("weights")->values);
+    EXPECT_EQ(faces.find("weights")->list_offsets, expected.find("face")->find("weights")->list_offsets);
+  }
+  EXPECT_EQ(expected.mesh.face_indices, original.mesh.face_indices);
+  EXPECT_EQ(expected.mesh.face_count(), std::size_t{triangles + quads + mixed});
+}
+
 TEST(PlyWriter, AsciiOutputIsExactText) {
   const PlyDocument original = read_ply(ascii_tetra, "in.ply");
   std::string bytes;
