@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -137,6 +138,62 @@ TEST(JetFit, PointsAtEqualDistancesGiveTheSameBitsInAnyOrder) {
     ASSERT_TRUE(jet.has_value() && quadric.has_value());
     EXPECT_EQ(std::memcmp(&*jet, &*expected, sizeof(Vec3d)), 0) << shuffle;
     EXPECT_EQ(std::memcmp(&*quadric, &*expected_quadric, sizeof(Vec3d)), 0) << shuffle;
+  }
+}
+
+// Beyond 256 points (a ring through a vertex of a huge fan) the canonical order comes from a sort instead of
+// counted ranks: the same bits in any order there too, ties of distance included.
+TEST(JetFit, ManyPointsGiveTheSameBitsInAnyOrder) {
+  const Vec3d p{0, 0, 0}, n{0, 0, 1};
+  std::vector<Vec3d> points;
+  for (int i = -10; i <= 10; ++i)
+    for (int j = -10; j <= 10; ++j)
+      if (i != 0 || j != 0) points.push_back({0.05 * i, 0.05 * j, 0.0005 * (i * i + j * j) + 0.0001 * i * j * j});
+  ASSERT_GT(points.size(), 256u);
+  std::vector<Vec3d> first = points, second = points;
+  const std::optional<Vec3d> expected = detail::jet_fit_normal(p, n, first);
+  const std::optional<Vec3d> expected_quadric = detail::quadric_fit_normal(p, n, second);
+  ASSERT_TRUE(expected.has_value() && expected_quadric.has_value());
+  std::mt19937 random(5);
+  for (int shuffle = 0; shuffle < 5; ++shuffle) {
+    std::shuffle(points.begin(), points.end(), random);
+    std::vector<Vec3d> copy = points, again = points;
+    const std::optional<Vec3d> jet = detail::jet_fit_normal(p, n, copy);
+    const std::optional<Vec3d> quadric = detail::quadric_fit_normal(p, n, again);
+    ASSERT_TRUE(jet.has_value() && quadric.has_value());
+    EXPECT_EQ(std::memcmp(&*jet, &*expected, sizeof(Vec3d)), 0) << shuffle;
+    EXPECT_EQ(std::memcmp(&*quadric, &*expected_quadric, sizeof(Vec3d)), 0) << shuffle;
+  }
+}
+
+// A nearly flat fan of triangles around one apex: a rim vertex's rings widen through the apex while it has at
+// most 1024 corners (every rim vertex joins them: moving a far one moves its normal) and not beyond (a hub,
+// whose ring at each of its neighbours made the fits quadratic in its size): then a far vertex leaves it as it
+// was, bit for bit.
+TEST(JetFit, RingsDoNotWidenThroughAHub) {
+  const auto fan = [](int rim) {
+    PolygonMesh mesh;
+    mesh.positions.push_back({0, 0, 0.01});
+    for (int i = 0; i < rim; ++i) {
+      const double a = 2 * std::numbers::pi * i / rim;
+      mesh.positions.push_back({std::cos(a), std::sin(a), 0.02 * std::sin(3 * a)});
+    }
+    for (int i = 0; i < rim; ++i) mesh.add_face({0, static_cast<Index>(1 + i), static_cast<Index>(1 + (i + 1) % rim)});
+    return mesh;
+  };
+  for (const int rim : {1000, 1100}) {
+    PolygonMesh mesh = fan(rim);
+    for (const Weighting weighting : {Weighting::quadric, Weighting::jet}) {
+      const Vec3d before = testing::compute_vertex_normals(mesh, weighting, 1).normals[1];
+      PolygonMesh moved = mesh;
+      moved.positions[1 + rim / 2].z += 0.05;  // across the fan from vertex 1
+      const Vec3d after = testing::compute_vertex_normals(moved, weighting, 1).normals[1];
+      ASSERT_NEAR(length(before), 1, 1e-15);
+      if (rim <= 1024)
+        EXPECT_NE(before, after) << rim << " " << to_string(weighting);
+      else
+        EXPECT_EQ(before, after) << rim << " " << to_string(weighting);
+    }
   }
 }
 

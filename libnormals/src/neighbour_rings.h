@@ -32,6 +32,10 @@ Index next_in_triangle(const MeshView<T>& mesh, Index face, Index corner) {
   return mesh.face_indices[corner + 1 == first + 3 ? first : corner + 1];
 }
 
+// Rings widen through vertices of at most this many corners: above any pole of a UV sphere or fan of an
+// ordinary mesh, far below what makes a ring's cost quadratic in a hostile one.
+constexpr Index hub_corners = 1024;
+
 // Reused across the vertices one worker visits: membership is a StampedSet of mesh vertices (constant time, where
 // a search of the ring would be quadratic in its size), emptied by start() without clearing.
 template <class T>
@@ -83,10 +87,15 @@ class NeighbourRings {
     if (count_ < 12) widen(one_ring);
   }
 
-  // Adds the one-rings of the vertices from `outer` on (the outermost ring): one ring more.
+  // Adds the one-rings of the vertices from `outer` on (the outermost ring): one ring more, but not through a
+  // hub (a vertex of more than hub_corners corners: the apex of a huge fan), whose whole ring would join the
+  // ring of each of its neighbours, quadratic in its size (3000 faces around one vertex took seconds).
   void widen(std::size_t outer) {
     const std::size_t inner = count_;
-    for (std::size_t k = outer; k < inner; ++k) add_one_ring(vertices_[k]);
+    for (std::size_t k = outer; k < inner; ++k) {
+      const Index w = vertices_[k];
+      if (adjacency_.offsets[w + 1] - adjacency_.offsets[w] <= hub_corners) add_one_ring(w);
+    }
   }
 
   std::size_t size() const { return count_; }

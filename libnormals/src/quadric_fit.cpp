@@ -256,6 +256,17 @@ bool fit(const LocalPoints& local, std::array<double, n>& x, double relative_piv
 // 19 points); only where two lengths tie do the coordinates decide, by a sort. `lengths` holds each point's
 // squared length; `order` receives the indices of the points in canonical order.
 void canonical_order(std::span<const Vec3d> d, std::span<const double> lengths, std::span<std::uint32_t> order) {
+  const auto by_length_then_coordinates = [&](std::uint32_t a, std::uint32_t b) {
+    return std::tie(lengths[a], d[a].z, d[a].x, d[a].y) < std::tie(lengths[b], d[b].z, d[b].x, d[b].y);
+  };
+  // Counting ranks is quadratic: beyond a few hundred points (a ring through a vertex of a huge fan) the
+  // same order by a sort.
+  constexpr std::size_t counted_at_most = 256;
+  if (d.size() > counted_at_most) {
+    for (std::size_t k = 0; k < d.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+    std::sort(order.begin(), order.end(), by_length_then_coordinates);
+    return;
+  }
   using Wide = double __attribute__((vector_size(8 * sizeof(double))));
   using WideCount = std::int64_t __attribute__((vector_size(8 * sizeof(std::int64_t))));
   constexpr std::size_t width = 8, on_stack = 64;
@@ -282,9 +293,7 @@ void canonical_order(std::span<const Vec3d> d, std::span<const double> lengths, 
   }
   if (ties == 0) return;
   for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return std::tie(lengths[a], d[a].z, d[a].x, d[a].y) < std::tie(lengths[b], d[b].z, d[b].x, d[b].y);
-  });
+  std::sort(order.begin(), order.end(), by_length_then_coordinates);
 }
 
 // The neighbours relative to p, times `scale`, in a canonical order and in the frame (t1, t2, n0) of the

@@ -26,6 +26,8 @@ enum class Weighting {
               // (normal_errors.h: each run on the vertex's neighbourhood moved onto a quartic model of its
               // three-ring); the jet where no model fits. A corner's fan takes its vertex's choice.
 };
+// The rings of quadric, jet and automatic do not widen through a vertex of more than 1024 corners (a hub: the
+// apex of a huge fan), so a hub's neighbours fit their own neighbourhoods, not its whole ring each.
 
 std::string_view to_string(Weighting weighting);
 std::optional<Weighting> parse_weighting(std::string_view name);
