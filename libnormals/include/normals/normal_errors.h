@@ -23,7 +23,7 @@
 // Determinism: each vertex is estimated on its own, in canonical orders, so results are bit-identical for any
 // thread count.
 //
-// Cost: one quartic fit and one run of the method on a neighbourhood per vertex, about 6-20 us per vertex
+// Cost: one quartic fit and one run of the method on a neighbourhood per vertex, about 2-3 us per vertex
 // (README "Measured"): an estimate to run when the error matters, not on every frame.
 #pragma once
 
