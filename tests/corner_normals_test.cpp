@@ -195,6 +195,25 @@ TEST(CornerNormals, NonManifoldAndInconsistentEdgesAreSharp) {
   EXPECT_EQ(f.normals[3], (Vec3d{0, 0, -1}));
 }
 
+// Thousands of triangles on one edge: every corner at its ends is a fan of its own (the edge is non-manifold),
+// each the normal of its face; the fans are found in one pass over the corners (a pass per fan over every
+// corner took 22 s for 100000 such triangles).
+TEST(CornerNormals, AnEdgeOfThousandsOfFacesGivesEachItsOwnFan) {
+  constexpr int count = 5000;
+  PolygonMesh fin;
+  fin.positions = {{0, 0, 0}, {1, 0, 0}};
+  for (int i = 0; i < count; ++i) {
+    const double a = 2 * std::acos(-1.0) * i / count;
+    fin.positions.push_back({0.5, std::cos(a), std::sin(a)});
+    fin.add_face({0, 1, static_cast<Index>(2 + i)});
+  }
+  const Corners r = corners(fin, 30);
+  EXPECT_EQ(r.report.non_manifold_edges, 1u);
+  EXPECT_EQ(r.report.fans, std::size_t{3 * count});  // two ends of the edge and the tip: one fan per corner
+  const auto faces = face_normals_of(fin);
+  for (std::size_t c = 0; c < fin.corner_count(); ++c) ASSERT_EQ(r.normals[c], faces[c / 3]) << c;
+}
+
 // The details: every edge that is not smooth with its reason, sorted, and each corner's fan status.
 TEST(CornerNormals, DetailsListTheEdgesAndStatuses) {
   PolygonMesh fin;  // the fin above plus a zero-area triangle whose fan is undefined: (5, 6, 7) collinear

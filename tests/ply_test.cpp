@@ -405,6 +405,41 @@ TEST(PlyReader, BadInputNamesFileWhereAndWhat) {
 namespace normals::io {
 namespace {
 
+// A vertex of many distinct normals (past the eight a vertex's copies are chained for, then looked up): its first
+// normal keeps the vertex, each further one a copy in the order first met, repeats find their copy.
+TEST(PlyWriter, AVertexOfManyNormalsSplitsInTheOrderTheyCome) {
+  PolygonMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const std::vector<Index> keys{5, 6, 5, 7, 8, 9, 10, 11, 12, 13, 14, 6, 15, 5, 14, 16, 15};
+  std::vector<Index> corner_values;
+  for (const Index key : keys) {
+    mesh.add_face({0, 1, 2});
+    corner_values.insert(corner_values.end(), {key, 0, 1});
+  }
+  const VertexSplit split = split_vertices_by_corner_normals(mesh, corner_values);
+  // Vertex 0's keys in first-come order: 5 (itself), then 6, 7, ..., 16 as copies 3, 4, ..., 13.
+  const std::vector<Index> copy_of_key{0, 0, 0, 0, 0, 0, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13};
+  ASSERT_EQ(split.source_vertex.size(), 14u);
+  for (std::size_t f = 0; f < keys.size(); ++f) {
+    EXPECT_EQ(split.corner_vertex[3 * f], copy_of_key[keys[f]]) << f;
+    EXPECT_EQ(split.corner_vertex[3 * f + 1], 1u);
+    EXPECT_EQ(split.corner_vertex[3 * f + 2], 2u);
+  }
+  for (Index g = 3; g < 14; ++g) {
+    EXPECT_EQ(split.source_vertex[g], 0u);
+    EXPECT_EQ(split.normal[g], g + 3);
+  }
+  EXPECT_EQ(split.normal[0], 5u);
+  // The same grouping behind group_by_vertex.
+  NormalsAttribute normals;
+  for (Index k = 0; k < 17; ++k) normals.values.push_back({0, 0, static_cast<double>(k)});
+  normals.corner_values = corner_values;
+  const NormalsAttribute grouped = group_by_vertex(mesh, normals);
+  EXPECT_EQ(grouped.corner_values, split.corner_vertex);
+  ASSERT_EQ(grouped.values.size(), 14u);
+  for (Index g = 0; g < 14; ++g) EXPECT_EQ(grouped.values[g].z, split.normal[g]) << g;
+}
+
 TEST(PlyWriter, PerCornerNormalsSplitOnlyWhereNeeded) {
   const std::string input =
       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"

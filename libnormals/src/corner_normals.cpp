@@ -352,22 +352,31 @@ class CornerFans {
     return true;
   }
 
-  // Each fan (the slots with one root), in the order of its first corner: gathers its entries and writes its
-  // normal to its corners. Returns the number of fans.
+  // Each fan (the slots with one root, its smallest), in the order of its first corner: gathers its entries, in
+  // slot order, and writes its normal to its corners. Returns the number of fans. The slots are bucketed by
+  // root in one pass: a pass per fan over every slot was quadratic at a vertex of thousands of fans (100000
+  // triangles on one edge took 22 s).
   template <class RootOf>
   std::size_t write_fans(Index v, Index begin, Index k, const RootOf& root_of_slot, Counts& counts) {
+    fan_root_.resize(k);
+    fan_start_.assign(k, 0);  // per root: first the size of its fan, then where its entries begin
+    for (Index slot = 0; slot < k; ++slot) ++fan_start_[fan_root_[slot] = root_of_slot(slot)];
+    Index at = 0;
+    for (Index slot = 0; slot < k; ++slot)
+      if (fan_root_[slot] == slot) at += std::exchange(fan_start_[slot], at);
+    entries_.resize(k);
+    fan_end_.assign(fan_start_.begin(), fan_start_.end());
+    for (Index slot = 0; slot < k; ++slot) entries_[fan_end_[fan_root_[slot]]++] = begin + slot;
     std::size_t fans = 0;
     for (Index slot = 0; slot < k; ++slot) {
-      if (root_of_slot(slot) != slot) continue;
-      entries_.clear();
-      for (Index member = slot; member < k; ++member)
-        if (root_of_slot(member) == slot) entries_.push_back(begin + member);
-      const detail::VertexResult result = gather_.fan(entries_);
+      if (fan_root_[slot] != slot) continue;
+      const std::span<const Index> fan(entries_.data() + fan_start_[slot], fan_end_[slot] - fan_start_[slot]);
+      const detail::VertexResult result = gather_.fan(fan);
       counts.fallback += result.status == NormalStatus::fallback;
       counts.undefined += result.status == NormalStatus::undefined;
-      sink_.store(adjacency_, v, fans == 0, detail::from_double<T>(result.normal), entries_);
+      sink_.store(adjacency_, v, fans == 0, detail::from_double<T>(result.normal), fan);
       if (!corner_status_.empty())
-        for (const Index entry : entries_) corner_status_[adjacency_.corners[entry]] = result.status;
+        for (const Index entry : fan) corner_status_[adjacency_.corners[entry]] = result.status;
       ++fans;
     }
     return fans;
@@ -460,7 +469,8 @@ class CornerFans {
   std::vector<ClassifiedEdge>* edges_;
   std::vector<EdgeSide> sides_;  // scratch, reused across the vertices of one worker
   std::vector<Index> parent_;
-  std::vector<Index> entries_;
+  std::vector<Index> entries_;                         // write_fans' scratch: the fans' entries, fan after fan
+  std::vector<Index> fan_root_, fan_start_, fan_end_;  // per slot
   std::span<const std::uint8_t> outside_cone_;  // per vertex (mark_cones_and_write_smooth), or empty: no smooth_ring
   FanSink<T>& sink_;
 };
