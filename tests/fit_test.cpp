@@ -119,18 +119,15 @@ TEST(JetFit, FewPointsFallBackToTheQuadricAndASharpFeatureToNothing) {
 // Points at equal distances from p (a grid in the plane z = 0 with a height that depends on the distance
 // alone): the canonical order puts tied points by their coordinates, so the frame (towards the nearest point)
 // and the sums are the same bits in any input order.
-TEST(JetFit, PointsAtEqualDistancesGiveTheSameBitsInAnyOrder) {
+// The jet and quadric fits about the origin (normal +z) give the same bits for `points` in any order.
+void expect_the_same_bits_in_any_order(std::vector<Vec3d> points, int shuffles, unsigned seed) {
   const Vec3d p{0, 0, 0}, n{0, 0, 1};
-  std::vector<Vec3d> points;
-  for (int i = -2; i <= 2; ++i)
-    for (int j = -2; j <= 2; ++j)
-      if (i != 0 || j != 0) points.push_back({0.25 * i, 0.25 * j, 0.01 * (i * i + j * j) + 0.001 * i * j * j});
   std::vector<Vec3d> first = points, second = points;  // the fits overwrite their points
   const std::optional<Vec3d> expected = detail::jet_fit_normal(p, n, first);
   const std::optional<Vec3d> expected_quadric = detail::quadric_fit_normal(p, n, second);
   ASSERT_TRUE(expected.has_value() && expected_quadric.has_value());
-  std::mt19937 random(11);
-  for (int shuffle = 0; shuffle < 20; ++shuffle) {
+  std::mt19937 random(seed);
+  for (int shuffle = 0; shuffle < shuffles; ++shuffle) {
     std::shuffle(points.begin(), points.end(), random);
     std::vector<Vec3d> copy = points, again = points;
     const std::optional<Vec3d> jet = detail::jet_fit_normal(p, n, copy);
@@ -141,29 +138,23 @@ TEST(JetFit, PointsAtEqualDistancesGiveTheSameBitsInAnyOrder) {
   }
 }
 
+TEST(JetFit, PointsAtEqualDistancesGiveTheSameBitsInAnyOrder) {
+  std::vector<Vec3d> points;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
+      if (i != 0 || j != 0) points.push_back({0.25 * i, 0.25 * j, 0.01 * (i * i + j * j) + 0.001 * i * j * j});
+  expect_the_same_bits_in_any_order(points, 20, 11);
+}
+
 // Beyond 256 points (a ring through a vertex of a huge fan) the canonical order comes from a sort instead of
 // counted ranks: the same bits in any order there too, ties of distance included.
 TEST(JetFit, ManyPointsGiveTheSameBitsInAnyOrder) {
-  const Vec3d p{0, 0, 0}, n{0, 0, 1};
   std::vector<Vec3d> points;
   for (int i = -10; i <= 10; ++i)
     for (int j = -10; j <= 10; ++j)
       if (i != 0 || j != 0) points.push_back({0.05 * i, 0.05 * j, 0.0005 * (i * i + j * j) + 0.0001 * i * j * j});
   ASSERT_GT(points.size(), 256u);
-  std::vector<Vec3d> first = points, second = points;
-  const std::optional<Vec3d> expected = detail::jet_fit_normal(p, n, first);
-  const std::optional<Vec3d> expected_quadric = detail::quadric_fit_normal(p, n, second);
-  ASSERT_TRUE(expected.has_value() && expected_quadric.has_value());
-  std::mt19937 random(5);
-  for (int shuffle = 0; shuffle < 5; ++shuffle) {
-    std::shuffle(points.begin(), points.end(), random);
-    std::vector<Vec3d> copy = points, again = points;
-    const std::optional<Vec3d> jet = detail::jet_fit_normal(p, n, copy);
-    const std::optional<Vec3d> quadric = detail::quadric_fit_normal(p, n, again);
-    ASSERT_TRUE(jet.has_value() && quadric.has_value());
-    EXPECT_EQ(std::memcmp(&*jet, &*expected, sizeof(Vec3d)), 0) << shuffle;
-    EXPECT_EQ(std::memcmp(&*quadric, &*expected_quadric, sizeof(Vec3d)), 0) << shuffle;
-  }
+  expect_the_same_bits_in_any_order(points, 5, 5);
 }
 
 // A nearly flat fan of triangles around one apex: a rim vertex's rings widen through the apex while it has at
