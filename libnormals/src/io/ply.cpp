@@ -1070,8 +1070,8 @@ void store_fixed_rows(const PlyRows& rows, const PlyElement& element, std::span<
       continue;
     }
     const PlyProperty& p = *c.property;
-    const auto [first, end] = rows.list_range(element, p, begin);  // the rows' lists follow one another
-    const Index length = end - first;
+    const std::pair<Index, Index> range = rows.list_range(element, p, begin);  // the rows' lists follow one another
+    const Index first = range.first, length = range.second - range.first;      // not a binding: lambdas capture them
     const Index* indices = rows.items_remapped(p)                  ? rows.split.corner_vertex.data()
                            : p.column == PlyColumn::vertex_indices ? rows.document.mesh.face_indices.data()
                                                                    : nullptr;
