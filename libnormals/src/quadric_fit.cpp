@@ -417,11 +417,6 @@ std::optional<QuarticModel> fit_quartic_model(Vec3d p, Vec3d n0, std::span<Vec3d
   return model;
 }
 
-std::array<double, 14> quartic_terms(double x, double y) {
-  const double xx = x * x, yy = y * y, xy = x * y;
-  return {x, y, xx, xy, yy, xx * x, xx * y, x * yy, yy * y, xx * xx, xx * xy, xx * yy, xy * yy, yy * yy};
-}
-
 Vec3d QuarticModel::normal() const {
   return normalized_or_zero(n0 - coefficients[0] * t1 - coefficients[1] * t2);
 }
@@ -443,9 +438,7 @@ void QuarticModel::lift(std::span<Vec3d> points) const {
     }
     const Wide dx = scale * (qx - p.x), dy = scale * (qy - p.y), dz = scale * (qz - p.z);
     const Wide x = dx * t1.x + dy * t1.y + dz * t1.z, y = dx * t2.x + dy * t2.y + dz * t2.z;  // dot's order
-    const Wide xx = x * x, yy = y * y, xy = x * y;
-    const Wide terms[14] = {x,      y,      xx,      xy,      yy,      xx * x,  xx * y,
-                            x * yy, yy * y, xx * xx, xx * xy, xx * yy, xy * yy, yy * yy};  // quartic_terms'
+    const std::array<Wide, 14> terms = quartic_terms(x, y);
     Wide z{};
     for (int i = 0; i < 14; ++i) z += coefficients[i] * terms[i];
     const Wide mx = p.x + inverse * (x * t1.x + y * t2.x + z * n0.x);

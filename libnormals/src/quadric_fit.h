@@ -45,8 +45,12 @@ struct QuarticModel {
   void lift(std::span<Vec3d> points) const;
 };
 
-// x, y, x^2, x y, y^2, x^3, ..., y^4: the model's monomials.
-std::array<double, 14> quartic_terms(double x, double y);
+// x, y, x^2, x y, y^2, x^3, ..., y^4: the model's monomials; T a double, or a vector of them (one point a lane).
+template <class T>
+std::array<T, 14> quartic_terms(T x, T y) {
+  const T xx = x * x, yy = y * y, xy = x * y;
+  return {x, y, xx, xy, yy, xx * x, xx * y, x * yy, yy * y, xx * xx, xx * xy, xx * yy, xy * yy, yy * yy};
+}
 
 // Needs at least 16 neighbours (two more than unknowns) and a well-conditioned system; nullopt otherwise or at
 // a sharp feature. `neighbours` is scratch, as above.
