@@ -244,15 +244,6 @@ Neighbourhoods neighbourhoods(const PolygonMesh& mesh, const VertexCorners& adja
   return n;
 }
 
-// The error estimate's three-ring (normal_errors.h's model), as the estimate gathers it.
-void start_model_rings(detail::NeighbourRings<double>& rings, Index v) {
-  rings.start(v);
-  rings.add_one_ring(v);
-  const std::size_t one_ring = rings.size();
-  rings.widen(0);
-  rings.widen(one_ring);
-}
-
 // The parts of the jet and of its error estimate, one thread (references, not the methods), over neighbourhoods
 // and Max starts made beforehand: `part` 0 times the jet's fit alone over its neighbourhoods (the two-ring, wider
 // below 12 points; frame, canonical order, moments, solve: jet_fit_normal), 1 the jet's gather alone (the rings
@@ -266,7 +257,7 @@ void fit_parts(benchmark::State& state) {
   const VertexCorners adjacency = build_vertex_corners(mesh_view);
   const detail::OneRings one_rings = detail::one_rings(mesh_view, adjacency, 1);
   const Neighbourhoods n =
-      part == 2 ? neighbourhoods(mesh, adjacency, one_rings, start_model_rings)
+      part == 2 ? neighbourhoods(mesh, adjacency, one_rings, [](auto& rings, Index v) { rings.start_model_rings(v); })
                 : neighbourhoods(mesh, adjacency, one_rings, [](auto& rings, Index v) { rings.start_jet_rings(v); });
   std::vector<Vec3d> scratch, normals(mesh.vertex_count());
   detail::NeighbourRings<double> rings(mesh_view, adjacency, &one_rings);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -85,6 +86,18 @@ class NeighbourRings {
     const std::size_t one_ring = count_;
     widen(0);
     if (count_ < 12) widen(one_ring);
+  }
+
+  // The error estimates' neighbourhood of `center` (normal_errors.h): its three-ring. Returns the sizes of its
+  // one-ring and its two-ring, which are the first entries of vertices().
+  std::array<std::size_t, 2> start_model_rings(Index center) {
+    start(center);
+    add_one_ring(center);
+    const std::size_t one_ring = count_;
+    widen(0);
+    const std::size_t two_ring = count_;
+    widen(one_ring);
+    return {one_ring, two_ring};
   }
 
   // Adds the one-rings of the vertices from `outer` on (the outermost ring): one ring more, but not through a

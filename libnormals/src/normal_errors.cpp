@@ -112,12 +112,7 @@ class ErrorEstimator {
   // errors_: each method's error, in degrees, on the quartic model of the three-ring in the frame of n0 (180
   // where it gives no normal there); false where no model fits.
   bool on_model(Index v, Vec3d n0) {
-    rings_.start(v);
-    for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) rings_.add_face(adjacency_.faces[e]);
-    const std::size_t one_ring = rings_.size();
-    rings_.widen(0);
-    const std::size_t two_ring = rings_.size();
-    rings_.widen(one_ring);
+    const auto [one_ring, two_ring] = rings_.start_model_rings(v);
     // The three-ring; on a mesh too coarse for its curvature (a point of it too steep), the two-ring alone.
     const Vec3d p = detail::to_double(mesh_.positions[v]);
     std::optional<detail::QuarticModel> model = detail::fit_quartic_model(p, n0, rings_.points(rings_.size()));

@@ -28,7 +28,7 @@ constexpr Index none = ~Index(0);
 class CornerGroups {
  public:
   explicit CornerGroups(std::size_t vertices)
-      : source_(vertices), key_(vertices, none), used_(vertices, 0), next_(vertices, none), count_(vertices, 0) {
+      : source_(vertices), key_(vertices, none), next_(vertices, none), count_(vertices, 0) {
     std::iota(source_.begin(), source_.end(), Index(0));
   }
 
@@ -39,8 +39,7 @@ class CornerGroups {
       if (made) append(v, key);
       return it->second;
     }
-    if (!used_[v]) {
-      used_[v] = 1;
+    if (count_[v] == 0) {  // its first corner
       key_[v] = key;
       count_[v] = 1;
       return v;
@@ -73,9 +72,8 @@ class CornerGroups {
   }
 
   std::vector<Index> source_, key_;                 // per group: its vertex and key
-  std::vector<std::uint8_t> used_;                  // per vertex: whether a corner has come
   std::vector<Index> next_;                         // per group: the next group of its vertex, while chained
-  std::vector<Index> count_;                        // per vertex: its groups, counted up to chain_limit + 1
+  std::vector<Index> count_;                        // per vertex: its groups (0: no corner yet), up to chain_limit + 1
   std::unordered_map<std::uint64_t, Index> large_;  // (vertex, key) -> group, for vertices past chain_limit
 };
 
