@@ -32,7 +32,6 @@ struct TermsOut {
   Index corner_base = 0;
 
   FaceTerm& term(std::size_t face) const { return terms[face - face_base]; }
-  double& sine(std::size_t face) const { return sines[face - face_base]; }
   std::span<double> weights_from(Index corner) const {
     return weights.empty() ? weights : weights.subspan(corner - corner_base);
   }
@@ -63,8 +62,8 @@ bool careful_face_terms(const MeshView<T>& mesh, Weighting weighting, Index face
 // Faces [begin, end), all triangles, in a loop without branches so that it vectorizes: the arithmetic of
 // triangle_cross where no rescaling is needed, written with selects. A face it cannot judge that way (edges
 // needing rescaling, subnormal or non-finite squares) gets a NaN term, to be redone carefully by the caller.
-// For angle weights it leaves cosines in the corner weights and |cross| in `sines` (0 and 1 for degenerate
-// faces, -1 for the marked ones). Returns the degenerate faces among the others and the marked ones.
+// For angle weights it leaves cosines in the corner weights and |cross| in `sines` (0 and 1 for the faces
+// not live). Returns the degenerate faces among the others and the marked ones.
 // Not inlined, and over plain pointers: inlined into a worker lambda, or reading positions through the
 // mesh's span of Vec3<double>, GCC 12 leaves the loop scalar (for double positions it finds no vector type
 // for the gathered loads). weight and sine are null for the weightings that do not use them.
@@ -106,7 +105,7 @@ template <class T, Weighting W>
       if constexpr (W == Weighting::angle) {
         // Every corner's sine part is |cross| (twice the area), from the two shortest edges: more accurate on
         // slivers than each corner's own cross product.
-        sine[k] = live ? magnitude : (zero ? 0.0 : -1.0);
+        sine[k] = live ? magnitude : 0.0;
         weight[3 * k] = live ? -dot(e0, e2) : 1.0;
         weight[3 * k + 1] = live ? -dot(e0, e1) : 1.0;
         weight[3 * k + 2] = live ? -dot(e1, e2) : 1.0;
@@ -128,20 +127,14 @@ RunCounts triangle_terms(const MeshView<T>& mesh, std::size_t begin, std::size_t
                                    out.sines.empty() ? nullptr : out.sines.data() + (begin - out.face_base));
 }
 
-// Turns the (sine, cosine) pairs triangle_terms left into corner angles, where the sine is not negative
-// (negative: a careful face, whose weights are final). Arithmetic blends, so that the loop vectorizes.
+// Turns the (sine, cosine) pairs triangle_terms left into corner angles: 0 for the faces it did not find
+// live, whose pairs are (0, 1) (a marked face's weights are redone carefully after, a degenerate face's
+// weights multiply a zero term).
 void corner_angles(std::size_t begin, std::size_t end, std::span<const Index> face_offsets, const TermsOut& out) {
   double* __restrict w = out.weights.data() + (face_offsets[begin] - out.corner_base);
   const double* __restrict s = out.sines.data() + (begin - out.face_base);
-  for (std::size_t face = 0; face < end - begin; ++face, w += 3) {
-    const double keep = s[face] < 0;  // 1: a careful face's final weight, 0: a cosine to turn into an angle
-    const double sine = (1 - keep) * s[face];
-    for (std::size_t k = 0; k < 3; ++k) {
-      const double cosine = w[k];
-      // keep + cosine: an angle of 0 rather than 0/0 for a kept weight of 0; exact for a cosine.
-      w[k] = keep * cosine + (1 - keep) * corner_angle(sine, keep + cosine);
-    }
-  }
+  for (std::size_t face = 0; face < end - begin; ++face, w += 3)
+    for (std::size_t k = 0; k < 3; ++k) w[k] = corner_angle(s[face], w[k]);
 }
 
 // The faces [begin, end): runs of triangles by the fast loop (and its marked faces carefully), polygons
@@ -149,12 +142,11 @@ void corner_angles(std::size_t begin, std::size_t end, std::span<const Index> fa
 template <class T, Weighting W>
 std::size_t face_terms_range(const MeshView<T>& mesh, std::size_t begin, std::size_t end, const TermsOut& out) {
   const auto careful = [&](std::size_t f) -> std::size_t {
-    if constexpr (W == Weighting::angle) out.sine(f) = -1;  // weights final
     return careful_face_terms(mesh, W, static_cast<Index>(f), out.term(f), out.weights_from(mesh.face_offsets[f]));
   };
   const auto fast = [&](std::size_t run_begin, std::size_t run_end) {
     const RunCounts counts = triangle_terms<T, W>(mesh, run_begin, run_end, out);
-    // The faces triangle_terms marks keep their weights (sine -1), so the careful redo may follow.
+    // Before the marked faces' careful redo, which sets their weights.
     if constexpr (W == Weighting::angle) corner_angles(run_begin, run_end, mesh.face_offsets, out);
     return counts;
   };

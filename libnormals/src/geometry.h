@@ -235,15 +235,13 @@ inline double corner_angle(double s, double c) {
   constexpr double half_pi = 0x1.921fb54442d18p+0;
   constexpr double pi = 0x1.921fb54442d18p+1;
   constexpr double pi_low = 1.2246467991473532e-16;  // pi - double(pi)
-  // Selects are written as exact arithmetic with 0/1 factors (x + 0 * y == x), which compilers turn into
-  // vector code without masked instructions; ternaries stay branches.
   const double ac = std::fabs(c);
-  const double steep = s > ac;  // beyond pi/4 from the c axis: atan2 = pi/2 - atan(ac / s)
+  const bool steep = s > ac;  // beyond pi/4 from the c axis: atan2 = pi/2 - atan(ac / s)
   const double lo = s < ac ? s : ac;
   const double hi = s < ac ? ac : s;
   // t = lo / hi in [0, 1]; beyond tan(pi/8), atan t = pi/4 + atan((lo - hi) / (lo + hi)).
-  const double upper = lo > 0.41421356237309504880 * hi;
-  const double x = (lo - upper * hi) / (hi + upper * lo);
+  const bool upper = lo > 0.41421356237309504880 * hi;
+  const double x = (upper ? lo - hi : lo) / (upper ? hi + lo : hi);
   const double z = x * x;
   const double p =
       (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
@@ -256,10 +254,9 @@ inline double corner_angle(double s, double c) {
           z +
       1.945506571482613964425e2;
   double a = x + x * (z * p / q);
-  a = upper * quarter_pi + (a + upper * (0.25 * pi_low));
-  a = steep * half_pi + ((1 - 2 * steep) * a + steep * (0.5 * pi_low));
-  const double obtuse = c < 0;
-  return obtuse * pi + ((1 - 2 * obtuse) * a + obtuse * pi_low);
+  a = upper ? quarter_pi + (a + 0.25 * pi_low) : a;
+  a = steep ? half_pi + (0.5 * pi_low - a) : a;
+  return c < 0 ? pi + (pi_low - a) : a;
 }
 
 // The angle between a and b in [0, pi]: atan2(|a x b|, a.b) is accurate for every angle, where acos of the
