@@ -1,7 +1,6 @@
 #include "face_terms.h"
 
 #include <algorithm>
-#include <array>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -22,11 +21,10 @@ FaceTerm term_of(Vec3d v) {
   return {v.x, v.y, v.z, std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z)};
 }
 
-// Where the face pass writes: terms and sines indexed by face - face_base, weights by corner - corner_base
+// Where the face pass writes: terms indexed by face - face_base, weights by corner - corner_base
 // (the whole workspace from 0, or a block's buffers).
 struct TermsOut {
   std::span<FaceTerm> terms;
-  std::span<double> sines;    // angle only
   std::span<double> weights;  // angle and max only
   std::size_t face_base = 0;
   Index corner_base = 0;
@@ -62,15 +60,15 @@ bool careful_face_terms(const MeshView<T>& mesh, Weighting weighting, Index face
 // Faces [begin, end), all triangles, in a loop without branches so that it vectorizes: the arithmetic of
 // triangle_cross where no rescaling is needed, written with selects. A face it cannot judge that way (edges
 // needing rescaling, subnormal or non-finite squares) gets a NaN term, to be redone carefully by the caller.
-// For angle weights it leaves cosines in the corner weights and |cross| in `sines` (0 and 1 for the faces
-// not live). Returns the degenerate faces among the others and the marked ones.
+// Angle weights are 0 for the faces not live (a marked face's weights are redone carefully after, a
+// degenerate face's multiply a zero term). Returns the degenerate faces among the others and the marked ones.
 // Not inlined, and over plain pointers: inlined into a worker lambda, or reading positions through the
 // mesh's span of Vec3<double>, GCC 12 leaves the loop scalar (for double positions it finds no vector type
-// for the gathered loads). weight and sine are null for the weightings that do not use them.
+// for the gathered loads). weight is null for the weightings that have none.
 template <class T, Weighting W>
 [[gnu::noinline]] RunCounts triangle_terms_loop(const T* __restrict coordinates, const Index* __restrict corner,
-                                                std::size_t count, FaceTerm* __restrict term, double* __restrict weight,
-                                                double* __restrict sine) {
+                                                std::size_t count, FaceTerm* __restrict term,
+                                                double* __restrict weight) {
   // __restrict: the outputs never overlap the inputs (the caller's mesh, our workspace); without the promise
   // the vectorized loop is versioned behind an overlap test.
   std::size_t degenerate = 0;
@@ -104,11 +102,11 @@ template <class T, Weighting W>
       v = divided_by_length(c, magnitude);
       if constexpr (W == Weighting::angle) {
         // Every corner's sine part is |cross| (twice the area), from the two shortest edges: more accurate on
-        // slivers than each corner's own cross product.
-        sine[k] = live ? magnitude : 0.0;
-        weight[3 * k] = live ? -dot(e0, e2) : 1.0;
-        weight[3 * k + 1] = live ? -dot(e0, e1) : 1.0;
-        weight[3 * k + 2] = live ? -dot(e1, e2) : 1.0;
+        // slivers than each corner's own cross product; (0, 1), an angle of 0, for a face not live.
+        const double sine = live ? magnitude : 0.0;
+        weight[3 * k] = corner_angle(sine, live ? -dot(e0, e2) : 1.0);
+        weight[3 * k + 1] = corner_angle(sine, live ? -dot(e0, e1) : 1.0);
+        weight[3 * k + 2] = corner_angle(sine, live ? -dot(e1, e2) : 1.0);
       }
     }
     const double norm = std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z);
@@ -123,18 +121,7 @@ RunCounts triangle_terms(const MeshView<T>& mesh, std::size_t begin, std::size_t
   const Index first = mesh.face_offsets[begin];
   return triangle_terms_loop<T, W>(flat_coordinates(mesh.positions), mesh.face_indices.data() + first, end - begin,
                                    out.terms.data() + (begin - out.face_base),
-                                   out.weights.empty() ? nullptr : out.weights.data() + (first - out.corner_base),
-                                   out.sines.empty() ? nullptr : out.sines.data() + (begin - out.face_base));
-}
-
-// Turns the (sine, cosine) pairs triangle_terms left into corner angles: 0 for the faces it did not find
-// live, whose pairs are (0, 1) (a marked face's weights are redone carefully after, a degenerate face's
-// weights multiply a zero term).
-void corner_angles(std::size_t begin, std::size_t end, std::span<const Index> face_offsets, const TermsOut& out) {
-  double* __restrict w = out.weights.data() + (face_offsets[begin] - out.corner_base);
-  const double* __restrict s = out.sines.data() + (begin - out.face_base);
-  for (std::size_t face = 0; face < end - begin; ++face, w += 3)
-    for (std::size_t k = 0; k < 3; ++k) w[k] = corner_angle(s[face], w[k]);
+                                   out.weights.empty() ? nullptr : out.weights.data() + (first - out.corner_base));
 }
 
 // The faces [begin, end): runs of triangles by the fast loop (and its marked faces carefully), polygons
@@ -146,8 +133,6 @@ std::size_t face_terms_range(const MeshView<T>& mesh, std::size_t begin, std::si
   };
   const auto fast = [&](std::size_t run_begin, std::size_t run_end) {
     const RunCounts counts = triangle_terms<T, W>(mesh, run_begin, run_end, out);
-    // Before the marked faces' careful redo, which sets their weights.
-    if constexpr (W == Weighting::angle) corner_angles(run_begin, run_end, mesh.face_offsets, out);
     return counts;
   };
   return walk_triangle_runs(
@@ -162,19 +147,8 @@ FaceTermsSummary face_terms(const MeshView<T>& mesh, int threads, NormalsWorkspa
   if constexpr (weighted) resize_huge(workspace.corner_weights, mesh.corner_count());
   std::size_t degenerate[max_workers] = {};
   parallel_for(faces, threads, 1 << 14, [&](int worker, std::size_t begin, std::size_t end) {
-    // Angle's sines live only from the face loop to the corner angles of the same faces: a block's worth in
-    // cache, not a per-face array (8 bytes a face of fresh memory, written and read once).
-    constexpr std::size_t block = 4096;
-    std::array<double, W == Weighting::angle ? block : 0> sines;
-    for (std::size_t b = begin; b < end; b += block) {
-      const std::size_t e = std::min(end, b + block);
-      const Index corner_begin = mesh.face_offsets[b];
-      const TermsOut out{std::span(workspace.face_terms).subspan(b, e - b),
-                         std::span<double>(sines.data(), W == Weighting::angle ? e - b : 0),
-                         weighted ? std::span(workspace.corner_weights).subspan(corner_begin) : std::span<double>(), b,
-                         corner_begin};
-      degenerate[worker] += face_terms_range<T, W>(mesh, b, e, out);
-    }
+    const TermsOut out{workspace.face_terms, weighted ? std::span(workspace.corner_weights) : std::span<double>()};
+    degenerate[worker] += face_terms_range<T, W>(mesh, begin, end, out);
   });
   FaceTermsSummary summary;
   for (const std::size_t d : degenerate) summary.degenerate_faces += d;
@@ -297,7 +271,6 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
     const auto owns = [&](Index v) { return workers == 1 || owner[v] == me; };
     const Index* indices = mesh.face_indices.data();
     std::vector<FaceTerm> terms(stored ? 0 : block);
-    std::vector<double> sines(W == Weighting::angle && !stored ? block : 0);
     std::vector<double> weights;
     std::size_t local_degenerate = 0;
     // A vertex's first face is its smallest, so no face before this worker's share has one of its vertices.
@@ -316,7 +289,7 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
         Index weight_base = 0;
         if (!stored) {
           if (weighted) weights.resize(corner_end - corner_begin);
-          face_terms_range<T, W>(mesh, begin, end, TermsOut{terms, sines, weights, begin, corner_begin});
+          face_terms_range<T, W>(mesh, begin, end, TermsOut{terms, weights, begin, corner_begin});
           block_terms = terms.data();
           block_weights = weights.data();
           weight_base = corner_begin;
