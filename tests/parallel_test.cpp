@@ -1,11 +1,14 @@
 // The loop every parallel pass goes through: each index once, on the workers asked for, from any caller.
 #include "parallel.h"
 
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <numeric>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -80,6 +83,30 @@ TEST(ParallelFor, WorksInAForkedChild) {
   ASSERT_EQ(::waitpid(child, &status, 0), child);
   EXPECT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
+TEST(ParallelFor, WorkersLeaveProcessSignalsToTheCaller) {
+  // A SIGTERM sent to the process while the writer blocks it (registering its temporary file) must wait for
+  // the writer, not be taken by a worker; synchronous signals (SIGBUS from a mapped file) stay theirs.
+  const auto blocked_on_workers = [](int threads) {
+    std::vector<int> term(static_cast<std::size_t>(threads), -1), bus(static_cast<std::size_t>(threads), -1);
+    parallel_for(static_cast<std::size_t>(threads), threads, 1, [&](int w, std::size_t, std::size_t) {
+      sigset_t mask;
+      ::pthread_sigmask(SIG_BLOCK, nullptr, &mask);
+      term[static_cast<std::size_t>(w)] = sigismember(&mask, SIGTERM);
+      bus[static_cast<std::size_t>(w)] = sigismember(&mask, SIGBUS);
+    });
+    return std::pair(term, bus);
+  };
+  const auto [term, bus] = blocked_on_workers(3);  // the pool's threads
+  EXPECT_EQ(term, (std::vector<int>{0, 1, 1}));
+  EXPECT_EQ(bus, (std::vector<int>{0, 0, 0}));
+  // Threads of a call's own, while the pool is busy.
+  std::vector<int> nested_term;
+  parallel_for(2, 2, 1, [&](int w, std::size_t, std::size_t) {
+    if (w == 0) nested_term = blocked_on_workers(2).first;
+  });
+  EXPECT_EQ(nested_term, (std::vector<int>{0, 1}));
 }
 
 }  // namespace

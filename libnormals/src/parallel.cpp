@@ -1,5 +1,7 @@
 #include "parallel.h"
 
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,10 +11,28 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace normals::detail {
 namespace {
+
+// A thread that takes no asynchronous signal, only the synchronous ones its own work raises (SIGBUS from a
+// mapped file, SIGSEGV): a signal sent to the process then reaches a thread of the caller's, which may block
+// it for a moment (the writer does, while it registers its temporary file for cleanup); delivered to a pool
+// thread in that moment, it would find nothing registered and leave the file behind.
+template <class F>
+std::thread thread_without_signals(F&& f) {
+  sigset_t all;
+  sigfillset(&all);
+  for (const int synchronous : {SIGBUS, SIGSEGV, SIGFPE, SIGILL, SIGTRAP, SIGSYS}) sigdelset(&all, synchronous);
+  struct Restore {
+    sigset_t previous;
+    ~Restore() { ::pthread_sigmask(SIG_SETMASK, &previous, nullptr); }
+  } restore{};
+  ::pthread_sigmask(SIG_BLOCK, &all, &restore.previous);  // inherited by the new thread
+  return std::thread(std::forward<F>(f));
+}
 
 // Threads started once and kept for the process: starting one per call took ~50-100 us, which a small mesh's
 // whole pass does not repay. Waking a sleeping one costs about as much on the hypervisors measured, so after
@@ -54,7 +74,7 @@ class WorkerPool {
       std::lock_guard lock(mutex_);
       while (static_cast<int>(threads_.size()) < workers - 1) {
         const int index = static_cast<int>(threads_.size()) + 1;
-        threads_.emplace_back([this, index] { serve(index); });
+        threads_.push_back(thread_without_signals([this, index] { serve(index); }));
       }
       job_ = &job;
       wanted_ = workers;
@@ -117,7 +137,7 @@ class WorkerPool {
 // Threads of this call's own, for a call made while the pool is busy.
 void run_on_own_threads(int workers, const std::function<void(int)>& job) {
   std::vector<std::thread> threads;
-  for (int w = 1; w < workers; ++w) threads.emplace_back([&job, w] { job(w); });
+  for (int w = 1; w < workers; ++w) threads.push_back(thread_without_signals([&job, w] { job(w); }));
   job(0);
   for (std::thread& t : threads) t.join();
 }
