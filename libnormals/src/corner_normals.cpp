@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include "automatic_choices.h"
@@ -70,25 +72,71 @@ struct FanSink {
 // its direction (normalize_vertex_sums).
 constexpr double unit_sum_mark = -1;
 
+// The sums [begin, end) of normalize_vertex_sums, each divided by its length as one vector (its three
+// divisions one instruction).
+void normalize_sums(std::size_t begin, std::size_t end, const Index* offsets, std::array<double, 4>* sums) {
+  for (std::size_t v = begin; v < end; ++v) {
+    const detail::Lanes s = detail::load_lanes(sums[v]);
+    const double length_squared = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+    if (!detail::plainly_nonzero(length_squared, s[3], offsets[v + 1] - offsets[v])) continue;
+    detail::Lanes unit = s / std::sqrt(length_squared) + 0.0;
+    unit[3] = unit_sum_mark;
+    detail::store_lanes(sums[v], unit);
+  }
+}
+
 // Each plainly nonzero vertex sum replaced by its direction, marked (unit_sum_mark): normalized_or_zero's bits,
-// which inside plainly_nonzero's bounds divide by the plain length (scalar by scalar: a Vec3d built in memory
-// and reloaded whole stalls). The other sums stay as they are, for the full gather. Clears each vertex's
-// cone flag.
+// which inside plainly_nonzero's bounds divide by the plain length. The other sums stay as they are, for the full
+// gather. Clears each vertex's cone flag.
 void normalize_vertex_sums(std::span<const Index> offsets, std::span<std::array<double, 4>> sums,
                            std::span<std::uint8_t> outside, int threads) {
   detail::parallel_for(sums.size(), threads, detail::scatter_items_per_worker,
                        [&](int, std::size_t begin, std::size_t end) {
-                         for (std::size_t v = begin; v < end; ++v) {
-                           std::array<double, 4>& s = sums[v];
-                           const double x = s[0], y = s[1], z = s[2];
-                           const double length_squared = x * x + y * y + z * z;
-                           if (detail::plainly_nonzero(length_squared, s[3], offsets[v + 1] - offsets[v])) {
-                             const double length = std::sqrt(length_squared);
-                             s = {x / length + 0.0, y / length + 0.0, z / length + 0.0, unit_sum_mark};
-                           }
-                           outside[v] = 0;
-                         }
+                         normalize_sums(begin, end, offsets.data(), sums.data());
+                         std::fill(outside.begin() + static_cast<std::ptrdiff_t>(begin),
+                                   outside.begin() + static_cast<std::ptrdiff_t>(end), std::uint8_t{0});
                        });
+}
+
+// The faces [begin, end) of mark_cones_and_write_smooth, over plain pointers and with the choices as template
+// parameters: the byte arrays may alias anything, so through spans or a closure every store would reload the
+// face's term, the offsets, the arrays' addresses, the bound and the choices. normals: null when Indexed,
+// fans null otherwise; status null unless WithStatus.
+template <class T, bool Test, bool Indexed, bool WithStatus>
+void write_smooth_faces(std::size_t begin, std::size_t end, const Index* offsets, const Index* indices,
+                        const std::array<double, 4>* terms, const std::array<double, 4>* sums, double cos_half_squared,
+                        std::uint8_t* marks, Vec3<T>* normals, Index* fans, NormalStatus* status) {
+  constexpr std::size_t ahead = 16;  // faces between asking for a vertex sum and using it
+  for (std::size_t f = begin; f < end; ++f) {
+    if (f + ahead < end)
+      for (Index c = offsets[f + ahead]; c < offsets[f + ahead + 1]; ++c) __builtin_prefetch(&sums[indices[c]]);
+    const double dx = terms[f][0], dy = terms[f][1], dz = terms[f][2];
+    // d . n >= |d| cos(half) for the unit n of a marked sum, with cos(half) >= 0: squared where d . n > 0
+    // (|n|^2 is 1 to within 2 ulps: far inside the 1e-9 radians above). A degenerate face (a term exactly
+    // zero, as classify_interior_edge sees it) joins any fan; a term too small or too large to square safely
+    // (whose direction the full analysis sees unscaled or recomputes) or not finite is outside.
+    const double bound = cos_half_squared * (dx * dx + dy * dy + dz * dz);
+    const int zero = int{dx == 0} & int{dy == 0} & int{dz == 0};
+    const int usable = int{std::isfinite(terms[f][3])} & int{bound > 0x1p-1000} & int{bound < 0x1p+1000};
+    const Index first = offsets[f], last = offsets[f + 1];
+    for (Index c = first; c < last; ++c) {
+      const Index v = indices[c];
+      const std::array<double, 4>& n = sums[v];
+      if (n[3] != unit_sum_mark) continue;  // no smooth_ring: neither marked nor written
+      if constexpr (Test) {
+        const double along = dx * n[0] + dy * n[1] + dz * n[2];
+        // Branch-free (ints, not &&) up to the mark, which is rare where it matters.
+        const int inside = zero | (usable & int{along > 0} & int{along * along >= bound});
+        // Relaxed: workers on faces around one vertex may all mark it, always with 1.
+        if (!inside) std::atomic_ref<std::uint8_t>(marks[v]).store(1, std::memory_order_relaxed);
+      }
+      if constexpr (Indexed)
+        fans[c] = v;
+      else
+        normals[c] = detail::from_double<T>(Vec3d{n[0], n[1], n[2]});
+      if constexpr (WithStatus) status[c] = NormalStatus::ok;
+    }
+  }
 }
 
 // Where the vertex pass's smooth_ring will answer most corners: each corner whose vertex sum is a direction
@@ -104,52 +152,32 @@ void mark_cones_and_write_smooth(const MeshView<T>& mesh, const NormalsWorkspace
                                  int threads, std::span<std::uint8_t> outside, std::span<Vec3<T>> corner_normals,
                                  std::span<Index> corner_fan, std::span<NormalStatus> corner_status) {
   const double half = crease_degrees * std::numbers::pi / 360 - 1e-9;
-  const bool test = crease_degrees < 180;
-  detail::parallel_for(
-      mesh.face_count(), threads, detail::light_items_per_worker, [&](int, std::size_t begin, std::size_t end) {
-        // Plain pointers and the bound in locals: the byte arrays may alias anything, so through the spans (or the
-        // closure) every store would reload the face's term, the offsets, the arrays' addresses and the bound.
-        const Index* offsets = mesh.face_offsets.data();
-        const Index* indices = mesh.face_indices.data();
-        const std::array<double, 4>* terms = workspace.face_terms.data();
-        const std::array<double, 4>* sums = workspace.vertex_sums.data();
-        std::uint8_t* marks = outside.data();
-        Vec3<T>* normals = corner_normals.data();
-        Index* fans = corner_fan.data();
-        NormalStatus* status = corner_status.data();
-        const double cos_half_squared = std::cos(half) * std::cos(half);
-        constexpr std::size_t ahead = 16;  // faces between asking for a vertex sum and using it
-        for (std::size_t f = begin; f < end; ++f) {
-          if (f + ahead < end)
-            for (Index c = offsets[f + ahead]; c < offsets[f + ahead + 1]; ++c) __builtin_prefetch(&sums[indices[c]]);
-          const double dx = terms[f][0], dy = terms[f][1], dz = terms[f][2];
-          // d . n >= |d| cos(half) for the unit n of a marked sum, with cos(half) >= 0: squared where d . n > 0
-          // (|n|^2 is 1 to within 2 ulps: far inside the 1e-9 radians above). A degenerate face (a term exactly
-          // zero, as classify_interior_edge sees it) joins any fan; a term too small or too large to square safely
-          // (whose direction the full analysis sees unscaled or recomputes) or not finite is outside.
-          const double bound = cos_half_squared * (dx * dx + dy * dy + dz * dz);
-          const int zero = int{dx == 0} & int{dy == 0} & int{dz == 0};
-          const int usable = int{std::isfinite(terms[f][3])} & int{bound > 0x1p-1000} & int{bound < 0x1p+1000};
-          const Index first = offsets[f], last = offsets[f + 1];
-          for (Index c = first; c < last; ++c) {
-            const Index v = indices[c];
-            const std::array<double, 4>& n = sums[v];
-            if (n[3] != unit_sum_mark) continue;  // no smooth_ring: neither marked nor written
-            if (test) {
-              const double along = dx * n[0] + dy * n[1] + dz * n[2];
-              // Branch-free (ints, not &&) up to the mark, which is rare where it matters.
-              const int inside = zero | (usable & int{along > 0} & int{along * along >= bound});
-              // Relaxed: workers on faces around one vertex may all mark it, always with 1.
-              if (!inside) std::atomic_ref<std::uint8_t>(marks[v]).store(1, std::memory_order_relaxed);
-            }
-            if (normals)
-              normals[c] = detail::from_double<T>(Vec3d{n[0], n[1], n[2]});
-            else
-              fans[c] = v;
-            if (status) status[c] = NormalStatus::ok;
-          }
-        }
-      });
+  const double cos_half_squared = std::cos(half) * std::cos(half);
+  const auto write = [&](auto test, auto indexed, auto with_status) {
+    detail::parallel_for(
+        mesh.face_count(), threads, detail::light_items_per_worker, [&](int, std::size_t begin, std::size_t end) {
+          write_smooth_faces<T, decltype(test)::value, decltype(indexed)::value, decltype(with_status)::value>(
+              begin, end, mesh.face_offsets.data(), mesh.face_indices.data(), workspace.face_terms.data(),
+              workspace.vertex_sums.data(), cos_half_squared, outside.data(), corner_normals.data(), corner_fan.data(),
+              corner_status.data());
+        });
+  };
+  const auto with_status = [&](auto test, auto indexed) {
+    if (corner_status.empty())
+      write(test, indexed, std::false_type{});
+    else
+      write(test, indexed, std::true_type{});
+  };
+  const auto indexed = [&](auto test) {
+    if (corner_normals.empty())
+      with_status(test, std::true_type{});
+    else
+      with_status(test, std::false_type{});
+  };
+  if (crease_degrees < 180)
+    indexed(std::true_type{});
+  else
+    indexed(std::false_type{});
 }
 
 // Gatherer: detail::TermGatherer or detail::FanGatherer (fan() and direction()).

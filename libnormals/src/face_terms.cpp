@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
@@ -155,20 +154,6 @@ FaceTermsSummary face_terms(const MeshView<T>& mesh, int threads, NormalsWorkspa
   return summary;
 }
 
-// Four doubles as one value (a GCC/clang vector extension), so that a term is added to a sum by one vector
-// instruction where the machine has one: consecutive faces share vertices, so the additions to one sum form a
-// chain through memory, and four scalar chains are four times as long. The results are those of the scalar
-// additions, lane by lane.
-typedef double Lanes __attribute__((vector_size(32)));
-inline Lanes load(const FaceTerm& a) {
-  Lanes l;
-  std::memcpy(&l, a.data(), sizeof l);
-  return l;
-}
-inline void store(FaceTerm& a, Lanes l) {
-  std::memcpy(a.data(), &l, sizeof l);
-}
-
 // Adds face f's term (times each corner's weight, when weighted) to the sums of its corners' vertices in
 // [vertex_begin, vertex_begin + owned) only. Size 3: a triangle at corners 3f..3f+2; 0: read the offsets.
 // Owns(v): whether this worker adds to vertex v.
@@ -177,18 +162,18 @@ inline void scatter_face(std::size_t f, const FaceTerm& face_term, const double*
                          std::span<const Index> face_offsets, const Index* __restrict indices, const Owns& owns,
                          FaceTerm* __restrict sum) {
   if (face_term[3] == 0) return;  // degenerate face: contributes nothing (a NaN norm does: it must reach the sum)
-  const Lanes term = load(face_term);
+  const Lanes term = load_lanes(face_term);
   const Index first = Size == 3 ? static_cast<Index>(3 * f) : face_offsets[f];
   const Index last = Size == 3 ? first + 3 : face_offsets[f + 1];
   for (Index c = first; c < last; ++c) {
     const Index v = indices[c];
     if (!owns(v)) continue;
-    Lanes total = load(sum[v]);
+    Lanes total = load_lanes(sum[v]);
     if constexpr (Weighted)
       total += weights[c - weight_base] * term;
     else
       total += term;
-    store(sum[v], total);
+    store_lanes(sum[v], total);
   }
 }
 

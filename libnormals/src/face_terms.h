@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <span>
@@ -32,6 +33,20 @@ namespace normals::detail {
 // A face's term vector and its 1-norm (x, y, z, |x| + |y| + |z|): with a corner weight w >= 0 the corner's
 // term is w times all four, so sums of terms and of their 1-norms are one 4-wide sum.
 using FaceTerm = std::array<double, 4>;
+
+// Four doubles as one value (a GCC/clang vector extension), so that a term is added to a sum, or a sum divided
+// by its length, by one vector instruction where the machine has one: consecutive faces share vertices, so
+// the additions to one sum form a chain through memory, and four scalar chains are four times as long. The
+// results are those of the scalar operations, lane by lane.
+typedef double Lanes __attribute__((vector_size(32)));
+inline Lanes load_lanes(const FaceTerm& a) {
+  Lanes l;
+  std::memcpy(&l, a.data(), sizeof l);
+  return l;
+}
+inline void store_lanes(FaceTerm& a, Lanes l) {
+  std::memcpy(a.data(), &l, sizeof l);
+}
 
 struct FaceTermsSummary {
   std::size_t degenerate_faces = 0;
