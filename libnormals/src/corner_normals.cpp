@@ -106,10 +106,9 @@ template <class T, bool Test, bool Indexed, bool WithStatus>
 void write_smooth_faces(std::size_t begin, std::size_t end, const Index* offsets, const Index* indices,
                         const std::array<double, 4>* terms, const std::array<double, 4>* sums, double cos_half_squared,
                         std::uint8_t* marks, Vec3<T>* normals, Index* fans, NormalStatus* status) {
-  constexpr std::size_t ahead = 16;  // faces between asking for a vertex sum and using it
+  constexpr Index ahead = 96;  // corners between asking for a vertex sum and using it
+  const Index prefetched_end = offsets[end] < ahead ? 0 : offsets[end] - ahead;
   for (std::size_t f = begin; f < end; ++f) {
-    if (f + ahead < end)
-      for (Index c = offsets[f + ahead]; c < offsets[f + ahead + 1]; ++c) __builtin_prefetch(&sums[indices[c]]);
     const double dx = terms[f][0], dy = terms[f][1], dz = terms[f][2];
     // d . n >= |d| cos(half) for the unit n of a marked sum, with cos(half) >= 0: squared where d . n > 0
     // (|n|^2 is 1 to within 2 ulps: far inside the 1e-9 radians above). A degenerate face (a term exactly
@@ -120,6 +119,7 @@ void write_smooth_faces(std::size_t begin, std::size_t end, const Index* offsets
     const int usable = int{std::isfinite(terms[f][3])} & int{bound > 0x1p-1000} & int{bound < 0x1p+1000};
     const Index first = offsets[f], last = offsets[f + 1];
     for (Index c = first; c < last; ++c) {
+      if (c < prefetched_end) __builtin_prefetch(&sums[indices[c + ahead]]);
       const Index v = indices[c];
       const std::array<double, 4>& n = sums[v];
       if (n[3] != unit_sum_mark) continue;  // no smooth_ring: neither marked nor written
