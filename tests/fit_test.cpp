@@ -4,10 +4,14 @@
 #include <cstring>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "neighbour_rings.h"
+#include "normals/normal_errors.h"
 #include "normals/surfaces/tessellate.h"
+#include "normals/vertex_corners.h"
 #include "normals/vertex_normals.h"
 #include "quadric_fit.h"
 #include "test_support.h"
@@ -186,6 +190,76 @@ TEST(JetFit, RingsDoNotWidenThroughAHub) {
         EXPECT_EQ(before, after) << rim << " " << to_string(weighting);
     }
   }
+}
+
+// A polygon of k corners joins the rings of its vertices by their two neighbours along it, from
+// large_face_corners on; a smaller face by all its vertices.
+TEST(JetFit, ALargePolygonJoinsARingByTheVertexsTwoNeighboursAlongIt) {
+  for (const Index k : {detail::large_face_corners - 1, detail::large_face_corners, Index{40}}) {
+    PolygonMesh mesh;
+    std::vector<Index> face;
+    for (Index i = 0; i < k; ++i) {
+      const double a = 2 * std::numbers::pi * i / k;
+      mesh.positions.push_back({std::cos(a), std::sin(a), 0});
+      face.push_back(i);
+    }
+    mesh.add_face(face);
+    const MeshView<double> v = view(mesh);
+    const VertexCorners adjacency = build_vertex_corners(v);
+    detail::NeighbourRings<double> rings(v, adjacency);
+    rings.start(3);
+    rings.add_one_ring(3);
+    std::vector<Index> ring(rings.vertices().begin(), rings.vertices().end());
+    if (k < detail::large_face_corners) {
+      std::vector<Index> others;
+      for (Index i = 0; i < k; ++i)
+        if (i != 3) others.push_back(i);
+      EXPECT_EQ(ring, others) << k;
+    } else {
+      EXPECT_EQ(ring, (std::vector<Index>{4, 2})) << k;
+      rings.widen(0);
+      EXPECT_EQ(std::vector<Index>(rings.vertices().begin(), rings.vertices().end()), (std::vector<Index>{4, 2, 5, 1}))
+          << k;
+    }
+  }
+}
+
+// A cylinder whose caps are k-gons: every vertex lies on a cap's rim, where the fits keep their start (the
+// Max normal) rather than fit the side alone over rings that see of the cap only the rim (2000-gon caps took
+// 19 s for the jet when the rings held whole caps, a cubic cost). The estimates stay finite and the same on
+// any number of threads.
+TEST(JetFit, VerticesOfALargePolygonKeepTheirStart) {
+  const Index k = 2000;
+  PolygonMesh mesh;
+  for (const double z : {0.0, 1.0})
+    for (Index i = 0; i < k; ++i) {
+      const double a = 2 * std::numbers::pi * i / k;
+      mesh.positions.push_back({std::cos(a), std::sin(a), z});
+    }
+  std::vector<Index> bottom, top;
+  for (Index i = 0; i < k; ++i) {
+    bottom.push_back(k - 1 - i);
+    top.push_back(k + i);
+  }
+  mesh.add_face(bottom);
+  mesh.add_face(top);
+  for (Index i = 0; i < k; ++i) mesh.add_face({i, (i + 1) % k, k + (i + 1) % k, k + i});
+  const std::vector<Vec3d> max = testing::compute_vertex_normals(mesh, Weighting::max, 2).normals;
+  for (const Weighting weighting : {Weighting::quadric, Weighting::jet, Weighting::automatic}) {
+    const std::vector<Vec3d> fitted = testing::compute_vertex_normals(mesh, weighting, 2).normals;
+    ASSERT_EQ(fitted.size(), max.size());
+    for (std::size_t i = 0; i < max.size(); ++i) ASSERT_EQ(fitted[i], max[i]) << to_string(weighting) << " " << i;
+  }
+  // Between the side and the cap, the side about twice the cap's weight (its edges shorter by 2 pi / k).
+  EXPECT_NEAR(max[0].x, 2 / std::sqrt(5.0), 1e-11);
+  EXPECT_NEAR(max[0].z, -1 / std::sqrt(5.0), 1e-11);
+  const MeshView<double> v = view(mesh);
+  const VertexCorners adjacency = build_vertex_corners(v);
+  std::vector<float> one(mesh.vertex_count()), two(mesh.vertex_count());
+  per_vertex_normal_errors(v, adjacency, {.method = Weighting::jet, .threads = 1}, std::span(one));
+  per_vertex_normal_errors(v, adjacency, {.method = Weighting::jet, .threads = 2}, std::span(two));
+  EXPECT_EQ(one, two);
+  for (const float e : one) ASSERT_TRUE(std::isfinite(e) && e >= 0 && e <= 180) << e;
 }
 
 // A face of two corners beside a quad: three corners per face on average, but not a mesh of triangles, for

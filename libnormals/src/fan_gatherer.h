@@ -206,9 +206,7 @@ struct ListedFaces {
 };
 
 // ... or computed again where needed (the fallback of the fast gather, face_terms.h, which has no unit
-// normals of its own): the same function, so the same bits.
-// Faces of this many corners or more are worth remembering: a triangle is cheaper to recompute than to look up.
-constexpr Index large_face_corners = 16;
+// normals of its own): the same function, so the same bits; a large face's (large_face_corners) remembered.
 
 template <class T>
 struct RecomputedFaces {
@@ -370,8 +368,15 @@ class FanGatherer {
   // two-ring below five neighbours, the jet to the two-ring, and on to the three-ring while that has fewer
   // than the cubic's 12 points (a low valence, a boundary); a corner's fan keeps the quadric over its own
   // faces. Keeps `normal` where the fit is ill-posed or the vertex is a sharp feature (quadric_fit.h).
+  // A fan with a large face (large_face_corners) keeps `normal` too: the rings take from such a face only the
+  // center's two neighbours along it, which leave the face's side of the surface unsampled (a fit over them
+  // would follow the other faces alone, as if the polygon were not there).
   template <class Entries>
   Vec3d refine_by_fit(const Entries& entries, Vec3d normal, Weighting weighting) {
+    for (const Index i : entries) {
+      const Index face = adjacency_.faces[i];
+      if (mesh_.face_offsets[face + 1] - mesh_.face_offsets[face] >= large_face_corners) return normal;
+    }
     const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];  // entries are never empty here
     const bool whole = is_whole(entries);
     const Vec3d p = to_double(mesh_.positions[center]);
@@ -387,7 +392,7 @@ class FanGatherer {
     if (whole) {
       rings_.add_one_ring(center);
     } else {
-      for (const Index i : entries) rings_.add_face(adjacency_.faces[i]);
+      for (const Index i : entries) rings_.add_face(adjacency_.faces[i], adjacency_.corners[i]);
     }
     if (whole && rings_.size() < 5) rings_.widen(0);
     const std::optional<Vec3d> fitted = quadric_fit_normal(p, normal, rings_.points(rings_.size()));

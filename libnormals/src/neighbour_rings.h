@@ -37,6 +37,13 @@ Index next_in_triangle(const MeshView<T>& mesh, Index face, Index corner) {
 // ordinary mesh, far below what makes a ring's cost quadratic in a hostile one.
 constexpr Index hub_corners = 1024;
 
+// Faces of this many corners or more are large: their normals are worth remembering (a triangle is cheaper to
+// recompute than to look up), and a ring takes from one only the two neighbours along it of the vertex it
+// reaches it by (a large polygon's far vertices are no sample of the surface near that vertex, and taking all
+// k of them at each of its k vertices, and again at each neighbour as a ring widens, costs O(k^3): a cylinder
+// with 2000-gon caps took 19 s for `jet`).
+constexpr Index large_face_corners = 16;
+
 // Reused across the vertices one worker visits: membership is a StampedSet of mesh vertices (constant time, where
 // a search of the ring would be quadratic in its size), emptied by start() without clearing.
 template <class T>
@@ -53,9 +60,16 @@ class NeighbourRings {
     present_.insert(center);  // as if present: never added
   }
 
-  // Adds the face's vertices not yet present.
-  void add_face(Index face) {
-    for (Index c = mesh_.face_offsets[face]; c < mesh_.face_offsets[face + 1]; ++c) add(mesh_.face_indices[c]);
+  // Adds the vertices of `face` not yet present, reached by its corner `corner`: all of them, or of a large
+  // face only the corner's two neighbours along it.
+  void add_face(Index face, Index corner) {
+    const Index first = mesh_.face_offsets[face], last = mesh_.face_offsets[face + 1];
+    if (last - first < large_face_corners) {
+      for (Index c = first; c < last; ++c) add(mesh_.face_indices[c]);
+      return;
+    }
+    add(mesh_.face_indices[corner + 1 == last ? first : corner + 1]);
+    add(mesh_.face_indices[corner == first ? last - 1 : corner - 1]);
   }
 
   // Adds the vertices of every face around v (its one-ring) not yet present: its list where there are lists.
@@ -71,7 +85,7 @@ class NeighbourRings {
     for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) {
       const Index face = adjacency_.faces[e];
       if (!closed || mesh_.face_offsets[face + 1] - mesh_.face_offsets[face] != 3) {
-        add_face(face);
+        add_face(face, adjacency_.corners[e]);
         continue;
       }
       add(next_in_triangle(mesh_, face, adjacency_.corners[e]));
@@ -169,7 +183,7 @@ OneRings one_rings(const MeshView<T>& mesh, const VertexCorners& adjacency, int 
         continue;
       }
       ring.start(static_cast<Index>(v));
-      for (Index e = first; e < last; ++e) ring.add_face(adjacency.faces[e]);
+      for (Index e = first; e < last; ++e) ring.add_face(adjacency.faces[e], adjacency.corners[e]);
       const std::span<const Index> found = ring.vertices();
       std::copy(found.begin(), found.end(), rings.vertices.begin() + rings.offsets[v]);
       rings.counts[v] = static_cast<Index>(found.size());

@@ -143,12 +143,15 @@ class ErrorEstimator {
     lifted_[v] = moving_[0];
     for (std::size_t k = 0; k < neighbours.size(); ++k) lifted_[neighbours[k]] = moving_[k + 1];
     // The methods read only the faces around v (their rings are of points): each computed once for all of
-    // them (automatic runs four; recomputing was a sixth of its time).
+    // them (automatic runs four; recomputing was a sixth of its time). A large face keeps its normal off the
+    // model: the rings hold only its vertices next to v (large_face_corners), and recomputing a k-gon at
+    // each of its vertices would cost O(k^2).
     lifted_faces_.clear();
     for (Index e = adjacency_.offsets[v]; e < adjacency_.offsets[v + 1]; ++e) {
-      const Index f = adjacency_.faces[e], first = mesh_.face_offsets[f];
-      lifted_faces_.emplace_back(
-          f, face_normal(lifted_mesh_.positions, mesh_.face_indices.subspan(first, mesh_.face_offsets[f + 1] - first)));
+      const Index f = adjacency_.faces[e], first = mesh_.face_offsets[f], size = mesh_.face_offsets[f + 1] - first;
+      lifted_faces_.emplace_back(f, size >= detail::large_face_corners
+                                        ? faces_(f)
+                                        : face_normal(lifted_mesh_.positions, mesh_.face_indices.subspan(first, size)));
     }
     std::sort(lifted_faces_.begin(), lifted_faces_.end(),
               [](const auto& a, const auto& b) { return a.first < b.first; });  // a repeat is the same normal
