@@ -192,6 +192,44 @@ TEST(JetFit, RingsDoNotWidenThroughAHub) {
   }
 }
 
+// The hub rule counts neighbours too: 100 pentadecagons around a vertex bring 1400 neighbours, which a ring
+// widens through; 200 bring 2800, more than 1024 triangles would, and it does not (the jet of a rim vertex
+// sees the far side of the fan, or not). 1000 of them took `auto --confidence` 17 s on 13000 vertices.
+TEST(JetFit, RingsDoNotWidenThroughAHubOfPolygons) {
+  const auto petals = [](int count) {
+    PolygonMesh mesh;
+    mesh.positions.push_back({0, 0, 0.01});
+    for (int i = 0; i < count; ++i) {
+      const double a = 2 * std::numbers::pi * i / count;
+      mesh.positions.push_back({std::cos(a), std::sin(a), 0.02 * std::sin(3 * a)});
+    }
+    for (int i = 0; i < count; ++i) {
+      std::vector<Index> face{0, static_cast<Index>(1 + i)};
+      for (int k = 1; k <= 12; ++k) {
+        const double t = k / 13.0, a = 2 * std::numbers::pi * (i + t) / count,
+                     r = 1.5 + 0.3 * std::sin(std::numbers::pi * t);
+        face.push_back(static_cast<Index>(mesh.positions.size()));
+        mesh.positions.push_back({r * std::cos(a), r * std::sin(a), 0.02 * std::sin(3 * a)});
+      }
+      face.push_back(static_cast<Index>(1 + (i + 1) % count));
+      mesh.add_face(face);
+    }
+    return mesh;
+  };
+  for (const int count : {100, 200}) {
+    const PolygonMesh mesh = petals(count);
+    const Vec3d before = testing::compute_vertex_normals(mesh, Weighting::jet, 1).normals[1];
+    PolygonMesh moved = mesh;
+    moved.positions[1 + count + 12 * (count / 2) + 6].z += 0.05;  // a petal across the fan from vertex 1
+    const Vec3d after = testing::compute_vertex_normals(moved, Weighting::jet, 1).normals[1];
+    ASSERT_NEAR(length(before), 1, 1e-15);
+    if (count == 100)
+      EXPECT_NE(before, after);
+    else
+      EXPECT_EQ(before, after);
+  }
+}
+
 // A polygon of k corners joins the rings of its vertices by their two neighbours along it, from
 // large_face_corners on; a smaller face by all its vertices.
 TEST(JetFit, ALargePolygonJoinsARingByTheVertexsTwoNeighboursAlongIt) {

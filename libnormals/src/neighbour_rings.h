@@ -33,8 +33,9 @@ Index next_in_triangle(const MeshView<T>& mesh, Index face, Index corner) {
   return mesh.face_indices[corner + 1 == first + 3 ? first : corner + 1];
 }
 
-// Rings widen through vertices of at most this many corners: above any pole of a UV sphere or fan of an
-// ordinary mesh, far below what makes a ring's cost quadratic in a hostile one.
+// Rings widen through vertices of at most this many corners (and as many neighbours as that many triangles
+// bring: NeighbourRings::is_hub): above any pole of a UV sphere or fan of an ordinary mesh, far below what
+// makes a ring's cost quadratic in a hostile one.
 constexpr Index hub_corners = 1024;
 
 // Faces of this many corners or more are large: their normals are worth remembering (a triangle is cheaper to
@@ -121,8 +122,23 @@ class NeighbourRings {
     const std::size_t inner = count_;
     for (std::size_t k = outer; k < inner; ++k) {
       const Index w = vertices_[k];
-      if (adjacency_.offsets[w + 1] - adjacency_.offsets[w] <= hub_corners) add_one_ring(w);
+      if (!is_hub(w)) add_one_ring(w);
     }
+  }
+
+  // Whether w is a hub: more than hub_corners corners, or as many neighbours as that many triangles would
+  // bring (each face its other corners, a large face two: 200 pentadecagons around one vertex are a hub).
+  bool is_hub(Index w) const {
+    const Index begin = adjacency_.offsets[w], end = adjacency_.offsets[w + 1];
+    if (end - begin > hub_corners) return true;
+    if (std::size_t{end - begin} * (large_face_corners - 2) <= 2 * std::size_t{hub_corners}) return false;
+    std::size_t neighbours = 0;  // with repeats, as add_one_ring meets them
+    for (Index e = begin; e < end; ++e) {
+      const Index face = adjacency_.faces[e];
+      const Index size = mesh_.face_offsets[face + 1] - mesh_.face_offsets[face];
+      neighbours += size < large_face_corners ? size - 1 : 2;
+    }
+    return neighbours > 2 * std::size_t{hub_corners};
   }
 
   std::size_t size() const { return count_; }

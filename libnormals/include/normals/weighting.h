@@ -26,8 +26,9 @@ enum class Weighting {
               // (normal_errors.h: each run on the vertex's neighbourhood moved onto a quartic model of its
               // three-ring); the jet where no model fits. A corner's fan takes its vertex's choice.
 };
-// The rings of quadric, jet and automatic do not widen through a vertex of more than 1024 corners (a hub: the
-// apex of a huge fan), so a hub's neighbours fit their own neighbourhoods, not its whole ring each; and a
+// The rings of quadric, jet and automatic do not widen through a vertex of more than 1024 corners, or of
+// faces that bring it more neighbours than 1024 triangles would (a hub: the apex of a huge fan), so a hub's
+// neighbours fit their own neighbourhoods, not its whole ring each; and a
 // polygon of 16 or more corners joins a ring by the vertex's two neighbours along it, not by all its corners.
 // The fits keep their start (the max normal) at a vertex or fan with such a polygon, whose side of the
 // surface those rings leave unsampled; the error estimates leave its normal as it is on the model.
