@@ -12,6 +12,7 @@ add_library(normals_core
   src/orientation.cpp
   src/parallel.cpp
   src/quadric_fit.cpp
+  src/unit_frame.cpp
   src/surfaces/parametric_surface.cpp
   src/surfaces/tessellate.cpp
   src/vertex_corners.cpp

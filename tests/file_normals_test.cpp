@@ -3,11 +3,13 @@
 #include "normals/io/file_normals.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "normals/methods.h"
+#include "normals/unit_frame.h"
 #include "normals/vertex_normals.h"
 #include "normals/weld.h"
 #include "test_support.h"
@@ -91,6 +93,61 @@ TEST(FileNormals, SeamSplitSphereGetsTheUnsplitSpheresNormalsOnEveryCopy) {
     const std::size_t seam_copy = 5 * (segments + 1) + segments, seam_first = 5 * (segments + 1);
     EXPECT_GT(testing::angle_between(apart.normals.values[seam_copy], apart.normals.values[seam_first]), 1e-3);
   }
+}
+
+// Areas leave the double range for edges beyond about 2^+-500 (they became 0 or infinite, and `area` and `max`
+// fell back to `uniform`, 0.3-0.5 degrees off on this sphere), volumes beyond 2^+-340: a mesh that far from unit
+// size is computed moved to it, the same normals bit for bit when the move is an exact power of two.
+TEST(FileNormals, MeshesFarFromUnitSizeGetTheUnitSizesNormals) {
+  const PolygonMesh unit = testing::make_icosphere(3);
+  PolygonMesh flipped = unit;
+  std::swap(flipped.face_indices[0], flipped.face_indices[1]);
+  struct Move {
+    int exponent;
+    double offset;     // along (1, 1, 1), in units of the scaled radius
+    double tolerance;  // radians: 0 where only a power of two moves the positions and they keep every bit
+  };
+  for (const Move move : {Move{-1050, 0, 1e-5}, Move{-520, 0, 0}, Move{520, 0, 0}, Move{1000, 0, 0},
+                          Move{-600, 1024, 1e-10}, Move{700, 1024, 1e-10}}) {
+    SCOPED_TRACE("2^" + std::to_string(move.exponent) + ", offset " + std::to_string(move.offset));
+    PolygonMesh far = flipped;
+    for (Vec3d& p : far.positions) p = times_power_of_two(p + Vec3d{1, 1, 1} * move.offset, move.exponent);
+    for (const MethodInfo& method : registered_methods()) {
+      SCOPED_TRACE(std::string(method.name));
+      io::NormalsRequest request;
+      request.method = method.weighting;
+      request.orient = true;  // outward by the sign of a volume, which overflowed or underflowed too
+      const std::vector<Vec3d> truth = per_vertex_normals(unit, {method.weighting, 1});
+      const io::FileNormals result = io::compute_file_normals(ply_file(far), request);
+      ASSERT_EQ(result.report.flipped_faces, 1u);
+      for (std::size_t v = 0; v < unit.vertex_count(); ++v) {
+        if (move.tolerance == 0) {
+          ASSERT_EQ(result.normals.values[v], truth[v]) << "vertex " << v;
+        } else {
+          ASSERT_LT(testing::angle_between(result.normals.values[v], truth[v]), move.tolerance) << "vertex " << v;
+        }
+      }
+    }
+  }
+}
+
+TEST(UnitFrame, OnlyFarFromUnitSizeAndExactPowersOfTwo) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), top = std::numeric_limits<double>::max();
+  EXPECT_FALSE(unit_frame_of(std::vector<Vec3d>{{0, 0, 0}, {0x1p+200, 0, 0}}));        // half-extent 2^199: inside
+  EXPECT_FALSE(unit_frame_of(std::vector<Vec3d>{{5, 5, 5}, {5, 5, 5}, {nan, 0, 0}}));  // no extent
+  EXPECT_FALSE(unit_frame_of(std::vector<Vec3d>{}));
+  const std::optional<UnitFrame> small = unit_frame_of(std::vector<Vec3d>{{0, 0, 0}, {0, 0x1p-300, 0}, {nan, 1, 1}});
+  ASSERT_TRUE(small);
+  EXPECT_EQ(small->exponent, 300);  // half-extent 2^-301 into [0.5, 1)
+  EXPECT_EQ(small->centre, (Vec3d{0, 0x1p-301, 0}));
+  // A box across the whole double range: its extent overflows, its half-extent does not.
+  std::vector<Vec3d> whole{{-top, 0, 0}, {top, 1, 0}};
+  const std::optional<UnitFrame> frame = unit_frame_of(whole);
+  ASSERT_TRUE(frame);
+  EXPECT_EQ(frame->exponent, -1024);
+  move_to_frame(whole, *frame);
+  EXPECT_EQ(whole[0].x, -top * 0x1p-1024);
+  EXPECT_EQ(whole[1].x, top * 0x1p-1024);
 }
 
 // The details (statuses and edges that are not smooth) in the file's vertex indices, the same whether the

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <set>
 
@@ -120,6 +121,26 @@ TEST(NormalErrors, DegenerateInputIsFiniteByThePolicy) {
   EXPECT_EQ(report.modelled + report.coned + report.undefined, mesh.vertex_count());
   PolygonMesh knife{{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {0, 3}, {0, 1, 2}};
   for (const float d : estimates(knife, Weighting::angle)) EXPECT_EQ(d, 180);
+}
+
+TEST(NormalErrors, SubnormalAndNonFinitePositionsStayFinite) {
+  // An icosphere scaled into the subnormal range: the fits' power-of-two scale to the ring's extent overflowed
+  // to infinity there, the points became NaN and the canonical order wrote before its array (found by scaling
+  // a generated sphere by 2^-1074). Then a NaN and an infinite vertex inside rings large enough to fit. (How
+  // near the unit sphere's its normals come: FileNormals.MeshesFarFromUnitSizeGetTheUnitSizesNormals.)
+  const PolygonMesh sphere = testing::make_icosphere(3);
+  PolygonMesh tiny = sphere, garbage = sphere;
+  for (Vec3d& p : tiny.positions) p = times_power_of_two(p, -1050);
+  garbage.positions[5] = {std::numeric_limits<double>::quiet_NaN(), 0, 0};
+  garbage.positions[9] = {0, std::numeric_limits<double>::infinity(), 0};
+  for (const PolygonMesh* mesh : {&tiny, &garbage}) {
+    for (const Weighting w : all_weightings()) {
+      for (const Vec3d& n : per_vertex_normals(*mesh, {w, 1})) EXPECT_TRUE(is_finite(n)) << to_string(w);
+      for (const float d : estimates(*mesh, w)) {
+        EXPECT_TRUE(d >= 0 && d <= 180) << to_string(w) << ": " << d;
+      }
+    }
+  }
 }
 
 TEST(NormalErrors, TheSameBitsForAnyThreadCountAndForFloatPositions) {

@@ -13,6 +13,13 @@ namespace normals::detail {
 
 constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() / 2;
 
+// The power of two 2^-(ilogb(m) + 1), which brings m > 0 into [0.5, 1), clamped so that the factor itself is
+// a normal double: for a subnormal m (below 2^-1000) the product stays below 0.5 instead of the factor
+// overflowing to infinity. Exact: scaling by it changes no bit of a mantissa.
+inline double unit_scale(double m) {
+  return std::ldexp(1.0, std::clamp(-std::ilogb(m) - 1, -1000, 1000));
+}
+
 // The power of two that brings a vector whose largest component is m into [0.5, 1), so that products of two
 // or four such components neither overflow nor underflow. Exact: scaling by it changes no bit of a mantissa.
 inline double power_of_two_scale(double m) {
@@ -21,8 +28,7 @@ inline double power_of_two_scale(double m) {
   constexpr double low = 0x1p-200;
   constexpr double high = 0x1p+240;
   if ((m > low && m < high) || !(m > 0) || !std::isfinite(m)) return 1.0;
-  // Clamped so that the factor itself is a normal double even for subnormal or near-overflow m.
-  return std::ldexp(1.0, std::clamp(-std::ilogb(m) - 1, -1000, 1000));
+  return unit_scale(m);
 }
 
 inline Vec3d to_double(Vec3d a) {

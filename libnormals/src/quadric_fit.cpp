@@ -8,6 +8,8 @@
 #include <tuple>
 #include <vector>
 
+#include "geometry.h"
+
 namespace normals::detail {
 namespace {
 
@@ -310,7 +312,9 @@ bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours, LocalPoints&
   }
   if (!(extent > 0) || !std::isfinite(extent)) return false;
   // Exact power-of-two scale to extent in [0.5, 1): conditions the columns x^2 against x alike at every size.
-  scale = std::ldexp(1.0, -std::ilogb(extent) - 1);
+  // Clamped below 2^-1000 (subnormal differences), where the unclamped factor overflowed to infinity and
+  // the points became NaN.
+  scale = unit_scale(extent);
   constexpr std::size_t on_stack = 64;  // rings are smaller: a larger one allocates
   double small_lengths[on_stack];
   std::uint32_t small_order[on_stack];

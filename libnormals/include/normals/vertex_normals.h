@@ -16,6 +16,10 @@
 //     but the rounding noise), falls back to the uniform sum (status fallback);
 //   - if that vanishes too (a knife edge, every incident face degenerate) its normal is zero (status undefined);
 //   - a vertex no face refers to gets zero (status isolated).
+//   - double positions far from unit size (beyond about 2^+-500, 1e+-150, apart) have face areas outside the double
+//   range,
+//     which `area`, `max` and the fits' starts then lose: move such a mesh to unit size first (unit_frame.h;
+//     io::compute_file_normals does).
 // Determinism: each vertex is gathered on its own over VertexCorners, so results are bit-identical for any
 // thread count. Reordering faces or vertices changes a normal only by rounding, and never a status: when a
 // sum lies within its rounding bound of the vanishing threshold the decision is taken on the sum in a

@@ -6,6 +6,7 @@
 
 #include "huge_pages.h"
 #include "normals/io/sharp_edges.h"
+#include "normals/unit_frame.h"
 #include "normals/weld.h"
 
 namespace normals::io {
@@ -200,6 +201,13 @@ FileNormals compute_file_normals(const MeshFile& file, const NormalsRequest& req
       prepared = welded_connectivity(file_mesh, representative);
       mesh = &*prepared;
     }
+  }
+  // Step 2: a mesh far from unit size (coordinates beyond about 1e+-60 apart) is computed moved to it, where
+  // its areas and volumes are normal doubles; the file keeps its positions.
+  if (const std::optional<UnitFrame> frame = unit_frame_of(mesh->positions)) {
+    if (!prepared) prepared = file_mesh;
+    move_to_frame(prepared->positions, *frame);
+    mesh = &*prepared;
   }
   // Sharp edges are vertex pairs, found before orienting changes the corner order.
   const Marks marks = collect_marks(file, request, mesh->face_indices, representative, report);
