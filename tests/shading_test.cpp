@@ -492,11 +492,23 @@ TEST(Views, StatusMarksTheHardCasesVerticesWhereTheyAre) {
     request.details = true;
     const io::MeshFile file = io::read_mesh_file(path);
     const io::FileNormals normals = io::compute_file_normals(file, request);
+    // Drawn in the unit sphere about the bounding box's centre (view scenes fit the mesh to it).
+    const std::vector<Vec3d>& positions = file.mesh().positions;
+    Vec3d low = positions[0], high = low;
+    for (const Vec3d& p : positions)
+      for (int i = 0; i < 3; ++i) {
+        low[i] = std::min(low[i], p[i]);
+        high[i] = std::max(high[i], p[i]);
+      }
+    const Vec3d centre = 0.5 * low + 0.5 * high;
+    double radius = 0;
+    for (const Vec3d& p : positions) radius = std::max(radius, length(p - centre));
     std::vector<Vec3f> expected;
     for (std::size_t v = 0; v < file.mesh().vertex_count(); ++v)
       if (normals.details.vertex_status[v] == c.status) {
-        const Vec3d p = file.mesh().positions[v];
-        expected.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
+        const Vec3d p = positions[v] - centre;
+        expected.push_back(
+            {static_cast<float>(p.x / radius), static_cast<float>(p.y / radius), static_cast<float>(p.z / radius)});
       }
     ASSERT_EQ(expected.size(), c.count);
     const Image image = render(scene, plan, objects, RenderPath::fixed_function);
@@ -521,6 +533,29 @@ TEST(Views, StatusMarksTheHardCasesVerticesWhereTheyAre) {
 }
 
 // Edge lines: the cube's twelve edges at crease 30, none at 180, in the sharp colour on the image.
+// A mesh fitted to the frame draws the same image at any size: the fit is applied in double before GL's float
+// pipeline (as a model matrix, a sphere of radius 1e20 or 1e-20 came out black: Mesa's eye normals of 1e20
+// squared past float's range; at 1e-308 the scale itself was infinite).
+TEST(Views, AMeshOfAnySizeFillsTheFrameTheSame) {
+  const auto image_at = [](double radius) {
+    const PolygonMesh sphere = testing::make_icosphere(2, radius);
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("normals_size_" + std::to_string(std::ilogb(radius)) + ".ply"))
+            .string();
+    io::write_mesh_file(path, io::make_mesh_file(sphere, io::FileFormat::ply), io::FileFormat::ply, {}, {});
+    const Scene scene = view_scene(path, ColorMode::lit, 128);
+    const EffectPlan plan = make_plan(scene);
+    Image image = render(scene, plan, prepare_objects(scene, plan), RenderPath::fixed_function);
+    std::filesystem::remove(path);
+    return image;
+  };
+  const Image unit = image_at(1);
+  EXPECT_GT(compare_images(unit, make_image(unit.width, unit.height), 8).pixels_over, 5000u);  // lit, not blank
+  for (const double radius : {1e-308, 1e-20, 1e20, 1e300}) {
+    EXPECT_EQ(compare_images(image_at(radius), unit, 1).pixels_over, 0u) << radius;
+  }
+}
+
 TEST(Views, SharpEdgesAreDrawnAsLinesOverTheShading) {
   Scene scene = view_scene(NORMALS_DATA_DIR "/meshes/cube.obj", ColorMode::lit);
   scene.edges.sharp = scene.edges.boundary = true;

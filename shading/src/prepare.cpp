@@ -100,29 +100,37 @@ std::vector<float> corner_errors(const Scene& scene, const io::MeshFile& file, c
   return error;
 }
 
+Vec3f to_float(Vec3d v) {
+  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+}
+
+// Where a vertex is drawn: (p - centre) / radius, in double, so that a mesh fitted to the unit sphere reaches
+// GL's float pipeline near unit size whatever its own (a model matrix scaling by 1e-20 had Mesa square eye
+// normals of 1e20, past float's range: a black image; a radius of 1e-308 made the scale infinite). The
+// identity (centre 0, radius 1) for an object drawn in the scene's units.
+struct Placement {
+  Vec3d centre{};
+  double radius = 1;
+  Vec3f operator()(Vec3d p) const {
+    return {static_cast<float>((p.x - centre.x) / radius), static_cast<float>((p.y - centre.y) / radius),
+            static_cast<float>((p.z - centre.z) / radius)};
+  }
+};
+
 // Centre of the bounding box and the radius of the sphere about it holding every vertex.
-Matrix4 unit_sphere_fit(const PolygonMesh& mesh) {
-  if (mesh.positions.empty()) return identity_matrix();
+Placement unit_sphere_placement(const PolygonMesh& mesh) {
+  if (mesh.positions.empty()) return {};
   Vec3d low = mesh.positions[0], high = low;
   for (const Vec3d& p : mesh.positions)
     for (int i = 0; i < 3; ++i) {
       low[i] = std::min(low[i], p[i]);
       high[i] = std::max(high[i], p[i]);
     }
-  const Vec3d centre = 0.5 * (low + high);
+  const Vec3d centre = 0.5 * low + 0.5 * high;  // halves: the sum may overflow
   double radius = 0;
   for (const Vec3d& p : mesh.positions) radius = std::max(radius, length(p - centre));
-  const double s = radius > 0 ? 1 / radius : 1;
-  Matrix4 m = identity_matrix();
-  m[0] = m[5] = m[10] = s;
-  m[12] = -s * centre.x;
-  m[13] = -s * centre.y;
-  m[14] = -s * centre.z;
-  return m;
-}
-
-Vec3f to_float(Vec3d v) {
-  return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+  if (!(radius > 0) || !std::isfinite(radius)) return {centre, 1};  // a single point, or beyond the double range
+  return {centre, radius};
 }
 
 // 0.5 n + 0.5 of the unit world-space normal (the model matrix's inverse transpose applied); a zero normal is
@@ -152,8 +160,8 @@ Colour heat_colour(float error, double scale) {
 // creases, per face for flat shading, and wherever the colour view's colour differs. The corners of each
 // vertex are compared with the few drawn vertices made for it so far (no hash table: a million-triangle
 // preview spent most of its time in one).
-void add_triangles(const PolygonMesh& mesh, std::span<const Vec3d> corner_normals, std::span<const Colour> colours,
-                   DrawableObject& d) {
+void add_triangles(const PolygonMesh& mesh, const Placement& placement, std::span<const Vec3d> corner_normals,
+                   std::span<const Colour> colours, DrawableObject& d) {
   const std::size_t vertices = mesh.vertex_count(), corners = mesh.corner_count();
   std::vector<Index> offsets(vertices + 1, 0);
   for (const Index v : mesh.face_indices) ++offsets[v + 1];
@@ -177,7 +185,7 @@ void add_triangles(const PolygonMesh& mesh, std::span<const Vec3d> corner_normal
       std::size_t k = d.positions.size() - first_drawn > max_compared ? d.positions.size() : first_drawn;
       while (k < d.positions.size() && !(d.normals[k] == n && (colours.empty() || d.colors[k] == colours[c]))) ++k;
       if (k == d.positions.size()) {
-        d.positions.push_back(to_float(mesh.positions[v]));
+        d.positions.push_back(placement(mesh.positions[v]));
         d.normals.push_back(n);
         if (!colours.empty()) d.colors.push_back(colours[c]);
       }
@@ -191,17 +199,17 @@ void add_triangles(const PolygonMesh& mesh, std::span<const Vec3d> corner_normal
   }
 }
 
-void add_line(DrawableObject& d, Vec3d a, Vec3d b, Colour colour) {
-  d.line_points.push_back(to_float(a));
-  d.line_points.push_back(to_float(b));
+void add_line(DrawableObject& d, Vec3f a, Vec3f b, Colour colour) {
+  d.line_points.push_back(a);
+  d.line_points.push_back(b);
   d.line_colors.insert(d.line_colors.end(), 2, colour);
 }
 
-void add_edge_lines(const Scene& scene, const PolygonMesh& mesh, const io::FileNormalsDetails& details,
-                    DrawableObject& d, NormalsComputed& counts) {
+void add_edge_lines(const Scene& scene, const PolygonMesh& mesh, const Placement& placement,
+                    const io::FileNormalsDetails& details, DrawableObject& d, NormalsComputed& counts) {
   for (const ClassifiedEdge& e : details.edges) {
     if (!scene.edges.drawn(e.kind)) continue;
-    add_line(d, mesh.positions[e.a], mesh.positions[e.b], edge_color(e.kind));
+    add_line(d, placement(mesh.positions[e.a]), placement(mesh.positions[e.b]), edge_color(e.kind));
     ++(e.kind == EdgeKind::boundary       ? counts.boundary_lines
        : e.kind == EdgeKind::non_manifold ? counts.non_manifold_lines
                                           : counts.sharp_lines);
@@ -210,12 +218,12 @@ void add_edge_lines(const Scene& scene, const PolygonMesh& mesh, const io::FileN
 
 // The status view's marks: every vertex that is not ok, and each degenerate face (its outline, which is all
 // of it that can show, and a point at its centre for one collapsed to a point).
-void add_status_marks(const PolygonMesh& mesh, const io::FileNormalsDetails& details, DrawableObject& d,
-                      NormalsComputed& counts) {
+void add_status_marks(const PolygonMesh& mesh, const Placement& placement, const io::FileNormalsDetails& details,
+                      DrawableObject& d, NormalsComputed& counts) {
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     const NormalStatus s = details.vertex_status[v];
     if (s == NormalStatus::ok) continue;
-    d.mark_points.push_back(to_float(mesh.positions[v]));
+    d.mark_points.push_back(placement(mesh.positions[v]));
     d.mark_colors.push_back(status_color(s));
   }
   std::vector<Vec3d> face_normals(mesh.face_count());
@@ -227,10 +235,11 @@ void add_status_marks(const PolygonMesh& mesh, const io::FileNormalsDetails& det
     Vec3d centre{};
     for (Index c = first; c < end; ++c) {
       const Index next = c + 1 == end ? first : c + 1;
-      add_line(d, mesh.positions[mesh.face_indices[c]], mesh.positions[mesh.face_indices[next]], degenerate_face_color);
-      centre = centre + mesh.positions[mesh.face_indices[c]];
+      add_line(d, placement(mesh.positions[mesh.face_indices[c]]), placement(mesh.positions[mesh.face_indices[next]]),
+               degenerate_face_color);
+      centre = centre + (1.0 / (end - first)) * mesh.positions[mesh.face_indices[c]];
     }
-    d.mark_points.push_back(to_float((1.0 / (end - first)) * centre));
+    d.mark_points.push_back(placement(centre));
     d.mark_colors.push_back(degenerate_face_color);
   }
 }
@@ -238,6 +247,7 @@ void add_status_marks(const PolygonMesh& mesh, const io::FileNormalsDetails& det
 // What one object needs between reading it and drawing it.
 struct PreparedObject {
   Geometry geometry;
+  Placement placement;
   std::vector<Vec3d> corner_normals;
   std::vector<Colour> corner_colours;  // the colour view's, per corner; the error view's come from:
   std::vector<float> corner_error;     // the error view's angles, per corner, coloured once the scale is known
@@ -246,7 +256,7 @@ struct PreparedObject {
 
 PreparedObject prepare_object(const Scene& scene, const EffectPlan& plan, const SceneObject& object,
                               NormalsComputed& counts) {
-  PreparedObject p{load(object.source, scene.normals.threads), {}, {}, {}, {}};
+  PreparedObject p{load(object.source, scene.normals.threads), {}, {}, {}, {}, {}};
   const io::MeshFile& file = *p.geometry.file;
   const PolygonMesh& mesh = file.mesh();
   const std::string& name = object.source.mesh_path;
@@ -263,8 +273,8 @@ PreparedObject prepare_object(const Scene& scene, const EffectPlan& plan, const 
   p.corner_normals = normals_per_corner(plan, p.geometry, requested, name, counts);
 
   DrawableObject& d = p.drawable;
-  d.model = object.fit_to_unit_sphere ? multiply(object.transform.matrix(), unit_sphere_fit(mesh))
-                                      : object.transform.matrix();
+  if (object.fit_to_unit_sphere) p.placement = unit_sphere_placement(mesh);
+  d.model = object.transform.matrix();
   d.front = object.front;
   d.back = object.back;
   for (const NormalStatus s : requested.details.vertex_status) {  // whenever the details were computed
@@ -273,8 +283,8 @@ PreparedObject prepare_object(const Scene& scene, const EffectPlan& plan, const 
     counts.isolated_vertices += s == NormalStatus::isolated;
   }
   // Marks first: where a degenerate face's outline lies on a listed edge, the first line drawn shows.
-  if (scene.color == ColorMode::status) add_status_marks(mesh, requested.details, d, counts);
-  if (scene.edges.any()) add_edge_lines(scene, mesh, requested.details, d, counts);
+  if (scene.color == ColorMode::status) add_status_marks(mesh, p.placement, requested.details, d, counts);
+  if (scene.edges.any()) add_edge_lines(scene, mesh, p.placement, requested.details, d, counts);
   if (scene.color == ColorMode::error) {
     p.corner_error = corner_errors(scene, file, requested, name);
     for (const float e : p.corner_error)
@@ -330,7 +340,7 @@ std::vector<DrawableObject> prepare_objects(const Scene& scene, const EffectPlan
   for (PreparedObject& p : prepared) {
     const PolygonMesh& mesh = p.geometry.file->mesh();
     for (const float e : p.corner_error) p.corner_colours.push_back(heat_colour(e, counts.error_scale_degrees));
-    add_triangles(mesh, p.corner_normals, p.corner_colours, p.drawable);
+    add_triangles(mesh, p.placement, p.corner_normals, p.corner_colours, p.drawable);
     objects.push_back(std::move(p.drawable));
   }
   if (computed) *computed = counts;
