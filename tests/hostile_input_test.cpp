@@ -81,6 +81,27 @@ TEST(HostileInput, BuffersResolveOnlyInsideTheModelsFolder) {
   fs::remove_all(dir.parent_path());
 }
 
+TEST(HostileInput, RequiredExtensionsThatChangeTheGeometryAreRefusedByName) {
+  // A compressed primitive's accessors hold no data (refused as such) or a placeholder the decoder replaces:
+  // read as it stood, the placeholder's normals were written back with exit 0. Here three points at 0.
+  const auto model = [](const std::string& required) {
+    return R"({"asset":{"version":"2.0"},"extensionsUsed":[")" + required + R"("],"extensionsRequired":[")" + required +
+           R"("],"meshes":[{"primitives":[{"attributes":{"POSITION":0},"extensions":{")" + required +
+           R"(":{"bufferView":0,"attributes":{"POSITION":0}}}}]}],)" +
+           R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,)" + std::string(48, 'A') +
+           R"("}],"bufferViews":[{"buffer":0,"byteLength":36}],)" +
+           R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}]})";
+  };
+  EXPECT_EQ(testing::error_message([&] { io::read_gltf(model("KHR_draco_mesh_compression"), "d.gltf", false); }),
+            "d.gltf: requires the extension KHR_draco_mesh_compression, which this reader does not support "
+            "(compressed geometry: decompress it first, e.g. gltf-transform copy)");
+  EXPECT_EQ(testing::error_message([&] { io::read_gltf(model("EXT_unknown_thing"), "u.gltf", false); }),
+            "u.gltf: requires the extension EXT_unknown_thing, which this reader does not support");
+  // Required but harmless to the geometry: read.
+  const io::GltfDocument kept = io::read_gltf(model("KHR_materials_unlit"), "m.gltf", false);
+  EXPECT_EQ(kept.mesh.vertex_count(), 3u);
+}
+
 TEST(HostileInput, AMappedFileThatShrinksIsAnErrorNotASignal) {
   const fs::path path = scratch("shrinking.bin");
   std::ofstream(path, std::ios::binary) << std::string(1 << 20, 'x');

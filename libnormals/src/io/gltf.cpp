@@ -147,10 +147,11 @@ std::string_view gltf_json(std::string_view bytes, bool binary) {
 }
 
 // Reads the structure of the JSON without building it: refuses nesting beyond the depth limit (tinygltf's
-// recursive parser would overflow the stack) and collects the buffers' URIs.
+// recursive parser would overflow the stack) and collects the buffers' URIs and the required extensions.
 class GltfScan : public nlohmann::json_sax<nlohmann::json> {
  public:
   std::vector<std::string> buffer_uris;
+  std::vector<std::string> extensions_required;
   bool too_deep = false;
 
   bool null() override { return value(); }
@@ -162,6 +163,8 @@ class GltfScan : public nlohmann::json_sax<nlohmann::json> {
     // ["buffers"][i]["uri"]: the document's key "buffers", an array, an object's key "uri".
     if (stack_.size() == 3 && stack_[0].key == "buffers" && !stack_[1].object && stack_[2].key == "uri")
       buffer_uris.push_back(text);
+    if (stack_.size() == 2 && stack_[0].key == "extensionsRequired" && !stack_[1].object)
+      extensions_required.push_back(text);
     return value();
   }
   bool binary(binary_t&) override { return value(); }
@@ -384,6 +387,26 @@ void check_attributes(const tinygltf::Model& model, const tinygltf::Primitive& p
     for (const auto& [name, index] : primitive.targets[t]) check("target " + std::to_string(t) + " " + name, index);
 }
 
+// glTF's rule for extensionsRequired: a loader that does not support one must not load the asset. Those
+// that change nothing of how the meshes' accessors decode are supported by keeping them as they are
+// (materials, texture formats and transforms, lights, instancing, variants, metadata; quantised attributes are
+// read or refused one by one). Any other, compressed geometry above all (whose accessors have no data of
+// their own), is refused by name.
+void check_required_extensions(const std::vector<std::string>& required, const std::string& path) {
+  for (const std::string& name : required) {
+    const bool kept = name.starts_with("KHR_materials_") || name == "KHR_texture_transform" ||
+                      name == "KHR_texture_basisu" || name == "EXT_texture_webp" || name == "EXT_texture_avif" ||
+                      name == "KHR_lights_punctual" || name == "KHR_mesh_quantization" ||
+                      name == "EXT_mesh_gpu_instancing" || name == "KHR_xmp_json_ld";
+    if (kept) continue;
+    const bool compressed =
+        name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression" || name == "KHR_meshopt_compression";
+    throw IoError(path, 0, -1,
+                  "requires the extension " + name + ", which this reader does not support" +
+                      (compressed ? " (compressed geometry: decompress it first, e.g. gltf-transform copy)" : ""));
+  }
+}
+
 }  // namespace
 
 GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool binary) {
@@ -396,6 +419,8 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
   nlohmann::json::sax_parse(json.begin(), json.end(), &scan, nlohmann::json::input_format_t::json, false, true);
   if (scan.too_deep)
     throw IoError(path, 0, -1, "nested deeper than " + std::to_string(detail::json_depth_limit) + " levels");
+  // Before tinygltf, which fails on a compressed primitive's accessors with a message about their views.
+  check_required_extensions(scan.extensions_required, path);
   std::error_code ec;
   const std::string base_dir = path == "-" ? "." : std::filesystem::path(path).parent_path().string();
   document.directory = base_dir.empty() ? "." : base_dir;
