@@ -1,6 +1,8 @@
 #include "normals/io/text_scanner.h"
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -46,6 +48,34 @@ TEST(TextScanner, ReadIntStopsAtAFaceReferenceSlash) {
   ASSERT_TRUE(scanner.read_int(v));
   EXPECT_EQ(v, 3);
   EXPECT_EQ(scanner.position(), 1u);
+}
+
+// Numbers beyond the double range read as their nearest value: signed zero below it (1e-400 was refused as
+// a non-numeric token), infinity above it, which the readers then refuse as not finite.
+TEST(TextScanner, ReadDoubleRoundsNumbersBeyondTheRangeToTheNearestValue) {
+  const auto double_of = [](const std::string& text) -> std::optional<double> {
+    TextScanner scanner(text);
+    double value = 7;
+    if (!scanner.read_double(value)) return std::nullopt;
+    EXPECT_EQ(scanner.position(), text.find(' ') == std::string::npos ? text.size() : text.find(' ')) << text;
+    return value;
+  };
+  const double infinity = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(double_of("1e-320"), 1e-320);  // subnormal: in range
+  EXPECT_EQ(double_of("1e-400 2"), 0.0);
+  EXPECT_TRUE(std::signbit(*double_of("-1e-400")));
+  EXPECT_EQ(double_of("0.0001e-320"), 0.0);
+  EXPECT_EQ(double_of("1000000000000000000000000e-350"), 0.0);  // 1e-326: below the smallest subnormal
+  EXPECT_EQ(double_of("0.0000001e312"), 1e305);
+  EXPECT_EQ(double_of("1e400"), infinity);
+  EXPECT_EQ(double_of("-1e400"), -infinity);
+  EXPECT_EQ(double_of("+1e400"), infinity);
+  EXPECT_EQ(double_of("0.000000001e318"), infinity);  // 1e309
+  EXPECT_EQ(double_of("1.8e308"), infinity);
+  EXPECT_EQ(double_of("2e-324"), 0.0);  // below half the smallest subnormal
+  EXPECT_EQ(double_of("1e99999999999999999999999"), infinity);
+  EXPECT_EQ(double_of("1e-99999999999999999999999"), 0.0);
+  EXPECT_EQ(double_of("1ee5"), std::nullopt);
 }
 
 }  // namespace

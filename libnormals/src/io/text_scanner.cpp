@@ -1,6 +1,8 @@
 #include "normals/io/text_scanner.h"
 
+#include <algorithm>
 #include <charconv>
+#include <limits>
 
 namespace normals::io {
 
@@ -21,6 +23,38 @@ std::string_view TextScanner::token() {
   return text_.substr(begin, position_ - begin);
 }
 
+namespace {
+
+// The sign of the decimal exponent of a number that from_chars found out of range (its text is [begin, end),
+// digits, an optional point and exponent): positive for an overflow, else an underflow. Counted, not parsed
+// by strtod, whose decimal point is the locale's.
+bool overflows(const char* begin, const char* end) {
+  const char* at = begin + (begin < end && *begin == '-');
+  long long magnitude = 0;  // the position of the first nonzero digit relative to the point, plus the exponent
+  bool seen_digit = false, after_point = false;
+  for (; at < end && *at != 'e' && *at != 'E'; ++at) {
+    if (*at == '.') {
+      after_point = true;
+    } else if (*at != '0' || seen_digit) {
+      seen_digit = true;
+      magnitude += !after_point;
+    } else if (after_point) {
+      --magnitude;  // a zero between the point and the first nonzero digit
+    }
+  }
+  if (at < end) {  // the exponent, saturated: its digits may be many
+    ++at;
+    const bool negative = at < end && *at == '-';
+    at += at < end && (*at == '-' || *at == '+');
+    long long exponent = 0;
+    for (; at < end; ++at) exponent = std::min<long long>(exponent * 10 + (*at - '0'), 1LL << 40);
+    magnitude += negative ? -exponent : exponent;
+  }
+  return magnitude > 0;
+}
+
+}  // namespace
+
 template <class Number>
 bool TextScanner::read_number(Number& value) {
   skip_blanks();
@@ -29,7 +63,15 @@ bool TextScanner::read_number(Number& value) {
   // from_chars rejects a leading '+', which some writers emit.
   const char* start = (begin < end && *begin == '+') ? begin + 1 : begin;
   const auto [stop, error] = std::from_chars(start, end, value);
-  if (error != std::errc() || stop == start) return false;
+  if (error == std::errc::result_out_of_range) {
+    // Beyond the type's range (from_chars leaves the value as it was): the nearest value is signed zero for an
+    // underflow (1e-400: read so) and infinity for an overflow (which the readers refuse as not finite).
+    const bool negative = *start == '-';
+    const Number magnitude = overflows(start, stop) ? std::numeric_limits<Number>::infinity() : Number(0);
+    value = negative ? -magnitude : magnitude;
+  } else if (error != std::errc() || stop == start) {
+    return false;
+  }
   // A number ends at a blank, a line end, or the '/' of an OBJ face reference.
   if (stop < end && !(*stop == ' ' || *stop == '\t' || *stop == '\n' || *stop == '\r' || *stop == '/')) return false;
   position_ = static_cast<std::size_t>(stop - text_.data());
