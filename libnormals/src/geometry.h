@@ -188,8 +188,11 @@ struct RunTriangle {
   double magnitude;
 };
 
+// Always inlined: the vectorized face loops call it once a face, and GCC's limit on how much a translation
+// unit may grow by inlining once left it a call (angle's loop 3x slower after an unrelated addition).
 template <class T>
-inline RunTriangle run_triangle(const T* __restrict coordinates, const Index* __restrict corners) {
+[[gnu::always_inline]] inline RunTriangle run_triangle(const T* __restrict coordinates,
+                                                       const Index* __restrict corners) {
   const Vec3d p0 = load_position(coordinates, corners[0]);
   const Vec3d p1 = load_position(coordinates, corners[1]);
   const Vec3d p2 = load_position(coordinates, corners[2]);
@@ -236,7 +239,7 @@ std::size_t walk_triangle_runs(std::span<const Index> face_offsets, std::size_t 
 // approximation of atan on [0, tan(pi/8)] after an exact-enough reduction, with one division for the
 // reduction and one for the approximation. Several times cheaper than std::atan2, and needs no branches.
 // Requires s and c finite, not both zero.
-inline double corner_angle(double s, double c) {
+[[gnu::always_inline]] inline double corner_angle(double s, double c) {
   constexpr double quarter_pi = 0x1.921fb54442d18p-1;
   constexpr double half_pi = 0x1.921fb54442d18p+0;
   constexpr double pi = 0x1.921fb54442d18p+1;
