@@ -572,7 +572,7 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
                                                               &fit.one_rings, &fit.starts);
     });
   } else {
-    check_structure(mesh, "per_corner_normals");
+    check_structure(mesh, "per_corner_normals", options.threads);
     report.degenerate_faces =
         detail::compute_face_terms(mesh, options.weighting, options.threads, scratch).degenerate_faces;
     // A vertex's first face is its first adjacency entry's: entries are in face order.

@@ -117,7 +117,7 @@ RunCounts triangle_normals(const MeshView<T>& mesh, std::size_t begin, std::size
 template <class T, class Out>
 std::size_t compute_face_normals(const MeshView<T>& mesh, std::span<Vec3<Out>> normals, std::span<Out> areas,
                                  int threads) {
-  check_structure(mesh, "face normals");
+  check_structure(mesh, "face normals", threads);
   const std::size_t faces = mesh.face_count();
   if (normals.size() != faces) throw std::invalid_argument("face normals: normals.size() != face count");
   if (!areas.empty() && areas.size() != faces) throw std::invalid_argument("face normals: areas.size() != face count");

@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "parallel.h"
+
 namespace normals {
 
 Index PolygonMesh::add_face(std::span<const Index> vertices) {
@@ -28,6 +30,30 @@ bool repeats_a_vertex(std::span<const Index> face) {
   return std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
 }
 
+namespace {
+
+// Whether faces [begin, end) have offsets that never decrease and stay within the corner count, and every
+// index below vertex_count: the verdict, in loops that vectorize (find_structural_error's walk then names the
+// first offender).
+bool faces_hold(std::size_t vertex_count, std::span<const Index> face_offsets, std::span<const Index> face_indices,
+                std::size_t begin, std::size_t end) {
+  bool ascending = true;
+  for (std::size_t f = begin; f < end; ++f) ascending &= face_offsets[f] <= face_offsets[f + 1];
+  if (!ascending || face_offsets[end] > face_indices.size()) return false;
+  const Index* corner = face_indices.data() + face_offsets[begin];
+  const std::size_t corners = face_offsets[end] - face_offsets[begin];
+  Index largest = 0;
+  for (std::size_t c = 0; c < corners; ++c) largest = corner[c] > largest ? corner[c] : largest;
+  return corners == 0 || largest < vertex_count;
+}
+
+bool ends_hold(std::size_t vertex_count, std::span<const Index> face_offsets, std::span<const Index> face_indices) {
+  return !face_offsets.empty() && face_offsets.front() == 0 && face_offsets.back() == face_indices.size() &&
+         vertex_count <= std::numeric_limits<Index>::max();
+}
+
+}  // namespace
+
 std::string find_structural_error(std::size_t vertex_count, std::span<const Index> face_offsets,
                                   std::span<const Index> face_indices) {
   using std::to_string;
@@ -37,14 +63,8 @@ std::string find_structural_error(std::size_t vertex_count, std::span<const Inde
     return "face_offsets ends at " + to_string(face_offsets.back()) + " but there are " +
            to_string(face_indices.size()) + " corners";
   if (vertex_count > std::numeric_limits<Index>::max()) return "more than 2^32-1 vertices";
-  // The verdict first, in two loops that vectorize (every normal function runs this check on entry); the
-  // walk below only names the first offender.
-  bool ascending = true;
-  for (std::size_t f = 0; f + 1 < face_offsets.size(); ++f) ascending &= face_offsets[f] <= face_offsets[f + 1];
-  Index largest = 0;
-  for (const Index v : face_indices) largest = v > largest ? v : largest;
-  if (ascending && (face_indices.empty() || largest < vertex_count)) return {};
   const std::size_t faces = face_offsets.size() - 1;
+  if (faces_hold(vertex_count, face_offsets, face_indices, 0, faces)) return {};
   for (std::size_t f = 0; f < faces; ++f) {
     const Index begin = face_offsets[f];
     const Index end = face_offsets[f + 1];
@@ -60,7 +80,17 @@ std::string find_structural_error(std::size_t vertex_count, std::span<const Inde
 }
 
 void check_structure(std::size_t vertex_count, std::span<const Index> face_offsets, std::span<const Index> face_indices,
-                     const char* context) {
+                     const char* context, int threads) {
+  if (ends_hold(vertex_count, face_offsets, face_indices)) {
+    bool holds[detail::max_workers];
+    std::fill(std::begin(holds), std::end(holds), true);
+    // About a nanosecond a face: a worker takes a quarter of a million or more.
+    detail::parallel_for(face_offsets.size() - 1, threads, std::size_t{1} << 18,
+                         [&](int worker, std::size_t begin, std::size_t end) {
+                           holds[worker] = faces_hold(vertex_count, face_offsets, face_indices, begin, end);
+                         });
+    if (std::all_of(std::begin(holds), std::end(holds), [](bool h) { return h; })) return;
+  }
   if (std::string error = find_structural_error(vertex_count, face_offsets, face_indices); !error.empty())
     throw std::invalid_argument(std::string(context) + ": " + error);
 }

@@ -193,7 +193,7 @@ template <class T>
 NormalErrorReport per_vertex_normal_errors(const MeshView<T>& mesh, const VertexCorners& adjacency,
                                            const NormalErrorOptions& options, std::span<float> degrees,
                                            std::span<Weighting> choices) {
-  check_structure(mesh, "per_vertex_normal_errors");
+  check_structure(mesh, "per_vertex_normal_errors", options.threads);
   if (adjacency.offsets.size() != mesh.vertex_count() + 1 || adjacency.corners.size() != mesh.corner_count())
     throw std::invalid_argument("per_vertex_normal_errors: adjacency does not match the mesh");
   if (degrees.size() != mesh.vertex_count())

@@ -111,7 +111,7 @@ void mark_closed_rings(std::span<const Index> next, std::span<const Index> prev,
 // The adjacency, with its closed rings marked when `closed_rings` (else closed_ring stays empty).
 VertexCorners build(std::size_t vertex_count, std::span<const Index> face_offsets, std::span<const Index> face_indices,
                     int threads, bool closed_rings) {
-  check_structure(vertex_count, face_offsets, face_indices, "build_vertex_corners");
+  check_structure(vertex_count, face_offsets, face_indices, "build_vertex_corners", threads);
   const FaceShares share{face_offsets.size() - 1,
                          detail::resolve_thread_count(threads, face_indices.size(), detail::light_items_per_worker)};
   VertexCorners adjacency;

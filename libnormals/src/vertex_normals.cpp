@@ -153,7 +153,7 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
         },
         [](std::size_t) { return true; });
   } else {
-    check_structure(mesh, "per_vertex_normals");
+    check_structure(mesh, "per_vertex_normals", options.threads);
     const auto first_face = [&](std::size_t v) {
       const Index first = adjacency.offsets[v];
       return first == adjacency.offsets[v + 1] ? no_face : adjacency.faces[first];
@@ -171,7 +171,7 @@ template <class T>
 NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexNormalsOptions& options,
                                  std::span<Vec3<T>> normals, std::span<NormalStatus> status,
                                  NormalsWorkspace* workspace) {
-  check_structure(mesh, "per_vertex_normals");
+  check_structure(mesh, "per_vertex_normals", options.threads);
   if (is_fit(options.weighting))
     return per_vertex_normals(mesh, build_vertex_corners(mesh, options.threads), options, normals, status, workspace);
   const std::size_t vertices = mesh.vertex_count();
