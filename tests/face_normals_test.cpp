@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -140,6 +141,33 @@ TEST(FaceNormals, RejectsBrokenStructure) {
   }
   std::vector<Vec3d> wrong_size(2);
   EXPECT_THROW(per_face_normals(view(mesh), std::span(wrong_size)), std::invalid_argument);
+}
+
+// On a mesh large enough for several workers, each judges its share of the faces; whatever share holds the
+// fault, the message is the serial walk's, and nothing reads past the indices: offsets raised by 1e9 from
+// face 400000 on ascend until the last, so only a bound on each offset keeps the reads inside (the walk read
+// past the indices there, reporting "vertex index 2400258" from beyond them).
+TEST(FaceNormals, BrokenStructureIsFoundInAnyWorkersShare) {
+  constexpr Index faces = 600000;
+  std::vector<Index> offsets(faces + 1), indices(3 * std::size_t{faces});
+  for (Index f = 0; f <= faces; ++f) offsets[f] = 3 * f;
+  for (std::size_t c = 0; c < indices.size(); ++c) indices[c] = static_cast<Index>(c % 3);
+  const auto message = [&](int threads) {
+    try {
+      check_structure(3, offsets, indices, "check", threads);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(2), "no error");
+  indices[1500000] = 7;
+  EXPECT_EQ(message(2), "check: face 500000, corner 0: vertex index 7 >= vertex count 3");
+  EXPECT_EQ(message(1), message(2));
+  indices[1500000] = 0;
+  for (Index f = 400000; f < faces; ++f) offsets[f] += 1000000000;
+  EXPECT_EQ(message(2), "check: face 399999: offset 1001200000 beyond the corner count 1800000");
+  EXPECT_EQ(message(1), message(2));
 }
 
 }  // namespace

@@ -70,6 +70,9 @@ std::string find_structural_error(std::size_t vertex_count, std::span<const Inde
     const Index end = face_offsets[f + 1];
     if (end < begin)
       return "face " + to_string(f) + ": offsets decrease (" + to_string(begin) + " > " + to_string(end) + ")";
+    if (end > face_indices.size())  // ascending so far, but past the corners (the last offset comes down later)
+      return "face " + to_string(f) + ": offset " + to_string(end) + " beyond the corner count " +
+             to_string(face_indices.size());
     for (Index c = begin; c < end; ++c) {
       if (face_indices[c] >= vertex_count)
         return "face " + to_string(f) + ", corner " + to_string(c - begin) + ": vertex index " +
