@@ -111,6 +111,13 @@ int run_compute(const ComputeOptions& options) {
   request.estimate_errors = options.confidence;
   io::FileNormals computed = io::compute_file_normals(file, request);
   if (options.write_oriented) io::apply_orientation(file, computed);
+  if (const std::size_t n = computed.report.listed_non_edges; n && !options.quiet) {
+    const auto [a, b] = computed.report.first_listed_non_edge;
+    std::fprintf(stderr,
+                 "warning: %s: %zu of the %zu listed edges join vertices no face joins (the first: %u %u); "
+                 "they change nothing (vertex indices are 0-based)\n",
+                 options.normals.sharp_edges_file.c_str(), n, computed.report.listed_edges, a, b);
+  }
   const double compute_ms = milliseconds_since(start);
 
   start = std::chrono::steady_clock::now();

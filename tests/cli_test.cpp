@@ -318,6 +318,21 @@ TEST_F(Cli, SharpEdgesFromAListAndFromAPlyEdgeElement) {
   ASSERT_EQ(run("compute " + plain.string() + " -o " + file("c.ply").string()).exit_code, 0);
   EXPECT_EQ(io::read_mesh_file(file("c.ply").string()).mesh().vertex_count(), 4u);
 
+  // Written 1-based, the shared edge is "3 2" and "1 4" names no vertex: an error. A pair no face joins (0 3)
+  // beside the shared edge: a warning, and the shared edge still splits.
+  const fs::path one_based = write("one_based.txt", "3 2\n1 4\n");
+  const ProgramRun shifted =
+      run("compute " + plain.string() + " -o " + file("e.ply").string() + " --sharp-edges " + one_based.string());
+  ASSERT_EQ(shifted.exit_code, 1) << shifted.err;  // 4 is no vertex of the four: an error still
+  const fs::path non_edge = write("non_edge.txt", "2 1\n0 3\n");
+  const ProgramRun ignored =
+      run("compute " + plain.string() + " -o " + file("e.ply").string() + " --sharp-edges " + non_edge.string());
+  ASSERT_EQ(ignored.exit_code, 0) << ignored.err;
+  EXPECT_EQ(ignored.err, "warning: " + non_edge.string() +
+                             ": 1 of the 2 listed edges join vertices no face joins (the first: 0 3); they change "
+                             "nothing (vertex indices are 0-based)\n");
+  EXPECT_EQ(io::read_mesh_file(file("e.ply").string()).mesh().vertex_count(), 6u);  // 2 1 still splits
+
   const fs::path bad = write("bad.txt", "1 2\n3 x\n");
   const ProgramRun r =
       run("compute " + plain.string() + " -o " + file("d.ply").string() + " --sharp-edges " + bad.string());

@@ -233,6 +233,13 @@ TEST(FileNormals, SharpEdgesListedInFileIndicesFollowTheWeld) {
   EXPECT_EQ(result.report.corners.marked_edges, 1u);
   EXPECT_EQ(result.normals.values[1], (Vec3d{0, 0, 1}));
   EXPECT_LT(testing::angle_between(result.normals.values[3], {-1, 0, 1}), 1e-15);
+  EXPECT_EQ(result.report.listed_non_edges, 0u);
+  // The same fold by the first copy's indices (welded: the same edge) and by mixed copies is an edge; the
+  // pairs no face joins (1-based indices: 4 and 6 are 3 and 5 plus one) are counted, the first named.
+  request.sharp_edges = {{1, 2}, {2, 3}, {0, 4}, {4, 5}, {5, 5}, {0, 4}};
+  const io::FileNormals listed = io::compute_file_normals(ply_file(mesh), request);
+  EXPECT_EQ(listed.report.listed_non_edges, 3u);
+  EXPECT_EQ(listed.report.first_listed_non_edge, (std::array<Index, 2>{0, 4}));
   request.sharp_edges = {{3, 6}};
   EXPECT_THROW(io::compute_file_normals(ply_file(mesh), request), std::invalid_argument);
 }

@@ -1,5 +1,6 @@
 #include "normals/io/file_normals.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -64,6 +65,34 @@ struct Marks {
   std::vector<std::array<Index, 2>> edges;
 };
 
+// How many listed edges join two vertices that no face joins (in the computation's indices, after welding),
+// and the first of them into `first`.
+std::size_t count_non_edges(std::span<const std::array<Index, 2>> listed, std::span<const Index> face_offsets,
+                            std::span<const Index> welded_indices, const std::vector<Index>& representative,
+                            std::array<Index, 2>& first) {
+  if (listed.empty()) return 0;
+  const auto key = [](Index a, Index b) { return std::uint64_t{std::min(a, b)} << 32 | std::max(a, b); };
+  const auto welded = [&](Index v) { return representative.empty() ? v : representative[v]; };
+  std::vector<std::uint64_t> wanted;
+  for (const auto& [a, b] : listed) wanted.push_back(key(welded(a), welded(b)));
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  std::vector<std::uint8_t> found(wanted.size(), 0);
+  for (std::size_t f = 0; f + 1 < face_offsets.size(); ++f)
+    for (Index c = face_offsets[f]; c < face_offsets[f + 1]; ++c) {
+      const Index next = c + 1 == face_offsets[f + 1] ? face_offsets[f] : c + 1;
+      const auto at = std::lower_bound(wanted.begin(), wanted.end(), key(welded_indices[c], welded_indices[next]));
+      if (at != wanted.end() && *at == key(welded_indices[c], welded_indices[next])) found[at - wanted.begin()] = 1;
+    }
+  std::size_t missing = 0;
+  for (const auto& [a, b] : listed) {
+    const auto at = std::lower_bound(wanted.begin(), wanted.end(), key(welded(a), welded(b)));
+    if (found[at - wanted.begin()]) continue;
+    if (missing++ == 0) first = {a, b};
+  }
+  return missing;
+}
+
 Marks collect_marks(const MeshFile& file, const NormalsRequest& request, std::span<const Index> welded_indices,
                     const std::vector<Index>& representative, FileNormalsReport& report) {
   SharpEdgeSources sources;
@@ -73,6 +102,8 @@ Marks collect_marks(const MeshFile& file, const NormalsRequest& request, std::sp
   Marks marks{std::move(found.face_smoothing_groups), std::move(found.edges)};
   report.ply_edges = found.ply_edges;
   report.listed_edges = request.sharp_edges.size();
+  report.listed_non_edges = count_non_edges(request.sharp_edges, file.mesh().face_offsets, welded_indices,
+                                            representative, report.first_listed_non_edge);
   marks.edges.insert(marks.edges.end(), request.sharp_edges.begin(), request.sharp_edges.end());
   const bool look = request.sharp_from_normals == SharpFromNormals::all ||
                     (request.sharp_from_normals == SharpFromNormals::splits && !representative.empty());
@@ -281,6 +312,7 @@ std::string report_lines(const FileNormalsReport& r, bool keep_existing) {
     if (r.ply_edges) text += line("PLY edge element edges", r.ply_edges);
     if (r.normal_split_edges) text += line("edges where the file's normals differ", r.normal_split_edges);
     if (r.listed_edges) text += line("edges from --sharp-edges", r.listed_edges);
+    if (r.listed_non_edges) text += line("listed pairs that are not edges", r.listed_non_edges);
   }
   if (keep_existing)
     text += "kept normals " + std::to_string(r.kept) + (r.kept_per_corner ? " corners" : " vertices") + ", computed " +

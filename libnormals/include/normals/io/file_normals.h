@@ -67,6 +67,10 @@ struct FileNormalsReport {
   std::size_t ply_edges = 0;    // sharp-edge sources, before merging
   std::size_t normal_split_edges = 0;
   std::size_t listed_edges = 0;
+  // Listed edges (request.sharp_edges) whose two vertices no face joins, welded copies taken as one: they
+  // change nothing (a list written 1-based, or for another mesh). The first of them, as listed.
+  std::size_t listed_non_edges = 0;
+  std::array<Index, 2> first_listed_non_edge{};
   std::size_t distinct_normals = 0;    // per_corner: distinct corner normals written
   std::size_t kept = 0, computed = 0;  // keep_existing: corners (or vertices) of each kind
   bool kept_per_corner = false;        // keep_existing: whether those counts are of corners
