@@ -100,6 +100,17 @@ TEST(HostileInput, RequiredExtensionsThatChangeTheGeometryAreRefusedByName) {
   // Required but harmless to the geometry: read.
   const io::GltfDocument kept = io::read_gltf(model("KHR_materials_unlit"), "m.gltf", false);
   EXPECT_EQ(kept.mesh.vertex_count(), 3u);
+  // Draco used but not required: the accessors are a full copy, read, with a warning that Draco decoders will
+  // not see the new normals.
+  std::string used = model("KHR_draco_mesh_compression");
+  used.erase(used.find(R"("extensionsRequired")"),
+             std::string(R"("extensionsRequired":["KHR_draco_mesh_compression"],)").size());
+  const io::GltfDocument fallback = io::read_gltf(used, "f.gltf", false);
+  EXPECT_EQ(fallback.mesh.vertex_count(), 3u);
+  ASSERT_EQ(fallback.warnings.size(), 1u);
+  EXPECT_EQ(fallback.warnings[0],
+            " mesh 0 primitive 0: also Draco-compressed; the new normals go to its uncompressed "
+            "accessors, not to the compressed stream that Draco decoders read");
 }
 
 TEST(HostileInput, AMappedFileThatShrinksIsAnErrorNotASignal) {

@@ -476,6 +476,12 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
       }
       const auto position = primitive.attributes.find("POSITION");
       if (position == primitive.attributes.end()) throw IoError(path, 0, -1, what + ": no POSITION attribute");
+      // Used but not required: the accessors are a complete uncompressed copy, which gets the normals; the
+      // compressed stream keeps what it had, and a decoder that prefers it shows that.
+      if (primitive.extensions.count("KHR_draco_mesh_compression"))
+        document.warnings.push_back(" " + what +
+                                    ": also Draco-compressed; the new normals go to its uncompressed accessors, "
+                                    "not to the compressed stream that Draco decoders read");
       check_attributes(model, primitive, path, what);
       const auto key = std::tuple{position->second, primitive.indices, mode};
       if (const auto seen = first_reader.find(key); seen != first_reader.end()) {
