@@ -1,6 +1,7 @@
 // `normals compare A B` and `normals compare A --method M`: how far apart two sets of normals are.
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ void print(const std::string& what, std::span<const Vec3d> a, std::span<const Ve
       worst = i;
     }
   }
+  if (kept_a.empty())  // statistics of nothing would read as a perfect match
+    throw std::invalid_argument(what + ": no " + element + " has a usable normal on both sides (" +
+                                std::to_string(left_out) + " left out)");
   const AngularErrors e = angular_errors(kept_a, kept_b);
   std::printf("%s, per %s: %zu compared, %zu left out (no usable normal on one side)\n", what.c_str(), element, e.count,
               left_out);

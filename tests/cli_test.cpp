@@ -508,6 +508,17 @@ TEST_F(Cli, CompareTwoFilesAndAFileAgainstAMethod) {
   EXPECT_EQ(run("compare " + sphere).exit_code, 2);
   const ProgramRun other = run("compare " + sphere + " " + NORMALS_DATA_DIR "/meshes/cube.obj");
   EXPECT_EQ(other.exit_code, 1);
+  // Normals on both sides but none usable on both (zero, or NaN in a PLY): an error, not a perfect score.
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const fs::path none = write("none.ply", head + "0 0 0 0 0 0\n1 0 0 nan 0 1\n0 1 0 0 0 0\n3 0 1 2\n");
+  const fs::path good = write("good.ply", head + "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n");
+  const ProgramRun nothing = run("compare " + none.string() + " " + good.string());
+  EXPECT_EQ(nothing.exit_code, 1);
+  EXPECT_EQ(nothing.err, "error: " + none.string() + " against " + good.string() +
+                             ": no vertex has a usable normal on both sides (3 left out)\n");
 }
 
 TEST_F(Cli, AccuracyPrintsEveryMethodBesideThePeers) {
