@@ -44,9 +44,9 @@ io::FileFormat output_format(const ComputeOptions& options, const std::string& o
   else if (output != "-")
     format = io::format_from_extension(output);
   if (!format) {
-    throw CLI::ValidationError(
-        "-o", output == "-" ? "writing to standard output needs --format obj|ply"
-                            : "cannot tell the output format from '" + output + "' (use .obj or .ply, or --format)");
+    throw CLI::ValidationError("-o", output == "-" ? "writing to standard output needs --format obj|ply|gltf|glb"
+                                                   : "cannot tell the output format from '" + output +
+                                                         "' (use .obj, .ply, .gltf or .glb, or --format)");
   }
   if (!io::can_write_normals(*format))
     throw CLI::ValidationError(

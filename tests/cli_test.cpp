@@ -130,7 +130,7 @@ TEST_F(Cli, StandardInputAndOutput) {
   const ProgramRun no_format = run("compute " + in.string() + " -o -");
   EXPECT_EQ(no_format.exit_code, 2);
   EXPECT_EQ(no_format.err.substr(0, no_format.err.find('\n')),
-            "error: -o: writing to standard output needs --format obj|ply");
+            "error: -o: writing to standard output needs --format obj|ply|gltf|glb");
 }
 
 TEST_F(Cli, BadInputFailsWithLocationAndLeavesNoFile) {
