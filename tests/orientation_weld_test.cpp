@@ -1,6 +1,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -105,6 +106,42 @@ TEST(Weld, ExactAndWithinToleranceTransitively) {
   EXPECT_EQ(welded.face_indices, testing::make_cube().face_indices);
   EXPECT_DOUBLE_EQ(bounding_box_diagonal(testing::make_cube()), std::sqrt(3.0));
   EXPECT_THROW(weld_vertices(mesh, -1), std::invalid_argument);
+}
+
+// Against every pair compared and united (the definition), on clusters dense and sparse at several
+// tolerances: the same representatives. And a cloud of 20000 points inside one tolerance, which compared
+// every pair (200 million) before: one set.
+TEST(Weld, WithinToleranceMatchesEveryPairComparedAndStaysLinearOnDenseClusters) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0, 1);
+  PolygonMesh mesh;
+  for (int cluster = 0; cluster < 12; ++cluster) {
+    const Vec3d centre{unit(random), unit(random), unit(random)};
+    const double spread = cluster % 3 == 0 ? 1e-3 : 0.05;
+    for (int k = 0; k < 50; ++k)
+      mesh.positions.push_back(centre + spread * Vec3d{unit(random), unit(random), unit(random)});
+  }
+  for (const double tolerance : {1e-4, 2e-3, 0.01, 0.03, 0.1, 2.0}) {
+    std::vector<Index> expected(mesh.vertex_count());
+    for (std::size_t v = 0; v < expected.size(); ++v) expected[v] = static_cast<Index>(v);
+    const auto root = [&](Index v) {
+      while (expected[v] != v) v = expected[v];
+      return v;
+    };
+    for (Index a = 0; a < expected.size(); ++a)
+      for (Index b = a + 1; b < expected.size(); ++b) {
+        const Vec3d d = mesh.positions[a] - mesh.positions[b];
+        if (dot(d, d) <= tolerance * tolerance) {
+          const Index ra = root(a), rb = root(b);
+          if (ra != rb) expected[std::max(ra, rb)] = std::min(ra, rb);
+        }
+      }
+    for (Index v = 0; v < expected.size(); ++v) expected[v] = root(v);
+    EXPECT_EQ(weld_vertices(mesh, tolerance), expected) << tolerance;
+  }
+  PolygonMesh cloud;
+  for (int k = 0; k < 20000; ++k) cloud.positions.push_back(1e-3 * Vec3d{unit(random), unit(random), unit(random)});
+  EXPECT_EQ(weld_vertices(cloud, 0.01), std::vector<Index>(20000, 0));
 }
 
 }  // namespace

@@ -74,6 +74,87 @@ std::vector<Index> exact_representatives(const PolygonMesh& mesh) {
   return representative;
 }
 
+// The vertices of one eighth of a grid cell: closer to each other than the tolerance (its diagonal is 0.87 of
+// it), so one set, united without a comparison.
+struct Group {
+  std::vector<Index> members;
+  Vec3d low, high;  // the members' bounding box
+};
+
+// A grid cell as wide as the tolerance, by eighths (x, y, z halves as the bits of the index).
+struct Cell {
+  std::array<std::int32_t, 8> group{-1, -1, -1, -1, -1, -1, -1, -1};  // into the groups array; -1: none
+};
+
+// The smallest distance between two boxes, squared (0 where they overlap).
+double squared_gap(const Group& a, const Group& b) {
+  double sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double gap = std::max({0.0, a.low[i] - b.high[i], b.low[i] - a.high[i]});
+    sum += gap * gap;
+  }
+  return sum;
+}
+
+// Unites every two vertices within `tolerance` of each other. Close pairs lie in neighbouring cells of a grid
+// as wide as the tolerance; inside a cell, the vertices of each eighth are one set already (Group). Two groups
+// in one set need no look; for the others the members are compared until one pair is close (one suffices),
+// unless the groups' bounding boxes lie farther apart than the tolerance. (Every pair of vertices in
+// neighbouring cells was compared: --weld 1 took 11 s on 110000 vertices, and a large mesh at --weld 0.01 did
+// not finish.)
+void weld_within(const PolygonMesh& mesh, double tolerance, std::vector<Index>& parent) {
+  std::unordered_map<std::array<std::int64_t, 3>, Cell, TripleHash> cells;
+  std::vector<Group> groups;
+  constexpr double limit = 0x1p61;  // cells beyond this cannot be indexed: such points do not weld
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const Vec3d p = mesh.positions[v];
+    if (!is_finite(p) || max_abs_component(p) / tolerance >= limit) continue;
+    std::array<std::int64_t, 3> key;
+    int eighth = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double q = p[i] / tolerance;
+      key[i] = static_cast<std::int64_t>(std::floor(q));
+      // 2q is exact, so its floor is 2 key or 2 key + 1.
+      eighth |= static_cast<int>(static_cast<std::int64_t>(std::floor(2 * q)) - 2 * key[i]) << i;
+    }
+    std::int32_t& g = cells[key].group[eighth];
+    if (g < 0) {
+      g = static_cast<std::int32_t>(groups.size());
+      groups.push_back({{}, p, p});
+    }
+    Group& group = groups[g];
+    if (!group.members.empty()) unite(parent, group.members.front(), static_cast<Index>(v));
+    for (int i = 0; i < 3; ++i) {
+      group.low[i] = std::min(group.low[i], p[i]);
+      group.high[i] = std::max(group.high[i], p[i]);
+    }
+    group.members.push_back(static_cast<Index>(v));
+  }
+  const double squared = tolerance * tolerance;
+  const auto join_if_close = [&](const Group& a, const Group& b) {
+    if (find_root(parent, a.members.front()) == find_root(parent, b.members.front())) return;
+    if (squared_gap(a, b) > squared) return;
+    for (const Index u : a.members)
+      for (const Index w : b.members) {
+        const Vec3d d = mesh.positions[u] - mesh.positions[w];
+        if (dot(d, d) <= squared) return unite(parent, u, w);
+      }
+  };
+  for (const auto& [key, cell] : cells)
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const std::array<std::int64_t, 3> near{key[0] + dx, key[1] + dy, key[2] + dz};
+          if (near < key) continue;  // each pair of cells once, and the cell with itself
+          const auto other = cells.find(near);
+          if (other == cells.end()) continue;
+          for (int a = 0; a < 8; ++a)
+            for (int b = near == key ? a + 1 : 0; b < 8; ++b)
+              if (cell.group[a] >= 0 && other->second.group[b] >= 0)
+                join_if_close(groups[cell.group[a]], groups[other->second.group[b]]);
+        }
+}
+
 }  // namespace
 
 std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
@@ -83,36 +164,7 @@ std::vector<Index> weld_vertices(const PolygonMesh& mesh, double tolerance) {
   const std::size_t n = mesh.vertex_count();
   std::vector<Index> parent(n);
   for (std::size_t v = 0; v < n; ++v) parent[v] = static_cast<Index>(v);
-  {
-    // Within tolerance: a grid of cells the size of the tolerance; close pairs lie in neighbouring cells.
-    std::unordered_map<std::array<std::int64_t, 3>, std::vector<Index>, TripleHash> cells;
-    const auto cell_of = [&](Vec3d p) {
-      return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(p.x / tolerance)),
-                                         static_cast<std::int64_t>(std::floor(p.y / tolerance)),
-                                         static_cast<std::int64_t>(std::floor(p.z / tolerance))};
-    };
-    constexpr double limit = 0x1p62;  // cells beyond this cannot be indexed: such points only weld exactly
-    for (std::size_t v = 0; v < n; ++v) {
-      const Vec3d p = mesh.positions[v];
-      if (!is_finite(p) || max_abs_component(p) / tolerance >= limit) continue;
-      cells[cell_of(p)].push_back(static_cast<Index>(v));
-    }
-    const double squared = tolerance * tolerance;
-    for (const auto& [cell, members] : cells) {
-      for (std::int64_t dx = -1; dx <= 1; ++dx)
-        for (std::int64_t dy = -1; dy <= 1; ++dy)
-          for (std::int64_t dz = -1; dz <= 1; ++dz) {
-            const auto other = cells.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
-            if (other == cells.end()) continue;
-            for (const Index a : members)
-              for (const Index b : other->second) {
-                if (b <= a) continue;
-                const Vec3d d = mesh.positions[a] - mesh.positions[b];
-                if (dot(d, d) <= squared) unite(parent, a, b);
-              }
-          }
-    }
-  }
+  weld_within(mesh, tolerance, parent);
   for (std::size_t v = 0; v < n; ++v) parent[v] = find_root(parent, static_cast<Index>(v));
   return parent;
 }
