@@ -322,6 +322,7 @@ bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours, LocalPoints&
   std::vector<std::uint32_t> large_order(n > on_stack ? n : 0);
   const std::span<double> lengths = n > on_stack ? std::span(large_lengths) : std::span(small_lengths).first(n);
   const std::span<std::uint32_t> order = n > on_stack ? std::span(large_order) : std::span(small_order).first(n);
+  bool all_finite = true;
   for (std::size_t k = 0; k < n; ++k) {
     // Component by component: a Vec3d assembled on the stack was read back as one vector, a stalled load
     // per point.
@@ -331,7 +332,11 @@ bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours, LocalPoints&
     q.y = y;
     q.z = z;
     lengths[k] = x * x + y * y + z * z;
+    all_finite &= lengths[k] <= 3;  // every coordinate below 1 after scaling: false only for a NaN
   }
+  // A neighbour with a NaN coordinate (the library's callers may pass one; the extent above passes over it)
+  // has a NaN length, which the canonical order's rank counting cannot place: it wrote outside its array.
+  if (!all_finite) return false;
   canonical_order(neighbours, lengths, order);
   // Tangent t1 towards the nearest neighbour, so that the frame turns with the mesh.
   const Vec3d nearest = neighbours[order[0]];
