@@ -142,6 +142,18 @@ TEST(Weld, WithinToleranceMatchesEveryPairComparedAndStaysLinearOnDenseClusters)
   PolygonMesh cloud;
   for (int k = 0; k < 20000; ++k) cloud.positions.push_back(1e-3 * Vec3d{unit(random), unit(random), unit(random)});
   EXPECT_EQ(weld_vertices(cloud, 0.01), std::vector<Index>(20000, 0));
+  // Two groups along parallel lines 1.004 tolerances apart, their boxes within one: each line one set, the
+  // two apart, without comparing the 4e8 pairs (the lines x + y = 0.5 and x + y = 1.92, tolerance 1).
+  PolygonMesh lines;
+  constexpr int n = 20000;
+  for (int k = 0; k < n; ++k) lines.positions.push_back({0.5 * (k + 0.5) / n, 0.5 * (1 - (k + 0.5) / n), 0});
+  for (int k = 0; k < n; ++k) {
+    const double x = 1 + 0.42 * (k + 0.5) / n;
+    lines.positions.push_back({x, 1.92 - x, 0});
+  }
+  std::vector<Index> two(2 * n, 0);
+  std::fill(two.begin() + n, two.end(), Index{n});
+  EXPECT_EQ(weld_vertices(lines, 1.0), two);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <span>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -74,11 +76,15 @@ std::vector<Index> exact_representatives(const PolygonMesh& mesh) {
   return representative;
 }
 
+struct Box {
+  Vec3d low, high;
+};
+
 // The vertices of one eighth of a grid cell: closer to each other than the tolerance (its diagonal is 0.87 of
 // it), so one set, united without a comparison.
 struct Group {
   std::vector<Index> members;
-  Vec3d low, high;  // the members' bounding box
+  Box box;  // the members' bounding box
 };
 
 // A grid cell as wide as the tolerance, by eighths (x, y, z halves as the bits of the index).
@@ -86,8 +92,18 @@ struct Cell {
   std::array<std::int32_t, 8> group{-1, -1, -1, -1, -1, -1, -1, -1};  // into the groups array; -1: none
 };
 
-// The smallest distance between two boxes, squared (0 where they overlap).
-double squared_gap(const Group& a, const Group& b) {
+Box box_of(const PolygonMesh& mesh, std::span<const Index> members) {
+  Box box{mesh.positions[members.front()], mesh.positions[members.front()]};
+  for (const Index v : members)
+    for (int i = 0; i < 3; ++i) {
+      box.low[i] = std::min(box.low[i], mesh.positions[v][i]);
+      box.high[i] = std::max(box.high[i], mesh.positions[v][i]);
+    }
+  return box;
+}
+
+// The smallest and the largest distance between points of two boxes, squared (0 where they overlap).
+double squared_gap(const Box& a, const Box& b) {
   double sum = 0;
   for (int i = 0; i < 3; ++i) {
     const double gap = std::max({0.0, a.low[i] - b.high[i], b.low[i] - a.high[i]});
@@ -95,13 +111,55 @@ double squared_gap(const Group& a, const Group& b) {
   }
   return sum;
 }
+double squared_span(const Box& a, const Box& b) {
+  double sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double span = std::max(a.high[i] - b.low[i], b.high[i] - a.low[i]);
+    sum += span * span;
+  }
+  return sum;
+}
+
+// Whether some point of `a` lies within sqrt(squared) of some point of `b`: pairs compared directly when few,
+// else the larger side halved along its box's longest axis and each half tried, so that boxes farther apart
+// than the tolerance, or wholly within it, are settled without comparing their points (two groups along
+// parallel lines just beyond the tolerance compared every pair: 20000 x 20000 took 0.4 s). The members are
+// reordered.
+std::optional<std::array<Index, 2>> close_pair(const PolygonMesh& mesh, std::span<Index> a, const Box& box_a,
+                                               std::span<Index> b, const Box& box_b, double squared) {
+  if (squared_gap(box_a, box_b) > squared) return std::nullopt;
+  if (squared_span(box_a, box_b) <= squared) return std::array<Index, 2>{a.front(), b.front()};
+  if (a.size() * b.size() <= 256) {
+    for (const Index u : a)
+      for (const Index w : b) {
+        const Vec3d d = mesh.positions[u] - mesh.positions[w];
+        if (dot(d, d) <= squared) return std::array<Index, 2>{u, w};
+      }
+    return std::nullopt;
+  }
+  const bool split_a = a.size() >= b.size();
+  const std::span<Index> side = split_a ? a : b;
+  const Box& box = split_a ? box_a : box_b;
+  int axis = 0;
+  for (int i = 1; i < 3; ++i)
+    if (box.high[i] - box.low[i] > box.high[axis] - box.low[axis]) axis = i;
+  const std::size_t half = side.size() / 2;
+  std::nth_element(side.begin(), side.begin() + static_cast<std::ptrdiff_t>(half), side.end(),
+                   [&](Index u, Index w) { return mesh.positions[u][axis] < mesh.positions[w][axis]; });
+  for (const std::span<Index> part : {side.first(half), side.subspan(half)}) {
+    const Box part_box = box_of(mesh, part);
+    const auto found = split_a ? close_pair(mesh, part, part_box, b, box_b, squared)
+                               : close_pair(mesh, a, box_a, part, part_box, squared);
+    if (found) return found;
+  }
+  return std::nullopt;
+}
 
 // Unites every two vertices within `tolerance` of each other. Close pairs lie in neighbouring cells of a grid
 // as wide as the tolerance; inside a cell, the vertices of each eighth are one set already (Group). Two groups
-// in one set need no look; for the others the members are compared until one pair is close (one suffices),
-// unless the groups' bounding boxes lie farther apart than the tolerance. (Every pair of vertices in
-// neighbouring cells was compared: --weld 1 took 11 s on 110000 vertices, and a large mesh at --weld 0.01 did
-// not finish.)
+// in one set need no look; for the others close_pair looks for one close pair (one suffices). (Every pair
+// of vertices in neighbouring cells was compared: --weld 1 took 11 s on 110000 vertices, and a large mesh at
+// --weld 0.01 did not finish.)
 void weld_within(const PolygonMesh& mesh, double tolerance, std::vector<Index>& parent) {
   std::unordered_map<std::array<std::int64_t, 3>, Cell, TripleHash> cells;
   std::vector<Group> groups;
@@ -120,27 +178,23 @@ void weld_within(const PolygonMesh& mesh, double tolerance, std::vector<Index>& 
     std::int32_t& g = cells[key].group[eighth];
     if (g < 0) {
       g = static_cast<std::int32_t>(groups.size());
-      groups.push_back({{}, p, p});
+      groups.push_back({{}, {p, p}});
     }
     Group& group = groups[g];
     if (!group.members.empty()) unite(parent, group.members.front(), static_cast<Index>(v));
     for (int i = 0; i < 3; ++i) {
-      group.low[i] = std::min(group.low[i], p[i]);
-      group.high[i] = std::max(group.high[i], p[i]);
+      group.box.low[i] = std::min(group.box.low[i], p[i]);
+      group.box.high[i] = std::max(group.box.high[i], p[i]);
     }
     group.members.push_back(static_cast<Index>(v));
   }
   const double squared = tolerance * tolerance;
-  const auto join_if_close = [&](const Group& a, const Group& b) {
+  const auto join_if_close = [&](Group& a, Group& b) {
     if (find_root(parent, a.members.front()) == find_root(parent, b.members.front())) return;
-    if (squared_gap(a, b) > squared) return;
-    for (const Index u : a.members)
-      for (const Index w : b.members) {
-        const Vec3d d = mesh.positions[u] - mesh.positions[w];
-        if (dot(d, d) <= squared) return unite(parent, u, w);
-      }
+    if (const auto pair = close_pair(mesh, a.members, a.box, b.members, b.box, squared))
+      unite(parent, (*pair)[0], (*pair)[1]);
   };
-  for (const auto& [key, cell] : cells)
+  for (auto& [key, cell] : cells)
     for (std::int64_t dx = -1; dx <= 1; ++dx)
       for (std::int64_t dy = -1; dy <= 1; ++dy)
         for (std::int64_t dz = -1; dz <= 1; ++dz) {
