@@ -71,8 +71,9 @@ std::vector<Order> convergence_orders(const std::vector<Row>& rows);
 enum class Format { table, csv, json };
 std::string format_rows(const std::vector<Row>& rows, const std::vector<Order>& orders, Format format);
 
-// Writes a PNG with two panels (error against time per method, the accuracy/cost front; error against
-// resolution, the convergence) through gnuplot. Throws std::runtime_error when gnuplot fails or is missing.
-void plot(const std::vector<Row>& rows, const std::string& png_path);
+// The bytes of a PNG with two panels (error against time per method, the accuracy/cost front; error against
+// resolution, the convergence), drawn by gnuplot in a private temporary folder; the caller writes them where
+// they go. Throws std::runtime_error when gnuplot fails or is missing.
+std::string plot_png(const std::vector<Row>& rows);
 
 }  // namespace normals::accuracy

@@ -6,12 +6,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <stdexcept>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 #include "accuracy.h"
 
@@ -211,14 +213,16 @@ std::string json(const std::vector<Row>& rows, const std::vector<Order>& orders)
 }
 
 // Appends "'FILE' using 1:2 with STYLE title 'TITLE', " (piecewise: GCC 12 warns falsely on "'" + string).
+// Text as a gnuplot single-quoted string: a quote inside is doubled (a path or name with one broke the script,
+// and could have run commands of its own).
+std::string quoted(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
 void add_plot_item(std::string& list, const std::filesystem::path& data, const char* style, const std::string& title) {
-  list += '\'';
-  list += data.string();
-  list += "' using 1:2 with ";
-  list += style;
-  list += " title '";
-  list += title;
-  list += "', ";
+  list += quoted(data.string()) + " using 1:2 with " + style + " title " + quoted(title) + ", ";
 }
 
 }  // namespace
@@ -232,7 +236,7 @@ std::string format_rows(const std::vector<Row>& rows, const std::vector<Order>& 
   return {};
 }
 
-void plot(const std::vector<Row>& rows, const std::string& png_path) {
+std::string plot_png(const std::vector<Row>& rows) {
   if (rows.empty()) throw std::runtime_error("nothing to plot");
   // The irregular meshes when measured (where the methods differ most), else the first tessellation.
   surfaces::Tessellation kind = rows.front().tessellation;
@@ -264,9 +268,11 @@ void plot(const std::vector<Row>& rows, const std::string& png_path) {
       std::filesystem::temp_directory_path() / ("normals-plot-" + std::to_string(::getpid()));
   std::filesystem::create_directories(directory);
   std::string script = "set terminal pngcairo size 1400,600 font 'Liberation Sans,11'\n";
-  const std::string temporary = png_path + ".tmp-" + std::to_string(::getpid());
-  script += "set output '" + temporary +
-            "'\nset multiplot layout 1,2\nset logscale xy\nset grid\n"
+  // Into the private folder: the caller writes the bytes where they go (a temporary file beside a path that
+  // named a folder was left behind when the rename failed).
+  const std::filesystem::path png = directory / "plot.png";
+  script += "set output " + quoted(png.string()) +
+            "\nset multiplot layout 1,2\nset logscale xy\nset grid\n"
             "set key outside right top\n";
   std::string pareto = "set title 'Accuracy against cost: " + std::string(surfaces::to_string(kind)) +
                        " meshes, N = " + std::to_string(finest) +
@@ -299,17 +305,31 @@ void plot(const std::vector<Row>& rows, const std::string& png_path) {
   }
   if (any_pareto) script += pareto.substr(0, pareto.size() - 2) + "\n";
   script += convergence.substr(0, convergence.size() - 2) + "\nunset multiplot\n";
-  const std::filesystem::path script_path = directory / "plot.gp";
+  const std::filesystem::path script_path = directory / "plot.gp", messages = directory / "gnuplot.txt";
   std::ofstream(script_path) << script;
-  const std::string command = "gnuplot '" + script_path.string() + "' 2>&1";
+  // Through the shell, its arguments quoted for it; gnuplot's messages to a file (they went into our output).
+  const auto shell_quoted = [](const std::string& text) {
+    std::string out = "'";
+    for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+  };
+  const std::string command =
+      "gnuplot " + shell_quoted(script_path.string()) + " >" + shell_quoted(messages.string()) + " 2>&1";
   const int status = std::system(command.c_str());
-  std::filesystem::remove_all(directory);
-  if (status != 0) {
-    std::filesystem::remove(temporary);
-    throw std::runtime_error("gnuplot failed (exit status " + std::to_string(status) +
-                             "); is it installed? (Debian: gnuplot-nox)");
+  const int exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::string said, bytes;
+  {
+    std::ifstream in(messages);
+    std::getline(in, said);
+    std::ifstream image(png, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(image), std::istreambuf_iterator<char>());
   }
-  std::filesystem::rename(temporary, png_path);
+  std::filesystem::remove_all(directory);
+  if (exit_code == 127) throw std::runtime_error("gnuplot is not installed (Debian: gnuplot-nox)");
+  if (exit_code != 0 || bytes.empty())
+    throw std::runtime_error("gnuplot failed (exit status " + std::to_string(exit_code) + ")" +
+                             (said.empty() ? "" : ": " + said));
+  return bytes;
 }
 
 }  // namespace normals::accuracy

@@ -72,7 +72,8 @@ int run_accuracy(const AccuracyOptions& options) {
     std::fwrite(text.data(), 1, text.size(), stdout);
   else
     io::write_file_atomically(options.output, [&](std::string& out) { out = text; });
-  if (!options.plot.empty()) accuracy::plot(rows, options.plot);
+  if (!options.plot.empty())
+    io::write_file_atomically(options.plot, [&](std::string& out) { out = accuracy::plot_png(rows); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const std::string& s : skipped) std::fprintf(stderr, "note: %s\n", s.c_str());
   std::fprintf(stderr, "accuracy: %zu measurements in %.1f s\n", rows.size(), seconds);

@@ -535,6 +535,28 @@ TEST_F(Cli, AccuracyPrintsEveryMethodBesideThePeers) {
   EXPECT_EQ(run("accuracy --resolutions 2").exit_code, 2);
 }
 
+// The plot goes where --plot names, written like every output (a temporary beside it, renamed): a path with
+// a quote in it broke gnuplot's script, and a folder named as the target left "FOLDER.tmp-PID" beside it.
+TEST_F(Cli, AccuracyPlotsIntoAnyPathOrRefusesAFolder) {
+  const std::string grid =
+      "accuracy --surfaces sphere --tessellations uv --methods angle --repetitions 1 "
+      "--resolutions 8,16 --plot ";
+  const fs::path quoted = file("Bob's plot.png");
+  const ProgramRun r = run(grid + "\"" + quoted.string() + "\"");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream png(quoted, std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  const fs::path folder = file("plots");
+  fs::create_directories(folder);
+  const ProgramRun refused = run(grid + folder.string());
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(refused.err, "error: " + folder.string() + ": is a directory\n");
+  for (const auto& entry : fs::directory_iterator(folder.parent_path()))
+    EXPECT_EQ(entry.path().filename().string().find("plots.tmp"), std::string::npos) << entry.path();
+}
+
 TEST_F(Cli, RenderAndDemoWritePngs) {
   const std::string sphere = file("sphere.ply").string();
   ASSERT_EQ(run("generate sphere -q -o " + sphere).exit_code, 0);
