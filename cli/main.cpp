@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -85,6 +86,11 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "error: not enough memory for this input\n");
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // As every other message: the path, then what is wrong (not the library's "filesystem error: ...").
+    std::fprintf(stderr, "error: %s\n",
+                 normals::io::IoError::format(e.path1().string(), 0, -1, e.code().message()).c_str());
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -824,6 +824,13 @@ TEST_F(Cli, ErrorsAreOneLineWhateverTheFileName) {
   EXPECT_EQ(glb.exit_code, 1);
   EXPECT_EQ(glb.err, "error: " + file("c.glb").string() + ": is a directory\n");
   fs::remove(file("c.glb"));
+  // A folder the program cannot make (a file is in the way): the path and the reason, escaped like the rest.
+  const fs::path in_the_way = write("in\nthe_way", "");
+  const ProgramRun demo = run("demo --size 256 -o '" + in_the_way.string() + "'");
+  EXPECT_EQ(demo.exit_code, 1);
+  std::string escaped = in_the_way.string();
+  escaped.replace(escaped.find('\n'), 1, "\\n");
+  EXPECT_EQ(demo.err, "error: " + escaped + ": Not a directory\n");
   // A long output name still gets its temporary file beside it.
   const std::string long_name = std::string(250, 'n') + ".obj";
   EXPECT_EQ(
