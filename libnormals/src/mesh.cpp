@@ -30,6 +30,13 @@ bool repeats_a_vertex(std::span<const Index> face) {
   return std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
 }
 
+BoundingBox bounding_box(std::span<const Vec3d> positions) {
+  BoundingBox box;
+  for (const Vec3d& p : positions)
+    if (is_finite(p)) box.add(p);
+  return box;
+}
+
 namespace {
 
 // Whether faces [begin, end) have offsets that never decrease and stay within the corner count, and every

@@ -76,15 +76,11 @@ std::vector<Index> exact_representatives(const PolygonMesh& mesh) {
   return representative;
 }
 
-struct Box {
-  Vec3d low, high;
-};
-
 // The vertices of one eighth of a grid cell: closer to each other than the tolerance (its diagonal is 0.87 of
 // it), so one set, united without a comparison.
 struct Group {
   std::vector<Index> members;
-  Box box;  // the members' bounding box
+  BoundingBox box;  // the members' bounding box
 };
 
 // A grid cell as wide as the tolerance, by eighths (x, y, z halves as the bits of the index).
@@ -92,18 +88,14 @@ struct Cell {
   std::array<std::int32_t, 8> group{-1, -1, -1, -1, -1, -1, -1, -1};  // into the groups array; -1: none
 };
 
-Box box_of(const PolygonMesh& mesh, std::span<const Index> members) {
-  Box box{mesh.positions[members.front()], mesh.positions[members.front()]};
-  for (const Index v : members)
-    for (int i = 0; i < 3; ++i) {
-      box.low[i] = std::min(box.low[i], mesh.positions[v][i]);
-      box.high[i] = std::max(box.high[i], mesh.positions[v][i]);
-    }
+BoundingBox box_of(const PolygonMesh& mesh, std::span<const Index> members) {
+  BoundingBox box;
+  for (const Index v : members) box.add(mesh.positions[v]);
   return box;
 }
 
 // The smallest and the largest distance between points of two boxes, squared (0 where they overlap).
-double squared_gap(const Box& a, const Box& b) {
+double squared_gap(const BoundingBox& a, const BoundingBox& b) {
   double sum = 0;
   for (int i = 0; i < 3; ++i) {
     const double gap = std::max({0.0, a.low[i] - b.high[i], b.low[i] - a.high[i]});
@@ -111,7 +103,7 @@ double squared_gap(const Box& a, const Box& b) {
   }
   return sum;
 }
-double squared_span(const Box& a, const Box& b) {
+double squared_span(const BoundingBox& a, const BoundingBox& b) {
   double sum = 0;
   for (int i = 0; i < 3; ++i) {
     const double span = std::max(a.high[i] - b.low[i], b.high[i] - a.low[i]);
@@ -125,8 +117,8 @@ double squared_span(const Box& a, const Box& b) {
 // than the tolerance, or wholly within it, are settled without comparing their points (two groups along
 // parallel lines just beyond the tolerance compared every pair: 20000 x 20000 took 0.4 s). The members are
 // reordered.
-std::optional<std::array<Index, 2>> close_pair(const PolygonMesh& mesh, std::span<Index> a, const Box& box_a,
-                                               std::span<Index> b, const Box& box_b, double squared) {
+std::optional<std::array<Index, 2>> close_pair(const PolygonMesh& mesh, std::span<Index> a, const BoundingBox& box_a,
+                                               std::span<Index> b, const BoundingBox& box_b, double squared) {
   if (squared_gap(box_a, box_b) > squared) return std::nullopt;
   if (squared_span(box_a, box_b) <= squared) return std::array<Index, 2>{a.front(), b.front()};
   if (a.size() * b.size() <= 256) {
@@ -139,7 +131,7 @@ std::optional<std::array<Index, 2>> close_pair(const PolygonMesh& mesh, std::spa
   }
   const bool split_a = a.size() >= b.size();
   const std::span<Index> side = split_a ? a : b;
-  const Box& box = split_a ? box_a : box_b;
+  const BoundingBox& box = split_a ? box_a : box_b;
   int axis = 0;
   for (int i = 1; i < 3; ++i)
     if (box.high[i] - box.low[i] > box.high[axis] - box.low[axis]) axis = i;
@@ -147,7 +139,7 @@ std::optional<std::array<Index, 2>> close_pair(const PolygonMesh& mesh, std::spa
   std::nth_element(side.begin(), side.begin() + static_cast<std::ptrdiff_t>(half), side.end(),
                    [&](Index u, Index w) { return mesh.positions[u][axis] < mesh.positions[w][axis]; });
   for (const std::span<Index> part : {side.first(half), side.subspan(half)}) {
-    const Box part_box = box_of(mesh, part);
+    const BoundingBox part_box = box_of(mesh, part);
     const auto found = split_a ? close_pair(mesh, part, part_box, b, box_b, squared)
                                : close_pair(mesh, a, box_a, part, part_box, squared);
     if (found) return found;
@@ -178,14 +170,11 @@ void weld_within(const PolygonMesh& mesh, double tolerance, std::vector<Index>& 
     std::int32_t& g = cells[key].group[eighth];
     if (g < 0) {
       g = static_cast<std::int32_t>(groups.size());
-      groups.push_back({{}, {p, p}});
+      groups.emplace_back();
     }
     Group& group = groups[g];
     if (!group.members.empty()) unite(parent, group.members.front(), static_cast<Index>(v));
-    for (int i = 0; i < 3; ++i) {
-      group.box.low[i] = std::min(group.box.low[i], p[i]);
-      group.box.high[i] = std::max(group.box.high[i], p[i]);
-    }
+    group.box.add(p);
     group.members.push_back(static_cast<Index>(v));
   }
   const double squared = tolerance * tolerance;
@@ -292,19 +281,8 @@ PolygonMesh welded_connectivity(const PolygonMesh& mesh, const std::vector<Index
 }
 
 double bounding_box_diagonal(const PolygonMesh& mesh) {
-  Vec3d low{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-            std::numeric_limits<double>::infinity()};
-  Vec3d high = -low;
-  bool any = false;
-  for (const Vec3d& p : mesh.positions) {
-    if (!is_finite(p)) continue;
-    any = true;
-    for (int i = 0; i < 3; ++i) {
-      low[i] = std::min(low[i], p[i]);
-      high[i] = std::max(high[i], p[i]);
-    }
-  }
-  return any ? length(high - low) : 0;
+  const BoundingBox box = bounding_box(mesh.positions);
+  return box.empty() ? 0 : length(box.high - box.low);
 }
 
 }  // namespace normals

@@ -119,14 +119,9 @@ struct Placement {
 
 // Centre of the bounding box and the radius of the sphere about it holding every vertex.
 Placement unit_sphere_placement(const PolygonMesh& mesh) {
-  if (mesh.positions.empty()) return {};
-  Vec3d low = mesh.positions[0], high = low;
-  for (const Vec3d& p : mesh.positions)
-    for (int i = 0; i < 3; ++i) {
-      low[i] = std::min(low[i], p[i]);
-      high[i] = std::max(high[i], p[i]);
-    }
-  const Vec3d centre = 0.5 * low + 0.5 * high;  // halves: the sum may overflow
+  const BoundingBox box = bounding_box(mesh.positions);
+  if (box.empty()) return {};
+  const Vec3d centre = 0.5 * box.low + 0.5 * box.high;  // halves: the sum may overflow
   double radius = 0;
   for (const Vec3d& p : mesh.positions) radius = std::max(radius, length(p - centre));
   if (!(radius > 0) || !std::isfinite(radius)) return {centre, 1};  // a single point, or beyond the double range

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -17,6 +18,24 @@
 namespace normals {
 
 using Index = std::uint32_t;
+
+// An axis-aligned box; empty (low above high) until a point is added.
+struct BoundingBox {
+  Vec3d low{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+            std::numeric_limits<double>::infinity()};
+  Vec3d high = -low;
+
+  void add(Vec3d p) {
+    for (int i = 0; i < 3; ++i) {
+      low[i] = p[i] < low[i] ? p[i] : low[i];
+      high[i] = p[i] > high[i] ? p[i] : high[i];
+    }
+  }
+  bool empty() const { return !(low.x <= high.x); }
+};
+
+// The box of the finite positions (empty when there is none).
+BoundingBox bounding_box(std::span<const Vec3d> positions);
 
 // Owning mesh, double positions.
 struct PolygonMesh {
