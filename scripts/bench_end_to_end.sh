@@ -5,7 +5,10 @@
 # without the ~1 s its import takes). Files: 655k- and 2.6M-vertex binary PLY icospheres with float positions,
 # the 2.6M one also as OBJ in and out, and the largest mesh of Debian's CGAL data (refined_elephant.off).
 # Prints wall time (median of the runs) and peak resident memory of each process, as ratios within the run,
-# and our --crease 30 run against our vertex-normal run on the same file.
+# and our --crease 30 run against our vertex-normal run on the same file. Every tool writes a new file: the
+# previous run's output is removed before the clock starts, since freeing its pages (the kernel's work, the
+# same for every tool, ~40 ms for the 2.6M PLY's 130 MB here) is no part of the job; our run replacing its own
+# output is shown beside ("replacing").
 # Usage: scripts/bench_end_to_end.sh [runs, default 3]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,10 +32,12 @@ python3 - "$files" "$runs" "$elephant" <<'PY'
 import os, statistics, subprocess, sys, time
 files, runs, elephant = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 
-def measure(command):
-    """Wall seconds and peak RSS (MiB) of one run of command, its output discarded. The dirty pages earlier
-    runs left are written out first, so that a run's own fsync (ours does one; the peers do not) does not wait
-    for another's output."""
+def measure(command, output, replace=False):
+    """Wall seconds and peak RSS (MiB) of one run of command writing output, its standard output discarded.
+    output is removed first unless replace; the dirty pages earlier runs left are written out, so that a
+    run's own fsync (ours does one; the peers do not) does not wait for another's output."""
+    if not replace and os.path.exists(output):
+        os.remove(output)
     os.sync()
     start = time.perf_counter()
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -42,8 +47,8 @@ def measure(command):
         sys.exit(f"failed: {' '.join(command)}: {process.stderr.read().decode()}")
     return elapsed, usage.ru_maxrss / 1024
 
-def median_run(command):
-    results = [measure(command) for _ in range(runs)]
+def median_run(command, output, replace=False):
+    results = [measure(command, output, replace) for _ in range(runs)]
     return statistics.median(t for t, _ in results), max(m for _, m in results)
 
 def counts(path):
@@ -67,10 +72,10 @@ def counts(path):
 
 open3d = ("import open3d as o3d, sys; m = o3d.io.read_triangle_mesh(sys.argv[1]); m.compute_vertex_normals(); "
           "o3d.io.write_triangle_mesh(sys.argv[2], m)")
-import_only = median_run(["/usr/bin/python3", "-c", "import open3d"])[0]
+import_only = median_run(["/usr/bin/python3", "-c", "import open3d"], os.devnull, replace=True)[0]
 print(f"end to end, median of {runs} runs; Open3D's import alone {import_only * 1e3:.0f} ms (subtracted in 'net')\n")
 print(f"{'file':<28}{'vertices':>10}{'MB':>7}{'ours ms':>9}{'MiB':>6}{'crease 30':>10}{'assimp':>9}{'x':>6}"
-      f"{'Open3D':>8}{'x':>6}{'net x':>7}{'peak/mesh':>11}")
+      f"{'Open3D':>8}{'x':>6}{'net x':>7}{'peak/mesh':>11}{'replacing':>11}")
 cases = [(f"ico1536.ply", os.path.join(files, "ico1536.ply"), ".ply"),
          (f"ico3072.ply", os.path.join(files, "ico3072.ply"), ".ply"),
          (f"ico3072.obj -> .obj", os.path.join(files, "ico3072.obj"), ".obj"),
@@ -78,14 +83,17 @@ cases = [(f"ico1536.ply", os.path.join(files, "ico1536.ply"), ".ply"),
 for label, source, ext in cases:
     vertices, faces = counts(source)
     out = lambda who: os.path.join(files, who + ext)
-    t_ours, m_ours = median_run(["build/bin/normals", "compute", source, "-o", out("ours"), "--quiet"])
+    ours = ["build/bin/normals", "compute", source, "-o", out("ours"), "--quiet"]
+    t_ours, m_ours = median_run(ours, out("ours"))
+    t_replacing, _ = median_run(ours, out("ours"), replace=True)
     t_crease, _ = median_run(["build/bin/normals", "compute", source, "-o", out("ours_crease"), "--crease", "30",
-                              "--quiet"])
-    t_assimp, _ = median_run(["assimp", "export", source, out("assimp"), "-gsn"])
-    t_open3d, _ = median_run(["/usr/bin/python3", "-c", open3d, source, out("open3d")])
+                              "--quiet"], out("ours_crease"))
+    t_assimp, _ = median_run(["assimp", "export", source, out("assimp"), "-gsn"], out("assimp"))
+    t_open3d, _ = median_run(["/usr/bin/python3", "-c", open3d, source, out("open3d")], out("open3d"))
     # The mesh in memory (double positions, 32-bit indices and offsets) plus its vertex normals (double).
     in_memory = (vertices * 24 + faces * 3 * 4 + (faces + 1) * 4 + vertices * 24) / 2**20
     print(f"{label:<28}{vertices:>10}{os.path.getsize(source) / 1e6:>7.1f}{t_ours * 1e3:>9.0f}{m_ours:>6.0f}"
           f"{t_crease / t_ours:>9.2f}x{t_assimp * 1e3:>9.0f}{t_assimp / t_ours:>5.1f}x{t_open3d * 1e3:>8.0f}"
-          f"{t_open3d / t_ours:>5.1f}x{(t_open3d - import_only) / t_ours:>6.1f}x{m_ours / in_memory:>10.2f}x")
+          f"{t_open3d / t_ours:>5.1f}x{(t_open3d - import_only) / t_ours:>6.1f}x{m_ours / in_memory:>10.2f}x"
+          f"{t_replacing * 1e3:>8.0f} ms")
 PY

@@ -13,26 +13,31 @@ namespace {
 // Above this many corners a vertex is left to the general analysis: the ring test is quadratic in them.
 constexpr Index max_ring_corners = 32;
 
-// Whether the corners of vertex v, with next[i] and prev[i] the vertices after and before corner i in its
-// face, form one closed ring (VertexCorners::closed_ring). Walked from corner 0 to the corner whose previous
+// The vertices after and before an entry's corner in its face.
+struct Neighbours {
+  Index next, prev;
+};
+
+// Whether the corners of vertex v, with ring[i] the vertices after and before corner i in its face, form one
+// closed ring (VertexCorners::closed_ring). Walked from corner 0 to the corner whose previous
 // vertex is the current one's next: one cycle through all k corners. That alone makes the next vertices
 // distinct (two equal ones would lead to one corner twice) and so the previous ones too (they are the next
 // ones, permuted): the definition's other conditions, in about k^2 / 2 comparisons instead of 3 k^2.
-bool is_closed_ring(Index v, std::span<const Index> next, std::span<const Index> prev) {
-  const std::size_t k = next.size();
+bool is_closed_ring(Index v, std::span<const Neighbours> ring) {
+  const std::size_t k = ring.size();
   if (k < 3 || k > max_ring_corners) return false;
-  for (std::size_t a = 0; a < k; ++a)
-    if (next[a] == v || prev[a] == v || next[a] == prev[a]) return false;
+  for (const Neighbours& n : ring)
+    if (n.next == v || n.prev == v || n.next == n.prev) return false;
   std::uint32_t visited = 1;  // a bit per corner (k <= 32)
   std::size_t a = 0;
   for (std::size_t step = 1; step < k; ++step) {
     std::size_t b = 0;
-    while (b < k && prev[b] != next[a]) ++b;
+    while (b < k && ring[b].prev != ring[a].next) ++b;
     if (b == k || (visited >> b & 1)) return false;  // a boundary edge, or a cycle short of all corners
     visited |= std::uint32_t{1} << b;
     a = b;
   }
-  return prev[0] == next[a];  // and back to corner 0
+  return ring[0].prev == ring[a].next;  // and back to corner 0
 }
 
 // The faces [share(w), share(w + 1)) are worker w's: its entries of a vertex follow those of the workers
@@ -66,16 +71,17 @@ std::vector<std::vector<Index>> count_entries(std::span<const Index> face_offset
   return cursors;
 }
 
-// Each entry's corner and face, and its neighbours in the face (next, prev), read here where the faces are
-// walked in order (the ring test per vertex would otherwise read them scattered over the face array).
+// Each entry's corner and face, and its neighbours in the face, read here where the faces are walked in order
+// (the ring test per vertex would otherwise read them scattered over the face array); the two neighbours side
+// by side, so that an entry's slot touches one cache line for them, not two.
 void fill_entries(std::span<const Index> face_offsets, std::span<const Index> face_indices, const FaceShares& share,
-                  std::vector<std::vector<Index>>& cursors, VertexCorners& adjacency, std::span<Index> next,
-                  std::span<Index> prev) {
+                  std::vector<std::vector<Index>>& cursors, VertexCorners& adjacency, std::span<Neighbours> ring) {
   detail::parallel_for(cursors.size(), share.workers, 1, [&](int w, std::size_t, std::size_t) {
     // Plain pointers, so that the stores are not taken to change the vectors they come from.
     Index* cursor = cursors[static_cast<std::size_t>(w)].data();
     Index* corners = adjacency.corners.data();
     Index* faces = adjacency.faces.data();
+    Neighbours* neighbours = ring.data();
     const std::size_t end = share(w + 1);
     for (std::size_t f = share(w); f < end; ++f) {
       const Index first = face_offsets[f];
@@ -84,15 +90,13 @@ void fill_entries(std::span<const Index> face_offsets, std::span<const Index> fa
         const Index slot = cursor[face_indices[c]]++;
         corners[slot] = c;
         faces[slot] = static_cast<Index>(f);
-        next[slot] = face_indices[c == last ? first : c + 1];
-        prev[slot] = face_indices[c == first ? last : c - 1];
+        neighbours[slot] = {face_indices[c == last ? first : c + 1], face_indices[c == first ? last : c - 1]};
       }
     }
   });
 }
 
-void mark_closed_rings(std::span<const Index> next, std::span<const Index> prev, int workers,
-                       VertexCorners& adjacency) {
+void mark_closed_rings(std::span<const Neighbours> ring, int workers, VertexCorners& adjacency) {
   const std::size_t vertex_count = adjacency.vertex_count();
   detail::resize_huge(adjacency.closed_ring, vertex_count);
   const Index* offsets = adjacency.offsets.data();
@@ -102,8 +106,7 @@ void mark_closed_rings(std::span<const Index> next, std::span<const Index> prev,
                          for (std::size_t v = begin_vertex; v < end_vertex; ++v) {
                            const Index begin = offsets[v];
                            const std::size_t k = offsets[v + 1] - begin;
-                           closed_ring[v] =
-                               is_closed_ring(static_cast<Index>(v), next.subspan(begin, k), prev.subspan(begin, k));
+                           closed_ring[v] = is_closed_ring(static_cast<Index>(v), ring.subspan(begin, k));
                          }
                        });
 }
@@ -119,12 +122,11 @@ VertexCorners build(std::size_t vertex_count, std::span<const Index> face_offset
   std::vector<std::vector<Index>> cursors = count_entries(face_offsets, face_indices, share, adjacency.offsets);
   detail::resize_huge(adjacency.corners, face_indices.size());
   detail::resize_huge(adjacency.faces, face_indices.size());
-  UninitializedVector<Index> next, prev;
-  detail::resize_huge(next, face_indices.size());
-  detail::resize_huge(prev, face_indices.size());
-  fill_entries(face_offsets, face_indices, share, cursors, adjacency, next, prev);
+  UninitializedVector<Neighbours> ring;
+  detail::resize_huge(ring, face_indices.size());
+  fill_entries(face_offsets, face_indices, share, cursors, adjacency, ring);
   cursors = {};
-  if (closed_rings) mark_closed_rings(next, prev, share.workers, adjacency);
+  if (closed_rings) mark_closed_rings(ring, share.workers, adjacency);
   return adjacency;
 }
 
