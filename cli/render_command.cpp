@@ -1,4 +1,5 @@
 // `normals render [IN] [--scene FILE.json] -o OUT.png`: the mesh lit by the classic local illumination model.
+#include <charconv>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -62,6 +63,20 @@ void set_color_view(const RenderOptions& options, shading::Scene& scene) {
     scene.edges.boundary = scene.edges.boundary || all || kind == "boundary";
     scene.edges.non_manifold = scene.edges.non_manifold || all || kind == "non-manifold";
   }
+}
+
+// --size's WIDTHxHEIGHT, each side within the scene file's limits; nothing else in the text (no sign, no
+// spaces), and digits past int's range are refused, not wrapped.
+std::optional<std::pair<int, int>> parse_size(std::string_view text) {
+  int width = 0, height = 0;
+  const char* end = text.data() + text.size();
+  const auto [x, width_error] = std::from_chars(text.data(), end, width);
+  if (width_error != std::errc() || x == end || *x != 'x') return std::nullopt;
+  const auto [rest, height_error] = std::from_chars(x + 1, end, height);
+  if (height_error != std::errc() || rest != end) return std::nullopt;
+  if (width < 1 || height < 1 || width > shading::max_image_side || height > shading::max_image_side)
+    return std::nullopt;
+  return std::pair{width, height};
 }
 
 std::string counted(const char* label, std::size_t count) {
@@ -130,12 +145,11 @@ int run_render(const RenderOptions& options) {
     scene.normals.keep_existing = !options.normals_computed;
   }
   if (!options.size.empty()) {
-    int w = 0, h = 0;
-    char extra = 0;
-    if (std::sscanf(options.size.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
-      throw CLI::ValidationError("--size", "expected WIDTHxHEIGHT, e.g. 1024x768");
-    scene.camera.width = w;
-    scene.camera.height = h;
+    const std::optional<std::pair<int, int>> size = parse_size(options.size);
+    if (!size)
+      throw CLI::ValidationError("--size", "expected WIDTHxHEIGHT, each from 1 to " +
+                                               std::to_string(shading::max_image_side) + " pixels, e.g. 1024x768");
+    std::tie(scene.camera.width, scene.camera.height) = *size;
   }
 
   if (!options.view.empty() || options.scene_file.empty()) {

@@ -575,6 +575,20 @@ TEST_F(Cli, RenderAndDemoWritePngs) {
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.err, "error: " + file("bad.json").string() + ": lights: expected an array\n");
 
+  // --size: both sides, within [1, 16384], nothing else; digits past int's range are refused, not wrapped.
+  ASSERT_EQ(run("render " + sphere + " --size 3x2 -o " + file("small.png").string()).exit_code, 0);
+  const shading::Image small = shading::read_png(file("small.png").string());
+  EXPECT_EQ(small.width, 3);
+  EXPECT_EQ(small.height, 2);
+  for (const char* size : {"0x5", "5x0", "16385x2", "2x16385", "4294967299x2", "+5x5", " 5x5", "5x5x", "5X5", "5x",
+                           "x5", "-1x5", "5x5 "}) {
+    const ProgramRun refused = run("render " + sphere + " --size '" + size + "' -o " + file("r.png").string());
+    EXPECT_EQ(refused.exit_code, 2) << size;
+    EXPECT_NE(refused.err.find("--size: expected WIDTHxHEIGHT, each from 1 to 16384 pixels"), std::string::npos)
+        << size << ": " << refused.err;
+  }
+  EXPECT_FALSE(fs::exists(file("r.png")));
+
   const ProgramRun demo = run("demo --size 256 -o " + file("demo").string());
   ASSERT_EQ(demo.exit_code, 0) << demo.err;
   EXPECT_NE(demo.out.find("| 8 | flat |"), std::string::npos) << demo.out;

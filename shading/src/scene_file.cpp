@@ -125,8 +125,8 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
     cr.vector("target", scene.camera.target);
     cr.vector("up", scene.camera.up);
     cr.number("fov_y_degrees", scene.camera.fov_y_degrees, 1e-3, 179);
-    cr.integer("width", scene.camera.width, 1, 16384);
-    cr.integer("height", scene.camera.height, 1, 16384);
+    cr.integer("width", scene.camera.width, 1, max_image_side);
+    cr.integer("height", scene.camera.height, 1, max_image_side);
     cr.number("near", scene.camera.near, 1e-9, 1e30);
     cr.number("far", scene.camera.far, 1e-9, 1e30);
     if (!(scene.camera.far > scene.camera.near)) cr.fail("camera.far", "must exceed camera.near");

@@ -28,13 +28,16 @@ inline io::NormalsRequest render_normals_request() {
 
 using Rgba = std::array<double, 4>;
 
+// The largest image side, in pixels: at 16384 x 16384 the colour buffer alone takes 1 GiB.
+constexpr int max_image_side = 16384;
+
 struct Camera {
   Vec3d eye{0, 0, 3};
   Vec3d target{0, 0, 0};
   Vec3d up{0, 1, 0};
-  double fov_y_degrees = 45;  // vertical field of view, in (0, 180)
-  int width = 512, height = 512;
-  double near = 0.1, far = 100;  // clip planes, 0 < near < far
+  double fov_y_degrees = 45;      // vertical field of view, in (0, 180)
+  int width = 512, height = 512;  // pixels, each in [1, max_image_side]
+  double near = 0.1, far = 100;   // clip planes, 0 < near < far
 };
 
 enum class LightSpace { world, eye };  // eye: fixed to the camera (a headlight), as set under an identity modelview
