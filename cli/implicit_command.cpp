@@ -97,13 +97,16 @@ int run_implicit(const ImplicitOptions& options) {
     }
   }();
 
+  const std::string name = options.shape_file.empty() ? "implicit " + options.shape : options.shape_file;
+  if (options.single_precision)
+    if (const std::string why = implicit::float_unevaluable_reason(shape); !why.empty())
+      throw std::invalid_argument(name + ": --float: " + why);
   auto start = std::chrono::steady_clock::now();
   const PolygonMesh mesh = [&] {
     try {
       return polygonized(shape, options.facet_size, options.time_limit);
     } catch (const std::invalid_argument& e) {  // a shape refused: say which
-      throw std::invalid_argument((options.shape_file.empty() ? "implicit " + options.shape : options.shape_file) +
-                                  ": " + e.what());
+      throw std::invalid_argument(name + ": " + e.what());
     }
   }();
   const double mesh_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -883,14 +883,26 @@ TEST_F(Cli, ImplicitRefusesWhatItCannotFinish) {
         {R"({"double_cone": {"angle": 30}})",
          "the surface is not bounded (a plane or a cone reaches infinity): intersect it with a bounded shape"},
         {R"({"transform": {"scale": 1e200, "shape": {"sphere": {}}}})",
-         "the shape's size or position lies beyond 1e+-100 (Mesh_3 squares its coordinates): rescale it"},
+         "the shape's size or position lies beyond 1e+-100 (its function squares coordinates): rescale it"},
         {R"({"transform": {"scale": 1e-200, "shape": {"sphere": {}}}})",
-         "the shape's size or position lies beyond 1e+-100 (Mesh_3 squares its coordinates): rescale it"}}) {
+         "the shape's size or position lies beyond 1e+-100 (its function squares coordinates): rescale it"}}) {
     const fs::path shape = write("shape.json", text);
     const ProgramRun r = run("implicit --shape-file " + shape.string() + " -o " + file("s.ply").string());
     EXPECT_EQ(r.exit_code, 1) << text;
     EXPECT_EQ(r.err, "error: " + shape.string() + ": " + why + "\n");
   }
+  // In float, squares leave the range far sooner: every normal of a sphere of radius 1e20 or 1e-25 was the
+  // singular zero; refused beyond 1e+-12 (a sphere of 1e-30 is fine in double).
+  for (const char* radius : {"1e13", "1e-13"}) {
+    const ProgramRun r =
+        run(std::string("implicit sphere --float --param r=") + radius + " -o " + file("f.ply").string());
+    EXPECT_EQ(r.exit_code, 1) << radius;
+    EXPECT_EQ(r.err,
+              "error: implicit sphere: --float: the shape's size or position lies beyond 1e+-12, where "
+              "float's squares overflow or vanish: rescale it or evaluate in double\n");
+  }
+  EXPECT_FALSE(fs::exists(file("f.ply")));
+  EXPECT_EQ(run("implicit sphere --float --param r=1e11 -q -o " + file("f.ply").string()).exit_code, 0);
   // A bounded piece of a plane is fine.
   EXPECT_EQ(run("implicit --shape-file " +
                 write("piece.json", R"({"intersection": [{"plane": {}}, {"box": {"a": 0.5, "b": 0.5, "c": 0.5}}]})")

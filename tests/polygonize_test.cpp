@@ -40,6 +40,31 @@ TEST(Polygonize, VerticesLieOnTheSurfaceAndTheMeshIsClosedAndOutward) {
   EXPECT_NEAR(signed_volume(sphere), 4 * std::numbers::pi / 3, 0.05 * 4 * std::numbers::pi / 3);
 }
 
+// Mesh_3 meshes the shape scaled to unit size: a sphere of radius 1e-17 was refined until the time budget
+// ran out and one of 1e-30 gave no facet (an empty mesh). The same mesh at every power-of-two scale, scaled.
+TEST(Polygonize, AnyScaleGivesTheUnitMeshScaled) {
+  const auto sphere = [](double radius) { return ImplicitShape(ImplicitNode{NodeKind::sphere, {radius}, {}}); };
+  const PolygonMesh unit = polygonize(sphere(1));
+  ASSERT_GT(unit.face_count(), 100u);
+  for (const int exponent : {-330, -100, -57, -1, 1, 57, 330}) {
+    const double scale = std::ldexp(1.0, exponent);
+    const PolygonMesh mesh = polygonize(sphere(scale));
+    ASSERT_EQ(mesh.face_indices, unit.face_indices) << exponent;
+    ASSERT_EQ(mesh.vertex_count(), unit.vertex_count()) << exponent;
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      ASSERT_EQ(mesh.positions[v].x, scale * unit.positions[v].x) << exponent;
+      ASSERT_EQ(mesh.positions[v].y, scale * unit.positions[v].y) << exponent;
+      ASSERT_EQ(mesh.positions[v].z, scale * unit.positions[v].z) << exponent;
+    }
+  }
+  for (const double radius : {1e-90, 1e-30, 1e-17, 1e17, 1e90}) {
+    const PolygonMesh mesh = polygonize(sphere(radius));
+    EXPECT_GT(mesh.face_count(), 400u) << radius;
+    for (const Vec3d& p : mesh.positions) ASSERT_NEAR(length(p) / radius, 1, 1e-5) << radius;
+    EXPECT_TRUE(closed_and_consistent(mesh)) << radius;
+  }
+}
+
 TEST(Polygonize, EveryComponentIsMeshed) {
   // Two unit spheres 4 apart: CGAL 5.5 alone seeds one; the seed grid finds both.
   const ImplicitShape pair(ImplicitNode{

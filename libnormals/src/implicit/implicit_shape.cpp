@@ -440,15 +440,31 @@ const std::vector<NamedShape>& named_shapes() {
 
 }  // namespace
 
-std::string unpolygonizable_reason(const ImplicitShape& shape) {
-  if (!shape.is_bounded())
-    return "the surface is not bounded (a plane or a cone reaches infinity): intersect it with a bounded shape";
+namespace {
+
+// Whether a bounded shape's bounds and feature size lie within [1 / limit, limit].
+bool within(const ImplicitShape& shape, double limit) {
   const Bounds b = shape.bounds();
   const double extent = max_abs_component(b.high - b.low);
   const double reach = std::max(max_abs_component(b.low), max_abs_component(b.high));
-  // Mesh_3 squares coordinates and distances: beyond these they overflow or vanish in double.
-  if (!(reach <= 1e100) || !(extent >= 1e-100) || !(shape.feature_size() >= 1e-100))
-    return "the shape's size or position lies beyond 1e+-100 (Mesh_3 squares its coordinates): rescale it";
+  return reach <= limit && extent >= 1 / limit && shape.feature_size() >= 1 / limit;
+}
+
+}  // namespace
+
+std::string unpolygonizable_reason(const ImplicitShape& shape) {
+  if (!shape.is_bounded())
+    return "the surface is not bounded (a plane or a cone reaches infinity): intersect it with a bounded shape";
+  // The shape's functions square coordinates and distances: beyond these they overflow or vanish in double.
+  if (!within(shape, 1e100))
+    return "the shape's size or position lies beyond 1e+-100 (its function squares coordinates): rescale it";
+  return {};
+}
+
+std::string float_unevaluable_reason(const ImplicitShape& shape) {
+  if (shape.is_bounded() && !within(shape, 1e12))
+    return "the shape's size or position lies beyond 1e+-12, where float's squares overflow or vanish: rescale it "
+           "or evaluate in double";
   return {};
 }
 

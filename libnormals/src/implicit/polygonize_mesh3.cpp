@@ -53,10 +53,25 @@ using Triangulation = CGAL::Mesh_triangulation_3<SeededDomain, CGAL::Default, CG
 using Complex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation>;
 using Criteria = CGAL::Mesh_criteria_3<Triangulation>;
 
-// Grid vertices inside (f < 0), grouped into 6-connected regions; each region gives up to 16 segments from an
-// inside vertex to an outside neighbour, spread over its boundary.
-std::vector<std::pair<Point, Point>> seed_segments(const ImplicitShape& shape, int n) {
+// Mesh_3 is not free of scale (a sphere of radius 1e-17 was refined until the time budget ran out, one of
+// 1e-30 gave no facet at all, one of 1e90 took 17x as long as at radius 1): it meshes the shape scaled by a
+// power of two to unit size, `f(scale p)`, and the points are scaled back. Exact, so a shape meshes the same at
+// every power-of-two scale; 1 for a shape of unit size.
+struct UnitFrame {
+  double scale = 1;
+  Bounds bounds;  // the shape's, divided by scale
+};
+
+UnitFrame unit_frame_of(const ImplicitShape& shape) {
   const Bounds b = shape.bounds();
+  const double scale = std::ldexp(1.0, std::ilogb(max_abs_component(b.high - b.low)) - 1);
+  return {scale, {(1 / scale) * b.low, (1 / scale) * b.high}};
+}
+
+// Grid vertices inside (f < 0), grouped into 6-connected regions; each region gives up to 16 segments from an
+// inside vertex to an outside neighbour, spread over its boundary. In the unit frame.
+std::vector<std::pair<Point, Point>> seed_segments(const ImplicitShape& shape, const UnitFrame& frame, int n) {
+  const Bounds b = frame.bounds;
   const Vec3d step = (1.0 / n) * (b.high - b.low);
   const auto at = [&](int i, int j, int k) {
     return Vec3d{b.low.x + i * step.x, b.low.y + j * step.y, b.low.z + k * step.z};
@@ -66,7 +81,7 @@ std::vector<std::pair<Point, Point>> seed_segments(const ImplicitShape& shape, i
   std::vector<double> value(static_cast<std::size_t>(m) * m * m);
   for (int k = 0; k < m; ++k)
     for (int j = 0; j < m; ++j)
-      for (int i = 0; i < m; ++i) value[id(i, j, k)] = shape.evaluate(at(i, j, k));
+      for (int i = 0; i < m; ++i) value[id(i, j, k)] = shape.evaluate(frame.scale * at(i, j, k));
   std::vector<int> region(value.size(), -1);
   std::vector<std::pair<Point, Point>> seeds;
   const int offsets[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -107,11 +122,13 @@ std::vector<std::pair<Point, Point>> seed_segments(const ImplicitShape& shape, i
 
 PolygonMesh polygonize(const ImplicitShape& shape, const PolygonizeOptions& options) {
   if (const std::string why = unpolygonizable_reason(shape); !why.empty()) throw std::invalid_argument(why);
-  std::vector<std::pair<Point, Point>> seeds = seed_segments(shape, std::max(4, options.seed_grid));
+  const UnitFrame frame = unit_frame_of(shape);
+  std::vector<std::pair<Point, Point>> seeds = seed_segments(shape, frame, std::max(4, options.seed_grid));
   if (seeds.empty())
     throw std::runtime_error("polygonize: no surface inside the shape's bounds (f never changes sign)");
-  const Bounds b = shape.bounds();
-  const Function f = [&shape](const Point& p) { return shape.evaluate(Vec3d{p.x(), p.y(), p.z()}); };
+  const Bounds b = frame.bounds;
+  const double scale = frame.scale;
+  const Function f = [&shape, scale](const Point& p) { return shape.evaluate(scale * Vec3d{p.x(), p.y(), p.z()}); };
   const CGAL::Bbox_3 box(b.low.x, b.low.y, b.low.z, b.high.x, b.high.y, b.high.z);
   namespace params = CGAL::parameters;
   // CGAL 5.5's Mesh_3 takes Boost.Parameter keywords (name = value).
@@ -121,8 +138,8 @@ PolygonMesh polygonize(const ImplicitShape& shape, const PolygonizeOptions& opti
   const double size = options.facet_size > 0 ? options.facet_size : shape.feature_size() / 3;
   const double distance = options.facet_distance > 0 ? options.facet_distance : size / 20;
   // Facet criteria only: the cells are not refined (nothing asks for a volume mesh).
-  const Criteria criteria(params::facet_angle = options.facet_angle, params::facet_size = size,
-                          params::facet_distance = distance);
+  const Criteria criteria(params::facet_angle = options.facet_angle, params::facet_size = size / scale,
+                          params::facet_distance = distance / scale);
   const Complex complex = CGAL::make_mesh_3<Complex>(domain, criteria, params::no_perturb(), params::no_exude(),
                                                      params::no_odt(), params::no_lloyd(), params::manifold());
 
@@ -133,13 +150,15 @@ PolygonMesh polygonize(const ImplicitShape& shape, const PolygonizeOptions& opti
   for (const auto v : surface.vertices()) {
     index[v.idx()] = static_cast<Index>(mesh.positions.size());
     const Point& p = surface.point(v);
-    mesh.positions.push_back({p.x(), p.y(), p.z()});
+    mesh.positions.push_back(scale * Vec3d{p.x(), p.y(), p.z()});
   }
   for (const auto face : surface.faces()) {
     std::vector<Index> corners;
     for (const auto v : CGAL::vertices_around_face(surface.halfedge(face), surface)) corners.push_back(index[v.idx()]);
     mesh.add_face(corners);
   }
+  if (mesh.face_count() == 0)  // Mesh_3 found the seeds' crossings but could not start from them
+    throw std::runtime_error("polygonize: Mesh_3 made no facet of the surface (is it thinner than the facet size?)");
   // Outward: f increases along the outside; turn every face whose normal points into f < 0.
   std::size_t inward = 0;
   for (std::size_t fi = 0; fi < mesh.face_count(); ++fi) {

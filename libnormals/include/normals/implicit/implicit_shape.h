@@ -55,6 +55,11 @@ class ImplicitShape;
 // overflow or vanish. polygonize refuses such shapes with this reason rather than run without end.
 std::string unpolygonizable_reason(const ImplicitShape& shape);
 
+// Why a shape's gradients cannot be evaluated in float (empty when they can): coordinates or sizes beyond
+// 1e+-12, where float's squares (and a shape's higher powers) overflow or vanish and every normal would be
+// the singular zero (a sphere of radius 1e20 or 1e-25) or flagged (1e-22).
+std::string float_unevaluable_reason(const ImplicitShape& shape);
+
 class ImplicitShape {
  public:
   explicit ImplicitShape(ImplicitNode root);
