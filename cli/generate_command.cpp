@@ -1,5 +1,7 @@
 // `normals generate SURFACE -o OUT`: a tessellated analytic surface, with its exact normals on request.
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,21 @@ io::NormalsAttribute exact_normals(const surfaces::TessellatedSurface& t) {
   return io::deduplicate_corner_normals(t.corner_normals);
 }
 
+// Positions rounded to float, refused where float cannot hold the surface: a coordinate past float's range
+// (a sphere of radius 1e39 was written with infinite ones) or a surface so small that its coordinates fall
+// among float's subnormals, which lose precision down to zero (radius 1e-46: every vertex at the origin).
+void round_to_float(std::vector<Vec3d>& positions) {
+  const BoundingBox box = bounding_box(positions);
+  const double reach = std::max(max_abs_component(box.low), max_abs_component(box.high));
+  const double extent = max_abs_component(box.high - box.low);
+  constexpr double smallest = std::numeric_limits<float>::min() / std::numeric_limits<float>::epsilon();
+  if (!(reach <= std::numeric_limits<float>::max()) || !(extent >= smallest))
+    throw CLI::ValidationError("--float-positions",
+                               "the surface's size or position lies beyond float's range "
+                               "(about 1e-31 to 3e38): rescale it or write double positions");
+  for (Vec3d& p : positions) p = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+}
+
 int run_generate(const GenerateOptions& options) {
   const auto kind = surfaces::parse_tessellation(options.tessellation);
   if (!kind) throw CLI::ValidationError("--tessellation", "unknown tessellation '" + options.tessellation + "'");
@@ -49,8 +66,7 @@ int run_generate(const GenerateOptions& options) {
   }();
   surfaces::TessellatedSurface t = surfaces::tessellate(
       *surface, {.kind = *kind, .resolution = options.resolution, .jitter = options.jitter, .seed = options.seed});
-  if (options.float_positions)
-    for (Vec3d& p : t.mesh.positions) p = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+  if (options.float_positions) round_to_float(t.mesh.positions);
   const io::MeshFile file = io::make_mesh_file(t.mesh, *format);
   io::write_mesh_file(options.output, file, *format, options.exact_normals ? exact_normals(t) : io::NormalsAttribute{});
   if (!options.quiet)

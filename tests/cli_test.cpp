@@ -483,7 +483,25 @@ TEST_F(Cli, GenerateWritesTheTessellationWithExactNormalsOnRequest) {
   EXPECT_EQ(run("generate torus --param r=nan -o " + file("x.obj").string()).exit_code, 2);
   EXPECT_EQ(run("generate torus --jitter nan -o " + file("x.obj").string()).exit_code, 2);
   EXPECT_EQ(run("generate torus --tessellation ico -o " + file("x.obj").string()).exit_code, 1);
+  // Float positions where float holds the surface: radius 1e39 was written with infinite coordinates and 1e-46
+  // with every vertex at the origin.
+  for (const char* radius : {"1e39", "1e-46"}) {
+    const ProgramRun out_of_range =
+        run(std::string("generate sphere --float-positions --param r=") + radius + " -o " + file("x.ply").string());
+    EXPECT_EQ(out_of_range.exit_code, 2) << radius;
+    EXPECT_EQ(out_of_range.err,
+              "error: --float-positions: the surface's size or position lies beyond float's range (about 1e-31 to "
+              "3e38): rescale it or write double positions\nRun with --help for usage.\n");
+  }
   EXPECT_EQ(listing(), (std::vector<std::string>{"c.obj", "plain.obj", "torus.ply"}));
+  for (const auto& [text, radius] : {std::pair{"1e38", 1e38}, std::pair{"1e-30", 1e-30}}) {
+    ASSERT_EQ(
+        run(std::string("generate sphere --float-positions -q --param r=") + text + " -o " + file("f.ply").string())
+            .exit_code,
+        0);
+    const io::MeshFile sphere = io::read_mesh_file(file("f.ply").string());
+    for (const Vec3d& p : sphere.mesh().positions) ASSERT_NEAR(length(p) / radius, 1, 1e-6) << radius;
+  }
 }
 
 TEST_F(Cli, CompareTwoFilesAndAFileAgainstAMethod) {
