@@ -1,7 +1,5 @@
 // `normals generate SURFACE -o OUT`: a tessellated analytic surface, with its exact normals on request.
-#include <cmath>
 #include <cstdio>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,11 +36,7 @@ io::NormalsAttribute exact_normals(const surfaces::TessellatedSurface& t) {
 // (a sphere of radius 1e39 was written with infinite ones) or a surface so small that its coordinates fall
 // among float's subnormals, which lose precision down to zero (radius 1e-46: every vertex at the origin).
 void round_to_float(std::vector<Vec3d>& positions) {
-  const BoundingBox box = bounding_box(positions);
-  const double reach = std::max(max_abs_component(box.low), max_abs_component(box.high));
-  const double extent = max_abs_component(box.high - box.low);
-  constexpr double smallest = std::numeric_limits<float>::min() / std::numeric_limits<float>::epsilon();
-  if (!(reach <= std::numeric_limits<float>::max()) || !(extent >= smallest))
+  if (!float_holds(bounding_box(positions)))
     throw CLI::ValidationError("--float-positions",
                                "the surface's size or position lies beyond float's range "
                                "(about 1e-31 to 3e38): rescale it or write double positions");

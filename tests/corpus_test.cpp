@@ -468,11 +468,9 @@ TEST(Conversions, EveryFormatWritesGltf) {
     const FileNormals normals = compute_file_normals(file, {});
     for (const FileFormat format : {FileFormat::gltf, FileFormat::glb}) {
       const fs::path out = folder / (std::string("out.") + std::string(to_string(format)));
-      fs::remove(out);            // the last file's
-      bool beyond_float = false;  // OFF files with coordinates near the double range
-      for (const Vec3d& p : file.mesh().positions)
-        beyond_float = beyond_float || !std::isfinite(static_cast<float>(p.x)) ||
-                       !std::isfinite(static_cast<float>(p.y)) || !std::isfinite(static_cast<float>(p.z));
+      fs::remove(out);  // the last file's
+      // OFF files with coordinates near the double range, meshes scaled far below float's precision
+      const bool beyond_float = !float_holds(bounding_box(file.mesh().positions));
       if (beyond_float) {
         try {
           write_mesh_file(out.string(), file, format, normals.normals);

@@ -236,5 +236,35 @@ TEST(HostileInput, WeldingCoordinatesNearTheDoubleRangeWorks) {
   for (const Vec3d& n : result.normals.values) EXPECT_TRUE(is_finite(n));
 }
 
+// glTF holds positions as floats: a mesh too large for them, or too small (its coordinates among float's
+// subnormals: a triangle 1e-46 across was written as a point, exit 0), is refused and nothing is written.
+TEST(HostileInput, GltfRefusesPositionsFloatCannotHold) {
+  EXPECT_TRUE(float_holds(BoundingBox{}));
+  EXPECT_TRUE(float_holds(BoundingBox{{1e-50, 0, 0}, {1e-50, 0, 0}}));  // one point: no extent to lose
+  EXPECT_TRUE(float_holds(BoundingBox{{0, 0, 0}, {1e-31, 0, 0}}));
+  EXPECT_FALSE(float_holds(BoundingBox{{0, 0, 0}, {9e-32, 0, 0}}));
+  EXPECT_TRUE(float_holds(BoundingBox{{-3.4e38, 0, 0}, {0, 0, 0}}));
+  EXPECT_FALSE(float_holds(BoundingBox{{-3.5e38, 0, 0}, {0, 0, 0}}));
+  for (const auto& [size, message] :
+       {std::pair{1e-46,
+                  "glTF stores positions as floats: this mesh is smaller than they can hold (about 1e-31 "
+                  "across): rescale it"},
+        std::pair{1e39, "glTF stores positions as floats: a vertex at (1e+39, 0, 0) is beyond their range"}}) {
+    PolygonMesh mesh;
+    mesh.positions = {{0, 0, 0}, {size, 0, 0}, {0, size, 0}};
+    mesh.add_face({0, 1, 2});
+    const io::MeshFile file = io::make_mesh_file(mesh, io::FileFormat::obj);
+    const io::FileNormals normals = io::compute_file_normals(file, {});
+    const fs::path out = scratch("tiny.gltf");
+    try {
+      io::write_mesh_file(out.string(), file, io::FileFormat::gltf, normals.normals);
+      ADD_FAILURE() << "written: " << size;
+    } catch (const io::IoError& e) {
+      EXPECT_EQ(std::string(e.what()), out.string() + ": " + message);
+    }
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 }  // namespace
 }  // namespace normals

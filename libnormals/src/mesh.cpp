@@ -37,6 +37,14 @@ BoundingBox bounding_box(std::span<const Vec3d> positions) {
   return box;
 }
 
+bool float_holds(const BoundingBox& box) {
+  if (box.empty()) return true;
+  const double reach = std::max(max_abs_component(box.low), max_abs_component(box.high));
+  const double extent = max_abs_component(box.high - box.low);
+  constexpr double smallest = std::numeric_limits<float>::min() / std::numeric_limits<float>::epsilon();
+  return reach <= std::numeric_limits<float>::max() && (extent == 0 || extent >= smallest);
+}
+
 namespace {
 
 // Whether faces [begin, end) have offsets that never decrease and stay within the corner count, and every

@@ -37,6 +37,12 @@ struct BoundingBox {
 // The box of the finite positions (empty when there is none).
 BoundingBox bounding_box(std::span<const Vec3d> positions);
 
+// Whether float coordinates hold a mesh in this box to float's precision: none past float's largest, and an
+// extent of at least float's smallest normal over its epsilon (about 1e-31), below which the coordinates fall
+// among the subnormals and lose precision, down to zero (a triangle 1e-46 across becomes a point). True for an
+// empty box or a single point.
+bool float_holds(const BoundingBox& box);
+
 // Owning mesh, double positions.
 struct PolygonMesh {
   std::vector<Vec3d> positions;

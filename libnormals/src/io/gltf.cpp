@@ -1131,6 +1131,10 @@ int position_accessor(tinygltf::Model& model, const std::vector<Vec3d>& position
     }
     throw GltfWriteError("glTF stores positions as floats: a vertex at " + where + ") is beyond their range");
   }
+  if (!float_holds(bounding_box(positions)))
+    throw GltfWriteError(
+        "glTF stores positions as floats: this mesh is smaller than they can hold (about 1e-31 "
+        "across): rescale it");
   return vec3_accessor(model, floats);
 }
 
