@@ -48,9 +48,7 @@ io::FileFormat output_format(const ComputeOptions& options, const std::string& o
                                                    : "cannot tell the output format from '" + output +
                                                          "' (use .obj, .ply, .gltf or .glb, or --format)");
   }
-  if (!io::can_write_normals(*format))
-    throw CLI::ValidationError(
-        "-o", std::string(io::to_string(*format)) + " cannot carry vertex normals: write .obj or .ply");
+  if (!io::can_write_normals(*format)) throw CLI::ValidationError("-o", io::cannot_write_normals_message(*format));
   return *format;
 }
 

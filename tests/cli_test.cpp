@@ -153,7 +153,8 @@ TEST_F(Cli, OutputThatCannotCarryNormals) {
   const fs::path in = write("in.obj", triangle_pair);
   const ProgramRun r = run("compute " + in.string() + " -o " + file("out.stl").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err.substr(0, r.err.find('\n')), "error: -o: stl cannot carry vertex normals: write .obj or .ply");
+  EXPECT_EQ(r.err.substr(0, r.err.find('\n')),
+            "error: -o: stl cannot carry vertex normals: write .obj, .ply, .gltf or .glb");
   const ProgramRun unknown = run("compute " + in.string() + " -o " + file("out.xyz").string());
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_EQ(listing(), (std::vector<std::string>{"in.obj"}));

@@ -67,6 +67,19 @@ std::string formats_help() {
          "; off and stl cannot carry vertex normals.";
 }
 
+std::string cannot_write_normals_message(FileFormat format) {
+  std::vector<std::string_view> writable;
+  for (const FileFormat f : all_file_formats())
+    if (can_write_normals(f)) writable.push_back(to_string(f));
+  std::string message(to_string(format));
+  message += " cannot carry vertex normals: write ";
+  for (std::size_t i = 0; i < writable.size(); ++i) {  // piece by piece: GCC 12 warns falsely on "." + string
+    message += i == 0 ? "." : i + 1 == writable.size() ? " or ." : ", .";
+    message += writable[i];
+  }
+  return message;
+}
+
 std::optional<FileFormat> format_from_extension(std::string_view path) {
   const std::size_t dot = path.rfind('.');
   if (dot == std::string_view::npos || path.find('/', dot) != std::string_view::npos) return std::nullopt;
@@ -437,13 +450,12 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
     case FileFormat::off:
     case FileFormat::stl: break;
   }
-  throw IoError("", 0, -1, std::string(to_string(format)) + " output cannot carry vertex normals (write .obj or .ply)");
+  throw IoError("", 0, -1, cannot_write_normals_message(format));
 }
 
 void write_mesh_file(const std::string& path, const MeshFile& file, FileFormat format, const NormalsAttribute& normals,
                      const WriteOptions& options) {
-  if (!can_write_normals(format))
-    throw IoError(path, 0, -1, std::string(to_string(format)) + " cannot carry vertex normals (write .obj or .ply)");
+  if (!can_write_normals(format)) throw IoError(path, 0, -1, cannot_write_normals_message(format));
   WriteOptions here = options;
   const std::filesystem::path output(path);
   if (here.target_directory.empty() && path != "-") {

@@ -30,6 +30,9 @@ bool can_write_normals(FileFormat format);
 bool can_write_normal_errors(FileFormat format);
 // Which formats are read and which written, in one sentence for help texts.
 std::string formats_help();
+// Why a format that cannot carry vertex normals is refused as an output, naming the ones that can:
+// "stl cannot carry vertex normals: write .obj, .ply, .gltf or .glb".
+std::string cannot_write_normals_message(FileFormat format);
 
 // A file as read: the format's document, which keeps what the format carries beyond the mesh.
 struct MeshFile {
