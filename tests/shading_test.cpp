@@ -423,6 +423,39 @@ TEST(Shading, SceneFilesReportTheFieldThatIsWrong) {
       error(R"({"shading": {"weighting": "cubic"}})"),
       "s.json: shading.weighting: unknown method 'cubic' (known: uniform, area, angle, max, quadric, jet, auto), or "
       "exact");
+  // Within what GL's float lighting can square (a sphere of radius 1e20 seen from 3e20 got its ambient term
+  // alone), and no zero directions (a directional light of direction 0 lit nothing).
+  const std::string range = "coordinates must lie within 1e+-15 (GL lights in float): rescale the scene";
+  EXPECT_EQ(error(R"({"camera": {"eye": [0, 0, 3e20], "near": 1e19, "far": 1e21}})"), "s.json: camera.eye: " + range);
+  EXPECT_EQ(error(R"({"camera": {"target": [-2e15, 0, 0]}})"), "s.json: camera.target: " + range);
+  EXPECT_EQ(error(R"({"lights": [{"position": [1e300, 1e300, 1e300, 1]}]})"), "s.json: lights[0].position: " + range);
+  EXPECT_EQ(error(R"({"lights": [{"position": [0, 0, 0, 0]}]})"), "s.json: lights[0].position: the direction is zero");
+  EXPECT_EQ(error(R"({"lights": [{"spot_direction": [0, 0, 0], "spot_cutoff": 10}]})"),
+            "s.json: lights[0].spot_direction: the direction is zero");
+  EXPECT_EQ(error(R"({"objects": [{"surface": {"name": "sphere"}, "transform": {"translate": [0, 1e16, 0]}}]})"),
+            "s.json: objects[0].transform.translate: " + range);
+  for (const char* scale : {"[1e-16, 1, 1]", "[1, -1e16, 1]"})
+    EXPECT_EQ(
+        error(std::string(R"({"objects": [{"surface": {"name": "sphere"}, "transform": {"scale": )") + scale + "}}]}"),
+        "s.json: objects[0].transform.scale: each component's size must lie in [1e-15, 1e15] (GL lights in "
+        "float): for a mesh in other units, fit it to the unit sphere (fit_to_unit_sphere)")
+        << scale;
+  EXPECT_NO_THROW(parse_scene(R"({"camera": {"eye": [0, 0, 1e15], "near": 1e14, "far": 2e15},
+                                  "lights": [{"position": [-1e15, 0, 1e-300, 1], "spot_direction": [1e-300, 0, 0]}],
+                                  "objects": [{"surface": {"name": "sphere"},
+                                               "transform": {"scale": [1e15, -1e-15, 1]}}]})",
+                              "s.json", "."));
+  // What a mesh brings is checked where it is drawn: in the scene's units, or fitted.
+  Scene far_sphere;
+  far_sphere.objects.push_back({});
+  far_sphere.objects[0].source.surface = "sphere";
+  far_sphere.objects[0].source.parameters = {{"r", 1e16}};
+  EXPECT_EQ(testing::error_message([&] { prepare_objects(far_sphere, make_plan(far_sphere)); }),
+            "the surface sphere: drawn in the scene's units it reaches 1e+16, beyond the 1e+-15 GL's float lighting "
+            "can square: scale it in its transform, or fit it to the unit sphere (fit_to_unit_sphere)");
+  far_sphere.objects[0].fit_to_unit_sphere = true;
+  EXPECT_EQ(prepare_objects(far_sphere, make_plan(far_sphere)).size(), 1u);
+
   // Defaults follow GL: light 0 white, light 1 dark, global ambient 0.2.
   const Scene s = parse_scene(R"({"lights": [{}, {}]})", "s.json", ".");
   EXPECT_EQ(s.lights[0].diffuse, (Rgba{1, 1, 1, 1}));

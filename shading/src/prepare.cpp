@@ -2,6 +2,7 @@
 // view and its edge lines, and nothing more.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "normals/angular_error.h"
@@ -239,6 +240,27 @@ void add_status_marks(const PolygonMesh& mesh, const Placement& placement, const
   }
 }
 
+// An object drawn in the scene's units must lie within max_scene_coordinate there, where GL lights it in
+// float (the scene file bounds the camera, the lights and the transforms; this, what a mesh brings).
+void check_in_scene_range(const Matrix4& model, const PolygonMesh& mesh, const SceneObject& object) {
+  const BoundingBox box = bounding_box(mesh.positions);
+  if (box.empty()) return;
+  double reach = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3d p{corner & 1 ? box.high.x : box.low.x, corner & 2 ? box.high.y : box.low.y,
+                  corner & 4 ? box.high.z : box.low.z};
+    reach = std::max(reach, max_abs_component(transform_point(model, p)));
+  }
+  if (reach <= max_scene_coordinate) return;
+  const std::string name =
+      object.source.mesh_path.empty() ? "the surface " + object.source.surface : object.source.mesh_path;
+  char where[32];
+  std::snprintf(where, sizeof where, "%.3g", reach);
+  throw std::invalid_argument(name + ": drawn in the scene's units it reaches " + where +
+                              ", beyond the 1e+-15 GL's float lighting can square: scale it in its transform, "
+                              "or fit it to the unit sphere (fit_to_unit_sphere)");
+}
+
 // What one object needs between reading it and drawing it.
 struct PreparedObject {
   Geometry geometry;
@@ -268,8 +290,11 @@ PreparedObject prepare_object(const Scene& scene, const EffectPlan& plan, const 
   p.corner_normals = normals_per_corner(plan, p.geometry, requested, name, counts);
 
   DrawableObject& d = p.drawable;
-  if (object.fit_to_unit_sphere) p.placement = unit_sphere_placement(mesh);
   d.model = object.transform.matrix();
+  if (object.fit_to_unit_sphere)
+    p.placement = unit_sphere_placement(mesh);
+  else
+    check_in_scene_range(d.model, mesh, object);
   d.front = object.front;
   d.back = object.back;
   for (const NormalStatus s : requested.details.vertex_status) {  // whenever the details were computed

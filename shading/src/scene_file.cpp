@@ -22,11 +22,26 @@ void read_material(Reader& r, Material& m) {
   r.number("shininess", m.shininess, 0, 128);
 }
 
+// A point or direction of the scene, within max_scene_coordinate.
+void bounded_vector(Reader& r, const std::string& key, Vec3d& out) {
+  r.vector(key, out);
+  if (!(max_abs_component(out) <= max_scene_coordinate))
+    r.fail(r.field(key), "coordinates must lie within 1e+-15 (GL lights in float): rescale the scene");
+}
+
+void nonzero_direction(Reader& r, const std::string& key, Vec3d direction) {
+  if (direction.x == 0 && direction.y == 0 && direction.z == 0) r.fail(r.field(key), "the direction is zero");
+}
+
 void read_light(Reader& r, Light& light) {
   if (r.find("position")) {
     std::array<double, 4> position{};
     r.numbers("position", position);
     if (position[3] != 0 && position[3] != 1) r.fail(r.field("position") + "[3]", "w must be 0 or 1");
+    const Vec3d xyz{position[0], position[1], position[2]};
+    if (!(max_abs_component(xyz) <= max_scene_coordinate))
+      r.fail(r.field("position"), "coordinates must lie within 1e+-15 (GL lights in float): rescale the scene");
+    if (position[3] == 0) nonzero_direction(r, "position", xyz);  // a directional light's direction
     light.position = position;
   }
   r.choice("space", light.space, {{"world", LightSpace::world}, {"eye", LightSpace::eye}});
@@ -35,7 +50,8 @@ void read_light(Reader& r, Light& light) {
   r.color("specular", light.specular);
   if (r.find("spot_direction")) {
     Vec3d direction{};
-    r.vector("spot_direction", direction);
+    bounded_vector(r, "spot_direction", direction);
+    nonzero_direction(r, "spot_direction", direction);
     light.spot_direction = direction;
   }
   r.number("spot_exponent", light.spot_exponent, 0, 128);
@@ -70,12 +86,16 @@ void read_object(Reader& r, SceneObject& o, const std::filesystem::path& base) {
   }
   if (const json* t = r.find("transform")) {
     Reader tr(r.file(), *t, r.field("transform"));
-    tr.vector("translate", o.transform.translate);
+    bounded_vector(tr, "translate", o.transform.translate);
     tr.vector("rotate_axis", o.transform.rotate_axis);
     tr.number("rotate_degrees", o.transform.rotate_degrees, -1e6, 1e6);
     tr.vector("scale", o.transform.scale);
-    if (o.transform.scale.x == 0 || o.transform.scale.y == 0 || o.transform.scale.z == 0)
-      tr.fail(tr.field("scale"), "no component may be zero");
+    for (const double s : {o.transform.scale.x, o.transform.scale.y, o.transform.scale.z})
+      if (!(std::fabs(s) >= 1 / max_scene_coordinate && std::fabs(s) <= max_scene_coordinate))
+        tr.fail(tr.field("scale"), s == 0
+                                       ? "no component may be zero"
+                                       : "each component's size must lie in [1e-15, 1e15] (GL lights in float): "
+                                         "for a mesh in other units, fit it to the unit sphere (fit_to_unit_sphere)");
     tr.done();
   }
   r.boolean("fit_to_unit_sphere", o.fit_to_unit_sphere);
@@ -121,8 +141,8 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
   Reader r(file, document, "");
   if (const json* c = r.find("camera")) {
     Reader cr(file, *c, "camera");
-    cr.vector("eye", scene.camera.eye);
-    cr.vector("target", scene.camera.target);
+    bounded_vector(cr, "eye", scene.camera.eye);
+    bounded_vector(cr, "target", scene.camera.target);
     cr.vector("up", scene.camera.up);
     cr.number("fov_y_degrees", scene.camera.fov_y_degrees, 1e-3, 179);
     cr.integer("width", scene.camera.width, 1, max_image_side);

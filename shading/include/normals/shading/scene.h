@@ -31,6 +31,13 @@ using Rgba = std::array<double, 4>;
 // The largest image side, in pixels: at 16384 x 16384 the colour buffer alone takes 1 GiB.
 constexpr int max_image_side = 16384;
 
+// The largest coordinate of a scene drawn in its own units (camera, lights, translations, the objects where
+// they are drawn) and the widest range of a transform's scale, [1 / max, max]: GL lights in float and squares
+// distances and eye-space normals (which a model scale of s lengthens by 1 / s), so beyond these the lighting
+// overflows (a sphere of radius 1e20 seen from 3e20 was lit by its ambient term alone). A mesh fitted to the
+// unit sphere is placed in double first and needs neither.
+constexpr double max_scene_coordinate = 1e15;
+
 struct Camera {
   Vec3d eye{0, 0, 3};
   Vec3d target{0, 0, 0};
