@@ -452,7 +452,7 @@ TEST(Conversions, GltfToObjToGltfKeepsPositionsTexcoordsAndMaterials) {
   write_mesh_file((folder / "quad.obj").string(), quad, FileFormat::obj, compute_file_normals(quad, {}).normals,
                   options);
   ASSERT_EQ(not_carried.size(), 1u);
-  EXPECT_TRUE(not_carried[0].starts_with("OBJ cannot carry the glTF's node transforms")) << not_carried[0];
+  EXPECT_TRUE(not_carried[0].starts_with("not converted to OBJ: the glTF's node transforms")) << not_carried[0];
   fs::remove_all(folder);
 }
 
@@ -515,7 +515,7 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   write_mesh_file((folder / "out.obj").string(), file, FileFormat::obj, compute_file_normals(file, {}).normals,
                   options);
   ASSERT_EQ(not_carried.size(), 1u);
-  EXPECT_EQ(not_carried[0], "OBJ cannot carry the PLY's vertex red, vertex green, vertex blue");
+  EXPECT_EQ(not_carried[0], "not converted to OBJ: the PLY's vertex red, vertex green, vertex blue");
   const ObjDocument obj = read_obj(read_file((folder / "out.obj").string()), "out.obj");
   EXPECT_EQ(obj.texcoord_count, 4u);
   const std::string text = read_file((folder / "out.obj").string());
@@ -528,7 +528,31 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   write_mesh_file((folder / "cube.ply").string(), cube, FileFormat::ply, compute_file_normals(cube, {}).normals,
                   options);
   ASSERT_EQ(not_carried.size(), 1u);
-  EXPECT_EQ(not_carried[0], "PLY cannot carry the OBJ's texture coordinates, materials");
+  EXPECT_EQ(not_carried[0], "not converted to PLY: the OBJ's texture coordinates, materials, objects and groups");
+
+  // An OBJ's vertex colours, lines and points (read from the first v of a run) were dropped without a word.
+  write_file_atomically((folder / "extras.obj").string(), [&](std::string& out, const Drain&) {
+    out += "mtllib m.mtl\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\nl 1 2\np 3\n";
+  });
+  const MeshFile extras = read_mesh_file((folder / "extras.obj").string());
+  const std::pair<FileFormat, const char*> expected[] = {
+      {FileFormat::ply, "not converted to PLY: the OBJ's vertex colours, lines, points"},
+      {FileFormat::gltf,
+       "not converted to glTF: the OBJ's vertex colours, lines, points, material properties (their names are kept)"}};
+  for (const auto& [format, line] : expected) {
+    not_carried.clear();
+    write_mesh_file((folder / (std::string("extras.") + std::string(to_string(format)))).string(), extras, format,
+                    compute_file_normals(extras, {}).normals, options);
+    ASSERT_EQ(not_carried.size(), 1u);
+    EXPECT_EQ(not_carried[0], line);
+  }
+  write_file_atomically((folder / "plain.obj").string(),
+                        [&](std::string& out, const Drain&) { out += "v 0 0 0 1\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"; });
+  not_carried.clear();
+  const MeshFile plain = read_mesh_file((folder / "plain.obj").string());
+  write_mesh_file((folder / "plain.gltf").string(), plain, FileFormat::gltf, compute_file_normals(plain, {}).normals,
+                  options);
+  EXPECT_TRUE(not_carried.empty()) << not_carried[0];  // x y z w is no colour, and nothing else is lost
   fs::remove_all(folder);
 }
 

@@ -360,14 +360,14 @@ MeshAttributes attributes_of(const MeshFile& file) {
 
 namespace {
 
-// A line for WriteOptions::not_carried: "TARGET cannot carry the SOURCE's a, b".
+// A line for WriteOptions::not_carried: "not converted to TARGET: the SOURCE's a, b".
 void report_lacking(const WriteOptions& options, FileFormat target, FileFormat source, const std::string& lacking) {
   if (!options.not_carried || lacking.empty()) return;
   const auto shown = [](FileFormat f) {  // as the formats' own documents write their names
     constexpr const char* names[] = {"OBJ", "PLY", "OFF", "STL", "glTF", "GLB"};
     return std::string(names[static_cast<int>(f)]);
   };
-  options.not_carried->push_back(shown(target) + " cannot carry the " + shown(source) + "'s " + lacking);
+  options.not_carried->push_back("not converted to " + shown(target) + ": the " + shown(source) + "'s " + lacking);
 }
 
 // The vertex properties and elements of a PLY beyond what a conversion keeps.
@@ -382,6 +382,42 @@ std::string ply_extras_lost(const PlyDocument& ply, bool keeps_texcoords) {
           (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index"));
       if (!kept) lost += (lost.empty() ? "" : ", ") + e.name + " " + p.name;
     }
+  return lost;
+}
+
+// What an OBJ carries that a PLY or glTF made from it does not: vertex colours (v x y z r g b: read from the
+// first line of each run of v, as exporters write them on all or none), lines, points, objects and groups, and
+// for glTF, whose materials keep only their names, the materials' properties (the .mtl).
+std::string obj_extras_lost(const ObjDocument& obj, bool gltf) {
+  bool colours = false, lines = false, points = false, groups = false, materials = false;
+  for (const ObjStatement& s : obj.statements) {
+    const std::string_view text = obj.text.substr(s.begin, s.end - s.begin);
+    if (s.kind == ObjStatementKind::vertex && !colours) {
+      for_each_statement(obj, s, [&](const ObjLine& line) {
+        if (line.line != s.line) return;  // the run's first only
+        TextScanner scan(line.content.substr(1));
+        double value = 0;
+        int numbers = 0;
+        while (numbers < 6 && scan.read_double(value)) ++numbers;
+        colours = numbers == 6;
+      });
+    } else if (s.kind == ObjStatementKind::other) {
+      lines = lines || text.starts_with("l ") || text.starts_with("l\t");
+      points = points || text.starts_with("p ") || text.starts_with("p\t");
+      groups = groups || text.starts_with("o ") || text.starts_with("g ") || text.starts_with("o\t") ||
+               text.starts_with("g\t");
+      materials = materials || text.starts_with("mtllib");
+    }
+  }
+  std::string lost;
+  const auto lose = [&](bool present, const char* what) {
+    if (present) lost += (lost.empty() ? "" : ", ") + std::string(what);
+  };
+  lose(colours, "vertex colours");
+  lose(lines, "lines");
+  lose(points, "points");
+  lose(groups, "objects and groups");
+  lose(gltf && materials, "material properties (their names are kept)");
   return lost;
 }
 
@@ -418,6 +454,10 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
   };
   lack(!a.texcoords.empty(), "texture coordinates");
   lack(!a.material_names.empty(), "materials");
+  if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
+    const std::string lost = obj_extras_lost(*obj, false);
+    lack(!lost.empty(), lost.c_str());
+  }
   if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
     lack(!gltf->texcoords.empty(), "texture coordinates");
     lack(!gltf->materials.empty(), "materials");
@@ -445,6 +485,8 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
                           out);
       if (const auto* ply = std::get_if<PlyDocument>(&file.document))
         report_lacking(options, format, file.format, ply_extras_lost(*ply, true));
+      if (const auto* obj = std::get_if<ObjDocument>(&file.document))
+        report_lacking(options, format, file.format, obj_extras_lost(*obj, true));
       return write_new_gltf(file.mesh(), normals, attributes_of(file), format == FileFormat::glb, out,
                             options.normal_errors);
     case FileFormat::off:

@@ -89,7 +89,8 @@ struct WriteOptions {
   // An OBJ written from a glTF names its material library so ("" : none); write_mesh_file sets it to the
   // output's name with .mtl and writes the library beside it.
   std::string material_library;
-  // When not null, receives one line naming what the output format cannot carry of the input, if anything.
+  // When not null, receives one line naming what of the input a conversion leaves out, if anything: what the
+  // output format cannot carry or this writer does not convert ("not converted to PLY: the OBJ's lines").
   std::vector<std::string>* not_carried = nullptr;
   // Empty, or per file vertex the estimated error of its normal in degrees (FileNormals::vertex_errors), written
   // as PLY's float vertex property normal_error or glTF's attribute _NORMAL_ERROR; other formats refuse it.
