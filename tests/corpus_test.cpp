@@ -516,6 +516,10 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
                   options);
   ASSERT_EQ(not_carried.size(), 1u);
   EXPECT_EQ(not_carried[0], "not converted to OBJ: the PLY's vertex red, vertex green, vertex blue");
+  not_carried.clear();  // glTF takes the colours (COLOR_0) and the texture coordinates: they were named anyway
+  write_mesh_file((folder / "out.gltf").string(), file, FileFormat::gltf, compute_file_normals(file, {}).normals,
+                  options);
+  EXPECT_TRUE(not_carried.empty()) << not_carried[0];
   const ObjDocument obj = read_obj(read_file((folder / "out.obj").string()), "out.obj");
   EXPECT_EQ(obj.texcoord_count, 4u);
   const std::string text = read_file((folder / "out.obj").string());

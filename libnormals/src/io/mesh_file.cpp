@@ -313,32 +313,40 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
   return a;
 }
 
-// PLY: texture coordinates (u v, s t, texture_u texture_v) and colours (red green blue [alpha], 8-bit or
-// float) of the vertex element, per corner.
-MeshAttributes ply_attributes(const PlyDocument& ply) {
-  MeshAttributes a;
+// The vertex element's columns a conversion takes: texture coordinates (u v, s t, texture_u texture_v) and
+// colours (red green blue [alpha], or r g b [a]); null where there is none.
+struct PlyColumns {
+  const PlyProperty *u = nullptr, *v = nullptr, *red = nullptr, *green = nullptr, *blue = nullptr, *alpha = nullptr;
+};
+
+PlyColumns ply_columns(const PlyDocument& ply) {
   const PlyElement* vertex = ply.find("vertex");
-  if (!vertex) return a;
+  if (!vertex) return {};
   const auto column = [&](std::initializer_list<const char*> names) -> const PlyProperty* {
     for (const char* name : names)
       if (const PlyProperty* p = vertex->find(name); p && !p->is_list && p->values.size() == vertex->count) return p;
     return nullptr;
   };
-  const PlyProperty* u = column({"u", "s", "texture_u"});
-  const PlyProperty* v = column({"v", "t", "texture_v"});
-  const PlyProperty* red = column({"red", "r"});
-  const PlyProperty* green = column({"green", "g"});
-  const PlyProperty* blue = column({"blue", "b"});
-  const PlyProperty* alpha = column({"alpha", "a"});
+  return {column({"u", "s", "texture_u"}), column({"v", "t", "texture_v"}), column({"red", "r"}),
+          column({"green", "g"}),          column({"blue", "b"}),           column({"alpha", "a"})};
+}
+
+// PLY: texture coordinates and colours (8-bit, 16-bit or float) of the vertex element, per corner; each only
+// where every corner has a finite one.
+MeshAttributes ply_attributes(const PlyDocument& ply) {
+  MeshAttributes a;
+  const PlyColumns c = ply_columns(ply);
+  const PlyElement* vertex = ply.find("vertex");
+  if (!vertex) return a;
   const auto unit = [](const PlyProperty* p, std::size_t i) {
     const double x = p->values[i];
     return static_cast<float>(p->type == PlyType::uint8 ? x / 255 : p->type == PlyType::uint16 ? x / 65535 : x);
   };
   for (const Index i : ply.mesh.face_indices) {
     if (i >= vertex->count) break;
-    if (u && v) a.texcoords.push_back({static_cast<float>(u->values[i]), static_cast<float>(v->values[i])});
-    if (red && green && blue)
-      a.colors.push_back({unit(red, i), unit(green, i), unit(blue, i), alpha ? unit(alpha, i) : 1});
+    if (c.u && c.v) a.texcoords.push_back({static_cast<float>(c.u->values[i]), static_cast<float>(c.v->values[i])});
+    if (c.red && c.green && c.blue)
+      a.colors.push_back({unit(c.red, i), unit(c.green, i), unit(c.blue, i), c.alpha ? unit(c.alpha, i) : 1});
   }
   const auto finite = [](const auto& values) {
     return std::all_of(values.begin(), values.end(), [](const auto& value) {
@@ -370,16 +378,21 @@ void report_lacking(const WriteOptions& options, FileFormat target, FileFormat s
   options.not_carried->push_back("not converted to " + shown(target) + ": the " + shown(source) + "'s " + lacking);
 }
 
-// The vertex properties and elements of a PLY beyond what a conversion keeps.
-std::string ply_extras_lost(const PlyDocument& ply, bool keeps_texcoords) {
+// The vertex properties and elements of a PLY beyond what a conversion keeps: positions, normals, face
+// indices, and the texture coordinates and (where `colours` converts them, glTF) colours ply_attributes took.
+std::string ply_extras_lost(const PlyDocument& ply, bool colours) {
+  const PlyColumns c = ply_columns(ply);
+  const MeshAttributes taken = ply_attributes(ply);
+  const auto taken_column = [&](const PlyProperty* p) {
+    return (!taken.texcoords.empty() && (p == c.u || p == c.v)) ||
+           (colours && !taken.colors.empty() && (p == c.red || p == c.green || p == c.blue || p == c.alpha));
+  };
   std::string lost;
   for (const PlyElement& e : ply.elements)
     for (const PlyProperty& p : e.properties) {
-      const bool kept =
-          (e.name == "vertex" &&
-           (p.name == "x" || p.name == "y" || p.name == "z" || p.name == "nx" || p.name == "ny" || p.name == "nz" ||
-            (keeps_texcoords && (p.name == "u" || p.name == "v" || p.name == "s" || p.name == "t")))) ||
-          (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index"));
+      const bool kept = (e.name == "vertex" && (p.name == "x" || p.name == "y" || p.name == "z" || p.name == "nx" ||
+                                                p.name == "ny" || p.name == "nz" || taken_column(&p))) ||
+                        (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index"));
       if (!kept) lost += (lost.empty() ? "" : ", ") + e.name + " " + p.name;
     }
   return lost;
@@ -438,7 +451,7 @@ void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const W
     const PlyProperty* x = vertex ? vertex->find("x") : nullptr;
     extras.float_positions = x && x->type == PlyType::float32;
     extras.corner_texcoords = ply_attributes(*ply).texcoords;
-    report_lacking(options, FileFormat::obj, file.format, ply_extras_lost(*ply, true));
+    report_lacking(options, FileFormat::obj, file.format, ply_extras_lost(*ply, false));
   }
   return write_obj(make_obj_document(file.mesh(), extras), normals, out, drain);
 }
@@ -484,7 +497,7 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
         return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory, options.normal_errors},
                           out);
       if (const auto* ply = std::get_if<PlyDocument>(&file.document))
-        report_lacking(options, format, file.format, ply_extras_lost(*ply, true));
+        report_lacking(options, format, file.format, ply_extras_lost(*ply, true));  // glTF takes the colours
       if (const auto* obj = std::get_if<ObjDocument>(&file.document))
         report_lacking(options, format, file.format, obj_extras_lost(*obj, true));
       return write_new_gltf(file.mesh(), normals, attributes_of(file), format == FileFormat::glb, out,
