@@ -3,8 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -80,6 +82,36 @@ TEST(ObjReader, FaceRepeatingAVertexIsAWarning) {
   ASSERT_EQ(d.warnings.size(), 1u);
   EXPECT_EQ(d.warnings[0], "4: face repeats a vertex (kept)");
   EXPECT_EQ(d.mesh.corner_count(), 4u);
+}
+
+// A non-finite normal (exporters write them for degenerate faces; MSVC's as -nan(ind)) refused the whole file,
+// the file a user most needs new normals for: it is one the file lacks, as in a PLY, named once. A position
+// is still refused.
+TEST(ObjReader, NonFiniteNormalsAreMissingNotAnError) {
+  const std::string text =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn nan nan nan\nvn 0 0 1\nvn -nan(ind) 0 inf\nvn 0 0 0\n"
+      "f 1//1 2//2 3//1\nf 2//3 4//4 3//2\n";
+  const ObjDocument d = read_obj(text, "in.obj");
+  ASSERT_EQ(d.warnings.size(), 1u);
+  EXPECT_EQ(d.warnings[0], "5: vn: not finite (taken as missing: computed where used)");
+  ASSERT_EQ(d.normals.size(), 4u);
+  EXPECT_TRUE(std::isnan(d.normals[2].x));
+  EXPECT_EQ(d.normals[2].z, std::numeric_limits<double>::infinity());
+
+  // Kept, only the usable ones stay: corners 1, 5 and 6 keep vn 2 (the only usable value, now the first);
+  // the others (NaN, infinite, zero) get the computed normal, (0, 0, 1) for this flat mesh.
+  MeshFile file;
+  file.format = FileFormat::obj;
+  file.document = d;
+  const NormalsAttribute computed{{{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}}, {}};
+  const KeptNormals kept = keep_existing_normals(file, computed);
+  EXPECT_EQ(kept.kept, 2u);
+  EXPECT_EQ(kept.computed, 4u);
+  ASSERT_EQ(kept.normals.corner_values.size(), 6u);
+  EXPECT_EQ(kept.normals.corner_values[1], 0u);
+  EXPECT_EQ(kept.normals.corner_values[5], 0u);
+  for (const Vec3d& n : kept.normals.values) EXPECT_EQ(n, (Vec3d{0, 0, 1}));
+  EXPECT_EQ(error_of("v 0 0 0\nv nan 0 0\n"), "in.obj:2: v: coordinate is not finite");
 }
 
 TEST(ObjReader, BadInputNamesFileLineAndProblem) {

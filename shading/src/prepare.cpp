@@ -77,7 +77,8 @@ std::vector<Vec3d> normals_per_corner(const EffectPlan& plan, const Geometry& g,
   return corners;
 }
 
-// Per corner, the angle in degrees between the computed normals and the reference's; -1 where either is zero.
+// Per corner, the angle in degrees between the computed normals and the reference's; -1 where either is zero
+// or not finite.
 std::vector<float> corner_errors(const Scene& scene, const io::MeshFile& file, const io::FileNormals& computed,
                                  const std::string& name) {
   const PolygonMesh& mesh = file.mesh();
@@ -95,7 +96,8 @@ std::vector<float> corner_errors(const Scene& scene, const io::MeshFile& file, c
   const std::vector<Vec3d> normals = io::per_corner_values(mesh, computed.normals);
   std::vector<float> error(mesh.corner_count());
   for (std::size_t c = 0; c < error.size(); ++c) {
-    const bool measurable = normals[c] != Vec3d{} && reference[c] != Vec3d{};
+    // A file's own normal may be NaN (PLY, OBJ: taken as missing): no angle, like a zero one.
+    const bool measurable = normals[c] != Vec3d{} && reference[c] != Vec3d{} && is_finite(reference[c]);
     error[c] = measurable ? static_cast<float>(angle_degrees(normals[c], reference[c])) : -1.0f;
   }
   return error;

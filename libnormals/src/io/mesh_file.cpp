@@ -201,15 +201,24 @@ KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& 
   const auto* obj = std::get_if<ObjDocument>(&file.document);
   const auto* ply = std::get_if<PlyDocument>(&file.document);
   const auto* gltf = std::get_if<GltfDocument>(&file.document);
+  const auto usable = [](Vec3d n) { return is_finite(n) && n != Vec3d{}; };
   if (obj) {
-    kept_values = obj->normals;
-    kept = obj->corner_normals;
+    // The usable vn values, in their order (a non-finite one is not written back); a corner keeps its own
+    // where it refers to one of them.
+    std::vector<Index> slot(obj->normals.size(), no_index);
+    for (std::size_t i = 0; i < obj->normals.size(); ++i)
+      if (usable(obj->normals[i])) {
+        slot[i] = static_cast<Index>(kept_values.size());
+        kept_values.push_back(obj->normals[i]);
+      }
+    for (std::size_t c = 0; c < obj->corner_normals.size() && c < kept.size(); ++c)
+      if (const Index i = obj->corner_normals[c]; i != no_index) kept[c] = slot[i];
   } else if (const std::vector<Vec3d>* own = ply ? &ply->normals : (gltf ? &gltf->normals : nullptr);
              own && !own->empty()) {
     kept_values = *own;
     for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
       const Index v = mesh.face_indices[c];
-      if (is_finite((*own)[v]) && (*own)[v] != Vec3d{}) kept[c] = v;
+      if (usable((*own)[v])) kept[c] = v;
     }
   }
   if (!obj && !computed.per_corner()) {

@@ -35,15 +35,16 @@ struct ParseContext {
   [[noreturn]] void fail(const std::string& what) const { throw IoError(path, line, -1, what); }
 };
 
-// Reads `count` finite coordinates; more numbers may follow (w, or a vertex colour) but nothing else.
+// Reads `count` coordinates, finite unless `any_value`; more numbers may follow (w, or a vertex colour) but
+// nothing else.
 template <std::size_t count>
 std::array<double, count> read_coordinates(TextScanner& scanner, const ParseContext& context, std::string_view keyword,
-                                           std::size_t required) {
+                                           std::size_t required, bool any_value = false) {
   std::array<double, count> values{};
   std::size_t i = 0;
   double value;
   while (scanner.read_double(value)) {
-    if (!std::isfinite(value)) context.fail(std::string(keyword) + ": coordinate is not finite");
+    if (!any_value && !std::isfinite(value)) context.fail(std::string(keyword) + ": coordinate is not finite");
     if (i < count) values[i] = value;
     ++i;
   }
@@ -220,6 +221,7 @@ struct ObjPart {
   ObjDocument* out = nullptr;
   std::vector<RelativeIndex> relative;
   std::vector<std::pair<std::uint32_t, std::string>> warnings;        // line in the part, what
+  bool non_finite_normal = false;                                     // a vn with NaN or infinity seen (warned)
   std::vector<std::pair<std::size_t, std::uint32_t>> faces_to_check;  // face, line: relative indices, checked later
   std::uint32_t lines = 0;                                            // physical lines in the part
   std::size_t faces_before_smoothing = 0;                             // faces before the part's first `s`
@@ -327,8 +329,14 @@ void parse_part(std::string_view all, const FileContents& file, const std::strin
       const auto p = read_coordinates<3>(scanner, context, keyword, 3);
       document.mesh.positions.push_back({p[0], p[1], p[2]});
     } else if (kind == ObjStatementKind::normal) {
-      const auto n = read_coordinates<3>(scanner, context, keyword, 3);
+      // A non-finite normal (exporters write `vn nan nan nan` for degenerate faces) is one the file lacks, as
+      // in a PLY: its corners get computed ones, and the first in each part is named.
+      const auto n = read_coordinates<3>(scanner, context, keyword, 3, true);
       document.normals.push_back({n[0], n[1], n[2]});
+      if (!is_finite(document.normals.back()) && !part.non_finite_normal) {
+        part.non_finite_normal = true;
+        part.warnings.emplace_back(context.line, "vn: not finite (taken as missing: computed where used)");
+      }
     } else if (kind == ObjStatementKind::texcoord) {
       read_coordinates<3>(scanner, context, keyword, 1);
       ++document.texcoord_count;
