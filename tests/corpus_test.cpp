@@ -497,8 +497,7 @@ TEST(Conversions, EveryFormatWritesGltf) {
 }
 
 // PLY -> OBJ: float positions printed as floats, texture coordinates become vt (per corner, distinct
-// values), and what OBJ cannot carry (the colours) is named; OBJ -> PLY names the texture coordinates and
-// materials it drops.
+// values) and the colours as v x y z r g b; OBJ -> PLY names the texture coordinates and materials it drops.
 TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   const fs::path folder = fs::temp_directory_path() / ("normals_ply_obj_" + std::to_string(::getpid()));
   fs::create_directories(folder);
@@ -514,9 +513,8 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   options.not_carried = &not_carried;
   write_mesh_file((folder / "out.obj").string(), file, FileFormat::obj, compute_file_normals(file, {}).normals,
                   options);
-  ASSERT_EQ(not_carried.size(), 1u);
-  EXPECT_EQ(not_carried[0], "not converted to OBJ: the PLY's vertex red, vertex green, vertex blue");
-  not_carried.clear();  // glTF takes the colours (COLOR_0) and the texture coordinates: they were named anyway
+  EXPECT_TRUE(not_carried.empty()) << not_carried[0];  // the colours were named as not converted
+  // glTF takes the colours (COLOR_0) and the texture coordinates: they were named anyway.
   write_mesh_file((folder / "out.gltf").string(), file, FileFormat::gltf, compute_file_normals(file, {}).normals,
                   options);
   EXPECT_TRUE(not_carried.empty()) << not_carried[0];
@@ -524,7 +522,11 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   EXPECT_EQ(obj.texcoord_count, 4u);
   const std::string text = read_file((folder / "out.obj").string());
   EXPECT_NE(text.find("vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"), std::string::npos) << text;
-  EXPECT_TRUE(text.starts_with("v 0.2 0 0\n")) << text;  // a float position printed as the float it is
+  // A float position printed as the float it is, the colour (255, 0, 0) as OBJ's 0-1 r g b.
+  EXPECT_TRUE(
+      text.starts_with("v 0.2 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0 0 0 1\nv 0 1 0 0.03529412 0.03529412 "
+                       "0.03529412\n"))
+      << text;
   EXPECT_NE(text.find("f 1/1/1 2/2/2 3/3/3\nf 1/1/1 3/3/3 4/4/4\n"), std::string::npos) << text;
 
   const MeshFile cube = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/meshes/cube.obj");
@@ -534,21 +536,37 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   ASSERT_EQ(not_carried.size(), 1u);
   EXPECT_EQ(not_carried[0], "not converted to PLY: the OBJ's texture coordinates, materials, objects and groups");
 
-  // An OBJ's vertex colours, lines and points (read from the first v of a run) were dropped without a word.
+  // An OBJ's vertex colours, lines and points were dropped without a word: the colours are converted (to
+  // glTF's COLOR_0, a PLY's 8-bit red green blue), the rest named.
   write_file_atomically((folder / "extras.obj").string(), [&](std::string& out, const Drain&) {
     out += "mtllib m.mtl\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\nl 1 2\np 3\n";
   });
   const MeshFile extras = read_mesh_file((folder / "extras.obj").string());
   const std::pair<FileFormat, const char*> expected[] = {
-      {FileFormat::ply, "not converted to PLY: the OBJ's vertex colours, lines, points"},
-      {FileFormat::gltf,
-       "not converted to glTF: the OBJ's vertex colours, lines, points, material properties (their names are kept)"}};
+      {FileFormat::ply, "not converted to PLY: the OBJ's lines, points"},
+      {FileFormat::gltf, "not converted to glTF: the OBJ's lines, points, material properties (their names are kept)"}};
   for (const auto& [format, line] : expected) {
     not_carried.clear();
     write_mesh_file((folder / (std::string("extras.") + std::string(to_string(format)))).string(), extras, format,
                     compute_file_normals(extras, {}).normals, options);
     ASSERT_EQ(not_carried.size(), 1u);
     EXPECT_EQ(not_carried[0], line);
+  }
+  const PlyDocument coloured = read_ply(read_file((folder / "extras.ply").string()), "extras.ply");
+  EXPECT_EQ(coloured.find("vertex")->find("green")->values, (std::vector<double>{0, 255, 0}));
+  EXPECT_NE(read_file((folder / "extras.gltf").string()).find("\"COLOR_0\""), std::string::npos);
+  // Colours on only some vertices, or outside [0, 1], are not converted, and named.
+  for (const char* partial_text : {"v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0 0 0 1\nf 1 2 3\n",
+                                   "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 255\nf 1 2 3\n"}) {
+    write_file_atomically((folder / "partial.obj").string(),
+                          [&](std::string& out, const Drain&) { out += partial_text; });
+    const MeshFile partial = read_mesh_file((folder / "partial.obj").string());
+    not_carried.clear();
+    write_mesh_file((folder / "partial.ply").string(), partial, FileFormat::ply,
+                    compute_file_normals(partial, {}).normals, options);
+    ASSERT_EQ(not_carried.size(), 1u) << partial_text;
+    EXPECT_EQ(not_carried[0],
+              "not converted to PLY: the OBJ's vertex colours (not on every vertex, or outside [0, 1])");
   }
   write_file_atomically((folder / "plain.obj").string(),
                         [&](std::string& out, const Drain&) { out += "v 0 0 0 1\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"; });

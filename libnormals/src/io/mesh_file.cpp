@@ -279,9 +279,35 @@ void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
 
 namespace {
 
-// OBJ: vt values per corner, and per face the material of the last `usemtl` before it (one primitive each).
+// An OBJ's vertex colours (v x y z r g b), one per vertex: empty unless every vertex has one, each component
+// in [0, 1] (what glTF's COLOR_0 and a PLY's 8-bit red green blue can carry).
+std::vector<std::array<float, 3>> obj_vertex_colours(const ObjDocument& obj) {
+  std::vector<std::array<float, 3>> colours;
+  bool every = true;
+  for (const ObjStatement& s : obj.statements) {
+    if (s.kind != ObjStatementKind::vertex || !every) continue;
+    for_each_statement(obj, s, [&](const ObjLine& line) {
+      if (!every) return;
+      TextScanner scan(line.content.substr(1));
+      double value[7];
+      int numbers = 0;
+      while (numbers < 7 && scan.read_double(value[numbers])) ++numbers;
+      const auto unit = [](double c) { return c >= 0 && c <= 1; };
+      every = numbers == 6 && unit(value[3]) && unit(value[4]) && unit(value[5]);
+      colours.push_back({static_cast<float>(value[3]), static_cast<float>(value[4]), static_cast<float>(value[5])});
+    });
+  }
+  if (!every || colours.size() != obj.mesh.vertex_count()) colours.clear();
+  return colours;
+}
+
+// OBJ: vt values per corner, vertex colours per corner, and per face the material of the last `usemtl` before
+// it (one primitive each).
 MeshAttributes obj_attributes(const ObjDocument& obj) {
   MeshAttributes a;
+  const std::vector<std::array<float, 3>> colours = obj_vertex_colours(obj);
+  if (!colours.empty())
+    for (const Index v : obj.mesh.face_indices) a.colors.push_back({colours[v][0], colours[v][1], colours[v][2], 1});
   std::vector<std::array<float, 2>> vt;
   std::map<std::string, std::uint32_t> material_index;
   std::uint32_t current = 0;
@@ -340,6 +366,26 @@ PlyColumns ply_columns(const PlyDocument& ply) {
           column({"green", "g"}),          column({"blue", "b"}),           column({"alpha", "a"})};
 }
 
+// A PLY colour channel's value at vertex i in [0, 1]: 8- and 16-bit ones scaled, floats as they are.
+float unit_colour(const PlyProperty* p, std::size_t i) {
+  const double x = p->values[i];
+  return static_cast<float>(p->type == PlyType::uint8 ? x / 255 : p->type == PlyType::uint16 ? x / 65535 : x);
+}
+
+// A PLY's red, green and blue per vertex, for an OBJ's v x y z r g b: empty unless every vertex has them in
+// [0, 1].
+std::vector<std::array<float, 3>> ply_vertex_colours(const PlyDocument& ply) {
+  const PlyColumns c = ply_columns(ply);
+  std::vector<std::array<float, 3>> colours;
+  if (!c.red || !c.green || !c.blue) return colours;
+  for (std::size_t i = 0; i < c.red->values.size(); ++i) {
+    const std::array<float, 3> rgb{unit_colour(c.red, i), unit_colour(c.green, i), unit_colour(c.blue, i)};
+    if (!std::all_of(rgb.begin(), rgb.end(), [](float x) { return x >= 0 && x <= 1; })) return {};
+    colours.push_back(rgb);
+  }
+  return colours;
+}
+
 // PLY: texture coordinates and colours (8-bit, 16-bit or float) of the vertex element, per corner; each only
 // where every corner has a finite one.
 MeshAttributes ply_attributes(const PlyDocument& ply) {
@@ -347,10 +393,7 @@ MeshAttributes ply_attributes(const PlyDocument& ply) {
   const PlyColumns c = ply_columns(ply);
   const PlyElement* vertex = ply.find("vertex");
   if (!vertex) return a;
-  const auto unit = [](const PlyProperty* p, std::size_t i) {
-    const double x = p->values[i];
-    return static_cast<float>(p->type == PlyType::uint8 ? x / 255 : p->type == PlyType::uint16 ? x / 65535 : x);
-  };
+  const auto unit = unit_colour;
   for (const Index i : ply.mesh.face_indices) {
     if (i >= vertex->count) break;
     if (c.u && c.v) a.texcoords.push_back({static_cast<float>(c.u->values[i]), static_cast<float>(c.v->values[i])});
@@ -388,13 +431,15 @@ void report_lacking(const WriteOptions& options, FileFormat target, FileFormat s
 }
 
 // The vertex properties and elements of a PLY beyond what a conversion keeps: positions, normals, face
-// indices, and the texture coordinates and (where `colours` converts them, glTF) colours ply_attributes took.
-std::string ply_extras_lost(const PlyDocument& ply, bool colours) {
+// indices, the texture coordinates ply_attributes took, and the colours: to glTF (`gltf`) those it took, alpha
+// included; to OBJ red, green and blue where ply_vertex_colours takes them.
+std::string ply_extras_lost(const PlyDocument& ply, bool gltf) {
   const PlyColumns c = ply_columns(ply);
   const MeshAttributes taken = ply_attributes(ply);
+  const bool colours = gltf ? !taken.colors.empty() : !ply_vertex_colours(ply).empty();
   const auto taken_column = [&](const PlyProperty* p) {
     return (!taken.texcoords.empty() && (p == c.u || p == c.v)) ||
-           (colours && !taken.colors.empty() && (p == c.red || p == c.green || p == c.blue || p == c.alpha));
+           (colours && (p == c.red || p == c.green || p == c.blue || (gltf && p == c.alpha)));
   };
   std::string lost;
   for (const PlyElement& e : ply.elements)
@@ -407,9 +452,9 @@ std::string ply_extras_lost(const PlyDocument& ply, bool colours) {
   return lost;
 }
 
-// What an OBJ carries that a PLY or glTF made from it does not: vertex colours (v x y z r g b: read from the
-// first line of each run of v, as exporters write them on all or none), lines, points, objects and groups, and
-// for glTF, whose materials keep only their names, the materials' properties (the .mtl).
+// What an OBJ carries that a PLY or glTF made from it does not: vertex colours where they cannot be converted
+// (some vertices without, or outside [0, 1]; seen on the first line of each run of v), lines, points, objects
+// and groups, and for glTF, whose materials keep only their names, the materials' properties (the .mtl).
 std::string obj_extras_lost(const ObjDocument& obj, bool gltf) {
   bool colours = false, lines = false, points = false, groups = false, materials = false;
   for (const ObjStatement& s : obj.statements) {
@@ -435,7 +480,7 @@ std::string obj_extras_lost(const ObjDocument& obj, bool gltf) {
   const auto lose = [&](bool present, const char* what) {
     if (present) lost += (lost.empty() ? "" : ", ") + std::string(what);
   };
-  lose(colours, "vertex colours");
+  lose(colours && obj_vertex_colours(obj).empty(), "vertex colours (not on every vertex, or outside [0, 1])");
   lose(lines, "lines");
   lose(points, "points");
   lose(groups, "objects and groups");
@@ -460,9 +505,25 @@ void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const W
     const PlyProperty* x = vertex ? vertex->find("x") : nullptr;
     extras.float_positions = x && x->type == PlyType::float32;
     extras.corner_texcoords = ply_attributes(*ply).texcoords;
+    extras.vertex_colours = ply_vertex_colours(*ply);
     report_lacking(options, FileFormat::obj, file.format, ply_extras_lost(*ply, false));
   }
   return write_obj(make_obj_document(file.mesh(), extras), normals, out, drain);
+}
+
+// Per-vertex colours in [0, 1] as the vertex element's 8-bit red, green and blue (as scanners and MeshLab
+// write them); nothing for none.
+void add_colours(PlyDocument& document, const std::vector<std::array<float, 3>>& colours) {
+  if (colours.empty()) return;
+  PlyElement* vertex = document.find("vertex");
+  for (int k = 0; k < 3; ++k) {
+    PlyProperty channel;
+    channel.name = k == 0 ? "red" : k == 1 ? "green" : "blue";
+    channel.type = PlyType::uint8;
+    channel.values.reserve(colours.size());
+    for (const auto& c : colours) channel.values.push_back(std::round(c[static_cast<std::size_t>(k)] * 255.0));
+    vertex->properties.push_back(std::move(channel));
+  }
 }
 
 void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const WriteOptions& options, std::string& out,
@@ -485,7 +546,9 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
     lack(!gltf->materials.empty(), "materials");
   }
   report_lacking(options, FileFormat::ply, file.format, lacking);
-  return write_ply(make_ply_document(file.mesh()), normals, out, options.ply_encoding, drain, options.normal_errors);
+  PlyDocument document = make_ply_document(file.mesh());
+  if (const auto* obj = std::get_if<ObjDocument>(&file.document)) add_colours(document, obj_vertex_colours(*obj));
+  return write_ply(document, normals, out, options.ply_encoding, drain, options.normal_errors);
 }
 
 }  // namespace
@@ -506,7 +569,7 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
         return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory, options.normal_errors},
                           out);
       if (const auto* ply = std::get_if<PlyDocument>(&file.document))
-        report_lacking(options, format, file.format, ply_extras_lost(*ply, true));  // glTF takes the colours
+        report_lacking(options, format, file.format, ply_extras_lost(*ply, true));
       if (const auto* obj = std::get_if<ObjDocument>(&file.document))
         report_lacking(options, format, file.format, obj_extras_lost(*obj, true));
       return write_new_gltf(file.mesh(), normals, attributes_of(file), format == FileFormat::glb, out,

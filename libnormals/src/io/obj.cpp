@@ -654,12 +654,17 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
     text += '\n';
   };
   if (!extras.material_library.empty()) statement(ObjStatementKind::other, "mtllib " + extras.material_library);
-  for (const Vec3d& p : mesh.positions) {
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     const std::size_t begin = text.size();
     if (extras.float_positions)
-      append_float_statement(text, "v ", p);
+      append_float_statement(text, "v ", mesh.positions[v]);
     else
-      append_statement(text, "v ", p);
+      append_statement(text, "v ", mesh.positions[v]);
+    if (!extras.vertex_colours.empty())
+      for (const float c : extras.vertex_colours[v]) {
+        text += ' ';
+        append_number(text, c);
+      }
     add_statement(document.statements, ObjStatementKind::vertex, line++, begin, text.size());
     text += '\n';
   }

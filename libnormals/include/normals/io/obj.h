@@ -81,6 +81,7 @@ struct ObjExtras {
   };
   std::vector<Group> groups;     // in face order
   bool float_positions = false;  // the positions were floats (glTF, a float PLY): printed as the shortest float text
+  std::vector<std::array<float, 3>> vertex_colours;  // empty, or per vertex in [0, 1]: written as v x y z r g b
 };
 
 // A document holding a mesh (and what `extras` gives), for writing a mesh that came from another format.
