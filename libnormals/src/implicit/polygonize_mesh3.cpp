@@ -57,12 +57,12 @@ using Criteria = CGAL::Mesh_criteria_3<Triangulation>;
 // 1e-30 gave no facet at all, one of 1e90 took 17x as long as at radius 1): it meshes the shape scaled by a
 // power of two to unit size, `f(scale p)`, and the points are scaled back. Exact, so a shape meshes the same at
 // every power-of-two scale; 1 for a shape of unit size.
-struct UnitFrame {
+struct MeshingFrame {
   double scale = 1;
   Bounds bounds;  // the shape's, divided by scale
 };
 
-UnitFrame unit_frame_of(const ImplicitShape& shape) {
+MeshingFrame meshing_frame_of(const ImplicitShape& shape) {
   const Bounds b = shape.bounds();
   const double scale = std::ldexp(1.0, std::ilogb(max_abs_component(b.high - b.low)) - 1);
   return {scale, {(1 / scale) * b.low, (1 / scale) * b.high}};
@@ -70,7 +70,7 @@ UnitFrame unit_frame_of(const ImplicitShape& shape) {
 
 // Grid vertices inside (f < 0), grouped into 6-connected regions; each region gives up to 16 segments from an
 // inside vertex to an outside neighbour, spread over its boundary. In the unit frame.
-std::vector<std::pair<Point, Point>> seed_segments(const ImplicitShape& shape, const UnitFrame& frame, int n) {
+std::vector<std::pair<Point, Point>> seed_segments(const ImplicitShape& shape, const MeshingFrame& frame, int n) {
   const Bounds b = frame.bounds;
   const Vec3d step = (1.0 / n) * (b.high - b.low);
   const auto at = [&](int i, int j, int k) {
@@ -122,7 +122,7 @@ std::vector<std::pair<Point, Point>> seed_segments(const ImplicitShape& shape, c
 
 PolygonMesh polygonize(const ImplicitShape& shape, const PolygonizeOptions& options) {
   if (const std::string why = unpolygonizable_reason(shape); !why.empty()) throw std::invalid_argument(why);
-  const UnitFrame frame = unit_frame_of(shape);
+  const MeshingFrame frame = meshing_frame_of(shape);
   std::vector<std::pair<Point, Point>> seeds = seed_segments(shape, frame, std::max(4, options.seed_grid));
   if (seeds.empty())
     throw std::runtime_error("polygonize: no surface inside the shape's bounds (f never changes sign)");

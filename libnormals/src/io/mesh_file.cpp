@@ -393,12 +393,12 @@ MeshAttributes ply_attributes(const PlyDocument& ply) {
   const PlyColumns c = ply_columns(ply);
   const PlyElement* vertex = ply.find("vertex");
   if (!vertex) return a;
-  const auto unit = unit_colour;
   for (const Index i : ply.mesh.face_indices) {
     if (i >= vertex->count) break;
     if (c.u && c.v) a.texcoords.push_back({static_cast<float>(c.u->values[i]), static_cast<float>(c.v->values[i])});
     if (c.red && c.green && c.blue)
-      a.colors.push_back({unit(c.red, i), unit(c.green, i), unit(c.blue, i), c.alpha ? unit(c.alpha, i) : 1});
+      a.colors.push_back({unit_colour(c.red, i), unit_colour(c.green, i), unit_colour(c.blue, i),
+                          c.alpha ? unit_colour(c.alpha, i) : 1});
   }
   const auto finite = [](const auto& values) {
     return std::all_of(values.begin(), values.end(), [](const auto& value) {
