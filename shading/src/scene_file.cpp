@@ -22,11 +22,15 @@ void read_material(Reader& r, Material& m) {
   r.number("shininess", m.shininess, 0, 128);
 }
 
-// A point or direction of the scene, within max_scene_coordinate.
+// A point or direction of the scene must lie within max_scene_coordinate.
+void check_bounded(const Reader& r, const std::string& key, Vec3d v) {
+  if (!(max_abs_component(v) <= max_scene_coordinate))
+    r.fail(r.field(key), "coordinates must lie within 1e+-15 (GL lights in float): rescale the scene");
+}
+
 void bounded_vector(Reader& r, const std::string& key, Vec3d& out) {
   r.vector(key, out);
-  if (!(max_abs_component(out) <= max_scene_coordinate))
-    r.fail(r.field(key), "coordinates must lie within 1e+-15 (GL lights in float): rescale the scene");
+  check_bounded(r, key, out);
 }
 
 void nonzero_direction(Reader& r, const std::string& key, Vec3d direction) {
@@ -39,8 +43,7 @@ void read_light(Reader& r, Light& light) {
     r.numbers("position", position);
     if (position[3] != 0 && position[3] != 1) r.fail(r.field("position") + "[3]", "w must be 0 or 1");
     const Vec3d xyz{position[0], position[1], position[2]};
-    if (!(max_abs_component(xyz) <= max_scene_coordinate))
-      r.fail(r.field("position"), "coordinates must lie within 1e+-15 (GL lights in float): rescale the scene");
+    check_bounded(r, "position", xyz);
     if (position[3] == 0) nonzero_direction(r, "position", xyz);  // a directional light's direction
     light.position = position;
   }

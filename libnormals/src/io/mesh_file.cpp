@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "gltf_obj.h"
 #include "normals/io/file_io.h"
@@ -279,6 +280,16 @@ void flip_faces(MeshFile& file, const std::vector<std::uint8_t>& flipped) {
 
 namespace {
 
+// The colour of a `v x y z r g b` line (exactly six numbers), in whatever range it has.
+std::optional<std::array<double, 3>> vertex_line_colour(const ObjLine& line) {
+  TextScanner scan(line.content.substr(1));
+  double value[7];
+  int numbers = 0;
+  while (numbers < 7 && scan.read_double(value[numbers])) ++numbers;
+  if (numbers != 6) return std::nullopt;
+  return std::array<double, 3>{value[3], value[4], value[5]};
+}
+
 // An OBJ's vertex colours (v x y z r g b), one per vertex: empty unless every vertex has one, each component
 // in [0, 1] (what glTF's COLOR_0 and a PLY's 8-bit red green blue can carry).
 std::vector<std::array<float, 3>> obj_vertex_colours(const ObjDocument& obj) {
@@ -288,13 +299,10 @@ std::vector<std::array<float, 3>> obj_vertex_colours(const ObjDocument& obj) {
     if (s.kind != ObjStatementKind::vertex || !every) continue;
     for_each_statement(obj, s, [&](const ObjLine& line) {
       if (!every) return;
-      TextScanner scan(line.content.substr(1));
-      double value[7];
-      int numbers = 0;
-      while (numbers < 7 && scan.read_double(value[numbers])) ++numbers;
-      const auto unit = [](double c) { return c >= 0 && c <= 1; };
-      every = numbers == 6 && unit(value[3]) && unit(value[4]) && unit(value[5]);
-      colours.push_back({static_cast<float>(value[3]), static_cast<float>(value[4]), static_cast<float>(value[5])});
+      const std::optional<std::array<double, 3>> c = vertex_line_colour(line);
+      every = c && std::all_of(c->begin(), c->end(), [](double x) { return x >= 0 && x <= 1; });
+      if (every)
+        colours.push_back({static_cast<float>((*c)[0]), static_cast<float>((*c)[1]), static_cast<float>((*c)[2])});
     });
   }
   if (!every || colours.size() != obj.mesh.vertex_count()) colours.clear();
@@ -430,16 +438,19 @@ void report_lacking(const WriteOptions& options, FileFormat target, FileFormat s
   options.not_carried->push_back("not converted to " + shown(target) + ": the " + shown(source) + "'s " + lacking);
 }
 
+// What a conversion took of a PLY's vertex columns (ply_columns'): the texture coordinates, red green blue,
+// alpha.
+struct PlyTaken {
+  bool texcoords = false, colours = false, alpha = false;
+};
+
 // The vertex properties and elements of a PLY beyond what a conversion keeps: positions, normals, face
-// indices, the texture coordinates ply_attributes took, and the colours: to glTF (`gltf`) those it took, alpha
-// included; to OBJ red, green and blue where ply_vertex_colours takes them.
-std::string ply_extras_lost(const PlyDocument& ply, bool gltf) {
+// indices, and the columns it took.
+std::string ply_extras_lost(const PlyDocument& ply, PlyTaken taken) {
   const PlyColumns c = ply_columns(ply);
-  const MeshAttributes taken = ply_attributes(ply);
-  const bool colours = gltf ? !taken.colors.empty() : !ply_vertex_colours(ply).empty();
   const auto taken_column = [&](const PlyProperty* p) {
-    return (!taken.texcoords.empty() && (p == c.u || p == c.v)) ||
-           (colours && (p == c.red || p == c.green || p == c.blue || (gltf && p == c.alpha)));
+    return (taken.texcoords && (p == c.u || p == c.v)) ||
+           (taken.colours && (p == c.red || p == c.green || p == c.blue || (taken.alpha && p == c.alpha)));
   };
   std::string lost;
   for (const PlyElement& e : ply.elements)
@@ -452,21 +463,17 @@ std::string ply_extras_lost(const PlyDocument& ply, bool gltf) {
   return lost;
 }
 
-// What an OBJ carries that a PLY or glTF made from it does not: vertex colours where they cannot be converted
-// (some vertices without, or outside [0, 1]; seen on the first line of each run of v), lines, points, objects
-// and groups, and for glTF, whose materials keep only their names, the materials' properties (the .mtl).
-std::string obj_extras_lost(const ObjDocument& obj, bool gltf) {
+// What an OBJ carries that a PLY or glTF made from it does not: vertex colours where the conversion did not
+// take them (`colours_taken`: not on every vertex, or outside [0, 1]; seen on the first line of each run of
+// v), lines, points, objects and groups, and for glTF, whose materials keep only their names, the materials'
+// properties (the .mtl).
+std::string obj_extras_lost(const ObjDocument& obj, bool gltf, bool colours_taken) {
   bool colours = false, lines = false, points = false, groups = false, materials = false;
   for (const ObjStatement& s : obj.statements) {
     const std::string_view text = obj.text.substr(s.begin, s.end - s.begin);
     if (s.kind == ObjStatementKind::vertex && !colours) {
       for_each_statement(obj, s, [&](const ObjLine& line) {
-        if (line.line != s.line) return;  // the run's first only
-        TextScanner scan(line.content.substr(1));
-        double value = 0;
-        int numbers = 0;
-        while (numbers < 6 && scan.read_double(value)) ++numbers;
-        colours = numbers == 6;
+        if (line.line == s.line) colours = vertex_line_colour(line).has_value();  // the run's first only
       });
     } else if (s.kind == ObjStatementKind::other) {
       lines = lines || text.starts_with("l ") || text.starts_with("l\t");
@@ -480,7 +487,7 @@ std::string obj_extras_lost(const ObjDocument& obj, bool gltf) {
   const auto lose = [&](bool present, const char* what) {
     if (present) lost += (lost.empty() ? "" : ", ") + std::string(what);
   };
-  lose(colours && obj_vertex_colours(obj).empty(), "vertex colours (not on every vertex, or outside [0, 1])");
+  lose(colours && !colours_taken, "vertex colours (not on every vertex, or outside [0, 1])");
   lose(lines, "lines");
   lose(points, "points");
   lose(groups, "objects and groups");
@@ -506,7 +513,8 @@ void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const W
     extras.float_positions = x && x->type == PlyType::float32;
     extras.corner_texcoords = ply_attributes(*ply).texcoords;
     extras.vertex_colours = ply_vertex_colours(*ply);
-    report_lacking(options, FileFormat::obj, file.format, ply_extras_lost(*ply, false));
+    report_lacking(options, FileFormat::obj, file.format,
+                   ply_extras_lost(*ply, {!extras.corner_texcoords.empty(), !extras.vertex_colours.empty()}));
   }
   return write_obj(make_obj_document(file.mesh(), extras), normals, out, drain);
 }
@@ -537,8 +545,11 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
   };
   lack(!a.texcoords.empty(), "texture coordinates");
   lack(!a.material_names.empty(), "materials");
+  PlyDocument document = make_ply_document(file.mesh());
   if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
-    const std::string lost = obj_extras_lost(*obj, false);
+    const std::vector<std::array<float, 3>> colours = obj_vertex_colours(*obj);
+    add_colours(document, colours);
+    const std::string lost = obj_extras_lost(*obj, false, !colours.empty());
     lack(!lost.empty(), lost.c_str());
   }
   if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
@@ -546,8 +557,6 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
     lack(!gltf->materials.empty(), "materials");
   }
   report_lacking(options, FileFormat::ply, file.format, lacking);
-  PlyDocument document = make_ply_document(file.mesh());
-  if (const auto* obj = std::get_if<ObjDocument>(&file.document)) add_colours(document, obj_vertex_colours(*obj));
   return write_ply(document, normals, out, options.ply_encoding, drain, options.normal_errors);
 }
 
@@ -568,12 +577,15 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
       if (const auto* gltf = std::get_if<GltfDocument>(&file.document))
         return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory, options.normal_errors},
                           out);
-      if (const auto* ply = std::get_if<PlyDocument>(&file.document))
-        report_lacking(options, format, file.format, ply_extras_lost(*ply, true));
-      if (const auto* obj = std::get_if<ObjDocument>(&file.document))
-        report_lacking(options, format, file.format, obj_extras_lost(*obj, true));
-      return write_new_gltf(file.mesh(), normals, attributes_of(file), format == FileFormat::glb, out,
-                            options.normal_errors);
+      {
+        const MeshAttributes attributes = attributes_of(file);
+        if (const auto* ply = std::get_if<PlyDocument>(&file.document))
+          report_lacking(options, format, file.format,
+                         ply_extras_lost(*ply, {!attributes.texcoords.empty(), !attributes.colors.empty(), true}));
+        if (const auto* obj = std::get_if<ObjDocument>(&file.document))
+          report_lacking(options, format, file.format, obj_extras_lost(*obj, true, !attributes.colors.empty()));
+        return write_new_gltf(file.mesh(), normals, attributes, format == FileFormat::glb, out, options.normal_errors);
+      }
     case FileFormat::off:
     case FileFormat::stl: break;
   }
