@@ -39,12 +39,14 @@ set_target_properties(normals_core PROPERTIES EXPORT_NAME core POSITION_INDEPEND
 
 # I/O: OBJ, PLY and OFF reading and writing into the plain mesh model.
 add_library(normals_io
+  src/io/confined_file.cpp
   src/io/file_io.cpp
   src/io/file_normals.cpp
   src/io/gltf.cpp
   src/io/gltf_obj.cpp
   src/io/io_error.cpp
   src/io/json_reader.cpp
+  src/io/mtl.cpp
   src/io/mesh_file.cpp
   src/io/normals_attribute.cpp
   src/io/obj.cpp

@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_gltf_reader fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader fuzz_mesh_normals
+((${#targets[@]})) || targets=(fuzz_gltf_reader fuzz_mtl_reader fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader fuzz_mesh_normals
   fuzz_shape_reader fuzz_scene_reader)
 
 CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNORMALS_BUILD_FUZZERS=ON -DNORMALS_SANITIZE=ON \

@@ -31,6 +31,7 @@ add_executable(normals_io_tests
   file_normals_test.cpp
   hostile_input_test.cpp
   shape_file_test.cpp
+  mtl_test.cpp
   obj_test.cpp
   off_test.cpp
   ply_test.cpp

@@ -407,8 +407,8 @@ std::vector<FaceRecord> face_records(const GltfDocument& d) {
 }
 
 // glTF -> OBJ -> glTF: positions, texture coordinates (V flipped and back) and which material each face has
-// survive; the OBJ shares its positions, names its objects and materials, and its .mtl beside it has the base
-// colours and the texture, reachable from there.
+// survive, and so do the materials (base colour, metallic-roughness, emission, the texture); the OBJ shares its
+// positions, names its objects and materials, and its .mtl beside it has the texture reachable from there.
 TEST(Conversions, GltfToObjToGltfKeepsPositionsTexcoordsAndMaterials) {
   const fs::path source = fs::path(NORMALS_DATA_DIR) / "io/gltf/exporter/box.gltf";
   const fs::path folder = fs::temp_directory_path() / ("normals_convert_" + std::to_string(::getpid()));
@@ -426,7 +426,7 @@ TEST(Conversions, GltfToObjToGltfKeepsPositionsTexcoordsAndMaterials) {
   for (const char* line : {"mtllib box.mtl\n", "o BoxMesh\n", "usemtl Red\n", "usemtl Blue\n"})
     EXPECT_NE(text.find(line), std::string::npos) << line;
   const std::string mtl = read_file((folder / "box.mtl").string());
-  EXPECT_NE(mtl.find("newmtl Red\nKd 0.8 0.1 0.1\nd 1\nmap_Kd "), std::string::npos) << mtl;
+  EXPECT_NE(mtl.find("newmtl Red\nKd 0.8 0.1 0.1\nd 1\nNs 0\nPr 1\nPm 1\nmap_Kd "), std::string::npos) << mtl;
   const std::string texture =
       mtl.substr(mtl.find("map_Kd ") + 7, mtl.find('\n', mtl.find("map_Kd ")) - mtl.find("map_Kd ") - 7);
   EXPECT_TRUE(fs::equivalent(folder / texture, source.parent_path() / "box.png")) << texture;
@@ -445,6 +445,19 @@ TEST(Conversions, GltfToObjToGltfKeepsPositionsTexcoordsAndMaterials) {
     ASSERT_EQ(ca.size(), cb.size());
     for (std::size_t c = 0; c < ca.size(); ++c)
       for (std::size_t k = 0; k < 5; ++k) EXPECT_NEAR(ca[c][k], cb[c][k], k < 3 ? 0 : 1e-7) << f << " " << c;
+  }
+  ASSERT_EQ(after.materials.size(), before.materials.size());
+  for (std::size_t m = 0; m < before.materials.size(); ++m) {
+    const Material &was = before.materials[m], &is = after.materials[m];
+    EXPECT_EQ(is.name, was.name);
+    EXPECT_EQ(is.base_color, was.base_color);
+    EXPECT_EQ(is.emissive, was.emissive);
+    EXPECT_EQ(is.metallic, was.metallic);
+    EXPECT_EQ(is.roughness, was.roughness);
+    EXPECT_EQ(was.base_color_texture.empty(), is.base_color_texture.empty());
+    if (!is.base_color_texture.empty()) {
+      EXPECT_TRUE(fs::equivalent(folder / is.base_color_texture, source.parent_path() / was.base_color_texture));
+    }
   }
   // A file whose nodes move its meshes says the OBJ cannot carry that.
   const MeshFile quad = read_mesh_file(std::string(NORMALS_DATA_DIR) + "/io/gltf/quad.gltf");
@@ -539,12 +552,14 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   // An OBJ's vertex colours, lines and points were dropped without a word: the colours are converted (to
   // glTF's COLOR_0, a PLY's 8-bit red green blue), the rest named.
   write_file_atomically((folder / "extras.obj").string(), [&](std::string& out, const Drain&) {
-    out += "mtllib m.mtl\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\nl 1 2\np 3\n";
+    out += "mtllib m.mtl\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nusemtl skin\nf 1 2 3\nl 1 2\np 3\n";
   });
   const MeshFile extras = read_mesh_file((folder / "extras.obj").string());
   const std::pair<FileFormat, const char*> expected[] = {
-      {FileFormat::ply, "not converted to PLY: the OBJ's lines, points"},
-      {FileFormat::gltf, "not converted to glTF: the OBJ's lines, points, material properties (their names are kept)"}};
+      {FileFormat::ply, "not converted to PLY: the OBJ's materials, lines, points"},
+      {FileFormat::gltf,
+       "not converted to glTF: the OBJ's lines, points, definitions of materials (skin), material libraries (m.mtl "
+       "(OBJ line 1): not a file in the OBJ's folder)"}};
   for (const auto& [format, line] : expected) {
     not_carried.clear();
     write_mesh_file((folder / (std::string("extras.") + std::string(to_string(format)))).string(), extras, format,

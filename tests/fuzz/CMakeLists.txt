@@ -1,5 +1,5 @@
 # libFuzzer targets, one per reader (clang only): scripts/fuzz.sh builds build-fuzz/ and runs each.
-set(normals_fuzz_targets fuzz_gltf_reader fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader
+set(normals_fuzz_targets fuzz_gltf_reader fuzz_mtl_reader fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_stl_reader
   fuzz_mesh_normals fuzz_shape_reader fuzz_scene_reader)
 foreach(target ${normals_fuzz_targets})
   add_executable(${target} ${target}.cpp)

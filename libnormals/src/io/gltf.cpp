@@ -4,9 +4,7 @@
 #define TINYGLTF_NO_STB_IMAGE_WRITE
 #include "normals/io/gltf.h"
 
-#include <fcntl.h>
 #include <tiny_gltf.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -20,9 +18,9 @@
 #include <tuple>
 
 #include <nlohmann/json.hpp>
-#include <sys/stat.h>
 
 #include "byte_range.h"
+#include "confined_file.h"
 #include "io/json_reader.h"
 #include "normals/io/io_error.h"
 #include "normals/io/text_scanner.h"
@@ -89,11 +87,7 @@ std::optional<std::filesystem::path> confined_path(const std::string& path, cons
   std::error_code ec;
   const std::filesystem::path p = std::filesystem::weakly_canonical(std::filesystem::absolute(path, ec), ec);
   if (ec || std::find(c.allowed.begin(), c.allowed.end(), p) == c.allowed.end()) return std::nullopt;
-  const auto [d, q] = std::mismatch(c.directory.begin(), c.directory.end(), p.begin(), p.end());
-  if (d != c.directory.end()) return std::nullopt;
-  struct stat info {};
-  if (::stat(p.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return std::nullopt;  // no FIFO, device, folder
-  return p;
+  return detail::file_inside(c.directory, p);
 }
 
 bool confined_exists(const std::string& path, void* data) {
@@ -110,23 +104,12 @@ bool confined_read(std::vector<unsigned char>* out, std::string* error, const st
     *error = "not a file beside the model";
     return false;
   }
-  const int fd = ::open(p->c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  struct stat info {};
-  if (fd < 0 || ::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
-    if (fd >= 0) ::close(fd);
+  std::optional<std::vector<unsigned char>> content = detail::regular_file_content(*p);
+  if (!content) {
     *error = "cannot open";
     return false;
   }
-  out->resize(static_cast<std::size_t>(info.st_size));
-  std::size_t got = 0;
-  while (got < out->size()) {
-    const ssize_t n = ::read(fd, out->data() + got, out->size() - got);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    got += static_cast<std::size_t>(n);
-  }
-  ::close(fd);
-  out->resize(got);
+  *out = std::move(*content);
   return true;
 }
 
@@ -309,14 +292,18 @@ bool read_texcoords(const tinygltf::Model& model, const tinygltf::Primitive& pri
   return true;
 }
 
-// The materials as far as other formats can carry them: name, base colour, base colour texture's URI.
+// The materials as far as other formats can carry them: name, the metallic-roughness factors, emission, base
+// colour texture's URI.
 void read_materials(const tinygltf::Model& model, GltfDocument& document) {
   for (const tinygltf::Mesh& mesh : model.meshes) document.mesh_names.push_back(mesh.name);
   for (const tinygltf::Material& m : model.materials) {
-    GltfMaterial material;
+    Material material;
     material.name = m.name;
     const std::vector<double>& factor = m.pbrMetallicRoughness.baseColorFactor;
     for (std::size_t i = 0; i < 4 && i < factor.size(); ++i) material.base_color[i] = factor[i];
+    for (std::size_t i = 0; i < 3 && i < m.emissiveFactor.size(); ++i) material.emissive[i] = m.emissiveFactor[i];
+    material.metallic = m.pbrMetallicRoughness.metallicFactor;
+    material.roughness = m.pbrMetallicRoughness.roughnessFactor;
     const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
     if (texture >= 0 && static_cast<std::size_t>(texture) < model.textures.size()) {
       const int image = model.textures[static_cast<std::size_t>(texture)].source;
@@ -1138,13 +1125,45 @@ int position_accessor(tinygltf::Model& model, const std::vector<Vec3d>& position
   return vec3_accessor(model, floats);
 }
 
+// `m` as a glTF material of `model`: its factors, and its base colour texture (an image by URI, one per path).
+int add_material(tinygltf::Model& model, const Material& m, std::map<std::string, int>& textures) {
+  tinygltf::Material material;
+  material.name = valid_utf8(m.name);  // JSON text: an OBJ's bytes may not be
+  material.pbrMetallicRoughness.baseColorFactor.assign(m.base_color.begin(), m.base_color.end());
+  material.pbrMetallicRoughness.metallicFactor = m.metallic;
+  material.pbrMetallicRoughness.roughnessFactor = m.roughness;
+  material.emissiveFactor.assign(m.emissive.begin(), m.emissive.end());
+  if (m.base_color[3] < 1) material.alphaMode = "BLEND";
+  if (!m.base_color_texture.empty()) {
+    const auto [it, added] = textures.try_emplace(m.base_color_texture, static_cast<int>(model.textures.size()));
+    if (added) {
+      tinygltf::Image image;
+      image.uri = url_encoded(m.base_color_texture);
+      image.mimeType = gltf_image_mime_type(m.base_color_texture);
+      tinygltf::Texture texture;
+      texture.source = static_cast<int>(model.images.size());
+      model.images.push_back(image);
+      model.textures.push_back(texture);
+    }
+    material.pbrMetallicRoughness.baseColorTexture.index = it->second;
+  }
+  model.materials.push_back(material);
+  return static_cast<int>(model.materials.size()) - 1;
+}
+
 }  // namespace
+
+std::string gltf_image_mime_type(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension == ".png" ? "image/png" : extension == ".jpg" || extension == ".jpeg" ? "image/jpeg" : "";
+}
 
 void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, const MeshAttributes& attributes,
                     bool binary, std::string& out, std::span<const float> normal_errors) {
   if (!normal_errors.empty() && normal_errors.size() != mesh.vertex_count())
     throw std::invalid_argument("write_new_gltf: one normal error per vertex expected");
-  const std::size_t groups = std::max<std::size_t>(1, attributes.material_names.size());
+  const std::size_t groups = std::max<std::size_t>(1, attributes.materials.size());
   std::vector<NewPrimitive> primitives(groups);
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     NewPrimitive& p = primitives[attributes.face_materials.empty() ? 0 : attributes.face_materials[f]];
@@ -1156,6 +1175,7 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
   model.asset.version = "2.0";
   model.asset.generator = "normals";
   tinygltf::Mesh gltf_mesh;
+  std::map<std::string, int> textures;  // by path
   for (std::size_t g = 0; g < groups; ++g) {
     NewPrimitive& p = primitives[g];
     if (p.indices.empty()) continue;
@@ -1169,12 +1189,7 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
       primitive.attributes["TEXCOORD_0"] = float_accessor(model, p.texcoords, TINYGLTF_TYPE_VEC2);
     if (!p.colors.empty()) primitive.attributes["COLOR_0"] = float_accessor(model, p.colors, TINYGLTF_TYPE_VEC4);
     set_triangle_list(model, primitive, p.indices);
-    if (!attributes.material_names.empty()) {
-      primitive.material = static_cast<int>(model.materials.size());
-      tinygltf::Material material;
-      material.name = valid_utf8(attributes.material_names[g]);  // JSON text: an OBJ's bytes may not be
-      model.materials.push_back(material);
-    }
+    if (!attributes.materials.empty()) primitive.material = add_material(model, attributes.materials[g], textures);
     gltf_mesh.primitives.push_back(primitive);
   }
   model.meshes.push_back(gltf_mesh);

@@ -2,8 +2,8 @@
 
 #include <set>
 
+#include "normals/io/mtl.h"
 #include "normals/io/sharp_edges.h"
-#include "normals/io/text_scanner.h"
 #include "normals/weld.h"
 #include "relative_reference.h"
 
@@ -28,7 +28,7 @@ std::vector<std::string> unique_names(const std::vector<std::string>& given, con
 
 std::vector<std::string> material_names(const GltfDocument& gltf) {
   std::vector<std::string> names;
-  for (const GltfMaterial& m : gltf.materials) names.push_back(m.name);
+  for (const Material& m : gltf.materials) names.push_back(m.name);
   return unique_names(names, "material");
 }
 
@@ -36,21 +36,15 @@ std::vector<std::string> material_names(const GltfDocument& gltf) {
 
 std::string gltf_material_library(const GltfDocument& gltf, const std::string& target_directory) {
   const std::vector<std::string> names = material_names(gltf);
-  std::string text = "# materials of a glTF file: base colour and base colour texture\n";
-  for (std::size_t m = 0; m < gltf.materials.size(); ++m) {
-    const GltfMaterial& material = gltf.materials[m];
-    text += "newmtl " + names[m] + "\nKd ";
-    for (int i = 0; i < 3; ++i) {
-      append_number(text, material.base_color[static_cast<std::size_t>(i)]);
-      text += i < 2 ? " " : "\n";
-    }
-    text += "d ";
-    append_number(text, material.base_color[3]);
-    text += '\n';
-    if (!material.base_color_texture.empty())
-      text += "map_Kd " + rebased_reference(material.base_color_texture, gltf.directory, target_directory) + "\n";
+  std::vector<Material> materials = gltf.materials;
+  for (std::size_t m = 0; m < materials.size(); ++m) {
+    materials[m].name = names[m];
+    if (!materials[m].base_color_texture.empty())
+      materials[m].base_color_texture =
+          rebased_reference(materials[m].base_color_texture, gltf.directory, target_directory);
   }
-  return text;
+  return "# materials of a glTF file: base colour, metallic-roughness, emission, base colour texture\n" +
+         mtl_text(materials);
 }
 
 GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals, const std::string& library_name) {

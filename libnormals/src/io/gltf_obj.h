@@ -17,8 +17,8 @@ struct GltfAsObj {
 // names (made unique, material_N where there is none). Without a library_name no mtllib is written.
 GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals, const std::string& library_name);
 
-// The .mtl text of the glTF's materials, by the names gltf_as_obj uses: base colour (Kd, d) and base colour
-// texture (map_Kd, its path rebased from the glTF's folder to `target_directory`, where the .mtl is written).
+// The .mtl text of the glTF's materials (mtl_text), by the names gltf_as_obj uses, each texture's path rebased
+// from the glTF's folder to `target_directory`, where the .mtl is written.
 std::string gltf_material_library(const GltfDocument& gltf, const std::string& target_directory);
 
 }  // namespace normals::io::detail

@@ -10,10 +10,12 @@
 #include "gltf_obj.h"
 #include "normals/io/file_io.h"
 #include "normals/io/io_error.h"
+#include "normals/io/mtl.h"
 #include "normals/io/off.h"
 #include "normals/io/stl.h"
 #include "normals/io/text_scanner.h"
 #include "normals/orientation.h"
+#include "relative_reference.h"
 
 namespace normals::io {
 namespace {
@@ -332,10 +334,12 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
       });
     } else if (s.kind == ObjStatementKind::other && text.starts_with("usemtl ")) {
       std::string name(text.substr(7));
-      while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.pop_back();
-      const auto [it, added] =
-          material_index.try_emplace(name, static_cast<std::uint32_t>(a.material_names.size() + 1));
-      if (added) a.material_names.push_back(name);
+      while (!name.empty() && (name.back() == ' ' || name.back() == '\t' || name.back() == '\r')) name.pop_back();
+      const auto [it, added] = material_index.try_emplace(name, static_cast<std::uint32_t>(a.materials.size() + 1));
+      if (added) {
+        a.materials.emplace_back();
+        a.materials.back().name = name;
+      }
       current = it->second;
       any_material = true;
     } else if (s.kind == ObjStatementKind::face) {
@@ -343,7 +347,8 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
     }
   }
   if (any_material) {
-    a.material_names.insert(a.material_names.begin(), "default");  // faces before any usemtl
+    a.materials.emplace(a.materials.begin());
+    a.materials.front().name = "default";  // faces before any usemtl
   } else {
     a.face_materials.clear();
   }
@@ -465,10 +470,9 @@ std::string ply_extras_lost(const PlyDocument& ply, PlyTaken taken) {
 
 // What an OBJ carries that a PLY or glTF made from it does not: vertex colours where the conversion did not
 // take them (`colours_taken`: not on every vertex, or outside [0, 1]; seen on the first line of each run of
-// v), lines, points, objects and groups, and for glTF, whose materials keep only their names, the materials'
-// properties (the .mtl).
-std::string obj_extras_lost(const ObjDocument& obj, bool gltf, bool colours_taken) {
-  bool colours = false, lines = false, points = false, groups = false, materials = false;
+// v), lines, points, objects and groups.
+std::string obj_extras_lost(const ObjDocument& obj, bool colours_taken) {
+  bool colours = false, lines = false, points = false, groups = false;
   for (const ObjStatement& s : obj.statements) {
     const std::string_view text = obj.text.substr(s.begin, s.end - s.begin);
     if (s.kind == ObjStatementKind::vertex && !colours) {
@@ -480,7 +484,6 @@ std::string obj_extras_lost(const ObjDocument& obj, bool gltf, bool colours_take
       points = points || text.starts_with("p ") || text.starts_with("p\t");
       groups = groups || text.starts_with("o ") || text.starts_with("g ") || text.starts_with("o\t") ||
                text.starts_with("g\t");
-      materials = materials || text.starts_with("mtllib");
     }
   }
   std::string lost;
@@ -491,7 +494,52 @@ std::string obj_extras_lost(const ObjDocument& obj, bool gltf, bool colours_take
   lose(lines, "lines");
   lose(points, "points");
   lose(groups, "objects and groups");
-  lose(gltf && materials, "material properties (their names are kept)");
+  return lost;
+}
+
+// Where a texture an .mtl names cannot go into a glTF: "" when it can.
+std::string texture_problem(const std::string& path, const ObjDocument& obj, const MeshAttributes& a) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(std::filesystem::path(obj.directory) / path, ec)) return ": not found";
+  if (gltf_image_mime_type(path).empty()) return ": glTF's core takes PNG and JPEG";
+  if (a.texcoords.empty()) return ": the faces have no texture coordinates";
+  return "";
+}
+
+// The properties of `a`'s materials (named by the OBJ's usemtl) from the OBJ's libraries, their textures'
+// paths rebased to `target_directory`; returns what of the materials does not reach a glTF: statements not
+// read, materials no library defines (as Blender does, they get the defaults of a newmtl), libraries not
+// read, textures left out.
+std::string add_material_properties(const ObjDocument& obj, MeshAttributes& a, const std::string& target_directory) {
+  if (a.materials.empty()) return {};
+  const MaterialLibrary library = read_obj_materials(obj);
+  std::vector<std::string> undefined, textures;
+  for (std::size_t m = 0; m < a.materials.size(); ++m) {
+    const std::string name = a.materials[m].name;
+    const auto found = std::find_if(library.materials.begin(), library.materials.end(),
+                                    [&](const Material& defined) { return defined.name == name; });
+    if (found == library.materials.end() && m > 0) undefined.push_back(name);  // 0: faces before any usemtl
+    a.materials[m] = found == library.materials.end() ? mtl_default_material(name) : *found;
+    std::string& texture = a.materials[m].base_color_texture;
+    if (texture.empty()) continue;
+    if (const std::string problem = texture_problem(texture, obj, a); !problem.empty()) {
+      textures.push_back(texture + problem);
+      texture.clear();
+    } else if (!target_directory.empty()) {
+      texture = detail::rebased_reference(texture, obj.directory, target_directory);
+    }
+  }
+  std::string lost;
+  const auto list = [&](const char* what, const std::vector<std::string>& items, const char* separator) {
+    if (items.empty()) return;
+    lost += (lost.empty() ? "" : ", ") + std::string(what) + " (";
+    for (std::size_t i = 0; i < items.size(); ++i) lost += (i ? separator : "") + items[i];
+    lost += ")";
+  };
+  list("material statements", library.ignored, " ");
+  list("definitions of materials", undefined, ", ");
+  list("base colour textures", textures, "; ");
+  list("material libraries", library.problems, "; ");
   return lost;
 }
 
@@ -544,12 +592,12 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
     if (present) lacking += (lacking.empty() ? "" : ", ") + std::string(what);
   };
   lack(!a.texcoords.empty(), "texture coordinates");
-  lack(!a.material_names.empty(), "materials");
+  lack(!a.materials.empty(), "materials");
   PlyDocument document = make_ply_document(file.mesh());
   if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
     const std::vector<std::array<float, 3>> colours = obj_vertex_colours(*obj);
     add_colours(document, colours);
-    const std::string lost = obj_extras_lost(*obj, false, !colours.empty());
+    const std::string lost = obj_extras_lost(*obj, !colours.empty());
     lack(!lost.empty(), lost.c_str());
   }
   if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
@@ -578,12 +626,16 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
         return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory, options.normal_errors},
                           out);
       {
-        const MeshAttributes attributes = attributes_of(file);
+        MeshAttributes attributes = attributes_of(file);
         if (const auto* ply = std::get_if<PlyDocument>(&file.document))
           report_lacking(options, format, file.format,
                          ply_extras_lost(*ply, {!attributes.texcoords.empty(), !attributes.colors.empty(), true}));
-        if (const auto* obj = std::get_if<ObjDocument>(&file.document))
-          report_lacking(options, format, file.format, obj_extras_lost(*obj, true, !attributes.colors.empty()));
+        if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
+          std::string lost = obj_extras_lost(*obj, !attributes.colors.empty());
+          const std::string materials = add_material_properties(*obj, attributes, options.target_directory);
+          lost += (lost.empty() || materials.empty() ? "" : ", ") + materials;
+          report_lacking(options, format, file.format, lost);
+        }
         return write_new_gltf(file.mesh(), normals, attributes, format == FileFormat::glb, out, options.normal_errors);
       }
     case FileFormat::off:

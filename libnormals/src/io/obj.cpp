@@ -702,28 +702,28 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
   return document;
 }
 
-namespace {
-
 bool is_mtllib(std::string_view statement) {
   return statement.starts_with("mtllib") && statement.size() > 6 && (statement[6] == ' ' || statement[6] == '\t');
 }
 
-// "mtllib NAMES" with each name relative to `to` instead of `from`. The names are the whole rest of the line
-// when that names a file (exporters write one name, which may hold spaces), else its blank-separated words.
-std::string rebased_mtllib(std::string_view statement, const std::string& from, const std::string& to) {
+std::vector<std::string> mtllib_names(std::string_view statement, const std::string& folder) {
   std::string rest(statement.substr(7));
   while (!rest.empty() && (rest.front() == ' ' || rest.front() == '\t')) rest.erase(rest.begin());
   while (!rest.empty() && (rest.back() == ' ' || rest.back() == '\t')) rest.pop_back();
-  std::vector<std::string> names;
   std::error_code ec;
-  if (std::filesystem::is_regular_file(std::filesystem::path(from) / rest, ec)) {
-    names.push_back(rest);
-  } else {
-    std::istringstream words(rest);
-    for (std::string word; words >> word;) names.push_back(word);
-  }
+  if (std::filesystem::is_regular_file(std::filesystem::path(folder) / rest, ec)) return {rest};
+  std::vector<std::string> names;
+  std::istringstream words(rest);
+  for (std::string word; words >> word;) names.push_back(word);
+  return names;
+}
+
+namespace {
+
+// "mtllib NAMES" with each name relative to `to` instead of `from`.
+std::string rebased_mtllib(std::string_view statement, const std::string& from, const std::string& to) {
   std::string line = "mtllib";
-  for (const std::string& name : names) {
+  for (const std::string& name : mtllib_names(statement, from)) {
     line += ' ';
     line += detail::rebased_reference(name, from, to);
   }

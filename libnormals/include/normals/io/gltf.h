@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "normals/io/material.h"
 #include "normals/io/normals_attribute.h"
 #include "normals/mesh.h"
 
@@ -30,13 +31,6 @@ struct GltfPrimitive {
   int material = -1;  // index into GltfDocument::materials, or -1
 };
 
-// What a conversion to another format can carry of a glTF material.
-struct GltfMaterial {
-  std::string name;                              // as the file names it (may be empty)
-  std::array<double, 4> base_color{1, 1, 1, 1};  // pbrMetallicRoughness.baseColorFactor
-  std::string base_color_texture;                // the base colour texture's image URI (decoded), or empty
-};
-
 struct GltfDocument {
   std::shared_ptr<GltfModel> model;
   PolygonMesh mesh;
@@ -44,7 +38,7 @@ struct GltfDocument {
   std::vector<Vec3d> normals;             // the primitives' own NORMAL attributes; empty unless all have one
   std::vector<std::array<double, 2>>
       texcoords;                        // TEXCOORD_0 per vertex (glTF's v, downwards); empty unless all have it
-  std::vector<GltfMaterial> materials;  // every material of the file, in order
+  std::vector<Material> materials;      // every material of the file, in order
   std::vector<std::string> mesh_names;  // per glTF mesh
   std::vector<std::string> warnings;    // primitives skipped (points, lines), tinygltf's warnings
   bool binary = false;                  // read from .glb
@@ -63,6 +57,10 @@ struct GltfWriteError : std::runtime_error {
 // What the file holds that an OBJ cannot carry, as a comma-separated list ("node transforms, skins"), or
 // empty: the conversion keeps positions, TEXCOORD_0, normals, meshes as objects and materials' base colours.
 std::string gltf_features_obj_lacks(const GltfDocument& document);
+
+// The MIME type glTF's core gives an image file by its name's extension ("image/png", "image/jpeg"; any case),
+// or empty for an image glTF cannot hold without an extension.
+std::string gltf_image_mime_type(const std::string& path);
 
 struct GltfWriteOptions {
   bool binary = false;           // .glb (every buffer in its BIN chunk), else .gltf (buffers embedded as data URIs)
@@ -87,13 +85,15 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, c
 struct MeshAttributes {
   std::vector<std::array<float, 2>> texcoords;  // empty, or per corner (OBJ's v, upwards)
   std::vector<std::array<float, 4>> colors;     // empty, or per corner, RGBA in [0, 1]
-  std::vector<std::uint32_t> face_materials;    // empty, or per face: index into material_names
-  std::vector<std::string> material_names;      // one primitive per material
+  std::vector<std::uint32_t> face_materials;    // empty, or per face: index into materials
+  std::vector<Material> materials;              // one primitive per material; texture paths relative to the
+                                                // output's folder
 };
 
 // A new glTF model of `mesh`: one mesh of one triangle primitive per material (polygons fanned), a vertex per
 // distinct (position, normal, texcoord, colour) within it, 32-bit indices; POSITION with its bounds, NORMAL
-// (unit, zero ones as +z), TEXCOORD_0 (v flipped to glTF's), COLOR_0; materials by name only.
+// (unit, zero ones as +z), TEXCOORD_0 (v flipped to glTF's), COLOR_0; the materials with their factors and
+// base colour textures (images by URI, written as given: none where the mesh has no texture coordinates).
 // `normal_errors`: as GltfWriteOptions', per mesh vertex.
 void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, const MeshAttributes& attributes,
                     bool binary, std::string& out, std::span<const float> normal_errors = {});

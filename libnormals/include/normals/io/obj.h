@@ -61,6 +61,13 @@ struct ObjDocument {
 void for_each_statement(const ObjDocument& document, const ObjStatement& run,
                         const std::function<void(const ObjLine&)>& visit);
 
+// Whether an `other` statement's text is an mtllib statement.
+bool is_mtllib(std::string_view statement);
+
+// The library names of an mtllib statement: the whole rest of the line when that names a file in `folder`
+// (exporters write one name, which may hold spaces), else its blank-separated words.
+std::vector<std::string> mtllib_names(std::string_view statement, const std::string& folder);
+
 // Parses OBJ text; path names the file in errors (IoError with the line: the first error in the file).
 // threads: workers (0: all cores), each parsing a part of a large text (4 MiB or more a part); the document is
 // the same for any count.
