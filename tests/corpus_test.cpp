@@ -640,6 +640,106 @@ TEST(Conversions, NonFiniteTextureCoordinatesAreNotCarried) {
   EXPECT_NE(not_carried[0].find("texture coordinates"), std::string::npos) << not_carried[0];
 }
 
+// A one-primitive glTF of two triangles over four vertices, the first and last at one position, with
+// TEXCOORD_0 (floats) and COLOR_0 as normalized unsigned bytes of `components` per vertex.
+MeshFile coloured_gltf(const std::vector<unsigned char>& colours, int components) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  const float floats[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0.25f, 0.75f};  // positions, uv
+  const std::uint16_t indices[] = {0, 1, 2, 3, 2, 1};
+  tinygltf::Buffer buffer;
+  buffer.data.resize(sizeof floats + sizeof indices + colours.size());
+  std::memcpy(buffer.data.data(), floats, sizeof floats);
+  std::memcpy(buffer.data.data() + sizeof floats, indices, sizeof indices);
+  std::copy(colours.begin(), colours.end(), buffer.data.begin() + sizeof floats + sizeof indices);
+  model.buffers.push_back(buffer);
+  const std::size_t lengths[] = {48, 32, 12, colours.size()};
+  std::size_t offset = 0;
+  for (const std::size_t length : lengths) {
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = offset;
+    view.byteLength = length;
+    model.bufferViews.push_back(view);
+    offset += length;
+  }
+  const struct {
+    int type, component, count;
+    bool normalized;
+  } accessors[] = {
+      {TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT, 4, false},
+      {TINYGLTF_TYPE_VEC2, TINYGLTF_COMPONENT_TYPE_FLOAT, 4, false},
+      {TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, 6, false},
+      {components == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, 4, true}};
+  for (std::size_t a = 0; a < 4; ++a) {
+    tinygltf::Accessor accessor;
+    accessor.bufferView = static_cast<int>(a);
+    accessor.type = accessors[a].type;
+    accessor.componentType = accessors[a].component;
+    accessor.count = static_cast<std::size_t>(accessors[a].count);
+    accessor.normalized = accessors[a].normalized;
+    if (a == 0) accessor.minValues = {0, 0, 0}, accessor.maxValues = {1, 1, 0};
+    model.accessors.push_back(accessor);
+  }
+  tinygltf::Primitive primitive;
+  primitive.attributes = {{"POSITION", 0}, {"TEXCOORD_0", 1}, {"COLOR_0", 3}};
+  primitive.indices = 2;
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(primitive);
+  model.meshes.push_back(mesh);
+  std::ostringstream stream;
+  tinygltf::TinyGLTF writer;
+  EXPECT_TRUE(writer.WriteGltfSceneToStream(&model, stream, false, false));
+  return {FileFormat::gltf, read_gltf(stream.str(), "coloured.gltf", false), {}, {}};
+}
+
+// glTF's COLOR_0 and TEXCOORD_0 were dropped on the way to PLY without a word, and COLOR_0 on the way to OBJ
+// with one: a PLY takes them per vertex (8-bit red green blue, alpha where one is below 1; float s t with v
+// upwards), an OBJ the colours where each welded position has one (no alpha).
+TEST(Conversions, GltfVertexColoursAndTexcoordsReachPlyAndObj) {
+  const std::vector<unsigned char> opaque = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 0, 0};
+  std::vector<std::string> not_carried;
+  WriteOptions options;
+  options.not_carried = &not_carried;
+  const MeshFile same = coloured_gltf(opaque, 3);
+  std::string ply_text;
+  write_mesh(same, FileFormat::ply, compute_file_normals(same, {}).normals, options, ply_text);
+  EXPECT_TRUE(not_carried.empty()) << not_carried.front();
+  const PlyDocument ply = read_ply(ply_text, "coloured.ply");
+  const PlyElement& vertex = *ply.find("vertex");
+  EXPECT_EQ(vertex.find("red")->values, (std::vector<double>{255, 0, 0, 255}));
+  EXPECT_EQ(vertex.find("blue")->values, (std::vector<double>{0, 0, 255, 0}));
+  EXPECT_EQ(vertex.find("alpha"), nullptr);
+  EXPECT_EQ(vertex.find("s")->values, (std::vector<double>{0, 1, 0, 0.25}));
+  EXPECT_EQ(vertex.find("t")->values, (std::vector<double>{1, 1, 0, 0.25}));  // 1 - glTF's v
+  std::string obj_text;
+  write_mesh(same, FileFormat::obj, compute_file_normals(same, {}).normals, options, obj_text);
+  EXPECT_TRUE(not_carried.empty()) << not_carried.front();
+  EXPECT_TRUE(obj_text.starts_with("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\n")) << obj_text;
+
+  std::vector<unsigned char> two = opaque;
+  two[9] = 0;  // the welded position's second vertex black
+  const MeshFile differing = coloured_gltf(two, 3);
+  obj_text.clear();
+  write_mesh(differing, FileFormat::obj, compute_file_normals(differing, {}).normals, options, obj_text);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_EQ(not_carried[0],
+            "not converted to OBJ: the glTF's vertex colours (a position with two colours; OBJ gives each one)");
+  EXPECT_TRUE(obj_text.starts_with("v 0 0 0\n")) << obj_text;
+
+  const MeshFile translucent = coloured_gltf({255, 0, 0, 128, 0, 255, 0, 255, 0, 0, 255, 255, 255, 0, 0, 128}, 4);
+  not_carried.clear();
+  ply_text.clear();
+  write_mesh(translucent, FileFormat::ply, compute_file_normals(translucent, {}).normals, options, ply_text);
+  EXPECT_TRUE(not_carried.empty()) << not_carried.front();
+  EXPECT_EQ(read_ply(ply_text, "alpha.ply").find("vertex")->find("alpha")->values,
+            (std::vector<double>{128, 255, 255, 128}));
+  obj_text.clear();
+  write_mesh(translucent, FileFormat::obj, compute_file_normals(translucent, {}).normals, options, obj_text);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_EQ(not_carried[0], "not converted to OBJ: the glTF's vertex colours' alpha");
+}
+
 // Found by the OBJ fuzzer: an OBJ material name that is not UTF-8 made tinygltf's JSON writer throw. glTF
 // strings are UTF-8: the bytes that are not become U+FFFD.
 TEST(Conversions, ObjMaterialNamesBecomeUtf8InGltf) {

@@ -1,12 +1,12 @@
 #include "normals/io/mtl.h"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "normals/io/file_normals.h"
 #include "normals/io/gltf.h"
@@ -54,7 +54,7 @@ TEST(Mtl, ReadsTheMetallicRoughnessPartOfEachMaterial) {
   EXPECT_EQ(c.metallic, 0);
   EXPECT_TRUE(c.base_color_texture.empty());
   EXPECT_EQ(named(library, "D").base_color, (std::array<double, 4>{0.5, 0.5, 0.5, 0.75}));  // "Kd 0.5": grey
-  const Material& e = named(library, "E");  // clamped to glTF's ranges
+  const Material& e = named(library, "E");                                                  // clamped to glTF's ranges
   EXPECT_EQ(e.base_color, (std::array<double, 4>{1, 0, 0.5, 0.25}));
   EXPECT_EQ(e.roughness, 0);
   EXPECT_EQ(library.ignored, (std::vector<std::string>{"Ka", "Ks", "illum"}));
@@ -69,12 +69,12 @@ TEST(Mtl, NamesStatementsItCannotReadByLine) {
       "lib.mtl");
   ASSERT_EQ(library.materials.size(), 1u);
   EXPECT_EQ(library.materials[0].base_color, (std::array<double, 4>{0.25, 0.5, 0.75, 1}));
-  EXPECT_EQ(library.problems, (std::vector<std::string>{"lib.mtl line 1: Kd before any newmtl",
-                                                         "lib.mtl line 3: Kd without the values it takes",
-                                                         "lib.mtl line 4: d without the values it takes",
-                                                         "lib.mtl line 6: Ns without the values it takes",
-                                                         "lib.mtl line 7: map_Kd without the values it takes",
-                                                         "lib.mtl line 8: Ke without the values it takes"}));
+  EXPECT_EQ(
+      library.problems,
+      (std::vector<std::string>{
+          "lib.mtl line 1: Kd before any newmtl", "lib.mtl line 3: Kd without the values it takes",
+          "lib.mtl line 4: d without the values it takes", "lib.mtl line 6: Ns without the values it takes",
+          "lib.mtl line 7: map_Kd without the values it takes", "lib.mtl line 8: Ke without the values it takes"}));
 }
 
 // What mtl_text writes, parse_mtl reads back to the same values (Ns is written for readers without Pr).
@@ -128,8 +128,8 @@ TEST(Mtl, ReadsAnObjsLibrariesOnlyInsideItsFolder) {
   EXPECT_EQ(library.materials[0].name, "A");
   EXPECT_EQ(library.materials[0].base_color_texture, "mats/t.png");
   EXPECT_EQ(library.problems, (std::vector<std::string>{"../outside.mtl (OBJ line 2): not a file in the OBJ's folder",
-                                                         "pipe.mtl (OBJ line 3): not a file in the OBJ's folder",
-                                                         "none.mtl (OBJ line 4): not a file in the OBJ's folder"}));
+                                                        "pipe.mtl (OBJ line 3): not a file in the OBJ's folder",
+                                                        "none.mtl (OBJ line 4): not a file in the OBJ's folder"}));
 }
 
 // OBJ -> glTF: each usemtl material with its library's factors and texture (reachable from the output's
@@ -164,8 +164,8 @@ TEST(Mtl, ObjMaterialsReachAGltfWithTheirProperties) {
   EXPECT_EQ(materials[1].name, "red");
   EXPECT_EQ(materials[1].base_color, (std::array<double, 4>{1, 0, 0, 1}));
   EXPECT_EQ(materials[1].metallic, 0.5);
-  EXPECT_TRUE(fs::equivalent(output.parent_path() / materials[1].base_color_texture,
-                             f.root / "model" / "mats" / "red.png"))
+  EXPECT_TRUE(
+      fs::equivalent(output.parent_path() / materials[1].base_color_texture, f.root / "model" / "mats" / "red.png"))
       << materials[1].base_color_texture;
   EXPECT_EQ(materials[2].base_color, (std::array<double, 4>{0, 0, 1, 0.25}));
   EXPECT_TRUE(materials[3].base_color_texture.empty());

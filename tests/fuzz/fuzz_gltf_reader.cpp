@@ -6,6 +6,7 @@
 #include "normals/io/gltf.h"
 #include "normals/io/io_error.h"
 #include "normals/io/mesh_file.h"
+#include "normals/io/ply.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace normals;
@@ -34,6 +35,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   io::write_mesh(file, io::FileFormat::obj, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}},
                  options, obj);
   if (io::read_obj(obj, "fuzz-out.obj").mesh.face_count() != faces) fuzz::fail("the OBJ written has other faces");
+  // Into PLY (colours, texture coordinates per vertex): read back, the same faces.
+  std::string ply;
+  io::write_mesh(file, io::FileFormat::ply, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}},
+                 options, ply);
+  if (io::read_ply(ply, "fuzz-out.ply").mesh.face_count() != faces) fuzz::fail("the PLY written has other faces");
   // The split at creases, as `compute --crease` writes it: every attribute and morph target copied to the
   // split vertices, so every accessor index, view and range the file gives is used. Two normals alternating
   // over the corners split every vertex with more than one corner.

@@ -10,7 +10,9 @@
 
 namespace {
 
-bool in_unit_range(double x) { return std::isfinite(x) && x >= 0 && x <= 1; }
+bool in_unit_range(double x) {
+  return std::isfinite(x) && x >= 0 && x <= 1;
+}
 
 bool same(const normals::io::Material& a, const normals::io::Material& b) {
   return a.name == b.name && a.base_color == b.base_color && a.emissive == b.emissive && a.metallic == b.metallic &&

@@ -1,11 +1,12 @@
 #include "confined_file.h"
 
 #include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+
+#include <sys/stat.h>
 
 namespace normals::io::detail {
 

@@ -271,22 +271,29 @@ class AccessorReader {
   const unsigned char* base_ = nullptr;
 };
 
-// Appends the primitive's TEXCOORD_0 (float, or normalized unsigned byte or short, as glTF allows) to `out`;
-// returns whether every primitive so far had one.
-bool read_texcoords(const tinygltf::Model& model, const tinygltf::Primitive& primitive, std::size_t count,
-                    const std::string& path, const std::string& what, bool so_far,
-                    std::vector<std::array<double, 2>>& out) {
-  const auto found = primitive.attributes.find("TEXCOORD_0");
+// Appends the primitive's attribute `name`, N components (float, or normalized unsigned byte or short, as glTF
+// allows for TEXCOORD_0 and COLOR_0; a colour of three components gets alpha 1), to `out`; returns whether every
+// primitive so far had a finite one.
+template <std::size_t N>
+bool read_unit_attribute(const tinygltf::Model& model, const tinygltf::Primitive& primitive, const char* name,
+                         std::size_t count, const std::string& path, const std::string& what, bool so_far,
+                         std::vector<std::array<double, N>>& out) {
+  const auto found = primitive.attributes.find(name);
   if (!so_far || found == primitive.attributes.end()) return false;
-  const AccessorReader uv(model, found->second, path, what + " TEXCOORD_0");
-  if (uv.components() != 2 || uv.count() != count) return false;
-  const int type = uv.component_type();
+  const AccessorReader values(model, found->second, path, what + " " + name);
+  const int components = values.components();
+  if ((components != static_cast<int>(N) && !(N == 4 && components == 3)) || values.count() != count) return false;
+  const int type = values.component_type();
   const double scale = type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1.0 / 255
                        : type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 1.0 / 65535
                                                                         : 1.0;
   for (std::size_t i = 0; i < count; ++i) {
-    const std::array<double, 2> value{uv.get(i, 0) * scale, uv.get(i, 1) * scale};
-    if (!std::isfinite(value[0]) || !std::isfinite(value[1])) return false;  // not texture coordinates to carry
+    std::array<double, N> value;
+    value.fill(1);
+    for (int k = 0; k < components; ++k) {
+      value[static_cast<std::size_t>(k)] = values.get(i, k) * scale;
+      if (!std::isfinite(value[static_cast<std::size_t>(k)])) return false;  // not values to carry
+    }
     out.push_back(value);
   }
   return true;
@@ -438,6 +445,8 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
   bool all_have_normals = true;
   std::vector<std::array<double, 2>> own_texcoords;
   bool all_have_texcoords = true;
+  std::vector<std::array<double, 4>> own_colours;
+  bool all_have_colours = true;
   // Primitives that repeat another's POSITION, indices and mode share its vertices and faces: read once, so
   // a small file cannot make us hold its data thousands of times over. What is read beyond that is bounded
   // by what the file could hold without sharing.
@@ -526,8 +535,10 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
       document.primitives.push_back({static_cast<int>(m), static_cast<int>(p), first,
                                      static_cast<Index>(positions.count()), first_face,
                                      static_cast<Index>(mesh.face_count() - first_face), primitive.material});
-      all_have_texcoords =
-          read_texcoords(model, primitive, positions.count(), path, what, all_have_texcoords, own_texcoords);
+      all_have_texcoords = read_unit_attribute(model, primitive, "TEXCOORD_0", positions.count(), path, what,
+                                               all_have_texcoords, own_texcoords);
+      all_have_colours = read_unit_attribute(model, primitive, "COLOR_0", positions.count(), path, what,
+                                             all_have_colours, own_colours);
       const auto normal = primitive.attributes.find("NORMAL");
       if (normal != primitive.attributes.end()) {
         const AccessorReader normals(model, normal->second, path, what + " NORMAL");
@@ -543,6 +554,7 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
   }
   if (all_have_normals && own_normals.size() == mesh.vertex_count()) document.normals = std::move(own_normals);
   if (all_have_texcoords && own_texcoords.size() == mesh.vertex_count()) document.texcoords = std::move(own_texcoords);
+  if (all_have_colours && own_colours.size() == mesh.vertex_count()) document.colours = std::move(own_colours);
   read_materials(model, document);
   return document;
 }
@@ -974,7 +986,7 @@ void rebase_image_uris(tinygltf::Model& model, const std::string& from, const st
 
 }  // namespace
 
-std::string gltf_features_obj_lacks(const GltfDocument& document) {
+std::string gltf_features_lost(const GltfDocument& document) {
   const tinygltf::Model& model = document.model->model;
   std::vector<std::string> lacking;
   const auto has = [&](bool present, const char* what) {
@@ -994,7 +1006,7 @@ std::string gltf_features_obj_lacks(const GltfDocument& document) {
       const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
       points_or_lines = points_or_lines || mode < TINYGLTF_MODE_TRIANGLES;
     }
-  has(colours, "vertex colours");
+  has(colours && document.colours.empty(), "vertex colours (not every primitive has finite ones)");
   has(more_texcoords, "texture coordinate sets after the first");
   has(document.texcoords.empty() && !document.primitives.empty() &&
           std::any_of(model.meshes.begin(), model.meshes.end(),

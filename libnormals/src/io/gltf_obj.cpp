@@ -1,5 +1,6 @@
 #include "gltf_obj.h"
 
+#include <algorithm>
 #include <set>
 
 #include "normals/io/mtl.h"
@@ -30,6 +31,30 @@ std::vector<std::string> material_names(const GltfDocument& gltf) {
   std::vector<std::string> names;
   for (const Material& m : gltf.materials) names.push_back(m.name);
   return unique_names(names, "material");
+}
+
+// Per welded vertex, the RGB of the glTF vertices welded into it (clamped to [0, 1]): none when two of them
+// differ, for OBJ gives a position one colour. `lost` names what is not carried.
+std::vector<std::array<float, 3>> welded_colours(const std::vector<std::array<double, 4>>& colours,
+                                                 const std::vector<Index>& welded, std::size_t count,
+                                                 std::string& lost) {
+  if (colours.empty()) return {};
+  std::vector<std::array<float, 3>> out(count);
+  std::vector<bool> seen(count, false);
+  bool translucent = false;
+  for (std::size_t v = 0; v < colours.size(); ++v) {
+    std::array<float, 3> rgb;
+    for (std::size_t k = 0; k < 3; ++k) rgb[k] = static_cast<float>(std::clamp(colours[v][k], 0.0, 1.0));
+    translucent = translucent || colours[v][3] < 1;
+    if (seen[welded[v]] && out[welded[v]] != rgb) {
+      lost = "vertex colours (a position with two colours; OBJ gives each one)";
+      return {};
+    }
+    out[welded[v]] = rgb;
+    seen[welded[v]] = true;
+  }
+  if (translucent) lost = "vertex colours' alpha";
+  return out;
 }
 
 }  // namespace
@@ -65,8 +90,10 @@ GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals,
   mesh.face_indices.reserve(plain.corner_count());
   for (const Index v : plain.face_indices) mesh.face_indices.push_back(welded[v]);
 
+  GltfAsObj result;
   ObjExtras extras;
   extras.float_positions = true;  // glTF positions are floats
+  extras.vertex_colours = welded_colours(gltf.colours, welded, mesh.vertex_count(), result.colours_lost);
   if (!gltf.materials.empty()) extras.material_library = library_name;
   if (!gltf.texcoords.empty())
     for (const Index v : plain.face_indices)  // glTF's v runs downwards
@@ -83,7 +110,6 @@ GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals,
     extras.groups.push_back({p.first_face, object, material});
   }
 
-  GltfAsObj result;
   result.document = make_obj_document(mesh, extras);
   // Per corner, the distinct values only (none: written without normals).
   if (!normals.per_corner() && normals.values.empty()) return result;

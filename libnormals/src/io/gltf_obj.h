@@ -9,8 +9,10 @@
 namespace normals::io::detail {
 
 struct GltfAsObj {
-  ObjDocument document;      // welded positions, TEXCOORD_0 as vt (v flipped), `o` per mesh, `usemtl` per material
+  ObjDocument document;      // welded positions, TEXCOORD_0 as vt (v flipped), `o` per mesh, `usemtl` per material,
+                             // COLOR_0 as v x y z r g b where each position has one colour
   NormalsAttribute normals;  // per corner of document.mesh, distinct values
+  std::string colours_lost;  // what of COLOR_0 the OBJ lacks ("vertex colours' alpha"), or empty
 };
 
 // `normals` are per vertex or per corner of gltf.mesh (none: none written). Materials are named by their glTF

@@ -549,7 +549,9 @@ void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const W
     return write_obj(*obj, normals, out, drain, options.target_directory);
   if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
     const detail::GltfAsObj converted = detail::gltf_as_obj(*gltf, normals, options.material_library);
-    report_lacking(options, FileFormat::obj, file.format, gltf_features_obj_lacks(*gltf));
+    std::string lost = gltf_features_lost(*gltf);
+    lost += (lost.empty() || converted.colours_lost.empty() ? "" : ", ") + converted.colours_lost;
+    report_lacking(options, FileFormat::obj, file.format, lost);
     return write_obj(converted.document, converted.normals, out, drain);
   }
   ObjExtras extras;
@@ -567,17 +569,34 @@ void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const W
   return write_obj(make_obj_document(file.mesh(), extras), normals, out, drain);
 }
 
-// Per-vertex colours in [0, 1] as the vertex element's 8-bit red, green and blue (as scanners and MeshLab
-// write them); nothing for none.
-void add_colours(PlyDocument& document, const std::vector<std::array<float, 3>>& colours) {
+// Per-vertex colours as the vertex element's 8-bit red, green and blue (as scanners and MeshLab write them),
+// and alpha where one is below 1; nothing for none. Clamped to [0, 1] first.
+void add_colours(PlyDocument& document, const std::vector<std::array<double, 4>>& colours) {
   if (colours.empty()) return;
+  const bool alpha = std::any_of(colours.begin(), colours.end(), [](const auto& c) { return c[3] < 1; });
   PlyElement* vertex = document.find("vertex");
-  for (int k = 0; k < 3; ++k) {
+  for (std::size_t k = 0; k < (alpha ? 4u : 3u); ++k) {
     PlyProperty channel;
-    channel.name = k == 0 ? "red" : k == 1 ? "green" : "blue";
+    channel.name = std::array{"red", "green", "blue", "alpha"}[k];
     channel.type = PlyType::uint8;
     channel.values.reserve(colours.size());
-    for (const auto& c : colours) channel.values.push_back(std::round(c[static_cast<std::size_t>(k)] * 255.0));
+    for (const auto& c : colours) channel.values.push_back(std::round(std::clamp(c[k], 0.0, 1.0) * 255.0));
+    vertex->properties.push_back(std::move(channel));
+  }
+}
+
+// glTF's per-vertex TEXCOORD_0 as the vertex element's float s and t (as Blender writes them), v flipped to
+// upwards as a PLY's run.
+void add_texcoords(PlyDocument& document, const std::vector<std::array<double, 2>>& texcoords) {
+  if (texcoords.empty()) return;
+  PlyElement* vertex = document.find("vertex");
+  for (std::size_t k = 0; k < 2; ++k) {
+    PlyProperty channel;
+    channel.name = k == 0 ? "s" : "t";
+    channel.type = PlyType::float32;
+    channel.values.reserve(texcoords.size());
+    for (const auto& uv : texcoords)
+      channel.values.push_back(static_cast<double>(static_cast<float>(k == 0 ? uv[0] : 1 - uv[1])));
     vertex->properties.push_back(std::move(channel));
   }
 }
@@ -596,12 +615,17 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
   PlyDocument document = make_ply_document(file.mesh());
   if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
     const std::vector<std::array<float, 3>> colours = obj_vertex_colours(*obj);
-    add_colours(document, colours);
+    std::vector<std::array<double, 4>> opaque;
+    for (const auto& c : colours) opaque.push_back({c[0], c[1], c[2], 1});
+    add_colours(document, opaque);
     const std::string lost = obj_extras_lost(*obj, !colours.empty());
     lack(!lost.empty(), lost.c_str());
   }
   if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
-    lack(!gltf->texcoords.empty(), "texture coordinates");
+    add_colours(document, gltf->colours);
+    add_texcoords(document, gltf->texcoords);  // a glTF vertex has one: no split needed, unlike OBJ's vt
+    const std::string lost = gltf_features_lost(*gltf);
+    lack(!lost.empty(), lost.c_str());
     lack(!gltf->materials.empty(), "materials");
   }
   report_lacking(options, FileFormat::ply, file.format, lacking);

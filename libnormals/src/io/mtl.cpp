@@ -13,8 +13,12 @@ namespace normals::io {
 namespace {
 
 // Blender's OBJ importer's reading of the specular exponent as a roughness (Ns 0 .. 1000 -> 1 .. 0), and back.
-double roughness_of_exponent(double ns) { return 1 - std::sqrt(std::clamp(ns, 0.0, 1000.0) / 1000); }
-double exponent_of_roughness(double roughness) { return 1000 * (1 - roughness) * (1 - roughness); }
+double roughness_of_exponent(double ns) {
+  return 1 - std::sqrt(std::clamp(ns, 0.0, 1000.0) / 1000);
+}
+double exponent_of_roughness(double roughness) {
+  return 1000 * (1 - roughness) * (1 - roughness);
+}
 
 // `text` without blanks at its end (a carriage return too: one before a line feed ends the line anyway).
 std::string without_trailing_blanks(std::string_view text) {
@@ -24,8 +28,8 @@ std::string without_trailing_blanks(std::string_view text) {
 
 // map_Kd's options and how many numbers each takes at most (-o, -s and -t take one to three).
 int option_arguments(std::string_view option) {
-  for (const std::string_view one : {"-blendu", "-blendv", "-bm", "-boost", "-cc", "-clamp", "-imfchan", "-texres",
-                                     "-type"})
+  for (const std::string_view one :
+       {"-blendu", "-blendv", "-bm", "-boost", "-cc", "-clamp", "-imfchan", "-texres", "-type"})
     if (option == one) return 1;
   if (option == "-mm") return 2;
   if (option == "-o" || option == "-s" || option == "-t") return 3;
@@ -168,11 +172,10 @@ MaterialLibrary read_obj_materials(const ObjDocument& obj) {
     if (s.kind != ObjStatementKind::other || !is_mtllib(text)) continue;
     for (const std::string& library : mtllib_names(text, obj.directory)) {
       const std::optional<fs::path> path = detail::file_inside(folder, folder / library);
-      const std::optional<std::vector<unsigned char>> bytes =
-          path ? detail::regular_file_content(*path) : std::nullopt;
+      const std::optional<std::vector<unsigned char>> bytes = path ? detail::regular_file_content(*path) : std::nullopt;
       if (!bytes) {
-        all.problems.push_back(library + " (OBJ line " + std::to_string(s.line) + "): " +
-                               (path ? "unreadable" : "not a file in the OBJ's folder"));
+        all.problems.push_back(library + " (OBJ line " + std::to_string(s.line) +
+                               "): " + (path ? "unreadable" : "not a file in the OBJ's folder"));
         continue;
       }
       MaterialLibrary read =

@@ -37,13 +37,14 @@ struct GltfDocument {
   std::vector<GltfPrimitive> primitives;  // the triangle primitives, in mesh and primitive order
   std::vector<Vec3d> normals;             // the primitives' own NORMAL attributes; empty unless all have one
   std::vector<std::array<double, 2>>
-      texcoords;                        // TEXCOORD_0 per vertex (glTF's v, downwards); empty unless all have it
-  std::vector<Material> materials;      // every material of the file, in order
-  std::vector<std::string> mesh_names;  // per glTF mesh
-  std::vector<std::string> warnings;    // primitives skipped (points, lines), tinygltf's warnings
-  bool binary = false;                  // read from .glb
-  std::string directory;                // the folder its relative URIs are relative to ("." for standard input)
-  bool faces_rewritten = false;         // mesh faces changed (reoriented): written as indexed triangle lists
+      texcoords;  // TEXCOORD_0 per vertex (glTF's v, downwards); empty unless every primitive has finite ones
+  std::vector<std::array<double, 4>> colours;  // COLOR_0 per vertex, RGBA; empty unless every primitive has finite ones
+  std::vector<Material> materials;             // every material of the file, in order
+  std::vector<std::string> mesh_names;         // per glTF mesh
+  std::vector<std::string> warnings;           // primitives skipped (points, lines), tinygltf's warnings
+  bool binary = false;                         // read from .glb
+  std::string directory;                       // the folder its relative URIs are relative to ("." for standard input)
+  bool faces_rewritten = false;                // mesh faces changed (reoriented): written as indexed triangle lists
 };
 
 // Reads a .gltf (buffers and images resolved relative to its directory) or .glb file. Images are not decoded.
@@ -54,9 +55,10 @@ struct GltfWriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// What the file holds that an OBJ cannot carry, as a comma-separated list ("node transforms, skins"), or
-// empty: the conversion keeps positions, TEXCOORD_0, normals, meshes as objects and materials' base colours.
-std::string gltf_features_obj_lacks(const GltfDocument& document);
+// What the file holds that neither an OBJ nor a PLY made from it carries, as a comma-separated list ("node
+// transforms, skins"), or empty: both keep positions, normals, TEXCOORD_0 and COLOR_0 (where every primitive
+// has them), the OBJ also meshes as objects and the materials.
+std::string gltf_features_lost(const GltfDocument& document);
 
 // The MIME type glTF's core gives an image file by its name's extension ("image/png", "image/jpeg"; any case),
 // or empty for an image glTF cannot hold without an extension.

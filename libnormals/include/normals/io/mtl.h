@@ -20,8 +20,8 @@
 namespace normals::io {
 
 struct MaterialLibrary {
-  std::vector<Material> materials;   // in order of newmtl; a repeated name keeps its first definition
-  std::vector<std::string> ignored;  // the statements' keywords not read ("Ks", "map_Bump"), each once, sorted
+  std::vector<Material> materials;    // in order of newmtl; a repeated name keeps its first definition
+  std::vector<std::string> ignored;   // the statements' keywords not read ("Ks", "map_Bump"), each once, sorted
   std::vector<std::string> problems;  // "NAME line N: what" for statements not understood (a number missing)
 };
 
