@@ -593,6 +593,17 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   fs::remove_all(folder);
 }
 
+// `model` with `primitive` as its one mesh, written by tinygltf and read back as a glTF file named `name`.
+MeshFile gltf_with_primitive(tinygltf::Model model, const tinygltf::Primitive& primitive, const std::string& name) {
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(primitive);
+  model.meshes.push_back(mesh);
+  std::ostringstream stream;
+  tinygltf::TinyGLTF writer;
+  EXPECT_TRUE(writer.WriteGltfSceneToStream(&model, stream, false, false));
+  return {FileFormat::gltf, read_gltf(stream.str(), name, false), {}, {}};
+}
+
 // Found by the glTF fuzzer: a TEXCOORD_0 with a NaN became `vt nan` in the OBJ, which no reader takes.
 // Texture coordinates that are not all finite are not carried (and the warning says so).
 TEST(Conversions, NonFiniteTextureCoordinatesAreNotCarried) {
@@ -620,13 +631,7 @@ TEST(Conversions, NonFiniteTextureCoordinatesAreNotCarried) {
   }
   tinygltf::Primitive primitive;
   primitive.attributes = {{"POSITION", 0}, {"TEXCOORD_0", 1}};
-  tinygltf::Mesh mesh;
-  mesh.primitives.push_back(primitive);
-  model.meshes.push_back(mesh);
-  std::ostringstream stream;
-  tinygltf::TinyGLTF writer;
-  ASSERT_TRUE(writer.WriteGltfSceneToStream(&model, stream, false, false));
-  const MeshFile file{FileFormat::gltf, read_gltf(stream.str(), "nan.gltf", false), {}, {}};
+  const MeshFile file = gltf_with_primitive(model, primitive, "nan.gltf");
   EXPECT_TRUE(std::get<GltfDocument>(file.document).texcoords.empty());
   std::vector<std::string> not_carried;
   WriteOptions options;
@@ -684,13 +689,7 @@ MeshFile coloured_gltf(const std::vector<unsigned char>& colours, int components
   tinygltf::Primitive primitive;
   primitive.attributes = {{"POSITION", 0}, {"TEXCOORD_0", 1}, {"COLOR_0", 3}};
   primitive.indices = 2;
-  tinygltf::Mesh mesh;
-  mesh.primitives.push_back(primitive);
-  model.meshes.push_back(mesh);
-  std::ostringstream stream;
-  tinygltf::TinyGLTF writer;
-  EXPECT_TRUE(writer.WriteGltfSceneToStream(&model, stream, false, false));
-  return {FileFormat::gltf, read_gltf(stream.str(), "coloured.gltf", false), {}, {}};
+  return gltf_with_primitive(model, primitive, "coloured.gltf");
 }
 
 // glTF's COLOR_0 and TEXCOORD_0 were dropped on the way to PLY without a word, and COLOR_0 on the way to OBJ
