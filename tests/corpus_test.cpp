@@ -446,6 +446,7 @@ TEST(Conversions, GltfToObjToGltfKeepsPositionsTexcoordsAndMaterials) {
     for (std::size_t c = 0; c < ca.size(); ++c)
       for (std::size_t k = 0; k < 5; ++k) EXPECT_NEAR(ca[c][k], cb[c][k], k < 3 ? 0 : 1e-7) << f << " " << c;
   }
+  EXPECT_EQ(after.mesh_names, before.mesh_names);  // the OBJ's `o` per mesh became a mesh again
   ASSERT_EQ(after.materials.size(), before.materials.size());
   for (std::size_t m = 0; m < before.materials.size(); ++m) {
     const Material &was = before.materials[m], &is = after.materials[m];
@@ -737,6 +738,43 @@ TEST(Conversions, GltfVertexColoursAndTexcoordsReachPlyAndObj) {
   write_mesh(translucent, FileFormat::obj, compute_file_normals(translucent, {}).normals, options, obj_text);
   ASSERT_EQ(not_carried.size(), 1u);
   EXPECT_EQ(not_carried[0], "not converted to OBJ: the glTF's vertex colours' alpha");
+}
+
+// An OBJ's objects were lost on the way to glTF: each `o` becomes a mesh and a node of its name (as Blender
+// imports them), its materials primitives in it, a material used by two objects one glTF material; faces
+// before any `o` a mesh without a name. Groups (`g`) are still named as not converted.
+TEST(Conversions, ObjObjectsBecomeGltfMeshes) {
+  const std::string text =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\no first one \nusemtl red\nf 2 4 3\ng part\nusemtl blue\n"
+      "f 1 3 4\no\tsecond\nusemtl red\nf 1 2 4\n";
+  const MeshFile obj{FileFormat::obj, read_obj(text, "objects.obj"), {}, {}};
+  std::vector<std::string> not_carried;
+  WriteOptions options;
+  options.not_carried = &not_carried;
+  std::string out;
+  write_mesh(obj, FileFormat::gltf, compute_file_normals(obj, {}).normals, options, out);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_TRUE(not_carried[0].starts_with("not converted to glTF: the OBJ's groups, ")) << not_carried[0];
+  const GltfDocument gltf = read_gltf(out, "objects.gltf", false);
+  EXPECT_EQ(gltf.mesh_names, (std::vector<std::string>{"", "first one", "second"}));
+  ASSERT_EQ(gltf.primitives.size(), 4u);
+  const int expected[][2] = {{0, 0}, {1, 1}, {1, 2}, {2, 1}};  // mesh, material (default, red, blue)
+  for (std::size_t p = 0; p < 4; ++p) {
+    EXPECT_EQ(gltf.primitives[p].mesh, expected[p][0]) << p;
+    EXPECT_EQ(gltf.primitives[p].material, expected[p][1]) << p;
+  }
+  ASSERT_EQ(gltf.materials.size(), 3u);
+  EXPECT_EQ(gltf.materials[1].name, "red");
+  const nlohmann::json json = nlohmann::json::parse(out);
+  EXPECT_EQ(json["nodes"][2]["name"], "second");
+  EXPECT_EQ(json["nodes"][2]["mesh"], 2);
+  EXPECT_EQ(json["scenes"][0]["nodes"].size(), 3u);
+  // To PLY, which has no objects, they are named.
+  not_carried.clear();
+  out.clear();
+  write_mesh(obj, FileFormat::ply, compute_file_normals(obj, {}).normals, options, out);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_EQ(not_carried[0], "not converted to PLY: the OBJ's materials, objects and groups");
 }
 
 // Found by the OBJ fuzzer: an OBJ material name that is not UTF-8 made tinygltf's JSON writer throw. glTF

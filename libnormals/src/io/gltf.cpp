@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -1175,10 +1176,11 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
                     bool binary, std::string& out, std::span<const float> normal_errors) {
   if (!normal_errors.empty() && normal_errors.size() != mesh.vertex_count())
     throw std::invalid_argument("write_new_gltf: one normal error per vertex expected");
-  const std::size_t groups = std::max<std::size_t>(1, attributes.materials.size());
-  std::vector<NewPrimitive> primitives(groups);
+  // Per (object, material) with faces, in that order: a glTF mesh per object, a primitive per material in it.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, NewPrimitive> primitives;
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    NewPrimitive& p = primitives[attributes.face_materials.empty() ? 0 : attributes.face_materials[f]];
+    NewPrimitive& p = primitives[{attributes.face_objects.empty() ? 0 : attributes.face_objects[f],
+                                  attributes.face_materials.empty() ? 0 : attributes.face_materials[f]}];
     const Index first = mesh.face_offsets[f];
     for (Index k = first + 1; k + 1 < mesh.face_offsets[f + 1]; ++k)
       for (const Index c : {first, k, k + 1}) add_corner(p, mesh, normals, attributes, normal_errors, c);
@@ -1186,11 +1188,23 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "normals";
-  tinygltf::Mesh gltf_mesh;
-  std::map<std::string, int> textures;  // by path
-  for (std::size_t g = 0; g < groups; ++g) {
-    NewPrimitive& p = primitives[g];
-    if (p.indices.empty()) continue;
+  std::map<std::string, int> textures;     // by path
+  std::map<std::uint32_t, int> materials;  // glTF material of each of `attributes.materials` used
+  tinygltf::Scene scene;
+  std::optional<std::uint32_t> current;  // the object whose mesh is last in model.meshes
+  for (auto& [key, p] : primitives) {
+    const auto [object, group] = key;
+    if (current != object) {
+      current = object;
+      tinygltf::Mesh gltf_mesh;
+      if (object < attributes.object_names.size()) gltf_mesh.name = valid_utf8(attributes.object_names[object]);
+      tinygltf::Node node;
+      node.name = gltf_mesh.name;
+      node.mesh = static_cast<int>(model.meshes.size());
+      scene.nodes.push_back(static_cast<int>(model.nodes.size()));
+      model.meshes.push_back(gltf_mesh);
+      model.nodes.push_back(node);
+    }
     tinygltf::Primitive primitive;
     primitive.attributes["POSITION"] = position_accessor(model, p.positions);
     WrittenNormals written;
@@ -1201,15 +1215,13 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
       primitive.attributes["TEXCOORD_0"] = float_accessor(model, p.texcoords, TINYGLTF_TYPE_VEC2);
     if (!p.colors.empty()) primitive.attributes["COLOR_0"] = float_accessor(model, p.colors, TINYGLTF_TYPE_VEC4);
     set_triangle_list(model, primitive, p.indices);
-    if (!attributes.materials.empty()) primitive.material = add_material(model, attributes.materials[g], textures);
-    gltf_mesh.primitives.push_back(primitive);
+    if (group < attributes.materials.size()) {
+      const auto [it, added] = materials.try_emplace(group, static_cast<int>(model.materials.size()));
+      if (added) add_material(model, attributes.materials[group], textures);
+      primitive.material = it->second;
+    }
+    model.meshes.back().primitives.push_back(primitive);
   }
-  model.meshes.push_back(gltf_mesh);
-  tinygltf::Node node;
-  node.mesh = 0;
-  model.nodes.push_back(node);
-  tinygltf::Scene scene;
-  scene.nodes.push_back(0);
   model.scenes.push_back(scene);
   model.defaultScene = 0;
   out += serialize(model, binary);

@@ -311,8 +311,20 @@ std::vector<std::array<float, 3>> obj_vertex_colours(const ObjDocument& obj) {
   return colours;
 }
 
+bool is_object(std::string_view statement) {
+  return statement.starts_with("o ") || statement.starts_with("o\t");
+}
+
+// The name an `o` or `usemtl` statement gives: the rest of the line after its keyword, without blanks around.
+std::string statement_name(std::string_view statement) {
+  std::string_view name = statement.substr(std::min(statement.find_first_of(" \t"), statement.size()));
+  while (!name.empty() && (name.front() == ' ' || name.front() == '\t')) name.remove_prefix(1);
+  while (!name.empty() && (name.back() == ' ' || name.back() == '\t' || name.back() == '\r')) name.remove_suffix(1);
+  return std::string(name);
+}
+
 // OBJ: vt values per corner, vertex colours per corner, and per face the material of the last `usemtl` before
-// it (one primitive each).
+// it (one primitive each) and the object of the last `o` (one glTF mesh each, as Blender imports them).
 MeshAttributes obj_attributes(const ObjDocument& obj) {
   MeshAttributes a;
   const std::vector<std::array<float, 3>> colours = obj_vertex_colours(obj);
@@ -320,7 +332,7 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
     for (const Index v : obj.mesh.face_indices) a.colors.push_back({colours[v][0], colours[v][1], colours[v][2], 1});
   std::vector<std::array<float, 2>> vt;
   std::map<std::string, std::uint32_t> material_index;
-  std::uint32_t current = 0;
+  std::uint32_t current = 0, current_object = 0;
   bool any_material = false;
   for (const ObjStatement& s : obj.statements) {
     const std::string_view text = obj.text.substr(s.begin, s.end - s.begin);
@@ -333,8 +345,7 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
         vt.push_back({static_cast<float>(u), static_cast<float>(v)});
       });
     } else if (s.kind == ObjStatementKind::other && text.starts_with("usemtl ")) {
-      std::string name(text.substr(7));
-      while (!name.empty() && (name.back() == ' ' || name.back() == '\t' || name.back() == '\r')) name.pop_back();
+      const std::string name = statement_name(text);
       const auto [it, added] = material_index.try_emplace(name, static_cast<std::uint32_t>(a.materials.size() + 1));
       if (added) {
         a.materials.emplace_back();
@@ -342,9 +353,18 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
       }
       current = it->second;
       any_material = true;
+    } else if (s.kind == ObjStatementKind::other && is_object(text)) {
+      a.object_names.push_back(statement_name(text));
+      current_object = static_cast<std::uint32_t>(a.object_names.size());
     } else if (s.kind == ObjStatementKind::face) {
       a.face_materials.insert(a.face_materials.end(), s.count, current);
+      a.face_objects.insert(a.face_objects.end(), s.count, current_object);
     }
+  }
+  if (a.object_names.empty()) {
+    a.face_objects.clear();
+  } else {
+    a.object_names.insert(a.object_names.begin(), std::string());  // faces before any `o`: unnamed
   }
   if (any_material) {
     a.materials.emplace(a.materials.begin());
@@ -470,9 +490,9 @@ std::string ply_extras_lost(const PlyDocument& ply, PlyTaken taken) {
 
 // What an OBJ carries that a PLY or glTF made from it does not: vertex colours where the conversion did not
 // take them (`colours_taken`: not on every vertex, or outside [0, 1]; seen on the first line of each run of
-// v), lines, points, objects and groups.
-std::string obj_extras_lost(const ObjDocument& obj, bool colours_taken) {
-  bool colours = false, lines = false, points = false, groups = false;
+// v), lines, points, groups, and objects where the conversion did not take them (`objects_taken`).
+std::string obj_extras_lost(const ObjDocument& obj, bool colours_taken, bool objects_taken) {
+  bool colours = false, lines = false, points = false, groups = false, objects = false;
   for (const ObjStatement& s : obj.statements) {
     const std::string_view text = obj.text.substr(s.begin, s.end - s.begin);
     if (s.kind == ObjStatementKind::vertex && !colours) {
@@ -482,8 +502,8 @@ std::string obj_extras_lost(const ObjDocument& obj, bool colours_taken) {
     } else if (s.kind == ObjStatementKind::other) {
       lines = lines || text.starts_with("l ") || text.starts_with("l\t");
       points = points || text.starts_with("p ") || text.starts_with("p\t");
-      groups = groups || text.starts_with("o ") || text.starts_with("g ") || text.starts_with("o\t") ||
-               text.starts_with("g\t");
+      groups = groups || text.starts_with("g ") || text.starts_with("g\t");
+      objects = objects || is_object(text);
     }
   }
   std::string lost;
@@ -493,7 +513,9 @@ std::string obj_extras_lost(const ObjDocument& obj, bool colours_taken) {
   lose(colours && !colours_taken, "vertex colours (not on every vertex, or outside [0, 1])");
   lose(lines, "lines");
   lose(points, "points");
-  lose(groups, "objects and groups");
+  lose(objects && groups && !objects_taken, "objects and groups");
+  lose(objects && !groups && !objects_taken, "objects");
+  lose(groups && (!objects || objects_taken), "groups");
   return lost;
 }
 
@@ -618,7 +640,7 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
     std::vector<std::array<double, 4>> opaque;
     for (const auto& c : colours) opaque.push_back({c[0], c[1], c[2], 1});
     add_colours(document, opaque);
-    const std::string lost = obj_extras_lost(*obj, !colours.empty());
+    const std::string lost = obj_extras_lost(*obj, !colours.empty(), false);
     lack(!lost.empty(), lost.c_str());
   }
   if (const auto* gltf = std::get_if<GltfDocument>(&file.document)) {
@@ -655,7 +677,7 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
           report_lacking(options, format, file.format,
                          ply_extras_lost(*ply, {!attributes.texcoords.empty(), !attributes.colors.empty(), true}));
         if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
-          std::string lost = obj_extras_lost(*obj, !attributes.colors.empty());
+          std::string lost = obj_extras_lost(*obj, !attributes.colors.empty(), true);
           const std::string materials = add_material_properties(*obj, attributes, options.target_directory);
           lost += (lost.empty() || materials.empty() ? "" : ", ") + materials;
           report_lacking(options, format, file.format, lost);

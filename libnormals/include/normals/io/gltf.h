@@ -90,12 +90,14 @@ struct MeshAttributes {
   std::vector<std::uint32_t> face_materials;    // empty, or per face: index into materials
   std::vector<Material> materials;              // one primitive per material; texture paths relative to the
                                                 // output's folder
+  std::vector<std::uint32_t> face_objects;      // empty, or per face: index into object_names
+  std::vector<std::string> object_names;        // one glTF mesh and node per object
 };
 
-// A new glTF model of `mesh`: one mesh of one triangle primitive per material (polygons fanned), a vertex per
-// distinct (position, normal, texcoord, colour) within it, 32-bit indices; POSITION with its bounds, NORMAL
-// (unit, zero ones as +z), TEXCOORD_0 (v flipped to glTF's), COLOR_0; the materials with their factors and
-// base colour textures (images by URI, written as given: none where the mesh has no texture coordinates).
+// A new glTF model of `mesh`: a mesh (and node) per object, of a triangle primitive per material (polygons
+// fanned), a vertex per distinct (position, normal, texcoord, colour) within it, 32-bit indices; POSITION with its
+// bounds, NORMAL (unit, zero ones as +z), TEXCOORD_0 (v flipped to glTF's), COLOR_0; the materials with their factors
+// and base colour textures (images by URI, written as given: none where the mesh has no texture coordinates).
 // `normal_errors`: as GltfWriteOptions', per mesh vertex.
 void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, const MeshAttributes& attributes,
                     bool binary, std::string& out, std::span<const float> normal_errors = {});
