@@ -777,6 +777,39 @@ TEST(Conversions, ObjObjectsBecomeGltfMeshes) {
   EXPECT_EQ(not_carried[0], "not converted to PLY: the OBJ's materials, objects and groups");
 }
 
+// A face per object or per material made a primitive each: 40000 of them took 730 MB in tinygltf for a 0.5 MB
+// OBJ (a face per material of 200000 took 9 s and 2.2 GB). Beyond max_new_gltf_primitives the objects are
+// merged into one mesh (and named), and materials beyond it refused; the warning names the first eight only.
+TEST(Conversions, ManyObjectsAndMaterialsStayWithinThePrimitiveBudget) {
+  const auto obj_of = [](std::size_t objects, std::size_t materials) {
+    std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (std::size_t i = 0; i < std::max(objects, materials); ++i)
+      text += "o part" + std::to_string(i % objects) + "\nusemtl m" + std::to_string(i % materials) + "\nf 1 2 3\n";
+    return MeshFile{FileFormat::obj, read_obj(text, "many.obj"), {}, {}};
+  };
+  std::vector<std::string> not_carried;
+  WriteOptions options;
+  options.not_carried = &not_carried;
+  const MeshFile parts = obj_of(max_new_gltf_primitives + 1, 10);
+  std::string out;
+  write_mesh(parts, FileFormat::glb, compute_file_normals(parts, {}).normals, options, out);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_EQ(not_carried[0],
+            "not converted to GLB: the OBJ's definitions of materials (m0, m1, m2, m3, m4, m5, m6, m7, and 2 more), "
+            "objects (more objects and materials than a glTF written here holds, 16384 primitives: one mesh)");
+  const GltfDocument merged = read_gltf(out, "many.glb", true);
+  EXPECT_EQ(merged.mesh_names.size(), 1u);
+  EXPECT_EQ(merged.primitives.size(), 10u);
+  const MeshFile fits = obj_of(max_new_gltf_primitives, 1);  // at the budget: kept
+  out.clear();
+  write_mesh(fits, FileFormat::glb, compute_file_normals(fits, {}).normals, options, out);
+  EXPECT_EQ(read_gltf(out, "fits.glb", true).mesh_names.size(), max_new_gltf_primitives);
+  const MeshFile materials = obj_of(1, max_new_gltf_primitives + 1);
+  out.clear();
+  EXPECT_THROW(write_mesh(materials, FileFormat::glb, compute_file_normals(materials, {}).normals, options, out),
+               GltfWriteError);
+}
+
 // Found by the OBJ fuzzer: an OBJ material name that is not UTF-8 made tinygltf's JSON writer throw. glTF
 // strings are UTF-8: the bytes that are not become U+FFFD.
 TEST(Conversions, ObjMaterialNamesBecomeUtf8InGltf) {

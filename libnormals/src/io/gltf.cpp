@@ -327,7 +327,7 @@ void read_materials(const tinygltf::Model& model, GltfDocument& document) {
 // The model as .gltf or .glb bytes. tinygltf accepts some models on reading that it then writes in a form it
 // cannot read back (members of the wrong JSON type, say): the output is read back once, and refused rather
 // than written when that fails.
-std::string serialize(const tinygltf::Model& model, bool binary) {
+std::string serialize(tinygltf::Model&& model, bool binary) {
   tinygltf::TinyGLTF writer;
   writer.SetImageWriter(keep_image_uri, nullptr);
   std::ostringstream stream;
@@ -338,6 +338,7 @@ std::string serialize(const tinygltf::Model& model, bool binary) {
     throw GltfWriteError(std::string("tinygltf could not write the model: ") + e.what());
   }
   if (!written) throw GltfWriteError("tinygltf could not write the model");
+  model = {};  // before the model read back: not two models held at once (many primitives cost much each)
   std::string bytes = stream.str();
   tinygltf::Model check;
   tinygltf::TinyGLTF reader;
@@ -1052,7 +1053,7 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, c
   remove_unreferenced(model);
   lay_out_buffers(model, options.binary);
   rebase_image_uris(model, document.directory, options.target_directory);
-  out += serialize(model, options.binary);
+  out += serialize(std::move(model), options.binary);
 }
 
 namespace {
@@ -1185,6 +1186,10 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
     for (Index k = first + 1; k + 1 < mesh.face_offsets[f + 1]; ++k)
       for (const Index c : {first, k, k + 1}) add_corner(p, mesh, normals, attributes, normal_errors, c);
   }
+  if (primitives.size() > max_new_gltf_primitives)
+    throw GltfWriteError("a new glTF holds at most " + std::to_string(max_new_gltf_primitives) +
+                         " primitives (one per object and material): this mesh needs " +
+                         std::to_string(primitives.size()) + " for its materials (an OBJ output keeps them)");
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "normals";
@@ -1224,7 +1229,7 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
   }
   model.scenes.push_back(scene);
   model.defaultScene = 0;
-  out += serialize(model, binary);
+  out += serialize(std::move(model), binary);
 }
 
 }  // namespace normals::io

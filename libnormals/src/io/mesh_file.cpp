@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "gltf_obj.h"
 #include "normals/io/file_io.h"
@@ -535,13 +536,14 @@ std::string texture_problem(const std::string& path, const ObjDocument& obj, con
 std::string add_material_properties(const ObjDocument& obj, MeshAttributes& a, const std::string& target_directory) {
   if (a.materials.empty()) return {};
   const MaterialLibrary library = read_obj_materials(obj);
+  std::map<std::string_view, const Material*> defined;
+  for (const Material& m : library.materials) defined.emplace(m.name, &m);
   std::vector<std::string> undefined, textures;
   for (std::size_t m = 0; m < a.materials.size(); ++m) {
     const std::string name = a.materials[m].name;
-    const auto found = std::find_if(library.materials.begin(), library.materials.end(),
-                                    [&](const Material& defined) { return defined.name == name; });
-    if (found == library.materials.end() && m > 0) undefined.push_back(name);  // 0: faces before any usemtl
-    a.materials[m] = found == library.materials.end() ? mtl_default_material(name) : *found;
+    const auto found = defined.find(name);
+    if (found == defined.end() && m > 0) undefined.push_back(name);  // 0: faces before any usemtl
+    a.materials[m] = found == defined.end() ? mtl_default_material(name) : *found->second;
     std::string& texture = a.materials[m].base_color_texture;
     if (texture.empty()) continue;
     if (const std::string problem = texture_problem(texture, obj, a); !problem.empty()) {
@@ -555,7 +557,9 @@ std::string add_material_properties(const ObjDocument& obj, MeshAttributes& a, c
   const auto list = [&](const char* what, const std::vector<std::string>& items, const char* separator) {
     if (items.empty()) return;
     lost += (lost.empty() ? "" : ", ") + std::string(what) + " (";
-    for (std::size_t i = 0; i < items.size(); ++i) lost += (i ? separator : "") + items[i];
+    constexpr std::size_t shown = 8;  // a warning stays one readable line, however many there are
+    for (std::size_t i = 0; i < std::min(items.size(), shown); ++i) lost += (i ? separator : "") + items[i];
+    if (items.size() > shown) lost += separator + std::string("and ") + std::to_string(items.size() - shown) + " more";
     lost += ")";
   };
   list("material statements", library.ignored, " ");
@@ -563,6 +567,29 @@ std::string add_material_properties(const ObjDocument& obj, MeshAttributes& a, c
   list("base colour textures", textures, "; ");
   list("material libraries", library.problems, "; ");
   return lost;
+}
+
+// The number of (object, material) pairs with faces: the primitives write_new_gltf would make.
+std::size_t primitive_count(const MeshAttributes& a, std::size_t faces) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> last;
+  for (std::size_t f = 0; f < faces; ++f) {
+    const std::pair<std::uint32_t, std::uint32_t> pair{a.face_objects.empty() ? 0 : a.face_objects[f],
+                                                       a.face_materials.empty() ? 0 : a.face_materials[f]};
+    if (pair != last) pairs.insert(pair);  // faces come in runs: one look-up a run
+    last = pair;
+  }
+  return pairs.size();
+}
+
+// The objects of `a` merged into one mesh where keeping them apart would make more primitives than a new glTF
+// holds (max_new_gltf_primitives); returns what that leaves out, or empty.
+std::string merge_objects_beyond_budget(MeshAttributes& a, std::size_t faces) {
+  if (a.object_names.empty() || primitive_count(a, faces) <= max_new_gltf_primitives) return {};
+  a.object_names.clear();
+  a.face_objects.clear();
+  return "objects (more objects and materials than a glTF written here holds, " +
+         std::to_string(max_new_gltf_primitives) + " primitives: one mesh)";
 }
 
 void write_as_obj(const MeshFile& file, const NormalsAttribute& normals, const WriteOptions& options, std::string& out,
@@ -680,6 +707,8 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
           std::string lost = obj_extras_lost(*obj, !attributes.colors.empty(), true);
           const std::string materials = add_material_properties(*obj, attributes, options.target_directory);
           lost += (lost.empty() || materials.empty() ? "" : ", ") + materials;
+          const std::string merged = merge_objects_beyond_budget(attributes, file.mesh().face_count());
+          lost += (lost.empty() || merged.empty() ? "" : ", ") + merged;
           report_lacking(options, format, file.format, lost);
         }
         return write_new_gltf(file.mesh(), normals, attributes, format == FileFormat::glb, out, options.normal_errors);

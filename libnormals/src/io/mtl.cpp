@@ -165,6 +165,7 @@ MaterialLibrary read_obj_materials(const ObjDocument& obj) {
   namespace fs = std::filesystem;
   MaterialLibrary all;
   std::set<std::string> ignored, names;
+  std::set<fs::path> read_already;
   std::error_code ec;
   const fs::path folder = fs::weakly_canonical(fs::absolute(obj.directory.empty() ? "." : obj.directory, ec), ec);
   for (const ObjStatement& s : obj.statements) {
@@ -172,6 +173,7 @@ MaterialLibrary read_obj_materials(const ObjDocument& obj) {
     if (s.kind != ObjStatementKind::other || !is_mtllib(text)) continue;
     for (const std::string& library : mtllib_names(text, obj.directory)) {
       const std::optional<fs::path> path = detail::file_inside(folder, folder / library);
+      if (path && !read_already.insert(*path).second) continue;  // a file named again: read once, however often
       const std::optional<std::vector<unsigned char>> bytes = path ? detail::regular_file_content(*path) : std::nullopt;
       if (!bytes) {
         all.problems.push_back(library + " (OBJ line " + std::to_string(s.line) +

@@ -84,6 +84,10 @@ void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, c
                 std::string& out);
 
 // What a mesh from another format brings to a new glTF file, per corner of the mesh.
+// The most primitives write_new_gltf makes (one per object and material that has faces): tinygltf holds some
+// 18 KB for each while it writes, so more would let a small file (a face per material) take gigabytes.
+constexpr std::size_t max_new_gltf_primitives = std::size_t{1} << 14;
+
 struct MeshAttributes {
   std::vector<std::array<float, 2>> texcoords;  // empty, or per corner (OBJ's v, upwards)
   std::vector<std::array<float, 4>> colors;     // empty, or per corner, RGBA in [0, 1]
@@ -98,7 +102,7 @@ struct MeshAttributes {
 // fanned), a vertex per distinct (position, normal, texcoord, colour) within it, 32-bit indices; POSITION with its
 // bounds, NORMAL (unit, zero ones as +z), TEXCOORD_0 (v flipped to glTF's), COLOR_0; the materials with their factors
 // and base colour textures (images by URI, written as given: none where the mesh has no texture coordinates).
-// `normal_errors`: as GltfWriteOptions', per mesh vertex.
+// `normal_errors`: as GltfWriteOptions', per mesh vertex. Throws GltfWriteError beyond max_new_gltf_primitives.
 void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, const MeshAttributes& attributes,
                     bool binary, std::string& out, std::span<const float> normal_errors = {});
 
