@@ -810,6 +810,25 @@ TEST(Conversions, ManyObjectsAndMaterialsStayWithinThePrimitiveBudget) {
                GltfWriteError);
 }
 
+// A PLY's properties not converted are named eight at a time: a Gaussian-splat PLY has some sixty.
+TEST(Conversions, LongListsOfWhatIsNotConvertedAreShortened) {
+  std::string text = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  for (int i = 0; i < 10; ++i) text += "property float f_rest_" + std::to_string(i) + "\n";
+  text += "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const char* position : {"0 0 0", "1 0 0", "0 1 0"}) text += std::string(position) + " 0 0 0 0 0 0 0 0 0 0\n";
+  text += "3 0 1 2\n";
+  const MeshFile ply{FileFormat::ply, read_ply(text, "splats.ply"), {}, {}};
+  std::vector<std::string> not_carried;
+  WriteOptions options;
+  options.not_carried = &not_carried;
+  std::string out;
+  write_mesh(ply, FileFormat::obj, compute_file_normals(ply, {}).normals, options, out);
+  ASSERT_EQ(not_carried.size(), 1u);
+  EXPECT_EQ(not_carried[0],
+            "not converted to OBJ: the PLY's vertex f_rest_0, vertex f_rest_1, vertex f_rest_2, vertex f_rest_3, "
+            "vertex f_rest_4, vertex f_rest_5, vertex f_rest_6, vertex f_rest_7, and 2 more");
+}
+
 // Found by the OBJ fuzzer: an OBJ material name that is not UTF-8 made tinygltf's JSON writer throw. glTF
 // strings are UTF-8: the bytes that are not become U+FFFD.
 TEST(Conversions, ObjMaterialNamesBecomeUtf8InGltf) {

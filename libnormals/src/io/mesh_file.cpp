@@ -454,6 +454,16 @@ MeshAttributes attributes_of(const MeshFile& file) {
 
 namespace {
 
+// `items` joined by `separator`, the first eight only and a count of the rest: a warning stays one readable
+// line however many there are (a PLY of Gaussian splats has some sixty properties, a hostile one millions).
+std::string shortened_list(const std::vector<std::string>& items, const char* separator) {
+  constexpr std::size_t shown = 8;
+  std::string text;
+  for (std::size_t i = 0; i < std::min(items.size(), shown); ++i) text += (i ? separator : "") + items[i];
+  if (items.size() > shown) text += separator + std::string("and ") + std::to_string(items.size() - shown) + " more";
+  return text;
+}
+
 // A line for WriteOptions::not_carried: "not converted to TARGET: the SOURCE's a, b".
 void report_lacking(const WriteOptions& options, FileFormat target, FileFormat source, const std::string& lacking) {
   if (!options.not_carried || lacking.empty()) return;
@@ -478,15 +488,15 @@ std::string ply_extras_lost(const PlyDocument& ply, PlyTaken taken) {
     return (taken.texcoords && (p == c.u || p == c.v)) ||
            (taken.colours && (p == c.red || p == c.green || p == c.blue || (taken.alpha && p == c.alpha)));
   };
-  std::string lost;
+  std::vector<std::string> lost;
   for (const PlyElement& e : ply.elements)
     for (const PlyProperty& p : e.properties) {
       const bool kept = (e.name == "vertex" && (p.name == "x" || p.name == "y" || p.name == "z" || p.name == "nx" ||
                                                 p.name == "ny" || p.name == "nz" || taken_column(&p))) ||
                         (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index"));
-      if (!kept) lost += (lost.empty() ? "" : ", ") + e.name + " " + p.name;
+      if (!kept) lost.push_back(e.name + " " + p.name);
     }
-  return lost;
+  return shortened_list(lost, ", ");
 }
 
 // What an OBJ carries that a PLY or glTF made from it does not: vertex colours where the conversion did not
@@ -556,11 +566,7 @@ std::string add_material_properties(const ObjDocument& obj, MeshAttributes& a, c
   std::string lost;
   const auto list = [&](const char* what, const std::vector<std::string>& items, const char* separator) {
     if (items.empty()) return;
-    lost += (lost.empty() ? "" : ", ") + std::string(what) + " (";
-    constexpr std::size_t shown = 8;  // a warning stays one readable line, however many there are
-    for (std::size_t i = 0; i < std::min(items.size(), shown); ++i) lost += (i ? separator : "") + items[i];
-    if (items.size() > shown) lost += separator + std::string("and ") + std::to_string(items.size() - shown) + " more";
-    lost += ")";
+    lost += (lost.empty() ? "" : ", ") + std::string(what) + " (" + shortened_list(items, separator) + ")";
   };
   list("material statements", library.ignored, " ");
   list("definitions of materials", undefined, ", ");
