@@ -187,8 +187,8 @@ TEST(Corpus, CoversEveryFormat) {
   EXPECT_EQ(extensions, (std::set<std::string>{".glb", ".gltf", ".obj", ".off", ".ply", ".stl"}));
 }
 
-// The first primitive's TEXCOORD_0 at each of its corners (float VEC2, through its indices).
-std::vector<std::array<float, 2>> corner_texcoords(const std::string& bytes, bool binary) {
+// .gltf or .glb bytes as tinygltf loads them.
+tinygltf::Model loaded_gltf(const std::string& bytes, bool binary) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   std::string error, warning;
@@ -198,7 +198,13 @@ std::vector<std::array<float, 2>> corner_texcoords(const std::string& bytes, boo
           ? loader.LoadBinaryFromMemory(&model, &error, &warning, data, static_cast<unsigned>(bytes.size()))
           : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(), static_cast<unsigned>(bytes.size()), "");
   EXPECT_TRUE(ok) << error;
-  if (!ok) return {};
+  return model;
+}
+
+// A primitive's float attribute of N components at each of its corners, through its indices.
+template <std::size_t N>
+std::vector<std::array<float, N>> corner_values(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                                                const char* attribute) {
   const auto element = [&](int accessor_index, std::size_t i) {
     const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(accessor_index)];
     const tinygltf::BufferView& v = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
@@ -207,9 +213,8 @@ std::vector<std::array<float, 2>> corner_texcoords(const std::string& bytes, boo
     return model.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset + a.byteOffset +
            i * (v.byteStride ? v.byteStride : size);
   };
-  const tinygltf::Primitive& primitive = model.meshes[0].primitives[0];
   const tinygltf::Accessor& indices = model.accessors[static_cast<std::size_t>(primitive.indices)];
-  std::vector<std::array<float, 2>> result;
+  std::vector<std::array<float, N>> result;
   for (std::size_t i = 0; i < indices.count; ++i) {
     const unsigned char* at = element(primitive.indices, i);
     std::uint32_t index = 0;
@@ -220,11 +225,18 @@ std::vector<std::array<float, 2>> corner_texcoords(const std::string& bytes, boo
       index = i16;
     }
     if (indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) std::memcpy(&index, at, 4);
-    std::array<float, 2> uv;
-    std::memcpy(uv.data(), element(primitive.attributes.at("TEXCOORD_0"), index), 8);
-    result.push_back(uv);
+    std::array<float, N> value;
+    std::memcpy(value.data(), element(primitive.attributes.at(attribute), index), 4 * N);
+    result.push_back(value);
   }
   return result;
+}
+
+// The first primitive's TEXCOORD_0 at each of its corners.
+std::vector<std::array<float, 2>> corner_texcoords(const std::string& bytes, bool binary) {
+  const tinygltf::Model model = loaded_gltf(bytes, binary);
+  if (model.meshes.empty()) return {};
+  return corner_values<2>(model, model.meshes[0].primitives[0], "TEXCOORD_0");
 }
 
 // Per-corner normals in glTF: each corner of every triangle its own normal (crease 0 on a non-planar quad and
@@ -551,7 +563,7 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   EXPECT_EQ(not_carried[0], "not converted to PLY: the OBJ's texture coordinates, materials, objects and groups");
 
   // An OBJ's vertex colours, lines and points were dropped without a word: the colours are converted (to
-  // glTF's COLOR_0, a PLY's 8-bit red green blue), the rest named.
+  // glTF's COLOR_0, a PLY's 8-bit red green blue), lines and points to glTF, the rest named.
   write_file_atomically((folder / "extras.obj").string(), [&](std::string& out, const Drain&) {
     out += "mtllib m.mtl\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nusemtl skin\nf 1 2 3\nl 1 2\np 3\n";
   });
@@ -559,7 +571,7 @@ TEST(Conversions, PlyAndObjNameWhatTheOtherCannotCarry) {
   const std::pair<FileFormat, const char*> expected[] = {
       {FileFormat::ply, "not converted to PLY: the OBJ's materials, lines, points"},
       {FileFormat::gltf,
-       "not converted to glTF: the OBJ's lines, points, definitions of materials (skin), material libraries (m.mtl "
+       "not converted to glTF: the OBJ's definitions of materials (skin), material libraries (m.mtl "
        "(OBJ line 1): not a file in the OBJ's folder)"}};
   for (const auto& [format, line] : expected) {
     not_carried.clear();
@@ -740,22 +752,34 @@ TEST(Conversions, GltfVertexColoursAndTexcoordsReachPlyAndObj) {
   EXPECT_EQ(not_carried[0], "not converted to OBJ: the glTF's vertex colours' alpha");
 }
 
-// An OBJ's objects were lost on the way to glTF: each `o` becomes a mesh and a node of its name (as Blender
-// imports them), its materials primitives in it, a material used by two objects one glTF material; faces
-// before any `o` a mesh without a name. Groups (`g`) are still named as not converted.
-TEST(Conversions, ObjObjectsBecomeGltfMeshes) {
-  const std::string text =
-      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\no first one \nusemtl red\nf 2 4 3\ng part\nusemtl blue\n"
-      "f 1 3 4\no\tsecond\nusemtl red\nf 1 2 4\n";
-  const MeshFile obj{FileFormat::obj, read_obj(text, "objects.obj"), {}, {}};
+// `file` written as `format` in memory, with what the conversion named as not carried (one line, or none).
+struct Converted {
+  std::string bytes;
+  std::string not_carried;
+};
+Converted converted(const MeshFile& file, FileFormat format) {
   std::vector<std::string> not_carried;
   WriteOptions options;
   options.not_carried = &not_carried;
-  std::string out;
-  write_mesh(obj, FileFormat::gltf, compute_file_normals(obj, {}).normals, options, out);
-  ASSERT_EQ(not_carried.size(), 1u);
-  EXPECT_TRUE(not_carried[0].starts_with("not converted to glTF: the OBJ's groups, ")) << not_carried[0];
-  const GltfDocument gltf = read_gltf(out, "objects.gltf", false);
+  Converted result;
+  write_mesh(file, format, compute_file_normals(file, {}).normals, options, result.bytes);
+  EXPECT_LE(not_carried.size(), 1u);
+  if (!not_carried.empty()) result.not_carried = not_carried[0];
+  return result;
+}
+
+// An OBJ's objects were lost on the way to glTF: each `o` becomes a mesh and a node of its name (as Blender
+// imports them), its materials primitives in it, a material used by two objects one glTF material; faces
+// before any `o` a mesh without a name; a tab after `o` or `usemtl` is a blank. Groups (`g`) are still named
+// as not converted.
+TEST(Conversions, ObjObjectsBecomeGltfMeshes) {
+  const std::string text =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\no first one \nusemtl red\nf 2 4 3\ng part\nusemtl\tblue\n"
+      "f 1 3 4\no\tsecond\nusemtl red\nf 1 2 4\n";
+  const MeshFile obj{FileFormat::obj, read_obj(text, "objects.obj"), {}, {}};
+  const Converted out = converted(obj, FileFormat::gltf);
+  EXPECT_TRUE(out.not_carried.starts_with("not converted to glTF: the OBJ's groups, ")) << out.not_carried;
+  const GltfDocument gltf = read_gltf(out.bytes, "objects.gltf", false);
   EXPECT_EQ(gltf.mesh_names, (std::vector<std::string>{"", "first one", "second"}));
   ASSERT_EQ(gltf.primitives.size(), 4u);
   const int expected[][2] = {{0, 0}, {1, 1}, {1, 2}, {2, 1}};  // mesh, material (default, red, blue)
@@ -765,16 +789,64 @@ TEST(Conversions, ObjObjectsBecomeGltfMeshes) {
   }
   ASSERT_EQ(gltf.materials.size(), 3u);
   EXPECT_EQ(gltf.materials[1].name, "red");
-  const nlohmann::json json = nlohmann::json::parse(out);
+  const nlohmann::json json = nlohmann::json::parse(out.bytes);
   EXPECT_EQ(json["nodes"][2]["name"], "second");
   EXPECT_EQ(json["nodes"][2]["mesh"], 2);
   EXPECT_EQ(json["scenes"][0]["nodes"].size(), 3u);
   // To PLY, which has no objects, they are named.
-  not_carried.clear();
-  out.clear();
-  write_mesh(obj, FileFormat::ply, compute_file_normals(obj, {}).normals, options, out);
-  ASSERT_EQ(not_carried.size(), 1u);
-  EXPECT_EQ(not_carried[0], "not converted to PLY: the OBJ's materials, objects and groups");
+  EXPECT_EQ(converted(obj, FileFormat::ply).not_carried,
+            "not converted to PLY: the OBJ's materials, objects and groups");
+}
+
+// An OBJ's lines and points were lost on the way to glTF: each `l` polyline becomes the segments of a LINES
+// primitive and each `p` a POINTS one, per object and material as the faces are, without normals, coloured
+// where the vertices are; negative indices count back from the vertices before; one that names no vertex is
+// left out and named with its line.
+TEST(Conversions, ObjLinesAndPointsBecomeGltfLinesAndPoints) {
+  const std::string text =
+      "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 2 2 2 1 1 1\nf 1 2 3\nl 1 2 -1\nusemtl red\nl 4/1 3\n"
+      "p 4 -2\nl 1 9\no other\np\t1\n";
+  const MeshFile obj{FileFormat::obj, read_obj(text, "loose.obj"), {}, {}};
+  const Converted out = converted(obj, FileFormat::gltf);
+  EXPECT_EQ(out.not_carried,
+            "not converted to glTF: the OBJ's lines and points naming no vertex (lines 10), definitions of "
+            "materials (red)");
+  const tinygltf::Model model = loaded_gltf(out.bytes, false);
+  ASSERT_EQ(model.meshes.size(), 2u);
+  EXPECT_EQ(model.meshes[1].name, "other");
+  struct Expected {
+    std::size_t mesh, primitive;
+    int mode, material;
+    std::vector<std::array<float, 3>> positions;
+  };
+  const std::array<float, 3> v1{0, 0, 0}, v2{1, 0, 0}, v3{0, 1, 0}, v4{2, 2, 2};
+  const Expected expected[] = {{0, 0, TINYGLTF_MODE_TRIANGLES, 0, {v1, v2, v3}},
+                               {0, 1, TINYGLTF_MODE_LINE, 0, {v1, v2, v2, v4}},
+                               {0, 2, TINYGLTF_MODE_LINE, 1, {v4, v3}},
+                               {0, 3, TINYGLTF_MODE_POINTS, 1, {v4, v3}},
+                               {1, 0, TINYGLTF_MODE_POINTS, 1, {v1}}};
+  ASSERT_EQ(model.meshes[0].primitives.size(), 4u);
+  ASSERT_EQ(model.meshes[1].primitives.size(), 1u);
+  for (const Expected& e : expected) {
+    const tinygltf::Primitive& p = model.meshes[e.mesh].primitives[e.primitive];
+    EXPECT_EQ(p.mode, e.mode) << e.mesh << " " << e.primitive;
+    EXPECT_EQ(p.material, e.material) << e.mesh << " " << e.primitive;
+    EXPECT_EQ(corner_values<3>(model, p, "POSITION"), e.positions) << e.mesh << " " << e.primitive;
+    EXPECT_EQ(p.attributes.count("NORMAL"), e.mode == TINYGLTF_MODE_TRIANGLES ? 1u : 0u);
+    // The colour of each vertex (v x y z r g b): red, green, blue, white.
+    std::vector<std::array<float, 4>> colours;
+    for (const std::array<float, 3>& v : e.positions)
+      colours.push_back(v == v1   ? std::array<float, 4>{1, 0, 0, 1}
+                        : v == v2 ? std::array<float, 4>{0, 1, 0, 1}
+                        : v == v3 ? std::array<float, 4>{0, 0, 1, 1}
+                                  : std::array<float, 4>{1, 1, 1, 1});
+    EXPECT_EQ(corner_values<4>(model, p, "COLOR_0"), colours) << e.mesh << " " << e.primitive;
+  }
+  // Read back, the faces are the mesh; the lines and points are kept beside it.
+  EXPECT_EQ(read_gltf(out.bytes, "loose.gltf", false).mesh.face_count(), 1u);
+  // To PLY they are named.
+  EXPECT_EQ(converted(obj, FileFormat::ply).not_carried,
+            "not converted to PLY: the OBJ's materials, lines, points, objects");
 }
 
 // A face per object or per material made a primitive each: 40000 of them took 730 MB in tinygltf for a 0.5 MB
@@ -808,6 +880,14 @@ TEST(Conversions, ManyObjectsAndMaterialsStayWithinThePrimitiveBudget) {
   out.clear();
   EXPECT_THROW(write_mesh(materials, FileFormat::glb, compute_file_normals(materials, {}).normals, options, out),
                GltfWriteError);
+  // Lines make a primitive of their own in each object: half the budget of objects with faces and lines is over.
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (std::size_t i = 0; i <= max_new_gltf_primitives / 2; ++i) text += "o part\nf 1 2 3\nl 1 2\n";
+  const Converted lines = converted({FileFormat::obj, read_obj(text, "lines.obj"), {}, {}}, FileFormat::glb);
+  EXPECT_TRUE(lines.not_carried.ends_with("16384 primitives: one mesh)")) << lines.not_carried;
+  const tinygltf::Model model = loaded_gltf(lines.bytes, true);
+  ASSERT_EQ(model.meshes.size(), 1u);
+  EXPECT_EQ(model.meshes[0].primitives.size(), 2u);
 }
 
 // A PLY's properties not converted are named eight at a time: a Gaussian-splat PLY has some sixty.

@@ -677,11 +677,11 @@ int float_accessor(tinygltf::Model& model, const std::vector<std::array<float, N
 }
 
 // The primitive as an indexed triangle list of `indices` (32-bit, in a new accessor).
-void set_triangle_list(tinygltf::Model& model, tinygltf::Primitive& primitive,
-                       const std::vector<std::uint32_t>& indices) {
+void set_indices(tinygltf::Model& model, tinygltf::Primitive& primitive, const std::vector<std::uint32_t>& indices,
+                 int mode = TINYGLTF_MODE_TRIANGLES) {
   primitive.indices = add_accessor(model, indices.data(), indices.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER,
                                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
-  primitive.mode = TINYGLTF_MODE_TRIANGLES;
+  primitive.mode = mode;
 }
 
 // glTF requires unit normals: a zero one (a vertex no face of its primitive uses, or one the policy leaves
@@ -783,7 +783,7 @@ void split_primitive(tinygltf::Model& model, const GltfDocument& document, const
   }
   WrittenNormals none;  // split primitives' vertices differ: nothing to share
   primitive.attributes["NORMAL"] = normal_accessor(model, values, none);
-  set_triangle_list(model, primitive, indices);
+  set_indices(model, primitive, indices);
   share.made[drawn_range(p)] = {std::move(sources), primitive.attributes["NORMAL"], primitive.indices, errors};
 }
 
@@ -820,7 +820,7 @@ void set_vertex_normals(tinygltf::Model& model, const GltfDocument& document, co
       std::vector<std::uint32_t> indices;
       for (Index c = mesh.face_offsets[p.first_face]; c < mesh.face_offsets[p.first_face + p.face_count]; ++c)
         indices.push_back(mesh.face_indices[c] - p.first_vertex);
-      set_triangle_list(model, primitive, indices);
+      set_indices(model, primitive, indices);
     }
   }
 }
@@ -1121,6 +1121,52 @@ void add_corner(NewPrimitive& p, const PolygonMesh& mesh, const NormalsAttribute
   p.indices.push_back(it->second);
 }
 
+// Entry i of a loose element's vertices: no normal (glTF's lines and points need none) and no texcoord.
+void add_loose_vertex(NewPrimitive& p, const PolygonMesh& mesh, const LooseElements& elements, std::size_t i) {
+  const Index v = elements.vertices[i];
+  const std::array<float, 4> colour = elements.colors.empty() ? std::array<float, 4>{} : elements.colors[i];
+  // A primitive of loose elements only: a vertex per (position, colour).
+  const auto [it, added] =
+      p.seen.try_emplace({v, Index{0}, std::array<float, 2>{}, colour}, static_cast<std::uint32_t>(p.positions.size()));
+  if (added) {
+    p.positions.push_back(mesh.positions[v]);
+    if (!elements.colors.empty()) p.colors.push_back(colour);
+  }
+  p.indices.push_back(it->second);
+}
+
+// What a primitive of a new glTF draws; in this order within an object and material.
+enum class ElementKind : std::uint8_t { triangles, segments, points };
+
+// The primitive an element goes to: a glTF mesh per object, a primitive per material and kind of element in it.
+using PrimitiveKey = std::tuple<std::uint32_t, std::uint32_t, ElementKind>;
+
+std::uint32_t value_or_zero(const std::vector<std::uint32_t>& per_element, std::size_t e) {
+  return per_element.empty() ? 0 : per_element[e];
+}
+
+// Every primitive of a new glTF with its vertices, in (object, material, kind) order.
+std::map<PrimitiveKey, NewPrimitive> new_primitives(const PolygonMesh& mesh, const NormalsAttribute& normals,
+                                                    const MeshAttributes& attributes,
+                                                    std::span<const float> normal_errors) {
+  std::map<PrimitiveKey, NewPrimitive> primitives;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    NewPrimitive& p = primitives[{value_or_zero(attributes.face_objects, f),
+                                  value_or_zero(attributes.face_materials, f), ElementKind::triangles}];
+    const Index first = mesh.face_offsets[f];
+    for (Index k = first + 1; k + 1 < mesh.face_offsets[f + 1]; ++k)
+      for (const Index c : {first, k, k + 1}) add_corner(p, mesh, normals, attributes, normal_errors, c);
+  }
+  for (const auto& [elements, kind, size] : {std::tuple{&attributes.segments, ElementKind::segments, 2},
+                                             std::tuple{&attributes.points, ElementKind::points, 1}}) {
+    for (std::size_t e = 0; e * size < elements->vertices.size(); ++e) {
+      NewPrimitive& p = primitives[{value_or_zero(elements->objects, e), value_or_zero(elements->materials, e), kind}];
+      for (std::size_t i = e * size; i < (e + 1) * size; ++i) add_loose_vertex(p, mesh, *elements, i);
+    }
+  }
+  return primitives;
+}
+
 int position_accessor(tinygltf::Model& model, const std::vector<Vec3d>& positions) {
   const std::vector<std::array<float, 3>> floats = as_floats(positions);
   for (std::size_t i = 0; i < floats.size(); ++i) {
@@ -1177,18 +1223,10 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
                     bool binary, std::string& out, std::span<const float> normal_errors) {
   if (!normal_errors.empty() && normal_errors.size() != mesh.vertex_count())
     throw std::invalid_argument("write_new_gltf: one normal error per vertex expected");
-  // Per (object, material) with faces, in that order: a glTF mesh per object, a primitive per material in it.
-  std::map<std::pair<std::uint32_t, std::uint32_t>, NewPrimitive> primitives;
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    NewPrimitive& p = primitives[{attributes.face_objects.empty() ? 0 : attributes.face_objects[f],
-                                  attributes.face_materials.empty() ? 0 : attributes.face_materials[f]}];
-    const Index first = mesh.face_offsets[f];
-    for (Index k = first + 1; k + 1 < mesh.face_offsets[f + 1]; ++k)
-      for (const Index c : {first, k, k + 1}) add_corner(p, mesh, normals, attributes, normal_errors, c);
-  }
+  std::map<PrimitiveKey, NewPrimitive> primitives = new_primitives(mesh, normals, attributes, normal_errors);
   if (primitives.size() > max_new_gltf_primitives)
     throw GltfWriteError("a new glTF holds at most " + std::to_string(max_new_gltf_primitives) +
-                         " primitives (one per object and material): this mesh needs " +
+                         " primitives (one per object, material and kind of element): this mesh needs " +
                          std::to_string(primitives.size()) + " for its materials (an OBJ output keeps them)");
   tinygltf::Model model;
   model.asset.version = "2.0";
@@ -1198,7 +1236,7 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
   tinygltf::Scene scene;
   std::optional<std::uint32_t> current;  // the object whose mesh is last in model.meshes
   for (auto& [key, p] : primitives) {
-    const auto [object, group] = key;
+    const auto [object, group, kind] = key;
     if (current != object) {
       current = object;
       tinygltf::Mesh gltf_mesh;
@@ -1219,7 +1257,10 @@ void write_new_gltf(const PolygonMesh& mesh, const NormalsAttribute& normals, co
     if (!p.texcoords.empty())
       primitive.attributes["TEXCOORD_0"] = float_accessor(model, p.texcoords, TINYGLTF_TYPE_VEC2);
     if (!p.colors.empty()) primitive.attributes["COLOR_0"] = float_accessor(model, p.colors, TINYGLTF_TYPE_VEC4);
-    set_triangle_list(model, primitive, p.indices);
+    set_indices(model, primitive, p.indices,
+                kind == ElementKind::triangles  ? TINYGLTF_MODE_TRIANGLES
+                : kind == ElementKind::segments ? TINYGLTF_MODE_LINE
+                                                : TINYGLTF_MODE_POINTS);
     if (group < attributes.materials.size()) {
       const auto [it, added] = materials.try_emplace(group, static_cast<int>(model.materials.size()));
       if (added) add_material(model, attributes.materials[group], textures);

@@ -312,10 +312,6 @@ std::vector<std::array<float, 3>> obj_vertex_colours(const ObjDocument& obj) {
   return colours;
 }
 
-bool is_object(std::string_view statement) {
-  return statement.starts_with("o ") || statement.starts_with("o\t");
-}
-
 // The name an `o` or `usemtl` statement gives: the rest of the line after its keyword, without blanks around.
 std::string statement_name(std::string_view statement) {
   std::string_view name = statement.substr(std::min(statement.find_first_of(" \t"), statement.size()));
@@ -324,9 +320,36 @@ std::string statement_name(std::string_view statement) {
   return std::string(name);
 }
 
+// An `l` (its polyline as segments) or `p` statement's elements added to `a`, of the current material and
+// object, coloured where the vertices are; false where it names no vertex (element_vertices).
+bool add_loose_elements(const ObjDocument& obj, const ObjStatement& s, std::size_t defined_before,
+                        const std::vector<std::array<float, 3>>& colours, std::uint32_t material, std::uint32_t object,
+                        MeshAttributes& a) {
+  std::vector<Index> vertices;
+  for_each_statement(obj, s, [&](const ObjLine& line) {
+    vertices = element_vertices(line.content, defined_before, obj.mesh.vertex_count());
+  });
+  if (vertices.empty()) return false;
+  const bool segments = is_statement(obj.text.substr(s.begin, s.end - s.begin), "l");
+  LooseElements& elements = segments ? a.segments : a.points;
+  const auto add = [&](Index v) {
+    elements.vertices.push_back(v);
+    if (!colours.empty()) elements.colors.push_back({colours[v][0], colours[v][1], colours[v][2], 1});
+  };
+  for (std::size_t k = 0; k < vertices.size(); ++k) {
+    if (segments && k + 1 == vertices.size()) break;
+    add(vertices[k]);
+    if (segments) add(vertices[k + 1]);
+    elements.materials.push_back(material);
+    elements.objects.push_back(object);
+  }
+  return true;
+}
+
 // OBJ: vt values per corner, vertex colours per corner, and per face the material of the last `usemtl` before
-// it (one primitive each) and the object of the last `o` (one glTF mesh each, as Blender imports them).
-MeshAttributes obj_attributes(const ObjDocument& obj) {
+// it (one primitive each) and the object of the last `o` (one glTF mesh each, as Blender imports them); `l` and
+// `p` as loose elements, the lines of those that name no vertex in `unread_elements`.
+MeshAttributes obj_attributes(const ObjDocument& obj, std::vector<std::string>* unread_elements = nullptr) {
   MeshAttributes a;
   const std::vector<std::array<float, 3>> colours = obj_vertex_colours(obj);
   if (!colours.empty())
@@ -334,10 +357,16 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
   std::vector<std::array<float, 2>> vt;
   std::map<std::string, std::uint32_t> material_index;
   std::uint32_t current = 0, current_object = 0;
+  std::size_t defined = 0;  // v statements so far: what a negative index counts back from
   bool any_material = false;
   for (const ObjStatement& s : obj.statements) {
     const std::string_view text = obj.text.substr(s.begin, s.end - s.begin);
-    if (s.kind == ObjStatementKind::texcoord) {
+    if (s.kind == ObjStatementKind::vertex) {
+      defined += s.count;
+    } else if (s.kind == ObjStatementKind::other && (is_statement(text, "l") || is_statement(text, "p"))) {
+      if (!add_loose_elements(obj, s, defined, colours, current, current_object, a) && unread_elements)
+        unread_elements->push_back(std::to_string(s.line));
+    } else if (s.kind == ObjStatementKind::texcoord) {
       for_each_statement(obj, s, [&](const ObjLine& line) {
         TextScanner scan(line.content.substr(2));
         double u = 0, v = 0;
@@ -345,7 +374,7 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
         scan.read_double(v);
         vt.push_back({static_cast<float>(u), static_cast<float>(v)});
       });
-    } else if (s.kind == ObjStatementKind::other && text.starts_with("usemtl ")) {
+    } else if (s.kind == ObjStatementKind::other && is_statement(text, "usemtl")) {
       const std::string name = statement_name(text);
       const auto [it, added] = material_index.try_emplace(name, static_cast<std::uint32_t>(a.materials.size() + 1));
       if (added) {
@@ -354,7 +383,7 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
       }
       current = it->second;
       any_material = true;
-    } else if (s.kind == ObjStatementKind::other && is_object(text)) {
+    } else if (s.kind == ObjStatementKind::other && is_statement(text, "o")) {
       a.object_names.push_back(statement_name(text));
       current_object = static_cast<std::uint32_t>(a.object_names.size());
     } else if (s.kind == ObjStatementKind::face) {
@@ -364,6 +393,8 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
   }
   if (a.object_names.empty()) {
     a.face_objects.clear();
+    a.segments.objects.clear();
+    a.points.objects.clear();
   } else {
     a.object_names.insert(a.object_names.begin(), std::string());  // faces before any `o`: unnamed
   }
@@ -372,6 +403,8 @@ MeshAttributes obj_attributes(const ObjDocument& obj) {
     a.materials.front().name = "default";  // faces before any usemtl
   } else {
     a.face_materials.clear();
+    a.segments.materials.clear();
+    a.points.materials.clear();
   }
   // Every corner with one, each finite as a float (glTF's type).
   const bool all_have_texcoords = std::all_of(obj.corner_texcoords.begin(), obj.corner_texcoords.end(), [&](Index t) {
@@ -501,8 +534,8 @@ std::string ply_extras_lost(const PlyDocument& ply, PlyTaken taken) {
 
 // What an OBJ carries that a PLY or glTF made from it does not: vertex colours where the conversion did not
 // take them (`colours_taken`: not on every vertex, or outside [0, 1]; seen on the first line of each run of
-// v), lines, points, groups, and objects where the conversion did not take them (`objects_taken`).
-std::string obj_extras_lost(const ObjDocument& obj, bool colours_taken, bool objects_taken) {
+// v), groups, and objects, lines and points where the conversion did not take them (`to_gltf`: it does).
+std::string obj_extras_lost(const ObjDocument& obj, bool colours_taken, bool to_gltf) {
   bool colours = false, lines = false, points = false, groups = false, objects = false;
   for (const ObjStatement& s : obj.statements) {
     const std::string_view text = obj.text.substr(s.begin, s.end - s.begin);
@@ -511,10 +544,10 @@ std::string obj_extras_lost(const ObjDocument& obj, bool colours_taken, bool obj
         if (line.line == s.line) colours = vertex_line_colour(line).has_value();  // the run's first only
       });
     } else if (s.kind == ObjStatementKind::other) {
-      lines = lines || text.starts_with("l ") || text.starts_with("l\t");
-      points = points || text.starts_with("p ") || text.starts_with("p\t");
-      groups = groups || text.starts_with("g ") || text.starts_with("g\t");
-      objects = objects || is_object(text);
+      lines = lines || is_statement(text, "l");
+      points = points || is_statement(text, "p");
+      groups = groups || is_statement(text, "g");
+      objects = objects || is_statement(text, "o");
     }
   }
   std::string lost;
@@ -522,11 +555,11 @@ std::string obj_extras_lost(const ObjDocument& obj, bool colours_taken, bool obj
     if (present) lost += (lost.empty() ? "" : ", ") + std::string(what);
   };
   lose(colours && !colours_taken, "vertex colours (not on every vertex, or outside [0, 1])");
-  lose(lines, "lines");
-  lose(points, "points");
-  lose(objects && groups && !objects_taken, "objects and groups");
-  lose(objects && !groups && !objects_taken, "objects");
-  lose(groups && (!objects || objects_taken), "groups");
+  lose(lines && !to_gltf, "lines");
+  lose(points && !to_gltf, "points");
+  lose(objects && groups && !to_gltf, "objects and groups");
+  lose(objects && !groups && !to_gltf, "objects");
+  lose(groups && (!objects || to_gltf), "groups");
   return lost;
 }
 
@@ -575,17 +608,24 @@ std::string add_material_properties(const ObjDocument& obj, MeshAttributes& a, c
   return lost;
 }
 
-// The number of (object, material) pairs with faces: the primitives write_new_gltf would make.
+// The number of (object, material) pairs of the faces, the segments and the points (each kind counted apart):
+// the primitives write_new_gltf would make.
 std::size_t primitive_count(const MeshAttributes& a, std::size_t faces) {
-  std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  std::optional<std::pair<std::uint32_t, std::uint32_t>> last;
-  for (std::size_t f = 0; f < faces; ++f) {
-    const std::pair<std::uint32_t, std::uint32_t> pair{a.face_objects.empty() ? 0 : a.face_objects[f],
-                                                       a.face_materials.empty() ? 0 : a.face_materials[f]};
-    if (pair != last) pairs.insert(pair);  // faces come in runs: one look-up a run
-    last = pair;
-  }
-  return pairs.size();
+  const auto count = [](const std::vector<std::uint32_t>& objects, const std::vector<std::uint32_t>& materials,
+                        std::size_t elements) {
+    std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    std::optional<std::pair<std::uint32_t, std::uint32_t>> last;
+    for (std::size_t e = 0; e < elements; ++e) {
+      const std::pair<std::uint32_t, std::uint32_t> pair{objects.empty() ? 0 : objects[e],
+                                                         materials.empty() ? 0 : materials[e]};
+      if (pair != last) pairs.insert(pair);  // elements come in runs: one look-up a run
+      last = pair;
+    }
+    return pairs.size();
+  };
+  return count(a.face_objects, a.face_materials, faces) +
+         count(a.segments.objects, a.segments.materials, a.segments.vertices.size() / 2) +
+         count(a.points.objects, a.points.materials, a.points.vertices.size());
 }
 
 // The objects of `a` merged into one mesh where keeping them apart would make more primitives than a new glTF
@@ -594,6 +634,8 @@ std::string merge_objects_beyond_budget(MeshAttributes& a, std::size_t faces) {
   if (a.object_names.empty() || primitive_count(a, faces) <= max_new_gltf_primitives) return {};
   a.object_names.clear();
   a.face_objects.clear();
+  a.segments.objects.clear();
+  a.points.objects.clear();
   return "objects (more objects and materials than a glTF written here holds, " +
          std::to_string(max_new_gltf_primitives) + " primitives: one mesh)";
 }
@@ -687,6 +729,27 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
   return write_ply(document, normals, out, options.ply_encoding, drain, options.normal_errors);
 }
 
+// A glTF made from an OBJ or PLY, with what of the source it does not carry reported.
+void write_as_new_gltf(const MeshFile& file, FileFormat format, const NormalsAttribute& normals,
+                       const WriteOptions& options, std::string& out) {
+  std::vector<std::string> unread_elements;  // lines of `l` and `p` statements naming no vertex
+  const auto* obj = std::get_if<ObjDocument>(&file.document);
+  MeshAttributes attributes = obj ? obj_attributes(*obj, &unread_elements) : attributes_of(file);
+  if (const auto* ply = std::get_if<PlyDocument>(&file.document))
+    report_lacking(options, format, file.format,
+                   ply_extras_lost(*ply, {!attributes.texcoords.empty(), !attributes.colors.empty(), true}));
+  if (obj) {
+    std::vector<std::string> lost{obj_extras_lost(*obj, !attributes.colors.empty(), true)};
+    if (!unread_elements.empty())
+      lost.push_back("lines and points naming no vertex (lines " + shortened_list(unread_elements, ", ") + ")");
+    lost.push_back(add_material_properties(*obj, attributes, options.target_directory));
+    lost.push_back(merge_objects_beyond_budget(attributes, file.mesh().face_count()));
+    std::erase(lost, std::string());
+    report_lacking(options, format, file.format, shortened_list(lost, ", "));  // four at most
+  }
+  write_new_gltf(file.mesh(), normals, attributes, format == FileFormat::glb, out, options.normal_errors);
+}
+
 }  // namespace
 
 void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute& normals, const WriteOptions& options,
@@ -704,21 +767,7 @@ void write_mesh(const MeshFile& file, FileFormat format, const NormalsAttribute&
       if (const auto* gltf = std::get_if<GltfDocument>(&file.document))
         return write_gltf(*gltf, normals, {format == FileFormat::glb, options.target_directory, options.normal_errors},
                           out);
-      {
-        MeshAttributes attributes = attributes_of(file);
-        if (const auto* ply = std::get_if<PlyDocument>(&file.document))
-          report_lacking(options, format, file.format,
-                         ply_extras_lost(*ply, {!attributes.texcoords.empty(), !attributes.colors.empty(), true}));
-        if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
-          std::string lost = obj_extras_lost(*obj, !attributes.colors.empty(), true);
-          const std::string materials = add_material_properties(*obj, attributes, options.target_directory);
-          lost += (lost.empty() || materials.empty() ? "" : ", ") + materials;
-          const std::string merged = merge_objects_beyond_budget(attributes, file.mesh().face_count());
-          lost += (lost.empty() || merged.empty() ? "" : ", ") + merged;
-          report_lacking(options, format, file.format, lost);
-        }
-        return write_new_gltf(file.mesh(), normals, attributes, format == FileFormat::glb, out, options.normal_errors);
-      }
+      return write_as_new_gltf(file, format, normals, options, out);
     case FileFormat::off:
     case FileFormat::stl: break;
   }

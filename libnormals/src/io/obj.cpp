@@ -702,8 +702,30 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
   return document;
 }
 
+bool is_statement(std::string_view statement, std::string_view keyword) {
+  return statement.size() > keyword.size() && statement.starts_with(keyword) &&
+         (statement[keyword.size()] == ' ' || statement[keyword.size()] == '\t');
+}
+
 bool is_mtllib(std::string_view statement) {
-  return statement.starts_with("mtllib") && statement.size() > 6 && (statement[6] == ' ' || statement[6] == '\t');
+  return is_statement(statement, "mtllib");
+}
+
+std::vector<Index> element_vertices(std::string_view content, std::size_t defined_before, std::size_t vertex_count) {
+  TextScanner scan(content);
+  const std::string_view keyword = scan.token();
+  if (keyword != "l" && keyword != "p") return {};
+  std::vector<Index> vertices;
+  for (std::string_view token = scan.token(); !token.empty(); token = scan.token()) {
+    const std::string_view v = token.substr(0, token.find('/'));
+    std::int64_t index = 0;
+    const auto [end, error] = std::from_chars(v.data(), v.data() + v.size(), index);
+    if (error != std::errc() || end != v.data() + v.size() || index == 0) return {};
+    const std::int64_t resolved = index > 0 ? index - 1 : static_cast<std::int64_t>(defined_before) + index;
+    if (resolved < 0 || resolved >= static_cast<std::int64_t>(vertex_count)) return {};
+    vertices.push_back(static_cast<Index>(resolved));
+  }
+  return vertices;
 }
 
 std::vector<std::string> mtllib_names(std::string_view statement, const std::string& folder) {

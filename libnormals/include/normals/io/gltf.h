@@ -83,11 +83,19 @@ struct GltfWriteOptions {
 void write_gltf(const GltfDocument& document, const NormalsAttribute& normals, const GltfWriteOptions& options,
                 std::string& out);
 
-// What a mesh from another format brings to a new glTF file, per corner of the mesh.
-// The most primitives write_new_gltf makes (one per object and material that has faces): tinygltf holds some
+// The most primitives write_new_gltf makes (one per object, material and kind of element): tinygltf holds some
 // 18 KB for each while it writes, so more would let a small file (a face per material) take gigabytes.
 constexpr std::size_t max_new_gltf_primitives = std::size_t{1} << 14;
 
+// Elements beside the faces: OBJ's `l` polylines as segments, its `p` points.
+struct LooseElements {
+  std::vector<Index> vertices;               // mesh vertices: two per segment, or one per point
+  std::vector<std::array<float, 4>> colors;  // empty, or per entry of `vertices`, RGBA in [0, 1]
+  std::vector<std::uint32_t> materials;      // empty, or per element: index into MeshAttributes::materials
+  std::vector<std::uint32_t> objects;        // empty, or per element: index into MeshAttributes::object_names
+};
+
+// What a mesh from another format brings to a new glTF file, per corner of the mesh and beside it.
 struct MeshAttributes {
   std::vector<std::array<float, 2>> texcoords;  // empty, or per corner (OBJ's v, upwards)
   std::vector<std::array<float, 4>> colors;     // empty, or per corner, RGBA in [0, 1]
@@ -96,10 +104,13 @@ struct MeshAttributes {
                                                 // output's folder
   std::vector<std::uint32_t> face_objects;      // empty, or per face: index into object_names
   std::vector<std::string> object_names;        // one glTF mesh and node per object
+  LooseElements segments;                       // drawn as LINES, without normals
+  LooseElements points;                         // drawn as POINTS, without normals
 };
 
 // A new glTF model of `mesh`: a mesh (and node) per object, of a triangle primitive per material (polygons
-// fanned), a vertex per distinct (position, normal, texcoord, colour) within it, 32-bit indices; POSITION with its
+// fanned) and a LINES and a POINTS one per material of its loose elements, a vertex per distinct (position, normal,
+// texcoord, colour) within each, 32-bit indices; POSITION with its
 // bounds, NORMAL (unit, zero ones as +z), TEXCOORD_0 (v flipped to glTF's), COLOR_0; the materials with their factors
 // and base colour textures (images by URI, written as given: none where the mesh has no texture coordinates).
 // `normal_errors`: as GltfWriteOptions', per mesh vertex. Throws GltfWriteError beyond max_new_gltf_primitives.

@@ -61,8 +61,17 @@ struct ObjDocument {
 void for_each_statement(const ObjDocument& document, const ObjStatement& run,
                         const std::function<void(const ObjLine&)>& visit);
 
+// Whether an `other` statement's text is a `keyword` statement: the keyword, then a blank.
+bool is_statement(std::string_view statement, std::string_view keyword);
+
 // Whether an `other` statement's text is an mtllib statement.
 bool is_mtllib(std::string_view statement);
+
+// The vertices of an `l` (a polyline) or `p` (points) statement's content, 0-based and in order: each reference's
+// v (a /vt after it is not read); a negative one counted back from `defined_before` (the v statements before it),
+// a positive one below `vertex_count`. Empty where a reference is malformed or names no vertex, or for another
+// statement.
+std::vector<Index> element_vertices(std::string_view content, std::size_t defined_before, std::size_t vertex_count);
 
 // The library names of an mtllib statement: the whole rest of the line when that names a file in `folder`
 // (exporters write one name, which may hold spaces), else its blank-separated words.
