@@ -849,6 +849,88 @@ TEST(Conversions, ObjLinesAndPointsBecomeGltfLinesAndPoints) {
             "not converted to PLY: the OBJ's materials, lines, points, objects");
 }
 
+// Each primitive of a glTF model: its mesh, mode, material and the position at each of its corners.
+std::vector<std::tuple<std::size_t, int, int, std::vector<std::array<float, 3>>>> primitives_of(
+    const tinygltf::Model& model) {
+  std::vector<std::tuple<std::size_t, int, int, std::vector<std::array<float, 3>>>> result;
+  for (std::size_t m = 0; m < model.meshes.size(); ++m)
+    for (const tinygltf::Primitive& p : model.meshes[m].primitives)
+      result.emplace_back(m, p.mode, p.material, corner_values<3>(model, p, "POSITION"));
+  return result;
+}
+
+// A glTF's points and lines were named as lost on the way to OBJ: they become `p` and `l` of their mesh's
+// object and material, on the vertices the faces use where they meet them, a segment a line (Blender 3.4 reads
+// only the first segment of a longer one); an
+// OBJ made from a glTF made from an OBJ makes the same glTF again. To PLY they are named.
+TEST(Conversions, GltfPointsAndLinesReachObj) {
+  const std::string text =
+      "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 2 2 2 1 1 1\nf 1 2 3\nl 1 2 -1\nusemtl red\nl 4 3\np 4 -2\n"
+      "o other\np 1\n";
+  const Converted gltf = converted({FileFormat::obj, read_obj(text, "loose.obj"), {}, {}}, FileFormat::gltf);
+  const MeshFile file{FileFormat::gltf, read_gltf(gltf.bytes, "loose.gltf", false), {}, {}};
+  ASSERT_EQ(std::get<GltfDocument>(file.document).loose.size(), 4u);
+  const Converted obj = converted(file, FileFormat::obj);
+  EXPECT_EQ(obj.not_carried, "");
+  EXPECT_TRUE(obj.bytes.starts_with("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 2 2 2 1 1 1\n")) << obj.bytes;
+  EXPECT_TRUE(obj.bytes.ends_with(" 3//1\nl 1 2\nl 2 4\nusemtl red\nl 4 3\np 4\np 3\no other\np 1\n")) << obj.bytes;
+  const Converted again = converted({FileFormat::obj, read_obj(obj.bytes, "again.obj"), {}, {}}, FileFormat::gltf);
+  EXPECT_EQ(primitives_of(loaded_gltf(again.bytes, false)), primitives_of(loaded_gltf(gltf.bytes, false)));
+  EXPECT_EQ(converted(file, FileFormat::ply).not_carried,
+            "not converted to PLY: the glTF's points and lines, materials");
+}
+
+// Strips and loops are read as segments (a loop closed); a points or lines primitive that cannot be read
+// leaves the triangles readable, is named in a warning and as not converted, and stays in a glTF written back.
+TEST(GltfReader, LineStripsAndLoopsAreSegmentsAndABadOneIsKept) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  tinygltf::Buffer buffer;
+  buffer.data.assign(reinterpret_cast<const unsigned char*>(data), reinterpret_cast<const unsigned char*>(data) + 36);
+  model.buffers.push_back(buffer);
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteLength = 36;
+  model.bufferViews.push_back(view);
+  tinygltf::Accessor accessor;
+  accessor.bufferView = 0;
+  accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  accessor.type = TINYGLTF_TYPE_VEC3;
+  accessor.count = 3;
+  accessor.minValues = {0, 0, 0};
+  accessor.maxValues = {1, 1, 0};
+  model.accessors.push_back(accessor);
+  accessor.type = TINYGLTF_TYPE_VEC2;  // no positions
+  accessor.minValues = accessor.maxValues = {};
+  model.accessors.push_back(accessor);
+  tinygltf::Mesh mesh;
+  for (const int mode :
+       {TINYGLTF_MODE_TRIANGLES, TINYGLTF_MODE_LINE_STRIP, TINYGLTF_MODE_LINE_LOOP, TINYGLTF_MODE_POINTS}) {
+    tinygltf::Primitive primitive;
+    primitive.mode = mode;
+    primitive.attributes = {{"POSITION", mode == TINYGLTF_MODE_POINTS ? 1 : 0}};  // the points' is VEC2
+    mesh.primitives.push_back(primitive);
+  }
+  model.meshes.push_back(mesh);
+  std::ostringstream stream;
+  tinygltf::TinyGLTF writer;
+  ASSERT_TRUE(writer.WriteGltfSceneToStream(&model, stream, false, false));
+  const GltfDocument document = read_gltf(stream.str(), "lines.gltf", false);
+  EXPECT_EQ(document.mesh.face_count(), 1u);
+  ASSERT_EQ(document.loose.size(), 2u);
+  EXPECT_EQ(document.loose[0].vertices, (std::vector<Index>{0, 1, 1, 2}));
+  EXPECT_EQ(document.loose[1].vertices, (std::vector<Index>{0, 1, 1, 2, 2, 0}));
+  EXPECT_EQ(document.warnings,
+            (std::vector<std::string>{
+                " mesh 0 primitive 3 POSITION: POSITION must be float VEC3 (points or lines: not read, kept)"}));
+  const MeshFile file{FileFormat::gltf, document, {}, {}};
+  const Converted obj = converted(file, FileFormat::obj);
+  EXPECT_EQ(obj.not_carried, "not converted to OBJ: the glTF's points and lines not read (see the warnings)");
+  EXPECT_TRUE(obj.bytes.ends_with("\nl 1 2\nl 2 3\nl 1 2\nl 2 3\nl 3 1\n")) << obj.bytes;
+  EXPECT_EQ(loaded_gltf(converted(file, FileFormat::gltf).bytes, false).meshes[0].primitives.size(), 4u);
+}
+
 // A face per object or per material made a primitive each: 40000 of them took 730 MB in tinygltf for a 0.5 MB
 // OBJ (a face per material of 200000 took 9 s and 2.2 GB). Beyond max_new_gltf_primitives the objects are
 // merged into one mesh (and named), and materials beyond it refused; the warning names the first eight only.

@@ -1,11 +1,13 @@
 // libFuzzer target: the glTF reader (JSON or GLB by the first bytes), then normals and a write/read round trip.
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 #include "fuzz_support.h"
 #include "normals/io/gltf.h"
 #include "normals/io/io_error.h"
 #include "normals/io/mesh_file.h"
+#include "normals/io/obj.h"
 #include "normals/io/ply.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -34,7 +36,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string obj;
   io::write_mesh(file, io::FileFormat::obj, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}},
                  options, obj);
-  if (io::read_obj(obj, "fuzz-out.obj").mesh.face_count() != faces) fuzz::fail("the OBJ written has other faces");
+  const io::ObjDocument back = io::read_obj(obj, "fuzz-out.obj");
+  if (back.mesh.face_count() != faces) fuzz::fail("the OBJ written has other faces");
+  // Its points and lines: a `p` a point, an `l` a segment, each naming vertices it has.
+  std::size_t elements = 0, written = 0;
+  for (const io::GltfLoosePrimitive& l : document.loose) elements += l.vertices.size() / (l.points ? 1 : 2);
+  for (const io::ObjStatement& s : back.statements) {
+    const std::string_view text = back.text.substr(s.begin, s.end - s.begin);
+    if (s.kind != io::ObjStatementKind::other || !(io::is_statement(text, "l") || io::is_statement(text, "p")))
+      continue;
+    ++written;
+    if (io::element_vertices(text, back.mesh.vertex_count(), back.mesh.vertex_count()).empty())
+      fuzz::fail("the OBJ written has a point or line naming no vertex");
+  }
+  if (written != elements) fuzz::fail("the OBJ written has other points or lines");
   // Into PLY (colours, texture coordinates per vertex): read back, the same faces.
   std::string ply;
   io::write_mesh(file, io::FileFormat::ply, {std::vector<Vec3d>(document.mesh.vertex_count(), Vec3d{0, 0, 1}), {}},

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -300,6 +301,75 @@ bool read_unit_attribute(const tinygltf::Model& model, const tinygltf::Primitive
   return true;
 }
 
+// Counts the elements a file's accessors make us read against what its size allows: throws beyond it.
+using ElementCounter = std::function<void(std::size_t, const std::string&)>;
+
+// A primitive's POSITION (float VEC3, each finite), appended to `out`; returns how many.
+std::size_t append_positions(const tinygltf::Model& model, int accessor, const std::string& path,
+                             const std::string& what, const ElementCounter& count_elements, std::vector<Vec3d>& out) {
+  const AccessorReader positions(model, accessor, path, what + " POSITION");
+  count_elements(positions.count(), what + " POSITION");
+  if (positions.components() != 3 || positions.component_type() != TINYGLTF_COMPONENT_TYPE_FLOAT)
+    positions.fail("POSITION must be float VEC3");
+  for (std::size_t i = 0; i < positions.count(); ++i) {
+    const Vec3d point{positions.get(i, 0), positions.get(i, 1), positions.get(i, 2)};
+    if (!is_finite(point)) positions.fail("vertex " + std::to_string(i) + ": coordinate is not finite");
+    out.push_back(point);
+  }
+  return positions.count();
+}
+
+// A primitive's vertex sequence: its indices (unsigned integers, each below `vertex_count`), or every vertex in
+// order where it has none.
+std::vector<Index> vertex_order(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                                std::size_t vertex_count, const std::string& path, const std::string& what,
+                                const ElementCounter& count_elements) {
+  std::vector<Index> order;
+  if (primitive.indices < 0) {
+    for (std::size_t i = 0; i < vertex_count; ++i) order.push_back(static_cast<Index>(i));
+    return order;
+  }
+  const AccessorReader indices(model, primitive.indices, path, what + " indices");
+  count_elements(indices.count(), what + " indices");
+  const int type = indices.component_type();
+  if (indices.components() != 1 ||
+      (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+       type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+    indices.fail("indices must be unsigned integer scalars");
+  for (std::size_t i = 0; i < indices.count(); ++i) {
+    const double index = indices.get(i, 0);
+    if (index >= static_cast<double>(vertex_count))
+      indices.fail("index " + std::to_string(static_cast<std::uint64_t>(index)) + " out of range (" +
+                   std::to_string(vertex_count) + " vertices)");
+    order.push_back(static_cast<Index>(index));
+  }
+  return order;
+}
+
+// A POINTS, LINES, LINE_LOOP or LINE_STRIP primitive as points or segments, its positions and colours its own.
+GltfLoosePrimitive read_loose_primitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive, int mode,
+                                        const std::string& path, const std::string& what,
+                                        const ElementCounter& count_elements) {
+  GltfLoosePrimitive loose;
+  loose.material = primitive.material;
+  loose.points = mode == TINYGLTF_MODE_POINTS;
+  const auto position = primitive.attributes.find("POSITION");
+  if (position == primitive.attributes.end()) throw IoError(path, 0, -1, what + ": no POSITION attribute");
+  const std::size_t count = append_positions(model, position->second, path, what, count_elements, loose.positions);
+  const std::vector<Index> order = vertex_order(model, primitive, count, path, what, count_elements);
+  if (loose.points) {
+    loose.vertices = order;
+  } else {
+    const std::size_t step = mode == TINYGLTF_MODE_LINE ? 2 : 1;  // strips and loops share their vertices
+    for (std::size_t i = 0; i + 1 < order.size(); i += step)
+      loose.vertices.insert(loose.vertices.end(), {order[i], order[i + 1]});
+    if (mode == TINYGLTF_MODE_LINE_LOOP && order.size() > 2)
+      loose.vertices.insert(loose.vertices.end(), {order.back(), order.front()});
+  }
+  if (!read_unit_attribute(model, primitive, "COLOR_0", count, path, what, true, loose.colours)) loose.colours.clear();
+  return loose;
+}
+
 // The materials as far as other formats can carry them: name, the metallic-roughness factors, emission, base
 // colour texture's URI.
 void read_materials(const tinygltf::Model& model, GltfDocument& document) {
@@ -455,7 +525,7 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
   std::map<std::tuple<int, int, int>, std::size_t> first_reader;
   std::size_t elements = 0;
   const std::size_t element_budget = 8 * bytes.size() + (std::size_t{1} << 20);
-  const auto count_elements = [&](std::size_t n, const std::string& what) {
+  const ElementCounter count_elements = [&](std::size_t n, const std::string& what) {
     elements += n;
     if (elements > element_budget)
       throw IoError(path, 0, -1,
@@ -467,9 +537,20 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
       const tinygltf::Primitive& primitive = model.meshes[m].primitives[p];
       const std::string what = "mesh " + std::to_string(m) + " primitive " + std::to_string(p);
       const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
-      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
-          mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-        document.warnings.push_back(" " + what + ": points or lines, no normals (kept)");
+      if (mode > TINYGLTF_MODE_TRIANGLE_FAN) {
+        document.warnings.push_back(" " + what + ": mode " + std::to_string(mode) + " is none of glTF's (kept)");
+        continue;
+      }
+      if (mode < TINYGLTF_MODE_TRIANGLES) {
+        try {
+          GltfLoosePrimitive loose = read_loose_primitive(model, primitive, mode, path, what, count_elements);
+          loose.mesh = static_cast<int>(m);
+          loose.primitive = static_cast<int>(p);
+          loose.first_face = static_cast<Index>(mesh.face_count());
+          document.loose.push_back(std::move(loose));
+        } catch (const IoError& e) {  // no normals need them: the triangles are still read
+          document.warnings.push_back(" " + e.description() + " (points or lines: not read, kept)");
+        }
         continue;
       }
       const auto position = primitive.attributes.find("POSITION");
@@ -492,35 +573,9 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
         continue;
       }
       first_reader.emplace(key, document.primitives.size());
-      const AccessorReader positions(model, position->second, path, what + " POSITION");
-      count_elements(positions.count(), what + " POSITION");
-      if (positions.components() != 3 || positions.component_type() != TINYGLTF_COMPONENT_TYPE_FLOAT)
-        positions.fail("POSITION must be float VEC3");
       const auto first = static_cast<Index>(mesh.positions.size());
-      for (std::size_t i = 0; i < positions.count(); ++i) {
-        const Vec3d point{positions.get(i, 0), positions.get(i, 1), positions.get(i, 2)};
-        if (!is_finite(point)) positions.fail("vertex " + std::to_string(i) + ": coordinate is not finite");
-        mesh.positions.push_back(point);
-      }
-      std::vector<Index> order;  // the primitive's vertex sequence, as given by its indices or implied
-      if (primitive.indices >= 0) {
-        const AccessorReader indices(model, primitive.indices, path, what + " indices");
-        count_elements(indices.count(), what + " indices");
-        const int type = indices.component_type();
-        if (indices.components() != 1 ||
-            (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-             type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
-          indices.fail("indices must be unsigned integer scalars");
-        for (std::size_t i = 0; i < indices.count(); ++i) {
-          const double index = indices.get(i, 0);
-          if (index >= static_cast<double>(positions.count()))
-            indices.fail("index " + std::to_string(static_cast<std::uint64_t>(index)) + " out of range (" +
-                         std::to_string(positions.count()) + " vertices)");
-          order.push_back(static_cast<Index>(index));
-        }
-      } else {
-        for (std::size_t i = 0; i < positions.count(); ++i) order.push_back(static_cast<Index>(i));
-      }
+      const std::size_t count = append_positions(model, position->second, path, what, count_elements, mesh.positions);
+      const std::vector<Index> order = vertex_order(model, primitive, count, path, what, count_elements);
       const auto first_face = static_cast<Index>(mesh.face_count());
       const auto add = [&](Index a, Index b, Index c) { mesh.add_face({first + a, first + b, first + c}); };
       if (mode == TINYGLTF_MODE_TRIANGLES) {
@@ -534,17 +589,17 @@ GltfDocument read_gltf(std::string_view bytes, const std::string& path, bool bin
       } else {
         for (std::size_t i = 1; i + 1 < order.size(); ++i) add(order[0], order[i], order[i + 1]);
       }
-      document.primitives.push_back({static_cast<int>(m), static_cast<int>(p), first,
-                                     static_cast<Index>(positions.count()), first_face,
-                                     static_cast<Index>(mesh.face_count() - first_face), primitive.material});
-      all_have_texcoords = read_unit_attribute(model, primitive, "TEXCOORD_0", positions.count(), path, what,
-                                               all_have_texcoords, own_texcoords);
-      all_have_colours = read_unit_attribute(model, primitive, "COLOR_0", positions.count(), path, what,
-                                             all_have_colours, own_colours);
+      document.primitives.push_back({static_cast<int>(m), static_cast<int>(p), first, static_cast<Index>(count),
+                                     first_face, static_cast<Index>(mesh.face_count() - first_face),
+                                     primitive.material});
+      all_have_texcoords =
+          read_unit_attribute(model, primitive, "TEXCOORD_0", count, path, what, all_have_texcoords, own_texcoords);
+      all_have_colours =
+          read_unit_attribute(model, primitive, "COLOR_0", count, path, what, all_have_colours, own_colours);
       const auto normal = primitive.attributes.find("NORMAL");
       if (normal != primitive.attributes.end()) {
         const AccessorReader normals(model, normal->second, path, what + " NORMAL");
-        if (normals.components() == 3 && normals.count() == positions.count())
+        if (normals.components() == 3 && normals.count() == count)
           for (std::size_t i = 0; i < normals.count(); ++i)
             own_normals.push_back({normals.get(i, 0), normals.get(i, 1), normals.get(i, 2)});
         else
@@ -999,14 +1054,15 @@ std::string gltf_features_lost(const GltfDocument& document) {
                     return !n.translation.empty() || !n.rotation.empty() || !n.scale.empty() || !n.matrix.empty();
                   }),
       "node transforms (positions are written in each mesh's own space)");
-  bool colours = false, more_texcoords = false, targets = false, points_or_lines = false;
+  bool colours = false, more_texcoords = false, targets = false;
+  std::size_t points_or_lines = 0;
   for (const tinygltf::Mesh& mesh : model.meshes)
     for (const tinygltf::Primitive& p : mesh.primitives) {
       colours = colours || p.attributes.count("COLOR_0");
       more_texcoords = more_texcoords || p.attributes.count("TEXCOORD_1");
       targets = targets || !p.targets.empty();
       const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-      points_or_lines = points_or_lines || mode < TINYGLTF_MODE_TRIANGLES;
+      points_or_lines += mode < TINYGLTF_MODE_TRIANGLES;
     }
   has(colours && document.colours.empty(), "vertex colours (not every primitive has finite ones)");
   has(more_texcoords, "texture coordinate sets after the first");
@@ -1019,7 +1075,7 @@ std::string gltf_features_lost(const GltfDocument& document) {
                       }),
       "texture coordinates (not every primitive has finite ones)");
   has(targets, "morph targets");
-  has(points_or_lines, "points and lines");
+  has(points_or_lines > document.loose.size(), "points and lines not read (see the warnings)");
   has(!model.skins.empty(), "skins");
   has(!model.animations.empty(), "animations");
   has(!model.cameras.empty(), "cameras");

@@ -1,6 +1,7 @@
 #include "gltf_obj.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "normals/io/mtl.h"
@@ -33,8 +34,9 @@ std::vector<std::string> material_names(const GltfDocument& gltf) {
   return unique_names(names, "material");
 }
 
-// Per welded vertex, the RGB of the glTF vertices welded into it (clamped to [0, 1]): none when two of them
-// differ, for OBJ gives a position one colour. `lost` names what is not carried.
+// Per welded vertex, the RGB of the glTF vertices welded into it (clamped to [0, 1]; NaN for a vertex without
+// one, which takes the others', or white as glTF reads a missing COLOR_0): none when two of them differ, for OBJ
+// gives a position one colour. `lost` names what is not carried.
 std::vector<std::array<float, 3>> welded_colours(const std::vector<std::array<double, 4>>& colours,
                                                  const std::vector<Index>& welded, std::size_t count,
                                                  std::string& lost) {
@@ -43,6 +45,7 @@ std::vector<std::array<float, 3>> welded_colours(const std::vector<std::array<do
   std::vector<bool> seen(count, false);
   bool translucent = false;
   for (std::size_t v = 0; v < colours.size(); ++v) {
+    if (std::isnan(colours[v][0])) continue;
     std::array<float, 3> rgb;
     for (std::size_t k = 0; k < 3; ++k) rgb[k] = static_cast<float>(std::clamp(colours[v][k], 0.0, 1.0));
     translucent = translucent || colours[v][3] < 1;
@@ -54,7 +57,66 @@ std::vector<std::array<float, 3>> welded_colours(const std::vector<std::array<do
     seen[welded[v]] = true;
   }
   if (translucent) lost = "vertex colours' alpha";
+  for (std::size_t v = 0; v < count; ++v)
+    if (!seen[v]) out[v] = {1, 1, 1};
   return out;
+}
+
+// The mesh's positions, then each points and lines primitive's (the first of each in `first`), with their
+// colours where the mesh has them (NaN for a primitive without: see welded_colours).
+struct AllVertices {
+  PolygonMesh positions;  // no faces
+  std::vector<std::array<double, 4>> colours;
+  std::vector<Index> first;
+};
+
+AllVertices all_vertices(const GltfDocument& gltf) {
+  AllVertices all;
+  all.positions.positions = gltf.mesh.positions;
+  all.colours = gltf.colours;
+  for (const GltfLoosePrimitive& l : gltf.loose) {
+    all.first.push_back(static_cast<Index>(all.positions.positions.size()));
+    all.positions.positions.insert(all.positions.positions.end(), l.positions.begin(), l.positions.end());
+    if (gltf.colours.empty()) continue;
+    if (l.colours.empty())
+      all.colours.insert(all.colours.end(), l.positions.size(), {std::nan(""), 0, 0, 1});
+    else
+      all.colours.insert(all.colours.end(), l.colours.begin(), l.colours.end());
+  }
+  return all;
+}
+
+// Each primitive's object and material (triangles, points and lines, in mesh and primitive order), its
+// points and segments by the OBJ's vertices (`welded`, from all_vertices' `first`).
+std::vector<ObjExtras::Group> groups(const GltfDocument& gltf, const std::vector<Index>& welded,
+                                     const std::vector<Index>& first) {
+  const std::vector<std::string> objects = unique_names(gltf.mesh_names, "mesh");
+  const std::vector<std::string> materials = material_names(gltf);
+  const auto group = [&](int mesh, int material, Index first_face) {
+    return ObjExtras::Group{
+        first_face,
+        static_cast<std::size_t>(mesh) < objects.size() ? objects[static_cast<std::size_t>(mesh)] : std::string(),
+        material >= 0 && static_cast<std::size_t>(material) < materials.size()
+            ? materials[static_cast<std::size_t>(material)]
+            : std::string(),
+        {},
+        {}};
+  };
+  std::vector<ObjExtras::Group> result;
+  auto triangles = gltf.primitives.begin();
+  for (std::size_t l = 0; l <= gltf.loose.size(); ++l) {
+    for (; triangles != gltf.primitives.end() &&
+           (l == gltf.loose.size() ||
+            std::pair{triangles->mesh, triangles->primitive} < std::pair{gltf.loose[l].mesh, gltf.loose[l].primitive});
+         ++triangles)
+      result.push_back(group(triangles->mesh, triangles->material, triangles->first_face));
+    if (l == gltf.loose.size()) break;
+    const GltfLoosePrimitive& loose = gltf.loose[l];
+    result.push_back(group(loose.mesh, loose.material, loose.first_face));
+    std::vector<Index>& elements = loose.points ? result.back().points : result.back().segments;
+    for (const Index v : loose.vertices) elements.push_back(welded[first[l] + v]);
+  }
+  return result;
 }
 
 }  // namespace
@@ -75,13 +137,15 @@ std::string gltf_material_library(const GltfDocument& gltf, const std::string& t
 GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals, const std::string& library_name) {
   const PolygonMesh& plain = gltf.mesh;
   // Positions welded exactly: glTF splits vertices for every attribute, OBJ indexes each attribute apart.
-  const std::vector<Index> representative = weld_vertices(plain, 0);
-  std::vector<Index> welded(plain.vertex_count());
+  // The points' and lines' are welded with them, so a line along an edge is drawn between its vertices.
+  const AllVertices all = all_vertices(gltf);
+  const std::vector<Index> representative = weld_vertices(all.positions, 0);
+  std::vector<Index> welded(all.positions.vertex_count());
   PolygonMesh mesh;
-  for (std::size_t v = 0; v < plain.vertex_count(); ++v) {
+  for (std::size_t v = 0; v < all.positions.vertex_count(); ++v) {
     if (representative[v] == v) {
       welded[v] = static_cast<Index>(mesh.positions.size());
-      mesh.positions.push_back(plain.positions[v]);
+      mesh.positions.push_back(all.positions.positions[v]);
     } else {
       welded[v] = welded[representative[v]];
     }
@@ -93,22 +157,13 @@ GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals,
   GltfAsObj result;
   ObjExtras extras;
   extras.float_positions = true;  // glTF positions are floats
-  extras.vertex_colours = welded_colours(gltf.colours, welded, mesh.vertex_count(), result.colours_lost);
+  extras.vertex_colours = welded_colours(all.colours, welded, mesh.vertex_count(), result.colours_lost);
   if (!gltf.materials.empty()) extras.material_library = library_name;
   if (!gltf.texcoords.empty())
     for (const Index v : plain.face_indices)  // glTF's v runs downwards
       extras.corner_texcoords.push_back(
           {static_cast<float>(gltf.texcoords[v][0]), static_cast<float>(1 - gltf.texcoords[v][1])});
-  const std::vector<std::string> objects = unique_names(gltf.mesh_names, "mesh");
-  const std::vector<std::string> materials = material_names(gltf);
-  for (const GltfPrimitive& p : gltf.primitives) {
-    const std::string material = p.material >= 0 && static_cast<std::size_t>(p.material) < materials.size()
-                                     ? materials[static_cast<std::size_t>(p.material)]
-                                     : std::string();
-    const std::string object =
-        static_cast<std::size_t>(p.mesh) < objects.size() ? objects[static_cast<std::size_t>(p.mesh)] : std::string();
-    extras.groups.push_back({p.first_face, object, material});
-  }
+  extras.groups = groups(gltf, welded, all.first);
 
   result.document = make_obj_document(mesh, extras);
   // Per corner, the distinct values only (none: written without normals).

@@ -723,6 +723,7 @@ void write_as_ply(const MeshFile& file, const NormalsAttribute& normals, const W
     add_texcoords(document, gltf->texcoords);  // a glTF vertex has one: no split needed, unlike OBJ's vt
     const std::string lost = gltf_features_lost(*gltf);
     lack(!lost.empty(), lost.c_str());
+    lack(!gltf->loose.empty(), "points and lines");
     lack(!gltf->materials.empty(), "materials");
   }
   report_lacking(options, FileFormat::ply, file.format, lacking);

@@ -642,6 +642,16 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
   return document;
 }
 
+namespace {
+
+// Appends a blank and the 1-based OBJ index of 0-based `v`.
+void append_index(std::string& out, Index v) {
+  out += ' ';
+  append_number(out, std::int64_t{v} + 1);
+}
+
+}  // namespace
+
 ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) {
   ObjDocument document;
   document.mesh = mesh;
@@ -682,18 +692,40 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
     text += '\n';
   }
   std::string object, material;
+  const ObjExtras::Group* open = nullptr;  // the group whose faces are being written: its loose elements follow
+  const auto close = [&] {
+    if (!open) return;
+    // A line a segment: Blender 3.4 reads only the first segment of a longer one.
+    for (std::size_t k = 0; k + 1 < open->segments.size(); k += 2) {
+      std::string l = "l";
+      append_index(l, open->segments[k]);
+      append_index(l, open->segments[k + 1]);
+      statement(ObjStatementKind::other, l);
+    }
+    for (const Index v : open->points) {
+      std::string p = "p";
+      append_index(p, v);
+      statement(ObjStatementKind::other, p);
+    }
+  };
+  const auto open_group = [&](const ObjExtras::Group& group) {
+    close();
+    if (!group.object.empty() && group.object != object) statement(ObjStatementKind::other, "o " + group.object);
+    if (!group.material.empty() && group.material != material)
+      statement(ObjStatementKind::other, "usemtl " + group.material);
+    object = group.object;
+    material = group.material;
+    open = &group;
+  };
   auto group = extras.groups.begin();
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    for (; group != extras.groups.end() && group->first_face == f; ++group) {
-      if (!group->object.empty() && group->object != object) statement(ObjStatementKind::other, "o " + group->object);
-      if (!group->material.empty() && group->material != material)
-        statement(ObjStatementKind::other, "usemtl " + group->material);
-      object = group->object;
-      material = group->material;
-    }
+    for (; group != extras.groups.end() && group->first_face == f; ++group) open_group(*group);
     add_statement(document.statements, ObjStatementKind::face, line++, text.size(), text.size());
     text += '\n';
   }
+  for (; group != extras.groups.end(); ++group)
+    if (!group->segments.empty() || !group->points.empty()) open_group(*group);
+  close();
   document.storage = FileContents::hold(std::move(text));
   document.text = document.storage->view();
   document.texcoord_count = vt.size();

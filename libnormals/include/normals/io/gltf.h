@@ -31,6 +31,18 @@ struct GltfPrimitive {
   int material = -1;  // index into GltfDocument::materials, or -1
 };
 
+// A points or lines primitive (lines, strips and loops as segments), read apart from the mesh: it has no normals.
+struct GltfLoosePrimitive {
+  int mesh = 0;
+  int primitive = 0;
+  int material = -1;                           // index into GltfDocument::materials, or -1
+  bool points = false;                         // else segments
+  Index first_face = 0;                        // the mesh's faces read before it: where it stands among them
+  std::vector<Vec3d> positions;                // its POSITION
+  std::vector<std::array<double, 4>> colours;  // COLOR_0 per position, RGBA; empty unless it has finite ones
+  std::vector<Index> vertices;                 // into positions: two per segment, or one per point
+};
+
 struct GltfDocument {
   std::shared_ptr<GltfModel> model;
   PolygonMesh mesh;
@@ -41,7 +53,9 @@ struct GltfDocument {
   std::vector<std::array<double, 4>> colours;  // COLOR_0 per vertex, RGBA; empty unless every primitive has finite ones
   std::vector<Material> materials;             // every material of the file, in order
   std::vector<std::string> mesh_names;         // per glTF mesh
-  std::vector<std::string> warnings;           // primitives skipped (points, lines), tinygltf's warnings
+  std::vector<GltfLoosePrimitive> loose;       // the points and lines primitives read, in mesh and primitive order
+  std::vector<std::string> warnings;           // tinygltf's warnings, Draco streams left as they are, points and
+                                               // lines not read (a bad accessor: the triangles do not need them)
   bool binary = false;                         // read from .glb
   std::string directory;                       // the folder its relative URIs are relative to ("." for standard input)
   bool faces_rewritten = false;                // mesh faces changed (reoriented): written as indexed triangle lists
@@ -57,7 +71,7 @@ struct GltfWriteError : std::runtime_error {
 
 // What the file holds that neither an OBJ nor a PLY made from it carries, as a comma-separated list ("node
 // transforms, skins"), or empty: both keep positions, normals, TEXCOORD_0 and COLOR_0 (where every primitive
-// has them), the OBJ also meshes as objects and the materials.
+// has them), the OBJ also meshes as objects, the materials, and the points and lines read.
 std::string gltf_features_lost(const GltfDocument& document);
 
 // The MIME type glTF's core gives an image file by its name's extension ("image/png", "image/jpeg"; any case),

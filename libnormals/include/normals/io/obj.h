@@ -91,11 +91,13 @@ struct ObjExtras {
   std::vector<std::array<float, 2>> corner_texcoords;  // empty, or per corner (OBJ's v upwards): the distinct
                                                        // values are written as vt lines
   struct Group {
-    Index first_face;      // from this face on
-    std::string object;    // `o` when it changes (empty: none)
-    std::string material;  // `usemtl` when it changes (empty: none)
+    Index first_face;             // from this face on
+    std::string object;           // `o` when it changes (empty: none)
+    std::string material;         // `usemtl` when it changes (empty: none)
+    std::vector<Index> segments;  // two vertices each, after the group's faces: an `l` each
+    std::vector<Index> points;    // after them: a `p` each
   };
-  std::vector<Group> groups;     // in face order
+  std::vector<Group> groups;     // in face order; those after the last face written only with segments or points
   bool float_positions = false;  // the positions were floats (glTF, a float PLY): printed as the shortest float text
   std::vector<std::array<float, 3>> vertex_colours;  // empty, or per vertex in [0, 1]: written as v x y z r g b
 };
