@@ -15,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -1201,25 +1202,37 @@ std::uint32_t value_or_zero(const std::vector<std::uint32_t>& per_element, std::
   return per_element.empty() ? 0 : per_element[e];
 }
 
+// Calls visit(key, e) for each face e of a mesh of `faces`, then each segment and each point e of `attributes`.
+template <class Visit>
+void for_each_element(const MeshAttributes& attributes, std::size_t faces, Visit visit) {
+  for (std::size_t f = 0; f < faces; ++f)
+    visit(PrimitiveKey{value_or_zero(attributes.face_objects, f), value_or_zero(attributes.face_materials, f),
+                       ElementKind::triangles},
+          f);
+  for (const auto& [elements, kind, size] : {std::tuple{&attributes.segments, ElementKind::segments, 2},
+                                             std::tuple{&attributes.points, ElementKind::points, 1}})
+    for (std::size_t e = 0; e * size < elements->vertices.size(); ++e)
+      visit(PrimitiveKey{value_or_zero(elements->objects, e), value_or_zero(elements->materials, e), kind}, e);
+}
+
 // Every primitive of a new glTF with its vertices, in (object, material, kind) order.
 std::map<PrimitiveKey, NewPrimitive> new_primitives(const PolygonMesh& mesh, const NormalsAttribute& normals,
                                                     const MeshAttributes& attributes,
                                                     std::span<const float> normal_errors) {
   std::map<PrimitiveKey, NewPrimitive> primitives;
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    NewPrimitive& p = primitives[{value_or_zero(attributes.face_objects, f),
-                                  value_or_zero(attributes.face_materials, f), ElementKind::triangles}];
-    const Index first = mesh.face_offsets[f];
-    for (Index k = first + 1; k + 1 < mesh.face_offsets[f + 1]; ++k)
-      for (const Index c : {first, k, k + 1}) add_corner(p, mesh, normals, attributes, normal_errors, c);
-  }
-  for (const auto& [elements, kind, size] : {std::tuple{&attributes.segments, ElementKind::segments, 2},
-                                             std::tuple{&attributes.points, ElementKind::points, 1}}) {
-    for (std::size_t e = 0; e * size < elements->vertices.size(); ++e) {
-      NewPrimitive& p = primitives[{value_or_zero(elements->objects, e), value_or_zero(elements->materials, e), kind}];
-      for (std::size_t i = e * size; i < (e + 1) * size; ++i) add_loose_vertex(p, mesh, *elements, i);
+  for_each_element(attributes, mesh.face_count(), [&](const PrimitiveKey& key, std::size_t e) {
+    NewPrimitive& p = primitives[key];
+    const ElementKind kind = std::get<ElementKind>(key);
+    if (kind == ElementKind::triangles) {
+      const Index first = mesh.face_offsets[e];
+      for (Index k = first + 1; k + 1 < mesh.face_offsets[e + 1]; ++k)
+        for (const Index c : {first, k, k + 1}) add_corner(p, mesh, normals, attributes, normal_errors, c);
+      return;
     }
-  }
+    const std::size_t size = kind == ElementKind::segments ? 2 : 1;
+    for (std::size_t i = e * size; i < (e + 1) * size; ++i)
+      add_loose_vertex(p, mesh, kind == ElementKind::segments ? attributes.segments : attributes.points, i);
+  });
   return primitives;
 }
 
@@ -1268,6 +1281,16 @@ int add_material(tinygltf::Model& model, const Material& m, std::map<std::string
 }
 
 }  // namespace
+
+std::size_t new_gltf_primitive_count(const MeshAttributes& attributes, std::size_t face_count) {
+  std::set<PrimitiveKey> keys;
+  std::optional<PrimitiveKey> last;
+  for_each_element(attributes, face_count, [&](const PrimitiveKey& key, std::size_t) {
+    if (key != last) keys.insert(key);  // elements come in runs: one look-up a run
+    last = key;
+  });
+  return keys.size();
+}
 
 std::string gltf_image_mime_type(const std::string& path) {
   std::string extension = std::filesystem::path(path).extension().string();

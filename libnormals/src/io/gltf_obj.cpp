@@ -137,15 +137,17 @@ std::string gltf_material_library(const GltfDocument& gltf, const std::string& t
 GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals, const std::string& library_name) {
   const PolygonMesh& plain = gltf.mesh;
   // Positions welded exactly: glTF splits vertices for every attribute, OBJ indexes each attribute apart.
-  // The points' and lines' are welded with them, so a line along an edge is drawn between its vertices.
-  const AllVertices all = all_vertices(gltf);
-  const std::vector<Index> representative = weld_vertices(all.positions, 0);
-  std::vector<Index> welded(all.positions.vertex_count());
+  // The points' and lines' are welded with them, so a line along an edge is drawn between its vertices (no
+  // copy of a large mesh's positions where there are none).
+  const AllVertices all = gltf.loose.empty() ? AllVertices{} : all_vertices(gltf);
+  const PolygonMesh& positions = gltf.loose.empty() ? plain : all.positions;
+  const std::vector<Index> representative = weld_vertices(positions, 0);
+  std::vector<Index> welded(positions.vertex_count());
   PolygonMesh mesh;
-  for (std::size_t v = 0; v < all.positions.vertex_count(); ++v) {
+  for (std::size_t v = 0; v < positions.vertex_count(); ++v) {
     if (representative[v] == v) {
       welded[v] = static_cast<Index>(mesh.positions.size());
-      mesh.positions.push_back(all.positions.positions[v]);
+      mesh.positions.push_back(positions.positions[v]);
     } else {
       welded[v] = welded[representative[v]];
     }
@@ -157,7 +159,8 @@ GltfAsObj gltf_as_obj(const GltfDocument& gltf, const NormalsAttribute& normals,
   GltfAsObj result;
   ObjExtras extras;
   extras.float_positions = true;  // glTF positions are floats
-  extras.vertex_colours = welded_colours(all.colours, welded, mesh.vertex_count(), result.colours_lost);
+  extras.vertex_colours =
+      welded_colours(gltf.loose.empty() ? gltf.colours : all.colours, welded, mesh.vertex_count(), result.colours_lost);
   if (!gltf.materials.empty()) extras.material_library = library_name;
   if (!gltf.texcoords.empty())
     for (const Index v : plain.face_indices)  // glTF's v runs downwards

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <set>
 
 #include "gltf_obj.h"
 #include "normals/io/file_io.h"
@@ -320,9 +319,17 @@ std::string statement_name(std::string_view statement) {
   return std::string(name);
 }
 
+// No objects: every element in one glTF mesh.
+void clear_objects(MeshAttributes& a) {
+  a.object_names.clear();
+  a.face_objects.clear();
+  a.segments.objects.clear();
+  a.points.objects.clear();
+}
+
 // An `l` (its polyline as segments) or `p` statement's elements added to `a`, of the current material and
 // object, coloured where the vertices are; false where it names no vertex (element_vertices).
-bool add_loose_elements(const ObjDocument& obj, const ObjStatement& s, std::size_t defined_before,
+bool add_loose_elements(const ObjDocument& obj, const ObjStatement& s, bool segments, std::size_t defined_before,
                         const std::vector<std::array<float, 3>>& colours, std::uint32_t material, std::uint32_t object,
                         MeshAttributes& a) {
   std::vector<Index> vertices;
@@ -330,19 +337,19 @@ bool add_loose_elements(const ObjDocument& obj, const ObjStatement& s, std::size
     vertices = element_vertices(line.content, defined_before, obj.mesh.vertex_count());
   });
   if (vertices.empty()) return false;
-  const bool segments = is_statement(obj.text.substr(s.begin, s.end - s.begin), "l");
   LooseElements& elements = segments ? a.segments : a.points;
-  const auto add = [&](Index v) {
-    elements.vertices.push_back(v);
-    if (!colours.empty()) elements.colors.push_back({colours[v][0], colours[v][1], colours[v][2], 1});
-  };
-  for (std::size_t k = 0; k < vertices.size(); ++k) {
-    if (segments && k + 1 == vertices.size()) break;
-    add(vertices[k]);
-    if (segments) add(vertices[k + 1]);
+  const auto add = [&](std::initializer_list<Index> element) {
+    for (const Index v : element) {
+      elements.vertices.push_back(v);
+      if (!colours.empty()) elements.colors.push_back({colours[v][0], colours[v][1], colours[v][2], 1});
+    }
     elements.materials.push_back(material);
     elements.objects.push_back(object);
-  }
+  };
+  if (segments)
+    for (std::size_t k = 0; k + 1 < vertices.size(); ++k) add({vertices[k], vertices[k + 1]});
+  else
+    for (const Index v : vertices) add({v});
   return true;
 }
 
@@ -364,7 +371,8 @@ MeshAttributes obj_attributes(const ObjDocument& obj, std::vector<std::string>* 
     if (s.kind == ObjStatementKind::vertex) {
       defined += s.count;
     } else if (s.kind == ObjStatementKind::other && (is_statement(text, "l") || is_statement(text, "p"))) {
-      if (!add_loose_elements(obj, s, defined, colours, current, current_object, a) && unread_elements)
+      if (!add_loose_elements(obj, s, is_statement(text, "l"), defined, colours, current, current_object, a) &&
+          unread_elements)
         unread_elements->push_back(std::to_string(s.line));
     } else if (s.kind == ObjStatementKind::texcoord) {
       for_each_statement(obj, s, [&](const ObjLine& line) {
@@ -392,9 +400,7 @@ MeshAttributes obj_attributes(const ObjDocument& obj, std::vector<std::string>* 
     }
   }
   if (a.object_names.empty()) {
-    a.face_objects.clear();
-    a.segments.objects.clear();
-    a.points.objects.clear();
+    clear_objects(a);
   } else {
     a.object_names.insert(a.object_names.begin(), std::string());  // faces before any `o`: unnamed
   }
@@ -608,34 +614,11 @@ std::string add_material_properties(const ObjDocument& obj, MeshAttributes& a, c
   return lost;
 }
 
-// The number of (object, material) pairs of the faces, the segments and the points (each kind counted apart):
-// the primitives write_new_gltf would make.
-std::size_t primitive_count(const MeshAttributes& a, std::size_t faces) {
-  const auto count = [](const std::vector<std::uint32_t>& objects, const std::vector<std::uint32_t>& materials,
-                        std::size_t elements) {
-    std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    std::optional<std::pair<std::uint32_t, std::uint32_t>> last;
-    for (std::size_t e = 0; e < elements; ++e) {
-      const std::pair<std::uint32_t, std::uint32_t> pair{objects.empty() ? 0 : objects[e],
-                                                         materials.empty() ? 0 : materials[e]};
-      if (pair != last) pairs.insert(pair);  // elements come in runs: one look-up a run
-      last = pair;
-    }
-    return pairs.size();
-  };
-  return count(a.face_objects, a.face_materials, faces) +
-         count(a.segments.objects, a.segments.materials, a.segments.vertices.size() / 2) +
-         count(a.points.objects, a.points.materials, a.points.vertices.size());
-}
-
 // The objects of `a` merged into one mesh where keeping them apart would make more primitives than a new glTF
 // holds (max_new_gltf_primitives); returns what that leaves out, or empty.
 std::string merge_objects_beyond_budget(MeshAttributes& a, std::size_t faces) {
-  if (a.object_names.empty() || primitive_count(a, faces) <= max_new_gltf_primitives) return {};
-  a.object_names.clear();
-  a.face_objects.clear();
-  a.segments.objects.clear();
-  a.points.objects.clear();
+  if (a.object_names.empty() || new_gltf_primitive_count(a, faces) <= max_new_gltf_primitives) return {};
+  clear_objects(a);
   return "objects (more objects and materials than a glTF written here holds, " +
          std::to_string(max_new_gltf_primitives) + " primitives: one mesh)";
 }

@@ -122,6 +122,10 @@ struct MeshAttributes {
   LooseElements points;                         // drawn as POINTS, without normals
 };
 
+// The primitives write_new_gltf makes of `attributes` over a mesh of `face_count` faces: one per object, material
+// and kind of element (triangles, segments, points) that has any.
+std::size_t new_gltf_primitive_count(const MeshAttributes& attributes, std::size_t face_count);
+
 // A new glTF model of `mesh`: a mesh (and node) per object, of a triangle primitive per material (polygons
 // fanned) and a LINES and a POINTS one per material of its loose elements, a vertex per distinct (position, normal,
 // texcoord, colour) within each, 32-bit indices; POSITION with its
