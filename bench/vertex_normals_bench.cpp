@@ -179,18 +179,24 @@ void peer(benchmark::State& state, std::unique_ptr<peers::Peer> (*make)(const Po
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
-// The reference for the policy's cost: area-weighted vertex normals as a plain indexed loop, no policy at all
+// The references for the policy's cost: area-weighted vertex normals as a plain indexed loop, no policy at all
 // (no degenerate-face test, no vanishing-sum test, no fallback, no NaN guard; triangles only), as one writes
-// it in a few lines. With `vanishing_lane`, the one part of the policy that sets a floor on memory traffic:
-// each sum carries the 1-norms of its terms beside it (32 bytes a vertex, not 24) and is kept only when
-// plainly nonzero against them. Args: mesh.
-template <bool vanishing_lane>
+// it in a few lines; then with the parts of the policy that no implementation of it can leave out, each on the
+// one before, so that together they are the floor under `area`:
+//   lane   each sum carries the 1-norms of its terms beside it (32 bytes a vertex, not 24) and is kept only
+//          when plainly nonzero against them (the vanishing test);
+//   check  the mesh's structure checked on entry (check_structure: no index may read outside the positions).
+enum class PlainParts { none, lane, lane_and_check };
+
+template <PlainParts parts>
 void plain_area_loop(benchmark::State& state) {
+  constexpr bool vanishing_lane = parts != PlainParts::none;
   const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
   using Sum = std::array<double, vanishing_lane ? 4 : 3>;
   std::vector<Sum> sums(mesh.vertex_count());
   std::vector<Vec3d> normals(mesh.vertex_count());
   for (auto _ : state) {
+    if constexpr (parts == PlainParts::lane_and_check) check_structure(view(mesh), "plain_area_loop");
     std::fill(sums.begin(), sums.end(), Sum{});
     const Index* f = mesh.face_indices.data();
     for (std::size_t c = 0; c + 2 < mesh.face_indices.size(); c += 3) {
@@ -213,9 +219,10 @@ void plain_area_loop(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(normals.data());
   }
-  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) +
-                 (vanishing_lane ? " plain indexed area loop with the 1-norm lane (reference)"
-                                 : " plain indexed area loop (reference)"));
+  constexpr const char* labels[] = {
+      " plain indexed area loop (reference)", " plain indexed area loop with the 1-norm lane (reference)",
+      " plain indexed area loop with the 1-norm lane and the structure check (reference)"};
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + labels[static_cast<int>(parts)]);
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
@@ -342,8 +349,12 @@ void normal_errors(benchmark::State& state) {
 }
 
 BENCHMARK(stream_copy)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_TEMPLATE(plain_area_loop, false)->Apply(every_mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_TEMPLATE(plain_area_loop, true)->Apply(every_mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(plain_area_loop, PlainParts::none)->Apply(every_mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(plain_area_loop, PlainParts::lane)->Apply(every_mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(plain_area_loop, PlainParts::lane_and_check)
+    ->Apply(every_mesh)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(face_normals)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(vertex_normals, double)
     ->Apply(every_mesh_weighting_and_thread_count)

@@ -47,11 +47,12 @@ for m, label in enumerate(meshes):
     angle = {t: ms(f"vertex_normals<double>/{m}/2/{t}") for t in (1, 2)}
     area = {t: ms(f"vertex_normals<double>/{m}/1/{t}") for t in (1, 2)}
     corners = {t: ms(f"corner_normals/{m}/300/{t}") for t in (1, 2)}
-    plain, lane = ms(f"plain_area_loop<false>/{m}"), ms(f"plain_area_loop<true>/{m}")
-    if plain and lane:
+    plain, lane, floor = (ms(f"plain_area_loop<PlainParts::{p}>/{m}") for p in ("none", "lane", "lane_and_check"))
+    if plain and lane and floor:
         print(f"\narea (1 thread) / plain indexed area loop without the policy (reference): {area[1] / plain:.2f}; "
               f"the plain loop with the 1-norm lane of the vanishing test / the plain loop: {lane / plain:.2f}; "
-              f"area / the plain loop with the lane: {area[1] / lane:.2f}")
+              f"with the lane and the structure check on entry (the policy's floor) / the plain loop: "
+              f"{floor / plain:.2f}; area / that floor: {area[1] / floor:.2f}")
     jet, cgal_jet = ms(f"vertex_normals<double>/{m}/5/1"), ms(f"peer/cgal_jet3/{m}")
     if jet and cgal_jet:
         print(f"\njet / angle vertex normals: {jet / angle[1]:.1f} (1 thread); CGAL jet fitting (degree 3, same "
