@@ -189,40 +189,86 @@ void peer(benchmark::State& state, std::unique_ptr<peers::Peer> (*make)(const Po
 enum class PlainParts { none, lane, lane_and_check };
 
 template <PlainParts parts>
+using PlainSum = std::array<double, parts == PlainParts::none ? 3 : 4>;
+
+// The plain loop's scatter over the triangles [begin, end).
+template <PlainParts parts>
+void plain_area_sums(const PolygonMesh& mesh, std::size_t begin, std::size_t end, PlainSum<parts>* sums) {
+  const Index* f = mesh.face_indices.data();
+  for (std::size_t c = 3 * begin; c < 3 * end; c += 3) {
+    const Vec3d& a = mesh.positions[f[c]];
+    const Vec3d n = cross(mesh.positions[f[c + 1]] - a, mesh.positions[f[c + 2]] - a);
+    for (std::size_t k = 0; k < 3; ++k) {
+      PlainSum<parts>& sum = sums[f[c + k]];
+      sum[0] += n.x;
+      sum[1] += n.y;
+      sum[2] += n.z;
+      if constexpr (parts != PlainParts::none) sum[3] += std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
+    }
+  }
+}
+
+// The plain loop's normalization of vertices [begin, end) from the sum of one or two sum arrays.
+template <PlainParts parts>
+void plain_area_normals(std::span<const PlainSum<parts>* const> sums, std::size_t begin, std::size_t end,
+                        Vec3d* normals) {
+  for (std::size_t v = begin; v < end; ++v) {
+    PlainSum<parts> s = sums[0][v];
+    if (sums.size() > 1)
+      for (std::size_t k = 0; k < s.size(); ++k) s[k] += sums[1][v][k];
+    const double squared = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+    double length = std::sqrt(squared);
+    if constexpr (parts != PlainParts::none) length = squared > 0x1p-80 * s[3] * s[3] ? length : 1.0;
+    normals[v] = (1 / length) * Vec3d{s[0], s[1], s[2]};
+  }
+}
+
+template <PlainParts parts>
 void plain_area_loop(benchmark::State& state) {
-  constexpr bool vanishing_lane = parts != PlainParts::none;
   const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
-  using Sum = std::array<double, vanishing_lane ? 4 : 3>;
-  std::vector<Sum> sums(mesh.vertex_count());
+  std::vector<PlainSum<parts>> sums(mesh.vertex_count());
   std::vector<Vec3d> normals(mesh.vertex_count());
+  const PlainSum<parts>* arrays[] = {sums.data()};
   for (auto _ : state) {
     if constexpr (parts == PlainParts::lane_and_check) check_structure(view(mesh), "plain_area_loop");
-    std::fill(sums.begin(), sums.end(), Sum{});
-    const Index* f = mesh.face_indices.data();
-    for (std::size_t c = 0; c + 2 < mesh.face_indices.size(); c += 3) {
-      const Vec3d& a = mesh.positions[f[c]];
-      const Vec3d n = cross(mesh.positions[f[c + 1]] - a, mesh.positions[f[c + 2]] - a);
-      for (std::size_t k = 0; k < 3; ++k) {
-        Sum& sum = sums[f[c + k]];
-        sum[0] += n.x;
-        sum[1] += n.y;
-        sum[2] += n.z;
-        if constexpr (vanishing_lane) sum[3] += std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
-      }
-    }
-    for (std::size_t v = 0; v < normals.size(); ++v) {
-      const Sum& s = sums[v];
-      const double squared = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
-      double length = std::sqrt(squared);
-      if constexpr (vanishing_lane) length = squared > 0x1p-80 * s[3] * s[3] ? length : 1.0;
-      normals[v] = (1 / length) * Vec3d{s[0], s[1], s[2]};
-    }
+    std::fill(sums.begin(), sums.end(), PlainSum<parts>{});
+    plain_area_sums<parts>(mesh, 0, mesh.face_count(), sums.data());
+    plain_area_normals<parts>(arrays, 0, mesh.vertex_count(), normals.data());
     benchmark::DoNotOptimize(normals.data());
   }
   constexpr const char* labels[] = {
       " plain indexed area loop (reference)", " plain indexed area loop with the 1-norm lane (reference)",
       " plain indexed area loop with the 1-norm lane and the structure check (reference)"};
   state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) + labels[static_cast<int>(parts)]);
+  set_counters(state, mesh, minimum_bytes<double>(mesh));
+}
+
+// What a second thread gives the plain loop (no policy), as one writes it with std::thread: each thread sums
+// half of the faces into its own array (cleared by itself), then normalizes half of the vertices from both
+// arrays. No bits are kept identical across thread counts, unlike ours. Args: mesh.
+void plain_area_loop_two_threads(benchmark::State& state) {
+  constexpr PlainParts parts = PlainParts::none;
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  std::vector<PlainSum<parts>> sums[2] = {std::vector<PlainSum<parts>>(mesh.vertex_count()),
+                                          std::vector<PlainSum<parts>>(mesh.vertex_count())};
+  std::vector<Vec3d> normals(mesh.vertex_count());
+  const PlainSum<parts>* arrays[] = {sums[0].data(), sums[1].data()};
+  const std::size_t faces = mesh.face_count(), vertices = mesh.vertex_count();
+  for (auto _ : state) {
+    const auto sum_half = [&](int half) {
+      std::fill(sums[half].begin(), sums[half].end(), PlainSum<parts>{});
+      plain_area_sums<parts>(mesh, half * faces / 2, (half + 1) * faces / 2, sums[half].data());
+    };
+    std::thread other(sum_half, 1);
+    sum_half(0);
+    other.join();
+    std::thread second([&] { plain_area_normals<parts>(arrays, vertices / 2, vertices, normals.data()); });
+    plain_area_normals<parts>(arrays, 0, vertices / 2, normals.data());
+    second.join();
+    benchmark::DoNotOptimize(normals.data());
+  }
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) +
+                 " plain indexed area loop on two threads (reference)");
   set_counters(state, mesh, minimum_bytes<double>(mesh));
 }
 
@@ -355,6 +401,7 @@ BENCHMARK_TEMPLATE(plain_area_loop, PlainParts::lane_and_check)
     ->Apply(every_mesh)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(plain_area_loop_two_threads)->Apply(every_mesh)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(face_normals)->Apply(every_mesh_and_thread_count)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(vertex_normals, double)
     ->Apply(every_mesh_weighting_and_thread_count)

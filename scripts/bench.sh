@@ -77,6 +77,10 @@ for m, label in enumerate(meshes):
             (w, f"vertex_normals<double>/{m}/{i}/{{}}") for i, w in enumerate(weights)]:
         one, two = ms(key.format(1)), ms(key.format(2))
         if one and two: speedups.append(f"{name} {one / two:.2f}x")
+    plain_two = ms(f"plain_area_loop_two_threads/{m}")
+    if plain and plain_two:
+        speedups.append(f"the plain indexed area loop (reference; each thread its own sums, so its bits depend on "
+                        f"the thread count) {plain / plain_two:.2f}x")
     print(f"\n2 threads / 1 thread (faster by): {', '.join(speedups)}\n")
 print("### File I/O, icosphere 655k (binary PLY with float positions, ASCII OBJ)\n")
 print("Writes against a plain write of the same bytes (made beforehand, written in the same pieces, each "
