@@ -575,12 +575,8 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     check_structure(mesh, "per_corner_normals", options.threads);
     report.degenerate_faces =
         detail::compute_face_terms(mesh, options.weighting, options.threads, scratch).degenerate_faces;
-    // A vertex's first face is its first adjacency entry's: entries are in face order.
-    const auto first_face = [&](std::size_t v) {
-      return adjacency.offsets[v] == adjacency.offsets[v + 1] ? static_cast<Index>(mesh.face_count())
-                                                              : adjacency.faces[adjacency.offsets[v]];
-    };
-    detail::accumulate_vertex_terms(mesh, first_face, options.weighting, options.threads, scratch);
+    detail::accumulate_vertex_terms(mesh, detail::FirstFace::of(adjacency), options.weighting, options.threads,
+                                    scratch);
     sums = scratch.vertex_sums;
     detail::resize_huge(scratch.vertex_flags, vertices);
     normalize_vertex_sums(adjacency.offsets, sums, scratch.vertex_flags, options.threads);

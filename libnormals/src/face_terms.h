@@ -21,7 +21,6 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <limits>
 #include <span>
 
@@ -63,9 +62,22 @@ FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting
 // (measured: two workers on an 88k-face mesh took 1.2-1.5x the time of one).
 constexpr std::size_t scatter_items_per_worker = std::size_t{1} << 16;
 
-// first_face(v): the smallest face with a corner at v (anything >= the face count for none), which decides
-// the worker that owns v.
-using FirstFace = std::function<Index(std::size_t v)>;
+// first_face(v): the smallest face with a corner at v (no_face for none), which decides the worker that owns
+// v: an adjacency's first entry (entries are in face order), or one face per vertex. Plain data rather than a
+// std::function, so that the owners' pass, which asks it once a vertex, makes no indirect call for each.
+struct FirstFace {
+  static constexpr Index no_face = std::numeric_limits<Index>::max();
+  std::span<const Index> offsets;  // an adjacency's; empty: `faces` holds each vertex's first face
+  std::span<const Index> faces;
+
+  static FirstFace of(const VertexCorners& adjacency) { return {adjacency.offsets, adjacency.faces}; }
+  static FirstFace per_vertex(std::span<const Index> first_faces) { return {{}, first_faces}; }
+
+  Index operator()(std::size_t v) const {
+    if (offsets.empty()) return faces[v];
+    return offsets[v] == offsets[v + 1] ? no_face : faces[offsets[v]];
+  }
+};
 
 // Sums every vertex's stored terms (compute_face_terms's) in the order of its corners (the adjacency's order,
 // so the sums are the gather's, bit for bit) into workspace.vertex_sums, walking the faces in order: faces near

@@ -104,7 +104,7 @@ struct VertexIncidence {
   std::vector<Index> offsets;
   std::vector<Index> first_face;
 };
-constexpr Index no_face = std::numeric_limits<Index>::max();
+constexpr Index no_face = detail::FirstFace::no_face;
 
 template <class T>
 VertexIncidence incidence_of(const MeshView<T>& mesh) {
@@ -154,12 +154,9 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
         [](std::size_t) { return true; });
   } else {
     check_structure(mesh, "per_vertex_normals", options.threads);
-    const auto first_face = [&](std::size_t v) {
-      const Index first = adjacency.offsets[v];
-      return first == adjacency.offsets[v + 1] ? no_face : adjacency.faces[first];
-    };
     report.degenerate_faces =
-        detail::sum_vertex_terms(mesh, first_face, options.weighting, options.threads, scratch).degenerate_faces;
+        detail::sum_vertex_terms(mesh, detail::FirstFace::of(adjacency), options.weighting, options.threads, scratch)
+            .degenerate_faces;
     finish_accumulated(
         mesh, adjacency.offsets, [&]() -> const VertexCorners& { return adjacency; }, options.weighting,
         options.threads, scratch, normals, status, report);
@@ -183,10 +180,9 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexNormalsOpt
   NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
   NormalsReport report;
   const VertexIncidence incidence = incidence_of(mesh);
-  report.degenerate_faces =
-      detail::sum_vertex_terms(
-          mesh, [&](std::size_t v) { return incidence.first_face[v]; }, options.weighting, options.threads, scratch)
-          .degenerate_faces;
+  report.degenerate_faces = detail::sum_vertex_terms(mesh, detail::FirstFace::per_vertex(incidence.first_face),
+                                                     options.weighting, options.threads, scratch)
+                                .degenerate_faces;
   VertexCorners adjacency;  // built only if some vertex needs the careful gather
   finish_accumulated(
       mesh, incidence.offsets,
