@@ -346,7 +346,8 @@ bool to_local_frame(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours, LocalPoints&
   for (std::size_t k = 0; k < n; ++k) {
     const Vec3d d = neighbours[order[k]];
     const double height = dot(d, n0);
-    if (4 * height * height > dot(d, d)) return false;  // sin 30 degrees: a sharp feature
+    // lengths holds dot(d, d), the same bits.
+    if (4 * height * height > lengths[order[k]]) return false;  // sin 30 degrees: a sharp feature
     local.x()[k] = dot(d, t1);
     local.y()[k] = dot(d, t2);
     local.z()[k] = height;
