@@ -340,6 +340,77 @@ void fit_parts(benchmark::State& state) {
   set_counters(state, mesh, 0);
 }
 
+// The references for the fits' cost: a weighted least-squares height fit written from the textbook formula,
+// with nothing of the method's policy: a frame from n0 alone, each point's row of monomials (x^a y^b, 1 <= a + b
+// <= degree), the normal equations accumulated as outer products (weight 1 / |q - p|^2, as the fits), a
+// Cholesky solve, and no scaling, canonical order, conditioning or sharp-feature test (a failed pivot keeps
+// n0, so that no NaN reaches the sums). What any cubic (quartic) height fit over these points must compute at
+// least, done the plain way: the floor under the jet's fit (the estimate's model fit).
+template <int degree>
+Vec3d plain_height_fit_normal(Vec3d p, Vec3d n0, std::span<const Vec3d> points) {
+  constexpr int n = (degree + 1) * (degree + 2) / 2 - 1;  // the slopes x and y first
+  if (points.size() < static_cast<std::size_t>(n)) return n0;
+  const Vec3d t1 = normalized_or_zero(std::fabs(n0.x) > 0.5 ? cross(n0, {0, 1, 0}) : cross(n0, {1, 0, 0}));
+  const Vec3d t2 = cross(n0, t1);
+  double m[n][n] = {}, r[n] = {};
+  for (const Vec3d& q : points) {
+    const Vec3d d = q - p;
+    const double x = dot(d, t1), y = dot(d, t2), z = dot(d, n0), w = 1 / dot(d, d);
+    double xp[degree + 1] = {1}, yp[degree + 1] = {1}, f[n];
+    for (int k = 1; k <= degree; ++k) xp[k] = xp[k - 1] * x, yp[k] = yp[k - 1] * y;
+    int k = 0;
+    for (int total = 1; total <= degree; ++total)
+      for (int b = 0; b <= total; ++b) f[k++] = xp[total - b] * yp[b];
+    for (int i = 0; i < n; ++i) {
+      r[i] += w * z * f[i];
+      for (int j = 0; j <= i; ++j) m[i][j] += w * f[i] * f[j];
+    }
+  }
+  for (int j = 0; j < n; ++j) {  // Cholesky, m = L L^T in the lower triangle
+    for (int k = 0; k < j; ++k) m[j][j] -= m[j][k] * m[j][k];
+    if (!(m[j][j] > 0)) return n0;
+    m[j][j] = std::sqrt(m[j][j]);
+    for (int i = j + 1; i < n; ++i) {
+      for (int k = 0; k < j; ++k) m[i][j] -= m[i][k] * m[j][k];
+      m[i][j] /= m[j][j];
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = r, then L^T s = y
+    for (int k = 0; k < i; ++k) r[i] -= m[i][k] * r[k];
+    r[i] /= m[i][i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    for (int k = i + 1; k < n; ++k) r[i] -= m[k][i] * r[k];
+    r[i] /= m[i][i];
+  }
+  return normalized_or_zero(n0 - r[0] * t1 - r[1] * t2);
+}
+
+// The plain fit over the jet's neighbourhoods (degree 3) or the estimate's three-rings (degree 4), made
+// beforehand with the Max starts, as fit_parts. Args: mesh, degree.
+void plain_height_fit(benchmark::State& state) {
+  const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
+  const int degree = static_cast<int>(state.range(1));
+  const VertexCorners adjacency = build_vertex_corners(view(mesh));
+  const detail::OneRings one_rings = detail::one_rings(view(mesh), adjacency, 1);
+  const Neighbourhoods n =
+      degree == 4 ? neighbourhoods(mesh, adjacency, one_rings, [](auto& rings, Index v) { rings.start_model_rings(v); })
+                  : neighbourhoods(mesh, adjacency, one_rings, [](auto& rings, Index v) { rings.start_jet_rings(v); });
+  std::vector<Vec3d> normals(mesh.vertex_count());
+  for (auto _ : state) {
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      const std::span<const Vec3d> points(n.points.data() + n.offsets[v], n.offsets[v + 1] - n.offsets[v]);
+      normals[v] = degree == 4 ? plain_height_fit_normal<4>(mesh.positions[v], n.starts[v], points)
+                               : plain_height_fit_normal<3>(mesh.positions[v], n.starts[v], points);
+    }
+    benchmark::DoNotOptimize(normals.data());
+  }
+  state.SetLabel(std::string(mesh_name(static_cast<int>(state.range(0)))) +
+                 (degree == 4 ? " plain textbook quartic fit, three-rings made beforehand (reference)"
+                              : " plain textbook cubic fit, two-rings made beforehand (reference)"));
+  set_counters(state, mesh, 0);
+}
+
 // The bandwidth bound: copy as many bytes as the minimum vertex-normal pass moves (read half, write half).
 // Args: mesh, threads.
 void stream_copy(benchmark::State& state) {
@@ -416,6 +487,7 @@ BENCHMARK(normal_errors)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(fit_parts)->ArgsProduct({{0, 4}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(plain_height_fit)->ArgsProduct({{0, 4}, {3, 4}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(corner_normals)
     ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 300}, {1, 2}})
     ->Unit(benchmark::kMillisecond)

@@ -62,6 +62,11 @@ for m, label in enumerate(meshes):
         print(f"\nthe jet's parts (references) / angle: its fit alone over neighbourhoods made beforehand "
               f"{fit_alone / angle[1]:.1f}, its two-ring gather alone {gather_alone / angle[1]:.1f}, the rest (the "
               f"start, the bookkeeping) {(jet - fit_alone - gather_alone) / angle[1]:.1f}")
+    plain_cubic, plain_quartic = ms(f"plain_height_fit/{m}/3"), ms(f"plain_height_fit/{m}/4")
+    if jet and fit_alone and plain_cubic:
+        print(f"\nthe plain textbook cubic fit over the same neighbourhoods (reference: outer products, Cholesky, no "
+              f"policy) / angle: {plain_cubic / angle[1]:.1f}; the jet's fit alone / it: {fit_alone / plain_cubic:.2f}; "
+              f"the whole jet / it: {jet / plain_cubic:.2f}")
     estimate = {w: ms(f"normal_errors/{m}/{i}/1") for i, w in ((2, "angle"), (5, "jet"))}
     automatic = ms(f"vertex_normals<double>/{m}/6/1")
     model_alone = ms(f"fit_parts/{m}/2")
@@ -70,6 +75,9 @@ for m, label in enumerate(meshes):
               f"{estimate['jet'] / jet:.1f}; auto / angle: {automatic / angle[1]:.0f}, auto / jet: {automatic / jet:.1f}; "
               f"the estimate's model fit alone (reference) / jet: {model_alone / jet:.2f}, / angle: "
               f"{model_alone / angle[1]:.0f}")
+    if model_alone and plain_quartic and jet:
+        print(f"\nthe plain textbook quartic fit over the same three-rings (reference) / jet: {plain_quartic / jet:.2f}; "
+              f"the estimate's model fit alone / it: {model_alone / plain_quartic:.2f}")
     print(f"\nangle / area: {angle[1] / area[1]:.2f} (1 thread), {angle[2] / area[2]:.2f} (2); "
           f"corners (crease 30) / angle vertex normals: {corners[1] / angle[1]:.2f}, {corners[2] / angle[2]:.2f}")
     speedups = []
