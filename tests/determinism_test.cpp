@@ -60,24 +60,40 @@ TEST(Determinism, BitIdenticalForAnyThreadCount) {
 }
 
 // Meshes below 2^16 faces a worker run on one thread; these have enough faces for up to five workers in the
-// fused face pass and scatter, where a worker owns the vertices whose first face is in its share: in file
-// order (shares mostly apart) and shuffled (every block walked by every worker), vertex and corner normals.
+// fused face pass and scatter, where a worker adds the terms of its share of the faces to the vertices no
+// earlier share holds and hands the others over: in file order (shares mostly apart), shuffled (which keeps one
+// worker), and with a tail in the last share that hands over the terms of the first faces again, between
+// degenerate faces whose corners are handed over too and add nothing; vertex and corner normals, with and
+// without an adjacency.
+PolygonMesh with_handed_tail(PolygonMesh mesh) {
+  for (Index f = 0; f < 2000; ++f) {  // the icosphere's triangles
+    const Index a = mesh.face_indices[3 * f], b = mesh.face_indices[3 * f + 1], c = mesh.face_indices[3 * f + 2];
+    mesh.add_face({a, a, b});  // a repeated corner: zero area
+    mesh.add_face({a, b, c});
+  }
+  return mesh;
+}
+
 TEST(Determinism, BitIdenticalForAnyThreadCountOnMeshesLargeEnoughToSplit) {
   const PolygonMesh in_order = mixed_mesh(7);
   ASSERT_GT(in_order.face_count(), 5u << 16);
   const PolygonMesh shuffled = testing::shuffle(in_order, 11).mesh;
-  for (const PolygonMesh* mesh : {&in_order, &shuffled}) {
+  const PolygonMesh tail = with_handed_tail(in_order);
+  for (const PolygonMesh* mesh : {&in_order, &shuffled, &tail}) {
     const VertexCorners adjacency = build_vertex_corners(view(*mesh));
     for (const Weighting w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
-      std::vector<Vec3d> one(mesh->vertex_count()), many(mesh->vertex_count());
+      std::vector<Vec3d> one(mesh->vertex_count()), many(mesh->vertex_count()), many_alone(mesh->vertex_count());
       std::vector<Vec3d> corners_one(mesh->corner_count()), corners_many(mesh->corner_count());
       per_vertex_normals(view(*mesh), adjacency, {w, 1}, std::span(one));
       per_corner_normals(view(*mesh), adjacency, {w, 30, 1}, {}, std::span(corners_one));
       for (const int threads : {2, 3, 8}) {
         per_vertex_normals(view(*mesh), adjacency, {w, threads}, std::span(many));
+        per_vertex_normals(view(*mesh), {w, threads}, std::span(many_alone));
         per_corner_normals(view(*mesh), adjacency, {w, 30, threads}, {}, std::span(corners_many));
         EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(Vec3d)), 0)
             << to_string(w) << " threads " << threads;
+        EXPECT_EQ(std::memcmp(one.data(), many_alone.data(), one.size() * sizeof(Vec3d)), 0)
+            << to_string(w) << " without an adjacency, threads " << threads;
         EXPECT_EQ(std::memcmp(corners_one.data(), corners_many.data(), corners_one.size() * sizeof(Vec3d)), 0)
             << to_string(w) << " corners, threads " << threads;
       }

@@ -90,7 +90,7 @@ void normalize_sums(std::size_t begin, std::size_t end, const Index* offsets, st
 // gather. Clears each vertex's cone flag.
 void normalize_vertex_sums(std::span<const Index> offsets, std::span<std::array<double, 4>> sums,
                            std::span<std::uint8_t> outside, int threads) {
-  detail::parallel_for(sums.size(), threads, detail::scatter_items_per_worker,
+  detail::parallel_for(sums.size(), threads, detail::sums_items_per_worker,
                        [&](int, std::size_t begin, std::size_t end) {
                          normalize_sums(begin, end, offsets.data(), sums.data());
                          std::fill(outside.begin() + static_cast<std::ptrdiff_t>(begin),

@@ -154,27 +154,65 @@ FaceTermsSummary face_terms(const MeshView<T>& mesh, int threads, NormalsWorkspa
   return summary;
 }
 
-// Adds face f's term (times each corner's weight, when weighted) to the sums of its corners' vertices in
-// [vertex_begin, vertex_begin + owned) only. Size 3: a triangle at corners 3f..3f+2; 0: read the offsets.
-// Owns(v): whether this worker adds to vertex v.
-template <bool Weighted, int Size, class Owns>
-inline void scatter_face(std::size_t f, const FaceTerm& face_term, const double* weights, Index weight_base,
-                         std::span<const Index> face_offsets, const Index* __restrict indices, const Owns& owns,
-                         FaceTerm* __restrict sum) {
-  if (face_term[3] == 0) return;  // degenerate face: contributes nothing (a NaN norm does: it must reach the sum)
-  const Lanes term = load_lanes(face_term);
+// A term handed from the worker whose share of the faces holds it to the worker that owns the vertex: the value
+// the owner would have added (the weight's product already taken: the same bits), added after the walk.
+struct HandedTerm {
+  Index vertex;
+  Lanes value;
+};
+
+// Adds face f's term (times each corner's weight, when weighted) to the sums of its corners' vertices, except
+// at the corners of `handed` (ascending; `next` the first not yet passed), whose terms go to `out` instead.
+// Size 3: a triangle at corners 3f..3f+2; 0: read the offsets. Tested: whether any of handed's corners may lie
+// in this face (the untested form is the common one, without a comparison a corner).
+template <bool Weighted, int Size, bool Tested>
+[[gnu::always_inline]] inline void scatter_face(std::size_t f, const FaceTerm& face_term, const double* weights,
+                                                Index weight_base, std::span<const Index> face_offsets,
+                                                const Index* __restrict indices, FaceTerm* __restrict sum,
+                                                std::span<const Index> handed, std::size_t& next,
+                                                std::vector<HandedTerm>& out) {
   const Index first = Size == 3 ? static_cast<Index>(3 * f) : face_offsets[f];
   const Index last = Size == 3 ? first + 3 : face_offsets[f + 1];
+  if (face_term[3] == 0) {  // degenerate face: contributes nothing (a NaN norm does: it must reach the sum)
+    if constexpr (Tested)
+      while (next < handed.size() && handed[next] < last) ++next;
+    return;
+  }
+  const Lanes term = load_lanes(face_term);
   for (Index c = first; c < last; ++c) {
     const Index v = indices[c];
-    if (!owns(v)) continue;
-    Lanes total = load_lanes(sum[v]);
+    Lanes value;
     if constexpr (Weighted)
-      total += weights[c - weight_base] * term;
+      value = weights[c - weight_base] * term;
     else
-      total += term;
-    store_lanes(sum[v], total);
+      value = term;
+    if (Tested && next < handed.size() && handed[next] == c) {
+      out.push_back({v, value});
+      ++next;
+      continue;
+    }
+    store_lanes(sum[v], load_lanes(sum[v]) + value);
   }
+}
+
+// scatter_face for the faces [begin, end), whose terms start at block_terms: a function of its own, with the
+// tested form chosen once a block, so that the walk keeps its pointers in registers (inline, with the choice a
+// face, they were reloaded from the stack: one thread 4% slower).
+template <bool Weighted, int Size, bool Tested>
+void scatter_block(std::size_t begin, std::size_t end, const FaceTerm* block_terms, const double* weights,
+                   Index weight_base, std::span<const Index> face_offsets, const Index* __restrict indices,
+                   FaceTerm* __restrict sum, std::span<const Index> handed, std::size_t& next,
+                   std::vector<HandedTerm>& out) {
+  for (std::size_t f = begin; f < end; ++f)
+    scatter_face<Weighted, Size, Tested>(f, block_terms[f - begin], weights, weight_base, face_offsets, indices, sum,
+                                         handed, next, out);
+}
+
+// The degenerate faces among `count` terms (a zero 1-norm).
+std::size_t degenerate_terms(const FaceTerm* terms, std::size_t count) {
+  std::size_t degenerate = 0;
+  for (std::size_t k = 0; k < count; ++k) degenerate += terms[k][3] == 0;
+  return degenerate;
 }
 
 // Calls run(weighted, size) with the compile-time flags of scatter_face for this mesh and weighting.
@@ -192,104 +230,195 @@ void with_scatter_flags(const MeshView<T>& mesh, Weighting weighting, const Run&
     triangles ? run(no{}, three{}) : run(no{}, any{});
 }
 
-// Whether splitting the scatter between `workers` pays. A worker walks every block holding one of its
-// vertices; on a mesh whose faces are in no spatial order a vertex's first face (the smallest of its faces)
-// lies nearly always in the first share, so the first worker walks (and, computing, computes) nearly every
-// block and two workers were 10-15% slower than one on a shuffled 655k mesh. Judged on the first 32 faces of
-// up to 64 blocks spread over the face array (on such a mesh each look-up of a vertex's first face is a cache
-// miss): it pays unless some worker would walk more than three quarters of them.
+// The scatter's split: worker w walks the faces [begin(w), begin(w + 1)); a vertex belongs to the first share
+// holding one of its faces. The shares' first faces are kept, so that finding a face's share divides nothing.
+class Shares {
+ public:
+  Shares(std::size_t faces, int workers) : workers_(workers) {
+    for (int w = 0; w <= workers; ++w)
+      begins_[w] = faces * static_cast<std::size_t>(w) / static_cast<std::size_t>(workers);
+  }
+  int workers() const { return workers_; }
+  std::size_t begin(int w) const { return begins_[w]; }
+  int of(std::size_t face) const {
+    int w = 0;
+    while (w + 1 < workers_ && begins_[w + 1] <= face) ++w;
+    return w;
+  }
+
+ private:
+  int workers_;
+  std::size_t begins_[max_workers + 1];
+};
+
+// Faces a block of the scatter: its terms and weights computed into buffers that stay in the first-level cache.
+constexpr std::size_t scatter_block_faces = 512;
+
+// Whether splitting the scatter between `workers` pays: each worker hands over the terms of its corners whose
+// vertex an earlier share holds, and those are added one by one after the walk. On a mesh whose faces are in
+// any spatial order they are the few vertices along the shares' borders; on one in no order (a shuffled mesh)
+// nearly every vertex of a later share is in the first, and handing over is the whole work again. Judged on the
+// first 32 faces of up to 64 blocks spread over the face array (a look-up of a vertex's first face each): it
+// pays when fewer than one corner in 16 would be handed over.
 template <class T>
-bool split_scatter_pays(const MeshView<T>& mesh, const FirstFace& first_face, int workers, std::size_t block) {
+bool split_scatter_pays(const MeshView<T>& mesh, const FirstFace& first_face, const Shares& shares, std::size_t block) {
   const std::size_t faces = mesh.face_count();
   const std::size_t blocks = (faces + block - 1) / block;
   const std::size_t samples = std::min<std::size_t>(64, blocks);
-  std::size_t walked[max_workers] = {};
+  std::size_t corners = 0, handed = 0;
   for (std::size_t k = 0; k < samples; ++k) {
     const std::size_t begin = blocks * k / samples * block;
     const std::size_t end = std::min(faces, begin + 32);
-    std::uint64_t owners = 0;  // a bit per worker met (workers <= 64)
+    const std::size_t share_begin = shares.begin(shares.of(begin));
     for (Index c = mesh.face_offsets[begin]; c < mesh.face_offsets[end]; ++c) {
-      const Index face = first_face(mesh.face_indices[c]);
-      owners |= std::uint64_t{1} << (std::size_t{face} * static_cast<std::size_t>(workers) / faces);
+      ++corners;
+      handed += first_face(mesh.face_indices[c]) < share_begin;
     }
-    for (int w = 0; w < workers; ++w) walked[w] += (owners >> w) & 1;
   }
-  return 4 * *std::max_element(walked, walked + workers) <= 3 * samples;
+  return 16 * handed < corners;
 }
 
-// The one scatter: every vertex's terms summed in the order of its corners, by walking blocks of faces in
-// order. The terms are the stored ones (`stored`: compute_face_terms's, for corner normals) or, so that no
-// per-face array is stored (vertex normals), computed block by block into buffers with the same code
-// (face_terms_range), so the same bits. Vertex v belongs to the worker whose share of the face array holds v's
-// first face, so that on a mesh whose faces are in any spatial order the workers mostly walk their own shares;
-// a block touching two workers' vertices is walked by both. Computing, degenerate faces are counted by the
-// owner of their first corner's vertex.
+// Each share's handed corners (those whose vertex an earlier share holds), ascending, and the sums cleared, on
+// all workers. From an adjacency: the entries past the first share of the vertices whose first and last faces
+// lie in different shares (two entries read a vertex: the borders' vertices are few). From first faces alone:
+// every corner of the shares after the first tested, those faces split evenly between the workers.
+template <class T>
+void prepare_split(const MeshView<T>& mesh, const FirstFace& first_face, const Shares& shares,
+                   NormalsWorkspace& workspace, std::vector<Index> (&handed)[max_workers]) {
+  const int workers = shares.workers();
+  const auto part = [&](std::size_t count, int w) {
+    return count * static_cast<std::size_t>(w) / static_cast<std::size_t>(workers);
+  };
+  const std::size_t vertices = mesh.vertex_count();
+  resize_huge(workspace.vertex_sums, vertices);
+  std::vector<std::vector<Index>> found(static_cast<std::size_t>(workers * workers));  // [finder][share]
+  parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int w, std::size_t, std::size_t) {
+    // The sums cleared by the same workers (a serial clear of 32 bytes per vertex was a tenth of the pass).
+    std::memset(workspace.vertex_sums.data() + part(vertices, w), 0,
+                (part(vertices, w + 1) - part(vertices, w)) * sizeof(FaceTerm));
+    std::vector<Index>* mine = found.data() + static_cast<std::size_t>(w * workers);
+    if (first_face.offsets.empty()) {
+      const std::size_t later = mesh.face_count() - shares.begin(1);
+      for (std::size_t f = shares.begin(1) + part(later, w); f < shares.begin(1) + part(later, w + 1); ++f) {
+        const int share = shares.of(f);
+        for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
+          if (first_face(mesh.face_indices[c]) < shares.begin(share)) mine[share].push_back(c);
+      }
+      return;
+    }
+    for (std::size_t v = part(vertices, w); v < part(vertices, w + 1); ++v) {
+      const Index e_begin = first_face.offsets[v], e_end = first_face.offsets[v + 1];
+      if (e_begin == e_end) continue;
+      const int owner = shares.of(first_face.faces[e_begin]);
+      if (first_face.faces[e_end - 1] < shares.begin(owner + 1)) continue;
+      for (Index e = e_begin; e < e_end; ++e) {
+        const int share = shares.of(first_face.faces[e]);
+        if (share != owner) mine[share].push_back(first_face.corners[e]);
+      }
+    }
+  });
+  // Found by faces in order, the parts are in order; by vertices, they are sorted.
+  parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int s, std::size_t, std::size_t) {
+    handed[s].clear();
+    for (int w = 0; w < workers; ++w) {
+      const std::vector<Index>& piece = found[static_cast<std::size_t>(w * workers + s)];
+      handed[s].insert(handed[s].end(), piece.begin(), piece.end());
+    }
+    if (!first_face.offsets.empty()) std::sort(handed[s].begin(), handed[s].end());
+  });
+}
+
+// The one scatter: every vertex's terms summed in the order of its corners (the adjacency's order: faces in
+// order), by walking blocks of faces in order. The terms are the stored ones (`stored`: compute_face_terms's,
+// for corner normals) or, so that no per-face array is stored (vertex normals), computed block by block into
+// buffers with the same code (face_terms_range), so the same bits. Split between workers by shares of the face
+// array (Shares): a share's worker adds its terms to the sums of the vertices it owns and hands the others' over;
+// they are added after the walk in the order of the shares, so every sum's additions are in face order for any
+// thread count. Degenerate faces are counted by their share's worker.
+// One worker's share of the scatter, in blocks of faces (terms stored, or computed into buffers): the terms at
+// its handed corners (`handed`, ascending) go to `out` in face order, the others into the sums. Returns the
+// degenerate faces of the share when computing.
+template <class T, Weighting W>
+std::size_t walk_share(const MeshView<T>& mesh, const Shares& shares, int worker, std::span<const Index> handed,
+                       bool stored, NormalsWorkspace& workspace, std::vector<HandedTerm>& out) {
+  constexpr std::size_t block = scatter_block_faces;
+  constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
+  // Locals, so that the walk keeps them in registers (through the references it reloaded them a face).
+  const Index* indices = mesh.face_indices.data();
+  const std::span<const Index> face_offsets = mesh.face_offsets;
+  FaceTerm* const sums = workspace.vertex_sums.data();
+  const std::size_t share_end = shares.begin(worker + 1);
+  std::size_t next = 0;
+  std::vector<FaceTerm> terms(stored ? 0 : block);
+  std::vector<double> weights;
+  std::size_t degenerate = 0;
+  const auto walk = [&](auto weighted_tag, auto size_tag) {
+    constexpr bool weighted_flag = decltype(weighted_tag)::value;
+    constexpr int size = decltype(size_tag)::value;
+    for (std::size_t begin = shares.begin(worker); begin < share_end; begin += block) {
+      const std::size_t end = std::min(share_end, begin + block);
+      const Index corner_begin = face_offsets[begin];
+      const Index corner_end = face_offsets[end];
+      // The block's terms and weights, and the corner its weights start at.
+      const FaceTerm* block_terms = workspace.face_terms.data() + begin;
+      const double* block_weights = workspace.corner_weights.data();
+      Index weight_base = 0;
+      if (!stored) {
+        if (weighted) weights.resize(corner_end - corner_begin);
+        face_terms_range<T, W>(mesh, begin, end, TermsOut{terms, weights, begin, corner_begin});
+        block_terms = terms.data();
+        block_weights = weights.data();
+        weight_base = corner_begin;
+        degenerate += degenerate_terms(block_terms, end - begin);
+      }
+      if (next < handed.size() && handed[next] < corner_end)
+        scatter_block<weighted_flag, size, true>(begin, end, block_terms, block_weights, weight_base, face_offsets,
+                                                 indices, sums, handed, next, out);
+      else
+        scatter_block<weighted_flag, size, false>(begin, end, block_terms, block_weights, weight_base, face_offsets,
+                                                  indices, sums, handed, next, out);
+    }
+  };
+  with_scatter_flags(mesh, W, walk);
+  return degenerate;
+}
+
+// The one scatter: every vertex's terms summed in the order of its corners (the adjacency's order: faces in
+// order), by walking blocks of faces in order. The terms are the stored ones (`stored`: compute_face_terms's,
+// for corner normals) or, so that no per-face array is stored (vertex normals), computed block by block into
+// buffers with the same code (face_terms_range), so the same bits. Split between workers by shares of the face
+// array (Shares): a share's worker adds its terms to the sums of the vertices it owns and hands the others'
+// over, which are added after the walk in the order of the shares, so every sum's additions are in face order
+// for any thread count. One worker where more than one corner in 16 would be handed over (the faces in no
+// spatial order): the sampled guess first, then the count.
 template <class T, Weighting W>
 FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_face, int threads,
                               NormalsWorkspace& workspace, bool stored) {
-  constexpr std::size_t block = 512;
-  constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
   const std::size_t faces = mesh.face_count();
-  const std::size_t vertices = mesh.vertex_count();
   int workers = resolve_thread_count(threads, faces, scatter_items_per_worker);
-  if (workers > 1 && !split_scatter_pays(mesh, first_face, workers, block)) workers = 1;
-  UninitializedVector<std::uint8_t>& owner = workspace.vertex_owners;
-  owner.resize(workers > 1 ? vertices : 0);
-  if (workers == 1) {
-    reserve_huge(workspace.vertex_sums, vertices);
-    workspace.vertex_sums.assign(vertices, {});
+  if (workers > 1 && !split_scatter_pays(mesh, first_face, Shares(faces, workers), scatter_block_faces)) workers = 1;
+  std::vector<Index> handed[max_workers];
+  if (workers > 1) {
+    prepare_split(mesh, first_face, Shares(faces, workers), workspace, handed);
+    std::size_t total = 0;
+    for (const std::vector<Index>& h : handed) total += h.size();
+    if (16 * total > mesh.corner_count()) {
+      workers = 1;
+      handed[0].clear();
+    }
   } else {
-    resize_huge(workspace.vertex_sums, vertices);
-    // The sums cleared by the same workers (a serial clear of 32 bytes per vertex was a tenth of the pass).
-    parallel_for(vertices, workers, light_items_per_worker, [&](int, std::size_t begin, std::size_t end) {
-      std::fill(workspace.vertex_sums.begin() + static_cast<std::ptrdiff_t>(begin),
-                workspace.vertex_sums.begin() + static_cast<std::ptrdiff_t>(end), FaceTerm{});
-      for (std::size_t v = begin; v < end; ++v) {
-        const Index face = first_face(v);  // no face: an isolated vertex, worker 0's
-        owner[v] = static_cast<std::uint8_t>(face >= faces ? 0 : std::size_t{face} * workers / faces);
-      }
-    });
+    reserve_huge(workspace.vertex_sums, mesh.vertex_count());
+    workspace.vertex_sums.assign(mesh.vertex_count(), {});
   }
+  const Shares shares(faces, workers);
   std::size_t degenerate[max_workers] = {};
-  parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int worker, std::size_t, std::size_t) {
-    const auto me = static_cast<std::uint8_t>(worker);
-    const auto owns = [&](Index v) { return workers == 1 || owner[v] == me; };
-    const Index* indices = mesh.face_indices.data();
-    std::vector<FaceTerm> terms(stored ? 0 : block);
-    std::vector<double> weights;
-    std::size_t local_degenerate = 0;
-    // A vertex's first face is its smallest, so no face before this worker's share has one of its vertices.
-    const std::size_t share_begin = faces * static_cast<std::size_t>(worker) / static_cast<std::size_t>(workers);
-    const auto walk = [&](auto weighted_tag, auto size_tag) {
-      for (std::size_t begin = share_begin / block * block; begin < faces; begin += block) {
-        const std::size_t end = std::min(faces, begin + block);
-        const Index corner_begin = mesh.face_offsets[begin];
-        const Index corner_end = mesh.face_offsets[end];
-        bool touches = workers == 1;
-        for (Index c = corner_begin; c < corner_end && !touches; ++c) touches = owns(indices[c]);
-        if (!touches) continue;
-        // The block's terms and weights, and the corner its weights start at.
-        const FaceTerm* block_terms = workspace.face_terms.data() + begin;
-        const double* block_weights = workspace.corner_weights.data();
-        Index weight_base = 0;
-        if (!stored) {
-          if (weighted) weights.resize(corner_end - corner_begin);
-          face_terms_range<T, W>(mesh, begin, end, TermsOut{terms, weights, begin, corner_begin});
-          block_terms = terms.data();
-          block_weights = weights.data();
-          weight_base = corner_begin;
-        }
-        for (std::size_t f = begin; f < end; ++f) {
-          const FaceTerm& term = block_terms[f - begin];
-          if (!stored) local_degenerate += term[3] == 0 && owns(indices[mesh.face_offsets[f]]);
-          scatter_face<decltype(weighted_tag)::value, decltype(size_tag)::value>(
-              f, term, block_weights, weight_base, mesh.face_offsets, indices, owns, workspace.vertex_sums.data());
-        }
-      }
-    };
-    with_scatter_flags(mesh, W, walk);
-    degenerate[worker] = local_degenerate;
+  std::vector<HandedTerm> handed_terms[max_workers];
+  parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int w, std::size_t, std::size_t) {
+    degenerate[w] = walk_share<T, W>(mesh, shares, w, handed[w], stored, workspace, handed_terms[w]);
   });
+  FaceTerm* sums = workspace.vertex_sums.data();
+  for (int w = 1; w < workers; ++w)
+    for (const HandedTerm& h : handed_terms[w]) store_lanes(sums[h.vertex], load_lanes(sums[h.vertex]) + h.value);
   FaceTermsSummary summary;
   for (const std::size_t d : degenerate) summary.degenerate_faces += d;
   return summary;

@@ -57,21 +57,29 @@ template <class T>
 FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting, int threads,
                                     NormalsWorkspace& workspace);
 
-// Faces per worker from which the scatter below splits, more than a plain loop needs: blocks at a share's edge
-// are walked by both workers and each worker scans the blocks past its share for vertices of its own
-// (measured: two workers on an 88k-face mesh took 1.2-1.5x the time of one).
-constexpr std::size_t scatter_items_per_worker = std::size_t{1} << 16;
+// Faces per worker from which the scatter below splits, more than a plain loop needs: before the walk, the
+// split clears the sums and finds the corners to hand over on all workers, and each worker's first pass over
+// the sums misses a cache the other filled.
+constexpr std::size_t scatter_items_per_worker = std::size_t{1} << 15;
 
-// first_face(v): the smallest face with a corner at v (no_face for none), which decides the worker that owns
-// v: an adjacency's first entry (entries are in face order), or one face per vertex. Plain data rather than a
-// std::function, so that the owners' pass, which asks it once a vertex, makes no indirect call for each.
+// Vertices per worker from which a pass over the finished sums splits: below, the sums are in one worker's
+// cache, and a second worker reading them took longer than it saved (41k vertices: 0.70 -> 0.81 ms).
+constexpr std::size_t sums_items_per_worker = std::size_t{1} << 16;
+
+// What the scatter knows of the faces around each vertex: an adjacency (its entries are in face order), or only
+// each vertex's first face. first_face(v): the smallest face with a corner at v (no_face for none), the share of
+// the faces whose worker owns v. Plain data rather than a std::function, so that a pass asking it once a vertex
+// or corner makes no indirect call for each.
 struct FirstFace {
   static constexpr Index no_face = std::numeric_limits<Index>::max();
   std::span<const Index> offsets;  // an adjacency's; empty: `faces` holds each vertex's first face
   std::span<const Index> faces;
+  std::span<const Index> corners;  // an adjacency's, or empty
 
-  static FirstFace of(const VertexCorners& adjacency) { return {adjacency.offsets, adjacency.faces}; }
-  static FirstFace per_vertex(std::span<const Index> first_faces) { return {{}, first_faces}; }
+  static FirstFace of(const VertexCorners& adjacency) {
+    return {adjacency.offsets, adjacency.faces, adjacency.corners};
+  }
+  static FirstFace per_vertex(std::span<const Index> first_faces) { return {{}, first_faces, {}}; }
 
   Index operator()(std::size_t v) const {
     if (offsets.empty()) return faces[v];

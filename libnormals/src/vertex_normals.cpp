@@ -63,11 +63,8 @@ void finish_accumulated(const MeshView<T>& mesh, std::span<const Index> offsets,
                         std::span<NormalStatus> status, NormalsReport& report) {
   std::array<double, 4>* sums = scratch.vertex_sums.data();
   std::size_t careful_vertices[detail::max_workers] = {};
-  // Split as the scatter is: below that the sums are in one worker's cache, and a second worker reading them
-  // took longer than it saved (41k vertices: 0.70 -> 0.81 ms).
   detail::parallel_for(
-      mesh.vertex_count(), threads, detail::scatter_items_per_worker,
-      [&](int worker, std::size_t begin, std::size_t end) {
+      mesh.vertex_count(), threads, detail::sums_items_per_worker, [&](int worker, std::size_t begin, std::size_t end) {
         // The length of each plainly nonzero sum replaces its 1-norm; 0 marks the others.
         for (std::size_t v = begin; v < end; ++v) {
           std::array<double, 4>& s = sums[v];

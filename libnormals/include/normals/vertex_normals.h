@@ -70,7 +70,6 @@ struct NormalsWorkspace {
   UninitializedVector<std::array<double, 4>> face_terms;   // written whole by the face pass
   UninitializedVector<double> corner_weights;              // written whole by the face pass
   UninitializedVector<std::array<double, 4>> vertex_sums;  // cleared by the workers that sum into it
-  UninitializedVector<std::uint8_t> vertex_owners;         // written whole where it is read
   UninitializedVector<std::uint8_t> vertex_flags;          // corner normals: whose faces leave the vertex's smooth cone
                                                            // (cleared before the pass that marks it)
 };
