@@ -278,10 +278,38 @@ bool split_scatter_pays(const MeshView<T>& mesh, const FirstFace& first_face, co
   return 16 * handed < corners;
 }
 
-// Each share's handed corners (those whose vertex an earlier share holds), ascending, and the sums cleared, on
-// all workers. From an adjacency: the entries past the first share of the vertices whose first and last faces
-// lie in different shares (two entries read a vertex: the borders' vertices are few). From first faces alone:
-// every corner of the shares after the first tested, those faces split evenly between the workers.
+// The handed corners (those whose vertex an earlier share holds) of faces [begin, end), all past the first
+// share, from first faces alone: every corner tested. found[s]: share s's, ascending.
+template <class T>
+void find_handed_corners(const MeshView<T>& mesh, const FirstFace& first_face, const Shares& shares, std::size_t begin,
+                         std::size_t end, std::vector<Index>* found) {
+  for (std::size_t f = begin; f < end; ++f) {
+    const int share = shares.of(f);
+    for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
+      if (first_face(mesh.face_indices[c]) < shares.begin(share)) found[share].push_back(c);
+  }
+}
+
+// The same for vertices [begin, end) from an adjacency: the entries past the owner's share of the vertices whose
+// first and last entries lie in different shares (two entries read a vertex: the borders' vertices are few).
+// found[s]: share s's, in vertex order.
+inline void find_handed_corners(const FirstFace& adjacency, const Shares& shares, std::size_t begin, std::size_t end,
+                                std::vector<Index>* found) {
+  for (std::size_t v = begin; v < end; ++v) {
+    const Index e_begin = adjacency.offsets[v], e_end = adjacency.offsets[v + 1];
+    if (e_begin == e_end) continue;
+    const int owner = shares.of(adjacency.faces[e_begin]);
+    if (adjacency.faces[e_end - 1] < shares.begin(owner + 1)) continue;
+    for (Index e = e_begin; e < e_end; ++e) {
+      const int share = shares.of(adjacency.faces[e]);
+      if (share != owner) found[share].push_back(adjacency.corners[e]);
+    }
+  }
+}
+
+// Each share's handed corners, ascending, and the sums cleared, on all workers: each clears a part of the sums
+// and finds the handed corners of a part of the vertices (from an adjacency) or of the faces past the first
+// share (from first faces alone); then each share's parts are joined in order (and sorted, found by vertex).
 template <class T>
 void prepare_split(const MeshView<T>& mesh, const FirstFace& first_face, const Shares& shares,
                    NormalsWorkspace& workspace, std::vector<Index> (&handed)[max_workers]) {
@@ -290,6 +318,7 @@ void prepare_split(const MeshView<T>& mesh, const FirstFace& first_face, const S
     return count * static_cast<std::size_t>(w) / static_cast<std::size_t>(workers);
   };
   const std::size_t vertices = mesh.vertex_count();
+  const bool by_vertex = !first_face.offsets.empty();
   resize_huge(workspace.vertex_sums, vertices);
   std::vector<std::vector<Index>> found(static_cast<std::size_t>(workers * workers));  // [finder][share]
   parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int w, std::size_t, std::size_t) {
@@ -297,44 +326,23 @@ void prepare_split(const MeshView<T>& mesh, const FirstFace& first_face, const S
     std::memset(workspace.vertex_sums.data() + part(vertices, w), 0,
                 (part(vertices, w + 1) - part(vertices, w)) * sizeof(FaceTerm));
     std::vector<Index>* mine = found.data() + static_cast<std::size_t>(w * workers);
-    if (first_face.offsets.empty()) {
-      const std::size_t later = mesh.face_count() - shares.begin(1);
-      for (std::size_t f = shares.begin(1) + part(later, w); f < shares.begin(1) + part(later, w + 1); ++f) {
-        const int share = shares.of(f);
-        for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
-          if (first_face(mesh.face_indices[c]) < shares.begin(share)) mine[share].push_back(c);
-      }
-      return;
-    }
-    for (std::size_t v = part(vertices, w); v < part(vertices, w + 1); ++v) {
-      const Index e_begin = first_face.offsets[v], e_end = first_face.offsets[v + 1];
-      if (e_begin == e_end) continue;
-      const int owner = shares.of(first_face.faces[e_begin]);
-      if (first_face.faces[e_end - 1] < shares.begin(owner + 1)) continue;
-      for (Index e = e_begin; e < e_end; ++e) {
-        const int share = shares.of(first_face.faces[e]);
-        if (share != owner) mine[share].push_back(first_face.corners[e]);
-      }
-    }
+    const std::size_t later = mesh.face_count() - shares.begin(1);
+    if (by_vertex)
+      find_handed_corners(first_face, shares, part(vertices, w), part(vertices, w + 1), mine);
+    else
+      find_handed_corners(mesh, first_face, shares, shares.begin(1) + part(later, w),
+                          shares.begin(1) + part(later, w + 1), mine);
   });
-  // Found by faces in order, the parts are in order; by vertices, they are sorted.
   parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int s, std::size_t, std::size_t) {
     handed[s].clear();
     for (int w = 0; w < workers; ++w) {
       const std::vector<Index>& piece = found[static_cast<std::size_t>(w * workers + s)];
       handed[s].insert(handed[s].end(), piece.begin(), piece.end());
     }
-    if (!first_face.offsets.empty()) std::sort(handed[s].begin(), handed[s].end());
+    if (by_vertex) std::sort(handed[s].begin(), handed[s].end());
   });
 }
 
-// The one scatter: every vertex's terms summed in the order of its corners (the adjacency's order: faces in
-// order), by walking blocks of faces in order. The terms are the stored ones (`stored`: compute_face_terms's,
-// for corner normals) or, so that no per-face array is stored (vertex normals), computed block by block into
-// buffers with the same code (face_terms_range), so the same bits. Split between workers by shares of the face
-// array (Shares): a share's worker adds its terms to the sums of the vertices it owns and hands the others' over;
-// they are added after the walk in the order of the shares, so every sum's additions are in face order for any
-// thread count. Degenerate faces are counted by their share's worker.
 // One worker's share of the scatter, in blocks of faces (terms stored, or computed into buffers): the terms at
 // its handed corners (`handed`, ascending) go to `out` in face order, the others into the sums. Returns the
 // degenerate faces of the share when computing.
