@@ -344,8 +344,8 @@ void fit_parts(benchmark::State& state) {
 // with nothing of the method's policy: a frame from n0 alone, each point's row of monomials (x^a y^b, 1 <= a + b
 // <= degree), the normal equations accumulated as outer products (weight 1 / |q - p|^2, as the fits), a
 // Cholesky solve, and no scaling, canonical order, conditioning or sharp-feature test (a failed pivot keeps
-// n0, so that no NaN reaches the sums). What any cubic (quartic) height fit over these points must compute at
-// least, done the plain way: the floor under the jet's fit (the estimate's model fit).
+// n0, so that no NaN reaches the sums). A yardstick, not a floor: the fit as one first writes it, against which
+// the jet's fit (the estimate's model fit), which gives the same normals where neither falls back, is measured.
 template <int degree>
 Vec3d plain_height_fit_normal(Vec3d p, Vec3d n0, std::span<const Vec3d> points) {
   constexpr int n = (degree + 1) * (degree + 2) / 2 - 1;  // the slopes x and y first

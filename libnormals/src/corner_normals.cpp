@@ -575,7 +575,7 @@ CornerNormalsReport corner_fans(const MeshView<T>& mesh, const VertexCorners& ad
     check_structure(mesh, "per_corner_normals", options.threads);
     report.degenerate_faces =
         detail::compute_face_terms(mesh, options.weighting, options.threads, scratch).degenerate_faces;
-    detail::accumulate_vertex_terms(mesh, detail::FirstFace::of(adjacency), options.weighting, options.threads,
+    detail::accumulate_vertex_terms(mesh, detail::IncidentFaces::of(adjacency), options.weighting, options.threads,
                                     scratch);
     sums = scratch.vertex_sums;
     detail::resize_huge(scratch.vertex_flags, vertices);

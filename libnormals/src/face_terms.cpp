@@ -261,7 +261,8 @@ constexpr std::size_t scatter_block_faces = 512;
 // first 32 faces of up to 64 blocks spread over the face array (a look-up of a vertex's first face each): it
 // pays when fewer than one corner in 16 would be handed over.
 template <class T>
-bool split_scatter_pays(const MeshView<T>& mesh, const FirstFace& first_face, const Shares& shares, std::size_t block) {
+bool split_scatter_pays(const MeshView<T>& mesh, const IncidentFaces& incident, const Shares& shares,
+                        std::size_t block) {
   const std::size_t faces = mesh.face_count();
   const std::size_t blocks = (faces + block - 1) / block;
   const std::size_t samples = std::min<std::size_t>(64, blocks);
@@ -272,7 +273,7 @@ bool split_scatter_pays(const MeshView<T>& mesh, const FirstFace& first_face, co
     const std::size_t share_begin = shares.begin(shares.of(begin));
     for (Index c = mesh.face_offsets[begin]; c < mesh.face_offsets[end]; ++c) {
       ++corners;
-      handed += first_face(mesh.face_indices[c]) < share_begin;
+      handed += incident.first(mesh.face_indices[c]) < share_begin;
     }
   }
   return 16 * handed < corners;
@@ -281,28 +282,28 @@ bool split_scatter_pays(const MeshView<T>& mesh, const FirstFace& first_face, co
 // The handed corners (those whose vertex an earlier share holds) of faces [begin, end), all past the first
 // share, from first faces alone: every corner tested. found[s]: share s's, ascending.
 template <class T>
-void find_handed_corners(const MeshView<T>& mesh, const FirstFace& first_face, const Shares& shares, std::size_t begin,
-                         std::size_t end, std::vector<Index>* found) {
+void find_handed_corners(const MeshView<T>& mesh, const IncidentFaces& incident, const Shares& shares,
+                         std::size_t begin, std::size_t end, std::vector<Index>* found) {
   for (std::size_t f = begin; f < end; ++f) {
     const int share = shares.of(f);
     for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
-      if (first_face(mesh.face_indices[c]) < shares.begin(share)) found[share].push_back(c);
+      if (incident.first(mesh.face_indices[c]) < shares.begin(share)) found[share].push_back(c);
   }
 }
 
 // The same for vertices [begin, end) from an adjacency: the entries past the owner's share of the vertices whose
 // first and last entries lie in different shares (two entries read a vertex: the borders' vertices are few).
 // found[s]: share s's, in vertex order.
-inline void find_handed_corners(const FirstFace& adjacency, const Shares& shares, std::size_t begin, std::size_t end,
+inline void find_handed_corners(const IncidentFaces& incident, const Shares& shares, std::size_t begin, std::size_t end,
                                 std::vector<Index>* found) {
   for (std::size_t v = begin; v < end; ++v) {
-    const Index e_begin = adjacency.offsets[v], e_end = adjacency.offsets[v + 1];
+    const Index e_begin = incident.offsets[v], e_end = incident.offsets[v + 1];
     if (e_begin == e_end) continue;
-    const int owner = shares.of(adjacency.faces[e_begin]);
-    if (adjacency.faces[e_end - 1] < shares.begin(owner + 1)) continue;
+    const int owner = shares.of(incident.faces[e_begin]);
+    if (incident.faces[e_end - 1] < shares.begin(owner + 1)) continue;
     for (Index e = e_begin; e < e_end; ++e) {
-      const int share = shares.of(adjacency.faces[e]);
-      if (share != owner) found[share].push_back(adjacency.corners[e]);
+      const int share = shares.of(incident.faces[e]);
+      if (share != owner) found[share].push_back(incident.corners[e]);
     }
   }
 }
@@ -311,14 +312,14 @@ inline void find_handed_corners(const FirstFace& adjacency, const Shares& shares
 // and finds the handed corners of a part of the vertices (from an adjacency) or of the faces past the first
 // share (from first faces alone); then each share's parts are joined in order (and sorted, found by vertex).
 template <class T>
-void prepare_split(const MeshView<T>& mesh, const FirstFace& first_face, const Shares& shares,
+void prepare_split(const MeshView<T>& mesh, const IncidentFaces& incident, const Shares& shares,
                    NormalsWorkspace& workspace, std::vector<Index> (&handed)[max_workers]) {
   const int workers = shares.workers();
   const auto part = [&](std::size_t count, int w) {
     return count * static_cast<std::size_t>(w) / static_cast<std::size_t>(workers);
   };
   const std::size_t vertices = mesh.vertex_count();
-  const bool by_vertex = !first_face.offsets.empty();
+  const bool by_vertex = incident.has_adjacency();
   resize_huge(workspace.vertex_sums, vertices);
   std::vector<std::vector<Index>> found(static_cast<std::size_t>(workers * workers));  // [finder][share]
   parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int w, std::size_t, std::size_t) {
@@ -328,9 +329,9 @@ void prepare_split(const MeshView<T>& mesh, const FirstFace& first_face, const S
     std::vector<Index>* mine = found.data() + static_cast<std::size_t>(w * workers);
     const std::size_t later = mesh.face_count() - shares.begin(1);
     if (by_vertex)
-      find_handed_corners(first_face, shares, part(vertices, w), part(vertices, w + 1), mine);
+      find_handed_corners(incident, shares, part(vertices, w), part(vertices, w + 1), mine);
     else
-      find_handed_corners(mesh, first_face, shares, shares.begin(1) + part(later, w),
+      find_handed_corners(mesh, incident, shares, shares.begin(1) + part(later, w),
                           shares.begin(1) + part(later, w + 1), mine);
   });
   parallel_for(static_cast<std::size_t>(workers), workers, 1, [&](int s, std::size_t, std::size_t) {
@@ -400,20 +401,18 @@ std::size_t walk_share(const MeshView<T>& mesh, const Shares& shares, int worker
 // for any thread count. One worker where more than one corner in 16 would be handed over (the faces in no
 // spatial order): the sampled guess first, then the count.
 template <class T, Weighting W>
-FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_face, int threads,
+FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const IncidentFaces& incident, int threads,
                               NormalsWorkspace& workspace, bool stored) {
   const std::size_t faces = mesh.face_count();
   int workers = resolve_thread_count(threads, faces, scatter_items_per_worker);
-  if (workers > 1 && !split_scatter_pays(mesh, first_face, Shares(faces, workers), scatter_block_faces)) workers = 1;
-  std::vector<Index> handed[max_workers];
+  const Shares split(faces, workers);
+  if (workers > 1 && !split_scatter_pays(mesh, incident, split, scatter_block_faces)) workers = 1;
+  std::vector<Index> handed[max_workers];  // the first share's stays empty: it is the one walk of one worker
   if (workers > 1) {
-    prepare_split(mesh, first_face, Shares(faces, workers), workspace, handed);
+    prepare_split(mesh, incident, split, workspace, handed);
     std::size_t total = 0;
     for (const std::vector<Index>& h : handed) total += h.size();
-    if (16 * total > mesh.corner_count()) {
-      workers = 1;
-      handed[0].clear();
-    }
+    if (16 * total > mesh.corner_count()) workers = 1;  // the sums are cleared
   } else {
     reserve_huge(workspace.vertex_sums, mesh.vertex_count());
     workspace.vertex_sums.assign(mesh.vertex_count(), {});
@@ -433,13 +432,13 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
 }
 
 template <class T>
-FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting, int threads,
+FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const IncidentFaces& incident, Weighting weighting, int threads,
                               NormalsWorkspace& workspace, bool stored) {
   switch (weighting) {
-    case Weighting::uniform: return scatter_sums<T, Weighting::uniform>(mesh, first_face, threads, workspace, stored);
-    case Weighting::area: return scatter_sums<T, Weighting::area>(mesh, first_face, threads, workspace, stored);
-    case Weighting::angle: return scatter_sums<T, Weighting::angle>(mesh, first_face, threads, workspace, stored);
-    case Weighting::max: return scatter_sums<T, Weighting::max>(mesh, first_face, threads, workspace, stored);
+    case Weighting::uniform: return scatter_sums<T, Weighting::uniform>(mesh, incident, threads, workspace, stored);
+    case Weighting::area: return scatter_sums<T, Weighting::area>(mesh, incident, threads, workspace, stored);
+    case Weighting::angle: return scatter_sums<T, Weighting::angle>(mesh, incident, threads, workspace, stored);
+    case Weighting::max: return scatter_sums<T, Weighting::max>(mesh, incident, threads, workspace, stored);
     case Weighting::quadric:
     case Weighting::jet:
     case Weighting::automatic: break;
@@ -450,15 +449,15 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const FirstFace& first_fa
 }  // namespace
 
 template <class T>
-void accumulate_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting, int threads,
+void accumulate_vertex_terms(const MeshView<T>& mesh, const IncidentFaces& incident, Weighting weighting, int threads,
                              NormalsWorkspace& workspace) {
-  scatter_sums(mesh, first_face, weighting, threads, workspace, true);
+  scatter_sums(mesh, incident, weighting, threads, workspace, true);
 }
 
 template <class T>
-FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting,
+FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const IncidentFaces& incident, Weighting weighting,
                                   int threads, NormalsWorkspace& workspace) {
-  return scatter_sums(mesh, first_face, weighting, threads, workspace, false);
+  return scatter_sums(mesh, incident, weighting, threads, workspace, false);
 }
 
 template <class T>
@@ -478,10 +477,11 @@ FaceTermsSummary compute_face_terms(const MeshView<T>& mesh, Weighting weighting
 
 template FaceTermsSummary compute_face_terms(const MeshView<float>&, Weighting, int, NormalsWorkspace&);
 template FaceTermsSummary compute_face_terms(const MeshView<double>&, Weighting, int, NormalsWorkspace&);
-template void accumulate_vertex_terms(const MeshView<float>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
-template void accumulate_vertex_terms(const MeshView<double>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
-template FaceTermsSummary sum_vertex_terms(const MeshView<float>&, const FirstFace&, Weighting, int, NormalsWorkspace&);
-template FaceTermsSummary sum_vertex_terms(const MeshView<double>&, const FirstFace&, Weighting, int,
+template void accumulate_vertex_terms(const MeshView<float>&, const IncidentFaces&, Weighting, int, NormalsWorkspace&);
+template void accumulate_vertex_terms(const MeshView<double>&, const IncidentFaces&, Weighting, int, NormalsWorkspace&);
+template FaceTermsSummary sum_vertex_terms(const MeshView<float>&, const IncidentFaces&, Weighting, int,
+                                           NormalsWorkspace&);
+template FaceTermsSummary sum_vertex_terms(const MeshView<double>&, const IncidentFaces&, Weighting, int,
                                            NormalsWorkspace&);
 
 }  // namespace normals::detail

@@ -67,22 +67,23 @@ constexpr std::size_t scatter_items_per_worker = std::size_t{1} << 15;
 constexpr std::size_t sums_items_per_worker = std::size_t{1} << 16;
 
 // What the scatter knows of the faces around each vertex: an adjacency (its entries are in face order), or only
-// each vertex's first face. first_face(v): the smallest face with a corner at v (no_face for none), the share of
-// the faces whose worker owns v. Plain data rather than a std::function, so that a pass asking it once a vertex
-// or corner makes no indirect call for each.
-struct FirstFace {
+// each vertex's first face. first(v): the smallest face with a corner at v (no_face for none), whose share of the
+// faces owns v. Plain data rather than a std::function, so that a pass asking it once a vertex or corner makes
+// no indirect call for each.
+struct IncidentFaces {
   static constexpr Index no_face = std::numeric_limits<Index>::max();
   std::span<const Index> offsets;  // an adjacency's; empty: `faces` holds each vertex's first face
   std::span<const Index> faces;
   std::span<const Index> corners;  // an adjacency's, or empty
 
-  static FirstFace of(const VertexCorners& adjacency) {
+  static IncidentFaces of(const VertexCorners& adjacency) {
     return {adjacency.offsets, adjacency.faces, adjacency.corners};
   }
-  static FirstFace per_vertex(std::span<const Index> first_faces) { return {{}, first_faces, {}}; }
+  static IncidentFaces first_only(std::span<const Index> first_faces) { return {{}, first_faces, {}}; }
 
-  Index operator()(std::size_t v) const {
-    if (offsets.empty()) return faces[v];
+  bool has_adjacency() const { return !offsets.empty(); }
+  Index first(std::size_t v) const {
+    if (!has_adjacency()) return faces[v];
     return offsets[v] == offsets[v + 1] ? no_face : faces[offsets[v]];
   }
 };
@@ -92,14 +93,14 @@ struct FirstFace {
 // in the file share vertices, while the faces around one vertex are scattered over the face array. The order of
 // additions is the same for any thread count.
 template <class T>
-void accumulate_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting, int threads,
+void accumulate_vertex_terms(const MeshView<T>& mesh, const IncidentFaces& incident, Weighting weighting, int threads,
                              NormalsWorkspace& workspace);
 
 // The same sums, bit for bit, without storing any per-face array: the face pass and the same scatter fused
 // over blocks of faces (what vertex normals need; corner normals keep the terms for their fans). Returns what
 // compute_face_terms would.
 template <class T>
-FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const FirstFace& first_face, Weighting weighting,
+FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const IncidentFaces& incident, Weighting weighting,
                                   int threads, NormalsWorkspace& workspace);
 
 // Whether a vertex's or fan's sum of terms (with the sum of their 1-norms in sum[3]) over `entries` corners is

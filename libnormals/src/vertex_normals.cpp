@@ -101,7 +101,7 @@ struct VertexIncidence {
   std::vector<Index> offsets;
   std::vector<Index> first_face;
 };
-constexpr Index no_face = detail::FirstFace::no_face;
+constexpr Index no_face = detail::IncidentFaces::no_face;
 
 template <class T>
 VertexIncidence incidence_of(const MeshView<T>& mesh) {
@@ -151,9 +151,9 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexCorners& a
         [](std::size_t) { return true; });
   } else {
     check_structure(mesh, "per_vertex_normals", options.threads);
-    report.degenerate_faces =
-        detail::sum_vertex_terms(mesh, detail::FirstFace::of(adjacency), options.weighting, options.threads, scratch)
-            .degenerate_faces;
+    report.degenerate_faces = detail::sum_vertex_terms(mesh, detail::IncidentFaces::of(adjacency), options.weighting,
+                                                       options.threads, scratch)
+                                  .degenerate_faces;
     finish_accumulated(
         mesh, adjacency.offsets, [&]() -> const VertexCorners& { return adjacency; }, options.weighting,
         options.threads, scratch, normals, status, report);
@@ -177,7 +177,7 @@ NormalsReport per_vertex_normals(const MeshView<T>& mesh, const VertexNormalsOpt
   NormalsWorkspace& scratch = workspace ? *workspace : own_workspace;
   NormalsReport report;
   const VertexIncidence incidence = incidence_of(mesh);
-  report.degenerate_faces = detail::sum_vertex_terms(mesh, detail::FirstFace::per_vertex(incidence.first_face),
+  report.degenerate_faces = detail::sum_vertex_terms(mesh, detail::IncidentFaces::first_only(incidence.first_face),
                                                      options.weighting, options.threads, scratch)
                                 .degenerate_faces;
   VertexCorners adjacency;  // built only if some vertex needs the careful gather
