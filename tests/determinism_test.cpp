@@ -63,8 +63,8 @@ TEST(Determinism, BitIdenticalForAnyThreadCount) {
 // fused face pass and scatter, where a worker adds the terms of its share of the faces to the vertices no
 // earlier share holds and hands the others over: in file order (shares mostly apart), shuffled (which keeps one
 // worker), and with a tail in the last share that hands over the terms of the first faces again, between
-// degenerate faces whose corners are handed over too and add nothing; vertex and corner normals, with and
-// without an adjacency.
+// degenerate faces whose corners are handed over too and add nothing (also shuffled); vertex and corner normals,
+// with and without an adjacency.
 PolygonMesh with_handed_tail(PolygonMesh mesh) {
   for (Index f = 0; f < 2000; ++f) {  // the icosphere's triangles
     const Index a = mesh.face_indices[3 * f], b = mesh.face_indices[3 * f + 1], c = mesh.face_indices[3 * f + 2];
@@ -79,7 +79,8 @@ TEST(Determinism, BitIdenticalForAnyThreadCountOnMeshesLargeEnoughToSplit) {
   ASSERT_GT(in_order.face_count(), 5u << 16);
   const PolygonMesh shuffled = testing::shuffle(in_order, 11).mesh;
   const PolygonMesh tail = with_handed_tail(in_order);
-  for (const PolygonMesh* mesh : {&in_order, &shuffled, &tail}) {
+  const PolygonMesh shuffled_tail = testing::shuffle(tail, 12).mesh;
+  for (const PolygonMesh* mesh : {&in_order, &shuffled, &tail, &shuffled_tail}) {
     const VertexCorners adjacency = build_vertex_corners(view(*mesh));
     for (const Weighting w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
       std::vector<Vec3d> one(mesh->vertex_count()), many(mesh->vertex_count()), many_alone(mesh->vertex_count());
@@ -97,6 +98,29 @@ TEST(Determinism, BitIdenticalForAnyThreadCountOnMeshesLargeEnoughToSplit) {
         EXPECT_EQ(std::memcmp(corners_one.data(), corners_many.data(), corners_one.size() * sizeof(Vec3d)), 0)
             << to_string(w) << " corners, threads " << threads;
       }
+    }
+  }
+}
+
+// A mesh in no spatial order large enough (2^20 faces) that, with an adjacency, every worker gathers its
+// vertices' sums from stored terms instead of one worker scattering them: the same bits, degenerate faces and
+// repeated corners included.
+TEST(Determinism, GatheredSumsAreTheScatteredOnes) {
+  const PolygonMesh mesh = testing::shuffle(with_handed_tail(testing::make_icosphere(8)), 13).mesh;
+  ASSERT_GE(mesh.face_count(), 1u << 20);
+  const VertexCorners adjacency = build_vertex_corners(view(mesh));
+  for (const Weighting w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
+    std::vector<Vec3d> one(mesh.vertex_count()), many(mesh.vertex_count());
+    std::vector<Vec3d> corners_one(mesh.corner_count()), corners_many(mesh.corner_count());
+    per_vertex_normals(view(mesh), adjacency, {w, 1}, std::span(one));
+    per_corner_normals(view(mesh), adjacency, {w, 30, 1}, {}, std::span(corners_one));
+    for (const int threads : {2, 3}) {
+      per_vertex_normals(view(mesh), adjacency, {w, threads}, std::span(many));
+      per_corner_normals(view(mesh), adjacency, {w, 30, threads}, {}, std::span(corners_many));
+      EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(Vec3d)), 0)
+          << to_string(w) << " threads " << threads;
+      EXPECT_EQ(std::memcmp(corners_one.data(), corners_many.data(), corners_one.size() * sizeof(Vec3d)), 0)
+          << to_string(w) << " corners, threads " << threads;
     }
   }
 }

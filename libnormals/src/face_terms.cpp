@@ -392,27 +392,85 @@ std::size_t walk_share(const MeshView<T>& mesh, const Shares& shares, int worker
   return degenerate;
 }
 
+// Faces from which gathering beats the one-worker scatter on a mesh in no spatial order (shuffled icospheres on
+// two workers against one: 328k faces, whose sums stay in the last-level cache, angle 5.6 -> 6.3-6.8 ms,
+// uniform 4.0 -> 3.8; 1.3M faces, sums and terms in memory, angle 75 -> 46 ms, uniform 60 -> 28).
+constexpr std::size_t gather_faces_at_least = std::size_t{1} << 20;
+
+// Every vertex's sum gathered from the stored terms (compute_face_terms's) through the adjacency, whose entries
+// are in face order: the scatter's additions in the scatter's order, so the same bits, on all workers at once
+// (each vertex is its own). What vertex normals do on several workers where the faces are in no spatial order
+// and splitting the scatter does not pay: the face pass then runs on all workers instead of inside one
+// worker's walk, and the gather's reads at random are spread over all of them.
+template <bool Weighted>
+void gather_sums(const IncidentFaces& incident, int threads, NormalsWorkspace& workspace) {
+  const std::size_t vertices = incident.offsets.size() - 1;
+  resize_huge(workspace.vertex_sums, vertices);
+  const FaceTerm* terms = workspace.face_terms.data();
+  const double* weights = workspace.corner_weights.data();
+  FaceTerm* sums = workspace.vertex_sums.data();
+  const Index entries = incident.offsets[vertices];
+  parallel_for(vertices, threads, scatter_items_per_worker, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      Lanes sum{};
+      for (Index e = incident.offsets[v]; e < incident.offsets[v + 1]; ++e) {
+        // The reads a few vertices ahead asked for now: they are at random, and the loop waits for each
+        // (655k vertices on two workers: 3-5% faster).
+        if (e + 24 < entries) {
+          __builtin_prefetch(terms + incident.faces[e + 24]);
+          if constexpr (Weighted) __builtin_prefetch(weights + incident.corners[e + 24]);
+        }
+        const FaceTerm& term = terms[incident.faces[e]];
+        if (term[3] == 0) continue;  // degenerate face: contributes nothing, as in scatter_face
+        if constexpr (Weighted)
+          sum += weights[incident.corners[e]] * load_lanes(term);
+        else
+          sum += load_lanes(term);
+      }
+      store_lanes(sums[v], sum);
+    }
+  });
+}
+
 // The one scatter: every vertex's terms summed in the order of its corners (the adjacency's order: faces in
 // order), by walking blocks of faces in order. The terms are the stored ones (`stored`: compute_face_terms's,
 // for corner normals) or, so that no per-face array is stored (vertex normals), computed block by block into
 // buffers with the same code (face_terms_range), so the same bits. Split between workers by shares of the face
 // array (Shares): a share's worker adds its terms to the sums of the vertices it owns and hands the others'
 // over, which are added after the walk in the order of the shares, so every sum's additions are in face order
-// for any thread count. One worker where more than one corner in 16 would be handed over (the faces in no
-// spatial order): the sampled guess first, then the count.
+// for any thread count. Where more than one corner in 16 would be handed over (the faces in no spatial order;
+// the sampled guess first, then the count): vertex normals on a large mesh with an adjacency gather their sums
+// (gather_sums) on all workers, the others keep one worker.
 template <class T, Weighting W>
 FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const IncidentFaces& incident, int threads,
                               NormalsWorkspace& workspace, bool stored) {
   const std::size_t faces = mesh.face_count();
   int workers = resolve_thread_count(threads, faces, scatter_items_per_worker);
   const Shares split(faces, workers);
-  if (workers > 1 && !split_scatter_pays(mesh, incident, split, scatter_block_faces)) workers = 1;
+  const auto gather = [&] {
+    constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
+    FaceTermsSummary summary;
+    if (!stored) summary = face_terms<T, W>(mesh, workers, workspace);
+    gather_sums<weighted>(incident, workers, workspace);
+    return summary;
+  };
+  // Not for stored terms (corner normals'), computed on all workers already: there the one worker's scatter
+  // took as long as the gather on two (shuffled 655k-vertex icosphere, crease 30: angle 43-51 against 51-59 ms,
+  // area 35-37 against 37), the gather reading its terms and weights at random.
+  const bool can_gather = !stored && workers > 1 && incident.has_adjacency() && faces >= gather_faces_at_least;
+  if (workers > 1 && !split_scatter_pays(mesh, incident, split, scatter_block_faces)) {
+    if (can_gather) return gather();
+    workers = 1;
+  }
   std::vector<Index> handed[max_workers];  // the first share's stays empty: it is the one walk of one worker
   if (workers > 1) {
     prepare_split(mesh, incident, split, workspace, handed);
     std::size_t total = 0;
     for (const std::vector<Index>& h : handed) total += h.size();
-    if (16 * total > mesh.corner_count()) workers = 1;  // the sums are cleared
+    if (16 * total > mesh.corner_count()) {
+      if (can_gather) return gather();
+      workers = 1;  // the sums are cleared
+    }
   } else {
     reserve_huge(workspace.vertex_sums, mesh.vertex_count());
     workspace.vertex_sums.assign(mesh.vertex_count(), {});
