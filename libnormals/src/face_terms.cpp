@@ -393,8 +393,9 @@ std::size_t walk_share(const MeshView<T>& mesh, const Shares& shares, int worker
 }
 
 // Faces from which gathering beats the one-worker scatter on a mesh in no spatial order (shuffled icospheres on
-// two workers against one: 328k faces, whose sums stay in the last-level cache, angle 5.6 -> 6.3-6.8 ms,
-// uniform 4.0 -> 3.8; 1.3M faces, sums and terms in memory, angle 75 -> 46 ms, uniform 60 -> 28).
+// two workers against one: 328k faces, whose sums stay in the last-level cache while the gather's values do
+// not, angle 5.8 -> 7.8-9.5 ms, max 4.3 -> 8.2-9.0, uniform 4.3 -> 3.3-3.9; 1.3M faces, all of it in memory,
+// angle 75 -> 36-37 ms, max 63-71 -> 37-39, uniform and area 60 -> 23-27).
 constexpr std::size_t gather_faces_at_least = std::size_t{1} << 20;
 
 // Every vertex's sum gathered from the stored terms (compute_face_terms's) through the adjacency, whose entries
@@ -402,30 +403,57 @@ constexpr std::size_t gather_faces_at_least = std::size_t{1} << 20;
 // (each vertex is its own). What vertex normals do on several workers where the faces are in no spatial order
 // and splitting the scatter does not pay: the face pass then runs on all workers instead of inside one
 // worker's walk, and the gather's reads at random are spread over all of them.
+// Each corner's weighted term (its weight times its face's term, the product the scatter adds) in
+// workspace.corner_terms, from the face pass over blocks of faces into buffers in the first-level cache, on all
+// workers: so that the weighted gather reads one value an entry where reading the face's term and the corner's
+// weight apart cost two reads at random (shuffled 655k-vertex icosphere on two workers: angle 41-43 -> 37 ms,
+// max 40-44 -> 34). Returns what compute_face_terms would.
+template <class T, Weighting W>
+FaceTermsSummary weighted_corner_terms(const MeshView<T>& mesh, int threads, NormalsWorkspace& workspace) {
+  resize_huge(workspace.corner_terms, mesh.corner_count());
+  std::size_t degenerate[max_workers] = {};
+  parallel_for(mesh.face_count(), threads, 1 << 14, [&](int worker, std::size_t begin, std::size_t end) {
+    std::vector<FaceTerm> terms(scatter_block_faces);
+    std::vector<double> weights;
+    for (std::size_t first = begin; first < end; first += scatter_block_faces) {
+      const std::size_t last = std::min(end, first + scatter_block_faces);
+      const Index corner_begin = mesh.face_offsets[first];
+      weights.resize(mesh.face_offsets[last] - corner_begin);
+      degenerate[worker] += face_terms_range<T, W>(mesh, first, last, TermsOut{terms, weights, first, corner_begin});
+      for (std::size_t f = first; f < last; ++f) {
+        const Lanes term = load_lanes(terms[f - first]);
+        for (Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
+          store_lanes(workspace.corner_terms[c], weights[c - corner_begin] * term);
+      }
+    }
+  });
+  FaceTermsSummary summary;
+  for (const std::size_t d : degenerate) summary.degenerate_faces += d;
+  return summary;
+}
+
 template <bool Weighted>
 void gather_sums(const IncidentFaces& incident, int threads, NormalsWorkspace& workspace) {
   const std::size_t vertices = incident.offsets.size() - 1;
   resize_huge(workspace.vertex_sums, vertices);
-  const FaceTerm* terms = workspace.face_terms.data();
-  const double* weights = workspace.corner_weights.data();
+  // Weighted: a value a corner (weighted_corner_terms); otherwise a term a face (face_terms).
+  const std::span<const Index> index = Weighted ? incident.corners : incident.faces;
+  const FaceTerm* values = Weighted ? workspace.corner_terms.data() : workspace.face_terms.data();
   FaceTerm* sums = workspace.vertex_sums.data();
-  const Index entries = incident.offsets[vertices];
+  const std::size_t entries = index.size();
+  // The reads this many entries ahead asked for now: they are at random, and the loop waits for each (655k
+  // vertices on two workers: 3-5% faster).
+  constexpr std::size_t ahead = 24;
   parallel_for(vertices, threads, scatter_items_per_worker, [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
       Lanes sum{};
       for (Index e = incident.offsets[v]; e < incident.offsets[v + 1]; ++e) {
-        // The reads a few vertices ahead asked for now: they are at random, and the loop waits for each
-        // (655k vertices on two workers: 3-5% faster).
-        if (e + 24 < entries) {
-          __builtin_prefetch(terms + incident.faces[e + 24]);
-          if constexpr (Weighted) __builtin_prefetch(weights + incident.corners[e + 24]);
-        }
-        const FaceTerm& term = terms[incident.faces[e]];
-        if (term[3] == 0) continue;  // degenerate face: contributes nothing, as in scatter_face
-        if constexpr (Weighted)
-          sum += weights[incident.corners[e]] * load_lanes(term);
-        else
-          sum += load_lanes(term);
+        if (e + ahead < entries) __builtin_prefetch(values + index[e + ahead]);
+        const FaceTerm& value = values[index[e]];
+        // A degenerate face contributes nothing, as in scatter_face; a weighted value of one is zero (a weight
+        // is finite), and adding a zero changes no sum, which starts at +0 and so is never -0.
+        if (!Weighted && value[3] == 0) continue;
+        sum += load_lanes(value);
       }
       store_lanes(sums[v], sum);
     }
@@ -449,8 +477,8 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const IncidentFaces& inci
   const Shares split(faces, workers);
   const auto gather = [&] {
     constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
-    FaceTermsSummary summary;
-    if (!stored) summary = face_terms<T, W>(mesh, workers, workspace);
+    const FaceTermsSummary summary =
+        weighted ? weighted_corner_terms<T, W>(mesh, workers, workspace) : face_terms<T, W>(mesh, workers, workspace);
     gather_sums<weighted>(incident, workers, workspace);
     return summary;
   };

@@ -98,9 +98,9 @@ void accumulate_vertex_terms(const MeshView<T>& mesh, const IncidentFaces& incid
 
 // The same sums, bit for bit, without storing any per-face array: the face pass and the same scatter fused
 // over blocks of faces (what vertex normals need; corner normals keep the terms for their fans). On several
-// workers, a mesh of 2^20 faces or more in no spatial order with an adjacency stores the terms after all
-// (workspace.face_terms and corner_weights) and gathers each vertex's sum from them. Returns what
-// compute_face_terms would.
+// workers, a mesh of 2^20 faces or more in no spatial order with an adjacency stores them after all (the face
+// terms in workspace.face_terms; for angle and max, each corner's weighted term in corner_terms) and gathers
+// each vertex's sum from them. Returns what compute_face_terms would.
 template <class T>
 FaceTermsSummary sum_vertex_terms(const MeshView<T>& mesh, const IncidentFaces& incident, Weighting weighting,
                                   int threads, NormalsWorkspace& workspace);

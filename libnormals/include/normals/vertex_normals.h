@@ -66,12 +66,13 @@ struct NormalsReport {
 // results that outlive a call; its contents are unspecified.
 struct NormalsWorkspace {
   std::vector<Vec3d> face_vectors;
-  UninitializedVector<double> face_scalars;                // written whole by the face pass
-  UninitializedVector<std::array<double, 4>> face_terms;   // written whole by the face pass
-  UninitializedVector<double> corner_weights;              // written whole by the face pass
-  UninitializedVector<std::array<double, 4>> vertex_sums;  // cleared by the workers that sum into it
-  UninitializedVector<std::uint8_t> vertex_flags;          // corner normals: whose faces leave the vertex's smooth cone
-                                                           // (cleared before the pass that marks it)
+  UninitializedVector<double> face_scalars;                 // written whole by the face pass
+  UninitializedVector<std::array<double, 4>> face_terms;    // written whole by the face pass
+  UninitializedVector<double> corner_weights;               // written whole by the face pass
+  UninitializedVector<std::array<double, 4>> corner_terms;  // written whole by the face pass, where it gathers
+  UninitializedVector<std::array<double, 4>> vertex_sums;   // cleared by the workers that sum into it
+  UninitializedVector<std::uint8_t> vertex_flags;  // corner normals: whose faces leave the vertex's smooth cone
+                                                   // (cleared before the pass that marks it)
 };
 
 // Writes vertex_count() normals (unit, or zero by the policy above) and, if status is not empty, one status
