@@ -103,10 +103,17 @@ TEST(Determinism, BitIdenticalForAnyThreadCountOnMeshesLargeEnoughToSplit) {
 }
 
 // A mesh in no spatial order large enough (2^20 faces) that, with an adjacency, every worker gathers its
-// vertices' sums from stored terms instead of one worker scattering them: the same bits, degenerate faces and
-// repeated corners included.
+// vertices' sums from stored terms instead of one worker scattering them: the same bits, degenerate faces,
+// repeated corners and polygons (the careful face pass's terms) included.
 TEST(Determinism, GatheredSumsAreTheScatteredOnes) {
-  const PolygonMesh mesh = testing::shuffle(with_handed_tail(testing::make_icosphere(8)), 13).mesh;
+  PolygonMesh with_polygons = with_handed_tail(testing::make_icosphere(8));
+  for (Index f = 0; f < 2000; f += 2) {  // a quad and a pentagon over two neighbouring triangles' corners
+    Index t[5];
+    std::copy_n(with_polygons.face_indices.begin() + 3 * f, 5, t);  // copied: adding faces moves the array
+    with_polygons.add_face({t[0], t[1], t[2], t[3]});
+    with_polygons.add_face({t[0], t[1], t[2], t[3], t[4]});
+  }
+  const PolygonMesh mesh = testing::shuffle(with_polygons, 13).mesh;
   ASSERT_GE(mesh.face_count(), 1u << 20);
   const VertexCorners adjacency = build_vertex_corners(view(mesh));
   for (const Weighting w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
