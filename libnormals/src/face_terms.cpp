@@ -398,11 +398,6 @@ std::size_t walk_share(const MeshView<T>& mesh, const Shares& shares, int worker
 // angle 75 -> 36-37 ms, max 63-71 -> 37-39, uniform and area 60 -> 23-27).
 constexpr std::size_t gather_faces_at_least = std::size_t{1} << 20;
 
-// Every vertex's sum gathered from the stored terms (compute_face_terms's) through the adjacency, whose entries
-// are in face order: the scatter's additions in the scatter's order, so the same bits, on all workers at once
-// (each vertex is its own). What vertex normals do on several workers where the faces are in no spatial order
-// and splitting the scatter does not pay: the face pass then runs on all workers instead of inside one
-// worker's walk, and the gather's reads at random are spread over all of them.
 // Each corner's weighted term (its weight times its face's term, the product the scatter adds) in
 // workspace.corner_terms, from the face pass over blocks of faces into buffers in the first-level cache, on all
 // workers: so that the weighted gather reads one value an entry where reading the face's term and the corner's
@@ -432,6 +427,9 @@ FaceTermsSummary weighted_corner_terms(const MeshView<T>& mesh, int threads, Nor
   return summary;
 }
 
+// Every vertex's sum gathered through the adjacency, whose entries are in face order, from the stored terms
+// (face_terms') or, weighted, each corner's weighted term (weighted_corner_terms'): the scatter's additions in
+// the scatter's order, so the same bits, on all workers at once (each vertex is its own).
 template <bool Weighted>
 void gather_sums(const IncidentFaces& incident, int threads, NormalsWorkspace& workspace) {
   const std::size_t vertices = incident.offsets.size() - 1;
@@ -460,6 +458,19 @@ void gather_sums(const IncidentFaces& incident, int threads, NormalsWorkspace& w
   });
 }
 
+// What vertex normals do on several workers where the faces are in no spatial order and splitting the scatter
+// does not pay: the face pass on all workers (instead of inside one worker's walk), then the gather, whose reads
+// at random are spread over all of them. Returns what compute_face_terms would.
+template <class T, Weighting W>
+FaceTermsSummary gathered_sums(const MeshView<T>& mesh, const IncidentFaces& incident, int workers,
+                               NormalsWorkspace& workspace) {
+  constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
+  const FaceTermsSummary summary =
+      weighted ? weighted_corner_terms<T, W>(mesh, workers, workspace) : face_terms<T, W>(mesh, workers, workspace);
+  gather_sums<weighted>(incident, workers, workspace);
+  return summary;
+}
+
 // The one scatter: every vertex's terms summed in the order of its corners (the adjacency's order: faces in
 // order), by walking blocks of faces in order. The terms are the stored ones (`stored`: compute_face_terms's,
 // for corner normals) or, so that no per-face array is stored (vertex normals), computed block by block into
@@ -475,19 +486,12 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const IncidentFaces& inci
   const std::size_t faces = mesh.face_count();
   int workers = resolve_thread_count(threads, faces, scatter_items_per_worker);
   const Shares split(faces, workers);
-  const auto gather = [&] {
-    constexpr bool weighted = W == Weighting::angle || W == Weighting::max;
-    const FaceTermsSummary summary =
-        weighted ? weighted_corner_terms<T, W>(mesh, workers, workspace) : face_terms<T, W>(mesh, workers, workspace);
-    gather_sums<weighted>(incident, workers, workspace);
-    return summary;
-  };
   // Not for stored terms (corner normals'), computed on all workers already: there the one worker's scatter
   // took as long as the gather on two (shuffled 655k-vertex icosphere, crease 30: angle 43-51 against 51-59 ms,
   // area 35-37 against 37), the gather reading its terms and weights at random.
   const bool can_gather = !stored && workers > 1 && incident.has_adjacency() && faces >= gather_faces_at_least;
   if (workers > 1 && !split_scatter_pays(mesh, incident, split, scatter_block_faces)) {
-    if (can_gather) return gather();
+    if (can_gather) return gathered_sums<T, W>(mesh, incident, workers, workspace);
     workers = 1;
   }
   std::vector<Index> handed[max_workers];  // the first share's stays empty: it is the one walk of one worker
@@ -496,7 +500,7 @@ FaceTermsSummary scatter_sums(const MeshView<T>& mesh, const IncidentFaces& inci
     std::size_t total = 0;
     for (const std::vector<Index>& h : handed) total += h.size();
     if (16 * total > mesh.corner_count()) {
-      if (can_gather) return gather();
+      if (can_gather) return gathered_sums<T, W>(mesh, incident, workers, workspace);
       workers = 1;  // the sums are cleared
     }
   } else {
