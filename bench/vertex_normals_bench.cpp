@@ -299,10 +299,11 @@ Neighbourhoods neighbourhoods(const PolygonMesh& mesh, const VertexCorners& adja
 
 // The parts of the jet and of its error estimate, one thread (references, not the methods), over neighbourhoods
 // and Max starts made beforehand: `part` 0 times the jet's fit alone over its neighbourhoods (the two-ring, wider
-// below 12 points; frame, canonical order, moments, solve: jet_fit_normal), 1 the jet's gather alone (the rings
-// and their positions), 2 the estimate's quartic model fit alone over the three-rings (fit_quartic_model), which
-// an estimate of any method pays before it runs the method on the model. What the jet spends beyond parts 0 and 1
-// is its start and its bookkeeping. Args: mesh, part.
+// below 12 points; frame, canonical order, moments, and the cubics solved jet_batch at a time as the jet does:
+// prepare_jet_system, solve_jet_systems), 1 the jet's gather alone (the rings and their positions), 2 the
+// estimate's quartic model fit alone over the three-rings (fit_quartic_model), which an estimate of any method
+// pays before it runs the method on the model. What the jet spends beyond parts 0 and 1 is its start and its
+// bookkeeping. Args: mesh, part.
 void fit_parts(benchmark::State& state) {
   const PolygonMesh& mesh = bench_mesh(static_cast<int>(state.range(0)));
   const int part = static_cast<int>(state.range(1));
@@ -314,6 +315,17 @@ void fit_parts(benchmark::State& state) {
                 : neighbourhoods(mesh, adjacency, one_rings, [](auto& rings, Index v) { rings.start_jet_rings(v); });
   std::vector<Vec3d> scratch, normals(mesh.vertex_count());
   detail::NeighbourRings<double> rings(mesh_view, adjacency, &one_rings);
+  std::array<detail::JetSystem, detail::jet_batch> systems;
+  std::array<detail::JetSystem*, detail::jet_batch> queued;
+  std::array<std::size_t, detail::jet_batch> queued_vertex;
+  std::size_t count = 0;
+  const auto solve_queued = [&] {  // as the jet does it: the cubics of up to jet_batch vertices at once
+    detail::solve_jet_systems(std::span(queued).first(count));
+    for (std::size_t k = 0; k < count; ++k)
+      normals[queued_vertex[k]] = queued[k]->solved ? detail::jet_system_normal(*queued[k]).value_or(queued[k]->n0)
+                                                    : queued[k]->n0;  // the quadric fallback: rare, left out
+    count = 0;
+  };
   for (auto _ : state) {
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
       if (part == 1) {
@@ -324,13 +336,21 @@ void fit_parts(benchmark::State& state) {
       }
       scratch.assign(n.points.begin() + n.offsets[v], n.points.begin() + n.offsets[v + 1]);
       if (part == 0) {
-        normals[v] = detail::jet_fit_normal(mesh.positions[v], n.starts[v], scratch).value_or(n.starts[v]);
+        std::optional<Vec3d> immediate;
+        if (!detail::prepare_jet_system(mesh.positions[v], n.starts[v], scratch, systems[count], immediate)) {
+          normals[v] = immediate.value_or(n.starts[v]);
+          continue;
+        }
+        queued[count] = &systems[count];
+        queued_vertex[count] = v;
+        if (++count == detail::jet_batch) solve_queued();
       } else {
         const std::optional<detail::QuarticModel> model =
             detail::fit_quartic_model(mesh.positions[v], n.starts[v], scratch);
         normals[v] = model ? model->normal() : n.starts[v];
       }
     }
+    solve_queued();
     benchmark::DoNotOptimize(normals.data());
   }
   constexpr const char* labels[] = {" the jet's fit alone, neighbourhoods made beforehand (reference)",

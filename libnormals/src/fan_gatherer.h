@@ -3,8 +3,10 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <tuple>
@@ -283,6 +285,48 @@ class FanGatherer {
     return fan(entries, weighting_, fit_);
   }
 
+  // Vertex v's jet, its cubic queued to be solved with others' (quadric_fit.h), where vertex(v) would fit one
+  // from a start at the whole vertex: true, its result given to write(v, result) now or by flush_jets; false,
+  // nothing done (the caller asks vertex(v)). Only for the jet itself (not auto's choices, nor fans).
+  template <class Write>
+  bool defer_jet(std::size_t v, const Write& write) {
+    if (weighting_ != Weighting::jet || !starts_ || !choices_.empty()) return false;
+    const Index begin = adjacency_.offsets[v], end = adjacency_.offsets[v + 1];
+    if (begin == end || !starts_->refinable[v] || has_large_face(IndexRange{begin, end})) return false;
+    const auto center = static_cast<Index>(v);
+    rings_.start_jet_rings(center);
+    PendingJet& pending = pending_[pending_count_];
+    std::optional<Vec3d> immediate;
+    if (!prepare_jet_system(to_double(mesh_.positions[v]), starts_->normals[v], rings_.points(rings_.size()),
+                            pending.system, immediate)) {
+      write(v, VertexResult{immediate ? *immediate : starts_->normals[v], NormalStatus::ok});
+      return true;
+    }
+    pending.vertex = center;
+    if (++pending_count_ == jet_batch) flush_jets(write);
+    return true;
+  }
+
+  // The queued jets solved and written (write(v, result)); a cubic that is ill-conditioned is fitted again the
+  // one-vertex way, which then fits the quadric.
+  template <class Write>
+  void flush_jets(const Write& write) {
+    std::array<JetSystem*, jet_batch> systems;
+    for (std::size_t k = 0; k < pending_count_; ++k) systems[k] = &pending_[k].system;
+    solve_jet_systems(std::span(systems).first(pending_count_));
+    const std::size_t count = pending_count_;
+    pending_count_ = 0;  // before vertex() below, which may not queue
+    for (std::size_t k = 0; k < count; ++k) {
+      const PendingJet& pending = pending_[k];
+      if (!pending.system.solved) {
+        write(pending.vertex, vertex(pending.vertex));
+        continue;
+      }
+      const std::optional<Vec3d> fitted = jet_system_normal(pending.system);
+      write(pending.vertex, VertexResult{fitted ? *fitted : pending.system.n0, NormalStatus::ok});
+    }
+  }
+
   // What a fit refines at vertex v: its Max normal summed canonically, with the policy's status; `refinable`:
   // whether a fit refines it (weighted_normal's).
   VertexResult fit_start(std::size_t v, bool& refinable) {
@@ -372,11 +416,17 @@ class FanGatherer {
   // center's two neighbours along it, which leave the face's side of the surface unsampled (a fit over them
   // would follow the other faces alone, as if the polygon were not there).
   template <class Entries>
-  Vec3d refine_by_fit(const Entries& entries, Vec3d normal, Weighting weighting) {
+  bool has_large_face(const Entries& entries) const {
     for (const Index i : entries) {
       const Index face = adjacency_.faces[i];
-      if (mesh_.face_offsets[face + 1] - mesh_.face_offsets[face] >= large_face_corners) return normal;
+      if (mesh_.face_offsets[face + 1] - mesh_.face_offsets[face] >= large_face_corners) return true;
     }
+    return false;
+  }
+
+  template <class Entries>
+  Vec3d refine_by_fit(const Entries& entries, Vec3d normal, Weighting weighting) {
+    if (has_large_face(entries)) return normal;
     const Index center = mesh_.face_indices[adjacency_.corners[*entries.begin()]];  // entries are never empty here
     const bool whole = is_whole(entries);
     const Vec3d p = to_double(mesh_.positions[center]);
@@ -424,6 +474,12 @@ class FanGatherer {
   const FitStarts* starts_;             // or null
   std::vector<WeightedTerm> terms_;     // scratch of the canonical path, reused across the vertices of one worker
   NeighbourRings<T> rings_;             // scratch of the fit
+  struct PendingJet {
+    Index vertex;
+    JetSystem system;
+  };
+  std::array<PendingJet, jet_batch> pending_;  // defer_jet's queue, its first pending_count_
+  std::size_t pending_count_ = 0;
 };
 
 }  // namespace normals::detail

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "geometry.h"
@@ -19,34 +21,43 @@ namespace {
 // largest diagonal entry (the points do not determine the model). r is the factorization's row n, so that the
 // forward substitution runs beside it. Each pivot's chain from the one before is a reciprocal, a product and a
 // difference: a Cholesky factor's square root and scaled entries on that chain were a fifth of the jet's time.
-template <int n, int solved>
-bool solve_normal_equations(const std::array<std::array<double, n>, n>& m, const std::array<double, n>& r,
-                            std::array<double, n>& x, double relative) {
-  double largest = 0;
+// V: double, or a vector of them solving one system a lane by the same operations (so each lane's bits are
+// those of the system solved alone); its answer is then a mask, a lane's failures leaving its x unspecified.
+template <class V, int n, int solved>
+auto solve_normal_equations(const std::array<std::array<V, n>, n>& m, const std::array<V, n>& r, std::array<V, n>& x,
+                            double relative) {
+  constexpr bool scalar = std::is_same_v<V, double>;
+  V largest{};
   for (int i = 0; i < n; ++i) largest = m[i][i] > largest ? m[i][i] : largest;  // std::fmax, inline
-  if (!(largest > 0)) return false;
-  std::array<std::array<double, n>, n + 1> product;  // L[i][j] d[j]; row n: z, where L z = r
-  std::array<std::array<double, n>, n + 1> factor;   // L[i][j]; row n: D^-1 z
-  std::array<double, n> inverse;                     // 1 / d[j]
+  auto ok = largest > 0;
+  if constexpr (scalar)
+    if (!ok) return false;
+  std::array<std::array<V, n>, n + 1> product;  // L[i][j] d[j]; row n: z, where L z = r
+  std::array<std::array<V, n>, n + 1> factor;   // L[i][j]; row n: D^-1 z
+  std::array<V, n> inverse;                     // 1 / d[j]
 #pragma GCC unroll 16  // whole (n is at most 14), so that the triangular loops' bounds are constants
   for (int j = 0; j < n; ++j) {
-    double pivot = m[j][j];
+    V pivot = m[j][j];
     for (int k = 0; k < j; ++k) pivot -= (product[j][k] * product[j][k]) * inverse[k];
-    if (!(pivot > relative * largest)) return false;
+    if constexpr (scalar) {
+      if (!(pivot > relative * largest)) return false;
+    } else {
+      ok &= pivot > relative * largest;
+    }
     inverse[j] = 1 / pivot;
     for (int i = j + 1; i <= n; ++i) {
-      double value = i < n ? m[i][j] : r[j];
+      V value = i < n ? m[i][j] : r[j];
       for (int k = 0; k < j; ++k) value -= product[i][k] * factor[j][k];
       product[i][j] = value;
       factor[i][j] = value * inverse[j];
     }
   }
   for (int i = n - 1; i >= n - solved; --i) {  // backward: L^T x = D^-1 z
-    double value = factor[n][i];
+    V value = factor[n][i];
     for (int k = i + 1; k < n; ++k) value -= factor[k][i] * x[k];
     x[i] = value;
   }
-  return true;
+  return ok;
 }
 
 // One function of a height model's basis: x^a y^b, plus x^a2 y^b2 where a2 >= 0 (the isotropic quadric's
@@ -222,31 +233,37 @@ constexpr MomentIndices<n> moment_indices(const std::array<BasisFunction, n>& ba
   return indices;
 }
 
-// The weighted least-squares fit of z by the n basis functions (polynomials of `degree` at most), its last
-// `solved` coefficients (the others of x are left as they were). The normal
-// equations are assembled from the points' moments: each entry sum w f_i f_j is a moment (or a sum of a few),
-// so a point costs one product per moment (28 for the cubic) instead of one per entry and point, summed as
-// independent accumulators rather than one chain of dependent additions per entry (a third of the jet's time).
-template <int n, int degree, std::array<BasisFunction, n> basis, int solved = 2>
-bool fit(const LocalPoints& local, std::array<double, n>& x, double relative_pivot = 1e-6) {
+// The normal equations of the weighted least-squares fit of z by the n basis functions (polynomials of
+// `degree` at most), assembled from the points' moments: each entry sum w f_i f_j is a moment (or a sum of a
+// few), so a point costs one product per moment (28 for the cubic) instead of one per entry and point, summed
+// as independent accumulators rather than one chain of dependent additions per entry (a third of the jet's
+// time). m: its lower triangle, all the solve reads.
+template <int n, int degree, std::array<BasisFunction, n> basis>
+void assemble(const LocalPoints& local, std::array<std::array<double, n>, n>& m, std::array<double, n>& r) {
   static constexpr MomentIndices<n> indices = moment_indices<n>(basis);
   const Moments<degree> sums = moments_of<degree>(local);
-  std::array<std::array<double, n>, n> m;
-  std::array<double, n> r;
 #pragma GCC unroll 16  // whole, with the loops below, so that every index is a constant
   for (int i = 0; i < n; ++i) {
     r[i] = sums.height[indices.height[i][0]];
     if (indices.height[i][1] >= 0) r[i] += sums.height[indices.height[i][1]];
 #pragma GCC unroll 16
-    for (int j = 0; j <= i; ++j) {  // the lower triangle: all the solve reads
+    for (int j = 0; j <= i; ++j) {
       const std::array<int, 4>& e = indices.entry[i][j];
       const auto moment = [&](int k) { return e[k] >= 0 ? sums.weight[e[k]] : 0.0; };
       m[i][j] = (moment(0) + moment(1)) + (moment(2) + moment(3));
     }
   }
-  // 1e-6 by default: the normal equations square the condition number (here at most 1e6); beyond, the fit
-  // is too sensitive to where the points happen to lie to be worth more than a lower-order one.
-  return solve_normal_equations<n, solved>(m, r, x, relative_pivot);
+}
+
+// The fit itself: its last `solved` coefficients (the others of x are left as they were). 1e-6 by default:
+// the normal equations square the condition number (here at most 1e6); beyond, the fit is too sensitive to
+// where the points happen to lie to be worth more than a lower-order one.
+template <int n, int degree, std::array<BasisFunction, n> basis, int solved = 2>
+bool fit(const LocalPoints& local, std::array<double, n>& x, double relative_pivot = 1e-6) {
+  std::array<std::array<double, n>, n> m;
+  std::array<double, n> r;
+  assemble<n, degree, basis>(local, m, r);
+  return solve_normal_equations<double, n, solved>(m, r, x, relative_pivot);
 }
 
 // A canonical order of the scaled points d (nearest first, ties by coordinates), so that the sums and the
@@ -394,20 +411,80 @@ std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neig
   return tilted(n0, t1, t2, dx, dy);
 }
 
-std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
-  Vec3d t1, t2;
+namespace {
+
+// The pivot threshold of fit's default: the cubic's equations are solved apart from fit.
+constexpr double jet_relative_pivot = 1e-6;
+
+// The jet's frame and, from 12 points on, its cubic's equations, into `system` (true); false where the answer
+// is already known, in `immediate`: the quadric over fewer points, or nullopt (ill-posed, a sharp feature).
+// `local` receives the points in the frame.
+bool prepare_jet(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours, LocalPoints& local, JetSystem& system,
+                 std::optional<Vec3d>& immediate) {
   double scale;
+  system.n0 = n0;
+  immediate = std::nullopt;
+  if (!to_local_frame(p, n0, neighbours, local, system.t1, system.t2, scale)) return false;
+  if (local.size() < 12) {
+    double dx = 0, dy = 0;
+    if (quadric_slopes(local, dx, dy)) immediate = tilted(n0, system.t1, system.t2, dx, dy);
+    return false;
+  }
+  assemble<9, 3, cubic_basis()>(local, system.m, system.r);
+  return true;
+}
+
+}  // namespace
+
+bool prepare_jet_system(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours, JetSystem& system,
+                        std::optional<Vec3d>& immediate) {
   LocalPoints local(neighbours.size());
-  if (!to_local_frame(p, n0, neighbours, local, t1, t2, scale)) return std::nullopt;
-  double dx = 0, dy = 0;
+  return prepare_jet(p, n0, neighbours, local, system, immediate);
+}
+
+void solve_jet_systems(std::span<JetSystem* const> systems) {
+  using Wide = double __attribute__((vector_size(jet_batch * sizeof(double))));
+  if (systems.size() > jet_batch) throw std::logic_error("solve_jet_systems: more systems than lanes");
+  // Lanes without a system solve the identity, which passes every pivot test.
+  std::array<std::array<Wide, 9>, 9> m{};
+  std::array<Wide, 9> r{}, x{};
+  for (int i = 0; i < 9; ++i) m[i][i] += 1;
+  for (std::size_t lane = 0; lane < systems.size(); ++lane) {
+    const JetSystem& s = *systems[lane];
+    for (int i = 0; i < 9; ++i) {
+      for (int j = 0; j <= i; ++j) m[i][j][lane] = s.m[i][j];
+      r[i][lane] = s.r[i];
+    }
+  }
+  const auto ok = solve_normal_equations<Wide, 9, 2>(m, r, x, jet_relative_pivot);
+  for (std::size_t lane = 0; lane < systems.size(); ++lane) {
+    JetSystem& s = *systems[lane];
+    s.solved = ok[lane] != 0;
+    s.dx = x[7][lane];
+    s.dy = x[8][lane];
+  }
+}
+
+std::optional<Vec3d> jet_system_normal(const JetSystem& system) {
+  return tilted(system.n0, system.t1, system.t2, system.dx, system.dy);
+}
+
+// One system solved alone in double (a vector of them, for one, took 1.2x as long): the operations of each of
+// solve_jet_systems' lanes, so the same bits.
+std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours) {
+  JetSystem system;
+  std::optional<Vec3d> immediate;
+  LocalPoints local(neighbours.size());
+  if (!prepare_jet(p, n0, neighbours, local, system, immediate)) return immediate;
   std::array<double, 9> cubic;
-  if (local.size() >= 12 && fit<9, 3, cubic_basis()>(local, cubic)) {
+  double dx = 0, dy = 0;
+  if (solve_normal_equations<double, 9, 2>(system.m, system.r, cubic, jet_relative_pivot)) {
     dx = cubic[7];
     dy = cubic[8];
   } else if (!quadric_slopes(local, dx, dy)) {
     return std::nullopt;
   }
-  return tilted(n0, t1, t2, dx, dy);
+  return tilted(n0, system.t1, system.t2, dx, dy);
 }
 
 // The quartic's monomials span x to x^4 over points at 0.1-1 (scaled): its normal equations' pivots fall to

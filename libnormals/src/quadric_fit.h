@@ -30,6 +30,28 @@ std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neig
 // otherwise it is the quadric fit over the same points.
 std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours);
 
+// jet_fit_normal in three steps, so that the cubics of several vertices are solved at once, one a vector lane
+// (each lane's operations those of one system alone: the same bits as jet_fit_normal, which solves one so):
+// the solve of a cubic alone is a chain of dependent divisions and products, a quarter of the jet's time
+// (a build without it: 26.3 -> 20.1 ms on the 41k icosphere), and eight at once took the jet to 23.4 ms.
+struct JetSystem {
+  Vec3d n0, t1, t2;                        // the frame
+  std::array<std::array<double, 9>, 9> m;  // the normal equations' lower triangle
+  std::array<double, 9> r;
+  double dx = 0, dy = 0;  // the slopes, once solved
+  bool solved = false;    // false: the cubic is ill-conditioned (jet_fit_normal then fits the quadric)
+};
+constexpr std::size_t jet_batch = 8;  // systems solved at once
+
+// True when `system` holds the cubic's equations, for solve_jet_systems; false when jet_fit_normal's answer is
+// already known, in `immediate` (the quadric over fewer than 12 points, or nullopt). `neighbours`: scratch.
+bool prepare_jet_system(Vec3d p, Vec3d n0, std::span<Vec3d> neighbours, JetSystem& system,
+                        std::optional<Vec3d>& immediate);
+// Up to jet_batch systems: their slopes and whether they were solved.
+void solve_jet_systems(std::span<JetSystem* const> systems);
+// A solved system's normal: jet_fit_normal's answer.
+std::optional<Vec3d> jet_system_normal(const JetSystem& system);
+
 // The quartic height function about p behind the error estimates (normal_errors.h): in the frame (t1, t2, n0)
 // of the estimate n0, with the same weights, canonical order, scaling and sharp-feature rule as the fits above,
 //   z = sum of c_i m_i(x, y) over the 14 monomials m_i = x^a y^b, 1 <= a + b <= 4 (quartic_terms' order),

@@ -42,13 +42,16 @@ void gather_vertices(std::size_t vertices, int threads, std::span<Vec3<T>> norma
   detail::parallel_for(vertices, threads, 1 << 13, [&](int worker, std::size_t begin, std::size_t end) {
     auto gather = make_gatherer();
     StatusCounts local;
-    for (std::size_t v = begin; v < end; ++v) {
-      if (!wanted(v)) continue;
-      const detail::VertexResult result = gather.vertex(v);
+    const auto write = [&](std::size_t v, const detail::VertexResult& result) {
       normals[v] = detail::from_double<T>(result.normal);
       if (!status.empty()) status[v] = result.status;
       local.add(result.status);
+    };
+    for (std::size_t v = begin; v < end; ++v) {
+      if (!wanted(v) || gather.defer_jet(v, write)) continue;
+      write(v, gather.vertex(v));
     }
+    gather.flush_jets(write);
     counts[worker] = local;
   });
   add_counts(counts, report);
