@@ -23,9 +23,12 @@ namespace {
 // difference: a Cholesky factor's square root and scaled entries on that chain were a fifth of the jet's time.
 // V: double, or a vector of them solving one system a lane by the same operations (so each lane's bits are
 // those of the system solved alone); its answer is then a mask, a lane's failures leaving its x unspecified.
+// Always inlined, as assemble is: with the vector form beside them, GCC left the quartic's solve a call, and
+// its fit took 1.5x as long (41k icosphere: 38.6 -> 58.9 ms).
 template <class V, int n, int solved>
-auto solve_normal_equations(const std::array<std::array<V, n>, n>& m, const std::array<V, n>& r, std::array<V, n>& x,
-                            double relative) {
+[[gnu::always_inline]] inline auto solve_normal_equations(const std::array<std::array<V, n>, n>& m,
+                                                          const std::array<V, n>& r, std::array<V, n>& x,
+                                                          double relative) {
   constexpr bool scalar = std::is_same_v<V, double>;
   V largest{};
   for (int i = 0; i < n; ++i) largest = m[i][i] > largest ? m[i][i] : largest;  // std::fmax, inline
@@ -239,7 +242,8 @@ constexpr MomentIndices<n> moment_indices(const std::array<BasisFunction, n>& ba
 // as independent accumulators rather than one chain of dependent additions per entry (a third of the jet's
 // time). m: its lower triangle, all the solve reads.
 template <int n, int degree, std::array<BasisFunction, n> basis>
-void assemble(const LocalPoints& local, std::array<std::array<double, n>, n>& m, std::array<double, n>& r) {
+[[gnu::always_inline]] inline void assemble(const LocalPoints& local, std::array<std::array<double, n>, n>& m,
+                                            std::array<double, n>& r) {
   static constexpr MomentIndices<n> indices = moment_indices<n>(basis);
   const Moments<degree> sums = moments_of<degree>(local);
 #pragma GCC unroll 16  // whole, with the loops below, so that every index is a constant
