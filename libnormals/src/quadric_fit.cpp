@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -298,23 +299,30 @@ void canonical_order(std::span<const Vec3d> d, std::span<const double> lengths, 
   std::vector<double> large(padded > on_stack ? padded : 0);
   double* padded_lengths = padded > on_stack ? large.data() : small;
   for (std::size_t i = 0; i < padded; ++i) padded_lengths[i] = i < n ? lengths[i] : 0.0;
-  std::size_t ties = 0;
+  // Each point goes to the count of lengths below its own: points of equal length get the same rank, so
+  // the ranks are distinct (each of 0 .. n-1 taken once) exactly when there is no tie (counting the equal
+  // lengths as well made the whole jet 1.04x slower: 22.8 -> 23.8 ms on the 41k icosphere).
+  std::uint64_t taken_small = 0;
+  std::vector<std::uint8_t> taken_large(n > 64 ? n : 0);
+  std::size_t distinct = 0;
   for (std::size_t first = 0; first < n; first += width) {
     Wide mine;
     std::memcpy(&mine, padded_lengths + first, sizeof mine);
-    WideCount below{}, same{};
-    for (std::size_t j = 0; j < n; ++j) {
-      const Wide other = Wide{} + lengths[j];
-      below -= other < mine;  // a comparison gives -1 in each lane where it holds
-      same -= other == mine;
-    }
+    WideCount below{};
+    for (std::size_t j = 0; j < n; ++j) below -= Wide{} + lengths[j] < mine;  // -1 in each lane where it holds
     for (std::size_t lane = 0; lane < width && first + lane < n; ++lane) {
-      const auto rank = static_cast<std::size_t>(below[lane]), equal = static_cast<std::size_t>(same[lane]);
-      ties += equal - 1;                                                     // itself
-      order[rank + (equal - 1)] = static_cast<std::uint32_t>(first + lane);  // unique when equal == 1
+      const auto rank = static_cast<std::size_t>(below[lane]);
+      order[rank] = static_cast<std::uint32_t>(first + lane);
+      if (n <= 64) {
+        taken_small |= std::uint64_t{1} << rank;
+      } else {
+        distinct += taken_large[rank] == 0;
+        taken_large[rank] = 1;
+      }
     }
   }
-  if (ties == 0) return;
+  if (n <= 64) distinct = static_cast<std::size_t>(std::popcount(taken_small));
+  if (distinct == n) return;
   for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
   std::sort(order.begin(), order.end(), by_length_then_coordinates);
 }
