@@ -83,9 +83,10 @@ Vec3<T> divided_by_length(Vec3<T> a, T length) {
   return {a.x / length + T(0), a.y / length + T(0), a.z / length + T(0)};
 }
 
-// Unit vector along a, or the zero vector when a is zero or not finite (never NaN).
+// Unit vector along a, or the zero vector when a is zero or not finite (never NaN). Always inlined: GCC left it a
+// call in the fits, with its argument passed through memory (the jet and the quadric 3-5% slower).
 template <class T>
-Vec3<T> normalized_or_zero(Vec3<T> a) {
+[[gnu::always_inline]] inline Vec3<T> normalized_or_zero(Vec3<T> a) {
   const T m = max_abs_component(a);
   if (!(m > safe_low<T> && m < safe_high<T>)) {
     if (!(m > 0) || !std::isfinite(m)) return {};
