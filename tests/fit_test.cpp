@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "neighbour_rings.h"
+#include "normals/corner_normals.h"
 #include "normals/normal_errors.h"
 #include "normals/surfaces/tessellate.h"
 #include "normals/vertex_corners.h"
@@ -312,6 +313,48 @@ TEST(JetFit, FacesOfTwoAndFourCornersAreNotTakenForTriangles) {
     ASSERT_EQ(result.normals.size(), 4u);
     for (const Vec3d& n : result.normals) EXPECT_EQ(n, (Vec3d{0, 0, 1})) << to_string(weighting);
   }
+}
+
+// A diamond of three rings of four vertices on the axes around a centre, on the graph of z = 0.2 x + 0.1 y +
+// 0.1 x^2 + 0.05 y^2: the centre's rings widen to its three-ring, 12 points on two lines through it, on which
+// the cubic's x y terms vanish (as the full quadric's does): its equations are singular, so the batched solve
+// refuses the cubic and the vertex is fitted again alone, which fits the isotropic quadric. The vertex normals
+// (batched) are the corner normals at crease 180 (one at a time) bit for bit there too.
+TEST(JetFit, AnIllConditionedCubicInABatchFallsBackAsAlone) {
+  const auto height = [](double x, double y) { return 0.2 * x + 0.1 * y + 0.1 * x * x + 0.05 * y * y; };
+  PolygonMesh mesh;
+  mesh.positions.push_back({0, 0, 0});
+  const std::array<std::array<double, 2>, 4> axes{{{1, 0}, {0, 1}, {-1, 0}, {0, -1}}};  // counter-clockwise
+  for (int ring = 1; ring <= 3; ++ring)
+    for (const auto& [x, y] : axes)
+      mesh.positions.push_back({0.1 * ring * x, 0.1 * ring * y, height(0.1 * ring * x, 0.1 * ring * y)});
+  const auto at = [](int ring, int axis) { return static_cast<Index>(1 + 4 * (ring - 1) + axis % 4); };
+  for (int a = 0; a < 4; ++a) mesh.add_face({0, at(1, a), at(1, a + 1)});
+  for (int ring = 1; ring < 3; ++ring)
+    for (int a = 0; a < 4; ++a) {
+      mesh.add_face({at(ring, a), at(ring + 1, a), at(ring + 1, a + 1)});
+      mesh.add_face({at(ring, a), at(ring + 1, a + 1), at(ring, a + 1)});
+    }
+  // The cubic over the centre's 12 neighbours is refused.
+  std::vector<Vec3d> ring(mesh.positions.begin() + 1, mesh.positions.end());
+  const std::vector<Vec3d> start = per_vertex_normals(mesh, {Weighting::max, 1});
+  detail::JetSystem system;
+  std::optional<Vec3d> immediate;
+  ASSERT_TRUE(detail::prepare_jet_system(mesh.positions[0], start[0], ring, system, immediate));
+  const std::array<detail::JetSystem*, 1> one{&system};
+  detail::solve_jet_systems(one);
+  EXPECT_FALSE(system.solved);
+  // In a batch (the vertex normals) as alone (the corner normals at crease 180).
+  const std::vector<Vec3d> jet = per_vertex_normals(mesh, {Weighting::jet, 1});
+  std::vector<Vec3d> corners(mesh.corner_count());
+  per_corner_normals(view(mesh), build_vertex_corners(view(mesh)), {Weighting::jet, 180, 1}, {}, std::span(corners));
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c)
+    ASSERT_EQ(corners[c], jet[mesh.face_indices[c]]) << "corner " << c;
+  // Refined from its start (by the isotropic quadric, whose slopes along the two lines are about the odd parts
+  // of the heights there, 0.2 and 0.1), and near the truth.
+  const Vec3d truth = normalized_or_zero(Vec3d{-0.2, -0.1, 1});
+  EXPECT_GT(testing::angle_between(jet[0], start[0]), 1e-5);
+  EXPECT_LT(testing::angle_between(jet[0], truth), 1e-3);
 }
 
 TEST(JetFit, VertexNormalsAreTheSameForAnyThreadCountAndVertexOrder) {
