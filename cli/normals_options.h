@@ -32,7 +32,7 @@ struct NormalsOptionSet {
   bool weld_and_orient = true;
   bool threads = true;
   bool exact = false;  // --weighting exact (analytic surfaces' own normals: render)
-  std::string method_flag = "-w,--weighting";
+  std::string method_flag = "-w,--weighting,--method";
 };
 
 // The options registered, so that a command can tell which were given.

@@ -1,6 +1,7 @@
 // End-to-end tests of the `normals` program: exit codes, messages, and what is (not) left on disk.
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -83,9 +84,12 @@ const std::string triangle_pair = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\nf 1 2 3\n
 
 TEST_F(Cli, ComputeWritesTheLibrarysNormals) {
   const fs::path in = write("in.obj", triangle_pair);
-  for (const char* weighting : {"uniform", "area", "angle", "max"}) {
+  // The method by any of its three names.
+  const std::array<const char*, 4> flags{"--weighting", "--method", "-w", "--method"};
+  for (std::size_t k = 0; k < flags.size(); ++k) {
+    const char* weighting = std::array{"uniform", "area", "angle", "max"}[k];
     const ProgramRun r =
-        run("compute " + in.string() + " -o " + file("out.obj").string() + " --weighting " + weighting);
+        run("compute " + in.string() + " -o " + file("out.obj").string() + " " + flags[k] + " " + weighting);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(r.err, "");
     const io::MeshFile out = io::read_mesh_file(file("out.obj").string());
