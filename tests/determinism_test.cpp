@@ -82,12 +82,19 @@ TEST(Determinism, BitIdenticalForAnyThreadCountOnMeshesLargeEnoughToSplit) {
   const PolygonMesh shuffled_tail = testing::shuffle(tail, 12).mesh;
   for (const PolygonMesh* mesh : {&in_order, &shuffled, &tail, &shuffled_tail}) {
     const VertexCorners adjacency = build_vertex_corners(view(*mesh));
+    // The same adjacency without its long-span vertices: the handed corners found by reading every vertex.
+    VertexCorners unlisted = build_vertex_corners(view(*mesh));
+    unlisted.long_span = 0;
+    unlisted.long_span_vertices = {};
     for (const Weighting w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
       std::vector<Vec3d> one(mesh->vertex_count()), many(mesh->vertex_count()), many_alone(mesh->vertex_count());
       std::vector<Vec3d> corners_one(mesh->corner_count()), corners_many(mesh->corner_count());
       per_vertex_normals(view(*mesh), adjacency, {w, 1}, std::span(one));
       per_corner_normals(view(*mesh), adjacency, {w, 30, 1}, {}, std::span(corners_one));
       for (const int threads : {2, 3, 8}) {
+        per_vertex_normals(view(*mesh), unlisted, {w, threads}, std::span(many));
+        EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(Vec3d)), 0)
+            << to_string(w) << " unlisted, threads " << threads;
         per_vertex_normals(view(*mesh), adjacency, {w, threads}, std::span(many));
         per_vertex_normals(view(*mesh), {w, threads}, std::span(many_alone));
         per_corner_normals(view(*mesh), adjacency, {w, 30, threads}, {}, std::span(corners_many));
@@ -147,8 +154,35 @@ TEST(Determinism, AdjacencyIsTheSameForAnyThreadCount) {
       EXPECT_EQ(many.corners, one.corners) << threads;
       EXPECT_EQ(many.faces, one.faces) << threads;
       EXPECT_EQ(many.closed_ring, one.closed_ring) << threads;
+      EXPECT_EQ(many.long_span, one.long_span) << threads;
+      EXPECT_EQ(many.long_span_vertices, one.long_span_vertices) << threads;
     }
   }
+}
+
+// The long-span vertices are those whose last face exceeds their first by more than long_span, every one of
+// them, in order; a mesh in no order has too many to list.
+TEST(Determinism, LongSpanVerticesAreListed) {
+  const PolygonMesh in_order = with_handed_tail(mixed_mesh(7));
+  const VertexCorners adjacency = build_vertex_corners(view(in_order), 2);
+  ASSERT_GT(adjacency.long_span, 0u);
+  std::vector<Index> expected;
+  for (std::size_t v = 0; v < in_order.vertex_count(); ++v) {
+    const Index begin = adjacency.offsets[v], end = adjacency.offsets[v + 1];
+    if (begin != end && adjacency.faces[end - 1] - adjacency.faces[begin] > adjacency.long_span)
+      expected.push_back(static_cast<Index>(v));
+  }
+  EXPECT_GT(expected.size(), 1000u);  // the tail's, among others
+  EXPECT_EQ(std::vector<Index>(adjacency.long_span_vertices.begin(), adjacency.long_span_vertices.end()), expected);
+  const VertexCorners shuffled = build_vertex_corners(view(testing::shuffle(in_order, 5).mesh), 2);
+  EXPECT_EQ(shuffled.long_span, 0u);
+  EXPECT_TRUE(shuffled.long_span_vertices.empty());
+  // A listed vertex beyond the mesh is refused, not read.
+  VertexCorners wrong = adjacency;
+  wrong.long_span_vertices.push_back(static_cast<Index>(in_order.vertex_count()));
+  std::vector<Vec3d> normals(in_order.vertex_count());
+  EXPECT_THROW(per_vertex_normals(view(in_order), wrong, {Weighting::area, 2}, std::span(normals)),
+               std::invalid_argument);
 }
 
 TEST(Determinism, EveryStatusOccursInTheMixedMesh) {

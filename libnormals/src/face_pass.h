@@ -25,6 +25,9 @@ inline void check_adjacency(std::size_t vertices, std::size_t corners, const Ver
   if (adjacency.vertex_count() != vertices || adjacency.corners.size() != corners ||
       adjacency.faces.size() != corners || (!adjacency.closed_ring.empty() && adjacency.closed_ring.size() != vertices))
     throw std::invalid_argument(std::string(caller) + ": adjacency was built for another mesh");
+  // A listed vertex is read at once: one beyond the mesh would read outside the offsets.
+  for (const Index v : adjacency.long_span_vertices)
+    if (v >= vertices) throw std::invalid_argument(std::string(caller) + ": adjacency was built for another mesh");
 }
 
 // The face pass of the quadric fit (which needs unit normals and areas of whole faces): fills `workspace`

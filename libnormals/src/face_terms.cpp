@@ -291,26 +291,67 @@ void find_handed_corners(const MeshView<T>& mesh, const IncidentFaces& incident,
   }
 }
 
-// The same for vertices [begin, end) from an adjacency: the entries past the owner's share of the vertices whose
-// first and last entries lie in different shares (two entries read a vertex: the borders' vertices are few).
-// found[s]: share s's, in vertex order.
-inline void find_handed_corners(const IncidentFaces& incident, const Shares& shares, std::size_t begin, std::size_t end,
-                                std::vector<Index>* found) {
-  for (std::size_t v = begin; v < end; ++v) {
-    const Index e_begin = incident.offsets[v], e_end = incident.offsets[v + 1];
-    if (e_begin == e_end) continue;
-    const int owner = shares.of(incident.faces[e_begin]);
-    if (incident.faces[e_end - 1] < shares.begin(owner + 1)) continue;
-    for (Index e = e_begin; e < e_end; ++e) {
-      const int share = shares.of(incident.faces[e]);
-      if (share != owner) found[share].push_back(incident.corners[e]);
+// Vertex v's handed corners from an adjacency, where its first and last entries lie in different shares: its
+// entries past its owner's share (the share of its first face). found[s]: share s's.
+inline void add_handed_corners(const IncidentFaces& incident, const Shares& shares, std::size_t v,
+                               std::vector<Index>* found) {
+  const Index e_begin = incident.offsets[v], e_end = incident.offsets[v + 1];
+  if (e_begin == e_end) return;
+  const int owner = shares.of(incident.faces[e_begin]);
+  if (incident.faces[e_end - 1] < shares.begin(owner + 1)) return;
+  for (Index e = e_begin; e < e_end; ++e) {
+    const int share = shares.of(incident.faces[e]);
+    if (share != owner) found[share].push_back(incident.corners[e]);
+  }
+}
+
+// The handed corners of the vertices whose first corner lies in faces [begin, end) of the share before `border`
+// and whose faces reach past it, but not by more than the long span (the listed vertices are found apart).
+inline void find_across_border(const IncidentFaces& incident, const Shares& shares, std::span<const Index> face_offsets,
+                               std::span<const Index> face_indices, std::size_t begin, std::size_t end,
+                               std::size_t border, std::vector<Index>* found) {
+  for (std::size_t f = begin; f < end; ++f)
+    for (Index c = face_offsets[f]; c < face_offsets[f + 1]; ++c) {
+      const Index v = face_indices[c];
+      const Index e_begin = incident.offsets[v];
+      if (incident.corners[e_begin] != c) continue;  // not v's first corner: v is met there, or was before
+      const Index last = incident.faces[incident.offsets[v + 1] - 1];
+      if (last - static_cast<Index>(f) > incident.long_span || last < border) continue;
+      add_handed_corners(incident, shares, v, found);
     }
+}
+
+// Part `part` of `parts` of the handed corners from an adjacency, found[s] share s's in no particular order. Where
+// the adjacency lists its long-span vertices (VertexCorners::long_span): those, and at each border the vertices
+// whose first face lies within the long span below it; no other vertex is read (at 2.6M vertices, reading every
+// vertex's first and last entries was 3 ms of a 37 ms call on two threads). Otherwise every vertex, two
+// entries each.
+inline void find_handed_corners(const IncidentFaces& incident, const Shares& shares,
+                                std::span<const Index> face_offsets, std::span<const Index> face_indices, int part,
+                                int parts, std::vector<Index>* found) {
+  const auto piece = [&](std::size_t first, std::size_t last) {  // [first, last) split into parts: this part's
+    const std::size_t count = last - first;
+    return std::pair{first + count * static_cast<std::size_t>(part) / static_cast<std::size_t>(parts),
+                     first + count * static_cast<std::size_t>(part + 1) / static_cast<std::size_t>(parts)};
+  };
+  if (incident.long_span == 0) {
+    const auto [begin, end] = piece(0, incident.offsets.size() - 1);
+    for (std::size_t v = begin; v < end; ++v) add_handed_corners(incident, shares, v, found);
+    return;
+  }
+  const auto [list_begin, list_end] = piece(0, incident.long_span_vertices.size());
+  for (std::size_t k = list_begin; k < list_end; ++k)
+    add_handed_corners(incident, shares, incident.long_span_vertices[k], found);
+  for (int s = 1; s < shares.workers(); ++s) {
+    const std::size_t border = shares.begin(s), low = shares.begin(s - 1);
+    const auto [begin, end] = piece(border - std::min<std::size_t>(incident.long_span, border - low), border);
+    find_across_border(incident, shares, face_offsets, face_indices, begin, end, border, found);
   }
 }
 
 // Each share's handed corners, ascending, and the sums cleared, on all workers: each clears a part of the sums
-// and finds the handed corners of a part of the vertices (from an adjacency) or of the faces past the first
-// share (from first faces alone); then each share's parts are joined in order (and sorted, found by vertex).
+// and finds a part of the handed corners (from an adjacency) or those of a part of the faces past the first
+// share (from first faces alone); then each share's parts are joined in order (and sorted, from an adjacency).
 template <class T>
 void prepare_split(const MeshView<T>& mesh, const IncidentFaces& incident, const Shares& shares,
                    NormalsWorkspace& workspace, std::vector<Index> (&handed)[max_workers]) {
@@ -329,7 +370,7 @@ void prepare_split(const MeshView<T>& mesh, const IncidentFaces& incident, const
     std::vector<Index>* mine = found.data() + static_cast<std::size_t>(w * workers);
     const std::size_t later = mesh.face_count() - shares.begin(1);
     if (by_vertex)
-      find_handed_corners(incident, shares, part(vertices, w), part(vertices, w + 1), mine);
+      find_handed_corners(incident, shares, mesh.face_offsets, mesh.face_indices, w, workers, mine);
     else
       find_handed_corners(mesh, incident, shares, shares.begin(1) + part(later, w),
                           shares.begin(1) + part(later, w + 1), mine);

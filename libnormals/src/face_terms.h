@@ -75,11 +75,13 @@ struct IncidentFaces {
   std::span<const Index> offsets;  // an adjacency's; empty: `faces` holds each vertex's first face
   std::span<const Index> faces;
   std::span<const Index> corners;  // an adjacency's, or empty
+  Index long_span = 0;             // an adjacency's (VertexCorners::long_span), or 0
+  std::span<const Index> long_span_vertices;
 
   static IncidentFaces of(const VertexCorners& adjacency) {
-    return {adjacency.offsets, adjacency.faces, adjacency.corners};
+    return {adjacency.offsets, adjacency.faces, adjacency.corners, adjacency.long_span, adjacency.long_span_vertices};
   }
-  static IncidentFaces first_only(std::span<const Index> first_faces) { return {{}, first_faces, {}}; }
+  static IncidentFaces first_only(std::span<const Index> first_faces) { return {{}, first_faces, {}, 0, {}}; }
 
   bool has_adjacency() const { return !offsets.empty(); }
   Index first(std::size_t v) const {

@@ -111,7 +111,37 @@ void mark_closed_rings(std::span<const Neighbours> ring, int workers, VertexCorn
                        });
 }
 
-// The adjacency, with its closed rings marked when `closed_rings` (else closed_ring stays empty).
+// VertexCorners::long_span: the width of the window below each border of a split's shares in which the scatter
+// looks for the vertices across it; a vertex whose faces lie farther apart is listed. On the 2.6M-vertex
+// icosphere (faces in spatial order) 28102 vertices are, against 56082 at 2^14 and 11326 at 2^18.
+constexpr Index long_span_faces = Index{1} << 16;
+
+// The long-span vertices, ascending, on `workers` (each lists a range of the vertices; the lists are joined in
+// order); none, and long_span left 0, where more than one vertex in 16 is one (faces in no spatial order, where
+// the split does not pay and the list would cost memory for nothing).
+void list_long_span_vertices(int workers, VertexCorners& adjacency) {
+  const std::size_t vertex_count = adjacency.vertex_count();
+  std::vector<std::vector<Index>> found(static_cast<std::size_t>(workers));
+  detail::parallel_for(vertex_count, workers, detail::light_items_per_worker,
+                       [&](int w, std::size_t begin_vertex, std::size_t end_vertex) {
+                         std::vector<Index>& mine = found[static_cast<std::size_t>(w)];
+                         for (std::size_t v = begin_vertex; v < end_vertex; ++v) {
+                           const Index begin = adjacency.offsets[v], end = adjacency.offsets[v + 1];
+                           if (end - begin > 1 && adjacency.faces[end - 1] - adjacency.faces[begin] > long_span_faces)
+                             mine.push_back(static_cast<Index>(v));
+                         }
+                       });
+  std::size_t total = 0;
+  for (const std::vector<Index>& part : found) total += part.size();
+  if (total > vertex_count / 16) return;
+  adjacency.long_span = long_span_faces;
+  adjacency.long_span_vertices.resize(total);
+  Index* out = adjacency.long_span_vertices.data();
+  for (const std::vector<Index>& part : found) out = std::copy(part.begin(), part.end(), out);
+}
+
+// The adjacency, with its closed rings marked and its long-span vertices listed when `closed_rings` (else
+// closed_ring stays empty and long_span 0).
 VertexCorners build(std::size_t vertex_count, std::span<const Index> face_offsets, std::span<const Index> face_indices,
                     int threads, bool closed_rings) {
   check_structure(vertex_count, face_offsets, face_indices, "build_vertex_corners", threads);
@@ -127,6 +157,7 @@ VertexCorners build(std::size_t vertex_count, std::span<const Index> face_offset
   fill_entries(face_offsets, face_indices, share, cursors, adjacency, ring);
   cursors = {};
   if (closed_rings) mark_closed_rings(ring, share.workers, adjacency);
+  if (closed_rings) list_long_span_vertices(share.workers, adjacency);
   return adjacency;
 }
 

@@ -27,6 +27,13 @@ struct VertexCorners {
   // is 1 only a crease can split the vertex's corners, which lets corner normals skip the ring analysis on
   // smooth parts. Empty (e.g. an adjacency assembled by hand): every vertex is analysed.
   UninitializedVector<std::uint8_t> closed_ring;
+  // The vertices whose last face exceeds their first by more than long_span (face indices), ascending. Any other
+  // vertex with faces on both sides of a face index b has its first face within long_span below b, so that a
+  // split of the faces into shares finds the vertices across its borders without reading every vertex's
+  // entries. long_span 0 (an adjacency assembled by hand, or one with too many such vertices to be worth
+  // listing): not known, every vertex is read.
+  Index long_span = 0;
+  UninitializedVector<Index> long_span_vertices;
 
   std::size_t vertex_count() const { return offsets.empty() ? 0 : offsets.size() - 1; }
 };
