@@ -1,4 +1,6 @@
 // `normals compute IN -o OUT`: read a mesh, compute its normals, write it back with them.
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -102,6 +104,12 @@ int run_compute(const ComputeOptions& options) {
   }();
   const double read_ms = milliseconds_since(start);
   if (!options.quiet) print_warnings(file, options.input);
+#ifdef __GLIBC__
+  // The reader's freed arrays (a part's copies, the references a document need not hold) lie between the
+  // document's, where the heap kept for reuse (main.cpp) leaves them resident while later arrays, larger, go
+  // above: given back now (the 2.6M-vertex OBJ's peak 453 -> 373 MiB).
+  malloc_trim(0);
+#endif
 
   start = std::chrono::steady_clock::now();
   io::NormalsRequest request = normals_request(options.normals, file.mesh().vertex_count());

@@ -96,7 +96,8 @@ TEST_F(Cli, ComputeWritesTheLibrarysNormals) {
     const auto& document = std::get<io::ObjDocument>(out.document);
     const auto expected = per_vertex_normals(out.mesh(), {*parse_weighting(weighting), 1});
     EXPECT_EQ(document.normals, expected) << weighting;
-    EXPECT_EQ(document.corner_normals, (std::vector<Index>{0, 1, 2, 1, 3, 2}));
+    EXPECT_TRUE(document.normals_by_vertex);  // written f v//v: each corner's vn is its vertex's
+    EXPECT_TRUE(document.corner_normals.empty());
   }
 }
 

@@ -151,7 +151,8 @@ TEST_P(Corpus, RoundTripKeepsEverythingAndAddsNormals) {
     EXPECT_EQ(again.corner_texcoords, before.corner_texcoords);
     EXPECT_EQ(again.face_smoothing_groups, before.face_smoothing_groups);
     EXPECT_EQ(again.normals, normals.values);
-    for (std::size_t c = 0; c < mesh.corner_count(); ++c) EXPECT_EQ(again.corner_normals[c], mesh.face_indices[c]);
+    EXPECT_TRUE(again.normals_by_vertex);  // f v//v: each corner's vn is its vertex's
+    EXPECT_TRUE(again.corner_normals.empty());
     expect_same_statements(before, again);
   } else {
     const PlyDocument again = read_ply(bytes, "again.ply");

@@ -70,6 +70,36 @@ TEST(ObjReader, SmoothingGroupsPerFace) {
   EXPECT_EQ(d.face_smoothing_groups, (std::vector<std::uint32_t>{0, 1, 0, 4}));
 }
 
+// What the document need not hold is not held: corner references that repeat each corner's vertex (f v//v)
+// and the groups of a file with no `s`; the file's normals read back the same either way.
+TEST(ObjReader, NormalsByVertexAndNoSmoothingGroupsAreNotHeldPerCorner) {
+  const std::string positions = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\nvn 0 0 1\nvn 0 0 -1\nvn 1 0 0\nvn 0 1 0\n";
+  const ObjDocument by_vertex = read_obj(positions + "f 1//1 2//2 3//3\nf 2//2 4//4 3//3\n", "in.obj");
+  EXPECT_TRUE(by_vertex.normals_by_vertex);
+  EXPECT_TRUE(by_vertex.corner_normals.empty());
+  EXPECT_TRUE(by_vertex.face_smoothing_groups.empty());
+  io::MeshFile file;
+  file.format = io::FileFormat::obj;
+  file.document = by_vertex;
+  const std::optional<NormalsAttribute> own = io::file_normals(file);
+  ASSERT_TRUE(own.has_value());
+  EXPECT_EQ(own->values, by_vertex.normals);
+  EXPECT_EQ(own->corner_values, by_vertex.mesh.face_indices);  // per corner, as the file writes them
+  // Kept where asked (--keep-existing): every corner its vertex's own normal.
+  const NormalsAttribute computed{std::vector<Vec3d>(4, Vec3d{1, 0, 0}), {}};
+  const io::KeptNormals kept = io::keep_existing_normals(file, computed);
+  EXPECT_EQ(kept.kept, 6u);
+  EXPECT_EQ(per_corner_values(by_vertex.mesh, kept.normals),
+            (std::vector<Vec3d>{{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, 0, -1}, {0, 1, 0}, {1, 0, 0}}));
+  // Any corner referring to another vn, or none, keeps the references; an `s` keeps the groups.
+  const ObjDocument other = read_obj(positions + "f 1//1 2//2 3//3\nf 2//2 4//4 3//1\n", "in.obj");
+  EXPECT_FALSE(other.normals_by_vertex);
+  EXPECT_EQ(other.corner_normals, (std::vector<Index>{0, 1, 2, 1, 3, 0}));
+  const ObjDocument partly = read_obj(positions + "s 1\nf 1//1 2//2 3//3\nf 2 4 3\n", "in.obj");
+  EXPECT_FALSE(partly.normals_by_vertex);
+  EXPECT_EQ(partly.face_smoothing_groups, (std::vector<std::uint32_t>{1, 1}));
+}
+
 TEST(ObjReader, VertexColoursAndUnknownStatementsAreKept) {
   const ObjDocument d = read_obj("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nfrobnicate 3\nf 1 2 3\n", "in.obj");
   EXPECT_EQ(d.mesh.positions[1], (Vec3d{1, 0, 0}));

@@ -165,6 +165,7 @@ MeshFile make_mesh_file(const PolygonMesh& mesh, FileFormat format) {
 std::optional<NormalsAttribute> file_normals(const MeshFile& file) {
   if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
     if (obj->normals.empty()) return std::nullopt;
+    if (obj->normals_by_vertex) return NormalsAttribute{obj->normals, obj->mesh.face_indices};  // as written
     return NormalsAttribute{obj->normals, obj->corner_normals};
   }
   const std::vector<Vec3d>* own = nullptr;
@@ -214,6 +215,8 @@ KeptNormals keep_existing_normals(const MeshFile& file, const NormalsAttribute& 
         slot[i] = static_cast<Index>(kept_values.size());
         kept_values.push_back(obj->normals[i]);
       }
+    if (obj->normals_by_vertex)
+      for (std::size_t c = 0; c < kept.size(); ++c) kept[c] = slot[mesh.face_indices[c]];
     for (std::size_t c = 0; c < obj->corner_normals.size() && c < kept.size(); ++c)
       if (const Index i = obj->corner_normals[c]; i != no_index) kept[c] = slot[i];
   } else if (const std::vector<Vec3d>* own = ply ? &ply->normals : (gltf ? &gltf->normals : nullptr);

@@ -588,6 +588,25 @@ constexpr std::size_t bytes_per_part = std::size_t{4} << 20;
 
 }  // namespace
 
+namespace {
+
+// What a document need not hold, freed once read: corner references to vn that only repeat the corner's vertex
+// (a normal per vertex, written f v//v: 15.7M corners, 60 MiB, of a 2.6M-vertex OBJ), and the smoothing groups
+// of a file with no `s` statement (all 0, unread).
+void drop_implied(ObjDocument& document) {
+  const std::vector<Index>& vertices = document.mesh.face_indices;
+  if (document.normals.size() == document.mesh.vertex_count() && document.corner_normals.size() == vertices.size() &&
+      std::equal(vertices.begin(), vertices.end(), document.corner_normals.begin())) {
+    std::vector<Index>().swap(document.corner_normals);
+    document.normals_by_vertex = true;
+  }
+  const bool grouped = std::any_of(document.statements.begin(), document.statements.end(),
+                                   [](const ObjStatement& s) { return s.kind == ObjStatementKind::smoothing; });
+  if (!grouped) std::vector<std::uint32_t>().swap(document.face_smoothing_groups);
+}
+
+}  // namespace
+
 ObjDocument read_obj(std::string text, const std::string& path, const Progress& progress, int threads) {
   return read_obj(FileContents::hold(std::move(text)), path, progress, threads);
 }
@@ -639,6 +658,7 @@ ObjDocument read_obj(std::shared_ptr<const FileContents> contents, const std::st
   if (progress) progress(all.size(), all.size());
 
   check_ranges(document, path);
+  drop_implied(document);
   return document;
 }
 

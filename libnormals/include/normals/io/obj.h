@@ -51,8 +51,13 @@ struct ObjDocument {
   std::size_t texcoord_count = 0;                    // vt statements
   std::vector<Index> corner_texcoords;               // per corner: 0-based vt index or no_index; empty when no
                                                      // face refers to a texture coordinate
-  std::vector<Index> corner_normals;                 // per corner: 0-based vn index or no_index
-  std::vector<std::uint32_t> face_smoothing_groups;  // per face: the group of the last `s` before it; 0 = off
+  std::vector<Index> corner_normals;                 // per corner: 0-based vn index or no_index; empty when
+                                                     // normals_by_vertex
+  bool normals_by_vertex = false;                    // every corner refers to its vertex's vn (f v//v, as the
+                                                     // exporters of a normal per vertex write): corner c's normal
+                                                     // is normals[mesh.face_indices[c]] (not held: 4 bytes a corner)
+  std::vector<std::uint32_t> face_smoothing_groups;  // per face: the group of the last `s` before it; 0 = off;
+                                                     // empty when the file has no `s` statement
   std::vector<std::string> warnings;                 // "LINE: what" for recoverable oddities (faces repeating a vertex)
   std::string directory;                             // where its mtllib names are relative to ("." for standard input)
 };
