@@ -5,7 +5,8 @@
 # without the ~1 s its import takes). Files: 655k- and 2.6M-vertex binary PLY icospheres with float positions,
 # the 2.6M one also as OBJ in and out, and the largest mesh of Debian's CGAL data (refined_elephant.off).
 # Prints wall time (median of the runs) and peak resident memory of each process, as ratios within the run,
-# and our --crease 30 run against our vertex-normal run on the same file. Every tool writes a new file: the
+# and our --crease 30 run against our vertex-normal run on the same file; 'net peak' is our peak less our
+# peak on a tetrahedron in the same format, over the mesh. Every tool writes a new file: the
 # previous run's output is removed before the clock starts, since freeing its pages (the kernel's work, the
 # same for every tool, ~40 ms for the 2.6M PLY's 130 MB here) is no part of the job; our run replacing its own
 # output is shown beside ("replacing").
@@ -74,8 +75,15 @@ open3d = ("import open3d as o3d, sys; m = o3d.io.read_triangle_mesh(sys.argv[1])
           "o3d.io.write_triangle_mesh(sys.argv[2], m)")
 import_only = median_run(["/usr/bin/python3", "-c", "import open3d"], os.devnull, replace=True)[0]
 print(f"end to end, median of {runs} runs; Open3D's import alone {import_only * 1e3:.0f} ms (subtracted in 'net')\n")
+# A tetrahedron in each input format: our program's peak on it is what any run of it holds whatever the mesh
+# (its code, its libraries, its threads), subtracted in 'net peak'.
+tiny = os.path.join(files, "tetrahedron")
+with open(tiny + ".off", "w") as f:
+    f.write("OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n")
+for ext in (".ply", ".obj"):
+    subprocess.run(["build/bin/normals", "compute", tiny + ".off", "-o", tiny + ext, "--quiet"], check=True)
 print(f"{'file':<28}{'vertices':>10}{'MB':>7}{'ours ms':>9}{'MiB':>6}{'crease 30':>10}{'assimp':>9}{'x':>6}"
-      f"{'Open3D':>8}{'x':>6}{'net x':>7}{'peak/mesh':>11}{'replacing':>11}")
+      f"{'Open3D':>8}{'x':>6}{'net x':>7}{'peak/mesh':>11}{'net peak':>10}{'replacing':>11}")
 cases = [(f"ico1536.ply", os.path.join(files, "ico1536.ply"), ".ply"),
          (f"ico3072.ply", os.path.join(files, "ico3072.ply"), ".ply"),
          (f"ico3072.obj -> .obj", os.path.join(files, "ico3072.obj"), ".obj"),
@@ -85,6 +93,8 @@ for label, source, ext in cases:
     out = lambda who: os.path.join(files, who + ext)
     ours = ["build/bin/normals", "compute", source, "-o", out("ours"), "--quiet"]
     t_ours, m_ours = median_run(ours, out("ours"))
+    _, m_tiny = median_run(["build/bin/normals", "compute", tiny + os.path.splitext(source)[1], "-o",
+                            out("ours_tiny"), "--quiet"], out("ours_tiny"))
     t_replacing, _ = median_run(ours, out("ours"), replace=True)
     t_crease, _ = median_run(["build/bin/normals", "compute", source, "-o", out("ours_crease"), "--crease", "30",
                               "--quiet"], out("ours_crease"))
@@ -95,5 +105,5 @@ for label, source, ext in cases:
     print(f"{label:<28}{vertices:>10}{os.path.getsize(source) / 1e6:>7.1f}{t_ours * 1e3:>9.0f}{m_ours:>6.0f}"
           f"{t_crease / t_ours:>9.2f}x{t_assimp * 1e3:>9.0f}{t_assimp / t_ours:>5.1f}x{t_open3d * 1e3:>8.0f}"
           f"{t_open3d / t_ours:>5.1f}x{(t_open3d - import_only) / t_ours:>6.1f}x{m_ours / in_memory:>10.2f}x"
-          f"{t_replacing * 1e3:>8.0f} ms")
+          f"{(m_ours - m_tiny) / in_memory:>9.2f}x{t_replacing * 1e3:>8.0f} ms")
 PY
