@@ -179,7 +179,7 @@ Command add_compute_command(CLI::App& app) {
                     "attribute _NORMAL_ERROR; OBJ cannot carry it)");
   command->add_flag("-q,--quiet", options->quiet, "No warnings on stderr");
   command->footer(
-      io::formats_help() + "\n\nMethods (--weighting):\n" + method_help() +
+      io::formats_help() + "\n\nMethods (--method):\n" + method_help() +
       "\nVertices at the same position are one vertex for the computation (--weld EPS within a tolerance,\n"
       "--no-weld off), so UV and material seams get no shading seam; where the file's own normals differ\n"
       "across such a split the edge stays sharp (an authored hard edge). Without --crease and without sharp\n"
