@@ -230,13 +230,17 @@ void with_scatter_flags(const MeshView<T>& mesh, Weighting weighting, const Run&
     triangles ? run(no{}, three{}) : run(no{}, any{});
 }
 
+// Where part w of `parts` equal parts of [0, count) begins (w = parts: count).
+inline std::size_t part_begin(std::size_t count, int w, int parts) {
+  return count * static_cast<std::size_t>(w) / static_cast<std::size_t>(parts);
+}
+
 // The scatter's split: worker w walks the faces [begin(w), begin(w + 1)); a vertex belongs to the first share
 // holding one of its faces. The shares' first faces are kept, so that finding a face's share divides nothing.
 class Shares {
  public:
   Shares(std::size_t faces, int workers) : workers_(workers) {
-    for (int w = 0; w <= workers; ++w)
-      begins_[w] = faces * static_cast<std::size_t>(w) / static_cast<std::size_t>(workers);
+    for (int w = 0; w <= workers; ++w) begins_[w] = part_begin(faces, w, workers);
   }
   int workers() const { return workers_; }
   std::size_t begin(int w) const { return begins_[w]; }
@@ -330,9 +334,7 @@ inline void find_handed_corners(const IncidentFaces& incident, const Shares& sha
                                 std::span<const Index> face_offsets, std::span<const Index> face_indices, int part,
                                 int parts, std::vector<Index>* found) {
   const auto piece = [&](std::size_t first, std::size_t last) {  // [first, last) split into parts: this part's
-    const std::size_t count = last - first;
-    return std::pair{first + count * static_cast<std::size_t>(part) / static_cast<std::size_t>(parts),
-                     first + count * static_cast<std::size_t>(part + 1) / static_cast<std::size_t>(parts)};
+    return std::pair{first + part_begin(last - first, part, parts), first + part_begin(last - first, part + 1, parts)};
   };
   if (incident.long_span == 0) {
     const auto [begin, end] = piece(0, incident.offsets.size() - 1);
@@ -356,9 +358,7 @@ template <class T>
 void prepare_split(const MeshView<T>& mesh, const IncidentFaces& incident, const Shares& shares,
                    NormalsWorkspace& workspace, std::vector<Index> (&handed)[max_workers]) {
   const int workers = shares.workers();
-  const auto part = [&](std::size_t count, int w) {
-    return count * static_cast<std::size_t>(w) / static_cast<std::size_t>(workers);
-  };
+  const auto part = [&](std::size_t count, int w) { return part_begin(count, w, workers); };
   const std::size_t vertices = mesh.vertex_count();
   const bool by_vertex = incident.has_adjacency();
   resize_huge(workspace.vertex_sums, vertices);

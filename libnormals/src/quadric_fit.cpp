@@ -260,11 +260,14 @@ template <int n, int degree, std::array<BasisFunction, n> basis>
   }
 }
 
-// The fit itself: its last `solved` coefficients (the others of x are left as they were). 1e-6 by default:
-// the normal equations square the condition number (here at most 1e6); beyond, the fit is too sensitive to
-// where the points happen to lie to be worth more than a lower-order one.
+// The fits' pivot threshold (the quartic model's apart): the normal equations square the condition number
+// (here at most 1e6); beyond, the fit is too sensitive to where the points happen to lie to be worth more than
+// a lower-order one.
+constexpr double fit_relative_pivot = 1e-6;
+
+// The fit itself: its last `solved` coefficients (the others of x are left as they were).
 template <int n, int degree, std::array<BasisFunction, n> basis, int solved = 2>
-bool fit(const LocalPoints& local, std::array<double, n>& x, double relative_pivot = 1e-6) {
+bool fit(const LocalPoints& local, std::array<double, n>& x, double relative_pivot = fit_relative_pivot) {
   std::array<std::array<double, n>, n> m;
   std::array<double, n> r;
   assemble<n, degree, basis>(local, m, r);
@@ -425,9 +428,6 @@ std::optional<Vec3d> quadric_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neig
 
 namespace {
 
-// The pivot threshold of fit's default: the cubic's equations are solved apart from fit.
-constexpr double jet_relative_pivot = 1e-6;
-
 // The jet's frame and, from 12 points on, its cubic's equations, into `system` (true); false where the answer
 // is already known, in `immediate`: the quadric over fewer points, or nullopt (ill-posed, a sharp feature).
 // `local` receives the points in the frame.
@@ -468,7 +468,7 @@ void solve_jet_systems(std::span<JetSystem* const> systems) {
       r[i][lane] = s.r[i];
     }
   }
-  const auto ok = solve_normal_equations<Wide, 9, 2>(m, r, x, jet_relative_pivot);
+  const auto ok = solve_normal_equations<Wide, 9, 2>(m, r, x, fit_relative_pivot);
   for (std::size_t lane = 0; lane < systems.size(); ++lane) {
     JetSystem& s = *systems[lane];
     s.solved = ok[lane] != 0;
@@ -490,7 +490,7 @@ std::optional<Vec3d> jet_fit_normal(Vec3d p, Vec3d n0, std::span<Vec3d> neighbou
   if (!prepare_jet(p, n0, neighbours, local, system, immediate)) return immediate;
   std::array<double, 9> cubic;
   double dx = 0, dy = 0;
-  if (solve_normal_equations<double, 9, 2>(system.m, system.r, cubic, jet_relative_pivot)) {
+  if (solve_normal_equations<double, 9, 2>(system.m, system.r, cubic, fit_relative_pivot)) {
     dx = cubic[7];
     dy = cubic[8];
   } else if (!quadric_slopes(local, dx, dy)) {

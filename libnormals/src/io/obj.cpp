@@ -586,10 +586,6 @@ void check_ranges(const ObjDocument& document, const std::string& path) {
 // Bytes of text per part below which another thread costs more than it saves.
 constexpr std::size_t bytes_per_part = std::size_t{4} << 20;
 
-}  // namespace
-
-namespace {
-
 // What a document need not hold, freed once read: corner references to vn that only repeat the corner's vertex
 // (a normal per vertex, written f v//v: 15.7M corners, 60 MiB, of a 2.6M-vertex OBJ), and the smoothing groups
 // of a file with no `s` statement (all 0, unread).
@@ -750,8 +746,7 @@ ObjDocument make_obj_document(const PolygonMesh& mesh, const ObjExtras& extras) 
   document.text = document.storage->view();
   document.texcoord_count = vt.size();
   document.corner_normals.assign(mesh.corner_count(), no_index);
-  document.face_smoothing_groups.assign(mesh.face_count(), 0);
-  return document;
+  return document;  // no `s` statement: no smoothing groups
 }
 
 bool is_statement(std::string_view statement, std::string_view keyword) {

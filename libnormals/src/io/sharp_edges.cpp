@@ -73,9 +73,8 @@ FileSharpEdges find_file_sharp_edges(const MeshFile& file, const SharpEdgeSource
   FileSharpEdges result;
   const PolygonMesh& mesh = file.mesh();
   if (const auto* obj = std::get_if<ObjDocument>(&file.document)) {
-    const bool has_groups = std::any_of(obj->statements.begin(), obj->statements.end(),
-                                        [](const ObjStatement& s) { return s.kind == ObjStatementKind::smoothing; });
-    if (sources.smoothing_groups && has_groups) result.face_smoothing_groups = obj->face_smoothing_groups;
+    // Empty unless the file has an `s` statement (ObjDocument).
+    if (sources.smoothing_groups) result.face_smoothing_groups = obj->face_smoothing_groups;
   }
   if (const auto* ply = std::get_if<PlyDocument>(&file.document); ply && sources.ply_edge_element) {
     if (const PlyElement* edge = ply->find("edge")) {
